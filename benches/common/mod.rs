@@ -1,0 +1,29 @@
+//! Benchmark instances shared by the benches: UAVs uniform in a 1000 m
+//! square, onto the positions of both diagonals, `k = n`.
+
+#![allow(dead_code)]
+
+use cofre::generate::{GenerateParams, generate};
+use cofre::potential_positions::PotentialPosition;
+use cofre::scenario::Scenario;
+
+/// A square instance with about `n` positions and `n` UAVs (seeded).
+///
+/// The range is chosen as `D / (n/2)`, so each diagonal gets `n/2` positions;
+/// the safety distance is 0.05 m so that such dense lines stay valid.
+pub fn square(n: usize, seed: u64) -> (Scenario, Vec<PotentialPosition>) {
+    let side = 1000.0_f64;
+    let diagonal = side.hypot(side);
+    let params = GenerateParams {
+        width: side,
+        height: side,
+        sensing_range: diagonal / (n / 2) as f64,
+        uavs: Some(n),
+        seed,
+        safety_distance: 0.05,
+        speed: 10.0,
+    };
+    let scenario = generate(&params).expect("benchmark instance");
+    let positions = scenario.positions();
+    (scenario, positions)
+}

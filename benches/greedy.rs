@@ -1,0 +1,28 @@
+//! Greedy-Point-Movement at fleet scale: `cargo bench --bench greedy`.
+
+mod common;
+
+use cofre::solvers::{Instance, greedy_point_movement};
+use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use std::hint::black_box;
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("greedy_point_movement");
+    group.sample_size(10);
+    for n in [1_000usize, 10_000] {
+        let (scenario, positions) = common::square(n, 1);
+        let starts = scenario.starts();
+        let instance = Instance {
+            region: scenario.region,
+            starts: &starts,
+            positions: &positions,
+        };
+        group.bench_with_input(BenchmarkId::from_parameter(n), &instance, |b, instance| {
+            b.iter(|| black_box(greedy_point_movement(instance)))
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

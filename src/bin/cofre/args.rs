@@ -1,0 +1,175 @@
+//! Argument parsing in two stages: what was typed ([`Cli`], by clap), then a
+//! validated [`Config`] that the commands run from.
+
+use clap::{Parser, Subcommand};
+use cofre::generate::GenerateParams;
+use cofre::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
+use cofre::solvers::Solver;
+use std::ffi::OsString;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Plan collision-free UAV reinforced barriers.
+#[derive(Parser, Debug)]
+#[command(name = "cofre", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan the flights of a scenario's fleet into the barrier.
+    Plan {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Solver to run.
+        #[arg(long, default_value = Solver::DEFAULT.name())]
+        solver: String,
+        /// Write the plan here instead of standard output.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// Also draw the plan as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+    /// Print the potential positions of a scenario's barrier as JSON.
+    Positions {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+    },
+    /// Generate a random scenario from a seed.
+    #[command(allow_negative_numbers = true)]
+    Generate {
+        /// Region width, metres.
+        #[arg(long)]
+        width: f64,
+        /// Region height, metres.
+        #[arg(long)]
+        height: f64,
+        /// Sensing range, metres.
+        #[arg(long)]
+        range: f64,
+        /// Fleet size (default: one UAV per potential position).
+        #[arg(long)]
+        uavs: Option<usize>,
+        /// Random seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Minimum distance between UAVs, metres.
+        #[arg(long = "safety-distance", default_value_t = DEFAULT_SAFETY_DISTANCE)]
+        safety_distance: f64,
+        /// UAV speed, m/s.
+        #[arg(long, default_value_t = DEFAULT_SPEED)]
+        speed: f64,
+        /// Write the scenario here instead of standard output.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+    },
+    /// Run every solver on an embedded scenario like the paper's Fig. 4.
+    Demo {
+        /// Folder for the scenario, plans and pictures.
+        #[arg(long = "out", default_value = "cofre-demo")]
+        out: PathBuf,
+    },
+}
+
+/// A validated command.
+#[derive(Debug)]
+pub enum Config {
+    /// `cofre plan`.
+    Plan {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Solver.
+        solver: Solver,
+        /// Plan output (standard output when `None`).
+        output: Option<PathBuf>,
+        /// SVG output.
+        svg: Option<PathBuf>,
+    },
+    /// `cofre positions`.
+    Positions {
+        /// Scenario file.
+        scenario: PathBuf,
+    },
+    /// `cofre generate`.
+    Generate {
+        /// Generator parameters.
+        params: GenerateParams,
+        /// Output (standard output when `None`).
+        output: Option<PathBuf>,
+    },
+    /// `cofre demo`.
+    Demo {
+        /// Output folder.
+        out: PathBuf,
+    },
+}
+
+/// Parses the command line. On `--help` or `--version` prints and returns
+/// exit 0; on a usage error prints the first line of clap's `error:` message
+/// and returns exit 2.
+pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCode> {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(cli) => cli,
+        Err(e) if e.use_stderr() => {
+            // One line, as for every other bad input; `--help` has the rest.
+            let text = e.render().to_string();
+            let message: Vec<&str> = text
+                .lines()
+                .take_while(|l| !l.trim().is_empty())
+                .map(str::trim)
+                .collect();
+            eprintln!("{} (see `cofre --help`)", message.join(" "));
+            return Err(ExitCode::from(2));
+        }
+        Err(e) => {
+            let _ = e.print();
+            return Err(ExitCode::SUCCESS);
+        }
+    };
+    validate(cli.command).map_err(|message| {
+        eprintln!("error: {message}");
+        ExitCode::from(2)
+    })
+}
+
+fn validate(command: Command) -> Result<Config, String> {
+    Ok(match command {
+        Command::Plan {
+            scenario,
+            solver,
+            output,
+            svg,
+        } => Config::Plan {
+            scenario,
+            solver: solver.parse().map_err(|e| format!("--solver: {e}"))?,
+            output,
+            svg,
+        },
+        Command::Positions { scenario } => Config::Positions { scenario },
+        Command::Generate {
+            width,
+            height,
+            range,
+            uavs,
+            seed,
+            safety_distance,
+            speed,
+            output,
+        } => Config::Generate {
+            params: GenerateParams {
+                width,
+                height,
+                sensing_range: range,
+                uavs,
+                seed,
+                safety_distance,
+                speed,
+            },
+            output,
+        },
+        Command::Demo { out } => Config::Demo { out },
+    })
+}

@@ -1,0 +1,211 @@
+//! Random scenarios from a seed, reproducible on every machine and version.
+//!
+//! The stream is ChaCha8 ([`rand_chacha::ChaCha8Rng`]) keyed with the seed's
+//! eight little-endian bytes followed by zeros; each coordinate takes one
+//! 64-bit draw, maps its top 53 bits to `[0, 1)`, scales it to the side and
+//! rounds to the millimetre. A draw closer than the safety distance to an
+//! earlier UAV is rejected and drawn again. Nothing here depends on `rand`'s
+//! distribution code, whose output may change between versions.
+
+use crate::geometry::Point;
+use crate::region::Region;
+use crate::scenario::{Invalidity, Scenario, Uav};
+use crate::validation::Validation;
+use rand_chacha::ChaCha8Rng;
+use rand_chacha::rand_core::{Rng, SeedableRng};
+use std::collections::HashMap;
+
+/// What to generate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GenerateParams {
+    /// Region width, metres.
+    pub width: f64,
+    /// Region height, metres.
+    pub height: f64,
+    /// Sensing range, metres.
+    pub sensing_range: f64,
+    /// Fleet size; `None` means one UAV per potential position (`k = n`).
+    pub uavs: Option<usize>,
+    /// The seed.
+    pub seed: u64,
+    /// Minimum distance between starts, metres.
+    pub safety_distance: f64,
+    /// UAV speed, m/s.
+    pub speed: f64,
+}
+
+/// Generation failed.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GenerateError {
+    /// A parameter breaks a scenario rule.
+    #[error("{0}")]
+    Invalid(Invalidity),
+    /// The region is too crowded to place the fleet that far apart.
+    #[error(
+        "could not place {uavs} UAVs at least {safety_distance} m apart in {width} × {height} m after {attempts} draws"
+    )]
+    Crowded {
+        /// Fleet size asked for.
+        uavs: usize,
+        /// Minimum spacing.
+        safety_distance: f64,
+        /// Region width.
+        width: f64,
+        /// Region height.
+        height: f64,
+        /// Draws made.
+        attempts: usize,
+    },
+}
+
+/// The `[0, 1)` value of one 64-bit draw.
+fn unit(rng: &mut ChaCha8Rng) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+fn millimetres(v: f64, side: f64) -> f64 {
+    ((v * 1000.0).round() / 1000.0).min(side)
+}
+
+/// Generates a scenario: UAV starts uniform over the region, pairwise at
+/// least the safety distance apart, ids `u1, u2, …`.
+///
+/// # Errors
+/// [`GenerateError::Invalid`] for parameters a scenario may not have (and for
+/// fewer UAVs than positions); [`GenerateError::Crowded`] when rejection
+/// sampling gives up after `100·N + 10 000` draws.
+///
+/// # Examples
+/// ```
+/// use cofre::generate::{generate, GenerateParams};
+/// let params = GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 180.0,
+///     uavs: None, seed: 7, safety_distance: 3.0, speed: 10.0 };
+/// let a = generate(&params).unwrap();
+/// assert_eq!(a.uavs.len(), 16);
+/// assert_eq!(a, generate(&params).unwrap()); // same seed, same scenario
+/// ```
+pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
+    let mut scenario = Scenario {
+        region: Region::new(params.width, params.height),
+        sensing_range: params.sensing_range,
+        safety_distance: params.safety_distance,
+        speed: params.speed,
+        uavs: Vec::new(),
+    };
+    if let Some(problem) = scenario
+        .invalidities()
+        .into_iter()
+        .find(|e| !matches!(e, Invalidity::NoUavs))
+    {
+        return Err(GenerateError::Invalid(problem));
+    }
+    let need = scenario.positions().len();
+    let count = params.uavs.unwrap_or(need);
+    if count < need {
+        return Err(GenerateError::Invalid(Invalidity::TooFewUavs {
+            have: count,
+            need,
+        }));
+    }
+    let mut seed = [0u8; 32];
+    seed[..8].copy_from_slice(&params.seed.to_le_bytes());
+    let mut rng = ChaCha8Rng::from_seed(seed);
+    let d = params.safety_distance;
+    let cell = if d > 0.0 { d } else { 1.0 };
+    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid: HashMap<(i64, i64), Vec<Point>> = HashMap::new();
+    let limit = 100 * count + 10_000;
+    let mut attempts = 0;
+    while scenario.uavs.len() < count {
+        if attempts == limit {
+            return Err(GenerateError::Crowded {
+                uavs: count,
+                safety_distance: d,
+                width: params.width,
+                height: params.height,
+                attempts,
+            });
+        }
+        attempts += 1;
+        let x = millimetres(unit(&mut rng) * params.width, params.width);
+        let y = millimetres(unit(&mut rng) * params.height, params.height);
+        let p = Point::new(x, y);
+        let (cx, cy) = key(p);
+        let crowded = (cx - 1..=cx + 1)
+            .flat_map(|a| (cy - 1..=cy + 1).map(move |b| (a, b)))
+            .filter_map(|c| grid.get(&c))
+            .flatten()
+            .any(|q| q.distance(p) < d);
+        if !crowded {
+            grid.entry((cx, cy)).or_default().push(p);
+            scenario.uavs.push(Uav {
+                id: format!("u{}", scenario.uavs.len() + 1),
+                x,
+                y,
+            });
+        }
+    }
+    Ok(scenario)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn params(seed: u64) -> GenerateParams {
+        GenerateParams {
+            width: 1000.0,
+            height: 600.0,
+            sensing_range: 100.0,
+            uavs: Some(40),
+            seed,
+            safety_distance: 3.0,
+            speed: 10.0,
+        }
+    }
+
+    #[test]
+    fn output_is_valid_and_seeded() {
+        let a = generate(&params(1)).unwrap();
+        assert_eq!(a.check(), Ok(()));
+        assert_eq!(a.uavs.len(), 40);
+        assert_ne!(a, generate(&params(2)).unwrap());
+    }
+
+    /// The stream is frozen: these are the first two starts for seed 42. If
+    /// this test fails, experiments published with cofre no longer reproduce.
+    #[test]
+    fn stream_is_frozen() {
+        let a = generate(&params(42)).unwrap();
+        let first: Vec<(f64, f64)> = a.uavs[..2].iter().map(|u| (u.x, u.y)).collect();
+        assert_eq!(first, FROZEN_SEED_42);
+    }
+    const FROZEN_SEED_42: [(f64, f64); 2] = [(348.254, 171.419), (493.472, 220.735)];
+
+    #[test]
+    fn crowded_region_fails_cleanly() {
+        let p = GenerateParams {
+            width: 10.0,
+            height: 10.0,
+            sensing_range: 5.0,
+            uavs: Some(500),
+            seed: 1,
+            safety_distance: 3.0,
+            speed: 10.0,
+        };
+        assert!(matches!(generate(&p), Err(GenerateError::Crowded { .. })));
+    }
+
+    #[test]
+    fn too_few_uavs_is_refused() {
+        let mut p = params(1);
+        p.uavs = Some(3);
+        assert!(matches!(
+            generate(&p),
+            Err(GenerateError::Invalid(Invalidity::TooFewUavs {
+                have: 3,
+                ..
+            }))
+        ));
+    }
+}

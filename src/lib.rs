@@ -1,0 +1,64 @@
+//! # cofre — collision-free UAV reinforced barriers
+//!
+//! cofre plans how a fleet of UAVs flies from where it is to the positions
+//! of a *reinforced barrier* over a rectangular region — both diagonals
+//! covered, so that intruders crossing top-down, side to side or turning are
+//! all detected — without colliding trajectories and with the least flying.
+//! It starts from Kim, Ben-Othman and Bellavista, "On Construction of
+//! Collision-free UAV Reinforced Barrier" (the MUCofRE problem).
+//!
+//! ## Module map
+//! Read in this order:
+//!
+//! | module | what it holds | paper |
+//! |---|---|---|
+//! | [`geometry`] | points, segments, exact orientation and segment-intersection predicates | — |
+//! | [`region`] | the rectangle, corners `S1 T1 S2 T2`, barrier lines `L1 L2` | §III, Fig. 2(c) |
+//! | [`potential_positions`] | Algorithm 1, with merging of too-close positions | §V-A, Alg. 1 |
+//! | [`zones`] | the four zones and which positions each may use | §V-B, Fig. 4(b) |
+//! | [`scenario`] | the input file, its defaults and its validation | §IV-A |
+//! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
+//! | [`solvers`] | assignment solvers: [`solvers::greedy_point_movement`] | §V-C, Alg. 2 |
+//! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
+//! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
+//! | [`plan`] | the output file `cofre-plan/1` and its summary | — |
+//! | [`generate`] | seeded random scenarios, reproducible forever | — |
+//! | [`svg`] | pictures in the style of Fig. 4(c) | Fig. 4(c) |
+//! | [`io`] | atomic file writes | — |
+//!
+//! The command-line program (`src/bin/cofre`) parses arguments into a
+//! validated configuration and calls these modules.
+//!
+//! ## Example
+//! ```
+//! use cofre::{plan::Plan, region::Region, scenario::{Scenario, Uav}, solvers::{Instance, Solver}};
+//! let scenario = Scenario {
+//!     region: Region::new(100.0, 100.0), sensing_range: 80.0,
+//!     safety_distance: 3.0, speed: 10.0,
+//!     uavs: [(50.0, 90.0), (10.0, 50.0), (50.0, 10.0), (90.0, 50.0)].iter().enumerate()
+//!         .map(|(i, &(x, y))| Uav { id: format!("u{}", i + 1), x, y }).collect(),
+//! };
+//! let positions = scenario.positions();
+//! let starts = scenario.starts();
+//! let instance = Instance { region: scenario.region, starts: &starts, positions: &positions };
+//! let assignment = Solver::Greedy.solve(&instance).unwrap();
+//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment);
+//! assert!(plan.summary.complete);
+//! assert_eq!(plan.summary.crossings, 0);
+//! ```
+
+#![deny(missing_docs)]
+
+pub mod crossings;
+pub mod generate;
+pub mod geometry;
+pub mod io;
+pub mod plan;
+pub mod potential_positions;
+pub mod region;
+pub mod scenario;
+pub mod segment_grid;
+pub mod solvers;
+pub mod svg;
+pub mod validation;
+pub mod zones;

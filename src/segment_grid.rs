@@ -1,0 +1,209 @@
+//! A uniform grid over the region that finds which stored segments may meet a
+//! query segment, so that intersection tests stay near-linear at fleet scale.
+//!
+//! Each segment is registered in every cell its (slightly padded) path
+//! crosses, column by column; any common point of two segments therefore lies
+//! in a cell both are registered in. The grid only proposes candidates: the
+//! exact answer always comes from [`crate::geometry::segment_relation`].
+
+use crate::geometry::Segment;
+
+/// Where the cells are.
+#[derive(Clone, Copy, Debug)]
+struct Layout {
+    x0: f64,
+    y0: f64,
+    cell_w: f64,
+    cell_h: f64,
+    nx: usize,
+    ny: usize,
+    pad: f64,
+}
+
+impl Layout {
+    fn column(&self, x: f64) -> usize {
+        (((x - self.x0) / self.cell_w).floor().max(0.0) as usize).min(self.nx - 1)
+    }
+
+    fn row(&self, y: f64) -> usize {
+        (((y - self.y0) / self.cell_h).floor().max(0.0) as usize).min(self.ny - 1)
+    }
+
+    /// Calls `f` with each cell the padded segment passes through, starting
+    /// at `s.a` and walking toward `s.b` (so that early exits find what lies
+    /// near the start first).
+    /// Stops, returning `true`, as soon as `f` returns `true`.
+    fn for_cells(&self, s: &Segment, mut f: impl FnMut(usize) -> bool) -> bool {
+        let (a, b) = if s.a.x <= s.b.x {
+            (s.a, s.b)
+        } else {
+            (s.b, s.a)
+        };
+        let xmin = a.x - self.pad;
+        let xmax = b.x + self.pad;
+        let dx = b.x - a.x;
+        let (c0, c1) = (self.column(xmin), self.column(xmax));
+        let leftward = s.a.x > s.b.x;
+        let downward = s.a.y > s.b.y;
+        for i in 0..=(c1 - c0) {
+            let c = if leftward { c1 - i } else { c0 + i };
+            let cx0 = (self.x0 + c as f64 * self.cell_w).max(xmin);
+            let cx1 = (self.x0 + (c + 1) as f64 * self.cell_w).min(xmax);
+            let (ya, yb) = if dx > 0.0 {
+                let at = |x: f64| a.y + (b.y - a.y) * ((x - a.x) / dx).clamp(0.0, 1.0);
+                (at(cx0), at(cx1))
+            } else {
+                (a.y, b.y)
+            };
+            let (lo, hi) = if ya <= yb { (ya, yb) } else { (yb, ya) };
+            let (r0, r1) = (self.row(lo - self.pad), self.row(hi + self.pad));
+            for j in 0..=(r1 - r0) {
+                let r = if downward { r1 - j } else { r0 + j };
+                if f(r * self.nx + c) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Stored segments, bucketed by grid cell.
+#[derive(Clone, Debug)]
+pub struct SegmentGrid {
+    layout: Layout,
+    cells: Vec<Vec<u32>>,
+    segments: Vec<Segment>,
+    seen: Vec<u32>,
+    epoch: u32,
+}
+
+impl SegmentGrid {
+    /// A grid over `[x0, x1] × [y0, y1]` sized for about `expected` segments.
+    ///
+    /// Segments outside the bounds are still found (clamped to edge cells).
+    pub fn new(x0: f64, y0: f64, x1: f64, y1: f64, expected: usize) -> Self {
+        let w = (x1 - x0).max(f64::MIN_POSITIVE);
+        let h = (y1 - y0).max(f64::MIN_POSITIVE);
+        let n = expected.max(1) as f64;
+        let nx = ((n * w / h).sqrt().ceil() as usize).clamp(1, 1024);
+        let ny = ((n * h / w).sqrt().ceil() as usize).clamp(1, 1024);
+        SegmentGrid {
+            layout: Layout {
+                x0,
+                y0,
+                cell_w: w / nx as f64,
+                cell_h: h / ny as f64,
+                nx,
+                ny,
+                pad: 1e-9 * (w + h),
+            },
+            cells: vec![Vec::new(); nx * ny],
+            segments: Vec::new(),
+            seen: Vec::new(),
+            epoch: 0,
+        }
+    }
+
+    /// The segments stored so far, indexed by insertion order.
+    pub fn segments(&self) -> &[Segment] {
+        &self.segments
+    }
+
+    /// Stores a segment; returns its index.
+    pub fn insert(&mut self, s: Segment) -> usize {
+        let id = self.segments.len();
+        let mut cells = Vec::new();
+        self.layout.for_cells(&s, |c| {
+            cells.push(c);
+            false
+        });
+        for c in cells {
+            self.cells[c].push(id as u32);
+        }
+        self.segments.push(s);
+        self.seen.push(0);
+        id
+    }
+
+    /// Calls `f` once with the index of each stored segment that may meet `s`
+    /// (a superset of those that do); stops early when `f` returns `true`.
+    /// Returns whether it stopped early.
+    pub fn any_candidate(
+        &mut self,
+        s: &Segment,
+        mut f: impl FnMut(usize, &Segment) -> bool,
+    ) -> bool {
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.seen.iter_mut().for_each(|x| *x = 0);
+            self.epoch = 1;
+        }
+        let layout = self.layout;
+        let (cells, seen, segments, epoch) =
+            (&self.cells, &mut self.seen, &self.segments, self.epoch);
+        layout.for_cells(s, |c| {
+            cells[c].iter().any(|&id| {
+                let id = id as usize;
+                seen[id] != epoch && {
+                    seen[id] = epoch;
+                    f(id, &segments[id])
+                }
+            })
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{Point, segment_relation};
+
+    /// Deterministic pseudo-random numbers for tests (SplitMix64).
+    fn splitmix(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    #[test]
+    fn finds_every_intersecting_pair_found_by_brute_force() {
+        let mut state = 7;
+        let mut segs = Vec::new();
+        for i in 0..400 {
+            let a = Point::new(splitmix(&mut state) * 100.0, splitmix(&mut state) * 100.0);
+            // Mix long, short, axis-parallel and degenerate segments.
+            let b = match i % 5 {
+                0 => Point::new(a.x, splitmix(&mut state) * 100.0),
+                1 => Point::new(splitmix(&mut state) * 100.0, a.y),
+                2 => a,
+                _ => Point::new(splitmix(&mut state) * 100.0, splitmix(&mut state) * 100.0),
+            };
+            segs.push(Segment::new(a, b));
+        }
+        // Segments sharing points exactly: chain endpoints.
+        for i in 0..50 {
+            let s = segs[i];
+            segs.push(Segment::new(s.b, Point::new(50.0, 50.0)));
+        }
+        let mut grid = SegmentGrid::new(0.0, 0.0, 100.0, 100.0, segs.len());
+        let mut found = 0usize;
+        for s in &segs {
+            grid.any_candidate(s, |_, t| {
+                found += segment_relation(s, t).intersects() as usize;
+                false
+            });
+            grid.insert(*s);
+        }
+        let mut brute = 0usize;
+        for j in 0..segs.len() {
+            for i in 0..j {
+                brute += segment_relation(&segs[i], &segs[j]).intersects() as usize;
+            }
+        }
+        assert!(brute > 100, "the fixture should have many intersections");
+        assert_eq!(found, brute);
+    }
+}

@@ -1,0 +1,128 @@
+//! Assignment solvers: which UAV flies to which potential position.
+//!
+//! Every solver is a plain function over an [`Instance`] returning an
+//! [`Assignment`]; [`Solver`] names them for the command line and files.
+
+pub mod greedy_point_movement;
+
+use crate::geometry::Point;
+use crate::potential_positions::PotentialPosition;
+use crate::region::Region;
+use std::fmt;
+use std::str::FromStr;
+
+pub use greedy_point_movement::greedy_point_movement;
+
+/// What a solver works on: where the UAVs start and where the barrier needs them.
+#[derive(Clone, Copy, Debug)]
+pub struct Instance<'a> {
+    /// The region (for zones and spatial indexes).
+    pub region: Region,
+    /// UAV starts, in input order.
+    pub starts: &'a [Point],
+    /// Potential positions, in numbering order.
+    pub positions: &'a [PotentialPosition],
+}
+
+/// What became of one UAV.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Fate {
+    /// Flies to the position with this index.
+    Serves(usize),
+    /// Free positions remained, but the solver found none it could fly to.
+    Unassigned,
+    /// Not needed: every position was already taken. Stays at its start.
+    Idle,
+}
+
+/// A solver's answer: one [`Fate`] per UAV, in input order.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Assignment {
+    /// Indexed like [`Instance::starts`].
+    pub fates: Vec<Fate>,
+}
+
+impl Assignment {
+    /// For each position, the UAV serving it, if any.
+    pub fn hosts(&self, positions: usize) -> Vec<Option<usize>> {
+        let mut hosts = vec![None; positions];
+        for (uav, fate) in self.fates.iter().enumerate() {
+            if let Fate::Serves(p) = *fate {
+                hosts[p] = Some(uav);
+            }
+        }
+        hosts
+    }
+}
+
+/// A solver's name, as `--solver` and the plan's `solver` field spell it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Solver {
+    /// The paper's zone-based Greedy-Point-Movement (Algorithm 2).
+    Greedy,
+}
+
+impl Solver {
+    /// Every solver built, in the order the demo runs them.
+    pub const ALL: [Solver; 1] = [Solver::Greedy];
+
+    /// The default for `cofre plan`.
+    pub const DEFAULT: Solver = Solver::Greedy;
+
+    /// The name used on the command line and in plan files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Solver::Greedy => "greedy",
+        }
+    }
+
+    /// Runs the solver.
+    ///
+    /// # Errors
+    /// [`SolveError`] when the solver refuses the instance.
+    pub fn solve(self, instance: &Instance<'_>) -> Result<Assignment, SolveError> {
+        match self {
+            Solver::Greedy => Ok(greedy_point_movement(instance)),
+        }
+    }
+}
+
+impl fmt::Display for Solver {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Solver {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Solver::ALL
+            .into_iter()
+            .find(|solver| solver.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Solver::ALL.iter().map(|s| s.name()).collect();
+                format!(
+                    "unknown solver \"{s}\" (expected one of: {})",
+                    names.join(", ")
+                )
+            })
+    }
+}
+
+/// A solver refused an instance.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum SolveError {
+    /// The instance is larger than the solver handles.
+    #[error("solver `{solver}` handles at most {limit} {what}; this instance has {size}")]
+    TooLarge {
+        /// The solver.
+        solver: &'static str,
+        /// What is counted.
+        what: &'static str,
+        /// The instance's size.
+        size: usize,
+        /// The limit.
+        limit: usize,
+    },
+}

@@ -29,7 +29,7 @@ impl Point {
     /// assert_eq!(Point::new(0.0, 0.0).distance(Point::new(3.0, 4.0)), 5.0);
     /// ```
     pub fn distance(self, other: Point) -> f64 {
-        (self.x - other.x).hypot(self.y - other.y)
+        self.distance_squared(other).sqrt()
     }
 
     /// Squared Euclidean distance to `other`.

@@ -3,7 +3,11 @@
 //! Every solver is a plain function over an [`Instance`] returning an
 //! [`Assignment`]; [`Solver`] names them for the command line and files.
 
+pub mod bottleneck;
 pub mod greedy_point_movement;
+pub mod ilp;
+pub mod lap;
+pub mod optimal;
 
 use crate::geometry::Point;
 use crate::potential_positions::PotentialPosition;
@@ -11,7 +15,10 @@ use crate::region::Region;
 use std::fmt;
 use std::str::FromStr;
 
+pub use bottleneck::bottleneck;
 pub use greedy_point_movement::greedy_point_movement;
+pub use ilp::ilp;
+pub use optimal::optimal;
 
 /// What a solver works on: where the UAVs start and where the barrier needs them.
 #[derive(Clone, Copy, Debug)]
@@ -58,21 +65,35 @@ impl Assignment {
 /// A solver's name, as `--solver` and the plan's `solver` field spell it.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Solver {
+    /// The exact MUCofRE optimum: least total distance, never crossing.
+    Optimal,
     /// The paper's zone-based Greedy-Point-Movement (Algorithm 2).
     Greedy,
+    /// Least longest move, then least total among those.
+    Bottleneck,
+    /// The paper's ILP, exact, for small instances.
+    Ilp,
 }
 
 impl Solver {
     /// Every solver built, in the order the demo runs them.
-    pub const ALL: [Solver; 1] = [Solver::Greedy];
+    pub const ALL: [Solver; 4] = [
+        Solver::Optimal,
+        Solver::Greedy,
+        Solver::Bottleneck,
+        Solver::Ilp,
+    ];
 
     /// The default for `cofre plan`.
-    pub const DEFAULT: Solver = Solver::Greedy;
+    pub const DEFAULT: Solver = Solver::Optimal;
 
     /// The name used on the command line and in plan files.
     pub fn name(self) -> &'static str {
         match self {
+            Solver::Optimal => "optimal",
             Solver::Greedy => "greedy",
+            Solver::Bottleneck => "bottleneck",
+            Solver::Ilp => "ilp",
         }
     }
 
@@ -82,7 +103,10 @@ impl Solver {
     /// [`SolveError`] when the solver refuses the instance.
     pub fn solve(self, instance: &Instance<'_>) -> Result<Assignment, SolveError> {
         match self {
+            Solver::Optimal => Ok(optimal(instance)?),
             Solver::Greedy => Ok(greedy_point_movement(instance)),
+            Solver::Bottleneck => Ok(bottleneck(instance)?),
+            Solver::Ilp => ilp(instance),
         }
     }
 }
@@ -125,4 +149,21 @@ pub enum SolveError {
         /// The limit.
         limit: usize,
     },
+    /// No assignment satisfies the solver's constraints.
+    #[error("solver `{solver}`: no assignment satisfies its constraints")]
+    Infeasible {
+        /// The solver.
+        solver: &'static str,
+    },
+    /// The assignment back end failed.
+    #[error("solver `{solver}`: {message}")]
+    Backend {
+        /// The solver.
+        solver: &'static str,
+        /// What it said.
+        message: String,
+    },
+    /// The assignment core refused the instance.
+    #[error(transparent)]
+    Assignment(#[from] lap::LapError),
 }

@@ -175,7 +175,13 @@ fn demo(out: &Path) -> Result<Outcome> {
     );
     for solver in Solver::ALL {
         let started = Instant::now();
-        let plan = solve(&scenario, &positions, solver)?;
+        let plan = match solve(&scenario, &positions, solver) {
+            Ok(plan) => plan,
+            Err(e) => {
+                println!("{:<10} (not run: {e})", solver.name());
+                continue;
+            }
+        };
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let s = &plan.summary;
         println!(

@@ -1,0 +1,157 @@
+//! Min-max movement: the least possible longest move (with same-speed
+//! flight, the time until the barrier stands — the paper's §VI asks for it),
+//! then the least total among assignments with that longest move.
+//!
+//! The threshold `λ*` is the smallest pair cost at which a matching filling
+//! every position exists using only pairs of cost at most `λ*`; it is found
+//! by binary search over the sorted distinct pair costs, each probe a
+//! Hopcroft–Karp maximum matching. Then [`super::lap::assign`] finds the
+//! minimum total with the cap `λ*`. Unlike `optimal`, the result may cross;
+//! the plan reports crossings honestly.
+
+use super::lap::{LapError, assign, cost};
+use super::{Assignment, Fate, Instance};
+use crate::geometry::Point;
+use std::collections::VecDeque;
+
+/// Whether every row can be matched using only pairs of cost at most
+/// `threshold` (Hopcroft–Karp, `O(E·√V)`; edges are enumerated on the fly).
+pub fn complete_matching_exists(rows: &[Point], columns: &[Point], threshold: f64) -> bool {
+    let adjacency: Vec<Vec<u32>> = rows
+        .iter()
+        .map(|&r| {
+            columns
+                .iter()
+                .enumerate()
+                .filter(|(_, q)| cost(r, **q) <= threshold)
+                .map(|(c, _)| c as u32)
+                .collect()
+        })
+        .collect();
+    hopcroft_karp(&adjacency, columns.len()) == rows.len()
+}
+
+/// The size of a maximum matching of a bipartite graph given as row adjacency.
+fn hopcroft_karp(adjacency: &[Vec<u32>], columns: usize) -> usize {
+    const FREE: usize = usize::MAX;
+    let n = adjacency.len();
+    let mut row_match = vec![FREE; n];
+    let mut col_match = vec![FREE; columns];
+    let mut dist = vec![0usize; n];
+    let mut matched = 0;
+    loop {
+        // BFS layers from the free rows.
+        let mut queue = VecDeque::new();
+        for r in 0..n {
+            if row_match[r] == FREE {
+                dist[r] = 0;
+                queue.push_back(r);
+            } else {
+                dist[r] = usize::MAX;
+            }
+        }
+        let mut found = false;
+        while let Some(r) = queue.pop_front() {
+            for &c in &adjacency[r] {
+                let owner = col_match[c as usize];
+                if owner == FREE {
+                    found = true;
+                } else if dist[owner] == usize::MAX {
+                    dist[owner] = dist[r] + 1;
+                    queue.push_back(owner);
+                }
+            }
+        }
+        if !found {
+            return matched;
+        }
+        // DFS along the layers (iterative, with per-row edge cursors).
+        let mut cursor = vec![0usize; n];
+        for root in 0..n {
+            if row_match[root] != FREE {
+                continue;
+            }
+            let mut stack = vec![root];
+            while let Some(&r) = stack.last() {
+                if cursor[r] == adjacency[r].len() {
+                    dist[r] = usize::MAX;
+                    stack.pop();
+                    continue;
+                }
+                let c = adjacency[r][cursor[r]] as usize;
+                cursor[r] += 1;
+                let owner = col_match[c];
+                if owner == FREE {
+                    // Augment along the stack.
+                    let mut col = c;
+                    for &row in stack.iter().rev() {
+                        let previous = row_match[row];
+                        row_match[row] = col;
+                        col_match[col] = row;
+                        col = previous;
+                    }
+                    matched += 1;
+                    break;
+                } else if dist[owner] == dist[r] + 1 {
+                    stack.push(owner);
+                }
+            }
+        }
+    }
+}
+
+/// Solves min-max movement, then min total at that maximum.
+///
+/// Returns an assignment filling every position whose longest move is the
+/// least possible, and whose total is the least among those. Complexity:
+/// `O(n·k·log(n·k))` to sort the pair costs, `O(log(n·k))` Hopcroft–Karp
+/// probes of `O(n·k·√(n+k))` each, and one capped assignment.
+///
+/// # Errors
+/// [`LapError::TooFewColumns`] for fewer UAVs than positions.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Point;
+/// use cofre::potential_positions::potential_positions;
+/// use cofre::region::Region;
+/// use cofre::solvers::{bottleneck, Instance};
+/// let region = Region::new(100.0, 100.0);
+/// let positions = potential_positions(&region, 80.0, 3.0);
+/// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
+/// let a = bottleneck(&Instance { region, starts: &starts, positions: &positions }).unwrap();
+/// assert_eq!(a.fates.len(), 4);
+/// ```
+pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
+    let rows: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+    let columns = instance.starts;
+    if columns.len() < rows.len() {
+        return Err(LapError::TooFewColumns {
+            rows: rows.len(),
+            columns: columns.len(),
+        });
+    }
+    let mut costs: Vec<f64> = rows
+        .iter()
+        .flat_map(|&r| columns.iter().map(move |&c| cost(r, c)))
+        .collect();
+    costs.sort_unstable_by(f64::total_cmp);
+    costs.dedup();
+    // The smallest index whose cost admits a complete matching.
+    let (mut lo, mut hi) = (0usize, costs.len().saturating_sub(1));
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if complete_matching_exists(&rows, columns, costs[mid]) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    let threshold = costs.get(lo).copied().unwrap_or(0.0);
+    let solution = assign(&rows, columns, threshold)?;
+    let mut fates = vec![Fate::Idle; columns.len()];
+    for (p, &uav) in solution.column_of_row.iter().enumerate() {
+        fates[uav] = Fate::Serves(p);
+    }
+    Ok(Assignment { fates })
+}

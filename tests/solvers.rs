@@ -402,3 +402,78 @@ fn symmetric_layouts_with_ties() {
     ];
     degenerate("around the centre", region, 50.0, starts);
 }
+
+// ---------------------------------------------------------------------------
+// Fleet scale: the auction with best-position queries against the dense
+// shortest-augmenting-path solver, two independent exact methods.
+
+fn fleet(side: f64, positions_wanted: usize, extra: f64, seed: u64, on_lines: bool) -> Case {
+    let region = Region::new(side, side * 0.8);
+    let r = region.diagonal_length() / (positions_wanted / 2) as f64;
+    let n = potential_positions(&region, r, 0.0).len();
+    let k = n + (n as f64 * extra) as usize;
+    let mut rng = Rng(seed);
+    let mut starts = rng.starts(region, k);
+    if on_lines {
+        // A third of the fleet exactly on the diagonals.
+        for (i, s) in starts.iter_mut().enumerate().filter(|(i, _)| i % 3 == 0) {
+            let t = rng.unit();
+            *s = if i % 2 == 0 {
+                Point::new(t * region.width, t * region.height)
+            } else {
+                Point::new(t * region.width, (1.0 - t) * region.height)
+            };
+        }
+    }
+    Case::new(region, r, starts)
+}
+
+#[test]
+fn line_auction_matches_the_dense_solver_and_proves_its_gap() {
+    use cofre::solvers::lap::{assign, certify};
+    use cofre::solvers::line_auction::line_auction;
+    for (i, (extra, on_lines)) in [(0.0, false), (0.25, false), (0.0, true), (0.1, true)]
+        .into_iter()
+        .enumerate()
+    {
+        let case = fleet(1000.0, 360, extra, 40 + i as u64, on_lines);
+        let targets: Vec<Point> = case.positions.iter().map(|p| p.point).collect();
+        let dense = assign(&targets, &case.starts, f64::INFINITY).unwrap();
+        let auction = line_auction(&case.instance()).unwrap();
+        let a = &auction.solution;
+        assert!(
+            close(a.total, dense.total),
+            "case {i}: auction {} dense {}",
+            a.total,
+            dense.total
+        );
+        assert!(
+            auction.gap <= 1e-9 * a.total,
+            "case {i}: gap {}",
+            auction.gap
+        );
+        let cert = certify(&targets, &case.starts, a);
+        assert!(cert.proves_optimal(1e-9), "case {i}: {cert:?}");
+        assert!(
+            certify(&targets, &case.starts, &dense).proves_optimal(1e-9),
+            "case {i}"
+        );
+    }
+}
+
+#[test]
+fn optimal_at_fleet_scale_never_crosses() {
+    let case = fleet(1000.0, 500, 0.1, 7, true);
+    assert!(case.positions.len() > cofre::solvers::optimal::DENSE_LIMIT);
+    let a = optimal(&case.instance()).unwrap();
+    assert!(case.filled(&a));
+    let region = case.region;
+    let segments: Vec<Segment> = case
+        .moves(&a)
+        .iter()
+        .map(|&(s, t)| Segment::new(s, t))
+        .collect();
+    let counts = cofre::crossings::count_intersections(&region, &segments);
+    assert_eq!(counts.crossings, 0);
+    assert_eq!(case.flies_through_hovering(&a), 0);
+}

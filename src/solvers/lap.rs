@@ -236,7 +236,8 @@ fn shortest_augmenting_paths(
 pub struct Certificate {
     /// The most negative reduced cost over all pairs, as a non-negative number.
     pub worst_reduced_cost: f64,
-    /// The largest positive column price, or unmatched column's non-zero price.
+    /// How far an unmatched column's price lies below the largest price
+    /// (they must all be the largest).
     pub worst_price: f64,
     /// The largest reduced cost on a matched pair (should be 0).
     pub worst_slack: f64,
@@ -284,16 +285,15 @@ pub fn certify(rows: &[Point], columns: &[Point], solution: &LapSolution) -> Cer
                 .fold(0.0f64, f64::max)
         })
         .reduce(|| 0.0, f64::max);
+    // Unmatched columns must all sit at the largest column price (0 in the
+    // usual normalisation); with none unmatched, prices are free.
+    let top = v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let unmatched = columns.len() - rows.len();
     let worst_price = v
         .iter()
         .enumerate()
-        .map(|(c, &vc)| {
-            if row_of_column[c] == usize::MAX {
-                vc.abs()
-            } else {
-                vc.max(0.0)
-            }
-        })
+        .filter(|&(c, _)| row_of_column[c] == usize::MAX)
+        .map(|(_, &vc)| top - vc)
         .fold(0.0, f64::max);
     let worst_slack = solution
         .column_of_row
@@ -311,7 +311,12 @@ pub fn certify(rows: &[Point], columns: &[Point], solution: &LapSolution) -> Cer
         worst_reduced_cost,
         worst_price,
         worst_slack,
-        dual_objective: solution.u.iter().sum::<f64>() + v.iter().sum::<f64>(),
+        dual_objective: solution.u.iter().sum::<f64>() + v.iter().sum::<f64>()
+            - if unmatched > 0 {
+                unmatched as f64 * top
+            } else {
+                0.0
+            },
         total,
     }
 }

@@ -7,6 +7,7 @@ pub mod bottleneck;
 pub mod greedy_point_movement;
 pub mod ilp;
 pub mod lap;
+pub mod line_auction;
 pub mod optimal;
 
 use crate::geometry::Point;

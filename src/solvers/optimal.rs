@@ -24,9 +24,16 @@
 //! another already hovers.
 
 use super::lap::{LapError, assign};
+use super::line_auction::line_auction;
 use super::{Assignment, Fate, Instance};
 use crate::geometry::{Orientation, Point, Segment, SegmentRelation, orient, segment_relation};
 use crate::segment_grid::SegmentGrid;
+
+/// Up to this many positions the dense shortest-augmenting-path solver
+/// ([`super::lap::assign`], exact to rounding) is used; above, the auction
+/// with best-position queries ([`line_auction`], proven within a relative
+/// gap of 1e-10), which is far faster at fleet scale.
+pub const DENSE_LIMIT: usize = 300;
 
 /// Solves MUCofRE exactly.
 ///
@@ -34,11 +41,14 @@ use crate::segment_grid::SegmentGrid;
 /// position (with more UAVs than positions, the unused ones are
 /// [`Fate::Idle`]), with zero proper crossings, and collinear ties broken
 /// so that order along a shared line is kept (see the module docs). The
-/// total equals the dense optimum to within rounding (the tests check
-/// `1e-9` relative against brute force, a dense solver and the ILP).
+/// total equals the dense optimum to `1e-9` relative or better (the tests
+/// check it against brute force, the ILP, and the two solvers against each
+/// other; the auction proves its own gap over every pair).
 ///
-/// Complexity: that of [`super::lap::assign`] (`O(n²·k)` worst case for `n`
-/// positions and `k` UAVs), then near-linear uncrossing rounds.
+/// Complexity: up to [`DENSE_LIMIT`] positions, that of
+/// [`super::lap::assign`] (`O(n²·k)` worst case for `n` positions and `k`
+/// UAVs); above, that of [`line_auction`] (about a second for 5,000 uniform
+/// UAVs, see `benches/optimal.rs`); then near-linear uncrossing rounds.
 ///
 /// # Errors
 /// Never for valid scenarios (every UAV can reach every position); the
@@ -58,8 +68,12 @@ use crate::segment_grid::SegmentGrid;
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {
-    let targets: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
-    let solution = assign(&targets, instance.starts, f64::INFINITY)?;
+    let solution = if instance.positions.len() <= DENSE_LIMIT {
+        let targets: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+        assign(&targets, instance.starts, f64::INFINITY)?
+    } else {
+        line_auction(instance)?.solution
+    };
     let mut fates = vec![Fate::Idle; instance.starts.len()];
     for (p, &uav) in solution.column_of_row.iter().enumerate() {
         fates[uav] = Fate::Serves(p);

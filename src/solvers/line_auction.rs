@@ -1,0 +1,408 @@
+//! The MUCofRE assignment at fleet scale: an ε-scaling auction in which UAVs
+//! bid for positions, each bid answered exactly over **every** position by a
+//! best-position query that uses the fact that positions lie on two lines.
+//!
+//! # The query
+//! A UAV at arc `s` along a line and at distance `h` from it is at
+//! `√(h² + (s′ − s)²)` from the position at arc `s′`. Each line keeps its
+//! positions sorted by arc in a segment tree holding the least price below
+//! each node; a node spanning arcs `[a, b]` costs at least
+//! `√(h² + gap²) + min price`, with `gap` the distance from `s` to `[a, b]`.
+//! A best-first walk of both trees yields the two cheapest positions
+//! (cost + price) exactly, visiting only nodes that could beat them. Prices
+//! of nearby positions are close at equilibrium, so walks stay short.
+//!
+//! # The auction and its certificate
+//! Bertsekas' forward auction in cost-minimising form, Gauss–Seidel, with ε
+//! shrinking by [`SHRINK`] per phase down to `TARGET_GAP · scale / 2`: a UAV
+//! without a position takes its cheapest, raising that position's price by
+//! the gap to its second cheapest plus ε. With more UAVs than positions,
+//! `k − n` interchangeable "stay idle" objects of cost 0 make the problem
+//! square. At the end every UAV holds an object within ε of its cheapest over
+//! all pairs, and the prices give a dual solution whose objective is within
+//! `k · ε` of the total: the returned gap is computed from exact per-UAV
+//! minima, and [`super::lap::certify`] re-checks it pair by pair.
+
+use super::lap::{LapSolution, cost};
+use super::{Instance, lap::LapError};
+use crate::geometry::Point;
+use crate::region::Barrier;
+use std::cmp::{Ordering, Reverse};
+use std::collections::BinaryHeap;
+
+/// The relative optimality gap the auction aims to prove.
+pub const TARGET_GAP: f64 = 1e-10;
+/// The factor by which ε shrinks per phase.
+pub const SHRINK: f64 = 3.0;
+
+#[derive(Clone, Copy, PartialEq, PartialOrd, Debug)]
+struct Key(f64);
+impl Eq for Key {}
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
+const FREE: usize = usize::MAX;
+
+/// Positions per leaf bucket of a line's tree: a bucket is scanned exactly.
+const BUCKET: usize = 64;
+
+/// One barrier line's positions, by arc, with a segment tree over buckets of
+/// [`BUCKET`] consecutive positions holding price minima.
+struct Line {
+    start: Point,
+    dir: (f64, f64),
+    arcs: Vec<f64>,
+    position: Vec<usize>,
+    /// Coordinates of the positions, in arc order (for cache-friendly scans).
+    points: Vec<Point>,
+    prices: Vec<f64>,
+    /// Leaves (buckets) in the tree.
+    size: usize,
+    /// Per node: least price, least price + arc, least price − arc.
+    min: Vec<[f64; 3]>,
+}
+
+impl Line {
+    fn new(start: Point, dir: (f64, f64), mut entries: Vec<(f64, usize)>, all: &[Point]) -> Line {
+        entries.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let buckets = entries.len().div_ceil(BUCKET).max(1);
+        let size = buckets.next_power_of_two();
+        let mut line = Line {
+            start,
+            dir,
+            arcs: entries.iter().map(|e| e.0).collect(),
+            position: entries.iter().map(|e| e.1).collect(),
+            points: entries.iter().map(|e| all[e.1]).collect(),
+            prices: vec![0.0; entries.len()],
+            size,
+            min: vec![[f64::INFINITY; 3]; 2 * size],
+        };
+        for b in 0..buckets {
+            line.min[size + b] = line.bucket_min(b);
+        }
+        for i in (1..size).rev() {
+            line.min[i] = merge(line.min[2 * i], line.min[2 * i + 1]);
+        }
+        line
+    }
+
+    fn bucket_range(&self, bucket: usize) -> std::ops::Range<usize> {
+        let lo = (bucket * BUCKET).min(self.arcs.len());
+        lo..((bucket + 1) * BUCKET).min(self.arcs.len())
+    }
+
+    fn bucket_min(&self, bucket: usize) -> [f64; 3] {
+        self.bucket_range(bucket).fold([f64::INFINITY; 3], |m, i| {
+            let (p, a) = (self.prices[i], self.arcs[i]);
+            merge(m, [p, p + a, p - a])
+        })
+    }
+
+    fn set(&mut self, leaf: usize, price: f64) {
+        self.prices[leaf] = price;
+        let bucket = leaf / BUCKET;
+        let mut i = self.size + bucket;
+        self.min[i] = self.bucket_min(bucket);
+        while i > 1 {
+            i /= 2;
+            self.min[i] = merge(self.min[2 * i], self.min[2 * i + 1]);
+        }
+    }
+
+    /// The positions (indices into `arcs`) a node spans, clipped.
+    fn span(&self, node: usize) -> (usize, usize) {
+        let level = usize::BITS - 1 - node.leading_zeros();
+        let width = (self.size >> level) * BUCKET;
+        let lo = (node - (1 << level)) * width;
+        (lo, (lo + width - 1).min(self.arcs.len().saturating_sub(1)))
+    }
+
+    /// A lower bound on cost + price over a node, for a UAV at (arc, height).
+    ///
+    /// On a node wholly to one side of the UAV's foot, the cost is convex in
+    /// the arc, so it lies above its tangent at the node's nearer end, whose
+    /// slope `t` has magnitude below 1; cost + price is then at least
+    /// `c(end) − t·end + t·min(price ± arc) + (1 − t)·min(price)`.
+    /// On a node spanning the foot, cost ≥ height.
+    fn bound(&self, node: usize, s: f64, h: f64) -> f64 {
+        let (lo, hi) = self.span(node);
+        if lo >= self.arcs.len() {
+            return f64::INFINITY;
+        }
+        let [m0, m_plus, m_minus] = self.min[node];
+        let (a, b) = (self.arcs[lo], self.arcs[hi]);
+        let margin = |c: f64| c * (1.0 - 1e-12);
+        if a >= s {
+            let c = (h * h + (a - s) * (a - s)).sqrt();
+            let t = if c > 0.0 { (a - s) / c } else { 0.0 };
+            margin(c) - t * a + t * m_plus + (1.0 - t) * m0
+        } else if b <= s {
+            let c = (h * h + (s - b) * (s - b)).sqrt();
+            let t = if c > 0.0 { (s - b) / c } else { 0.0 };
+            margin(c) + t * b + t * m_minus + (1.0 - t) * m0
+        } else {
+            margin(h) + m0
+        }
+    }
+}
+
+fn merge(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
+    [x[0].min(y[0]), x[1].min(y[1]), x[2].min(y[2])]
+}
+
+struct Market<'a> {
+    starts: &'a [Point],
+    points: Vec<Point>,
+    lines: Vec<Line>,
+    /// (line, leaf) of each position, one or two (merged at the centre).
+    leaves: Vec<Vec<(usize, usize)>>,
+    price: Vec<f64>,
+    owner: Vec<usize>,
+    held: Vec<usize>,
+    /// Idle objects by price (lazy).
+    idle: BinaryHeap<Reverse<(Key, u32)>>,
+    heap: BinaryHeap<Reverse<(Key, u32, u32)>>,
+    bids: usize,
+}
+
+impl Market<'_> {
+    fn n(&self) -> usize {
+        self.points.len()
+    }
+
+    fn set_price(&mut self, object: usize, p: f64) {
+        self.price[object] = p;
+        if object < self.n() {
+            for &(line, leaf) in &self.leaves[object] {
+                self.lines[line].set(leaf, p);
+            }
+        } else {
+            self.idle.push(Reverse((Key(p), object as u32)));
+        }
+    }
+
+    /// The two cheapest objects (cost + price) for UAV `i`, exactly: a
+    /// best-first walk over both lines' trees that stops when no node can
+    /// beat the second cheapest found.
+    fn best_two(&mut self, i: usize) -> [(usize, f64); 2] {
+        let u = self.starts[i];
+        let mut top: [(usize, f64); 2] = [(FREE, f64::INFINITY); 2];
+        let offer = |top: &mut [(usize, f64); 2], object: usize, value: f64| {
+            if object == top[0].0 || object == top[1].0 {
+                return; // a merged position met again on its other line
+            }
+            if value < top[0].1 {
+                top[1] = top[0];
+                top[0] = (object, value);
+            } else if value < top[1].1 {
+                top[1] = (object, value);
+            }
+        };
+        // Idle objects: the two cheapest by price (lazy heap).
+        let mut taken = Vec::with_capacity(2);
+        while taken.len() < 2 {
+            let Some(Reverse((Key(p), o))) = self.idle.pop() else {
+                break;
+            };
+            if self.price[o as usize] == p && !taken.contains(&(p, o)) {
+                taken.push((p, o));
+            }
+        }
+        for &(p, o) in &taken {
+            offer(&mut top, o as usize, p);
+            self.idle.push(Reverse((Key(p), o)));
+        }
+        self.heap.clear();
+        let mut frames = [(0.0, 0.0); 2];
+        for (l, line) in self.lines.iter().enumerate() {
+            let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
+            let s = ox * line.dir.0 + oy * line.dir.1;
+            let h = (ox * line.dir.1 - oy * line.dir.0).abs();
+            frames[l] = (s, h);
+            if !line.arcs.is_empty() {
+                self.heap
+                    .push(Reverse((Key(line.bound(1, s, h)), l as u32, 1)));
+            }
+        }
+        while let Some(Reverse((Key(key), line, node))) = self.heap.pop() {
+            if key >= top[1].1 {
+                break;
+            }
+            let l = &self.lines[line as usize];
+            let node = node as usize;
+            if node >= l.size {
+                let range = l.bucket_range(node - l.size);
+                let (pts, prices) = (&l.points[range.clone()], &l.prices[range.clone()]);
+                for (j, (&q, &price)) in pts.iter().zip(prices).enumerate() {
+                    let value = cost(u, q) + price;
+                    if value < top[1].1 {
+                        offer(&mut top, l.position[range.start + j], value);
+                    }
+                }
+            } else {
+                let (s, h) = frames[line as usize];
+                for child in [2 * node, 2 * node + 1] {
+                    let b = l.bound(child, s, h);
+                    if b < top[1].1 {
+                        self.heap.push(Reverse((Key(b), line, child as u32)));
+                    }
+                }
+            }
+        }
+        if top[1].0 == FREE {
+            top[1].1 = top[0].1;
+        }
+        top
+    }
+
+    /// Bids until every UAV holds an object (Gauss–Seidel, last evicted first).
+    fn phase(&mut self, epsilon: f64) {
+        let k = self.starts.len();
+        self.owner.iter_mut().for_each(|o| *o = FREE);
+        self.held.iter_mut().for_each(|h| *h = FREE);
+        let mut queue: Vec<usize> = (0..k).rev().collect();
+        while let Some(i) = queue.pop() {
+            if self.held[i] != FREE {
+                continue;
+            }
+            self.bids += 1;
+            let [(best, w1), (_, w2)] = self.best_two(i);
+            let raise = (w2 - w1).max(0.0) + epsilon;
+            self.set_price(best, self.price[best] + raise);
+            let evicted = std::mem::replace(&mut self.owner[best], i);
+            self.held[i] = best;
+            if evicted != FREE {
+                self.held[evicted] = FREE;
+                queue.push(evicted);
+            }
+        }
+    }
+}
+
+/// The result of [`line_auction`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct AuctionResult {
+    /// The assignment (rows = positions, columns = UAVs) with dual prices.
+    pub solution: LapSolution,
+    /// Total minus the dual objective: an upper bound on total − optimum.
+    pub gap: f64,
+    /// Bids made.
+    pub bids: usize,
+}
+
+/// Assigns UAVs to every position of `instance` at least total distance, to a
+/// proven relative gap of about [`TARGET_GAP`].
+///
+/// Returns the matching with its prices and the proven gap. Complexity:
+/// `O(bids · q)` where a best-position query `q` is `O(log n)` node visits
+/// times the walk's width; the bids number a few per UAV per phase on
+/// uniform instances, over `log_SHRINK(1/TARGET_GAP)` phases.
+///
+/// # Errors
+/// [`LapError::TooFewColumns`] with fewer UAVs than positions.
+///
+/// # Panics
+/// On a non-finite coordinate (prices would loop on NaN).
+pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> {
+    let (n, k) = (instance.positions.len(), instance.starts.len());
+    if k < n {
+        return Err(LapError::TooFewColumns {
+            rows: n,
+            columns: k,
+        });
+    }
+    for p in instance.starts {
+        assert!(p.x.is_finite() && p.y.is_finite(), "non-finite start {p:?}");
+    }
+    let region = instance.region;
+    let diagonal = region.diagonal_length();
+    let mut leaves = vec![Vec::new(); n];
+    let all_points: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+    let lines: Vec<Line> = Barrier::BOTH
+        .iter()
+        .enumerate()
+        .map(|(l, &b)| {
+            let (s, t) = (region.start(b), region.end(b));
+            let dir = ((t.x - s.x) / diagonal, (t.y - s.y) / diagonal);
+            let entries: Vec<(f64, usize)> = instance
+                .positions
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.origins.iter().any(|o| o.barrier == b))
+                .map(|(i, p)| {
+                    let (ox, oy) = (p.point.x - s.x, p.point.y - s.y);
+                    (ox * dir.0 + oy * dir.1, i)
+                })
+                .collect();
+            let line = Line::new(s, dir, entries, &all_points);
+            for (leaf, &p) in line.position.iter().enumerate() {
+                leaves[p].push((l, leaf));
+            }
+            line
+        })
+        .collect();
+    let mut market = Market {
+        starts: instance.starts,
+        points: instance.positions.iter().map(|p| p.point).collect(),
+        lines,
+        leaves,
+        price: vec![0.0; k],
+        owner: vec![FREE; k],
+        held: vec![FREE; k],
+        idle: (n..k).map(|o| Reverse((Key(0.0), o as u32))).collect(),
+        heap: BinaryHeap::new(),
+        bids: 0,
+    };
+    // Scale: the mean distance of a UAV to its nearest position.
+    let scale = if k == 0 || n == 0 {
+        1.0
+    } else {
+        let idle_before = std::mem::take(&mut market.idle);
+        let s = (0..k).map(|i| market.best_two(i)[0].1).sum::<f64>() / k as f64;
+        market.idle = idle_before;
+        s.max(1e-9)
+    };
+    let final_epsilon = TARGET_GAP * scale / 2.0;
+    let mut epsilon = scale * 2.0;
+    loop {
+        market.phase(epsilon);
+        if epsilon <= final_epsilon {
+            break;
+        }
+        epsilon = (epsilon / SHRINK).max(final_epsilon);
+    }
+    // Duals. Objects: u = −price; UAVs: v = exact least cost + price. Shift
+    // so that the cheapest idle object (or, with none, nothing) sits at 0.
+    let minima: Vec<f64> = (0..k).map(|i| market.best_two(i)[0].1).collect();
+    let floor = market.price[n..]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    let shift = if floor.is_finite() { floor } else { 0.0 };
+    let mut column_of_row = vec![FREE; n];
+    for (p, c) in column_of_row.iter_mut().enumerate() {
+        *c = market.owner[p];
+    }
+    let u: Vec<f64> = market.price[..n].iter().map(|p| shift - p).collect();
+    let v: Vec<f64> = minima.iter().map(|m| m - shift).collect();
+    let total: f64 = column_of_row
+        .iter()
+        .enumerate()
+        .map(|(p, &i)| cost(market.points[p], instance.starts[i]))
+        .sum();
+    // Square dual: Σ minima − Σ prices (idle objects cost 0).
+    let dual = minima.iter().sum::<f64>() - market.price.iter().sum::<f64>();
+    Ok(AuctionResult {
+        solution: LapSolution {
+            column_of_row,
+            u,
+            v,
+            total,
+        },
+        gap: (total - dual).max(0.0),
+        bids: market.bids,
+    })
+}

@@ -35,9 +35,20 @@ pub const TARGET_GAP: f64 = 1e-10;
 /// The factor by which ε shrinks per phase.
 pub const SHRINK: f64 = 3.0;
 
-#[derive(Clone, Copy, PartialEq, PartialOrd, Debug)]
+/// An `f64` ordered by `total_cmp`, for heaps (values are never NaN).
+#[derive(Clone, Copy, Debug)]
 struct Key(f64);
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
 impl Eq for Key {}
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
 impl Ord for Key {
     fn cmp(&self, other: &Self) -> Ordering {
         self.0.total_cmp(&other.0)

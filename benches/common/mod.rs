@@ -7,18 +7,26 @@ use cofre::generate::{GenerateParams, generate};
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
 
-/// A square instance with about `n` positions and `n` UAVs (seeded).
+/// A square instance with about `n` positions and as many UAVs (seeded).
 ///
 /// The range is chosen as `D / (n/2)`, so each diagonal gets `n/2` positions;
 /// the safety distance is 0.05 m so that such dense lines stay valid.
 pub fn square(n: usize, seed: u64) -> (Scenario, Vec<PotentialPosition>) {
     let side = 1000.0_f64;
     let diagonal = side.hypot(side);
+    let range = diagonal / (n / 2) as f64;
+    // k = n exactly: one UAV per position (the centre merge may drop one).
+    let positions = cofre::potential_positions::potential_positions(
+        &cofre::region::Region::new(side, side),
+        range,
+        0.05,
+    )
+    .len();
     let params = GenerateParams {
         width: side,
         height: side,
-        sensing_range: diagonal / (n / 2) as f64,
-        uavs: Some(n),
+        sensing_range: range,
+        uavs: Some(positions),
         seed,
         safety_distance: 0.05,
         speed: 10.0,

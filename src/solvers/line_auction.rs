@@ -27,6 +27,7 @@ use super::lap::{LapSolution, cost};
 use super::{Instance, lap::LapError};
 use crate::geometry::Point;
 use crate::region::Barrier;
+use rayon::prelude::*;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
@@ -175,7 +176,6 @@ struct Market<'a> {
     held: Vec<usize>,
     /// Idle objects by price (lazy).
     idle: BinaryHeap<Reverse<(Key, u32)>>,
-    heap: BinaryHeap<Reverse<(Key, u32, u32)>>,
     bids: usize,
 }
 
@@ -195,10 +195,33 @@ impl Market<'_> {
         }
     }
 
+    /// The two cheapest idle objects by price (cleaning stale heap entries).
+    fn cheapest_idle(&mut self) -> Vec<(f64, u32)> {
+        let mut taken = Vec::with_capacity(2);
+        while taken.len() < 2 {
+            let Some(Reverse((Key(p), o))) = self.idle.pop() else {
+                break;
+            };
+            if self.price[o as usize] == p && !taken.contains(&(p, o)) {
+                taken.push((p, o));
+            }
+        }
+        for &(p, o) in &taken {
+            self.idle.push(Reverse((Key(p), o)));
+        }
+        taken
+    }
+
     /// The two cheapest objects (cost + price) for UAV `i`, exactly: a
     /// best-first walk over both lines' trees that stops when no node can
-    /// beat the second cheapest found.
-    fn best_two(&mut self, i: usize) -> [(usize, f64); 2] {
+    /// beat the second cheapest found. `idle` holds the cheapest idle
+    /// objects; `heap` is scratch.
+    fn best_two(
+        &self,
+        i: usize,
+        idle: &[(f64, u32)],
+        heap: &mut BinaryHeap<Reverse<(Key, u32, u32)>>,
+    ) -> [(usize, f64); 2] {
         let u = self.starts[i];
         let mut top: [(usize, f64); 2] = [(FREE, f64::INFINITY); 2];
         let offer = |top: &mut [(usize, f64); 2], object: usize, value: f64| {
@@ -212,21 +235,10 @@ impl Market<'_> {
                 top[1] = (object, value);
             }
         };
-        // Idle objects: the two cheapest by price (lazy heap).
-        let mut taken = Vec::with_capacity(2);
-        while taken.len() < 2 {
-            let Some(Reverse((Key(p), o))) = self.idle.pop() else {
-                break;
-            };
-            if self.price[o as usize] == p && !taken.contains(&(p, o)) {
-                taken.push((p, o));
-            }
-        }
-        for &(p, o) in &taken {
+        for &(p, o) in idle {
             offer(&mut top, o as usize, p);
-            self.idle.push(Reverse((Key(p), o)));
         }
-        self.heap.clear();
+        heap.clear();
         let mut frames = [(0.0, 0.0); 2];
         for (l, line) in self.lines.iter().enumerate() {
             let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
@@ -234,11 +246,10 @@ impl Market<'_> {
             let h = (ox * line.dir.1 - oy * line.dir.0).abs();
             frames[l] = (s, h);
             if !line.arcs.is_empty() {
-                self.heap
-                    .push(Reverse((Key(line.bound(1, s, h)), l as u32, 1)));
+                heap.push(Reverse((Key(line.bound(1, s, h)), l as u32, 1)));
             }
         }
-        while let Some(Reverse((Key(key), line, node))) = self.heap.pop() {
+        while let Some(Reverse((Key(key), line, node))) = heap.pop() {
             if key >= top[1].1 {
                 break;
             }
@@ -258,7 +269,7 @@ impl Market<'_> {
                 for child in [2 * node, 2 * node + 1] {
                     let b = l.bound(child, s, h);
                     if b < top[1].1 {
-                        self.heap.push(Reverse((Key(b), line, child as u32)));
+                        heap.push(Reverse((Key(b), line, child as u32)));
                     }
                 }
             }
@@ -269,25 +280,29 @@ impl Market<'_> {
         top
     }
 
-    /// Bids until every UAV holds an object (Gauss–Seidel, last evicted first).
+    /// Bids until every UAV holds an object (Gauss–Seidel, one bid at a
+    /// time, last evicted first; Jacobi rounds in parallel were tried and
+    /// need several times the bids here).
     fn phase(&mut self, epsilon: f64) {
         let k = self.starts.len();
         self.owner.iter_mut().for_each(|o| *o = FREE);
         self.held.iter_mut().for_each(|h| *h = FREE);
-        let mut queue: Vec<usize> = (0..k).rev().collect();
-        while let Some(i) = queue.pop() {
+        let mut free: Vec<usize> = (0..k).rev().collect();
+        let mut heap = BinaryHeap::new();
+        while let Some(i) = free.pop() {
             if self.held[i] != FREE {
                 continue;
             }
             self.bids += 1;
-            let [(best, w1), (_, w2)] = self.best_two(i);
+            let idle = self.cheapest_idle();
+            let [(best, w1), (_, w2)] = self.best_two(i, &idle, &mut heap);
             let raise = (w2 - w1).max(0.0) + epsilon;
             self.set_price(best, self.price[best] + raise);
             let evicted = std::mem::replace(&mut self.owner[best], i);
             self.held[i] = best;
             if evicted != FREE {
                 self.held[evicted] = FREE;
-                queue.push(evicted);
+                free.push(evicted);
             }
         }
     }
@@ -364,16 +379,17 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
         owner: vec![FREE; k],
         held: vec![FREE; k],
         idle: (n..k).map(|o| Reverse((Key(0.0), o as u32))).collect(),
-        heap: BinaryHeap::new(),
         bids: 0,
     };
     // Scale: the mean distance of a UAV to its nearest position.
     let scale = if k == 0 || n == 0 {
         1.0
     } else {
-        let idle_before = std::mem::take(&mut market.idle);
-        let s = (0..k).map(|i| market.best_two(i)[0].1).sum::<f64>() / k as f64;
-        market.idle = idle_before;
+        let mut heap = BinaryHeap::new();
+        let s = (0..k)
+            .map(|i| market.best_two(i, &[], &mut heap)[0].1)
+            .sum::<f64>()
+            / k as f64;
         s.max(1e-9)
     };
     let final_epsilon = TARGET_GAP * scale / 2.0;
@@ -387,7 +403,13 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
     }
     // Duals. Objects: u = −price; UAVs: v = exact least cost + price. Shift
     // so that the cheapest idle object (or, with none, nothing) sits at 0.
-    let minima: Vec<f64> = (0..k).map(|i| market.best_two(i)[0].1).collect();
+    let idle = market.cheapest_idle();
+    let minima: Vec<f64> = (0..k)
+        .into_par_iter()
+        .map_init(BinaryHeap::new, |heap, i| {
+            market.best_two(i, &idle, heap)[0].1
+        })
+        .collect();
     let floor = market.price[n..]
         .iter()
         .copied()

@@ -132,12 +132,14 @@ fn plan(path: &Path, solver: Solver, output: Option<&Path>, svg: Option<&Path>) 
     }
     let scenario = Scenario::load(path)?;
     let positions = scenario.positions();
+    let started = Instant::now();
     let plan = solve(&scenario, &positions, solver)?;
+    let seconds = started.elapsed().as_secs_f64();
     if let Some(svg) = svg {
         emit(Some(svg), &cofre::svg::render(&scenario, &plan))?;
     }
     emit(output, &(plan.to_json() + "\n"))?;
-    eprintln!("{}", plan.summary_line());
+    eprintln!("{} (solved in {seconds:.3} s)", plan.summary_line());
     Ok(if plan.summary.complete {
         Outcome::Success
     } else {

@@ -18,7 +18,13 @@
 //! | [`zones`] | the four zones and which positions each may use | §V-B, Fig. 4(b) |
 //! | [`scenario`] | the input file, its defaults and its validation | §IV-A |
 //! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
-//! | [`solvers`] | assignment solvers: [`solvers::greedy_point_movement`] | §V-C, Alg. 2 |
+//! | [`solvers`] | the solvers by name ([`solvers::Solver`]), their input and output | §IV-C |
+//! | [`solvers::greedy_point_movement`] | the paper's zone-based greedy | §V-C, Alg. 2 |
+//! | [`solvers::optimal`] | the exact MUCofRE optimum, never crossing (why: its module docs) | §IV-C |
+//! | [`solvers::lap`] | dense shortest-augmenting-path assignment, and the every-pair certificate | — |
+//! | [`solvers::line_auction`] | fleet-scale assignment: auction with best-position queries on the lines | — |
+//! | [`solvers::bottleneck`] | min-max movement, then min total | §VI |
+//! | [`solvers::ilp`] | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
 //! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
 //! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
 //! | [`plan`] | the output file `cofre-plan/1` and its summary | — |

@@ -270,3 +270,39 @@ fn demo_runs_every_solver_and_writes_its_files() {
     let scenario: Value = serde_json::from_str(&sandbox.read("cofre-demo/scenario.json")).unwrap();
     assert_eq!(scenario["uavs"].as_array().unwrap().len(), 16);
 }
+
+#[test]
+fn ilp_refuses_large_instances_with_the_limit() {
+    let sandbox = Sandbox::new();
+    let generate = [
+        "generate", "--width", "1000", "--height", "1000", "--range", "100", "--seed", "3", "-o",
+        "s.json",
+    ];
+    assert_eq!(sandbox.cofre(&generate).code, 0);
+    let run = sandbox.cofre(&["plan", "s.json", "--solver", "ilp", "-o", "plan.json"]);
+    run.assert_bad_input(&["ilp", "at most 256"]);
+    assert_eq!(sandbox.files(), ["s.json"]);
+}
+
+#[test]
+fn every_solver_writes_a_complete_plan_for_the_demo_scenario() {
+    let sandbox = Sandbox::new();
+    assert_eq!(sandbox.cofre(&["demo", "--out", "d"]).code, 0);
+    for solver in ["optimal", "bottleneck", "ilp"] {
+        let out = format!("{solver}.json");
+        let run = sandbox.cofre(&["plan", "d/scenario.json", "--solver", solver, "-o", &out]);
+        assert_eq!(run.code, 0, "{solver}: {}", run.stderr);
+        let plan: Value = serde_json::from_str(&sandbox.read(&out)).unwrap();
+        assert_eq!(plan["solver"], solver);
+        assert_eq!(plan["summary"]["complete"], true);
+        assert_eq!(plan["unfilled"].as_array().unwrap().len(), 0);
+    }
+    // optimal and ilp agree on the demo; optimal never crosses.
+    let total = |f: &str| -> f64 {
+        let plan: Value = serde_json::from_str(&sandbox.read(f)).unwrap();
+        plan["summary"]["total_distance"].as_f64().unwrap()
+    };
+    assert!((total("optimal.json") - total("ilp.json")).abs() < 1e-6);
+    let plan: Value = serde_json::from_str(&sandbox.read("optimal.json")).unwrap();
+    assert_eq!(plan["summary"]["crossings"], 0);
+}

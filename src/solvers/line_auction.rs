@@ -332,6 +332,21 @@ pub struct AuctionResult {
 ///
 /// # Panics
 /// On a non-finite coordinate (prices would loop on NaN).
+///
+/// # Examples
+/// ```
+/// use cofre::generate::{generate, GenerateParams};
+/// use cofre::solvers::{Instance, lap, line_auction::line_auction};
+/// let s = generate(&GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 20.0,
+///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0 }).unwrap();
+/// let (positions, starts) = (s.positions(), s.starts());
+/// let r = line_auction(&Instance { region: s.region, starts: &starts, positions: &positions }).unwrap();
+/// assert!(r.gap <= 1e-9 * r.solution.total);
+/// // The same total as the dense solver, to the proven gap.
+/// let targets: Vec<_> = positions.iter().map(|p| p.point).collect();
+/// let dense = lap::assign(&targets, &starts, f64::INFINITY).unwrap();
+/// assert!((r.solution.total - dense.total).abs() <= 1e-9 * dense.total);
+/// ```
 pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {

@@ -2,7 +2,7 @@
 
 mod common;
 
-use cofre::solvers::{Instance, greedy_point_movement};
+use cofre::solvers::greedy_point_movement;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
@@ -10,13 +10,8 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("greedy_point_movement");
     group.sample_size(10);
     for n in [1_000usize, 10_000] {
-        let (scenario, positions) = common::square(n, 1);
-        let starts = scenario.starts();
-        let instance = Instance {
-            region: scenario.region,
-            starts: &starts,
-            positions: &positions,
-        };
+        let square = common::square(n, 1);
+        let instance = square.instance();
         group.bench_with_input(BenchmarkId::from_parameter(n), &instance, |b, instance| {
             b.iter(|| black_box(greedy_point_movement(instance)))
         });

@@ -8,7 +8,7 @@ mod common;
 
 use cofre::geometry::Point;
 use cofre::solvers::lap::assign;
-use cofre::solvers::{Instance, optimal};
+use cofre::solvers::optimal;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -19,20 +19,15 @@ fn bench(c: &mut Criterion) {
         .sample_size(10)
         .measurement_time(Duration::from_secs(20));
     for n in [1_000usize, 5_000, 10_000] {
-        let (scenario, positions) = common::square(n, 1);
-        let starts = scenario.starts();
-        let instance = Instance {
-            region: scenario.region,
-            starts: &starts,
-            positions: &positions,
-        };
+        let square = common::square(n, 1);
+        let instance = square.instance();
         group.bench_with_input(BenchmarkId::new("optimal", n), &instance, |b, instance| {
             b.iter(|| black_box(optimal(instance).unwrap()))
         });
         if n <= 2_000 {
-            let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
+            let targets: Vec<Point> = square.positions.iter().map(|p| p.point).collect();
             group.bench_with_input(BenchmarkId::new("dense_sap", n), &targets, |b, targets| {
-                b.iter(|| black_box(assign(targets, &starts, f64::INFINITY).unwrap()))
+                b.iter(|| black_box(assign(targets, &square.starts, f64::INFINITY).unwrap()))
             });
         }
     }

@@ -66,5 +66,7 @@ pub mod scenario;
 pub mod segment_grid;
 pub mod solvers;
 pub mod svg;
+#[cfg(test)]
+mod test_rng;
 pub mod validation;
 pub mod zones;

@@ -58,6 +58,22 @@ pub struct PlanPosition {
     pub barriers: Vec<u8>,
 }
 
+impl PlanPosition {
+    /// The potential positions as plans (and `cofre positions`) list them.
+    pub fn list(positions: &[PotentialPosition]) -> Vec<PlanPosition> {
+        positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| PlanPosition {
+                id: position_id(i),
+                x: p.point.x,
+                y: p.point.y,
+                barriers: p.barriers().iter().map(|b| b.number()).collect(),
+            })
+            .collect()
+    }
+}
+
 /// One UAV's flight.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -204,16 +220,7 @@ impl Plan {
             sensing_range: scenario.sensing_range,
             safety_distance: scenario.safety_distance,
             speed,
-            positions: positions
-                .iter()
-                .enumerate()
-                .map(|(i, p)| PlanPosition {
-                    id: position_id(i),
-                    x: p.point.x,
-                    y: p.point.y,
-                    barriers: p.barriers().iter().map(|b| b.number()).collect(),
-                })
-                .collect(),
+            positions: PlanPosition::list(positions),
             moves,
             unassigned,
             idle,

@@ -158,15 +158,7 @@ impl SegmentGrid {
 mod tests {
     use super::*;
     use crate::geometry::{Point, segment_relation};
-
-    /// Deterministic pseudo-random numbers for tests (SplitMix64).
-    fn splitmix(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
+    use crate::test_rng::splitmix;
 
     #[test]
     fn finds_every_intersecting_pair_found_by_brute_force() {

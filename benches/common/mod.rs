@@ -4,14 +4,16 @@
 #![allow(dead_code)]
 
 use cofre::generate::{GenerateParams, generate};
+use cofre::geometry::Point;
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
+use cofre::solvers::Instance;
 
 /// A square instance with about `n` positions and as many UAVs (seeded).
 ///
 /// The range is chosen as `D / (n/2)`, so each diagonal gets `n/2` positions;
 /// the safety distance is 0.05 m so that such dense lines stay valid.
-pub fn square(n: usize, seed: u64) -> (Scenario, Vec<PotentialPosition>) {
+pub fn square(n: usize, seed: u64) -> Square {
     let side = 1000.0_f64;
     let diagonal = side.hypot(side);
     let range = diagonal / (n / 2) as f64;
@@ -32,6 +34,30 @@ pub fn square(n: usize, seed: u64) -> (Scenario, Vec<PotentialPosition>) {
         speed: 10.0,
     };
     let scenario = generate(&params).expect("benchmark instance");
-    let positions = scenario.positions();
-    (scenario, positions)
+    Square {
+        positions: scenario.positions(),
+        starts: scenario.starts(),
+        scenario,
+    }
+}
+
+/// A benchmark instance and what solvers read from it.
+pub struct Square {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// Its potential positions.
+    pub positions: Vec<PotentialPosition>,
+    /// Its UAV starts.
+    pub starts: Vec<Point>,
+}
+
+impl Square {
+    /// The solver input.
+    pub fn instance(&self) -> Instance<'_> {
+        Instance {
+            region: self.scenario.region,
+            starts: &self.starts,
+            positions: &self.positions,
+        }
+    }
 }

@@ -2,7 +2,7 @@
 
 use crate::args::Config;
 use anyhow::{Context, Result, bail};
-use cofre::plan::Plan;
+use cofre::plan::{Plan, PlanPosition};
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
 use cofre::solvers::{Instance, Solver};
@@ -43,7 +43,7 @@ pub fn run(config: Config) -> Result<Outcome> {
         } => plan(&scenario, solver, output.as_deref(), svg.as_deref()),
         Config::Positions { scenario } => {
             let scenario = Scenario::load(&scenario)?;
-            let positions = plan_positions(&scenario, &scenario.positions());
+            let positions = PlanPosition::list(&scenario.positions());
             println!("{}", serde_json::to_string_pretty(&positions)?);
             Ok(Outcome::Success)
         }
@@ -71,17 +71,6 @@ fn with_flags(message: &str) -> String {
     .fold(message.to_string(), |m, (field, flagged)| {
         m.replace(field, flagged)
     })
-}
-
-/// The positions as a plan lists them (ids, coordinates, barriers).
-fn plan_positions(
-    scenario: &Scenario,
-    positions: &[PotentialPosition],
-) -> Vec<cofre::plan::PlanPosition> {
-    let assignment = cofre::solvers::Assignment {
-        fates: vec![cofre::solvers::Fate::Idle; scenario.uavs.len()],
-    };
-    Plan::new(scenario, positions, "none", &assignment).positions
 }
 
 /// Fails unless the folder `path` would be written into exists.

@@ -59,11 +59,13 @@ pub mod crossings;
 pub mod generate;
 pub mod geometry;
 pub mod io;
+pub mod motion;
 pub mod plan;
 pub mod potential_positions;
 pub mod region;
 pub mod scenario;
 pub mod segment_grid;
+pub mod separation;
 pub mod solvers;
 pub mod svg;
 #[cfg(test)]

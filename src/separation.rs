@@ -87,7 +87,7 @@ pub fn separation(trajectories: &[Trajectory], safety: f64) -> SeparationReport 
         }
         let settled = closest.is_some_and(|c| c.distance < radius);
         if settled || n < 2 || !radius.is_finite() {
-            conflicts.sort_by(|a, b| (a.first, a.second).cmp(&(b.first, b.second)));
+            conflicts.sort_by_key(|c| (c.first, c.second));
             return SeparationReport { closest, conflicts };
         }
         radius *= 2.0;

@@ -48,7 +48,7 @@
 //! let starts = scenario.starts();
 //! let instance = Instance { region: scenario.region, starts: &starts, positions: &positions };
 //! let assignment = Solver::Greedy.solve(&instance).unwrap();
-//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment);
+//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment, cofre::plan::Timing::SameSpeed);
 //! assert!(plan.summary.complete);
 //! assert_eq!(plan.summary.crossings, 0);
 //! ```
@@ -64,6 +64,7 @@ pub mod plan;
 pub mod potential_positions;
 pub mod region;
 pub mod scenario;
+pub mod schedule;
 pub mod segment_grid;
 pub mod separation;
 pub mod solvers;
@@ -71,4 +72,5 @@ pub mod svg;
 #[cfg(test)]
 mod test_rng;
 pub mod validation;
+pub mod verify;
 pub mod zones;

@@ -33,14 +33,32 @@ pub const PLAN_FORMAT: &str = "cofre-plan/1";
 pub enum Timing {
     /// The paper's model: all depart at 0 and fly at the scenario's speed.
     SameSpeed,
+    /// All depart at 0 and arrive together at `T = longest move / speed`,
+    /// each at its own speed `distance / T`.
+    Synchronized,
 }
 
 impl Timing {
+    /// Both models, `--timing` order.
+    pub const ALL: [Timing; 2] = [Timing::SameSpeed, Timing::Synchronized];
+
     /// The name used in plan files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Timing::SameSpeed => "same-speed",
+            Timing::Synchronized => "synchronized",
         }
+    }
+}
+
+impl std::str::FromStr for Timing {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Timing::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| format!("unknown timing \"{s}\" (expected same-speed or synchronized)"))
     }
 }
 
@@ -92,6 +110,10 @@ pub struct Move {
     pub depart: f64,
     /// Arrival time, seconds.
     pub arrive: f64,
+    /// How long the UAV waits at its start beyond its timing model's
+    /// departure, to keep the safety distance (0 when it need not).
+    #[serde(default)]
+    pub delay: f64,
 }
 
 impl Move {
@@ -120,6 +142,24 @@ pub struct Summary {
     pub touching: usize,
     /// True when every position is filled.
     pub complete: bool,
+    /// The least distance between any two UAVs at any instant (idle ones
+    /// included), as verified; `None` before verification.
+    #[serde(default)]
+    pub min_separation: Option<f64>,
+    /// True when no two UAVs ever come closer than the safety distance.
+    #[serde(default)]
+    pub safe: bool,
+    /// True when the sensing disks at the final positions cover both diagonals.
+    #[serde(default)]
+    pub barrier_covered: bool,
+    /// How many UAVs wait at their starts to keep the safety distance.
+    #[serde(default)]
+    pub delayed: usize,
+    /// For `capt` plans: whether CAPT's collision-free guarantee applies
+    /// (starts and positions pairwise more than √2 × the safety distance
+    /// apart).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub capt_guarantee: Option<bool>,
 }
 
 /// A whole plan file.
@@ -152,11 +192,17 @@ pub struct Plan {
     pub unfilled: Vec<String>,
     /// Headline numbers.
     pub summary: Summary,
+    /// The full verification report (see [`crate::verify`]), as written by
+    /// `cofre plan`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verification: Option<serde_json::Value>,
 }
 
 impl Plan {
     /// Builds the plan of `assignment` for `scenario`, whose potential
-    /// positions are `positions`, with same-speed timing.
+    /// positions are `positions`, flown with `timing` (no delays yet; see
+    /// [`crate::schedule`]). The summary's verification fields are left for
+    /// [`Plan::record_verification`].
     ///
     /// # Panics
     /// When `assignment` does not have one fate per UAV or names a position
@@ -166,6 +212,7 @@ impl Plan {
         positions: &[PotentialPosition],
         solver: &str,
         assignment: &Assignment,
+        timing: Timing,
     ) -> Plan {
         assert_eq!(
             assignment.fates.len(),
@@ -173,6 +220,15 @@ impl Plan {
             "one fate per UAV"
         );
         let speed = scenario.speed;
+        let longest = assignment
+            .fates
+            .iter()
+            .zip(&scenario.uavs)
+            .filter_map(|(f, u)| match f {
+                Fate::Serves(p) => Some(u.start().distance(positions[*p].point)),
+                _ => None,
+            })
+            .fold(0.0, f64::max);
         let mut moves = Vec::new();
         let mut unassigned = Vec::new();
         let mut idle = Vec::new();
@@ -188,7 +244,11 @@ impl Plan {
                         to: [to.x, to.y],
                         distance,
                         depart: 0.0,
-                        arrive: distance / speed,
+                        arrive: match timing {
+                            Timing::SameSpeed => distance / speed,
+                            Timing::Synchronized => longest / speed,
+                        },
+                        delay: 0.0,
                     });
                 }
                 Fate::Unassigned => unassigned.push(uav.id.clone()),
@@ -211,11 +271,16 @@ impl Plan {
             crossings: counts.crossings,
             touching: counts.touching,
             complete: unfilled.is_empty(),
+            min_separation: None,
+            safe: false,
+            barrier_covered: false,
+            delayed: 0,
+            capt_guarantee: None,
         };
         Plan {
             format: PLAN_FORMAT.to_string(),
             solver: solver.to_string(),
-            timing: Timing::SameSpeed.name().to_string(),
+            timing: timing.name().to_string(),
             region: scenario.region,
             sensing_range: scenario.sensing_range,
             safety_distance: scenario.safety_distance,
@@ -226,7 +291,63 @@ impl Plan {
             idle,
             unfilled,
             summary,
+            verification: None,
         }
+    }
+
+    /// Verifies the plan against `scenario`; when UAVs come too close,
+    /// delays departures ([`crate::schedule::delay_departures`]) and verifies
+    /// again; then records the verdicts ([`Plan::record_verification`]).
+    /// The assignment and distances never change. Returns the final report.
+    pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::verify::Verification {
+        let mut v = crate::verify::verify(scenario, self);
+        if !v.conflicts.is_empty() {
+            let movers: Vec<crate::motion::Trajectory> = self
+                .moves
+                .iter()
+                .map(|m| crate::motion::Trajectory {
+                    from: Point::new(m.from[0], m.from[1]),
+                    to: Point::new(m.to[0], m.to[1]),
+                    depart: m.depart,
+                    arrive: m.arrive,
+                })
+                .collect();
+            let moved: std::collections::HashSet<&str> =
+                self.moves.iter().map(|m| m.uav.as_str()).collect();
+            let stationary: Vec<Point> = scenario
+                .uavs
+                .iter()
+                .filter(|u| !moved.contains(u.id.as_str()))
+                .map(|u| u.start())
+                .collect();
+            let schedule = crate::schedule::delay_departures(
+                &movers,
+                &stationary,
+                scenario.safety_distance,
+                scenario.speed,
+            );
+            for (m, d) in self.moves.iter_mut().zip(&schedule.delays) {
+                m.depart += d;
+                m.arrive += d;
+                m.delay = *d;
+            }
+            v = crate::verify::verify(scenario, self);
+        }
+        self.record_verification(&v);
+        v
+    }
+
+    /// Copies a verification's verdicts into the summary and keeps the full
+    /// report in the plan.
+    pub fn record_verification(&mut self, v: &crate::verify::Verification) {
+        use crate::verify::Status;
+        self.summary.min_separation = v.closest.as_ref().map(|c| c.distance);
+        self.summary.safe = v.status("separation") == Some(Status::Pass);
+        self.summary.barrier_covered = v.status("barrier") == Some(Status::Pass);
+        self.summary.delayed = self.moves.iter().filter(|m| m.delay > 0.0).count();
+        self.summary.makespan = self.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
+        self.verification =
+            Some(serde_json::to_value(v).expect("a verification always serializes"));
     }
 
     /// The plan as pretty JSON.
@@ -238,7 +359,7 @@ impl Plan {
     pub fn summary_line(&self) -> String {
         let s = &self.summary;
         format!(
-            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle{}",
+            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed, min separation {}{}{}",
             self.solver,
             self.moves.len(),
             s.total_distance,
@@ -249,10 +370,18 @@ impl Plan {
             self.unfilled.len(),
             self.unassigned.len(),
             self.idle.len(),
+            s.delayed,
+            s.min_separation
+                .map_or("-".to_string(), |d| format!("{d:.3} m")),
             if s.complete {
                 ""
             } else {
                 " — INCOMPLETE barrier"
+            },
+            if s.safe || s.min_separation.is_none() {
+                ""
+            } else {
+                " — UNSAFE"
             }
         )
     }

@@ -54,7 +54,7 @@ fn escape(s: &str) -> String {
 /// let positions = s.positions();
 /// let starts = s.starts();
 /// let instance = cofre::solvers::Instance { region: s.region, starts: &starts, positions: &positions };
-/// let plan = Plan::new(&s, &positions, "greedy", &Solver::Greedy.solve(&instance).unwrap());
+/// let plan = Plan::new(&s, &positions, "greedy", &Solver::Greedy.solve(&instance).unwrap(), cofre::plan::Timing::SameSpeed);
 /// assert!(render(&s, &plan).starts_with("<svg"));
 /// ```
 pub fn render(scenario: &Scenario, plan: &Plan) -> String {

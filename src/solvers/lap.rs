@@ -87,6 +87,28 @@ const MATRIX_LIMIT: usize = 1 << 26;
 /// assert!((s.total - 2.0 * 2f64.sqrt()).abs() < 1e-12);
 /// ```
 pub fn assign(rows: &[Point], columns: &[Point], max_cost: f64) -> Result<LapSolution, LapError> {
+    assign_by(rows, columns, max_cost, cost)
+}
+
+/// [`assign`] with another pair cost, such as the squared distance of
+/// CAPT; `total` sums that cost.
+///
+/// # Errors
+/// As [`assign`].
+///
+/// # Panics
+/// As [`assign`], and when `pair_cost` returns NaN.
+pub fn assign_by(
+    rows: &[Point],
+    columns: &[Point],
+    max_cost: f64,
+    pair_cost: impl Fn(Point, Point) -> f64 + Sync,
+) -> Result<LapSolution, LapError> {
+    let cost = |a: Point, b: Point| {
+        let c = pair_cost(a, b);
+        assert!(!c.is_nan(), "NaN pair cost");
+        c
+    };
     for p in rows.iter().chain(columns) {
         assert!(p.x.is_finite() && p.y.is_finite(), "non-finite point {p:?}");
     }

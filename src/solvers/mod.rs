@@ -4,6 +4,7 @@
 //! [`Assignment`]; [`Solver`] names them for the command line and files.
 
 pub mod bottleneck;
+pub mod capt;
 pub mod greedy_point_movement;
 pub mod ilp;
 pub mod lap;
@@ -17,6 +18,7 @@ use std::fmt;
 use std::str::FromStr;
 
 pub use bottleneck::bottleneck;
+pub use capt::capt;
 pub use greedy_point_movement::greedy_point_movement;
 pub use ilp::ilp;
 pub use optimal::optimal;
@@ -74,15 +76,18 @@ pub enum Solver {
     Bottleneck,
     /// The paper's ILP, exact, for small instances.
     Ilp,
+    /// Least total squared distance, flown synchronized (Turpin et al.).
+    Capt,
 }
 
 impl Solver {
     /// Every solver built, in the order the demo runs them.
-    pub const ALL: [Solver; 4] = [
+    pub const ALL: [Solver; 5] = [
         Solver::Optimal,
         Solver::Greedy,
         Solver::Bottleneck,
         Solver::Ilp,
+        Solver::Capt,
     ];
 
     /// The default for `cofre plan`.
@@ -95,6 +100,16 @@ impl Solver {
             Solver::Greedy => "greedy",
             Solver::Bottleneck => "bottleneck",
             Solver::Ilp => "ilp",
+            Solver::Capt => "capt",
+        }
+    }
+
+    /// The timing model the solver's plans are flown with, when it fixes one
+    /// (`capt` flies synchronized).
+    pub fn timing(self) -> Option<crate::plan::Timing> {
+        match self {
+            Solver::Capt => Some(crate::plan::Timing::Synchronized),
+            _ => None,
         }
     }
 
@@ -108,6 +123,7 @@ impl Solver {
             Solver::Greedy => Ok(greedy_point_movement(instance)),
             Solver::Bottleneck => Ok(bottleneck(instance)?),
             Solver::Ilp => ilp(instance),
+            Solver::Capt => Ok(capt(instance)?),
         }
     }
 }

@@ -3,6 +3,7 @@
 
 use clap::{Parser, Subcommand};
 use cofre::generate::GenerateParams;
+use cofre::plan::Timing;
 use cofre::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::Solver;
 use std::ffi::OsString;
@@ -26,12 +27,25 @@ enum Command {
         /// Solver to run.
         #[arg(long, default_value = Solver::DEFAULT.name())]
         solver: String,
+        /// Timing model: same-speed (default) or synchronized (`capt` always flies synchronized).
+        #[arg(long)]
+        timing: Option<String>,
         /// Write the plan here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// Also draw the plan as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
+    },
+    /// Check a plan against its scenario, independently of the planners.
+    Verify {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Plan file (JSON, cofre-plan/1).
+        plan: PathBuf,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
@@ -83,10 +97,21 @@ pub enum Config {
         scenario: PathBuf,
         /// Solver.
         solver: Solver,
+        /// Timing model.
+        timing: Timing,
         /// Plan output (standard output when `None`).
         output: Option<PathBuf>,
         /// SVG output.
         svg: Option<PathBuf>,
+    },
+    /// `cofre verify`.
+    Verify {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Plan file.
+        plan: PathBuf,
+        /// JSON report.
+        json: bool,
     },
     /// `cofre positions`.
     Positions {
@@ -140,13 +165,41 @@ fn validate(command: Command) -> Result<Config, String> {
         Command::Plan {
             scenario,
             solver,
+            timing,
             output,
             svg,
-        } => Config::Plan {
+        } => {
+            let solver: Solver = solver.parse().map_err(|e| format!("--solver: {e}"))?;
+            let asked: Option<Timing> = timing
+                .map(|t| t.parse().map_err(|e| format!("--timing: {e}")))
+                .transpose()?;
+            let timing = match (solver.timing(), asked) {
+                (Some(fixed), Some(t)) if fixed != t => {
+                    return Err(format!(
+                        "--timing {}: solver `{solver}` flies {} only",
+                        t.name(),
+                        fixed.name()
+                    ));
+                }
+                (Some(fixed), _) => fixed,
+                (None, t) => t.unwrap_or(Timing::SameSpeed),
+            };
+            Config::Plan {
+                scenario,
+                solver,
+                timing,
+                output,
+                svg,
+            }
+        }
+        Command::Verify {
             scenario,
-            solver: solver.parse().map_err(|e| format!("--solver: {e}"))?,
-            output,
-            svg,
+            plan,
+            json,
+        } => Config::Verify {
+            scenario,
+            plan,
+            json,
         },
         Command::Positions { scenario } => Config::Positions { scenario },
         Command::Generate {

@@ -2,7 +2,7 @@
 
 use crate::args::Config;
 use anyhow::{Context, Result, bail};
-use cofre::plan::{Plan, PlanPosition};
+use cofre::plan::{Plan, PlanPosition, Timing};
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
 use cofre::solvers::{Instance, Solver};
@@ -18,8 +18,9 @@ const DEMO_SCENARIO: &str = include_str!("../../../data/demo-scenario.json");
 pub enum Outcome {
     /// Everything is as asked.
     Success,
-    /// A plan was written, but it leaves positions empty.
-    Incomplete,
+    /// A plan was written, but it leaves positions empty or is unsafe; or a
+    /// verified plan failed a check.
+    Failed,
 }
 
 impl Outcome {
@@ -27,7 +28,7 @@ impl Outcome {
     pub fn exit_code(self) -> ExitCode {
         match self {
             Outcome::Success => ExitCode::SUCCESS,
-            Outcome::Incomplete => ExitCode::from(1),
+            Outcome::Failed => ExitCode::from(1),
         }
     }
 }
@@ -38,9 +39,15 @@ pub fn run(config: Config) -> Result<Outcome> {
         Config::Plan {
             scenario,
             solver,
+            timing,
             output,
             svg,
-        } => plan(&scenario, solver, output.as_deref(), svg.as_deref()),
+        } => plan(&scenario, solver, timing, output.as_deref(), svg.as_deref()),
+        Config::Verify {
+            scenario,
+            plan,
+            json,
+        } => verify(&scenario, &plan, json),
         Config::Positions { scenario } => {
             let scenario = Scenario::load(&scenario)?;
             let positions = PlanPosition::list(&scenario.positions());
@@ -104,7 +111,14 @@ fn emit(path: Option<&Path>, text: &str) -> Result<()> {
     }
 }
 
-fn solve(scenario: &Scenario, positions: &[PotentialPosition], solver: Solver) -> Result<Plan> {
+/// Solves, builds the plan with `timing`, verifies it and repairs its timing
+/// when UAVs come too close.
+fn solve(
+    scenario: &Scenario,
+    positions: &[PotentialPosition],
+    solver: Solver,
+    timing: Timing,
+) -> Result<Plan> {
     let starts = scenario.starts();
     let instance = Instance {
         region: scenario.region,
@@ -112,27 +126,74 @@ fn solve(scenario: &Scenario, positions: &[PotentialPosition], solver: Solver) -
         positions,
     };
     let assignment = solver.solve(&instance)?;
-    Ok(Plan::new(scenario, positions, solver.name(), &assignment))
+    let mut plan = Plan::new(scenario, positions, solver.name(), &assignment, timing);
+    plan.verify_and_repair(scenario);
+    if solver == Solver::Capt {
+        let flying: Vec<cofre::geometry::Point> = plan
+            .moves
+            .iter()
+            .map(|m| cofre::geometry::Point::new(m.from[0], m.from[1]))
+            .collect();
+        let goals: Vec<cofre::geometry::Point> = positions.iter().map(|p| p.point).collect();
+        plan.summary.capt_guarantee = Some(cofre::solvers::capt::capt_condition(
+            &flying,
+            &goals,
+            scenario.safety_distance,
+        ));
+    }
+    Ok(plan)
 }
 
-fn plan(path: &Path, solver: Solver, output: Option<&Path>, svg: Option<&Path>) -> Result<Outcome> {
+fn verify(scenario: &Path, plan: &Path, json: bool) -> Result<Outcome> {
+    let scenario = Scenario::load(scenario)?;
+    let shown = plan.display().to_string();
+    let text = std::fs::read_to_string(plan).with_context(|| format!("{shown}: cannot read"))?;
+    let plan: Plan =
+        cofre::scenario::parse_json(&text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+    if plan.format != cofre::plan::PLAN_FORMAT {
+        bail!(
+            "{shown}: field `format`: expected \"{}\", got \"{}\"",
+            cofre::plan::PLAN_FORMAT,
+            plan.format
+        );
+    }
+    let v = cofre::verify::verify(&scenario, &plan);
+    if json {
+        println!("{}", serde_json::to_string_pretty(&v)?);
+    } else {
+        print!("{}", v.report());
+    }
+    Ok(if v.passed {
+        Outcome::Success
+    } else {
+        Outcome::Failed
+    })
+}
+
+fn plan(
+    path: &Path,
+    solver: Solver,
+    timing: Timing,
+    output: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<Outcome> {
     for p in output.iter().chain(svg.iter()) {
         check_writable(p)?;
     }
     let scenario = Scenario::load(path)?;
     let positions = scenario.positions();
     let started = Instant::now();
-    let plan = solve(&scenario, &positions, solver)?;
+    let plan = solve(&scenario, &positions, solver, timing)?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(svg) = svg {
         emit(Some(svg), &cofre::svg::render(&scenario, &plan))?;
     }
     emit(output, &(plan.to_json() + "\n"))?;
     eprintln!("{} (solved in {seconds:.3} s)", plan.summary_line());
-    Ok(if plan.summary.complete {
+    Ok(if plan.summary.complete && plan.summary.safe {
         Outcome::Success
     } else {
-        Outcome::Incomplete
+        Outcome::Failed
     })
 }
 
@@ -154,7 +215,7 @@ fn demo(out: &Path) -> Result<Outcome> {
     );
     println!();
     println!(
-        "{:<10} {:>14} {:>12} {:>9} {:>9} {:>10} {:>8} {:>10}",
+        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9}",
         "solver",
         "total dist m",
         "max dist m",
@@ -162,11 +223,15 @@ fn demo(out: &Path) -> Result<Outcome> {
         "touching",
         "unassigned",
         "unfilled",
+        "min sep m",
+        "delayed",
+        "safe",
         "time ms"
     );
     for solver in Solver::ALL {
         let started = Instant::now();
-        let plan = match solve(&scenario, &positions, solver) {
+        let timing = solver.timing().unwrap_or(Timing::SameSpeed);
+        let plan = match solve(&scenario, &positions, solver, timing) {
             Ok(plan) => plan,
             Err(e) => {
                 println!("{:<10} (not run: {e})", solver.name());
@@ -176,7 +241,7 @@ fn demo(out: &Path) -> Result<Outcome> {
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let s = &plan.summary;
         println!(
-            "{:<10} {:>14.1} {:>12.1} {:>9} {:>9} {:>10} {:>8} {:>10.3}",
+            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9.3}",
             solver.name(),
             s.total_distance,
             s.max_distance,
@@ -184,6 +249,9 @@ fn demo(out: &Path) -> Result<Outcome> {
             s.touching,
             plan.unassigned.len(),
             plan.unfilled.len(),
+            s.min_separation.unwrap_or(f64::NAN),
+            s.delayed,
+            if s.safe { "yes" } else { "NO" },
             ms
         );
         emit(

@@ -296,8 +296,9 @@ impl Plan {
     }
 
     /// Verifies the plan against `scenario`; when UAVs come too close,
-    /// delays departures ([`crate::schedule::delay_departures`]) and verifies
-    /// again; then records the verdicts ([`Plan::record_verification`]).
+    /// delays departures ([`crate::schedule::delay_departures`]) and, if that
+    /// resolves every conflict, keeps the delays and verifies again; then
+    /// records the verdicts ([`Plan::record_verification`]).
     /// The assignment and distances never change. Returns the final report.
     pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::verify::Verification {
         let mut v = crate::verify::verify(scenario, self);
@@ -326,12 +327,16 @@ impl Plan {
                 scenario.safety_distance,
                 scenario.speed,
             );
-            for (m, d) in self.moves.iter_mut().zip(&schedule.delays) {
-                m.depart += d;
-                m.arrive += d;
-                m.delay = *d;
+            // A repair that leaves conflicts is not applied: the plan keeps
+            // its timing model's departures and is reported unsafe.
+            if schedule.unresolved.is_empty() {
+                for (m, d) in self.moves.iter_mut().zip(&schedule.delays) {
+                    m.depart += d;
+                    m.arrive += d;
+                    m.delay = *d;
+                }
+                v = crate::verify::verify(scenario, self);
             }
-            v = crate::verify::verify(scenario, self);
         }
         self.record_verification(&v);
         v

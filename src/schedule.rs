@@ -1,53 +1,70 @@
-//! Repairing a plan's timing without touching its assignment: prioritised
-//! scheduling of departures.
+//! Repairing a plan's timing without touching its assignment: departure
+//! delays.
 //!
-//! UAVs are taken longest flight first; each gets the earliest departure,
-//! on a grid of `Δ = safety / (2 · speed)` seconds, at which it keeps the
-//! safety distance from every UAV already scheduled (flying or hovering),
-//! from every idle UAV, and from every UAV not yet scheduled, still waiting
-//! at its start. A UAV whose straight path passes within the safety
-//! distance of a spot another UAV will occupy for ever (an idle UAV, or a
-//! scheduled one's final position) cannot be helped by waiting; it and any
-//! UAV not placed within [`MAX_STEPS`] steps keep departure 0 and are
-//! reported. Every pair is checked exactly ([`closest_approach`]).
+//! Starting from the timing model's departures, the earliest remaining
+//! conflict (two UAVs closer than the safety distance, found exactly by
+//! [`separation`]) is resolved by delaying one UAV, and the fleet is checked
+//! again, until none is left or [`MAX_ROUNDS`] rounds have passed. Who waits
+//! depends on what the two are doing at the conflict:
+//! - one flies past a spot where the other already hovers: the hovering one
+//!   arrives too early, so it departs later, to arrive after the other has
+//!   passed;
+//! - one flies past a UAV still waiting at its start: the flyer departs
+//!   later, until the other has had time to leave;
+//! - both fly: the one with the shorter flight waits, by the time it takes
+//!   to close the missing distance;
+//! - one flies past an idle UAV (which never moves): no delay can help; the
+//!   flyer is reported unresolved.
+//!
+//! Delays only grow. Two UAVs that must each pass where the other waits or
+//! hovers cannot both be satisfied; the rounds stop when a delay exceeds ten
+//! makespans, and whatever still conflicts is reported unresolved.
 
-use crate::geometry::{Point, Segment};
-use crate::motion::{Trajectory, closest_approach};
+use crate::geometry::Point;
+use crate::motion::Trajectory;
+use crate::separation::separation;
 
-/// The most departure steps tried per UAV.
-pub const MAX_STEPS: usize = 20_000;
+/// The most conflict-resolution rounds before giving up.
+pub const MAX_ROUNDS: usize = 5_000;
 
 /// The result of [`delay_departures`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct Schedule {
     /// The extra wait of each mover, seconds (0 for most).
     pub delays: Vec<f64>,
-    /// Movers no delay within the bound could make safe.
+    /// Movers involved in a conflict that could not be resolved.
     pub unresolved: Vec<usize>,
 }
 
-fn distance_to_segment(p: Point, s: &Segment) -> f64 {
-    let (dx, dy) = (s.b.x - s.a.x, s.b.y - s.a.y);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((p.x - s.a.x) * dx + (p.y - s.a.y) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    p.distance(Point::new(s.a.x + dx * t, s.a.y + dy * t))
+#[derive(Clone, Copy, PartialEq)]
+enum Doing {
+    Waiting,
+    Flying,
+    Hovering,
+    Idle,
 }
 
-fn boxes_near(a: &Trajectory, b: &Trajectory, gap: f64) -> bool {
-    let ((alo, ahi), (blo, bhi)) = (a.bounds(), b.bounds());
-    alo.x <= bhi.x + gap && blo.x <= ahi.x + gap && alo.y <= bhi.y + gap && blo.y <= ahi.y + gap
+fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
+    if idle {
+        Doing::Idle
+    } else if at < t.depart || t.arrive == t.depart {
+        if t.arrive == t.depart {
+            Doing::Hovering
+        } else {
+            Doing::Waiting
+        }
+    } else if at < t.arrive {
+        Doing::Flying
+    } else {
+        Doing::Hovering
+    }
 }
 
 /// Delays departures of `movers` so that no two UAVs (the movers and the
-/// `stationary` ones) come closer than `safety`; `speed` sets the step.
+/// `stationary` ones) come closer than `safety`; `speed` sets the waits.
 ///
 /// Returns each mover's delay and the movers left unresolved. Complexity:
-/// `O(n)` box tests per tried departure, `O(n²)` for a fleet that needs no
-/// delay, times the steps tried for those that do.
+/// one [`separation`] per round.
 ///
 /// # Examples
 /// ```
@@ -69,66 +86,96 @@ pub fn delay_departures(
 ) -> Schedule {
     let n = movers.len();
     let step = (safety / (2.0 * speed)).max(1e-3);
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| {
-        let (fa, fb) = (
-            movers[a].arrive - movers[a].depart,
-            movers[b].arrive - movers[b].depart,
-        );
-        fb.total_cmp(&fa).then(a.cmp(&b))
-    });
-    let statics: Vec<Trajectory> = stationary
-        .iter()
-        .map(|&p| Trajectory::stationary(p))
-        .collect();
-    let mut scheduled: Vec<Option<Trajectory>> = vec![None; n];
+    let clear = safety / speed;
     let mut delays = vec![0.0; n];
-    let mut unresolved = Vec::new();
-    for &i in &order {
-        let base = movers[i];
-        let path = Segment::new(base.from, base.to);
-        // Others as they are now: scheduled ones as scheduled, the rest at
-        // their starts.
-        let others: Vec<Trajectory> = (0..n)
-            .filter(|&j| j != i)
-            .map(|j| scheduled[j].unwrap_or(Trajectory::stationary(movers[j].from)))
-            .chain(statics.iter().copied())
-            .filter(|t| boxes_near(&base, t, safety))
-            .collect();
-        // A spot held for ever (an idle UAV, a waiting one, a scheduled
-        // one's end) too near the path: waiting cannot help.
-        let blocked_for_ever = others
+    let mut stuck = vec![false; n];
+    let flown = |delays: &[f64], stuck: &[bool]| -> Vec<Trajectory> {
+        movers
             .iter()
-            .any(|t| distance_to_segment(t.to, &path) < safety);
-        let safe_at = |delay: f64| {
-            let t = Trajectory {
-                depart: base.depart + delay,
-                arrive: base.arrive + delay,
-                ..base
-            };
-            others
-                .iter()
-                .all(|o| closest_approach(&t, o).distance >= safety)
+            .zip(delays)
+            .zip(stuck)
+            .map(|((m, d), &s)| {
+                // A mover given up on is taken out of the search (it stays
+                // where it is for the others' sake), so that its conflicts
+                // do not hide the rest.
+                if s {
+                    Trajectory::stationary(m.from)
+                } else {
+                    Trajectory {
+                        depart: m.depart + d,
+                        arrive: m.arrive + d,
+                        ..*m
+                    }
+                }
+            })
+            .chain(stationary.iter().map(|&p| Trajectory::stationary(p)))
+            .collect()
+    };
+    // Waiting longer than this cannot be a repair anyone wants: give up.
+    let horizon = 10.0 * movers.iter().map(|m| m.arrive).fold(0.0, f64::max) + 10.0 * clear;
+    for _ in 0..MAX_ROUNDS {
+        if delays.iter().any(|&d| d > horizon) {
+            break;
+        }
+        let fleet = flown(&delays, &stuck);
+        let report = separation(&fleet, safety);
+        let live: Vec<_> = report
+            .conflicts
+            .iter()
+            .filter(|e| ![e.first, e.second].iter().any(|&k| k < n && stuck[k]))
+            .collect();
+        let Some(e) = live.into_iter().min_by(|a, b| a.time.total_cmp(&b.time)) else {
+            break;
         };
-        let mut placed = None;
-        if safe_at(0.0) {
-            placed = Some(0.0);
-        } else if !blocked_for_ever {
-            placed = (1..=MAX_STEPS)
-                .map(|k| k as f64 * step)
-                .find(|&d| safe_at(d));
+        let (i, j) = (e.first, e.second);
+        let state = |k: usize| doing(&fleet[k], e.time, k >= n);
+        let (si, sj) = (state(i), state(j));
+        use Doing::*;
+        let wait = |k: usize, by: f64, delays: &mut Vec<f64>| delays[k] += by.max(step);
+        match (si, sj) {
+            (Flying, Hovering) | (Waiting, Hovering) => {
+                wait(j, e.time + clear - fleet[j].arrive, &mut delays)
+            }
+            (Hovering, Flying) | (Hovering, Waiting) => {
+                wait(i, e.time + clear - fleet[i].arrive, &mut delays)
+            }
+            (Flying, Waiting) => wait(i, fleet[j].depart + clear - e.time, &mut delays),
+            (Waiting, Flying) => wait(j, fleet[i].depart + clear - e.time, &mut delays),
+            (Flying, Flying) => {
+                let shorter =
+                    if fleet[i].arrive - fleet[i].depart <= fleet[j].arrive - fleet[j].depart {
+                        i
+                    } else {
+                        j
+                    };
+                wait(shorter, (safety - e.distance) / speed, &mut delays);
+            }
+            (Idle, _) if j < n => stuck[j] = true,
+            (_, Idle) if i < n => stuck[i] = true,
+            _ => {
+                // Both still or both idle: starts or positions too close, which
+                // validation rules out; give up on the movers involved.
+                for k in [i, j] {
+                    if k < n {
+                        stuck[k] = true;
+                    }
+                }
+            }
         }
-        match placed {
-            Some(d) => delays[i] = d,
-            None => unresolved.push(i),
-        }
-        scheduled[i] = Some(Trajectory {
-            depart: base.depart + delays[i],
-            arrive: base.arrive + delays[i],
-            ..base
-        });
     }
+    // Whatever still conflicts at the end is unresolved.
+    let fleet = flown(&delays, &vec![false; n]);
+    let mut unresolved: Vec<usize> = separation(&fleet, safety)
+        .conflicts
+        .iter()
+        .flat_map(|e| [e.first, e.second])
+        .filter(|&k| k < n)
+        .collect();
     unresolved.sort_unstable();
+    unresolved.dedup();
+    unresolved.extend((0..n).filter(|&k| stuck[k]));
+    unresolved.sort_unstable();
+    unresolved.dedup();
     Schedule { delays, unresolved }
 }
 

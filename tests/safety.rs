@@ -1,0 +1,260 @@
+//! Collision safety in time: verification catches broken plans, repair
+//! delays departures until the plan verifies, CAPT's condition holds.
+
+mod common;
+
+use cofre::generate::{GenerateParams, generate};
+use cofre::plan::{Plan, Timing};
+use cofre::scenario::Scenario;
+use cofre::solvers::{Instance, Solver};
+use cofre::verify::{Status, verify};
+use common::Sandbox;
+use proptest::prelude::*;
+use serde_json::Value;
+
+fn scenario(width: f64, r: f64, seed: u64, safety: f64) -> Scenario {
+    generate(&GenerateParams {
+        width,
+        height: width,
+        sensing_range: r,
+        uavs: None,
+        seed,
+        safety_distance: safety,
+        speed: 10.0,
+    })
+    .unwrap()
+}
+
+fn planned(s: &Scenario, solver: Solver, timing: Timing) -> Plan {
+    let (positions, starts) = (s.positions(), s.starts());
+    let instance = Instance {
+        region: s.region,
+        starts: &starts,
+        positions: &positions,
+    };
+    Plan::new(
+        s,
+        &positions,
+        solver.name(),
+        &solver.solve(&instance).unwrap(),
+        timing,
+    )
+}
+
+#[test]
+fn a_crowded_plan_needs_delays_and_the_repaired_plan_verifies() {
+    // Safety distance 12 m with positions 30 m apart: the same-speed optimum
+    // brings UAVs too close; delays fix it.
+    let s = scenario(300.0, 30.0, 0, 12.0);
+    let mut plan = planned(&s, Solver::Optimal, Timing::SameSpeed);
+    let before = verify(&s, &plan);
+    assert_eq!(before.status("separation"), Some(Status::Fail));
+    let after = plan.verify_and_repair(&s);
+    assert!(after.passed, "{}", after.report());
+    assert!(plan.summary.safe && plan.summary.delayed > 0);
+    assert!(plan.summary.min_separation.unwrap() >= 12.0);
+    // The assignment and distances are untouched; only departures moved.
+    let fresh = planned(&s, Solver::Optimal, Timing::SameSpeed);
+    for (a, b) in plan.moves.iter().zip(&fresh.moves) {
+        assert_eq!(
+            (&a.uav, &a.position, a.distance),
+            (&b.uav, &b.position, b.distance)
+        );
+        assert!((a.arrive - a.depart - (b.arrive - b.depart)).abs() < 1e-9);
+        assert_eq!(a.depart, a.delay);
+    }
+    assert!(plan.summary.makespan >= fresh.summary.makespan);
+}
+
+#[test]
+fn the_cli_writes_a_repaired_plan_that_verify_accepts() {
+    let sandbox = Sandbox::new();
+    let s = scenario(300.0, 30.0, 0, 12.0);
+    sandbox.write("s.json", &s.to_json());
+    let run = sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    assert_eq!(plan["summary"]["safe"], true);
+    assert!(plan["summary"]["delayed"].as_u64().unwrap() > 0);
+    assert_eq!(plan["verification"]["passed"], true);
+    let run = sandbox.cofre(&["verify", "s.json", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    assert!(run.stdout.contains("PASS separation"));
+    let run = sandbox.cofre(&["verify", "s.json", "plan.json", "--json"]);
+    let report: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(report["passed"], true);
+}
+
+/// Breaks a valid plan file in one way and expects `cofre verify` to fail
+/// the named check (exit 1).
+fn broken(edit: impl Fn(&mut Value), check: &str) {
+    let sandbox = Sandbox::new();
+    let s = scenario(800.0, 150.0, 4, 3.0);
+    sandbox.write("s.json", &s.to_json());
+    assert_eq!(
+        sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
+        0
+    );
+    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    edit(&mut plan);
+    sandbox.write("broken.json", &plan.to_string());
+    let run = sandbox.cofre(&["verify", "s.json", "broken.json"]);
+    assert_eq!(run.code, 1, "{check}: {}", run.stdout);
+    assert!(
+        run.stdout.contains(&format!("FAIL {check}")),
+        "{check}: {}",
+        run.stdout
+    );
+}
+
+#[test]
+fn hand_broken_plans_fail_with_the_right_reason() {
+    broken(
+        |p| p["moves"][0]["from"][0] = (p["moves"][0]["from"][0].as_f64().unwrap() + 5.0).into(),
+        "starts",
+    );
+    broken(
+        |p| {
+            p["moves"].as_array_mut().unwrap().remove(0);
+        },
+        "filled",
+    );
+    broken(
+        |p| p["moves"][1]["uav"] = p["moves"][0]["uav"].clone(),
+        "uavs",
+    );
+    broken(
+        |p| {
+            let m = &mut p["moves"][0];
+            let d = m["distance"].as_f64().unwrap();
+            m["arrive"] = (m["depart"].as_f64().unwrap() + d / 20.0).into();
+        },
+        "timing",
+    );
+    broken(|p| p["moves"][2]["distance"] = 1.0.into(), "distances");
+    // Two UAVs too close at some time: send the second straight through the
+    // first one's start while the first still waits there.
+    broken(
+        |p| {
+            let first_start = p["moves"][0]["from"].clone();
+            p["moves"][0]["depart"] = 1000.0.into();
+            let a = p["moves"][0]["arrive"].as_f64().unwrap();
+            p["moves"][0]["arrive"] = (a + 1000.0).into();
+            p["moves"][0]["delay"] = 1000.0.into();
+            let m = &mut p["moves"][1];
+            // The second moves to the first's start and back: make it end there.
+            m["to"] = first_start;
+            let (fx, fy) = (
+                m["from"][0].as_f64().unwrap(),
+                m["from"][1].as_f64().unwrap(),
+            );
+            let (tx, ty) = (m["to"][0].as_f64().unwrap(), m["to"][1].as_f64().unwrap());
+            let d = (fx - tx).hypot(fy - ty);
+            m["distance"] = d.into();
+            m["arrive"] = (d / 10.0).into();
+        },
+        "separation",
+    );
+}
+
+#[test]
+fn verify_refuses_bad_input() {
+    let sandbox = Sandbox::new();
+    let s = scenario(800.0, 150.0, 4, 3.0);
+    sandbox.write("s.json", &s.to_json());
+    sandbox.write("bad.json", "{\"format\": \"cofre-plan/1\"");
+    sandbox
+        .cofre(&["verify", "s.json", "bad.json"])
+        .assert_bad_input(&["bad.json"]);
+    assert_eq!(
+        sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
+        0
+    );
+    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    plan["format"] = "other/9".into();
+    sandbox.write("other.json", &plan.to_string());
+    sandbox
+        .cofre(&["verify", "s.json", "other.json"])
+        .assert_bad_input(&["other.json", "`format`", "other/9"]);
+}
+
+#[test]
+fn synchronized_flights_arrive_together() {
+    let s = scenario(800.0, 150.0, 9, 3.0);
+    let mut plan = planned(&s, Solver::Optimal, Timing::Synchronized);
+    let v = plan.verify_and_repair(&s);
+    assert_eq!(v.status("timing"), Some(Status::Pass));
+    let t = plan.summary.max_distance / s.speed;
+    assert!(
+        plan.moves
+            .iter()
+            .filter(|m| m.delay == 0.0)
+            .all(|m| (m.arrive - t).abs() < 1e-9)
+    );
+    assert_eq!(plan.timing, "synchronized");
+}
+
+#[test]
+fn capt_instances_meeting_its_condition_never_need_a_delay() {
+    for seed in 0..8 {
+        // Starts drawn at least 4.5 m apart, positions 60 m apart; with a
+        // 3 m safety distance both exceed √2 · 3 ≈ 4.24 m.
+        let mut s = scenario(600.0, 60.0, seed, 4.5);
+        s.safety_distance = 3.0;
+        let mut plan = planned(&s, Solver::Capt, Timing::Synchronized);
+        let before = verify(&s, &plan);
+        assert!(
+            before.conflicts.is_empty(),
+            "seed {seed}: {}",
+            before.report()
+        );
+        plan.verify_and_repair(&s);
+        assert_eq!(plan.summary.delayed, 0);
+        assert!(plan.summary.safe);
+    }
+    let sandbox = Sandbox::new();
+    let mut s = scenario(600.0, 60.0, 1, 4.5);
+    s.safety_distance = 3.0;
+    sandbox.write("s.json", &s.to_json());
+    let run = sandbox.cofre(&["plan", "s.json", "--solver", "capt", "-o", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    assert_eq!(plan["summary"]["capt_guarantee"], true);
+    assert_eq!(plan["timing"], "synchronized");
+    let run = sandbox.cofre(&[
+        "plan",
+        "s.json",
+        "--solver",
+        "capt",
+        "--timing",
+        "same-speed",
+    ]);
+    run.assert_bad_input(&["--timing", "capt"]);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Every plan that comes out safe and complete passes verification.
+    #[test]
+    fn safe_complete_plans_verify(seed in 0u64..10_000, safety in 2.0f64..15.0, extra in 0usize..4) {
+        let mut s = generate(&GenerateParams {
+            width: 400.0, height: 300.0, sensing_range: 40.0, uavs: None,
+            seed, safety_distance: safety, speed: 10.0,
+        }).unwrap();
+        let more = generate(&GenerateParams {
+            width: 400.0, height: 300.0, sensing_range: 40.0,
+            uavs: Some(s.uavs.len() + extra), seed, safety_distance: safety, speed: 10.0,
+        }).unwrap();
+        s.uavs = more.uavs;
+        for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck, Solver::Capt] {
+            let timing = solver.timing().unwrap_or(Timing::SameSpeed);
+            let mut plan = planned(&s, solver, timing);
+            plan.verify_and_repair(&s);
+            if plan.summary.safe && plan.summary.complete {
+                let v = verify(&s, &plan);
+                prop_assert!(v.passed, "{}: {}", solver.name(), v.report());
+            }
+        }
+    }
+}

@@ -25,6 +25,11 @@
 //! | [`solvers::line_auction`] | fleet-scale assignment: auction with best-position queries on the lines | — |
 //! | [`solvers::bottleneck`] | min-max movement, then min total | §VI |
 //! | [`solvers::ilp`] | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
+//! | [`solvers::capt`] | CAPT: least total squared distance, flown synchronized | — |
+//! | [`motion`] | UAVs in time: wait, fly straight, hover; exact closest approach of two | — |
+//! | [`separation`] | the fleet's least distance at any instant, and every pair too close | — |
+//! | [`verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
+//! | [`schedule`] | repairing timing by delaying departures | — |
 //! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
 //! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
 //! | [`plan`] | the output file `cofre-plan/1` and its summary | — |

@@ -83,6 +83,14 @@ impl SegmentGrid {
     ///
     /// Segments outside the bounds are still found (clamped to edge cells).
     pub fn new(x0: f64, y0: f64, x1: f64, y1: f64, expected: usize) -> Self {
+        SegmentGrid::with_reach(x0, y0, x1, y1, expected, 0.0)
+    }
+
+    /// Like [`SegmentGrid::new`], but segments are registered (and queried)
+    /// in every cell within `reach / 2` of them, so that
+    /// [`SegmentGrid::any_candidate`] proposes every stored segment that comes
+    /// within `reach` of the query.
+    pub fn with_reach(x0: f64, y0: f64, x1: f64, y1: f64, expected: usize, reach: f64) -> Self {
         let w = (x1 - x0).max(f64::MIN_POSITIVE);
         let h = (y1 - y0).max(f64::MIN_POSITIVE);
         let n = expected.max(1) as f64;
@@ -96,7 +104,7 @@ impl SegmentGrid {
                 cell_h: h / ny as f64,
                 nx,
                 ny,
-                pad: 1e-9 * (w + h),
+                pad: 1e-9 * (w + h) + reach / 2.0,
             },
             cells: vec![Vec::new(); nx * ny],
             segments: Vec::new(),

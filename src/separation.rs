@@ -1,13 +1,16 @@
 //! The least distance between any two UAVs of a fleet at any instant, exact,
 //! and every pair that comes closer than the safety distance.
 //!
-//! Pairs are decided exactly by [`closest_approach`]; a sweep over the boxes
-//! the trajectories sweep (sorted by their west edge) skips pairs whose boxes
-//! are farther apart than a radius `R`, which cannot come closer than `R`.
+//! Pairs are decided exactly by [`closest_approach`]. A UAV is always on its
+//! straight path (waiting at its start, flying, or hovering at its end), so
+//! two UAVs whose paths never come within a radius `R` never do either; a
+//! [`SegmentGrid`] with reach `R` proposes only the pairs whose paths do.
 //! `R` starts at twice the safety distance and doubles until some pair is
 //! found within it, so the reported minimum is the global one.
 
+use crate::geometry::{Point, Segment};
 use crate::motion::{Trajectory, closest_approach};
+use crate::segment_grid::SegmentGrid;
 
 /// Two UAVs at their closest.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,8 +37,8 @@ pub struct SeparationReport {
 /// Checks every pair of `trajectories` against `safety`.
 ///
 /// Returns the global closest approach and all pairs below `safety`.
-/// Complexity: `O(n log n)` to sort plus the pairs whose swept boxes lie
-/// within `R` of each other (near-linear for short moves).
+/// Complexity: the grid cells each path crosses, plus one exact test per
+/// pair of paths within `R` of each other (near-linear for a fleet moving in).
 ///
 /// # Examples
 /// ```
@@ -50,39 +53,42 @@ pub struct SeparationReport {
 /// ```
 pub fn separation(trajectories: &[Trajectory], safety: f64) -> SeparationReport {
     let n = trajectories.len();
-    let boxes: Vec<_> = trajectories.iter().map(Trajectory::bounds).collect();
-    let mut order: Vec<usize> = (0..n).collect();
-    order.sort_by(|&a, &b| boxes[a].0.x.total_cmp(&boxes[b].0.x));
+    let (mut lo, mut hi) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for t in trajectories {
+        let (a, b) = t.bounds();
+        lo = Point::new(lo.x.min(a.x), lo.y.min(a.y));
+        hi = Point::new(hi.x.max(b.x), hi.y.max(b.y));
+    }
     let mut radius = if safety > 0.0 { 2.0 * safety } else { 1.0 };
     loop {
         let mut closest: Option<Encounter> = None;
         let mut conflicts = Vec::new();
-        for (k, &i) in order.iter().enumerate() {
-            let (lo_i, hi_i) = boxes[i];
-            for &j in &order[k + 1..] {
-                let (lo_j, hi_j) = boxes[j];
-                if lo_j.x > hi_i.x + radius {
-                    break;
-                }
-                if lo_j.y > hi_i.y + radius || lo_i.y > hi_j.y + radius {
-                    continue;
-                }
-                let c = closest_approach(&trajectories[i], &trajectories[j]);
-                let (first, second) = (i.min(j), i.max(j));
-                let e = Encounter {
-                    first,
-                    second,
-                    distance: c.distance,
-                    time: c.time,
-                };
-                if c.distance < safety {
-                    conflicts.push(e);
-                }
-                if closest.is_none_or(|b| {
-                    (e.distance, e.first, e.second) < (b.distance, b.first, b.second)
-                }) {
-                    closest = Some(e);
-                }
+        if n >= 2 {
+            let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, n, radius);
+            for (i, t) in trajectories.iter().enumerate() {
+                let path = Segment::new(t.from, t.to);
+                grid.any_candidate(&path, |j, _| {
+                    let c = closest_approach(t, &trajectories[j]);
+                    let e = Encounter {
+                        first: j,
+                        second: i,
+                        distance: c.distance,
+                        time: c.time,
+                    };
+                    if c.distance < safety {
+                        conflicts.push(e);
+                    }
+                    if closest.is_none_or(|b| {
+                        (e.distance, e.first, e.second) < (b.distance, b.first, b.second)
+                    }) {
+                        closest = Some(e);
+                    }
+                    false
+                });
+                grid.insert(path);
             }
         }
         let settled = closest.is_some_and(|c| c.distance < radius);

@@ -19,13 +19,13 @@
 //! | [`scenario`] | the input file, its defaults and its validation | §IV-A |
 //! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
 //! | [`solvers`] | the solvers by name ([`solvers::Solver`]), their input and output | §IV-C |
-//! | [`solvers::greedy_point_movement`] | the paper's zone-based greedy | §V-C, Alg. 2 |
-//! | [`solvers::optimal`] | the exact MUCofRE optimum, never crossing (why: its module docs) | §IV-C |
+//! | [`solvers::greedy_point_movement`](mod@solvers::greedy_point_movement) | the paper's zone-based greedy | §V-C, Alg. 2 |
+//! | [`solvers::optimal`](mod@solvers::optimal) | the exact MUCofRE optimum, never crossing (why: its module docs) | §IV-C |
 //! | [`solvers::lap`] | dense shortest-augmenting-path assignment, and the every-pair certificate | — |
 //! | [`solvers::line_auction`] | fleet-scale assignment: auction with best-position queries on the lines | — |
-//! | [`solvers::bottleneck`] | min-max movement, then min total | §VI |
-//! | [`solvers::ilp`] | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
-//! | [`solvers::capt`] | CAPT: least total squared distance, flown synchronized | — |
+//! | [`solvers::bottleneck`](mod@solvers::bottleneck) | min-max movement, then min total | §VI |
+//! | [`solvers::ilp`](mod@solvers::ilp) | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
+//! | [`solvers::capt`](mod@solvers::capt) | CAPT: least total squared distance, flown synchronized | — |
 //! | [`motion`] | UAVs in time: wait, fly straight, hover; exact closest approach of two | — |
 //! | [`separation`] | the fleet's least distance at any instant, and every pair too close | — |
 //! | [`verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |

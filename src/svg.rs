@@ -322,16 +322,31 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         format!("makespan: {:.1} s at {} m/s", s.makespan, plan.speed),
         format!("crossings: {}   touching: {}", s.crossings, s.touching),
         format!(
-            "barrier: {}",
-            if s.complete { "complete" } else { "INCOMPLETE" }
+            "min separation: {} (safety {} m)",
+            s.min_separation
+                .map_or("not checked".to_string(), |d| format!("{d:.2} m")),
+            plan.safety_distance
         ),
+        format!(
+            "delayed departures: {}   timing: {}",
+            s.delayed, plan.timing
+        ),
+        format!("safe in time: {}", if s.safe { "yes" } else { "NO" }),
+        format!(
+            "diagonals covered: {}",
+            if s.barrier_covered { "yes" } else { "NO" }
+        ),
+        if s.complete {
+            "positions: all filled".to_string()
+        } else {
+            format!("positions: {} EMPTY", plan.unfilled.len())
+        },
     ];
     for (i, row) in rows.iter().enumerate() {
-        let colour = if i == rows.len() - 1 && !s.complete {
-            PROBLEM
-        } else {
-            "black"
-        };
+        let alarm = (i == rows.len() - 1 && !s.complete)
+            || (i == rows.len() - 2 && !s.barrier_covered)
+            || (i == rows.len() - 3 && !s.safe);
+        let colour = if alarm { PROBLEM } else { "black" };
         let _ = writeln!(
             out,
             r#"<text x="{px:.1}" y="{y:.1}" font-size="13" fill="{colour}">{}</text>"#,

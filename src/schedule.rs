@@ -47,12 +47,10 @@ enum Doing {
 fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
     if idle {
         Doing::Idle
-    } else if at < t.depart || t.arrive == t.depart {
-        if t.arrive == t.depart {
-            Doing::Hovering
-        } else {
-            Doing::Waiting
-        }
+    } else if t.arrive == t.depart {
+        Doing::Hovering // a zero-length move: on its position throughout
+    } else if at < t.depart {
+        Doing::Waiting
     } else if at < t.arrive {
         Doing::Flying
     } else {

@@ -117,6 +117,16 @@ pub struct Move {
 }
 
 impl Move {
+    /// The flight in time: waits at `from` until `depart`, arrives at `to`.
+    pub fn trajectory(&self) -> crate::motion::Trajectory {
+        crate::motion::Trajectory {
+            from: Point::new(self.from[0], self.from[1]),
+            to: Point::new(self.to[0], self.to[1]),
+            depart: self.depart,
+            arrive: self.arrive,
+        }
+    }
+
     /// The trajectory as a segment.
     pub fn segment(&self) -> Segment {
         Segment::new(
@@ -303,16 +313,8 @@ impl Plan {
     pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::verify::Verification {
         let mut v = crate::verify::verify(scenario, self);
         if !v.conflicts.is_empty() {
-            let movers: Vec<crate::motion::Trajectory> = self
-                .moves
-                .iter()
-                .map(|m| crate::motion::Trajectory {
-                    from: Point::new(m.from[0], m.from[1]),
-                    to: Point::new(m.to[0], m.to[1]),
-                    depart: m.depart,
-                    arrive: m.arrive,
-                })
-                .collect();
+            let movers: Vec<crate::motion::Trajectory> =
+                self.moves.iter().map(Move::trajectory).collect();
             let moved: std::collections::HashSet<&str> =
                 self.moves.iter().map(|m| m.uav.as_str()).collect();
             let stationary: Vec<Point> = scenario

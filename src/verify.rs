@@ -381,12 +381,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
     let mut fleet = Vec::new();
     for m in &plan.moves {
         ids.push(m.uav.clone());
-        fleet.push(Trajectory {
-            from: Point::new(m.from[0], m.from[1]),
-            to: Point::new(m.to[0], m.to[1]),
-            depart: m.depart,
-            arrive: m.arrive,
-        });
+        fleet.push(m.trajectory());
     }
     for u in &scenario.uavs {
         if !moved.contains_key(u.id.as_str()) {

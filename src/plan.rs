@@ -16,6 +16,9 @@
 //! cross at one point; `touching` counts pairs that touch or overlap along a
 //! line. With `same-speed` timing every UAV departs at 0 and arrives at
 //! distance / speed.
+//!
+//! Reading is lenient: fields this version does not know are ignored, so
+//! later versions can extend the format without breaking older readers.
 
 use crate::crossings::count_intersections;
 use crate::geometry::{Point, Segment};
@@ -64,7 +67,6 @@ impl std::str::FromStr for Timing {
 
 /// A potential position as written in a plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct PlanPosition {
     /// `p1`, `p2`, …
     pub id: String,
@@ -94,7 +96,6 @@ impl PlanPosition {
 
 /// One UAV's flight.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Move {
     /// UAV id.
     pub uav: String,
@@ -138,7 +139,6 @@ impl Move {
 
 /// Headline numbers of a plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Summary {
     /// Sum of move distances, metres.
     pub total_distance: f64,
@@ -174,7 +174,6 @@ pub struct Summary {
 
 /// A whole plan file.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
 pub struct Plan {
     /// Always [`PLAN_FORMAT`].
     pub format: String,

@@ -258,3 +258,22 @@ proptest! {
         }
     }
 }
+
+#[test]
+fn plans_with_fields_from_later_versions_still_verify() {
+    let sandbox = Sandbox::new();
+    let s = scenario(800.0, 150.0, 4, 3.0);
+    sandbox.write("s.json", &s.to_json());
+    assert_eq!(
+        sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
+        0
+    );
+    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    plan["certificate"] = serde_json::json!({"kind": "from a later version"});
+    plan["moves"][0]["battery"] = 0.5.into();
+    sandbox.write("extended.json", &plan.to_string());
+    assert_eq!(
+        sandbox.cofre(&["verify", "s.json", "extended.json"]).code,
+        0
+    );
+}

@@ -85,9 +85,9 @@ fn the_cli_writes_a_repaired_plan_that_verify_accepts() {
     assert_eq!(report["passed"], true);
 }
 
-/// Breaks a valid plan file in one way and expects `cofre verify` to fail
-/// the named check (exit 1).
-fn broken(edit: impl Fn(&mut Value), check: &str) {
+/// A sandbox holding a valid scenario `s.json` (800 m square, r = 150 m)
+/// and its plan `plan.json` from `cofre plan`, returned parsed.
+fn planned_in_sandbox() -> (Sandbox, Value) {
     let sandbox = Sandbox::new();
     let s = scenario(800.0, 150.0, 4, 3.0);
     sandbox.write("s.json", &s.to_json());
@@ -95,7 +95,14 @@ fn broken(edit: impl Fn(&mut Value), check: &str) {
         sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
         0
     );
-    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    let plan = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    (sandbox, plan)
+}
+
+/// Breaks a valid plan file in one way and expects `cofre verify` to fail
+/// the named check (exit 1).
+fn broken(edit: impl Fn(&mut Value), check: &str) {
+    let (sandbox, mut plan) = planned_in_sandbox();
     edit(&mut plan);
     sandbox.write("broken.json", &plan.to_string());
     let run = sandbox.cofre(&["verify", "s.json", "broken.json"]);
@@ -159,18 +166,11 @@ fn hand_broken_plans_fail_with_the_right_reason() {
 
 #[test]
 fn verify_refuses_bad_input() {
-    let sandbox = Sandbox::new();
-    let s = scenario(800.0, 150.0, 4, 3.0);
-    sandbox.write("s.json", &s.to_json());
+    let (sandbox, mut plan) = planned_in_sandbox();
     sandbox.write("bad.json", "{\"format\": \"cofre-plan/1\"");
     sandbox
         .cofre(&["verify", "s.json", "bad.json"])
         .assert_bad_input(&["bad.json"]);
-    assert_eq!(
-        sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
-        0
-    );
-    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
     plan["format"] = "other/9".into();
     sandbox.write("other.json", &plan.to_string());
     sandbox
@@ -261,14 +261,7 @@ proptest! {
 
 #[test]
 fn plans_with_fields_from_later_versions_still_verify() {
-    let sandbox = Sandbox::new();
-    let s = scenario(800.0, 150.0, 4, 3.0);
-    sandbox.write("s.json", &s.to_json());
-    assert_eq!(
-        sandbox.cofre(&["plan", "s.json", "-o", "plan.json"]).code,
-        0
-    );
-    let mut plan: Value = serde_json::from_str(&sandbox.read("plan.json")).unwrap();
+    let (sandbox, mut plan) = planned_in_sandbox();
     plan["certificate"] = serde_json::json!({"kind": "from a later version"});
     plan["moves"][0]["battery"] = 0.5.into();
     sandbox.write("extended.json", &plan.to_string());

@@ -17,7 +17,7 @@ use crate::region::{Barrier, Region};
 use crate::scenario::Scenario;
 use crate::separation::separation;
 use serde::Serialize;
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// Relative tolerance of the numeric comparisons (see the module docs).
 pub const TOLERANCE: f64 = 1e-9;
@@ -371,12 +371,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
     });
 
     // Separation in time, idle and unassigned UAVs included.
-    let moved: HashMap<&str, usize> = plan
-        .moves
-        .iter()
-        .enumerate()
-        .map(|(i, m)| (m.uav.as_str(), i))
-        .collect();
+    let moved: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let mut ids = Vec::new();
     let mut fleet = Vec::new();
     for m in &plan.moves {
@@ -384,7 +379,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         fleet.push(m.trajectory());
     }
     for u in &scenario.uavs {
-        if !moved.contains_key(u.id.as_str()) {
+        if !moved.contains(u.id.as_str()) {
             ids.push(u.id.clone());
             fleet.push(Trajectory::stationary(u.start()));
         }

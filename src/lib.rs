@@ -60,14 +60,17 @@
 
 #![deny(missing_docs)]
 
+pub mod certificate;
 pub mod crossings;
 pub mod generate;
 pub mod geometry;
+pub mod exact;
 pub mod io;
 pub mod motion;
 pub mod plan;
 pub mod potential_positions;
 pub mod region;
+pub mod repair;
 pub mod scenario;
 pub mod schedule;
 pub mod segment_grid;

@@ -165,6 +165,10 @@ pub struct Summary {
     /// How many UAVs wait at their starts to keep the safety distance.
     #[serde(default)]
     pub delayed: usize,
+    /// True when the formation (the UAVs on positions) blocks every path
+    /// from one side to another ([`crate::certificate`]).
+    #[serde(default)]
+    pub certified: bool,
     /// For `capt` plans: whether CAPT's collision-free guarantee applies
     /// (starts and positions pairwise more than √2 × the safety distance
     /// apart).
@@ -205,6 +209,28 @@ pub struct Plan {
     /// `cofre plan`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verification: Option<serde_json::Value>,
+    /// For plans made by `cofre repair`: which UAVs failed and where the
+    /// survivors stood when the repair began (the moves start there).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub repair: Option<RepairOrigin>,
+}
+
+/// Where a repair plan starts from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RepairOrigin {
+    /// The UAVs that dropped out (they take no further part).
+    pub failed: Vec<String>,
+    /// Every surviving UAV and where it stood.
+    pub formation: Vec<Station>,
+}
+
+/// A UAV at a place.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Station {
+    /// UAV id.
+    pub uav: String,
+    /// `[x, y]`, metres.
+    pub at: [f64; 2],
 }
 
 impl Plan {
@@ -284,6 +310,7 @@ impl Plan {
             safe: false,
             barrier_covered: false,
             delayed: 0,
+            certified: false,
             capt_guarantee: None,
         };
         Plan {
@@ -301,7 +328,23 @@ impl Plan {
             unfilled,
             summary,
             verification: None,
+            repair: None,
         }
+    }
+
+    /// The formation: where each UAV that serves a position ends, in move
+    /// order (idle and unassigned UAVs are spares, not part of it).
+    pub fn formation(&self) -> Vec<Point> {
+        self.moves
+            .iter()
+            .map(|m| Point::new(m.to[0], m.to[1]))
+            .collect()
+    }
+
+    /// The radius the barrier checks use: the sensing range enlarged by
+    /// [`crate::certificate::SENSING_TOLERANCE`].
+    pub fn sensing_radius(&self) -> f64 {
+        self.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE)
     }
 
     /// Verifies the plan against `scenario`; when UAVs come too close,
@@ -350,6 +393,7 @@ impl Plan {
         self.summary.min_separation = v.closest.as_ref().map(|c| c.distance);
         self.summary.safe = v.status("separation") == Some(Status::Pass);
         self.summary.barrier_covered = v.status("barrier") == Some(Status::Pass);
+        self.summary.certified = v.status("certificate") == Some(Status::Pass);
         self.summary.delayed = self.moves.iter().filter(|m| m.delay > 0.0).count();
         self.summary.makespan = self.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
         self.verification =

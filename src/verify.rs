@@ -84,6 +84,9 @@ pub struct Verification {
     pub conflicts: Vec<ClosestPair>,
     /// Uncovered stretches of the diagonals.
     pub gaps: Vec<Gap>,
+    /// The exact penetration certificate of the formation (the UAVs on
+    /// positions), with a witness path when it fails.
+    pub certificate: Option<crate::certificate::Certificate>,
 }
 
 impl Verification {
@@ -206,6 +209,31 @@ pub fn diagonal_gaps(
 /// ```
 pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
     let mut checks = Vec::new();
+    // A repair plan starts from its recorded formation, not the scenario's
+    // starts; a formation that does not fit the scenario fails here.
+    let standing;
+    let scenario = match crate::repair::starting_scenario(scenario, plan) {
+        Ok(s) => {
+            if let Some(origin) = &plan.repair {
+                checks.push(check(
+                    "repair",
+                    Vec::new(),
+                    format!(
+                        "repair of {} failed UAV(s) ({}) from a formation of {}",
+                        origin.failed.len(),
+                        some(&origin.failed),
+                        origin.formation.len()
+                    ),
+                ));
+            }
+            standing = s;
+            &standing
+        }
+        Err(e) => {
+            checks.push(check("repair", vec![e.to_string()], String::new()));
+            scenario
+        }
+    };
     let positions = scenario.positions();
     let mut wrong = Vec::new();
     if plan.positions.len() != positions.len() {
@@ -257,14 +285,30 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
             k => filled.push(format!("{} hosts {k} UAVs", p.id)),
         }
     }
-    checks.push(check(
-        "filled",
-        filled,
-        format!(
-            "every one of {} positions hosts exactly one UAV",
-            plan.positions.len()
-        ),
-    ));
+    let short_handed = plan.repair.is_some() && scenario.uavs.len() < plan.positions.len();
+    checks.push(if short_handed && !filled.is_empty() {
+        // After a failure with no spare, positions must stay empty; the
+        // certificate below decides whether the barrier holds.
+        Check {
+            name: "filled",
+            status: Status::Info,
+            detail: format!(
+                "{} UAVs for {} positions after the failure: {}",
+                scenario.uavs.len(),
+                plan.positions.len(),
+                some(&filled)
+            ),
+        }
+    } else {
+        check(
+            "filled",
+            filled,
+            format!(
+                "every one of {} positions hosts exactly one UAV",
+                plan.positions.len()
+            ),
+        )
+    });
 
     // UAVs used at most once, all known.
     let mut seen: HashMap<&str, usize> = HashMap::new();
@@ -453,11 +497,42 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         ),
     ));
 
+    let certificate = certificate_check(scenario, plan, &mut checks);
+
     Verification {
         passed: checks.iter().all(|c| c.status != Status::Fail),
         checks,
         closest,
         conflicts,
         gaps,
+        certificate,
+    }
+}
+
+/// The `certificate` check: the formation's exact penetration certificate.
+fn certificate_check(
+    scenario: &Scenario,
+    plan: &Plan,
+    checks: &mut Vec<Check>,
+) -> Option<crate::certificate::Certificate> {
+    let formation = plan.formation();
+    let radius = scenario.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE);
+    match crate::certificate::certify(&scenario.region, &formation, radius) {
+        Ok(c) => {
+            checks.push(Check {
+                name: "certificate",
+                status: if c.certified {
+                    Status::Pass
+                } else {
+                    Status::Fail
+                },
+                detail: crate::certificate::describe(&c, formation.len()),
+            });
+            Some(c)
+        }
+        Err(e) => {
+            checks.push(check("certificate", vec![e.to_string()], String::new()));
+            None
+        }
     }
 }

@@ -278,7 +278,9 @@ pub fn describe(c: &Certificate, disks: usize) -> String {
 /// # Errors
 /// As [`certify`].
 pub fn is_certified(region: &Region, centres: &[Point], r: f64) -> Result<bool, CertificateError> {
-    Ok(Analysis::new(region, centres, r)?.first_penetration().is_none())
+    Ok(Analysis::new(region, centres, r)?
+        .first_penetration()
+        .is_none())
 }
 
 /// A contact of one disk with one side: the covered stretch `[lo, hi]` in
@@ -378,44 +380,12 @@ fn sides_of(spans: &[(Side, f64, f64)]) -> u8 {
 
 impl Analysis {
     fn new(region: &Region, centres: &[Point], r: f64) -> Result<Analysis, CertificateError> {
-        if !(region.width.is_finite() && region.height.is_finite())
-            || region.width <= 0.0
-            || region.height <= 0.0
-        {
-            return Err(CertificateError::Region(region.width, region.height));
-        }
-        if !(r.is_finite() && r > 0.0) {
-            return Err(CertificateError::Range(r));
-        }
-        if let Some((index, c)) = centres
-            .iter()
-            .enumerate()
-            .find(|(_, c)| !(c.x.is_finite() && c.y.is_finite()))
-        {
-            return Err(CertificateError::NonFinite {
-                index,
-                x: c.x,
-                y: c.y,
-            });
-        }
-        // Contacts of every disk with every side.
-        let mut contacts: Vec<Vec<Contact>> = Side::ALL.iter().map(|_| Vec::new()).collect();
-        let mut disks = Vec::new();
-        for &c in centres {
-            let touching: Vec<(usize, Contact)> = Side::ALL
-                .iter()
-                .enumerate()
-                .filter_map(|(k, &side)| contact(region, side, disks.len(), c, r).map(|t| (k, t)))
-                .collect();
-            if region.contains(c) || !touching.is_empty() {
-                for (k, t) in touching {
-                    contacts[k].push(t);
-                }
-                disks.push(c);
-            }
-        }
+        validate(region, centres, r)?;
+        let (disks, mut contacts, _) = prepare(region, centres, r);
         let mut uf = UnionFind((0..disks.len()).collect());
-        union_overlapping(region, &disks, r, &contacts, &mut uf);
+        for (i, j) in overlap_edges(region, &disks, r, &contacts) {
+            uf.union(i, j);
+        }
 
         // Walk the boundary.
         let mut items: Vec<Item> = Vec::new();
@@ -533,6 +503,30 @@ impl Analysis {
     }
 }
 
+fn validate(region: &Region, centres: &[Point], r: f64) -> Result<(), CertificateError> {
+    if !(region.width.is_finite() && region.height.is_finite())
+        || region.width <= 0.0
+        || region.height <= 0.0
+    {
+        return Err(CertificateError::Region(region.width, region.height));
+    }
+    if !(r.is_finite() && r > 0.0) {
+        return Err(CertificateError::Range(r));
+    }
+    if let Some((index, c)) = centres
+        .iter()
+        .enumerate()
+        .find(|(_, c)| !(c.x.is_finite() && c.y.is_finite()))
+    {
+        return Err(CertificateError::NonFinite {
+            index,
+            x: c.x,
+            y: c.y,
+        });
+    }
+    Ok(())
+}
+
 /// Appends a side's item to the boundary word, merging across a corner.
 fn push_item(items: &mut Vec<Item>, item: Item, uf: &mut UnionFind) {
     match (items.last_mut(), item) {
@@ -579,14 +573,80 @@ fn walk_side(side: Side, length: f64, contacts: &mut [Contact], uf: &mut UnionFi
     items
 }
 
-/// Joins disks whose common lens meets the region.
-fn union_overlapping(
+/// The disks that meet the region, their contacts with each side, and for
+/// each centre its disk index (`None` when it misses the region).
+fn prepare(
+    region: &Region,
+    centres: &[Point],
+    r: f64,
+) -> (Vec<Point>, Vec<Vec<Contact>>, Vec<Option<usize>>) {
+    let mut contacts: Vec<Vec<Contact>> = Side::ALL.iter().map(|_| Vec::new()).collect();
+    let mut disks = Vec::new();
+    let mut index = Vec::with_capacity(centres.len());
+    for &c in centres {
+        let touching: Vec<(usize, Contact)> = Side::ALL
+            .iter()
+            .enumerate()
+            .filter_map(|(k, &side)| contact(region, side, disks.len(), c, r).map(|t| (k, t)))
+            .collect();
+        if region.contains(c) || !touching.is_empty() {
+            for (k, t) in touching {
+                contacts[k].push(t);
+            }
+            index.push(Some(disks.len()));
+            disks.push(c);
+        } else {
+            index.push(None);
+        }
+    }
+    (disks, contacts, index)
+}
+
+/// The graph whose components are those of the union of disks within the
+/// region: what [`certify`] joins, for callers that reason about it
+/// ([`crate::failures`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct OverlapGraph {
+    /// Per input centre: its vertex, or `None` when its disk misses the
+    /// region (such a disk changes nothing).
+    pub vertex: Vec<Option<usize>>,
+    /// Per vertex: whether its disk meets the region's boundary.
+    pub touches_boundary: Vec<bool>,
+    /// Vertex pairs whose disks' common lens meets the region.
+    pub edges: Vec<(usize, usize)>,
+}
+
+/// The overlap graph of disks of radius `r` at `centres` within `region`,
+/// with the same exact predicates as [`certify`].
+///
+/// # Errors
+/// As [`certify`].
+pub fn overlap_graph(
+    region: &Region,
+    centres: &[Point],
+    r: f64,
+) -> Result<OverlapGraph, CertificateError> {
+    validate(region, centres, r)?;
+    let (disks, contacts, vertex) = prepare(region, centres, r);
+    let mut touches_boundary = vec![false; disks.len()];
+    for c in contacts.iter().flatten() {
+        touches_boundary[c.disk] = true;
+    }
+    Ok(OverlapGraph {
+        vertex,
+        touches_boundary,
+        edges: overlap_edges(region, &disks, r, &contacts),
+    })
+}
+
+/// The pairs of disks whose common lens meets the region.
+fn overlap_edges(
     region: &Region,
     disks: &[Point],
     r: f64,
     contacts: &[Vec<Contact>],
-    uf: &mut UnionFind,
-) {
+) -> Vec<(usize, usize)> {
+    let mut edges = Vec::new();
     let cell = 2.0 * r;
     let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
     let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
@@ -619,8 +679,7 @@ fn union_overlapping(
         for gx in cx - 1..=cx + 1 {
             for gy in cy - 1..=cy + 1 {
                 for &j in grid.get(&(gx, gy)).into_iter().flatten() {
-                    if j <= i || compare_distance([p.x, p.y], [disks[j].x, disks[j].y], cell) > 0
-                    {
+                    if j <= i || compare_distance([p.x, p.y], [disks[j].x, disks[j].y], cell) > 0 {
                         continue;
                     }
                     let meets = inside(p, disks[j])
@@ -632,12 +691,13 @@ fn union_overlapping(
                             _ => false,
                         });
                     if meets {
-                        uf.union(i, j);
+                        edges.push((i, j));
                     }
                 }
             }
         }
     }
+    edges
 }
 
 impl Analysis {
@@ -664,7 +724,7 @@ impl Analysis {
 }
 
 /// Buckets of disk centres for clearance queries.
-struct DiskIndex<'a> {
+pub(crate) struct DiskIndex<'a> {
     disks: &'a [Point],
     r: f64,
     cell: f64,
@@ -672,7 +732,7 @@ struct DiskIndex<'a> {
 }
 
 impl<'a> DiskIndex<'a> {
-    fn new(disks: &'a [Point], r: f64, cell: f64) -> Self {
+    pub(crate) fn new(disks: &'a [Point], r: f64, cell: f64) -> Self {
         let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
         for (i, p) in disks.iter().enumerate() {
             buckets
@@ -690,7 +750,7 @@ impl<'a> DiskIndex<'a> {
 
     /// The least of (distance to the segment − r) over nearby disks; `+∞`
     /// when none is within reach.
-    fn clearance(&self, a: Point, b: Point) -> f64 {
+    pub(crate) fn clearance(&self, a: Point, b: Point) -> f64 {
         let reach = self.r;
         let (x0, x1) = (a.x.min(b.x) - reach, a.x.max(b.x) + reach);
         let (y0, y1) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
@@ -738,7 +798,11 @@ fn find_witness(
     for cells in [64usize, 256, 1024] {
         let step = longest / cells as f64;
         let index = DiskIndex::new(disks, r, (2.0 * r).max(step));
-        if let Some(path) = grid_search(region, &index, &spans, a, b, step) {
+        // From the middle of a free stretch to the middle of another draws
+        // the hole best; any free boundary node will do otherwise.
+        let found = grid_search(region, &index, &spans, a, b, step, true)
+            .or_else(|| grid_search(region, &index, &spans, a, b, step, false));
+        if let Some(path) = found {
             let path = shortcut(&index, path);
             let clearance = path
                 .windows(2)
@@ -762,6 +826,7 @@ fn grid_search(
     a: Side,
     b: Side,
     step: f64,
+    midpoints_only: bool,
 ) -> Option<Vec<Point>> {
     let nx = (region.width / step).ceil().max(1.0) as usize;
     let ny = (region.height / step).ceil().max(1.0) as usize;
@@ -772,7 +837,11 @@ fn grid_search(
             let (i, j) = (k % (nx + 1), k / (nx + 1));
             // Exact boundary coordinates for the last row and column.
             let x = if i == nx { region.width } else { i as f64 * hx };
-            let y = if j == ny { region.height } else { j as f64 * hy };
+            let y = if j == ny {
+                region.height
+            } else {
+                j as f64 * hy
+            };
             Point::new(x, y)
         })
         .collect();
@@ -844,6 +913,9 @@ fn grid_search(
         spans.iter().any(|s| s.0 == side && s.1 < t && t < s.2)
     };
     for (k, &p) in nodes.iter().enumerate().take(grid_nodes) {
+        if midpoints_only {
+            break;
+        }
         let on = |s: Side| match s {
             Side::Bottom => p.y == 0.0,
             Side::Right => p.x == region.width,
@@ -880,7 +952,16 @@ fn grid_search(
         let mut next: Vec<usize> = extra.get(&u).cloned().unwrap_or_default();
         if u < grid_nodes {
             let (i, j) = ((u % (nx + 1)) as i64, (u / (nx + 1)) as i64);
-            for (di, dj) in [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)] {
+            for (di, dj) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
                 let (ni, nj) = (i + di, j + dj);
                 if ni >= 0 && nj >= 0 && ni <= nx as i64 && nj <= ny as i64 {
                     next.push(nj as usize * (nx + 1) + ni as usize);
@@ -992,13 +1073,21 @@ mod tests {
             let q = Point::new(p[0], p[1]);
             (s.point(region, s.offset(region, q)).distance(q)) < 1e-9
         };
-        assert!(on(w.from, w.path[0]), "{:?} starts off {:?}", w.path[0], w.from);
+        assert!(
+            on(w.from, w.path[0]),
+            "{:?} starts off {:?}",
+            w.path[0],
+            w.from
+        );
         assert!(on(w.to, *w.path.last().unwrap()), "ends off {:?}", w.to);
         for s in w.path.windows(2) {
             let (a, b) = (Point::new(s[0][0], s[0][1]), Point::new(s[1][0], s[1][1]));
             assert!(region.contains(a) && region.contains(b));
             for c in centres {
-                assert!(distance_to_segment(*c, a, b) > r, "segment {a:?}–{b:?} enters {c:?}");
+                assert!(
+                    distance_to_segment(*c, a, b) > r,
+                    "segment {a:?}–{b:?} enters {c:?}"
+                );
             }
         }
     }
@@ -1038,16 +1127,26 @@ mod tests {
             // raster: near-tangent pairs, sides or corners.
             let corners = [(0.0, 0.0), (100.0, 0.0), (100.0, 80.0), (0.0, 80.0)];
             let near = centres.iter().enumerate().any(|(i, c)| {
-                centres[i + 1..].iter().any(|d| (c.distance(*d) - 2.0 * r).abs() < margin)
-                    || [c.y, 100.0 - c.x, 80.0 - c.y, c.x].iter().any(|h| (h.abs() - r).abs() < margin)
-                    || corners.iter().any(|&(x, y)| (c.distance(Point::new(x, y)) - r).abs() < margin)
+                centres[i + 1..]
+                    .iter()
+                    .any(|d| (c.distance(*d) - 2.0 * r).abs() < margin)
+                    || [c.y, 100.0 - c.x, 80.0 - c.y, c.x]
+                        .iter()
+                        .any(|h| (h.abs() - r).abs() < margin)
+                    || corners
+                        .iter()
+                        .any(|&(x, y)| (c.distance(Point::new(x, y)) - r).abs() < margin)
             });
             if near {
                 continue;
             }
             compared += 1;
             let cert = certify(&region, &centres, r).unwrap();
-            assert_eq!(cert.penetrations, raster(&region, &centres, r, nx, ny), "{centres:?} r={r}");
+            assert_eq!(
+                cert.penetrations,
+                raster(&region, &centres, r, nx, ny),
+                "{centres:?} r={r}"
+            );
             assert_eq!(cert.certified, cert.penetrations.is_empty());
             match &cert.witness {
                 Some(w) => check_witness(&region, &centres, r, w),
@@ -1064,7 +1163,13 @@ mod tests {
         // Five disks of radius 10 at x = 10, 30, …, 90: consecutive ones
         // touch, the first touches the left side and the last the right.
         let region = Region::new(100.0, 100.0);
-        let wall = pts(&[(10.0, 50.0), (30.0, 50.0), (50.0, 50.0), (70.0, 50.0), (90.0, 50.0)]);
+        let wall = pts(&[
+            (10.0, 50.0),
+            (30.0, 50.0),
+            (50.0, 50.0),
+            (70.0, 50.0),
+            (90.0, 50.0),
+        ]);
         let c = certify(&region, &wall, 10.0).unwrap();
         assert!(!c.penetrations.contains(&[Side::Bottom, Side::Top]));
         assert!(c.penetrations.contains(&[Side::Right, Side::Left]));
@@ -1079,8 +1184,19 @@ mod tests {
     #[test]
     fn a_disk_that_only_touches_the_side_still_closes_the_wall() {
         let region = Region::new(100.0, 100.0);
-        let mut wall = pts(&[(10.0, 50.0), (30.0, 50.0), (50.0, 50.0), (70.0, 50.0), (90.0, 50.0)]);
-        assert!(!certify(&region, &wall, 10.0).unwrap().penetrations.contains(&[Side::Bottom, Side::Top]));
+        let mut wall = pts(&[
+            (10.0, 50.0),
+            (30.0, 50.0),
+            (50.0, 50.0),
+            (70.0, 50.0),
+            (90.0, 50.0),
+        ]);
+        assert!(
+            !certify(&region, &wall, 10.0)
+                .unwrap()
+                .penetrations
+                .contains(&[Side::Bottom, Side::Top])
+        );
         // The last disk touches x = 100 at one point; move it off by an ulp.
         wall[4].x = 90.0f64.next_down();
         wall[3].x = 70.0f64.next_down();
@@ -1088,7 +1204,11 @@ mod tests {
         wall[1].x = 30.0f64.next_down();
         wall[0].x = 10.0f64.next_down();
         let c = certify(&region, &wall, 10.0).unwrap();
-        assert!(c.penetrations.contains(&[Side::Bottom, Side::Top]), "{:?}", c.penetrations);
+        assert!(
+            c.penetrations.contains(&[Side::Bottom, Side::Top]),
+            "{:?}",
+            c.penetrations
+        );
     }
 
     #[test]
@@ -1142,7 +1262,10 @@ mod tests {
             certify(&region, &pts(&[(f64::NAN, 1.0)]), 1.0),
             Err(CertificateError::NonFinite { index: 0, .. })
         ));
-        assert!(matches!(certify(&region, &[], 0.0), Err(CertificateError::Range(_))));
+        assert!(matches!(
+            certify(&region, &[], 0.0),
+            Err(CertificateError::Range(_))
+        ));
         assert!(matches!(
             certify(&Region::new(0.0, 1.0), &[], 1.0),
             Err(CertificateError::Region(..))

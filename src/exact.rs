@@ -346,7 +346,10 @@ mod tests {
         assert_eq!(compare_distance([0.0, 0.0], [3.0, 4.0], 5.0), 0);
         let off = 5.0f64.next_up();
         assert_eq!(compare_distance([0.0, 0.0], [3.0, 4.0], off), -1);
-        assert_eq!(compare_distance([0.0, 0.0], [3.0, 4.0], 5.0f64.next_down()), 1);
+        assert_eq!(
+            compare_distance([0.0, 0.0], [3.0, 4.0], 5.0f64.next_down()),
+            1
+        );
         // A case the float filter cannot settle: 0.1 + 0.2 vs 0.3.
         assert_eq!(compare_distance([0.1, 0.0], [-0.2, 0.0], 0.3), 1);
     }

@@ -59,7 +59,8 @@ pub enum GenerateError {
 }
 
 /// The `[0, 1)` value of one 64-bit draw.
-fn unit(rng: &mut ChaCha8Rng) -> f64 {
+/// A uniform draw in `[0, 1)` with 53 random bits.
+pub(crate) fn unit(rng: &mut ChaCha8Rng) -> f64 {
     (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
 }
 

@@ -62,9 +62,11 @@
 
 pub mod certificate;
 pub mod crossings;
+pub mod exact;
+pub mod failures;
 pub mod generate;
 pub mod geometry;
-pub mod exact;
+pub mod intruders;
 pub mod io;
 pub mod motion;
 pub mod plan;

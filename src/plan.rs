@@ -359,7 +359,10 @@ impl Plan {
                 self.moves.iter().map(Move::trajectory).collect();
             let moved: std::collections::HashSet<&str> =
                 self.moves.iter().map(|m| m.uav.as_str()).collect();
-            let stationary: Vec<Point> = scenario
+            // A repair plan's UAVs start where its formation stood.
+            let standing = crate::repair::starting_scenario(scenario, self)
+                .unwrap_or_else(|_| scenario.clone());
+            let stationary: Vec<Point> = standing
                 .uavs
                 .iter()
                 .filter(|u| !moved.contains(u.id.as_str()))
@@ -409,7 +412,7 @@ impl Plan {
     pub fn summary_line(&self) -> String {
         let s = &self.summary;
         format!(
-            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed, min separation {}{}{}",
+            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed, min separation {}{}{}{}",
             self.solver,
             self.moves.len(),
             s.total_distance,
@@ -423,15 +426,21 @@ impl Plan {
             s.delayed,
             s.min_separation
                 .map_or("-".to_string(), |d| format!("{d:.3} m")),
-            if s.complete {
-                ""
-            } else {
-                " — INCOMPLETE barrier"
+            match (s.complete, s.certified, self.repair.is_some()) {
+                (true, _, _) => "",
+                (false, true, true) => " — positions empty, barrier still certified",
+                (false, true, false) => " — INCOMPLETE barrier (still certified)",
+                (false, false, _) => " — INCOMPLETE barrier",
             },
             if s.safe || s.min_separation.is_none() {
                 ""
             } else {
                 " — UNSAFE"
+            },
+            if s.certified || s.min_separation.is_none() {
+                ""
+            } else {
+                " — NOT certified"
             }
         )
     }

@@ -9,12 +9,14 @@
 //!   and, by the triangle inequality, an idle UAV flies straight into each
 //!   gap rather than a chain of formation UAVs shifting;
 //! - **shift** — with no spare, positions must stay empty. If the barrier
-//!   still certifies ([`crate::certificate`]) nothing moves; otherwise the
-//!   cheapest single shift of one survivor to an empty position that makes
-//!   it certify and keeps the safety distance from every other UAV. (With the
-//!   paper's spacing `r`, the UAV next to a failed corner UAV moving onto the
-//!   corner position restores it.) If no single shift does, the repair says
-//!   so.
+//!   still certifies ([`crate::certificate`]) nothing moves; otherwise
+//!   survivors shift to empty positions one at a time, each time the
+//!   cheapest move (of a UAV not yet moved, keeping the safety distance from
+//!   the others along its path) that certifies or shrinks the diagonals'
+//!   uncovered length, until the barrier certifies. (With the paper's
+//!   spacing `r`, the UAV next to a failed corner UAV moves onto the corner
+//!   position.) This is greedy, not proven least; if no move helps, the
+//!   repair says so.
 //!
 //! Either way the new plan is verified like any other (timing repaired by
 //! delays when needed) and records where it started
@@ -42,9 +44,9 @@ pub enum RepairError {
     /// The solver failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// No single shift restores the barrier.
+    /// No shift of the survivors restores the barrier.
     #[error(
-        "no single shift of the {survivors} surviving UAVs restores the barrier; more UAVs are needed"
+        "no shift of the {survivors} surviving UAVs to empty positions restores the barrier; more UAVs are needed"
     )]
     Unrepairable {
         /// How many UAVs are left.
@@ -57,7 +59,7 @@ pub enum RepairError {
 pub enum Strategy {
     /// Survivors (spares first, by cost) fill every position.
     Spares,
-    /// One survivor shifted to an empty position.
+    /// Survivors shifted to empty positions.
     Shift,
     /// The barrier still certified; nobody moves.
     Unneeded,
@@ -88,7 +90,9 @@ pub fn starting_scenario(scenario: &Scenario, plan: &Plan) -> Result<Scenario, R
     let mut seen = HashSet::new();
     for id in &origin.failed {
         if !known.contains(id.as_str()) {
-            return Err(RepairError::Formation(format!("failed UAV \"{id}\" is not in the scenario")));
+            return Err(RepairError::Formation(format!(
+                "failed UAV \"{id}\" is not in the scenario"
+            )));
         }
     }
     let mut uavs = Vec::new();
@@ -150,14 +154,14 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan) -> Result<Vec<Uav>, RepairE
 ///
 /// # Errors
 /// [`RepairError`] for unknown or no failed UAVs, a bad recorded formation,
-/// or when no single shift restores the barrier.
+/// or when no shift restores the barrier.
 ///
 /// # Examples
 /// ```
 /// use cofre::{plan::{Plan, Timing}, repair::{repair, Strategy}, solvers::{Instance, Solver}};
 /// # use cofre::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
-///     uavs: Some(16), seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
+///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
 /// let instance = Instance { region: s.region, starts: &starts, positions: &positions };
 /// let mut plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
@@ -167,7 +171,11 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan) -> Result<Vec<Uav>, RepairE
 /// assert_eq!(fixed.strategy, Strategy::Spares);
 /// assert!(fixed.plan.summary.complete && fixed.plan.summary.certified);
 /// ```
-pub fn repair(scenario: &Scenario, base: &Plan, failed: &[String]) -> Result<Repaired, RepairError> {
+pub fn repair(
+    scenario: &Scenario,
+    base: &Plan,
+    failed: &[String],
+) -> Result<Repaired, RepairError> {
     if failed.is_empty() {
         return Err(RepairError::NothingFailed);
     }
@@ -210,7 +218,7 @@ pub fn repair(scenario: &Scenario, base: &Plan, failed: &[String]) -> Result<Rep
             })
             .collect(),
     });
-    plan.verify_and_repair(&survivors);
+    plan.verify_and_repair(scenario);
     Ok(Repaired { plan, strategy })
 }
 
@@ -251,38 +259,60 @@ fn shift(
     if certified(&fates) {
         return Ok((Assignment { fates }, Strategy::Unneeded));
     }
-    let filled: HashSet<usize> = fates
-        .iter()
-        .filter_map(|f| match f {
-            Fate::Serves(p) => Some(*p),
-            _ => None,
-        })
-        .collect();
-    let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
-    for e in (0..positions.len()).filter(|p| !filled.contains(p)) {
-        for (d, u) in survivors.uavs.iter().enumerate() {
-            candidates.push((u.start().distance(positions[e].point), d, e));
-        }
-    }
-    candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+    // Greedy shifts: each time the cheapest move of a UAV not yet moved to
+    // an empty position that shrinks the diagonals' uncovered length and
+    // keeps clear of the others, until the barrier certifies.
+    let uncovered = |fates: &[Fate]| -> f64 {
+        let disks = formation(fates);
+        crate::region::Barrier::BOTH
+            .iter()
+            .flat_map(|&b| crate::verify::diagonal_gaps(&survivors.region, b, &disks, radius))
+            .map(|(from, to)| to - from)
+            .sum()
+    };
     let safety = survivors.safety_distance;
-    for (_, d, e) in candidates {
-        let (from, to) = (survivors.uavs[d].start(), positions[e].point);
-        let keeps_clear = survivors.uavs.iter().enumerate().all(|(k, u)| {
-            k == d || crate::certificate::distance_to_segment(u.start(), from, to) >= safety
-        });
-        if !keeps_clear {
-            continue;
+    let mut fates = fates;
+    let mut moved: HashSet<usize> = HashSet::new();
+    while !certified(&fates) {
+        let filled: HashSet<usize> = fates
+            .iter()
+            .filter_map(|f| match f {
+                Fate::Serves(p) => Some(*p),
+                _ => None,
+            })
+            .collect();
+        let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
+        for e in (0..positions.len()).filter(|p| !filled.contains(p)) {
+            for (d, u) in survivors.uavs.iter().enumerate() {
+                if !moved.contains(&d) {
+                    candidates.push((u.start().distance(positions[e].point), d, e));
+                }
+            }
         }
-        let mut trial = fates.clone();
-        trial[d] = Fate::Serves(e);
-        if certified(&trial) {
-            return Ok((Assignment { fates: trial }, Strategy::Shift));
+        candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+        let now = uncovered(&fates);
+        let step = candidates.into_iter().find_map(|(_, d, e)| {
+            let (from, to) = (survivors.uavs[d].start(), positions[e].point);
+            let keeps_clear = survivors.uavs.iter().enumerate().all(|(k, u)| {
+                k == d || crate::certificate::distance_to_segment(u.start(), from, to) >= safety
+            });
+            let mut trial = fates.clone();
+            trial[d] = Fate::Serves(e);
+            (keeps_clear && (certified(&trial) || uncovered(&trial) < now)).then_some((d, trial))
+        });
+        match step {
+            Some((d, trial)) => {
+                moved.insert(d);
+                fates = trial;
+            }
+            None => {
+                return Err(RepairError::Unrepairable {
+                    survivors: survivors.uavs.len(),
+                });
+            }
         }
     }
-    Err(RepairError::Unrepairable {
-        survivors: survivors.uavs.len(),
-    })
+    Ok((Assignment { fates }, Strategy::Shift))
 }
 
 #[cfg(test)]
@@ -315,7 +345,12 @@ mod tests {
 
     /// The UAV on position `id`.
     fn on(plan: &Plan, id: &str) -> String {
-        plan.moves.iter().find(|m| m.position == id).unwrap().uav.clone()
+        plan.moves
+            .iter()
+            .find(|m| m.position == id)
+            .unwrap()
+            .uav
+            .clone()
     }
 
     #[test]
@@ -325,7 +360,11 @@ mod tests {
         let fixed = repair(&s, &plan, std::slice::from_ref(&lost)).unwrap();
         assert_eq!(fixed.strategy, Strategy::Spares);
         let p = &fixed.plan;
-        assert!(p.summary.complete && p.summary.certified, "{}", p.summary_line());
+        assert!(
+            p.summary.complete && p.summary.certified,
+            "{}",
+            p.summary_line()
+        );
         // Only one UAV actually moves: an idle one, onto p1.
         let flying: Vec<_> = p.moves.iter().filter(|m| m.distance > 0.0).collect();
         assert_eq!(flying.len(), 1);
@@ -378,7 +417,10 @@ mod tests {
             repair(&s, &plan, &["u999".into()]),
             Err(RepairError::UnknownUav(_))
         ));
-        assert!(matches!(repair(&s, &plan, &[]), Err(RepairError::NothingFailed)));
+        assert!(matches!(
+            repair(&s, &plan, &[]),
+            Err(RepairError::NothingFailed)
+        ));
     }
 
     #[test]

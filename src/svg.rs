@@ -333,8 +333,9 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         ),
         format!("safe in time: {}", if s.safe { "yes" } else { "NO" }),
         format!(
-            "diagonals covered: {}",
-            if s.barrier_covered { "yes" } else { "NO" }
+            "diagonals covered: {}   certified: {}",
+            if s.barrier_covered { "yes" } else { "NO" },
+            if s.certified { "yes" } else { "NO" }
         ),
         if s.complete {
             "positions: all filled".to_string()
@@ -344,13 +345,140 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     ];
     for (i, row) in rows.iter().enumerate() {
         let alarm = (i == rows.len() - 1 && !s.complete)
-            || (i == rows.len() - 2 && !s.barrier_covered)
+            || (i == rows.len() - 2 && !(s.barrier_covered && s.certified))
             || (i == rows.len() - 3 && !s.safe);
         let colour = if alarm { PROBLEM } else { "black" };
         let _ = writeln!(
             out,
             r#"<text x="{px:.1}" y="{y:.1}" font-size="13" fill="{colour}">{}</text>"#,
             escape(row)
+        );
+        y += 20.0;
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// How a path is drawn on a barrier picture.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PathStyle {
+    /// A certificate's witness: thick red.
+    Witness,
+    /// An intruder nobody saw: red.
+    Undetected,
+    /// An intruder that was seen: thin grey.
+    Detected,
+}
+
+/// Draws a formation's sensing disks over the region, with paths on top:
+/// the picture of `cofre certify --svg` and `cofre intrude --svg`.
+/// `lines` are printed in the side panel under `title`.
+///
+/// # Examples
+/// ```
+/// use cofre::{geometry::Point, region::Region, svg::{render_barrier, PathStyle}};
+/// let svg = render_barrier(&Region::new(100.0, 100.0), &[Point::new(50.0, 50.0)], 30.0,
+///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole", &["1 disk".into()]);
+/// assert!(svg.contains("<polyline"));
+/// ```
+pub fn render_barrier(
+    region: &crate::region::Region,
+    disks: &[Point],
+    r: f64,
+    paths: &[(Vec<[f64; 2]>, PathStyle)],
+    title: &str,
+    lines: &[String],
+) -> String {
+    let scale = MAP / region.width.max(region.height);
+    let f = Frame {
+        scale,
+        height: region.height,
+    };
+    let (w, h) = (region.width * scale, region.height * scale);
+    let total_w = MARGIN * 2.0 + w + PANEL;
+    let total_h = (MARGIN * 2.0 + h).max(400.0);
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="Helvetica, Arial, sans-serif">"#
+    );
+    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+    let _ = writeln!(
+        out,
+        r#"<clipPath id="region"><rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}"/></clipPath><g clip-path="url(#region)">"#
+    );
+    for c in disks {
+        let _ = writeln!(
+            out,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="{DISK}" fill-opacity="0.18" stroke="{DISK}" stroke-opacity="0.6" stroke-width="1"/>"#,
+            f.x(c.x),
+            f.y(c.y),
+            r * scale
+        );
+    }
+    out.push_str("</g>\n");
+    let _ = writeln!(
+        out,
+        r#"<rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}" fill="none" stroke="black" stroke-width="1.5"/>"#
+    );
+    for c in disks {
+        let _ = writeln!(
+            out,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{FILLED}"/>"#,
+            f.x(c.x),
+            f.y(c.y)
+        );
+    }
+    // Grey first, so that red paths stay on top.
+    let mut ordered: Vec<&(Vec<[f64; 2]>, PathStyle)> = paths.iter().collect();
+    ordered.sort_by_key(|(_, s)| *s != PathStyle::Detected);
+    for (path, style) in ordered {
+        let (colour, width, opacity) = match style {
+            PathStyle::Witness => (PROBLEM, 3.5, 1.0),
+            PathStyle::Undetected => (PROBLEM, 1.8, 0.9),
+            PathStyle::Detected => (IDLE, 0.8, 0.5),
+        };
+        let points: Vec<String> = path
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", f.x(p[0]), f.y(p[1])))
+            .collect();
+        let _ = writeln!(
+            out,
+            r#"<polyline points="{}" fill="none" stroke="{colour}" stroke-width="{width}" stroke-opacity="{opacity}" stroke-linejoin="round"/>"#,
+            points.join(" ")
+        );
+        if *style == PathStyle::Witness
+            && let (Some(a), Some(b)) = (path.first(), path.last())
+        {
+            for p in [a, b] {
+                let _ = writeln!(
+                    out,
+                    r#"<circle cx="{:.1}" cy="{:.1}" r="6" fill="{PROBLEM}"/>"#,
+                    f.x(p[0]),
+                    f.y(p[1])
+                );
+            }
+        }
+    }
+    let px = MARGIN * 2.0 + w + 20.0;
+    let mut y = MARGIN + 4.0;
+    let _ = writeln!(
+        out,
+        r#"<text x="{px:.1}" y="{y:.1}" font-size="16" font-weight="bold">{}</text>"#,
+        escape(title)
+    );
+    y += 28.0;
+    for line in lines {
+        let colour =
+            if line.contains("NOT") || (line.contains(" undetected") && !line.contains(": 0 of")) {
+                PROBLEM
+            } else {
+                "black"
+            };
+        let _ = writeln!(
+            out,
+            r#"<text x="{px:.1}" y="{y:.1}" font-size="13" fill="{colour}">{}</text>"#,
+            escape(line)
         );
         y += 20.0;
     }

@@ -87,6 +87,9 @@ pub struct Verification {
     /// The exact penetration certificate of the formation (the UAVs on
     /// positions), with a witness path when it fails.
     pub certificate: Option<crate::certificate::Certificate>,
+    /// The failure analysis, when asked for (`cofre verify --failures K`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub failures: Option<crate::failures::FailureReport>,
 }
 
 impl Verification {
@@ -506,6 +509,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         conflicts,
         gaps,
         certificate,
+        failures: None,
     }
 }
 

@@ -46,6 +46,55 @@ enum Command {
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
+        /// Also test the barrier against the loss of any K UAVs (1 or 2).
+        #[arg(long, value_name = "K")]
+        failures: Option<usize>,
+    },
+    /// Decide exactly whether any path crosses the region unseen.
+    Certify {
+        /// Scenario file (JSON): the region and the sensing range.
+        scenario: PathBuf,
+        /// A plan file (its formation), or a JSON array of points `[[x, y], …]`.
+        input: PathBuf,
+        /// Print the certificate as JSON.
+        #[arg(long)]
+        json: bool,
+        /// Draw the disks and the witness path as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+    },
+    /// Fly random intruders of the paper's penetration types past a plan's formation.
+    Intrude {
+        /// Plan file (JSON, cofre-plan/1).
+        plan: PathBuf,
+        /// Paths per penetration type.
+        #[arg(long, default_value_t = 1000)]
+        paths: usize,
+        /// Random seed.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Draw the undetected paths (and some detected ones) as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
+        /// Print the report as JSON.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Bring the barrier back after UAVs of a standing formation fail.
+    Repair {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// The plan whose formation stands.
+        plan: PathBuf,
+        /// The failed UAVs, comma-separated (`u7,u9`).
+        #[arg(long, value_delimiter = ',', required = true)]
+        failed: Vec<String>,
+        /// Write the repair plan here instead of standard output.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// Also draw the repair plan as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
@@ -112,6 +161,45 @@ pub enum Config {
         plan: PathBuf,
         /// JSON report.
         json: bool,
+        /// Failure sets to test (`--failures K`).
+        failures: Option<usize>,
+    },
+    /// `cofre certify`.
+    Certify {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Plan or points file.
+        input: PathBuf,
+        /// JSON output.
+        json: bool,
+        /// SVG output.
+        svg: Option<PathBuf>,
+    },
+    /// `cofre intrude`.
+    Intrude {
+        /// Plan file.
+        plan: PathBuf,
+        /// Paths per type (at least 1).
+        paths: usize,
+        /// Seed.
+        seed: u64,
+        /// SVG output.
+        svg: Option<PathBuf>,
+        /// JSON output.
+        json: bool,
+    },
+    /// `cofre repair`.
+    Repair {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Standing plan.
+        plan: PathBuf,
+        /// Failed UAV ids (at least one, none empty).
+        failed: Vec<String>,
+        /// Plan output (standard output when `None`).
+        output: Option<PathBuf>,
+        /// SVG output.
+        svg: Option<PathBuf>,
     },
     /// `cofre positions`.
     Positions {
@@ -196,11 +284,67 @@ fn validate(command: Command) -> Result<Config, String> {
             scenario,
             plan,
             json,
-        } => Config::Verify {
+            failures,
+        } => {
+            if let Some(k) = failures
+                && !(1..=cofre::failures::MAX_FAILURES).contains(&k)
+            {
+                return Err(cofre::failures::FailureError::Unsupported(k).to_string());
+            }
+            Config::Verify {
+                scenario,
+                plan,
+                json,
+                failures,
+            }
+        }
+        Command::Certify {
+            scenario,
+            input,
+            json,
+            svg,
+        } => Config::Certify {
+            scenario,
+            input,
+            json,
+            svg,
+        },
+        Command::Intrude {
+            plan,
+            paths,
+            seed,
+            svg,
+            json,
+        } => {
+            if paths == 0 {
+                return Err("--paths 0: fly at least one path per type".into());
+            }
+            Config::Intrude {
+                plan,
+                paths,
+                seed,
+                svg,
+                json,
+            }
+        }
+        Command::Repair {
             scenario,
             plan,
-            json,
-        },
+            failed,
+            output,
+            svg,
+        } => {
+            if failed.iter().any(|f| f.trim().is_empty()) {
+                return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
+            }
+            Config::Repair {
+                scenario,
+                plan,
+                failed: failed.iter().map(|f| f.trim().to_string()).collect(),
+                output,
+                svg,
+            }
+        }
         Command::Positions { scenario } => Config::Positions { scenario },
         Command::Generate {
             width,

@@ -2,11 +2,14 @@
 
 use crate::args::Config;
 use anyhow::{Context, Result, bail};
+use cofre::geometry::Point;
 use cofre::plan::{Plan, PlanPosition, Timing};
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
 use cofre::solvers::{Instance, Solver};
+use cofre::svg::PathStyle;
 use cofre::validation::Validation;
+use cofre::verify::{Check, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -47,7 +50,28 @@ pub fn run(config: Config) -> Result<Outcome> {
             scenario,
             plan,
             json,
-        } => verify(&scenario, &plan, json),
+            failures,
+        } => verify(&scenario, &plan, json, failures),
+        Config::Certify {
+            scenario,
+            input,
+            json,
+            svg,
+        } => certify(&scenario, &input, json, svg.as_deref()),
+        Config::Intrude {
+            plan,
+            paths,
+            seed,
+            svg,
+            json,
+        } => intrude(&plan, paths, seed, svg.as_deref(), json),
+        Config::Repair {
+            scenario,
+            plan,
+            failed,
+            output,
+            svg,
+        } => repair(&scenario, &plan, &failed, output.as_deref(), svg.as_deref()),
         Config::Positions { scenario } => {
             let scenario = Scenario::load(&scenario)?;
             let positions = PlanPosition::list(&scenario.positions());
@@ -144,12 +168,16 @@ fn solve(
     Ok(plan)
 }
 
-fn verify(scenario: &Path, plan: &Path, json: bool) -> Result<Outcome> {
-    let scenario = Scenario::load(scenario)?;
-    let shown = plan.display().to_string();
-    let text = std::fs::read_to_string(plan).with_context(|| format!("{shown}: cannot read"))?;
+/// Reads a plan file, naming the file in every error.
+fn load_plan(path: &Path) -> Result<Plan> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path).with_context(|| format!("{shown}: cannot read"))?;
+    plan_from_text(&shown, &text)
+}
+
+fn plan_from_text(shown: &str, text: &str) -> Result<Plan> {
     let plan: Plan =
-        cofre::scenario::parse_json(&text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        cofre::scenario::parse_json(text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
     if plan.format != cofre::plan::PLAN_FORMAT {
         bail!(
             "{shown}: field `format`: expected \"{}\", got \"{}\"",
@@ -157,13 +185,302 @@ fn verify(scenario: &Path, plan: &Path, json: bool) -> Result<Outcome> {
             plan.format
         );
     }
-    let v = cofre::verify::verify(&scenario, &plan);
+    Ok(plan)
+}
+
+/// The formation with UAV ids, as the failure analysis takes it.
+fn named_formation(plan: &Plan) -> Vec<(String, Point)> {
+    plan.moves
+        .iter()
+        .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
+        .collect()
+}
+
+fn sensing_radius(scenario: &Scenario) -> f64 {
+    scenario.sensing_range * (1.0 + cofre::certificate::SENSING_TOLERANCE)
+}
+
+fn verify(scenario: &Path, plan: &Path, json: bool, failures: Option<usize>) -> Result<Outcome> {
+    let scenario = Scenario::load(scenario)?;
+    let plan = load_plan(plan)?;
+    let mut v = cofre::verify::verify(&scenario, &plan);
+    if let Some(k) = failures {
+        let report = cofre::failures::failure_tolerance(
+            &scenario.region,
+            &named_formation(&plan),
+            sensing_radius(&scenario),
+            k,
+        )?;
+        v.checks.push(Check {
+            name: "failures",
+            status: Status::Info,
+            detail: failures_detail(&report),
+        });
+        v.failures = Some(report);
+    }
     if json {
         println!("{}", serde_json::to_string_pretty(&v)?);
     } else {
         print!("{}", v.report());
     }
     Ok(if v.passed {
+        Outcome::Success
+    } else {
+        Outcome::Failed
+    })
+}
+
+/// `K = 1: 2 of 16 UAVs are critical (u1, u9); …`
+fn failures_detail(r: &cofre::failures::FailureReport) -> String {
+    if !r.intact {
+        return "the whole formation does not certify, so every loss leaves it open".into();
+    }
+    let list = |items: &[String]| {
+        let shown: Vec<&str> = items.iter().take(8).map(String::as_str).collect();
+        let more = items.len().saturating_sub(8);
+        if more > 0 {
+            format!("{} and {more} more", shown.join(", "))
+        } else {
+            shown.join(", ")
+        }
+    };
+    let mut text = if r.critical.is_empty() {
+        format!("no single loss among {} UAVs breaks the barrier", r.uavs)
+    } else {
+        format!(
+            "{} of {} UAVs are critical alone ({})",
+            r.critical.len(),
+            r.uavs,
+            list(&r.critical)
+        )
+    };
+    if r.k == 2 {
+        let pairs: Vec<String> = r
+            .critical_pairs
+            .iter()
+            .map(|[a, b]| format!("{a}+{b}"))
+            .collect();
+        text.push_str(&if pairs.is_empty() {
+            "; no pair of the others breaks it".to_string()
+        } else {
+            format!(
+                "; {} pairs of the others break it together ({})",
+                pairs.len(),
+                list(&pairs)
+            )
+        });
+    }
+    format!("K = {}: {text}; {} failure sets decided", r.k, r.tested)
+}
+
+fn certify(scenario: &Path, input: &Path, json: bool, svg: Option<&Path>) -> Result<Outcome> {
+    if let Some(p) = svg {
+        check_writable(p)?;
+    }
+    let scenario = Scenario::load(scenario)?;
+    let shown = input.display().to_string();
+    let text = std::fs::read_to_string(input).with_context(|| format!("{shown}: cannot read"))?;
+    let disks: Vec<Point> = if text.trim_start().starts_with('[') {
+        let points: Vec<[f64; 2]> = cofre::scenario::parse_json(&text)
+            .map_err(|e| anyhow::anyhow!("{shown}: expected an array of [x, y] points: {e}"))?;
+        points.iter().map(|p| Point::new(p[0], p[1])).collect()
+    } else {
+        plan_from_text(&shown, &text)?.formation()
+    };
+    let radius = sensing_radius(&scenario);
+    let c = cofre::certificate::certify(&scenario.region, &disks, radius)
+        .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+    if let Some(p) = svg {
+        let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = c
+            .witness
+            .iter()
+            .map(|w| (w.path.clone(), PathStyle::Witness))
+            .collect();
+        let lines = vec![
+            format!(
+                "{} sensing disks, r = {} m",
+                disks.len(),
+                scenario.sensing_range
+            ),
+            if c.certified {
+                "certified: no path crosses unseen".to_string()
+            } else {
+                "NOT certified: a path gets through".to_string()
+            },
+            format!("free boundary stretches: {}", c.free_arcs.len()),
+            match &c.witness {
+                Some(w) => format!("witness (red): {} → {}", w.from.name(), w.to.name()),
+                None => String::new(),
+            },
+        ];
+        emit(
+            Some(p),
+            &cofre::svg::render_barrier(
+                &scenario.region,
+                &disks,
+                scenario.sensing_range,
+                &paths,
+                "cofre certify",
+                &lines,
+            ),
+        )?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&c)?);
+    } else {
+        println!(
+            "{}: {}",
+            if c.certified {
+                "certified"
+            } else {
+                "NOT certified"
+            },
+            cofre::certificate::describe(&c, disks.len())
+        );
+    }
+    Ok(if c.certified {
+        Outcome::Success
+    } else {
+        Outcome::Failed
+    })
+}
+
+fn intrude(
+    path: &Path,
+    paths: usize,
+    seed: u64,
+    svg: Option<&Path>,
+    json: bool,
+) -> Result<Outcome> {
+    if let Some(p) = svg {
+        check_writable(p)?;
+    }
+    let plan = load_plan(path)?;
+    let formation = plan.formation();
+    let report =
+        cofre::intruders::simulate(&plan.region, &formation, plan.sensing_radius(), paths, seed);
+    if let Some(p) = svg {
+        let mut drawn = Vec::new();
+        let mut lines = vec![format!(
+            "{} UAVs, r = {} m, seed {seed}",
+            formation.len(),
+            plan.sensing_range
+        )];
+        for k in &report.kinds {
+            drawn.extend(
+                k.undetected
+                    .iter()
+                    .map(|u| (u.clone(), PathStyle::Undetected)),
+            );
+            drawn.extend(
+                k.detected_sample
+                    .iter()
+                    .take(3)
+                    .map(|d| (d.clone(), PathStyle::Detected)),
+            );
+            lines.push(format!(
+                "{}: {} of {} undetected",
+                k.kind.name(),
+                k.tried - k.detected,
+                k.tried
+            ));
+        }
+        lines.push("I1 top to bottom, I2 left to right,".into());
+        lines.push("I3 turning, random: any side to another".into());
+        lines.push("red: undetected (first few)".into());
+        lines.push("grey: some detected ones".into());
+        emit(
+            Some(p),
+            &cofre::svg::render_barrier(
+                &plan.region,
+                &formation,
+                plan.sensing_range,
+                &drawn,
+                "cofre intrude",
+                &lines,
+            ),
+        )?;
+    }
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report)?);
+    } else {
+        println!(
+            "{:<7} {:<40} {:>7} {:>9} {:>10}",
+            "type", "", "tried", "detected", "undetected"
+        );
+        for k in &report.kinds {
+            println!(
+                "{:<7} {:<40} {:>7} {:>9} {:>10}",
+                k.kind.name(),
+                k.kind.description(),
+                k.tried,
+                k.detected,
+                k.tried - k.detected
+            );
+            for u in k.undetected.iter().take(3) {
+                let points: Vec<String> = u
+                    .iter()
+                    .map(|p| format!("({:.1}, {:.1})", p[0], p[1]))
+                    .collect();
+                println!("        undetected: {}", points.join(" → "));
+            }
+        }
+        println!(
+            "{}",
+            if report.all_detected {
+                "every path was detected"
+            } else {
+                "some paths got through undetected"
+            }
+        );
+    }
+    Ok(if report.all_detected {
+        Outcome::Success
+    } else {
+        Outcome::Failed
+    })
+}
+
+fn repair(
+    scenario: &Path,
+    base: &Path,
+    failed: &[String],
+    output: Option<&Path>,
+    svg: Option<&Path>,
+) -> Result<Outcome> {
+    for p in output.iter().chain(svg.iter()) {
+        check_writable(p)?;
+    }
+    let scenario = Scenario::load(scenario)?;
+    let shown = base.display().to_string();
+    let base = load_plan(base)?;
+    let repaired = match cofre::repair::repair(&scenario, &base, failed) {
+        Ok(r) => r,
+        Err(e @ cofre::repair::RepairError::Unrepairable { .. }) => {
+            eprintln!("cannot repair: {e}");
+            return Ok(Outcome::Failed);
+        }
+        Err(e) => bail!("{shown}: {e}"),
+    };
+    let plan = &repaired.plan;
+    if let Some(p) = svg {
+        let standing = cofre::repair::starting_scenario(&scenario, plan)?;
+        emit(Some(p), &cofre::svg::render(&standing, plan))?;
+    }
+    emit(output, &(plan.to_json() + "\n"))?;
+    let how = match repaired.strategy {
+        cofre::repair::Strategy::Spares => "spares and survivors fill every position",
+        cofre::repair::Strategy::Shift => "survivors shifted onto empty positions; some stay empty",
+        cofre::repair::Strategy::Unneeded => "the barrier still certifies; nobody moves",
+    };
+    eprintln!("{} ({how})", plan.summary_line());
+    let verified = plan
+        .verification
+        .as_ref()
+        .and_then(|v| v.get("passed"))
+        .and_then(serde_json::Value::as_bool)
+        .unwrap_or(false);
+    Ok(if verified {
         Outcome::Success
     } else {
         Outcome::Failed

@@ -1,0 +1,285 @@
+//! Barrier guarantees end to end: certificates of optimal plans, critical
+//! UAVs and their holes, intruders, repair — library and real binary.
+
+mod common;
+
+use cofre::certificate::{SENSING_TOLERANCE, certify, is_certified};
+use cofre::generate::{GenerateParams, generate};
+use cofre::geometry::Point;
+use cofre::plan::{Plan, Timing};
+use cofre::scenario::Scenario;
+use cofre::solvers::{Instance, Solver};
+use common::Sandbox;
+use serde_json::Value;
+
+fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
+    generate(&GenerateParams {
+        width: side,
+        height: side * 0.75,
+        sensing_range: range,
+        uavs,
+        seed,
+        safety_distance: 3.0,
+        speed: 10.0,
+    })
+    .unwrap()
+}
+
+fn optimal(s: &Scenario) -> Plan {
+    let (positions, starts) = (s.positions(), s.starts());
+    let instance = Instance {
+        region: s.region,
+        starts: &starts,
+        positions: &positions,
+    };
+    let mut plan = Plan::new(
+        s,
+        &positions,
+        "optimal",
+        &Solver::Optimal.solve(&instance).unwrap(),
+        Timing::SameSpeed,
+    );
+    plan.verify_and_repair(s);
+    plan
+}
+
+fn radius(s: &Scenario) -> f64 {
+    s.sensing_range * (1.0 + SENSING_TOLERANCE)
+}
+
+/// Every optimal plan over a spread of regions, ranges and seeds certifies;
+/// each critical UAV's loss opens a hole the witness path goes through.
+#[test]
+fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
+    for (k, (side, range)) in [
+        (1000.0, 180.0),
+        (800.0, 95.0),
+        (1200.0, 310.0),
+        (500.0, 60.0),
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        for seed in 0..4 {
+            let s = scenario(side, range, None, seed + 10 * k as u64);
+            let plan = optimal(&s);
+            assert!(plan.summary.certified, "{side} {range} seed {seed}");
+            let formation: Vec<(String, Point)> = plan
+                .moves
+                .iter()
+                .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
+                .collect();
+            let report =
+                cofre::failures::failure_tolerance(&s.region, &formation, radius(&s), 1).unwrap();
+            // The paper's spacing leaves the two S-corner UAVs critical.
+            assert_eq!(
+                report.critical.len(),
+                2,
+                "{side} {range}: {:?}",
+                report.critical
+            );
+            for lost in &report.critical {
+                let gone = formation.iter().find(|f| &f.0 == lost).unwrap().1;
+                let rest: Vec<Point> = formation
+                    .iter()
+                    .filter(|f| &f.0 != lost)
+                    .map(|f| f.1)
+                    .collect();
+                let c = certify(&s.region, &rest, radius(&s)).unwrap();
+                assert!(!c.certified);
+                let w = c.witness.expect("a witness path");
+                // Through the hole: with the lost disk back, the witness is seen.
+                let through = w.path.windows(2).any(|seg| {
+                    cofre::certificate::distance_to_segment(
+                        gone,
+                        Point::new(seg[0][0], seg[0][1]),
+                        Point::new(seg[1][0], seg[1][1]),
+                    ) <= s.sensing_range
+                });
+                assert!(through, "witness {:?} misses the hole at {gone:?}", w.path);
+            }
+        }
+    }
+}
+
+#[test]
+fn repair_restores_a_broken_barrier_and_verifies() {
+    for (uavs, strategy) in [
+        (None, cofre::repair::Strategy::Shift),
+        (Some(22), cofre::repair::Strategy::Spares),
+    ] {
+        let s = scenario(1000.0, 180.0, uavs, 3);
+        let plan = optimal(&s);
+        let formation: Vec<(String, Point)> = plan
+            .moves
+            .iter()
+            .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
+            .collect();
+        let critical = cofre::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
+            .unwrap()
+            .critical;
+        let fixed = cofre::repair::repair(&s, &plan, &critical).unwrap();
+        assert_eq!(fixed.strategy, strategy);
+        let v = cofre::verify::verify(&s, &fixed.plan);
+        assert!(v.passed, "{}", v.report());
+        assert!(is_certified(&s.region, &fixed.plan.formation(), radius(&s)).unwrap());
+    }
+}
+
+/// Thousands of intruders, all detected by a certified formation.
+#[test]
+fn certified_formations_detect_every_intruder() {
+    for seed in 0..3 {
+        let s = scenario(1000.0, 150.0, None, seed);
+        let plan = optimal(&s);
+        assert!(plan.summary.certified);
+        let report =
+            cofre::intruders::simulate(&s.region, &plan.formation(), radius(&s), 1500, seed);
+        assert!(report.all_detected, "{:?}", report.kinds);
+        assert_eq!(report.kinds.iter().map(|k| k.tried).sum::<usize>(), 6000);
+    }
+}
+
+/// An empty position at a corner: undetected intruders, all through the hole.
+#[test]
+fn an_empty_corner_position_lets_intruders_through_it() {
+    let s = scenario(1000.0, 180.0, None, 5);
+    let plan = optimal(&s);
+    let corner = plan.moves.iter().find(|m| m.position == "p1").unwrap();
+    let hole = Point::new(corner.to[0], corner.to[1]);
+    let rest: Vec<Point> = plan
+        .moves
+        .iter()
+        .filter(|m| m.position != "p1")
+        .map(|m| Point::new(m.to[0], m.to[1]))
+        .collect();
+    let report = cofre::intruders::simulate(&s.region, &rest, radius(&s), 2000, 1);
+    let missed: Vec<&Vec<[f64; 2]>> = report.kinds.iter().flat_map(|k| &k.undetected).collect();
+    assert!(!missed.is_empty());
+    for path in missed {
+        let near = path.windows(2).any(|seg| {
+            cofre::certificate::distance_to_segment(
+                hole,
+                Point::new(seg[0][0], seg[0][1]),
+                Point::new(seg[1][0], seg[1][1]),
+            ) <= s.sensing_range
+        });
+        assert!(near, "{path:?} got through elsewhere than the hole");
+    }
+}
+
+/// The commands: exit codes, outputs, and bad input.
+#[test]
+fn certify_intrude_verify_failures_and_repair_through_the_binary() {
+    let sb = Sandbox::new();
+    assert_eq!(sb.cofre(&["demo", "--out", "d"]).code, 0);
+    let plan: Value = serde_json::from_str(&sb.read("d/plan-optimal.json")).unwrap();
+    assert_eq!(plan["summary"]["certified"], Value::Bool(true));
+
+    let run = sb.cofre(&[
+        "certify",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let c: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(c["certified"], Value::Bool(true));
+
+    // Drop the UAV on p1 (r from S1): a points file with a hole.
+    let moves = plan["moves"].as_array().unwrap();
+    let corner_uav = moves.iter().find(|m| m["position"] == "p1").unwrap()["uav"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let points: Vec<Value> = moves
+        .iter()
+        .filter(|m| m["uav"] != corner_uav.as_str())
+        .map(|m| m["to"].clone())
+        .collect();
+    sb.write("hole.json", &serde_json::to_string(&points).unwrap());
+    let run = sb.cofre(&[
+        "certify",
+        "d/scenario.json",
+        "hole.json",
+        "--svg",
+        "hole.svg",
+    ]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.starts_with("NOT certified"), "{}", run.stdout);
+    let svg = sb.read("hole.svg");
+    assert!(svg.starts_with("<svg") && svg.contains("<polyline"));
+
+    let run = sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failures",
+        "1",
+    ]);
+    assert_eq!(run.code, 0);
+    assert!(run.stdout.contains("PASS certificate"), "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("INFO failures: K = 1: 2 of 16 UAVs are critical alone"),
+        "{}",
+        run.stdout
+    );
+    assert!(run.stdout.contains(&corner_uav));
+
+    let run = sb.cofre(&["intrude", "d/plan-optimal.json", "--paths", "500", "--json"]);
+    assert_eq!(run.code, 0);
+    let report: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(report["all_detected"], Value::Bool(true));
+    assert_eq!(report["kinds"].as_array().unwrap().len(), 4);
+
+    let run = sb.cofre(&[
+        "repair",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failed",
+        &corner_uav,
+        "-o",
+        "r.json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let run = sb.cofre(&["verify", "d/scenario.json", "r.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    assert!(run.stdout.contains("PASS repair"));
+    let run = sb.cofre(&["intrude", "r.json", "--paths", "500"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+
+    // Bad input: exit 2, one line, nothing written.
+    sb.write("bad-points.json", "[[1, 2], [3, \"x\"]]");
+    sb.cofre(&["certify", "d/scenario.json", "bad-points.json"])
+        .assert_bad_input(&["bad-points.json", "[1][1]"]);
+    sb.cofre(&["intrude", "d/plan-optimal.json", "--paths", "0"])
+        .assert_bad_input(&["--paths 0"]);
+    sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failures",
+        "3",
+    ])
+    .assert_bad_input(&["--failures 3"]);
+    let run = sb.cofre(&[
+        "repair",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failed",
+        "u99",
+        "-o",
+        "r2.json",
+    ]);
+    run.assert_bad_input(&["u99", "plan-optimal.json"]);
+    assert!(!sb.path("r2.json").exists());
+    // A doctored repair plan: its formation names a UAV the scenario lacks.
+    let doctored = sb
+        .read("r.json")
+        .replacen("\"uav\": \"u1\"", "\"uav\": \"u77\"", 1);
+    sb.write("doctored.json", &doctored);
+    let run = sb.cofre(&["verify", "d/scenario.json", "doctored.json"]);
+    assert_eq!(run.code, 1);
+    assert!(run.stdout.contains("FAIL"), "{}", run.stdout);
+}

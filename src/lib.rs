@@ -30,11 +30,16 @@
 //! | [`separation`] | the fleet's least distance at any instant, and every pair too close | — |
 //! | [`verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
 //! | [`schedule`] | repairing timing by delaying departures | — |
+//! | [`certificate`] | the exact penetration certificate: can any path cross unseen? with a witness path | §III, Fig. 2 |
+//! | [`exact`] | exact dyadic arithmetic and signs of sums with square roots, for the certificate | — |
+//! | [`failures`] | which UAVs (and pairs) the barrier cannot lose | — |
+//! | [`repair`] | bringing the barrier back after failures, from the standing formation | — |
+//! | [`intruders`] | random intruders of types I1, I2, I3 and random polylines, detected or not | §III, Fig. 2 |
 //! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
 //! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
 //! | [`plan`] | the output file `cofre-plan/1` and its summary | — |
 //! | [`generate`] | seeded random scenarios, reproducible forever | — |
-//! | [`svg`] | pictures in the style of Fig. 4(c) | Fig. 4(c) |
+//! | [`svg`] | pictures in the style of Fig. 4(c), and barrier pictures with witness and intruder paths | Fig. 4(c) |
 //! | [`io`] | atomic file writes | — |
 //!
 //! The command-line program (`src/bin/cofre`) parses arguments into a

@@ -532,7 +532,7 @@ fn demo(out: &Path) -> Result<Outcome> {
     );
     println!();
     println!(
-        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9}",
+        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9}",
         "solver",
         "total dist m",
         "max dist m",
@@ -543,6 +543,7 @@ fn demo(out: &Path) -> Result<Outcome> {
         "min sep m",
         "delayed",
         "safe",
+        "certified",
         "time ms"
     );
     for solver in Solver::ALL {
@@ -558,7 +559,7 @@ fn demo(out: &Path) -> Result<Outcome> {
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let s = &plan.summary;
         println!(
-            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9.3}",
+            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9} {:>9.3}",
             solver.name(),
             s.total_distance,
             s.max_distance,
@@ -569,6 +570,7 @@ fn demo(out: &Path) -> Result<Outcome> {
             s.min_separation.unwrap_or(f64::NAN),
             s.delayed,
             if s.safe { "yes" } else { "NO" },
+            if s.certified { "yes" } else { "NO" },
             ms
         );
         emit(

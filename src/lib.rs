@@ -68,6 +68,7 @@
 pub mod certificate;
 pub mod crossings;
 pub mod exact;
+pub mod experiment;
 pub mod failures;
 pub mod generate;
 pub mod geometry;

@@ -347,6 +347,47 @@ impl Plan {
         self.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE)
     }
 
+    /// What `cofre plan` does: solves with `solver`, builds the plan flown
+    /// with `timing`, verifies it and repairs its timing
+    /// ([`Plan::verify_and_repair`]), and for `capt` records whether CAPT's
+    /// guarantee applies. Returns the plan and the solver's own time in
+    /// seconds (assignment only, without plan building or verification).
+    ///
+    /// # Errors
+    /// The solver's [`crate::solvers::SolveError`].
+    pub fn solve(
+        scenario: &Scenario,
+        positions: &[PotentialPosition],
+        solver: crate::solvers::Solver,
+        timing: Timing,
+    ) -> Result<(Plan, f64), crate::solvers::SolveError> {
+        let starts = scenario.starts();
+        let instance = crate::solvers::Instance {
+            region: scenario.region,
+            starts: &starts,
+            positions,
+        };
+        let started = std::time::Instant::now();
+        let assignment = solver.solve(&instance)?;
+        let seconds = started.elapsed().as_secs_f64();
+        let mut plan = Plan::new(scenario, positions, solver.name(), &assignment, timing);
+        plan.verify_and_repair(scenario);
+        if solver == crate::solvers::Solver::Capt {
+            let flying: Vec<Point> = plan
+                .moves
+                .iter()
+                .map(|m| Point::new(m.from[0], m.from[1]))
+                .collect();
+            let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
+            plan.summary.capt_guarantee = Some(crate::solvers::capt::capt_condition(
+                &flying,
+                &goals,
+                scenario.safety_distance,
+            ));
+        }
+        Ok((plan, seconds))
+    }
+
     /// Verifies the plan against `scenario`; when UAVs come too close,
     /// delays departures ([`crate::schedule::delay_departures`]) and, if that
     /// resolves every conflict, keeps the delays and verifies again; then

@@ -502,6 +502,29 @@ mod tests {
         assert_eq!(s.check(), Err(all[0].clone()));
     }
 
+    /// Files hold the exact doubles: writing and reading back changes no
+    /// bit (serde_json's `float_roundtrip`; without it the parser may land
+    /// one ulp off, and a re-read instance is not the same instance).
+    #[test]
+    fn json_round_trips_every_coordinate_exactly() {
+        let mut state = 3;
+        let uavs: Vec<(f64, f64)> = (0..500)
+            .map(|_| {
+                let x = crate::test_rng::splitmix(&mut state) * 1000.0;
+                let y = crate::test_rng::splitmix(&mut state) * 1000.0;
+                ((x * 1000.0).round() / 1000.0, y)
+            })
+            .collect();
+        let s = scenario(&uavs);
+        let back = Scenario::from_json(&s.to_json()).unwrap();
+        for (a, b) in s.uavs.iter().zip(&back.uavs) {
+            assert_eq!(
+                (a.x.to_bits(), a.y.to_bits()),
+                (b.x.to_bits(), b.y.to_bits())
+            );
+        }
+    }
+
     #[test]
     fn close_pairs_name_both_in_order() {
         let s = scenario(&[(10.0, 10.0), (50.0, 50.0), (12.0, 10.0), (90.0, 90.0)]);

@@ -96,6 +96,67 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
     },
+    /// Sweep solvers over generated instances: results.csv, summary.md, SVG plots.
+    Experiment {
+        /// Sweep file (TOML; keys as in `src/experiment/config.rs`).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// Output folder.
+        #[arg(long, default_value = "cofre-experiment")]
+        out: PathBuf,
+        /// A small sweep that finishes in seconds.
+        #[arg(long)]
+        quick: bool,
+        /// Region widths, metres.
+        #[arg(long, value_delimiter = ',', allow_negative_numbers = true)]
+        sides: Option<Vec<f64>>,
+        /// Height / width ratios.
+        #[arg(
+            long = "aspect-ratios",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        aspect_ratios: Option<Vec<f64>>,
+        /// Sensing ranges, metres.
+        #[arg(
+            long = "sensing-ranges",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        sensing_ranges: Option<Vec<f64>>,
+        /// UAVs per position (1 is k = n).
+        #[arg(
+            long = "fleet-factors",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        fleet_factors: Option<Vec<f64>>,
+        /// Safety distances, metres.
+        #[arg(
+            long = "safety-distances",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        safety_distances: Option<Vec<f64>>,
+        /// UAV speed, m/s.
+        #[arg(long, allow_negative_numbers = true)]
+        speed: Option<f64>,
+        /// Solvers, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        solvers: Option<Vec<String>>,
+        /// Timing models, comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        timings: Option<Vec<String>>,
+        /// Seeds per cell.
+        #[arg(long)]
+        seeds: Option<u64>,
+        /// The first seed.
+        #[arg(long = "first-seed")]
+        first_seed: Option<u64>,
+        /// Worker threads (default: one per core).
+        #[arg(long)]
+        threads: Option<usize>,
+    },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
         /// Scenario file (JSON).
@@ -200,6 +261,19 @@ pub enum Config {
         output: Option<PathBuf>,
         /// SVG output.
         svg: Option<PathBuf>,
+    },
+    /// `cofre experiment`.
+    Experiment {
+        /// Sweep file.
+        config: Option<PathBuf>,
+        /// Command-line values, applied after the file.
+        overrides: cofre::experiment::config::Overrides,
+        /// Start from the quick sweep.
+        quick: bool,
+        /// Output folder.
+        out: PathBuf,
+        /// Worker threads (at least 1).
+        threads: Option<usize>,
     },
     /// `cofre positions`.
     Positions {
@@ -346,6 +420,44 @@ fn validate(command: Command) -> Result<Config, String> {
             }
         }
         Command::Positions { scenario } => Config::Positions { scenario },
+        Command::Experiment {
+            config,
+            out,
+            quick,
+            sides,
+            aspect_ratios,
+            sensing_ranges,
+            fleet_factors,
+            safety_distances,
+            speed,
+            solvers,
+            timings,
+            seeds,
+            first_seed,
+            threads,
+        } => {
+            if threads == Some(0) {
+                return Err("--threads 0: use at least one thread".into());
+            }
+            Config::Experiment {
+                config,
+                overrides: cofre::experiment::config::Overrides {
+                    sides,
+                    aspect_ratios,
+                    sensing_ranges,
+                    fleet_factors,
+                    safety_distances,
+                    speed,
+                    solvers,
+                    timings,
+                    seeds,
+                    first_seed,
+                },
+                quick,
+                out,
+                threads,
+            }
+        }
         Command::Generate {
             width,
             height,

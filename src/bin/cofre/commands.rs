@@ -6,7 +6,7 @@ use cofre::geometry::Point;
 use cofre::plan::{Plan, PlanPosition, Timing};
 use cofre::potential_positions::PotentialPosition;
 use cofre::scenario::Scenario;
-use cofre::solvers::{Instance, Solver};
+use cofre::solvers::Solver;
 use cofre::svg::PathStyle;
 use cofre::validation::Validation;
 use cofre::verify::{Check, Status};
@@ -72,6 +72,13 @@ pub fn run(config: Config) -> Result<Outcome> {
             output,
             svg,
         } => repair(&scenario, &plan, &failed, output.as_deref(), svg.as_deref()),
+        Config::Experiment {
+            config,
+            overrides,
+            quick,
+            out,
+            threads,
+        } => experiment(config.as_deref(), &overrides, quick, &out, threads),
         Config::Positions { scenario } => {
             let scenario = Scenario::load(&scenario)?;
             let positions = PlanPosition::list(&scenario.positions());
@@ -136,36 +143,14 @@ fn emit(path: Option<&Path>, text: &str) -> Result<()> {
 }
 
 /// Solves, builds the plan with `timing`, verifies it and repairs its timing
-/// when UAVs come too close.
+/// when UAVs come too close ([`Plan::solve`]).
 fn solve(
     scenario: &Scenario,
     positions: &[PotentialPosition],
     solver: Solver,
     timing: Timing,
 ) -> Result<Plan> {
-    let starts = scenario.starts();
-    let instance = Instance {
-        region: scenario.region,
-        starts: &starts,
-        positions,
-    };
-    let assignment = solver.solve(&instance)?;
-    let mut plan = Plan::new(scenario, positions, solver.name(), &assignment, timing);
-    plan.verify_and_repair(scenario);
-    if solver == Solver::Capt {
-        let flying: Vec<cofre::geometry::Point> = plan
-            .moves
-            .iter()
-            .map(|m| cofre::geometry::Point::new(m.from[0], m.from[1]))
-            .collect();
-        let goals: Vec<cofre::geometry::Point> = positions.iter().map(|p| p.point).collect();
-        plan.summary.capt_guarantee = Some(cofre::solvers::capt::capt_condition(
-            &flying,
-            &goals,
-            scenario.safety_distance,
-        ));
-    }
-    Ok(plan)
+    Ok(Plan::solve(scenario, positions, solver, timing)?.0)
 }
 
 /// Reads a plan file, naming the file in every error.
@@ -508,6 +493,156 @@ fn plan(
     emit(output, &(plan.to_json() + "\n"))?;
     eprintln!("{} (solved in {seconds:.3} s)", plan.summary_line());
     Ok(if plan.summary.complete && plan.summary.safe {
+        Outcome::Success
+    } else {
+        Outcome::Failed
+    })
+}
+
+/// Names the command-line flag for a sweep key in a message.
+fn with_sweep_flags(message: &str) -> String {
+    [
+        ("`sides`", "--sides"),
+        ("`aspect_ratios`", "--aspect-ratios"),
+        ("`sensing_ranges`", "--sensing-ranges"),
+        ("`fleet_factors`", "--fleet-factors"),
+        ("`safety_distances`", "--safety-distances"),
+        ("`speed`", "--speed"),
+        ("`solvers`", "--solvers"),
+        ("`timings`", "--timings"),
+        ("`seeds`", "--seeds"),
+        ("`first_seed`", "--first-seed"),
+    ]
+    .iter()
+    .fold(message.to_string(), |m, (key, flag)| m.replace(key, flag))
+}
+
+fn experiment(
+    config: Option<&Path>,
+    overrides: &cofre::experiment::config::Overrides,
+    quick: bool,
+    out: &Path,
+    threads: Option<usize>,
+) -> Result<Outcome> {
+    use cofre::experiment::{self, Sweep};
+    use std::io::IsTerminal;
+    let mut sweep = if quick {
+        Sweep::quick()
+    } else {
+        Sweep::default_sweep()
+    };
+    if let Some(file) = config {
+        let shown = file.display();
+        let text =
+            std::fs::read_to_string(file).with_context(|| format!("{shown}: cannot read"))?;
+        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        sweep = sweep
+            .with(&o)
+            .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+    }
+    sweep = sweep
+        .with(overrides)
+        .map_err(|e| anyhow::anyhow!("{}", with_sweep_flags(&e.to_string())))?;
+    if out.exists() && !out.is_dir() {
+        bail!("--out {}: exists and is not a folder", out.display());
+    }
+    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
+        && !parent.is_dir()
+    {
+        bail!(
+            "--out {}: folder {} does not exist",
+            out.display(),
+            parent.display()
+        );
+    }
+
+    let total = experiment::jobs(&sweep).len();
+    eprintln!(
+        "experiment: {total} instances × {} solver runs",
+        experiment::runs(&sweep).len()
+    );
+    let started = Instant::now();
+    let terminal = std::io::stderr().is_terminal();
+    let bar = terminal.then(|| {
+        let bar = indicatif::ProgressBar::new(total as u64);
+        bar.set_style(
+            indicatif::ProgressStyle::with_template(
+                "{bar:40} {pos}/{len} instances, {elapsed} elapsed, about {eta} left",
+            )
+            .expect("a valid template"),
+        );
+        bar
+    });
+    let last_line = std::sync::Mutex::new(0usize);
+    let progress = |done: usize, total: usize| {
+        if let Some(bar) = &bar {
+            bar.set_position(done as u64);
+            return;
+        }
+        // Plain lines, about every tenth of the way.
+        let mut last = last_line.lock().expect("progress lock");
+        if done == total || done * 10 / total.max(1) > *last * 10 / total.max(1) {
+            *last = done;
+            let elapsed = started.elapsed().as_secs_f64();
+            let left = elapsed / done as f64 * (total - done) as f64;
+            eprintln!(
+                "experiment: {done}/{total} instances ({}%), {elapsed:.1} s elapsed, about {left:.0} s left",
+                100 * done / total.max(1)
+            );
+        }
+    };
+    let rows = match threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .context("cannot start worker threads")?
+            .install(|| experiment::run(&sweep, &progress)),
+        None => experiment::run(&sweep, &progress),
+    };
+    if let Some(bar) = &bar {
+        bar.finish_and_clear();
+    }
+
+    std::fs::create_dir_all(out)
+        .with_context(|| format!("{}: cannot create folder", out.display()))?;
+    let command = std::env::args()
+        .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
+        .collect::<Vec<_>>()
+        .join(" ");
+    let command = command.replacen(
+        &std::env::args().next().unwrap_or_default(),
+        "cargo run --release --",
+        1,
+    );
+    let write = |name: &str, text: &str| -> Result<()> {
+        let path = out.join(name);
+        cofre::io::write_atomic(&path, text.as_bytes())
+            .with_context(|| format!("{}: cannot write", path.display()))
+    };
+    write("results.csv", &experiment::csv::to_csv(&rows))?;
+    write(
+        "summary.md",
+        &experiment::summary::markdown(&sweep, &rows, &command),
+    )?;
+    for (name, chart) in experiment::summary::charts(&sweep, &rows) {
+        write(name, &chart.to_svg())?;
+    }
+    let errors = rows
+        .iter()
+        .filter(|r| matches!(r.outcome, experiment::Outcome::Error(_)))
+        .count();
+    eprintln!(
+        "experiment: {} rows in {:.1} s; wrote results.csv, summary.md and plots to {}/{}",
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        out.display(),
+        if errors > 0 {
+            format!(" — {errors} rows failed (see the status column)")
+        } else {
+            String::new()
+        }
+    );
+    Ok(if errors == 0 {
         Outcome::Success
     } else {
         Outcome::Failed

@@ -1,0 +1,307 @@
+//! The sweep: which values of each parameter, from defaults, a TOML file and
+//! command-line overrides (each later source replacing whole lists).
+//!
+//! ```toml
+//! sides = [1000.0]              # region width, metres
+//! aspect_ratios = [1.0]         # height = width × aspect ratio
+//! sensing_ranges = [250.0, 180.0, 120.0]
+//! fleet_factors = [1.0, 1.5]    # UAVs = round(factor × positions); 1 is k = n
+//! safety_distances = [3.0]
+//! speed = 10.0
+//! solvers = ["optimal", "greedy", "bottleneck", "ilp", "capt"]
+//! timings = ["same-speed", "synchronized"]
+//! seeds = 20                    # seeds first_seed, first_seed + 1, …
+//! first_seed = 0
+//! ```
+
+use crate::plan::Timing;
+use crate::solvers::Solver;
+use serde::Deserialize;
+
+/// A validated sweep.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Sweep {
+    /// Region widths, metres.
+    pub sides: Vec<f64>,
+    /// Height / width.
+    pub aspect_ratios: Vec<f64>,
+    /// Sensing ranges, metres.
+    pub sensing_ranges: Vec<f64>,
+    /// UAVs relative to positions (at least 1).
+    pub fleet_factors: Vec<f64>,
+    /// Safety distances, metres.
+    pub safety_distances: Vec<f64>,
+    /// UAV speed, m/s.
+    pub speed: f64,
+    /// Solvers.
+    pub solvers: Vec<Solver>,
+    /// Timing models.
+    pub timings: Vec<Timing>,
+    /// Seeds per cell.
+    pub seeds: u64,
+    /// The first seed.
+    pub first_seed: u64,
+}
+
+/// The sweep as written in a file or on the command line: every field
+/// optional, names as in the TOML example of the module docs.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Overrides {
+    /// `sides`.
+    pub sides: Option<Vec<f64>>,
+    /// `aspect_ratios`.
+    pub aspect_ratios: Option<Vec<f64>>,
+    /// `sensing_ranges`.
+    pub sensing_ranges: Option<Vec<f64>>,
+    /// `fleet_factors`.
+    pub fleet_factors: Option<Vec<f64>>,
+    /// `safety_distances`.
+    pub safety_distances: Option<Vec<f64>>,
+    /// `speed`.
+    pub speed: Option<f64>,
+    /// `solvers`, by name.
+    pub solvers: Option<Vec<String>>,
+    /// `timings`, by name.
+    pub timings: Option<Vec<String>>,
+    /// `seeds`.
+    pub seeds: Option<u64>,
+    /// `first_seed`.
+    pub first_seed: Option<u64>,
+}
+
+/// A sweep that cannot run.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ConfigError {
+    /// The TOML did not parse or had an unknown or mistyped key.
+    #[error("{0}")]
+    Parse(String),
+    /// A list is empty.
+    #[error("`{0}`: the list is empty")]
+    Empty(&'static str),
+    /// A value is out of its range.
+    #[error("`{field}`: {value} {rule}")]
+    Value {
+        /// The key.
+        field: &'static str,
+        /// The value, as written.
+        value: String,
+        /// What it should be.
+        rule: &'static str,
+    },
+    /// A sensing range below a safety distance (the scenario rule).
+    #[error(
+        "`sensing_ranges`: {range} is below the safety distance {safety} (from `safety_distances`)"
+    )]
+    RangeBelowSafety {
+        /// The range.
+        range: f64,
+        /// The safety distance.
+        safety: f64,
+    },
+}
+
+impl Sweep {
+    /// The default sweep (`docs/evaluation.md`): a 1000 m square, seven
+    /// ranges from 250 m down to 7.5 m (about 12 to 380 positions), `k = n`
+    /// and `k = 1.5 n`, 3 m safety, every solver, both timing models, 20
+    /// seeds. A few minutes on two cores.
+    pub fn default_sweep() -> Sweep {
+        Sweep {
+            sides: vec![1000.0],
+            aspect_ratios: vec![1.0],
+            sensing_ranges: vec![250.0, 180.0, 120.0, 60.0, 30.0, 15.0, 7.5],
+            fleet_factors: vec![1.0, 1.5],
+            safety_distances: vec![3.0],
+            speed: 10.0,
+            solvers: Solver::ALL.to_vec(),
+            timings: Timing::ALL.to_vec(),
+            seeds: 20,
+            first_seed: 0,
+        }
+    }
+
+    /// `--quick`: two ranges, two seeds — seconds.
+    pub fn quick() -> Sweep {
+        Sweep {
+            sensing_ranges: vec![250.0, 120.0],
+            seeds: 2,
+            ..Sweep::default_sweep()
+        }
+    }
+
+    /// Parses TOML overrides.
+    ///
+    /// # Errors
+    /// [`ConfigError::Parse`] with the TOML library's message (which names
+    /// the key and line).
+    pub fn parse_overrides(text: &str) -> Result<Overrides, ConfigError> {
+        toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))
+    }
+
+    /// This sweep with `o`'s values put in, validated.
+    ///
+    /// # Errors
+    /// [`ConfigError`] for the first empty list, unknown name or value out
+    /// of range.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::experiment::{Sweep, config::Overrides};
+    /// let o = Sweep::parse_overrides("seeds = 3\nsensing_ranges = [200.0]").unwrap();
+    /// let s = Sweep::quick().with(&o).unwrap();
+    /// assert_eq!((s.seeds, s.sensing_ranges.clone()), (3, vec![200.0]));
+    /// let bad = Sweep::parse_overrides("sides = [-5.0]").unwrap();
+    /// assert!(Sweep::quick().with(&bad).is_err());
+    /// assert!(Sweep::parse_overrides("colour = 1").is_err());
+    /// ```
+    pub fn with(&self, o: &Overrides) -> Result<Sweep, ConfigError> {
+        let pick = |v: &Option<Vec<f64>>, d: &Vec<f64>| v.clone().unwrap_or_else(|| d.clone());
+        let solvers = match &o.solvers {
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    n.parse::<Solver>().map_err(|_| ConfigError::Value {
+                        field: "solvers",
+                        value: format!("\"{n}\""),
+                        rule: "is not a solver (optimal, greedy, bottleneck, ilp, capt)",
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => self.solvers.clone(),
+        };
+        let timings = match &o.timings {
+            Some(names) => names
+                .iter()
+                .map(|n| {
+                    n.parse::<Timing>().map_err(|_| ConfigError::Value {
+                        field: "timings",
+                        value: format!("\"{n}\""),
+                        rule: "is not a timing model (same-speed, synchronized)",
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => self.timings.clone(),
+        };
+        let sweep = Sweep {
+            sides: pick(&o.sides, &self.sides),
+            aspect_ratios: pick(&o.aspect_ratios, &self.aspect_ratios),
+            sensing_ranges: pick(&o.sensing_ranges, &self.sensing_ranges),
+            fleet_factors: pick(&o.fleet_factors, &self.fleet_factors),
+            safety_distances: pick(&o.safety_distances, &self.safety_distances),
+            speed: o.speed.unwrap_or(self.speed),
+            solvers,
+            timings,
+            seeds: o.seeds.unwrap_or(self.seeds),
+            first_seed: o.first_seed.unwrap_or(self.first_seed),
+        };
+        sweep.validate()?;
+        Ok(sweep)
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        let positive = "must be a positive finite number";
+        type Rule = fn(f64) -> bool;
+        let lists: [(&'static str, &Vec<f64>, &'static str, Rule); 5] = [
+            ("sides", &self.sides, positive, |v| v.is_finite() && v > 0.0),
+            ("aspect_ratios", &self.aspect_ratios, positive, |v| {
+                v.is_finite() && v > 0.0
+            }),
+            ("sensing_ranges", &self.sensing_ranges, positive, |v| {
+                v.is_finite() && v > 0.0
+            }),
+            (
+                "fleet_factors",
+                &self.fleet_factors,
+                "must be a finite number of at least 1 (k ≥ n)",
+                |v| v.is_finite() && v >= 1.0,
+            ),
+            (
+                "safety_distances",
+                &self.safety_distances,
+                "must be a finite number of at least 0",
+                |v| v.is_finite() && v >= 0.0,
+            ),
+        ];
+        for (field, values, rule, ok) in lists {
+            if values.is_empty() {
+                return Err(ConfigError::Empty(field));
+            }
+            if let Some(v) = values.iter().find(|v| !ok(**v)) {
+                return Err(ConfigError::Value {
+                    field,
+                    value: v.to_string(),
+                    rule,
+                });
+            }
+        }
+        if self.solvers.is_empty() {
+            return Err(ConfigError::Empty("solvers"));
+        }
+        if self.timings.is_empty() {
+            return Err(ConfigError::Empty("timings"));
+        }
+        if !(self.speed.is_finite() && self.speed > 0.0) {
+            return Err(ConfigError::Value {
+                field: "speed",
+                value: self.speed.to_string(),
+                rule: positive,
+            });
+        }
+        if self.seeds == 0 {
+            return Err(ConfigError::Value {
+                field: "seeds",
+                value: "0".into(),
+                rule: "must be at least 1",
+            });
+        }
+        for &range in &self.sensing_ranges {
+            if let Some(&safety) = self.safety_distances.iter().find(|&&s| range < s) {
+                return Err(ConfigError::RangeBelowSafety { range, safety });
+            }
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn files_and_flags_override_whole_lists() {
+        let o =
+            Sweep::parse_overrides("fleet_factors = [1.0, 2.0]\nsolvers = [\"greedy\"]").unwrap();
+        let s = Sweep::default_sweep().with(&o).unwrap();
+        assert_eq!(s.fleet_factors, vec![1.0, 2.0]);
+        assert_eq!(s.solvers, vec![Solver::Greedy]);
+        assert_eq!(s.sensing_ranges, Sweep::default_sweep().sensing_ranges);
+    }
+
+    #[test]
+    fn bad_sweeps_name_the_key() {
+        let cases = [
+            ("sensing_ranges = []", "`sensing_ranges`: the list is empty"),
+            ("sides = [-1.0]", "`sides`: -1"),
+            ("fleet_factors = [0.5]", "`fleet_factors`: 0.5"),
+            ("solvers = [\"fast\"]", "`solvers`: \"fast\""),
+            ("seeds = 0", "`seeds`: 0"),
+            ("sensing_ranges = [2.0]", "2 is below the safety distance 3"),
+        ];
+        for (text, needle) in cases {
+            let e = Sweep::parse_overrides(text)
+                .and_then(|o| Sweep::default_sweep().with(&o))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains(needle), "{text}: {e}");
+        }
+        let e = Sweep::parse_overrides("colour = 1")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("unknown field `colour`"), "{e}");
+        let e = Sweep::parse_overrides("seeds = \"many\"")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("invalid type"), "{e}");
+    }
+}

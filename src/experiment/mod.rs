@@ -1,0 +1,264 @@
+//! The evaluation the paper never had (`cofre experiment`): sweeps over
+//! region, range, fleet size, safety distance, solver and timing model, many
+//! seeds per cell, every instance generated, solved, verified and timed.
+//!
+//! - [`config`] holds the sweep ([`Sweep`]), from defaults, a TOML file and
+//!   command-line overrides, validated before anything runs;
+//! - [`run`] runs instances in parallel, one [`Row`] per instance, solver and
+//!   timing model, in a fixed order (same sweep, same numbers, timings aside);
+//! - [`csv`] writes `results.csv`;
+//! - [`summary`] writes `summary.md` (means and spreads per cell, greedy
+//!   against optimal) and builds the charts;
+//! - [`plot`] draws SVG line charts.
+//!
+//! Each instance is exactly what `cofre generate` makes from the row's
+//! `width`, `height`, `sensing_range`, `uavs`, `safety_distance`, `speed`
+//! and `seed`, and each row's numbers are what `cofre plan --solver S
+//! --timing T` reports for it (the tests check both).
+
+pub mod config;
+pub mod csv;
+pub mod plot;
+pub mod summary;
+
+pub use config::{ConfigError, Sweep};
+
+use crate::generate::{GenerateParams, generate};
+use crate::plan::{Plan, Timing};
+use crate::potential_positions::potential_positions;
+use crate::region::Region;
+use crate::solvers::{SolveError, Solver};
+use rayon::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// One generated instance of the sweep: a cell and a seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Job {
+    /// Region width, metres.
+    pub width: f64,
+    /// Region height, metres.
+    pub height: f64,
+    /// Sensing range, metres.
+    pub sensing_range: f64,
+    /// UAVs relative to positions (1 is the paper's `k = n`).
+    pub fleet_factor: f64,
+    /// Safety distance, metres.
+    pub safety_distance: f64,
+    /// Speed, m/s.
+    pub speed: f64,
+    /// Potential positions (Algorithm 1).
+    pub positions: usize,
+    /// Fleet size: `round(fleet_factor × positions)`.
+    pub uavs: usize,
+    /// Generator seed.
+    pub seed: u64,
+}
+
+impl Job {
+    /// The generator parameters that make this instance.
+    pub fn params(&self) -> GenerateParams {
+        GenerateParams {
+            width: self.width,
+            height: self.height,
+            sensing_range: self.sensing_range,
+            uavs: Some(self.uavs),
+            seed: self.seed,
+            safety_distance: self.safety_distance,
+            speed: self.speed,
+        }
+    }
+}
+
+/// What one solver, flown with one timing model, did on one instance.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Row {
+    /// The instance.
+    pub job: Job,
+    /// Solver name.
+    pub solver: Solver,
+    /// Timing model.
+    pub timing: Timing,
+    /// The plan's numbers, or why there is none.
+    pub outcome: Outcome,
+}
+
+/// A solved instance's numbers, or why it was not solved.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// Solved and verified.
+    Solved(Measures),
+    /// The solver refused (the ILP above its size limit).
+    TooLarge,
+    /// No assignment meets the solver's constraints (the ILP when touching
+    /// trajectories cannot be avoided).
+    Infeasible,
+    /// Generation or solving failed.
+    Error(String),
+}
+
+/// The numbers of one verified plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Measures {
+    /// Sum of move distances, metres.
+    pub total_distance: f64,
+    /// Longest move, metres.
+    pub max_distance: f64,
+    /// Latest arrival, seconds.
+    pub makespan: f64,
+    /// Properly crossing trajectory pairs.
+    pub crossings: usize,
+    /// UAVs the solver could not place.
+    pub unassigned: usize,
+    /// Positions left empty.
+    pub unfilled: usize,
+    /// Least distance between two UAVs at any instant, metres.
+    pub min_separation: f64,
+    /// UAVs that wait to keep the safety distance.
+    pub delayed: usize,
+    /// The formation certifies ([`crate::certificate`]).
+    pub certified: bool,
+    /// No two UAVs closer than the safety distance.
+    pub safe: bool,
+    /// Every position filled.
+    pub complete: bool,
+    /// The solver's own time, seconds (noisy: instances run in parallel).
+    pub solve_seconds: f64,
+}
+
+impl Measures {
+    fn of(plan: &Plan, solve_seconds: f64) -> Measures {
+        let s = &plan.summary;
+        Measures {
+            total_distance: s.total_distance,
+            max_distance: s.max_distance,
+            makespan: s.makespan,
+            crossings: s.crossings,
+            unassigned: plan.unassigned.len(),
+            unfilled: plan.unfilled.len(),
+            min_separation: s.min_separation.unwrap_or(f64::INFINITY),
+            delayed: s.delayed,
+            certified: s.certified,
+            safe: s.safe,
+            complete: s.complete,
+            solve_seconds,
+        }
+    }
+}
+
+/// The instances of a sweep, in their fixed order (cells in the order of
+/// the sweep's lists, seeds innermost).
+pub fn jobs(sweep: &Sweep) -> Vec<Job> {
+    let mut jobs = Vec::new();
+    for &width in &sweep.sides {
+        for &aspect in &sweep.aspect_ratios {
+            let height = width * aspect;
+            for &sensing_range in &sweep.sensing_ranges {
+                for &safety_distance in &sweep.safety_distances {
+                    let positions = potential_positions(
+                        &Region::new(width, height),
+                        sensing_range,
+                        safety_distance,
+                    )
+                    .len();
+                    for &fleet_factor in &sweep.fleet_factors {
+                        let uavs =
+                            ((fleet_factor * positions as f64).round() as usize).max(positions);
+                        for seed in sweep.first_seed..sweep.first_seed + sweep.seeds {
+                            jobs.push(Job {
+                                width,
+                                height,
+                                sensing_range,
+                                fleet_factor,
+                                safety_distance,
+                                speed: sweep.speed,
+                                positions,
+                                uavs,
+                                seed,
+                            });
+                        }
+                    }
+                }
+            }
+        }
+    }
+    jobs
+}
+
+/// The (solver, timing) pairs run on every instance: each solver with each
+/// timing model it can fly (`capt` flies synchronized only).
+pub fn runs(sweep: &Sweep) -> Vec<(Solver, Timing)> {
+    let mut out = Vec::new();
+    for &solver in &sweep.solvers {
+        for &timing in &sweep.timings {
+            match solver.timing() {
+                Some(fixed) if fixed != timing => {}
+                _ => out.push((solver, timing)),
+            }
+        }
+        if let Some(fixed) = solver.timing()
+            && !sweep.timings.contains(&fixed)
+        {
+            out.push((solver, fixed));
+        }
+    }
+    out
+}
+
+/// Solves one instance with every (solver, timing) pair.
+pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
+    let row = |(solver, timing): (Solver, Timing), outcome| Row {
+        job: *job,
+        solver,
+        timing,
+        outcome,
+    };
+    let scenario = match generate(&job.params()) {
+        Ok(s) => s,
+        Err(e) => {
+            return runs
+                .iter()
+                .map(|&r| row(r, Outcome::Error(format!("generate: {e}"))))
+                .collect();
+        }
+    };
+    let positions = scenario.positions();
+    runs.iter()
+        .map(|&(solver, timing)| {
+            let outcome = match Plan::solve(&scenario, &positions, solver, timing) {
+                Ok((plan, seconds)) => Outcome::Solved(Measures::of(&plan, seconds)),
+                Err(SolveError::TooLarge { .. }) => Outcome::TooLarge,
+                Err(SolveError::Infeasible { .. }) => Outcome::Infeasible,
+                Err(e) => Outcome::Error(e.to_string()),
+            };
+            row((solver, timing), outcome)
+        })
+        .collect()
+}
+
+/// Runs the whole sweep, instances in parallel; `progress(done, total)` is
+/// called after each instance (from worker threads). Rows come back in the
+/// order of [`jobs`] × [`runs`].
+///
+/// # Examples
+/// ```
+/// use cofre::experiment::{Sweep, run};
+/// let sweep = Sweep { seeds: 2, sensing_ranges: vec![300.0], ..Sweep::quick() };
+/// let rows = run(&sweep, &|_, _| {});
+/// let per_instance = cofre::experiment::runs(&sweep).len();
+/// assert_eq!(rows.len(), cofre::experiment::jobs(&sweep).len() * per_instance);
+/// ```
+pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> {
+    let jobs = jobs(sweep);
+    let runs = runs(sweep);
+    let done = AtomicUsize::new(0);
+    let total = jobs.len();
+    let per_job: Vec<Vec<Row>> = jobs
+        .par_iter()
+        .map(|job| {
+            let rows = run_job(job, &runs);
+            progress(done.fetch_add(1, Ordering::SeqCst) + 1, total);
+            rows
+        })
+        .collect();
+    per_job.into_iter().flatten().collect()
+}

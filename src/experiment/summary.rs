@@ -1,0 +1,500 @@
+//! `summary.md` and the charts: rows grouped into cells (an instance's
+//! parameters without its seed), means and spreads over the seeds.
+
+use super::plot::{Chart, Series};
+use super::{Job, Outcome, Row, Sweep};
+use crate::plan::Timing;
+use crate::solvers::Solver;
+use std::fmt::Write;
+
+/// Mean, sample standard deviation, least, greatest and median.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Stats {
+    /// How many values.
+    pub n: usize,
+    /// Their mean.
+    pub mean: f64,
+    /// Sample standard deviation (0 for one value).
+    pub sd: f64,
+    /// The least.
+    pub min: f64,
+    /// The greatest.
+    pub max: f64,
+    /// The median.
+    pub median: f64,
+}
+
+impl Stats {
+    /// Statistics of `values`; `None` when there are none.
+    ///
+    /// # Examples
+    /// ```
+    /// let s = cofre::experiment::summary::Stats::of(&[1.0, 2.0, 6.0]).unwrap();
+    /// assert_eq!((s.mean, s.median, s.min, s.max), (3.0, 2.0, 1.0, 6.0));
+    /// ```
+    pub fn of(values: &[f64]) -> Option<Stats> {
+        if values.is_empty() {
+            return None;
+        }
+        let n = values.len();
+        let mean = values.iter().sum::<f64>() / n as f64;
+        let var = if n > 1 {
+            values.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64
+        } else {
+            0.0
+        };
+        let mut sorted = values.to_vec();
+        sorted.sort_by(f64::total_cmp);
+        let median = if n % 2 == 1 {
+            sorted[n / 2]
+        } else {
+            (sorted[n / 2 - 1] + sorted[n / 2]) / 2.0
+        };
+        Some(Stats {
+            n,
+            mean,
+            sd: var.sqrt(),
+            min: sorted[0],
+            max: sorted[n - 1],
+            median,
+        })
+    }
+}
+
+/// One cell's solved instances: each with its measures, in seed order.
+type Solved<'a> = [(&'a Job, &'a super::Measures)];
+
+/// An instance's parameters without its seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Cell {
+    width: f64,
+    height: f64,
+    range: f64,
+    safety: f64,
+    fleet: f64,
+    positions: usize,
+    uavs: usize,
+}
+
+impl Cell {
+    fn of(j: &Job) -> Cell {
+        Cell {
+            width: j.width,
+            height: j.height,
+            range: j.sensing_range,
+            safety: j.safety_distance,
+            fleet: j.fleet_factor,
+            positions: j.positions,
+            uavs: j.uavs,
+        }
+    }
+
+    fn columns(&self) -> String {
+        format!(
+            "| {} × {} | {} | {} | {} | {} | {} ",
+            self.width, self.height, self.range, self.safety, self.positions, self.fleet, self.uavs
+        )
+    }
+}
+
+/// `k = n`, `k = 1.5n`.
+fn fleet_label(f: f64) -> String {
+    if f == 1.0 {
+        "k = n".into()
+    } else {
+        format!("k = {f}n")
+    }
+}
+
+const CELL_HEADER: &str = "| region (m) | r (m) | safety (m) | positions | k/n | UAVs ";
+const CELL_RULE: &str = "|---|---:|---:|---:|---:|---:";
+
+/// The cells in sweep order.
+fn cells(rows: &[Row]) -> Vec<Cell> {
+    let mut out: Vec<Cell> = Vec::new();
+    for r in rows {
+        let c = Cell::of(&r.job);
+        if !out.contains(&c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// The solved measures of one cell, solver and timing (in seed order).
+fn solved<'a>(
+    rows: &'a [Row],
+    cell: &Cell,
+    solver: Solver,
+    timing: Option<Timing>,
+) -> Vec<(&'a Job, &'a super::Measures)> {
+    rows.iter()
+        .filter(|r| {
+            Cell::of(&r.job) == *cell && r.solver == solver && timing.is_none_or(|t| r.timing == t)
+        })
+        .filter_map(|r| match &r.outcome {
+            Outcome::Solved(m) => Some((&r.job, m)),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The timing a solver's distances are read from (distances do not depend
+/// on timing; the solver's own model or the sweep's first).
+fn reference_timing(sweep: &Sweep, solver: Solver) -> Timing {
+    solver.timing().unwrap_or(sweep.timings[0])
+}
+
+fn stat<'a>(
+    items: impl Iterator<Item = &'a super::Measures>,
+    f: fn(&super::Measures) -> f64,
+) -> Option<Stats> {
+    Stats::of(&items.map(f).collect::<Vec<_>>())
+}
+
+/// A pivot table: one row per cell, one column per solver.
+fn pivot(
+    out: &mut String,
+    sweep: &Sweep,
+    rows: &[Row],
+    timing: Option<Timing>,
+    show: &dyn Fn(&Solved) -> String,
+) {
+    let _ = write!(out, "{CELL_HEADER}");
+    for s in &sweep.solvers {
+        let _ = write!(out, "| {} ", s.name());
+    }
+    let _ = writeln!(
+        out,
+        "|\n{CELL_RULE}{}|",
+        "|---:".repeat(sweep.solvers.len())
+    );
+    for c in cells(rows) {
+        out.push_str(&c.columns());
+        for &s in &sweep.solvers {
+            let t = timing.or(Some(reference_timing(sweep, s)));
+            let t = match (s.timing(), t) {
+                (Some(fixed), _) => Some(fixed),
+                (None, t) => t,
+            };
+            let got = solved(rows, &c, s, t);
+            let text = if got.is_empty() {
+                "—".to_string()
+            } else {
+                show(&got)
+            };
+            let _ = write!(out, "| {text} ");
+        }
+        out.push_str("|\n");
+    }
+    out.push('\n');
+}
+
+/// `summary.md`: the sweep, then tables of distances, the greedy against
+/// the optimum, longest moves, solve times and collision safety per timing
+/// model. `command` is the command line that regenerates it.
+pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
+    let mut out = String::new();
+    let list = |v: &[f64]| v.iter().map(f64::to_string).collect::<Vec<_>>().join(", ");
+    let _ = writeln!(out, "# cofre experiment\n");
+    let _ = writeln!(
+        out,
+        "Regenerate with `{command}` (same numbers on every run; solve times vary).\n"
+    );
+    let _ = writeln!(
+        out,
+        "- sides {} m, aspect ratios {}, sensing ranges {} m, fleet factors (k/n) {}, safety distances {} m, speed {} m/s",
+        list(&sweep.sides),
+        list(&sweep.aspect_ratios),
+        list(&sweep.sensing_ranges),
+        list(&sweep.fleet_factors),
+        list(&sweep.safety_distances),
+        sweep.speed
+    );
+    let _ = writeln!(
+        out,
+        "- solvers {}; timing models {}; seeds {}–{} ({} per cell)",
+        sweep
+            .solvers
+            .iter()
+            .map(|s| s.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+        sweep
+            .timings
+            .iter()
+            .map(|t| t.name())
+            .collect::<Vec<_>>()
+            .join(", "),
+        sweep.first_seed,
+        sweep.first_seed + sweep.seeds - 1,
+        sweep.seeds
+    );
+    let count = |f: fn(&Outcome) -> bool| rows.iter().filter(|r| f(&r.outcome)).count();
+    let _ = writeln!(
+        out,
+        "- {} rows: {} solved, {} refused as too large (ILP), {} infeasible (ILP), {} errors\n",
+        rows.len(),
+        count(|o| matches!(o, Outcome::Solved(_))),
+        count(|o| matches!(o, Outcome::TooLarge)),
+        count(|o| matches!(o, Outcome::Infeasible)),
+        count(|o| matches!(o, Outcome::Error(_)))
+    );
+
+    let _ = writeln!(out, "## Total distance (m): mean ± sd over seeds\n");
+    pivot(&mut out, sweep, rows, None, &|got| {
+        let s = stat(got.iter().map(|g| g.1), |m| m.total_distance).expect("nonempty");
+        format!("{:.1} ± {:.1}", s.mean, s.sd)
+    });
+
+    if sweep.solvers.contains(&Solver::Greedy) && sweep.solvers.contains(&Solver::Optimal) {
+        let _ = writeln!(out, "## Greedy-Point-Movement against the optimum\n");
+        let _ = writeln!(
+            out,
+            "Ratio of total distances on the same instance (below 1 when the greedy leaves positions empty: it flies less and builds less), then over the instances where the greedy filled every position; *complete*: every position filled; *certified*: no path crosses unseen.\n"
+        );
+        let _ = writeln!(
+            out,
+            "{CELL_HEADER}| greedy / optimal: mean (min–max) | on complete plans: mean (count) | complete | certified | unfilled positions: mean (max) | unassigned UAVs: mean |\n{CELL_RULE}|---:|---:|---:|---:|---:|---:|"
+        );
+        for c in cells(rows) {
+            let g = solved(
+                rows,
+                &c,
+                Solver::Greedy,
+                Some(reference_timing(sweep, Solver::Greedy)),
+            );
+            let o = solved(
+                rows,
+                &c,
+                Solver::Optimal,
+                Some(reference_timing(sweep, Solver::Optimal)),
+            );
+            let pairs: Vec<(bool, f64)> = g
+                .iter()
+                .filter_map(|(j, m)| {
+                    o.iter()
+                        .find(|(k, _)| k.seed == j.seed)
+                        .map(|(_, best)| (m.complete, m.total_distance / best.total_distance))
+                })
+                .collect();
+            let ratios: Vec<f64> = pairs.iter().map(|p| p.1).collect();
+            let complete: Vec<f64> = pairs.iter().filter(|p| p.0).map(|p| p.1).collect();
+            let on_complete = match Stats::of(&complete) {
+                Some(c) => format!("{:.3} ({})", c.mean, c.n),
+                None => "— (0)".to_string(),
+            };
+            let (Some(r), Some(u)) = (
+                Stats::of(&ratios),
+                stat(g.iter().map(|x| x.1), |m| m.unfilled as f64),
+            ) else {
+                continue;
+            };
+            let share = |f: fn(&super::Measures) -> bool| {
+                100.0 * g.iter().filter(|x| f(x.1)).count() as f64 / g.len() as f64
+            };
+            let unassigned =
+                stat(g.iter().map(|x| x.1), |m| m.unassigned as f64).expect("nonempty");
+            let _ = writeln!(
+                out,
+                "{}| {:.3} ({:.3}–{:.3}) | {on_complete} | {:.0}% | {:.0}% | {:.2} ({}) | {:.2} |",
+                c.columns(),
+                r.mean,
+                r.min,
+                r.max,
+                share(|m| m.complete),
+                share(|m| m.certified),
+                u.mean,
+                u.max,
+                unassigned.mean
+            );
+        }
+        out.push('\n');
+    }
+
+    let _ = writeln!(out, "## Longest move (m): mean\n");
+    pivot(&mut out, sweep, rows, None, &|got| {
+        format!(
+            "{:.1}",
+            stat(got.iter().map(|g| g.1), |m| m.max_distance)
+                .expect("nonempty")
+                .mean
+        )
+    });
+
+    let _ = writeln!(out, "## Solve time (ms): median (max)\n");
+    let _ = writeln!(
+        out,
+        "The solver alone, instances running in parallel on all cores.\n"
+    );
+    pivot(&mut out, sweep, rows, None, &|got| {
+        let s = stat(got.iter().map(|g| g.1), |m| m.solve_seconds * 1e3).expect("nonempty");
+        format!("{:.2} ({:.2})", s.median, s.max)
+    });
+
+    for &t in &sweep.timings {
+        let _ = writeln!(out, "## Collision safety, {} timing\n", t.name());
+        let _ = writeln!(
+            out,
+            "Safe plans (no two UAVs ever closer than the safety distance, after delaying departures where that helps); mean delayed UAVs; least separation over the seeds (m).\n"
+        );
+        pivot(&mut out, sweep, rows, Some(t), &|got| {
+            let safe = 100.0 * got.iter().filter(|g| g.1.safe).count() as f64 / got.len() as f64;
+            let delayed = stat(got.iter().map(|g| g.1), |m| m.delayed as f64).expect("nonempty");
+            let sep = stat(got.iter().map(|g| g.1), |m| m.min_separation).expect("nonempty");
+            format!("{safe:.0}%, {:.1}, {:.2}", delayed.mean, sep.min)
+        });
+    }
+    out
+}
+
+/// The charts, with their file names: total distance, greedy unfilled
+/// fraction, solve time (log-log), least separation and delays per timing
+/// model — all against fleet size. Curves over fleet size use the first
+/// side, aspect ratio and safety distance of the sweep (and, except for the
+/// unfilled fraction, the first fleet factor).
+pub fn charts(sweep: &Sweep, rows: &[Row]) -> Vec<(&'static str, Chart)> {
+    let base = |c: &Cell, fleet: Option<f64>| {
+        c.width == sweep.sides[0]
+            && c.height == sweep.sides[0] * sweep.aspect_ratios[0]
+            && c.safety == sweep.safety_distances[0]
+            && fleet.is_none_or(|f| c.fleet == f)
+    };
+    let all = cells(rows);
+    let first_fleet = sweep.fleet_factors[0];
+    let series_for =
+        |solver: Solver, timing: Timing, fleet: f64, f: &dyn Fn(&Solved) -> Option<f64>| {
+            all.iter()
+                .filter(|c| base(c, Some(fleet)))
+                .filter_map(|c| {
+                    let got = solved(rows, c, solver, Some(timing));
+                    if got.is_empty() {
+                        return None;
+                    }
+                    f(&got).map(|y| (c.uavs as f64, y))
+                })
+                .collect::<Vec<_>>()
+        };
+    let mean = |f: fn(&super::Measures) -> f64| {
+        move |got: &Solved| stat(got.iter().map(|g| g.1), f).map(|s| s.mean)
+    };
+    let where_ = format!(
+        "{} × {} m region, safety {} m, {}; mean over {} seeds",
+        sweep.sides[0],
+        sweep.sides[0] * sweep.aspect_ratios[0],
+        sweep.safety_distances[0],
+        fleet_label(first_fleet),
+        sweep.seeds
+    );
+    let mut out = Vec::new();
+    let by_solver = |f: &dyn Fn(&Solved) -> Option<f64>| -> Vec<Series> {
+        sweep
+            .solvers
+            .iter()
+            .map(|&s| Series {
+                name: s.name().to_string(),
+                points: series_for(s, reference_timing(sweep, s), first_fleet, f),
+            })
+            .collect()
+    };
+    out.push((
+        "total-distance.svg",
+        Chart {
+            title: "Total distance flown against fleet size".into(),
+            subtitle: format!("{where_} (the greedy flies less by leaving positions empty)"),
+            x_label: "UAVs".into(),
+            y_label: "total distance (m)".into(),
+            log_x: true,
+            log_y: true,
+            series: by_solver(&mean(|m| m.total_distance)),
+            reference: None,
+        },
+    ));
+    if sweep.solvers.contains(&Solver::Greedy) {
+        out.push((
+            "greedy-unfilled.svg",
+            Chart {
+                title: "Greedy-Point-Movement: positions left empty".into(),
+                subtitle: where_.replace(&format!("{}; ", fleet_label(first_fleet)), ""),
+                x_label: "UAVs".into(),
+                y_label: "unfilled positions (% of positions)".into(),
+                log_x: true,
+                log_y: false,
+                series: sweep
+                    .fleet_factors
+                    .iter()
+                    .map(|&f| Series {
+                        name: fleet_label(f),
+                        points: series_for(
+                            Solver::Greedy,
+                            reference_timing(sweep, Solver::Greedy),
+                            f,
+                            &|got| {
+                                stat(got.iter().map(|g| g.1), |m| m.unfilled as f64)
+                                    .map(|s| 100.0 * s.mean / got[0].0.positions as f64)
+                            },
+                        ),
+                    })
+                    .collect(),
+                reference: None,
+            },
+        ));
+    }
+    out.push((
+        "solve-time.svg",
+        Chart {
+            title: "Solve time against fleet size".into(),
+            subtitle: where_.replace("mean over", "median over"),
+            x_label: "UAVs".into(),
+            y_label: "solve time (s)".into(),
+            log_x: true,
+            log_y: true,
+            series: by_solver(&|got| {
+                stat(got.iter().map(|g| g.1), |m| m.solve_seconds).map(|s| s.median)
+            }),
+            reference: None,
+        },
+    ));
+    let per_timing = |f: &dyn Fn(&Solved) -> Option<f64>| -> Vec<Series> {
+        super::runs(sweep)
+            .into_iter()
+            .filter(|(s, _)| *s != Solver::Ilp)
+            .map(|(s, t)| Series {
+                name: format!("{}, {}", s.name(), t.name()),
+                points: series_for(s, t, first_fleet, f),
+            })
+            .collect()
+    };
+    out.push((
+        "min-separation.svg",
+        Chart {
+            title: "Least separation between two UAVs, per timing model".into(),
+            subtitle: where_.replace("mean over", "least over"),
+            x_label: "UAVs".into(),
+            y_label: "least separation (m)".into(),
+            log_x: true,
+            log_y: true,
+            series: per_timing(&|got| {
+                stat(got.iter().map(|g| g.1), |m| m.min_separation).map(|s| s.min)
+            }),
+            reference: Some((
+                format!("safety distance {} m", sweep.safety_distances[0]),
+                sweep.safety_distances[0],
+            )),
+        },
+    ));
+    out.push((
+        "delays.svg",
+        Chart {
+            title: "Delayed departures, per timing model".into(),
+            subtitle: where_,
+            x_label: "UAVs".into(),
+            y_label: "UAVs delayed (mean)".into(),
+            log_x: true,
+            log_y: false,
+            series: per_timing(&mean(|m| m.delayed as f64)),
+            reference: None,
+        },
+    ));
+    out
+}

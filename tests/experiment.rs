@@ -1,0 +1,236 @@
+//! `cofre experiment` through the real binary: the CSV's shape and numbers
+//! against `cofre plan`, reproducibility, the plots, and bad sweeps.
+
+mod common;
+
+use common::Sandbox;
+use std::collections::HashMap;
+
+/// A tiny sweep: one range, k = n and k = 1.5n, two seeds, every solver,
+/// both timing models. Runs through a config file plus a flag override.
+fn tiny(sb: &Sandbox, out: &str) -> common::Run {
+    sb.write(
+        "sweep.toml",
+        "sensing_ranges = [250.0]\nfleet_factors = [1.0, 1.5]\nseeds = 2\nfirst_seed = 7\n",
+    );
+    sb.cofre(&[
+        "experiment",
+        "--config",
+        "sweep.toml",
+        "--sides",
+        "900",
+        "--out",
+        out,
+    ])
+}
+
+fn rows(text: &str) -> Vec<HashMap<String, String>> {
+    let mut lines = text.lines();
+    let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            assert_eq!(cells.len(), header.len(), "{l}");
+            header
+                .iter()
+                .cloned()
+                .zip(cells.iter().map(|c| c.to_string()))
+                .collect()
+        })
+        .collect()
+}
+
+#[test]
+fn a_tiny_sweep_matches_cofre_plan_and_repeats_exactly() {
+    let sb = Sandbox::new();
+    let run = tiny(&sb, "one");
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let csv = sb.read("one/results.csv");
+    let table = rows(&csv);
+    // 2 fleet sizes × 2 seeds instances; per instance optimal, greedy,
+    // bottleneck and ilp under both timings, capt synchronized only.
+    assert_eq!(table.len(), 4 * 9);
+    let required = "seed,width,height,sensing_range,uavs,positions,safety_distance,speed,timing,solver,total_distance,max_distance,makespan,crossings,unassigned,unfilled,min_separation,delayed,certified,solve_seconds";
+    assert!(csv.starts_with(required));
+    let mut per_solver: HashMap<(String, String), usize> = HashMap::new();
+    for r in &table {
+        *per_solver
+            .entry((r["solver"].clone(), r["timing"].clone()))
+            .or_default() += 1;
+        assert_eq!(r["width"], "900");
+        assert_eq!(r["sensing_range"], "250");
+    }
+    assert_eq!(per_solver.len(), 9);
+    assert!(per_solver.values().all(|&n| n == 4));
+
+    // Each row's numbers are what `cofre plan` says for the same instance.
+    for r in table.iter().filter(|r| r["status"] == "ok") {
+        let g = sb.cofre(&[
+            "generate",
+            "--width",
+            &r["width"],
+            "--height",
+            &r["height"],
+            "--range",
+            &r["sensing_range"],
+            "--uavs",
+            &r["uavs"],
+            "--seed",
+            &r["seed"],
+            "--safety-distance",
+            &r["safety_distance"],
+            "--speed",
+            &r["speed"],
+            "-o",
+            "s.json",
+        ]);
+        assert_eq!(g.code, 0, "{}", g.stderr);
+        let p = sb.cofre(&[
+            "plan",
+            "s.json",
+            "--solver",
+            &r["solver"],
+            "--timing",
+            &r["timing"],
+            "-o",
+            "p.json",
+        ]);
+        assert!(p.code <= 1, "{}", p.stderr);
+        let plan: serde_json::Value = serde_json::from_str(&sb.read("p.json")).unwrap();
+        let s = &plan["summary"];
+        let f = |k: &str| r[k].parse::<f64>().unwrap();
+        for key in [
+            "total_distance",
+            "max_distance",
+            "makespan",
+            "min_separation",
+        ] {
+            assert_eq!(f(key), s[key].as_f64().unwrap(), "{key} of {r:?}");
+        }
+        for key in ["crossings", "delayed"] {
+            assert_eq!(r[key], s[key].to_string(), "{key}");
+        }
+        assert_eq!(r["certified"], s["certified"].to_string());
+        assert_eq!(
+            r["unfilled"],
+            plan["unfilled"].as_array().unwrap().len().to_string()
+        );
+        assert_eq!(
+            r["unassigned"],
+            plan["unassigned"].as_array().unwrap().len().to_string()
+        );
+        assert_eq!(
+            r["positions"],
+            plan["positions"].as_array().unwrap().len().to_string()
+        );
+    }
+
+    // Same sweep again: identical but for the solve times.
+    assert_eq!(tiny(&sb, "two").code, 0);
+    let strip = |t: &str| -> Vec<Vec<String>> {
+        rows(t)
+            .into_iter()
+            .map(|mut r| {
+                r.remove("solve_seconds");
+                let mut v: Vec<String> = r.into_iter().map(|(k, v)| format!("{k}={v}")).collect();
+                v.sort();
+                v
+            })
+            .collect()
+    };
+    assert_eq!(strip(&csv), strip(&sb.read("two/results.csv")));
+
+    // The plots parse as XML and carry the expected series.
+    let expect: &[(&str, &[&str])] = &[
+        (
+            "total-distance.svg",
+            &["optimal", "greedy", "bottleneck", "ilp", "capt"],
+        ),
+        ("greedy-unfilled.svg", &["k = n", "k = 1.5n"]),
+        (
+            "solve-time.svg",
+            &["optimal", "greedy", "bottleneck", "ilp", "capt"],
+        ),
+        (
+            "min-separation.svg",
+            &[
+                "optimal, same-speed",
+                "optimal, synchronized",
+                "capt, synchronized",
+            ],
+        ),
+        (
+            "delays.svg",
+            &["greedy, same-speed", "bottleneck, synchronized"],
+        ),
+    ];
+    for (file, series) in expect {
+        let text = sb.read(&format!("one/{file}"));
+        let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert_eq!(doc.root_element().tag_name().name(), "svg");
+        let names: Vec<&str> = doc
+            .descendants()
+            .filter_map(|n| n.attribute("data-name"))
+            .collect();
+        for s in *series {
+            assert!(names.contains(s), "{file}: no series {s} in {names:?}");
+        }
+        // Every series has points drawn.
+        assert!(
+            doc.descendants().any(|n| n.tag_name().name() == "circle"),
+            "{file}"
+        );
+    }
+    let summary = sb.read("one/summary.md");
+    assert!(summary.contains("## Greedy-Point-Movement against the optimum"));
+    assert!(summary.contains("| 900 × 900 | 250 |"));
+    assert!(
+        run.stderr.contains("experiment: 4/4 instances (100%)"),
+        "{}",
+        run.stderr
+    );
+}
+
+#[test]
+fn bad_sweeps_are_refused_and_nothing_is_written() {
+    let cases: &[(&str, &[&str])] = &[
+        ("colour = \"red\"", &["bad.toml", "unknown field `colour`"]),
+        (
+            "sensing_ranges = []",
+            &["bad.toml", "`sensing_ranges`", "empty"],
+        ),
+        ("sides = [-100.0]", &["bad.toml", "`sides`", "-100"]),
+        ("seeds = \"many\"", &["bad.toml", "invalid type"]),
+        ("solvers = [\"fastest\"]", &["bad.toml", "\"fastest\""]),
+    ];
+    for (text, needles) in cases {
+        let sb = Sandbox::new();
+        sb.write("bad.toml", text);
+        let run = sb.cofre(&["experiment", "--config", "bad.toml", "--out", "out"]);
+        run.assert_bad_input(needles);
+        assert!(!sb.path("out").exists(), "{text}: out/ was created");
+    }
+    // A flag's bad value names the flag; an existing folder is left as it was.
+    let sb = Sandbox::new();
+    std::fs::create_dir(sb.path("out")).unwrap();
+    sb.write("out/keep.txt", "mine");
+    sb.cofre(&[
+        "experiment",
+        "--quick",
+        "--fleet-factors",
+        "0.5",
+        "--out",
+        "out",
+    ])
+    .assert_bad_input(&["--fleet-factors", "0.5"]);
+    sb.cofre(&["experiment", "--quick", "--sides", "-3", "--out", "out"])
+        .assert_bad_input(&["--sides", "-3"]);
+    sb.cofre(&["experiment", "--config", "missing.toml", "--out", "out"])
+        .assert_bad_input(&["missing.toml"]);
+    let mut left: Vec<String> = std::fs::read_dir(sb.path("out"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    left.sort();
+    assert_eq!(left, vec!["keep.txt"]);
+}

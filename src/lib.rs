@@ -38,6 +38,7 @@
 //! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
 //! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
 //! | [`plan`] | the output file `cofre-plan/1` and its summary | — |
+//! | [`experiment`] | `cofre experiment`: sweeps, `results.csv`, `summary.md`, the charts ([`experiment::config`], [`experiment::csv`], [`experiment::summary`], [`experiment::plot`]) | — |
 //! | [`generate`] | seeded random scenarios, reproducible forever | — |
 //! | [`svg`] | pictures in the style of Fig. 4(c), and barrier pictures with witness and intruder paths | Fig. 4(c) |
 //! | [`io`] | atomic file writes | — |

@@ -3,7 +3,7 @@
 //!
 //! ```toml
 //! sides = [1000.0]              # region width, metres
-//! aspect_ratios = [1.0]         # height = width × aspect ratio
+//! aspect_ratios = [1.0, 0.5]    # height = width × aspect ratio
 //! sensing_ranges = [250.0, 180.0, 120.0]
 //! fleet_factors = [1.0, 1.5]    # UAVs = round(factor × positions); 1 is k = n
 //! safety_distances = [3.0]
@@ -102,14 +102,15 @@ pub enum ConfigError {
 }
 
 impl Sweep {
-    /// The default sweep (`docs/evaluation.md`): a 1000 m square, seven
-    /// ranges from 250 m down to 7.5 m (about 12 to 380 positions), `k = n`
-    /// and `k = 1.5 n`, 3 m safety, every solver, both timing models, 20
-    /// seeds. A few minutes on two cores.
+    /// The default sweep (`docs/evaluation.md`): a 1000 m square and a
+    /// 1000 × 500 m strip, seven ranges from 250 m down to 7.5 m (about 12
+    /// to 380 positions on the square), `k = n` and `k = 1.5 n`, 3 m safety,
+    /// every solver, both timing models, 20 seeds. A few minutes on two
+    /// cores.
     pub fn default_sweep() -> Sweep {
         Sweep {
             sides: vec![1000.0],
-            aspect_ratios: vec![1.0],
+            aspect_ratios: vec![1.0, 0.5],
             sensing_ranges: vec![250.0, 180.0, 120.0, 60.0, 30.0, 15.0, 7.5],
             fleet_factors: vec![1.0, 1.5],
             safety_distances: vec![3.0],
@@ -121,9 +122,10 @@ impl Sweep {
         }
     }
 
-    /// `--quick`: two ranges, two seeds — seconds.
+    /// `--quick`: the square only, two ranges, two seeds — seconds.
     pub fn quick() -> Sweep {
         Sweep {
+            aspect_ratios: vec![1.0],
             sensing_ranges: vec![250.0, 120.0],
             seeds: 2,
             ..Sweep::default_sweep()

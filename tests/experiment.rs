@@ -11,7 +11,7 @@ use std::collections::HashMap;
 fn tiny(sb: &Sandbox, out: &str) -> common::Run {
     sb.write(
         "sweep.toml",
-        "sensing_ranges = [250.0]\nfleet_factors = [1.0, 1.5]\nseeds = 2\nfirst_seed = 7\n",
+        "aspect_ratios = [1.0]\nsensing_ranges = [250.0]\nfleet_factors = [1.0, 1.5]\nseeds = 2\nfirst_seed = 7\n",
     );
     sb.cofre(&[
         "experiment",

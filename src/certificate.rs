@@ -239,7 +239,7 @@ pub fn certify(
     let analysis = Analysis::new(region, centres, r)?;
     let mut certificate = analysis.certificate();
     certificate.free_arcs = analysis.free_arcs(region);
-    if let Some((group, a, b)) = analysis.first_penetration() {
+    if let Some((group, a, b)) = analysis.widest_penetration() {
         certificate.witness = find_witness(region, &analysis.disks, r, &analysis, group, a, b);
     }
     Ok(certificate)
@@ -476,6 +476,24 @@ impl Analysis {
                 .collect();
             (sides.len() >= 2).then(|| (g, sides[0], sides[1]))
         })
+    }
+
+    /// The group touching two sides with the longest free boundary (the
+    /// widest hole, the clearest witness), and two of its sides.
+    fn widest_penetration(&self) -> Option<(usize, Side, Side)> {
+        (0..self.groups.len())
+            .filter_map(|g| {
+                let spans = self.spans(g);
+                let mask = sides_of(&spans);
+                let sides: Vec<Side> = Side::ALL
+                    .into_iter()
+                    .filter(|s| mask & s.bit() != 0)
+                    .collect();
+                let length: f64 = spans.iter().map(|s| s.2 - s.1).sum();
+                (sides.len() >= 2).then(|| (length, g, sides[0], sides[1]))
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
+            .map(|(_, g, a, b)| (g, a, b))
     }
 
     fn certificate(&self) -> Certificate {
@@ -748,6 +766,20 @@ impl<'a> DiskIndex<'a> {
         }
     }
 
+    /// Disks whose centres may lie within `reach` of `p` (a superset).
+    fn near(&self, p: Point, reach: f64) -> Vec<usize> {
+        let cells = |v: f64| {
+            ((v - reach) / self.cell).floor() as i64..=((v + reach) / self.cell).floor() as i64
+        };
+        let mut out = Vec::new();
+        for gx in cells(p.x) {
+            for gy in cells(p.y) {
+                out.extend(self.buckets.get(&(gx, gy)).into_iter().flatten());
+            }
+        }
+        out
+    }
+
     /// The least of (distance to the segment − r) over nearby disks; `+∞`
     /// when none is within reach.
     pub(crate) fn clearance(&self, a: Point, b: Point) -> f64 {
@@ -795,7 +827,14 @@ fn find_witness(
 ) -> Option<Witness> {
     let spans = analysis.spans(group);
     let longest = region.width.max(region.height);
-    for cells in [64usize, 256, 1024] {
+    // Start where a cell is at most r/2 (coarser grids cannot pass between
+    // disks), then refine, up to 1024 cells a side.
+    let first = (longest / (r / 2.0)).ceil().clamp(64.0, 1024.0) as usize;
+    let resolutions = [first, (first * 4).min(1024), 1024];
+    for (k, &cells) in resolutions.iter().enumerate() {
+        if k > 0 && cells == resolutions[k - 1] {
+            continue;
+        }
         let step = longest / cells as f64;
         let index = DiskIndex::new(disks, r, (2.0 * r).max(step));
         // From the middle of a free stretch to the middle of another draws
@@ -866,9 +905,14 @@ fn grid_search(
         .collect();
     let r = index.r;
     for (i, &p) in index.disks.iter().enumerate() {
-        for &q in index.disks.iter().skip(i + 1) {
+        for j in index.near(p, 2.0 * r + step) {
+            if j <= i {
+                continue;
+            }
+            let q = index.disks[j];
             let d = p.distance(q);
-            if d > 2.0 * r && d < 2.0 * r + 4.0 * step {
+            // Gaps narrower than a cell, which the grid may not pass.
+            if d > 2.0 * r && d < 2.0 * r + step {
                 let m = Point::new((p.x + q.x) / 2.0, (p.y + q.y) / 2.0);
                 let n = Point::new(-(q.y - p.y) / d, (q.x - p.x) / d);
                 let first = extras.len();
@@ -931,6 +975,7 @@ fn grid_search(
     }
     let is_target: std::collections::HashSet<usize> = targets.iter().copied().collect();
     let mut parent = vec![usize::MAX; nodes.len()];
+    let mut room_at = vec![f64::NAN; nodes.len()];
     let mut queue = VecDeque::new();
     for &s in &sources {
         if parent[s] == usize::MAX {
@@ -969,7 +1014,24 @@ fn grid_search(
             }
         }
         for v in next {
-            if parent[v] == usize::MAX && index.clear(nodes[u], nodes[v]) {
+            if parent[v] != usize::MAX {
+                continue;
+            }
+            // A segment shorter than an end's clearance lies in that end's
+            // free ball; only the others need the full check.
+            let length = nodes[u].distance(nodes[v]);
+            let mut room = |k: usize| {
+                if room_at[k].is_nan() {
+                    room_at[k] = index.clearance(nodes[k], nodes[k]);
+                }
+                room_at[k]
+            };
+            let clear = if room(u) > length || room(v) > length {
+                true
+            } else {
+                room(v) > 0.0 && index.clear(nodes[u], nodes[v])
+            };
+            if clear {
                 parent[v] = u;
                 queue.push_back(v);
             }

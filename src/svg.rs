@@ -421,10 +421,16 @@ pub fn render_barrier(
         out,
         r#"<rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}" fill="none" stroke="black" stroke-width="1.5"/>"#
     );
-    for c in disks {
+    // Centre dots, smaller for crowds and left out for thousands.
+    let dot = match disks.len() {
+        0..=300 => 3.0,
+        301..=3000 => 1.0,
+        _ => 0.0,
+    };
+    for c in disks.iter().filter(|_| dot > 0.0) {
         let _ = writeln!(
             out,
-            r#"<circle cx="{:.1}" cy="{:.1}" r="3" fill="{FILLED}"/>"#,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="{dot}" fill="{FILLED}"/>"#,
             f.x(c.x),
             f.y(c.y)
         );

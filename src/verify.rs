@@ -1,7 +1,10 @@
 //! An independent check of a plan against its scenario. It shares nothing
 //! with the planners but the geometry primitives and Algorithm 1: it
 //! re-derives the positions, re-measures every move, re-times every flight,
-//! checks every pair's closest approach, and the barrier's coverage.
+//! checks every pair's closest approach, the barrier's coverage, and the
+//! exact penetration certificate of the formation ([`crate::certificate`]).
+//! A repair plan ([`crate::repair`]) is checked against the formation it
+//! records; positions it must leave empty for lack of UAVs are `INFO`.
 //!
 //! # Tolerances
 //! Coordinates, distances and times are compared with a relative tolerance
@@ -38,8 +41,9 @@ pub enum Status {
 /// One line of the report.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Check {
-    /// Short name: `positions`, `filled`, `uavs`, `starts`, `targets`,
-    /// `distances`, `timing`, `crossings`, `separation`, `barrier`.
+    /// Short name: `repair` (repair plans only), `positions`, `filled`,
+    /// `uavs`, `starts`, `targets`, `distances`, `timing`, `crossings`,
+    /// `separation`, `barrier`, `certificate`; `failures` when asked for.
     pub name: &'static str,
     /// Pass, fail or info.
     pub status: Status,

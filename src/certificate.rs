@@ -666,11 +666,7 @@ fn overlap_edges(
 ) -> Vec<(usize, usize)> {
     let mut edges = Vec::new();
     let cell = 2.0 * r;
-    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for (i, &p) in disks.iter().enumerate() {
-        grid.entry(key(p)).or_default().push(i);
-    }
+    let index = DiskIndex::new(disks, r, cell);
     // Each disk's contact per side, for lenses outside the region.
     let mut on_side: HashMap<(usize, usize), &Contact> = HashMap::new();
     for (k, list) in contacts.iter().enumerate() {
@@ -693,25 +689,20 @@ fn overlap_edges(
             && sy.sign_of_difference(&(&two * &h)) != Ordering::Greater
     };
     for (i, &p) in disks.iter().enumerate() {
-        let (cx, cy) = key(p);
-        for gx in cx - 1..=cx + 1 {
-            for gy in cy - 1..=cy + 1 {
-                for &j in grid.get(&(gx, gy)).into_iter().flatten() {
-                    if j <= i || compare_distance([p.x, p.y], [disks[j].x, disks[j].y], cell) > 0 {
-                        continue;
+        for j in index.near(p, cell) {
+            if j <= i || compare_distance([p.x, p.y], [disks[j].x, disks[j].y], cell) > 0 {
+                continue;
+            }
+            let meets = inside(p, disks[j])
+                || (0..4).any(|k| match (on_side.get(&(i, k)), on_side.get(&(j, k))) {
+                    (Some(a), Some(b)) => {
+                        a.lo.cmp_exact(&b.hi) != Ordering::Greater
+                            && b.lo.cmp_exact(&a.hi) != Ordering::Greater
                     }
-                    let meets = inside(p, disks[j])
-                        || (0..4).any(|k| match (on_side.get(&(i, k)), on_side.get(&(j, k))) {
-                            (Some(a), Some(b)) => {
-                                a.lo.cmp_exact(&b.hi) != Ordering::Greater
-                                    && b.lo.cmp_exact(&a.hi) != Ordering::Greater
-                            }
-                            _ => false,
-                        });
-                    if meets {
-                        edges.push((i, j));
-                    }
-                }
+                    _ => false,
+                });
+            if meets {
+                edges.push((i, j));
             }
         }
     }

@@ -35,7 +35,8 @@ impl Frame {
     }
 }
 
-fn escape(s: &str) -> String {
+/// Escapes text for SVG and XML content.
+pub(crate) fn escape(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")

@@ -135,8 +135,13 @@ fn close_point(a: [f64; 2], b: Point) -> bool {
 
 /// Lists at most a few items, then how many more.
 fn some(items: &[String]) -> String {
-    let shown: Vec<&str> = items.iter().take(5).map(String::as_str).collect();
-    let more = items.len().saturating_sub(5);
+    abbreviate(items, 5)
+}
+
+/// The first `shown` items, comma-separated, then `and N more`.
+pub fn abbreviate(items: &[String], shown: usize) -> String {
+    let more = items.len().saturating_sub(shown);
+    let shown: Vec<&str> = items.iter().take(shown).map(String::as_str).collect();
     if more > 0 {
         format!("{} and {more} more", shown.join(", "))
     } else {

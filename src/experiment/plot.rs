@@ -1,6 +1,7 @@
 //! Line charts as standalone SVG: axes (linear or logarithmic), ticks,
 //! one coloured line with markers per series, a legend.
 
+use crate::svg::escape;
 use std::fmt::Write;
 
 /// One line of a chart.
@@ -84,12 +85,6 @@ fn label(v: f64) -> String {
         let s = format!("{v:.4}");
         s.trim_end_matches('0').to_string()
     }
-}
-
-fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
 }
 
 impl Chart {

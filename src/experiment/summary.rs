@@ -172,12 +172,9 @@ fn pivot(
     for c in cells(rows) {
         out.push_str(&c.columns());
         for &s in &sweep.solvers {
-            let t = timing.or(Some(reference_timing(sweep, s)));
-            let t = match (s.timing(), t) {
-                (Some(fixed), _) => Some(fixed),
-                (None, t) => t,
-            };
-            let got = solved(rows, &c, s, t);
+            // A solver's own timing model first, then the asked one.
+            let t = s.timing().or(timing).unwrap_or(reference_timing(sweep, s));
+            let got = solved(rows, &c, s, Some(t));
             let text = if got.is_empty() {
                 "—".to_string()
             } else {

@@ -95,20 +95,26 @@ pub fn run(config: Config) -> Result<Outcome> {
     }
 }
 
+/// `message` with each `(from, to)` replacement made, in order.
+fn replace_all(message: &str, pairs: &[(&str, &str)]) -> String {
+    pairs
+        .iter()
+        .fold(message.to_string(), |m, (from, to)| m.replace(from, to))
+}
+
 /// Names the command-line flag beside each scenario field in a message.
 fn with_flags(message: &str) -> String {
-    [
-        ("`region.width`", "`region.width` (--width)"),
-        ("`region.height`", "`region.height` (--height)"),
-        ("`sensing_range`", "`sensing_range` (--range)"),
-        ("`safety_distance`", "`safety_distance` (--safety-distance)"),
-        ("`speed`", "`speed` (--speed)"),
-        ("`uavs`", "`uavs` (--uavs)"),
-    ]
-    .iter()
-    .fold(message.to_string(), |m, (field, flagged)| {
-        m.replace(field, flagged)
-    })
+    replace_all(
+        message,
+        &[
+            ("`region.width`", "`region.width` (--width)"),
+            ("`region.height`", "`region.height` (--height)"),
+            ("`sensing_range`", "`sensing_range` (--range)"),
+            ("`safety_distance`", "`safety_distance` (--safety-distance)"),
+            ("`speed`", "`speed` (--speed)"),
+            ("`uavs`", "`uavs` (--uavs)"),
+        ],
+    )
 }
 
 /// Fails unless the folder `path` would be written into exists.
@@ -220,15 +226,7 @@ fn failures_detail(r: &cofre::failures::FailureReport) -> String {
     if !r.intact {
         return "the whole formation does not certify, so every loss leaves it open".into();
     }
-    let list = |items: &[String]| {
-        let shown: Vec<&str> = items.iter().take(8).map(String::as_str).collect();
-        let more = items.len().saturating_sub(8);
-        if more > 0 {
-            format!("{} and {more} more", shown.join(", "))
-        } else {
-            shown.join(", ")
-        }
-    };
+    let list = |items: &[String]| cofre::verify::abbreviate(items, 8);
     let mut text = if r.critical.is_empty() {
         format!("no single loss among {} UAVs breaks the barrier", r.uavs)
     } else {
@@ -501,20 +499,21 @@ fn plan(
 
 /// Names the command-line flag for a sweep key in a message.
 fn with_sweep_flags(message: &str) -> String {
-    [
-        ("`sides`", "--sides"),
-        ("`aspect_ratios`", "--aspect-ratios"),
-        ("`sensing_ranges`", "--sensing-ranges"),
-        ("`fleet_factors`", "--fleet-factors"),
-        ("`safety_distances`", "--safety-distances"),
-        ("`speed`", "--speed"),
-        ("`solvers`", "--solvers"),
-        ("`timings`", "--timings"),
-        ("`seeds`", "--seeds"),
-        ("`first_seed`", "--first-seed"),
-    ]
-    .iter()
-    .fold(message.to_string(), |m, (key, flag)| m.replace(key, flag))
+    replace_all(
+        message,
+        &[
+            ("`sides`", "--sides"),
+            ("`aspect_ratios`", "--aspect-ratios"),
+            ("`sensing_ranges`", "--sensing-ranges"),
+            ("`fleet_factors`", "--fleet-factors"),
+            ("`safety_distances`", "--safety-distances"),
+            ("`speed`", "--speed"),
+            ("`solvers`", "--solvers"),
+            ("`timings`", "--timings"),
+            ("`seeds`", "--seeds"),
+            ("`first_seed`", "--first-seed"),
+        ],
+    )
 }
 
 fn experiment(

@@ -10,9 +10,9 @@
 
 mod common;
 
-use cofre::certificate::{SENSING_TOLERANCE, certify};
+use cofre::barrier::certificate::{SENSING_TOLERANCE, certify};
+use cofre::barrier::region::Region;
 use cofre::geometry::Point;
-use cofre::region::Region;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;
@@ -35,17 +35,18 @@ fn benches(c: &mut Criterion) {
             b.iter(|| assert!(certify(&region, black_box(d), r).unwrap().certified))
         });
     }
-    let random: Vec<Point> = cofre::generate::generate(&cofre::generate::GenerateParams {
-        width: 1000.0,
-        height: 1000.0,
-        sensing_range: 1000.0,
-        uavs: Some(10_000),
-        seed: 3,
-        safety_distance: 0.0,
-        speed: 10.0,
-    })
-    .unwrap()
-    .starts();
+    let random: Vec<Point> =
+        cofre::plan::generate::generate(&cofre::plan::generate::GenerateParams {
+            width: 1000.0,
+            height: 1000.0,
+            sensing_range: 1000.0,
+            uavs: Some(10_000),
+            seed: 3,
+            safety_distance: 0.0,
+            speed: 10.0,
+        })
+        .unwrap()
+        .starts();
     group.bench_function("random-10000-r6", |b| {
         b.iter(|| certify(&region, black_box(&random), 6.0).unwrap())
     });
@@ -56,11 +57,13 @@ fn benches(c: &mut Criterion) {
         .map(|(i, p)| (format!("u{i}"), *p))
         .collect();
     group.bench_function("failures-k1-10000", |b| {
-        b.iter(|| cofre::failures::failure_tolerance(&region, black_box(&named), r, 1).unwrap())
+        b.iter(|| {
+            cofre::barrier::failures::failure_tolerance(&region, black_box(&named), r, 1).unwrap()
+        })
     });
     let (disks, r) = formation(1000);
     group.bench_function("intruders-4x1000-on-1000", |b| {
-        b.iter(|| cofre::intruders::simulate(&region, black_box(&disks), r, 1000, 1))
+        b.iter(|| cofre::barrier::intruders::simulate(&region, black_box(&disks), r, 1000, 1))
     });
     group.finish();
 }

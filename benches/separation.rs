@@ -7,10 +7,10 @@
 
 mod common;
 
-use cofre::generate::{GenerateParams, generate};
+use cofre::flight::motion::Trajectory;
+use cofre::flight::separation::separation;
 use cofre::geometry::Point;
-use cofre::motion::Trajectory;
-use cofre::separation::separation;
+use cofre::plan::generate::{GenerateParams, generate};
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 use std::time::Duration;

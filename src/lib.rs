@@ -48,7 +48,7 @@
 //!
 //! ## Example
 //! ```
-//! use cofre::{plan::Plan, region::Region, scenario::{Scenario, Uav}, solvers::{Instance, Solver}};
+//! use cofre::{plan::Plan, barrier::region::Region, plan::scenario::{Scenario, Uav}, solvers::{Instance, Solver}};
 //! let scenario = Scenario {
 //!     region: Region::new(100.0, 100.0), sensing_range: 80.0,
 //!     safety_distance: 3.0, speed: 10.0,
@@ -66,28 +66,13 @@
 
 #![deny(missing_docs)]
 
-pub mod certificate;
-pub mod crossings;
-pub mod exact;
+pub mod barrier;
 pub mod experiment;
-pub mod failures;
-pub mod generate;
+pub mod flight;
 pub mod geometry;
-pub mod intruders;
-pub mod io;
-pub mod motion;
+pub mod output;
 pub mod plan;
-pub mod potential_positions;
-pub mod region;
-pub mod repair;
-pub mod scenario;
-pub mod schedule;
-pub mod segment_grid;
-pub mod separation;
 pub mod solvers;
-pub mod svg;
 #[cfg(test)]
 mod test_rng;
 pub mod validation;
-pub mod verify;
-pub mod zones;

@@ -3,11 +3,11 @@
 
 mod common;
 
-use cofre::certificate::{SENSING_TOLERANCE, certify, is_certified};
-use cofre::generate::{GenerateParams, generate};
+use cofre::barrier::certificate::{SENSING_TOLERANCE, certify, is_certified};
 use cofre::geometry::Point;
+use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::scenario::Scenario;
 use cofre::plan::{Plan, Timing};
-use cofre::scenario::Scenario;
 use cofre::solvers::{Instance, Solver};
 use common::Sandbox;
 use serde_json::Value;
@@ -70,7 +70,8 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                 .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
                 .collect();
             let report =
-                cofre::failures::failure_tolerance(&s.region, &formation, radius(&s), 1).unwrap();
+                cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
+                    .unwrap();
             // The paper's spacing leaves the two S-corner UAVs critical.
             assert_eq!(
                 report.critical.len(),
@@ -90,7 +91,7 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                 let w = c.witness.expect("a witness path");
                 // Through the hole: with the lost disk back, the witness is seen.
                 let through = w.path.windows(2).any(|seg| {
-                    cofre::certificate::distance_to_segment(
+                    cofre::barrier::certificate::distance_to_segment(
                         gone,
                         Point::new(seg[0][0], seg[0][1]),
                         Point::new(seg[1][0], seg[1][1]),
@@ -105,8 +106,8 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
 #[test]
 fn repair_restores_a_broken_barrier_and_verifies() {
     for (uavs, strategy) in [
-        (None, cofre::repair::Strategy::Shift),
-        (Some(22), cofre::repair::Strategy::Spares),
+        (None, cofre::plan::repair::Strategy::Shift),
+        (Some(22), cofre::plan::repair::Strategy::Spares),
     ] {
         let s = scenario(1000.0, 180.0, uavs, 3);
         let plan = optimal(&s);
@@ -115,12 +116,13 @@ fn repair_restores_a_broken_barrier_and_verifies() {
             .iter()
             .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
             .collect();
-        let critical = cofre::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
-            .unwrap()
-            .critical;
-        let fixed = cofre::repair::repair(&s, &plan, &critical).unwrap();
+        let critical =
+            cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
+                .unwrap()
+                .critical;
+        let fixed = cofre::plan::repair::repair(&s, &plan, &critical).unwrap();
         assert_eq!(fixed.strategy, strategy);
-        let v = cofre::verify::verify(&s, &fixed.plan);
+        let v = cofre::plan::verify::verify(&s, &fixed.plan);
         assert!(v.passed, "{}", v.report());
         assert!(is_certified(&s.region, &fixed.plan.formation(), radius(&s)).unwrap());
     }
@@ -133,8 +135,13 @@ fn certified_formations_detect_every_intruder() {
         let s = scenario(1000.0, 150.0, None, seed);
         let plan = optimal(&s);
         assert!(plan.summary.certified);
-        let report =
-            cofre::intruders::simulate(&s.region, &plan.formation(), radius(&s), 1500, seed);
+        let report = cofre::barrier::intruders::simulate(
+            &s.region,
+            &plan.formation(),
+            radius(&s),
+            1500,
+            seed,
+        );
         assert!(report.all_detected, "{:?}", report.kinds);
         assert_eq!(report.kinds.iter().map(|k| k.tried).sum::<usize>(), 6000);
     }
@@ -153,12 +160,12 @@ fn an_empty_corner_position_lets_intruders_through_it() {
         .filter(|m| m.position != "p1")
         .map(|m| Point::new(m.to[0], m.to[1]))
         .collect();
-    let report = cofre::intruders::simulate(&s.region, &rest, radius(&s), 2000, 1);
+    let report = cofre::barrier::intruders::simulate(&s.region, &rest, radius(&s), 2000, 1);
     let missed: Vec<&Vec<[f64; 2]>> = report.kinds.iter().flat_map(|k| &k.undetected).collect();
     assert!(!missed.is_empty());
     for path in missed {
         let near = path.windows(2).any(|seg| {
-            cofre::certificate::distance_to_segment(
+            cofre::barrier::certificate::distance_to_segment(
                 hole,
                 Point::new(seg[0][0], seg[0][1]),
                 Point::new(seg[1][0], seg[1][1]),

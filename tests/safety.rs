@@ -3,11 +3,11 @@
 
 mod common;
 
-use cofre::generate::{GenerateParams, generate};
+use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::scenario::Scenario;
+use cofre::plan::verify::{Status, verify};
 use cofre::plan::{Plan, Timing};
-use cofre::scenario::Scenario;
 use cofre::solvers::{Instance, Solver};
-use cofre::verify::{Status, verify};
 use common::Sandbox;
 use proptest::prelude::*;
 use serde_json::Value;

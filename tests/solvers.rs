@@ -2,9 +2,9 @@
 //! assignment, the paper's ILP, and each other; and the degenerate layouts
 //! where ties and shared lines decide what "collision-free" can mean.
 
+use cofre::barrier::potential_positions::{PotentialPosition, potential_positions};
+use cofre::barrier::region::Region;
 use cofre::geometry::{Point, Segment, SegmentRelation, point_on_segment, segment_relation};
-use cofre::potential_positions::{PotentialPosition, potential_positions};
-use cofre::region::Region;
 use cofre::solvers::{Assignment, Fate, Instance, bottleneck, greedy_point_movement, ilp, optimal};
 
 /// Deterministic pseudo-random numbers (SplitMix64).
@@ -473,7 +473,7 @@ fn optimal_at_fleet_scale_never_crosses() {
         .iter()
         .map(|&(s, t)| Segment::new(s, t))
         .collect();
-    let counts = cofre::crossings::count_intersections(&region, &segments);
+    let counts = cofre::flight::crossings::count_intersections(&region, &segments);
     assert_eq!(counts.crossings, 0);
     assert_eq!(case.flies_through_hovering(&a), 0);
 }

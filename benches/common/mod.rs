@@ -3,10 +3,10 @@
 
 #![allow(dead_code)]
 
-use cofre::generate::{GenerateParams, generate};
+use cofre::barrier::potential_positions::PotentialPosition;
 use cofre::geometry::Point;
-use cofre::potential_positions::PotentialPosition;
-use cofre::scenario::Scenario;
+use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::scenario::Scenario;
 use cofre::solvers::Instance;
 
 /// A square instance with about `n` positions and as many UAVs (seeded).
@@ -18,8 +18,8 @@ pub fn square(n: usize, seed: u64) -> Square {
     let diagonal = side.hypot(side);
     let range = diagonal / (n / 2) as f64;
     // k = n exactly: one UAV per position (the centre merge may drop one).
-    let positions = cofre::potential_positions::potential_positions(
-        &cofre::region::Region::new(side, side),
+    let positions = cofre::barrier::potential_positions::potential_positions(
+        &cofre::barrier::region::Region::new(side, side),
         range,
         0.05,
     )

@@ -23,10 +23,10 @@ pub mod summary;
 
 pub use config::{ConfigError, Sweep};
 
-use crate::generate::{GenerateParams, generate};
+use crate::barrier::potential_positions::potential_positions;
+use crate::barrier::region::Region;
+use crate::plan::generate::{GenerateParams, generate};
 use crate::plan::{Plan, Timing};
-use crate::potential_positions::potential_positions;
-use crate::region::Region;
 use crate::solvers::{SolveError, Solver};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -115,7 +115,7 @@ pub struct Measures {
     pub min_separation: f64,
     /// UAVs that wait to keep the safety distance.
     pub delayed: usize,
-    /// The formation certifies ([`crate::certificate`]).
+    /// The formation certifies ([`crate::barrier::certificate`]).
     pub certified: bool,
     /// No two UAVs closer than the safety distance.
     pub safe: bool,

@@ -1,7 +1,7 @@
 //! Line charts as standalone SVG: axes (linear or logarithmic), ticks,
 //! one coloured line with markers per series, a legend.
 
-use crate::svg::escape;
+use crate::output::svg::escape;
 use std::fmt::Write;
 
 /// One line of a chart.

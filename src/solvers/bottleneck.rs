@@ -113,8 +113,8 @@ fn hopcroft_karp(adjacency: &[Vec<u32>], columns: usize) -> usize {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::potential_positions::potential_positions;
-/// use cofre::region::Region;
+/// use cofre::barrier::potential_positions::potential_positions;
+/// use cofre::barrier::region::Region;
 /// use cofre::solvers::{bottleneck, Instance};
 /// let region = Region::new(100.0, 100.0);
 /// let positions = potential_positions(&region, 80.0, 3.0);

@@ -9,7 +9,7 @@
 use super::lap::{LapError, assign_by};
 use super::{Assignment, Fate, Instance};
 use crate::geometry::Point;
-use crate::scenario::close_pairs;
+use crate::plan::scenario::close_pairs;
 use std::ops::ControlFlow;
 
 /// Solves CAPT's assignment: least total squared distance, every position
@@ -23,8 +23,8 @@ use std::ops::ControlFlow;
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::potential_positions::potential_positions;
-/// use cofre::region::Region;
+/// use cofre::barrier::potential_positions::potential_positions;
+/// use cofre::barrier::region::Region;
 /// use cofre::solvers::{capt, Instance};
 /// let region = Region::new(100.0, 100.0);
 /// let positions = potential_positions(&region, 80.0, 3.0);

@@ -2,7 +2,7 @@
 //! total.
 //!
 //! UAVs are taken in input order. Each one's candidates are the free
-//! positions related to its zone (see [`crate::zones`]), in order of
+//! positions related to its zone (see [`crate::barrier::zones`]), in order of
 //! distance, then position number; it takes the first whose straight
 //! trajectory meets no trajectory planned so far (closed segments: touching
 //! and collinear overlap count). A taken position leaves every zone.
@@ -14,9 +14,9 @@
 //! position is taken are [`Fate::Idle`].
 
 use super::{Assignment, Fate, Instance};
+use crate::barrier::zones::zone_of;
+use crate::geometry::segment_grid::SegmentGrid;
 use crate::geometry::{Segment, segment_relation};
-use crate::segment_grid::SegmentGrid;
-use crate::zones::zone_of;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
@@ -57,8 +57,8 @@ impl PartialOrd for Candidate {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::potential_positions::potential_positions;
-/// use cofre::region::Region;
+/// use cofre::barrier::potential_positions::potential_positions;
+/// use cofre::barrier::region::Region;
 /// use cofre::solvers::{greedy_point_movement, Fate, Instance};
 /// let region = Region::new(100.0, 100.0);
 /// let positions = potential_positions(&region, 80.0, 3.0); // 4 positions
@@ -131,9 +131,9 @@ pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::barrier::potential_positions::potential_positions;
+    use crate::barrier::region::Region;
     use crate::geometry::Point;
-    use crate::potential_positions::potential_positions;
-    use crate::region::Region;
 
     fn run(region: Region, r: f64, starts: &[Point]) -> Vec<Fate> {
         let positions = potential_positions(&region, r, 3.0);

@@ -25,8 +25,8 @@
 
 use super::lap::{LapSolution, cost};
 use super::{Instance, lap::LapError};
+use crate::barrier::region::Barrier;
 use crate::geometry::Point;
-use crate::region::Barrier;
 use rayon::prelude::*;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
@@ -335,7 +335,7 @@ pub struct AuctionResult {
 ///
 /// # Examples
 /// ```
-/// use cofre::generate::{generate, GenerateParams};
+/// use cofre::plan::generate::{generate, GenerateParams};
 /// use cofre::solvers::{Instance, lap, line_auction::line_auction};
 /// let s = generate(&GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 20.0,
 ///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0 }).unwrap();

@@ -11,9 +11,9 @@ pub mod lap;
 pub mod line_auction;
 pub mod optimal;
 
+use crate::barrier::potential_positions::PotentialPosition;
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::potential_positions::PotentialPosition;
-use crate::region::Region;
 use std::fmt;
 use std::str::FromStr;
 

@@ -26,8 +26,8 @@
 use super::lap::{LapError, assign};
 use super::line_auction::line_auction;
 use super::{Assignment, Fate, Instance};
+use crate::geometry::segment_grid::SegmentGrid;
 use crate::geometry::{Orientation, Point, Segment, SegmentRelation, orient, segment_relation};
-use crate::segment_grid::SegmentGrid;
 
 /// Up to this many positions the dense shortest-augmenting-path solver
 /// ([`super::lap::assign`], exact to rounding) is used; above, the auction
@@ -58,8 +58,8 @@ pub const DENSE_LIMIT: usize = 300;
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::potential_positions::potential_positions;
-/// use cofre::region::Region;
+/// use cofre::barrier::potential_positions::potential_positions;
+/// use cofre::barrier::region::Region;
 /// use cofre::solvers::{optimal, Fate, Instance};
 /// let region = Region::new(100.0, 100.0);
 /// let positions = potential_positions(&region, 80.0, 3.0);
@@ -177,8 +177,8 @@ fn should_swap(a: Point, c: Point, b: Point, d: Point, relation: SegmentRelation
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::potential_positions::potential_positions;
-    use crate::region::Region;
+    use crate::barrier::potential_positions::potential_positions;
+    use crate::barrier::region::Region;
 
     fn two_by_two(starts: &[Point], fates: [Fate; 2]) -> (Vec<Fate>, f64, f64) {
         let region = Region::new(100.0, 100.0);

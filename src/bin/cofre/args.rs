@@ -2,9 +2,9 @@
 //! validated [`Config`] that the commands run from.
 
 use clap::{Parser, Subcommand};
-use cofre::generate::GenerateParams;
 use cofre::plan::Timing;
-use cofre::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
+use cofre::plan::generate::GenerateParams;
+use cofre::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::Solver;
 use std::ffi::OsString;
 use std::path::PathBuf;
@@ -361,9 +361,9 @@ fn validate(command: Command) -> Result<Config, String> {
             failures,
         } => {
             if let Some(k) = failures
-                && !(1..=cofre::failures::MAX_FAILURES).contains(&k)
+                && !(1..=cofre::barrier::failures::MAX_FAILURES).contains(&k)
             {
-                return Err(cofre::failures::FailureError::Unsupported(k).to_string());
+                return Err(cofre::barrier::failures::FailureError::Unsupported(k).to_string());
             }
             Config::Verify {
                 scenario,

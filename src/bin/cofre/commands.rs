@@ -2,14 +2,14 @@
 
 use crate::args::Config;
 use anyhow::{Context, Result, bail};
+use cofre::barrier::potential_positions::PotentialPosition;
 use cofre::geometry::Point;
+use cofre::output::svg::PathStyle;
+use cofre::plan::scenario::Scenario;
+use cofre::plan::verify::{Check, Status};
 use cofre::plan::{Plan, PlanPosition, Timing};
-use cofre::potential_positions::PotentialPosition;
-use cofre::scenario::Scenario;
 use cofre::solvers::Solver;
-use cofre::svg::PathStyle;
 use cofre::validation::Validation;
-use cofre::verify::{Check, Status};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -86,7 +86,7 @@ pub fn run(config: Config) -> Result<Outcome> {
             Ok(Outcome::Success)
         }
         Config::Generate { params, output } => {
-            let scenario = cofre::generate::generate(&params)
+            let scenario = cofre::plan::generate::generate(&params)
                 .map_err(|e| anyhow::anyhow!(with_flags(&e.to_string())))?;
             emit(output.as_deref(), &(scenario.to_json() + "\n"))?;
             Ok(Outcome::Success)
@@ -138,7 +138,7 @@ fn emit(path: Option<&Path>, text: &str) -> Result<()> {
     match path {
         Some(p) => {
             check_writable(p)?;
-            cofre::io::write_atomic(p, text.as_bytes())
+            cofre::output::io::write_atomic(p, text.as_bytes())
                 .with_context(|| format!("{}: cannot write", p.display()))
         }
         None => {
@@ -168,7 +168,7 @@ fn load_plan(path: &Path) -> Result<Plan> {
 
 fn plan_from_text(shown: &str, text: &str) -> Result<Plan> {
     let plan: Plan =
-        cofre::scenario::parse_json(text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        cofre::plan::scenario::parse_json(text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
     if plan.format != cofre::plan::PLAN_FORMAT {
         bail!(
             "{shown}: field `format`: expected \"{}\", got \"{}\"",
@@ -188,15 +188,15 @@ fn named_formation(plan: &Plan) -> Vec<(String, Point)> {
 }
 
 fn sensing_radius(scenario: &Scenario) -> f64 {
-    scenario.sensing_range * (1.0 + cofre::certificate::SENSING_TOLERANCE)
+    scenario.sensing_range * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE)
 }
 
 fn verify(scenario: &Path, plan: &Path, json: bool, failures: Option<usize>) -> Result<Outcome> {
     let scenario = Scenario::load(scenario)?;
     let plan = load_plan(plan)?;
-    let mut v = cofre::verify::verify(&scenario, &plan);
+    let mut v = cofre::plan::verify::verify(&scenario, &plan);
     if let Some(k) = failures {
-        let report = cofre::failures::failure_tolerance(
+        let report = cofre::barrier::failures::failure_tolerance(
             &scenario.region,
             &named_formation(&plan),
             sensing_radius(&scenario),
@@ -222,11 +222,11 @@ fn verify(scenario: &Path, plan: &Path, json: bool, failures: Option<usize>) -> 
 }
 
 /// `K = 1: 2 of 16 UAVs are critical (u1, u9); …`
-fn failures_detail(r: &cofre::failures::FailureReport) -> String {
+fn failures_detail(r: &cofre::barrier::failures::FailureReport) -> String {
     if !r.intact {
         return "the whole formation does not certify, so every loss leaves it open".into();
     }
-    let list = |items: &[String]| cofre::verify::abbreviate(items, 8);
+    let list = |items: &[String]| cofre::plan::verify::abbreviate(items, 8);
     let mut text = if r.critical.is_empty() {
         format!("no single loss among {} UAVs breaks the barrier", r.uavs)
     } else {
@@ -264,14 +264,14 @@ fn certify(scenario: &Path, input: &Path, json: bool, svg: Option<&Path>) -> Res
     let shown = input.display().to_string();
     let text = std::fs::read_to_string(input).with_context(|| format!("{shown}: cannot read"))?;
     let disks: Vec<Point> = if text.trim_start().starts_with('[') {
-        let points: Vec<[f64; 2]> = cofre::scenario::parse_json(&text)
+        let points: Vec<[f64; 2]> = cofre::plan::scenario::parse_json(&text)
             .map_err(|e| anyhow::anyhow!("{shown}: expected an array of [x, y] points: {e}"))?;
         points.iter().map(|p| Point::new(p[0], p[1])).collect()
     } else {
         plan_from_text(&shown, &text)?.formation()
     };
     let radius = sensing_radius(&scenario);
-    let c = cofre::certificate::certify(&scenario.region, &disks, radius)
+    let c = cofre::barrier::certificate::certify(&scenario.region, &disks, radius)
         .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
     if let Some(p) = svg {
         let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = c
@@ -298,7 +298,7 @@ fn certify(scenario: &Path, input: &Path, json: bool, svg: Option<&Path>) -> Res
         ];
         emit(
             Some(p),
-            &cofre::svg::render_barrier(
+            &cofre::output::svg::render_barrier(
                 &scenario.region,
                 &disks,
                 scenario.sensing_range,
@@ -318,7 +318,7 @@ fn certify(scenario: &Path, input: &Path, json: bool, svg: Option<&Path>) -> Res
             } else {
                 "NOT certified"
             },
-            cofre::certificate::describe(&c, disks.len())
+            cofre::barrier::certificate::describe(&c, disks.len())
         );
     }
     Ok(if c.certified {
@@ -340,8 +340,13 @@ fn intrude(
     }
     let plan = load_plan(path)?;
     let formation = plan.formation();
-    let report =
-        cofre::intruders::simulate(&plan.region, &formation, plan.sensing_radius(), paths, seed);
+    let report = cofre::barrier::intruders::simulate(
+        &plan.region,
+        &formation,
+        plan.sensing_radius(),
+        paths,
+        seed,
+    );
     if let Some(p) = svg {
         let mut drawn = Vec::new();
         let mut lines = vec![format!(
@@ -374,7 +379,7 @@ fn intrude(
         lines.push("grey: some detected ones".into());
         emit(
             Some(p),
-            &cofre::svg::render_barrier(
+            &cofre::output::svg::render_barrier(
                 &plan.region,
                 &formation,
                 plan.sensing_range,
@@ -437,9 +442,9 @@ fn repair(
     let scenario = Scenario::load(scenario)?;
     let shown = base.display().to_string();
     let base = load_plan(base)?;
-    let repaired = match cofre::repair::repair(&scenario, &base, failed) {
+    let repaired = match cofre::plan::repair::repair(&scenario, &base, failed) {
         Ok(r) => r,
-        Err(e @ cofre::repair::RepairError::Unrepairable { .. }) => {
+        Err(e @ cofre::plan::repair::RepairError::Unrepairable { .. }) => {
             eprintln!("cannot repair: {e}");
             return Ok(Outcome::Failed);
         }
@@ -447,14 +452,16 @@ fn repair(
     };
     let plan = &repaired.plan;
     if let Some(p) = svg {
-        let standing = cofre::repair::starting_scenario(&scenario, plan)?;
-        emit(Some(p), &cofre::svg::render(&standing, plan))?;
+        let standing = cofre::plan::repair::starting_scenario(&scenario, plan)?;
+        emit(Some(p), &cofre::output::svg::render(&standing, plan))?;
     }
     emit(output, &(plan.to_json() + "\n"))?;
     let how = match repaired.strategy {
-        cofre::repair::Strategy::Spares => "spares and survivors fill every position",
-        cofre::repair::Strategy::Shift => "survivors shifted onto empty positions; some stay empty",
-        cofre::repair::Strategy::Unneeded => "the barrier still certifies; nobody moves",
+        cofre::plan::repair::Strategy::Spares => "spares and survivors fill every position",
+        cofre::plan::repair::Strategy::Shift => {
+            "survivors shifted onto empty positions; some stay empty"
+        }
+        cofre::plan::repair::Strategy::Unneeded => "the barrier still certifies; nobody moves",
     };
     eprintln!("{} ({how})", plan.summary_line());
     let verified = plan
@@ -486,7 +493,7 @@ fn plan(
     let plan = solve(&scenario, &positions, solver, timing)?;
     let seconds = started.elapsed().as_secs_f64();
     if let Some(svg) = svg {
-        emit(Some(svg), &cofre::svg::render(&scenario, &plan))?;
+        emit(Some(svg), &cofre::output::svg::render(&scenario, &plan))?;
     }
     emit(output, &(plan.to_json() + "\n"))?;
     eprintln!("{} (solved in {seconds:.3} s)", plan.summary_line());
@@ -615,7 +622,7 @@ fn experiment(
     );
     let write = |name: &str, text: &str| -> Result<()> {
         let path = out.join(name);
-        cofre::io::write_atomic(&path, text.as_bytes())
+        cofre::output::io::write_atomic(&path, text.as_bytes())
             .with_context(|| format!("{}: cannot write", path.display()))
     };
     write("results.csv", &experiment::csv::to_csv(&rows))?;
@@ -713,7 +720,7 @@ fn demo(out: &Path) -> Result<Outcome> {
         )?;
         emit(
             Some(&file(&format!("plan-{}.svg", solver.name()))),
-            &cofre::svg::render(&scenario, &plan),
+            &cofre::output::svg::render(&scenario, &plan),
         )?;
     }
     println!();

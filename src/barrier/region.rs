@@ -10,7 +10,7 @@ use serde::{Deserialize, Serialize};
 ///
 /// # Examples
 /// ```
-/// use cofre::region::{Barrier, Region};
+/// use cofre::barrier::region::{Barrier, Region};
 /// let region = Region::new(300.0, 400.0);
 /// assert_eq!(region.diagonal_length(), 500.0);
 /// assert_eq!(region.start(Barrier::L1), region.s1());

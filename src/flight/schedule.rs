@@ -20,9 +20,9 @@
 //! hovers cannot both be satisfied; the rounds stop when a delay exceeds ten
 //! makespans, and whatever still conflicts is reported unresolved.
 
+use crate::flight::motion::Trajectory;
+use crate::flight::separation::separation;
 use crate::geometry::Point;
-use crate::motion::Trajectory;
-use crate::separation::separation;
 
 /// The most conflict-resolution rounds before giving up.
 pub const MAX_ROUNDS: usize = 5_000;
@@ -67,8 +67,8 @@ fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::motion::Trajectory;
-/// use cofre::schedule::delay_departures;
+/// use cofre::flight::motion::Trajectory;
+/// use cofre::flight::schedule::delay_departures;
 /// // Two UAVs crossing the same point at the same time: one must wait.
 /// let a = Trajectory { from: Point::new(0.0, 50.0), to: Point::new(100.0, 50.0), depart: 0.0, arrive: 10.0 };
 /// let b = Trajectory { from: Point::new(50.0, 0.0), to: Point::new(50.0, 100.0), depart: 0.0, arrive: 10.0 };
@@ -180,7 +180,7 @@ pub fn delay_departures(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::separation::separation;
+    use crate::flight::separation::separation;
 
     fn tr(ax: f64, ay: f64, bx: f64, by: f64, speed: f64) -> Trajectory {
         let (from, to) = (Point::new(ax, ay), Point::new(bx, by));

@@ -33,7 +33,7 @@ impl Trajectory {
     /// # Examples
     /// ```
     /// use cofre::geometry::Point;
-    /// use cofre::motion::Trajectory;
+    /// use cofre::flight::motion::Trajectory;
     /// let m = Trajectory { from: Point::new(0.0, 0.0), to: Point::new(10.0, 0.0), depart: 1.0, arrive: 3.0 };
     /// assert_eq!(m.at(0.0), Point::new(0.0, 0.0));
     /// assert_eq!(m.at(2.0), Point::new(5.0, 0.0));
@@ -100,7 +100,7 @@ pub struct Closest {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::motion::{closest_approach, Trajectory};
+/// use cofre::flight::motion::{closest_approach, Trajectory};
 /// // Head-on along a line, 10 m/s each: they meet in the middle at t = 5.
 /// let a = Trajectory { from: Point::new(0.0, 0.0), to: Point::new(100.0, 0.0), depart: 0.0, arrive: 10.0 };
 /// let b = Trajectory { from: Point::new(100.0, 0.0), to: Point::new(0.0, 0.0), depart: 0.0, arrive: 10.0 };

@@ -3,7 +3,7 @@
 //! computed exactly with big integers, and signs of expressions with up to
 //! two square roots (`p + u√x + v√y`) are decided by repeated squaring.
 //!
-//! Used by [`crate::certificate`]: whether two sensing disks meet, whether a
+//! Used by [`crate::barrier::certificate`]: whether two sensing disks meet, whether a
 //! disk reaches a side, and the order of disk-side contact points along a
 //! side (each contact end is `a ± √(r² − h²)`).
 
@@ -15,7 +15,7 @@ use std::cmp::Ordering;
 ///
 /// # Examples
 /// ```
-/// use cofre::exact::Exact;
+/// use cofre::geometry::exact::Exact;
 /// let third = Exact::from_f64(0.1) + Exact::from_f64(0.2);
 /// // 0.1 + 0.2 in exact arithmetic is not the double 0.3 …
 /// assert_ne!(third.sign_of_difference(&Exact::from_f64(0.3)), std::cmp::Ordering::Equal);
@@ -172,7 +172,7 @@ pub fn sign_with_root(p: &Exact, u: i8, x: &Exact) -> i8 {
 ///
 /// # Examples
 /// ```
-/// use cofre::exact::{Exact, sign_with_roots};
+/// use cofre::geometry::exact::{Exact, sign_with_roots};
 /// let e = |v: f64| Exact::from_f64(v);
 /// // 1 + √2 − √5 ≈ 0.178
 /// assert_eq!(sign_with_roots(&e(1.0), 1, &e(2.0), -1, &e(5.0)), 1);
@@ -272,7 +272,7 @@ pub fn to_f64(v: &Exact) -> f64 {
 ///
 /// # Examples
 /// ```
-/// use cofre::exact::compare_distance;
+/// use cofre::geometry::exact::compare_distance;
 /// assert_eq!(compare_distance([0.0, 0.0], [3.0, 4.0], 5.0), 0);
 /// assert_eq!(compare_distance([0.1, 0.0], [0.0, 0.2], 0.3), -1);
 /// ```

@@ -10,8 +10,8 @@
 //! A potential position is related to a zone through the half of its line it
 //! lies on (see [`zones_of_half`]): the two half-diagonals that bound a zone.
 
+use crate::barrier::region::{Barrier, Region};
 use crate::geometry::{Orientation, Point, orient};
-use crate::region::{Barrier, Region};
 
 /// One of the four zones.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -83,8 +83,8 @@ impl ZoneSet {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::region::Region;
-/// use cofre::zones::{zone_of, Zone};
+/// use cofre::barrier::region::Region;
+/// use cofre::barrier::zones::{zone_of, Zone};
 /// let region = Region::new(1000.0, 1000.0);
 /// assert_eq!(zone_of(&region, Point::new(500.0, 900.0)), Zone::Top);
 /// assert_eq!(zone_of(&region, Point::new(100.0, 500.0)), Zone::Left);

@@ -8,9 +8,9 @@
 //! `R` starts at twice the safety distance and doubles until some pair is
 //! found within it, so the reported minimum is the global one.
 
+use crate::flight::motion::{Trajectory, closest_approach};
+use crate::geometry::segment_grid::SegmentGrid;
 use crate::geometry::{Point, Segment};
-use crate::motion::{Trajectory, closest_approach};
-use crate::segment_grid::SegmentGrid;
 
 /// Two UAVs at their closest.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,8 +43,8 @@ pub struct SeparationReport {
 /// # Examples
 /// ```
 /// use cofre::geometry::Point;
-/// use cofre::motion::Trajectory;
-/// use cofre::separation::separation;
+/// use cofre::flight::motion::Trajectory;
+/// use cofre::flight::separation::separation;
 /// let a = Trajectory { from: Point::new(0.0, 0.0), to: Point::new(10.0, 0.0), depart: 0.0, arrive: 1.0 };
 /// let b = Trajectory::stationary(Point::new(5.0, 1.0));
 /// let r = separation(&[a, b], 3.0);

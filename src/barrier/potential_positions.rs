@@ -16,9 +16,9 @@
 //! [`ARC_TOLERANCE`], so that a diagonal that is an exact multiple of `r` in
 //! decimal (`D = 500`, `r = 100`) is treated as one even when `hypot` rounds.
 
+use crate::barrier::region::{Barrier, Region};
+use crate::barrier::zones::{Half, ZoneSet, zones_of_half};
 use crate::geometry::Point;
-use crate::region::{Barrier, Region};
-use crate::zones::{Half, ZoneSet, zones_of_half};
 use std::collections::HashMap;
 
 /// Relative tolerance on arc lengths (see the module docs).
@@ -66,7 +66,7 @@ pub fn position_id(index: usize) -> String {
 ///
 /// # Examples
 /// ```
-/// use cofre::potential_positions::points_per_line;
+/// use cofre::barrier::potential_positions::points_per_line;
 /// assert_eq!(points_per_line(500.0, 100.0), 5); // 100, 200, 300, 400, T
 /// assert_eq!(points_per_line(1000.0 * 2f64.sqrt(), 180.0), 8); // Fig. 4(a)
 /// assert_eq!(points_per_line(50.0, 100.0), 1); // T alone
@@ -113,8 +113,8 @@ fn half_of(arc_length: f64, diagonal: f64) -> Half {
 ///
 /// # Examples
 /// ```
-/// use cofre::region::Region;
-/// use cofre::potential_positions::potential_positions;
+/// use cofre::barrier::region::Region;
+/// use cofre::barrier::potential_positions::potential_positions;
 /// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
 /// let p = potential_positions(&Region::new(1000.0, 1000.0), 180.0, 3.0);
 /// assert_eq!(p.len(), 16);
@@ -190,7 +190,7 @@ pub fn potential_positions(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::zones::Zone;
+    use crate::barrier::zones::Zone;
 
     #[test]
     fn paper_fig4_square() {

@@ -1,8 +1,8 @@
 //! Counting how a set of trajectories meet, pair by pair.
 
+use crate::barrier::region::Region;
+use crate::geometry::segment_grid::SegmentGrid;
 use crate::geometry::{Segment, SegmentRelation, segment_relation};
-use crate::region::Region;
-use crate::segment_grid::SegmentGrid;
 
 /// How many pairs of trajectories meet, and how.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -21,9 +21,9 @@ pub struct IntersectionCounts {
 ///
 /// # Examples
 /// ```
-/// use cofre::crossings::count_intersections;
+/// use cofre::flight::crossings::count_intersections;
 /// use cofre::geometry::{Point, Segment};
-/// use cofre::region::Region;
+/// use cofre::barrier::region::Region;
 /// let s = [
 ///     Segment::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)),
 ///     Segment::new(Point::new(0.0, 10.0), Point::new(10.0, 0.0)),

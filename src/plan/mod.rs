@@ -20,11 +20,16 @@
 //! Reading is lenient: fields this version does not know are ignored, so
 //! later versions can extend the format without breaking older readers.
 
-use crate::crossings::count_intersections;
+pub mod generate;
+pub mod repair;
+pub mod scenario;
+pub mod verify;
+
+use crate::barrier::potential_positions::{PotentialPosition, position_id};
+use crate::barrier::region::Region;
+use crate::flight::crossings::count_intersections;
 use crate::geometry::{Point, Segment};
-use crate::potential_positions::{PotentialPosition, position_id};
-use crate::region::Region;
-use crate::scenario::Scenario;
+use crate::plan::scenario::Scenario;
 use crate::solvers::{Assignment, Fate};
 use serde::{Deserialize, Serialize};
 
@@ -119,8 +124,8 @@ pub struct Move {
 
 impl Move {
     /// The flight in time: waits at `from` until `depart`, arrives at `to`.
-    pub fn trajectory(&self) -> crate::motion::Trajectory {
-        crate::motion::Trajectory {
+    pub fn trajectory(&self) -> crate::flight::motion::Trajectory {
+        crate::flight::motion::Trajectory {
             from: Point::new(self.from[0], self.from[1]),
             to: Point::new(self.to[0], self.to[1]),
             depart: self.depart,
@@ -166,7 +171,7 @@ pub struct Summary {
     #[serde(default)]
     pub delayed: usize,
     /// True when the formation (the UAVs on positions) blocks every path
-    /// from one side to another ([`crate::certificate`]).
+    /// from one side to another ([`crate::barrier::certificate`]).
     #[serde(default)]
     pub certified: bool,
     /// For `capt` plans: whether CAPT's collision-free guarantee applies
@@ -205,7 +210,7 @@ pub struct Plan {
     pub unfilled: Vec<String>,
     /// Headline numbers.
     pub summary: Summary,
-    /// The full verification report (see [`crate::verify`]), as written by
+    /// The full verification report (see [`crate::plan::verify`]), as written by
     /// `cofre plan`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub verification: Option<serde_json::Value>,
@@ -236,7 +241,7 @@ pub struct Station {
 impl Plan {
     /// Builds the plan of `assignment` for `scenario`, whose potential
     /// positions are `positions`, flown with `timing` (no delays yet; see
-    /// [`crate::schedule`]). The summary's verification fields are left for
+    /// [`crate::flight::schedule`]). The summary's verification fields are left for
     /// [`Plan::record_verification`].
     ///
     /// # Panics
@@ -342,9 +347,9 @@ impl Plan {
     }
 
     /// The radius the barrier checks use: the sensing range enlarged by
-    /// [`crate::certificate::SENSING_TOLERANCE`].
+    /// [`crate::barrier::certificate::SENSING_TOLERANCE`].
     pub fn sensing_radius(&self) -> f64 {
-        self.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE)
+        self.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE)
     }
 
     /// What `cofre plan` does: solves with `solver`, builds the plan flown
@@ -389,19 +394,19 @@ impl Plan {
     }
 
     /// Verifies the plan against `scenario`; when UAVs come too close,
-    /// delays departures ([`crate::schedule::delay_departures`]) and, if that
+    /// delays departures ([`crate::flight::schedule::delay_departures`]) and, if that
     /// resolves every conflict, keeps the delays and verifies again; then
     /// records the verdicts ([`Plan::record_verification`]).
     /// The assignment and distances never change. Returns the final report.
-    pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::verify::Verification {
-        let mut v = crate::verify::verify(scenario, self);
+    pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::plan::verify::Verification {
+        let mut v = crate::plan::verify::verify(scenario, self);
         if !v.conflicts.is_empty() {
-            let movers: Vec<crate::motion::Trajectory> =
+            let movers: Vec<crate::flight::motion::Trajectory> =
                 self.moves.iter().map(Move::trajectory).collect();
             let moved: std::collections::HashSet<&str> =
                 self.moves.iter().map(|m| m.uav.as_str()).collect();
             // A repair plan's UAVs start where its formation stood.
-            let standing = crate::repair::starting_scenario(scenario, self)
+            let standing = crate::plan::repair::starting_scenario(scenario, self)
                 .unwrap_or_else(|_| scenario.clone());
             let stationary: Vec<Point> = standing
                 .uavs
@@ -409,7 +414,7 @@ impl Plan {
                 .filter(|u| !moved.contains(u.id.as_str()))
                 .map(|u| u.start())
                 .collect();
-            let schedule = crate::schedule::delay_departures(
+            let schedule = crate::flight::schedule::delay_departures(
                 &movers,
                 &stationary,
                 scenario.safety_distance,
@@ -423,7 +428,7 @@ impl Plan {
                     m.arrive += d;
                     m.delay = *d;
                 }
-                v = crate::verify::verify(scenario, self);
+                v = crate::plan::verify::verify(scenario, self);
             }
         }
         self.record_verification(&v);
@@ -432,8 +437,8 @@ impl Plan {
 
     /// Copies a verification's verdicts into the summary and keeps the full
     /// report in the plan.
-    pub fn record_verification(&mut self, v: &crate::verify::Verification) {
-        use crate::verify::Status;
+    pub fn record_verification(&mut self, v: &crate::plan::verify::Verification) {
+        use crate::plan::verify::Status;
         self.summary.min_separation = v.closest.as_ref().map(|c| c.distance);
         self.summary.safe = v.status("separation") == Some(Status::Pass);
         self.summary.barrier_covered = v.status("barrier") == Some(Status::Pass);

@@ -2,8 +2,8 @@
 //! with the planners but the geometry primitives and Algorithm 1: it
 //! re-derives the positions, re-measures every move, re-times every flight,
 //! checks every pair's closest approach, the barrier's coverage, and the
-//! exact penetration certificate of the formation ([`crate::certificate`]).
-//! A repair plan ([`crate::repair`]) is checked against the formation it
+//! exact penetration certificate of the formation ([`crate::barrier::certificate`]).
+//! A repair plan ([`crate::plan::repair`]) is checked against the formation it
 //! records; positions it must leave empty for lack of UAVs are `INFO`.
 //!
 //! # Tolerances
@@ -13,12 +13,12 @@
 //! `TOLERANCE · D` are ignored. Separation is exact: a pair closer than the
 //! safety distance by any amount fails.
 
+use crate::barrier::region::{Barrier, Region};
+use crate::flight::motion::Trajectory;
+use crate::flight::separation::separation;
 use crate::geometry::{Point, Segment};
-use crate::motion::Trajectory;
 use crate::plan::Plan;
-use crate::region::{Barrier, Region};
-use crate::scenario::Scenario;
-use crate::separation::separation;
+use crate::plan::scenario::Scenario;
 use serde::Serialize;
 use std::collections::{HashMap, HashSet};
 
@@ -90,10 +90,10 @@ pub struct Verification {
     pub gaps: Vec<Gap>,
     /// The exact penetration certificate of the formation (the UAVs on
     /// positions), with a witness path when it fails.
-    pub certificate: Option<crate::certificate::Certificate>,
+    pub certificate: Option<crate::barrier::certificate::Certificate>,
     /// The failure analysis, when asked for (`cofre verify --failures K`).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub failures: Option<crate::failures::FailureReport>,
+    pub failures: Option<crate::barrier::failures::FailureReport>,
 }
 
 impl Verification {
@@ -209,22 +209,22 @@ pub fn diagonal_gaps(
 ///
 /// # Examples
 /// ```
-/// use cofre::{plan::{Plan, Timing}, solvers::{Instance, Solver}, verify::verify};
-/// # use cofre::generate::*;
+/// use cofre::{plan::{Plan, Timing}, solvers::{Instance, Solver}, plan::verify::verify};
+/// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
 /// let instance = Instance { region: s.region, starts: &starts, positions: &positions };
 /// let plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
 /// let v = verify(&s, &plan);
-/// assert_eq!(v.status("filled"), Some(cofre::verify::Status::Pass));
+/// assert_eq!(v.status("filled"), Some(cofre::plan::verify::Status::Pass));
 /// ```
 pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
     let mut checks = Vec::new();
     // A repair plan starts from its recorded formation, not the scenario's
     // starts; a formation that does not fit the scenario fails here.
     let standing;
-    let scenario = match crate::repair::starting_scenario(scenario, plan) {
+    let scenario = match crate::plan::repair::starting_scenario(scenario, plan) {
         Ok(s) => {
             if let Some(origin) = &plan.repair {
                 checks.push(check(
@@ -256,7 +256,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         ));
     }
     for (i, (listed, p)) in plan.positions.iter().zip(&positions).enumerate() {
-        if listed.id != crate::potential_positions::position_id(i)
+        if listed.id != crate::barrier::potential_positions::position_id(i)
             || !close_point([listed.x, listed.y], p.point)
         {
             wrong.push(format!("{} at ({}, {})", listed.id, listed.x, listed.y));
@@ -419,7 +419,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
 
     // The paper's criterion, reported.
     let segments: Vec<Segment> = plan.moves.iter().map(|m| m.segment()).collect();
-    let counts = crate::crossings::count_intersections(&scenario.region, &segments);
+    let counts = crate::flight::crossings::count_intersections(&scenario.region, &segments);
     checks.push(Check {
         name: "crossings",
         status: Status::Info,
@@ -441,7 +441,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         }
     }
     let report = separation(&fleet, scenario.safety_distance);
-    let pair = |e: &crate::separation::Encounter| ClosestPair {
+    let pair = |e: &crate::flight::separation::Encounter| ClosestPair {
         first: ids[e.first].clone(),
         second: ids[e.second].clone(),
         distance: e.distance,
@@ -527,10 +527,10 @@ fn certificate_check(
     scenario: &Scenario,
     plan: &Plan,
     checks: &mut Vec<Check>,
-) -> Option<crate::certificate::Certificate> {
+) -> Option<crate::barrier::certificate::Certificate> {
     let formation = plan.formation();
-    let radius = scenario.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE);
-    match crate::certificate::certify(&scenario.region, &formation, radius) {
+    let radius = scenario.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
+    match crate::barrier::certificate::certify(&scenario.region, &formation, radius) {
         Ok(c) => {
             checks.push(Check {
                 name: "certificate",
@@ -539,7 +539,7 @@ fn certificate_check(
                 } else {
                     Status::Fail
                 },
-                detail: crate::certificate::describe(&c, formation.len()),
+                detail: crate::barrier::certificate::describe(&c, formation.len()),
             });
             Some(c)
         }

@@ -33,7 +33,7 @@
 //!
 //! Every decision above — disk meets disk, disk meets side, the order of
 //! contact ends `a ± √(r² − h²)` along a side — is made in exact arithmetic
-//! ([`crate::exact`]); nothing is sampled. The certificate is exact for the
+//! ([`crate::geometry::exact`]); nothing is sampled. The certificate is exact for the
 //! radius it is given; [`SENSING_TOLERANCE`] is what the CLI adds to the
 //! sensing range so that positions computed in floating point (Algorithm 1's
 //! first position lies *exactly* `r` from its corner) count as touching.
@@ -46,15 +46,15 @@
 //! never depends on it; a passage narrower than about `10⁻¹²·r` may be
 //! reported without a witness.
 
-use crate::exact::{Exact, RootNumber, compare_distance};
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::region::Region;
+use crate::geometry::exact::{Exact, RootNumber, compare_distance};
 use serde::Serialize;
 use std::cmp::Ordering;
 use std::collections::{HashMap, VecDeque};
 
 /// Relative enlargement of the sensing range used by the command line (and
-/// by [`crate::verify`]): disks of radius `r · (1 + SENSING_TOLERANCE)`.
+/// by [`crate::plan::verify`]): disks of radius `r · (1 + SENSING_TOLERANCE)`.
 pub const SENSING_TOLERANCE: f64 = 1e-9;
 
 /// A side of the region, in counter-clockwise order from `(0, 0)`.
@@ -221,7 +221,7 @@ pub enum CertificateError {
 ///
 /// # Examples
 /// ```
-/// use cofre::{certificate::{certify, Side}, geometry::Point, region::Region};
+/// use cofre::{barrier::certificate::{certify, Side}, geometry::Point, barrier::region::Region};
 /// let region = Region::new(100.0, 100.0);
 /// // One disk over the centre leaves room along every side …
 /// let c = certify(&region, &[Point::new(50.0, 50.0)], 30.0).unwrap();
@@ -622,7 +622,7 @@ fn prepare(
 
 /// The graph whose components are those of the union of disks within the
 /// region: what [`certify`] joins, for callers that reason about it
-/// ([`crate::failures`]).
+/// ([`crate::barrier::failures`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct OverlapGraph {
     /// Per input centre: its vertex, or `None` when its disk misses the

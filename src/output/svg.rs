@@ -3,7 +3,7 @@
 
 use crate::geometry::Point;
 use crate::plan::Plan;
-use crate::scenario::Scenario;
+use crate::plan::scenario::Scenario;
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
 
@@ -49,7 +49,7 @@ pub(crate) fn escape(s: &str) -> String {
 ///
 /// # Examples
 /// ```
-/// # use cofre::{plan::Plan, solvers::Solver, generate::*, svg::render};
+/// # use cofre::{plan::Plan, solvers::Solver, plan::generate::*, output::svg::render};
 /// let s = generate(&GenerateParams { width: 500.0, height: 500.0, sensing_range: 120.0,
 ///     uavs: None, seed: 1, safety_distance: 3.0, speed: 10.0 }).unwrap();
 /// let positions = s.positions();
@@ -377,13 +377,13 @@ pub enum PathStyle {
 ///
 /// # Examples
 /// ```
-/// use cofre::{geometry::Point, region::Region, svg::{render_barrier, PathStyle}};
+/// use cofre::{geometry::Point, barrier::region::Region, output::svg::{render_barrier, PathStyle}};
 /// let svg = render_barrier(&Region::new(100.0, 100.0), &[Point::new(50.0, 50.0)], 30.0,
 ///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole", &["1 disk".into()]);
 /// assert!(svg.contains("<polyline"));
 /// ```
 pub fn render_barrier(
-    region: &crate::region::Region,
+    region: &crate::barrier::region::Region,
     disks: &[Point],
     r: f64,
     paths: &[(Vec<[f64; 2]>, PathStyle)],

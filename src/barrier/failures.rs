@@ -2,7 +2,7 @@
 //! the barrier cannot lose.
 //!
 //! For `K = 1`, every UAV is removed in turn and the rest certified
-//! ([`crate::certificate::is_certified`]); a UAV is *critical* when the
+//! ([`crate::barrier::certificate::is_certified`]); a UAV is *critical* when the
 //! barrier no longer certifies without it. For `K = 2`, every pair of UAVs
 //! neither of which is critical alone is tried too. With the paper's
 //! spacing `r` each point of a diagonal lies in two disks except near the
@@ -16,9 +16,9 @@
 //! touches a side or is an articulation point once the first is gone). A
 //! test checks this pruning against certifying every set.
 
-use crate::certificate::{CertificateError, is_certified, overlap_graph};
+use crate::barrier::certificate::{CertificateError, is_certified, overlap_graph};
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::region::Region;
 use rayon::prelude::*;
 use serde::Serialize;
 
@@ -66,7 +66,7 @@ pub enum FailureError {
 ///
 /// # Examples
 /// ```
-/// use cofre::{failures::failure_tolerance, geometry::Point, region::Region};
+/// use cofre::{barrier::failures::failure_tolerance, geometry::Point, barrier::region::Region};
 /// // Two overlapping disks that each cover the square: neither is critical
 /// // alone, but losing both opens it.
 /// let region = Region::new(10.0, 10.0);
@@ -214,7 +214,7 @@ fn articulation_points(adjacency: &[Vec<usize>], removed: Option<usize>) -> Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::potential_positions::potential_positions;
+    use crate::barrier::potential_positions::potential_positions;
 
     fn paper_formation(r: f64) -> (Region, Vec<(String, Point)>) {
         let region = Region::new(1000.0, 1000.0);

@@ -9,7 +9,7 @@
 //!   and, by the triangle inequality, an idle UAV flies straight into each
 //!   gap rather than a chain of formation UAVs shifting;
 //! - **shift** — with no spare, positions must stay empty. If the barrier
-//!   still certifies ([`crate::certificate`]) nothing moves; otherwise
+//!   still certifies ([`crate::barrier::certificate`]) nothing moves; otherwise
 //!   survivors shift to empty positions one at a time, each time the
 //!   cheapest move (of a UAV not yet moved, keeping the safety distance from
 //!   the others along its path) that certifies or shrinks the diagonals'
@@ -22,10 +22,10 @@
 //! delays when needed) and records where it started
 //! ([`crate::plan::RepairOrigin`]), so `cofre verify` can check it.
 
+use crate::barrier::potential_positions::position_id;
 use crate::geometry::Point;
+use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::{Plan, RepairOrigin, Station, Timing};
-use crate::potential_positions::position_id;
-use crate::scenario::{Scenario, Uav};
 use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver};
 use std::collections::{HashMap, HashSet};
 
@@ -158,8 +158,8 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan) -> Result<Vec<Uav>, RepairE
 ///
 /// # Examples
 /// ```
-/// use cofre::{plan::{Plan, Timing}, repair::{repair, Strategy}, solvers::{Instance, Solver}};
-/// # use cofre::generate::*;
+/// use cofre::{plan::{Plan, Timing}, plan::repair::{repair, Strategy}, solvers::{Instance, Solver}};
+/// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
@@ -226,7 +226,7 @@ pub fn repair(
 fn shift(
     survivors: &Scenario,
     base: &Plan,
-    positions: &[crate::potential_positions::PotentialPosition],
+    positions: &[crate::barrier::potential_positions::PotentialPosition],
 ) -> Result<(Assignment, Strategy), RepairError> {
     let index: HashMap<String, usize> = (0..positions.len()).map(|i| (position_id(i), i)).collect();
     let serving: HashMap<&str, usize> = base
@@ -242,7 +242,7 @@ fn shift(
             None => Fate::Idle,
         })
         .collect();
-    let radius = survivors.sensing_range * (1.0 + crate::certificate::SENSING_TOLERANCE);
+    let radius = survivors.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
     let formation = |fates: &[Fate]| -> Vec<Point> {
         fates
             .iter()
@@ -253,7 +253,7 @@ fn shift(
             .collect()
     };
     let certified = |fates: &[Fate]| {
-        crate::certificate::is_certified(&survivors.region, &formation(fates), radius)
+        crate::barrier::certificate::is_certified(&survivors.region, &formation(fates), radius)
             .unwrap_or(false)
     };
     if certified(&fates) {
@@ -264,9 +264,9 @@ fn shift(
     // keeps clear of the others, until the barrier certifies.
     let uncovered = |fates: &[Fate]| -> f64 {
         let disks = formation(fates);
-        crate::region::Barrier::BOTH
+        crate::barrier::region::Barrier::BOTH
             .iter()
-            .flat_map(|&b| crate::verify::diagonal_gaps(&survivors.region, b, &disks, radius))
+            .flat_map(|&b| crate::plan::verify::diagonal_gaps(&survivors.region, b, &disks, radius))
             .map(|(from, to)| to - from)
             .sum()
     };
@@ -294,7 +294,9 @@ fn shift(
         let step = candidates.into_iter().find_map(|(_, d, e)| {
             let (from, to) = (survivors.uavs[d].start(), positions[e].point);
             let keeps_clear = survivors.uavs.iter().enumerate().all(|(k, u)| {
-                k == d || crate::certificate::distance_to_segment(u.start(), from, to) >= safety
+                k == d
+                    || crate::barrier::certificate::distance_to_segment(u.start(), from, to)
+                        >= safety
             });
             let mut trial = fates.clone();
             trial[d] = Fate::Serves(e);
@@ -318,7 +320,7 @@ fn shift(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::generate::{GenerateParams, generate};
+    use crate::plan::generate::{GenerateParams, generate};
 
     fn standing(uavs: Option<usize>) -> (Scenario, Plan) {
         let s = generate(&GenerateParams {
@@ -371,7 +373,7 @@ mod tests {
         assert_eq!(flying[0].position, "p1");
         assert!(plan.idle.contains(&flying[0].uav));
         assert!(!p.moves.iter().any(|m| m.uav == lost));
-        let v = crate::verify::verify(&s, p);
+        let v = crate::plan::verify::verify(&s, p);
         assert!(v.passed, "{}", v.report());
     }
 
@@ -379,7 +381,7 @@ mod tests {
     fn without_spares_a_neighbour_shifts_onto_the_corner() {
         let (s, plan) = standing(None);
         let lost = on(&plan, "p1");
-        let before = crate::certificate::is_certified(
+        let before = crate::barrier::certificate::is_certified(
             &s.region,
             &plan
                 .moves
@@ -396,9 +398,9 @@ mod tests {
         let p = &fixed.plan;
         assert!(p.summary.certified);
         assert_eq!(p.moves.iter().filter(|m| m.distance > 0.0).count(), 1);
-        let v = crate::verify::verify(&s, p);
+        let v = crate::plan::verify::verify(&s, p);
         assert!(v.passed, "{}", v.report());
-        assert_eq!(v.status("filled"), Some(crate::verify::Status::Info));
+        assert_eq!(v.status("filled"), Some(crate::plan::verify::Status::Info));
     }
 
     #[test]
@@ -407,7 +409,7 @@ mod tests {
         let fixed = repair(&s, &plan, &[on(&plan, "p3")]).unwrap();
         assert_eq!(fixed.strategy, Strategy::Unneeded);
         assert!(fixed.plan.moves.iter().all(|m| m.distance == 0.0));
-        assert!(crate::verify::verify(&s, &fixed.plan).passed);
+        assert!(crate::plan::verify::verify(&s, &fixed.plan).passed);
     }
 
     #[test]
@@ -429,6 +431,6 @@ mod tests {
         let first = repair(&s, &plan, &[on(&plan, "p1")]).unwrap().plan;
         let second = repair(&s, &first, &[on(&first, "p2")]).unwrap().plan;
         assert!(second.summary.complete && second.summary.certified);
-        assert!(crate::verify::verify(&s, &second).passed);
+        assert!(crate::plan::verify::verify(&s, &second).passed);
     }
 }

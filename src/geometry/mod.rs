@@ -4,6 +4,9 @@
 //! [`robust`] crate), so [`orient`] and [`segment_relation`] give the exact
 //! answer for the floating-point inputs as written: no epsilon is involved.
 
+pub mod exact;
+pub mod segment_grid;
+
 use serde::{Deserialize, Serialize};
 
 /// A point in the plane, in metres.

@@ -9,9 +9,11 @@
 //! `safety_distance` (minimum centre-to-centre distance, metres) defaults to
 //! 3.0 and `speed` (m/s) to 10.0. Unknown fields are rejected.
 
+use crate::barrier::potential_positions::{
+    PotentialPosition, points_per_line, potential_positions,
+};
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::potential_positions::{PotentialPosition, points_per_line, potential_positions};
-use crate::region::Region;
 use crate::validation::Validation;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;

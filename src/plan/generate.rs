@@ -7,9 +7,9 @@
 //! earlier UAV is rejected and drawn again. Nothing here depends on `rand`'s
 //! distribution code, whose output may change between versions.
 
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::region::Region;
-use crate::scenario::{Invalidity, Scenario, Uav};
+use crate::plan::scenario::{Invalidity, Scenario, Uav};
 use crate::validation::Validation;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
@@ -78,7 +78,7 @@ fn millimetres(v: f64, side: f64) -> f64 {
 ///
 /// # Examples
 /// ```
-/// use cofre::generate::{generate, GenerateParams};
+/// use cofre::plan::generate::{generate, GenerateParams};
 /// let params = GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 180.0,
 ///     uavs: None, seed: 7, safety_distance: 3.0, speed: 10.0 };
 /// let a = generate(&params).unwrap();

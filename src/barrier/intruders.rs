@@ -12,14 +12,14 @@
 //!   three uniform interior waypoints.
 //!
 //! A path is detected when some segment meets some closed disk (distance
-//! to the centre ≤ r, floating point). The [`crate::certificate`] is the
+//! to the centre ≤ r, floating point). The [`crate::barrier::certificate`] is the
 //! guarantee; this is the experiment that shows it, or shows the holes.
 //! Paths come from ChaCha8 keyed by the seed: same seed, same paths.
 
-use crate::certificate::{DiskIndex, Side};
-use crate::generate::unit;
+use crate::barrier::certificate::{DiskIndex, Side};
+use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::region::Region;
+use crate::plan::generate::unit;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use serde::Serialize;
@@ -181,7 +181,7 @@ pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Poi
 ///
 /// # Examples
 /// ```
-/// use cofre::{geometry::Point, intruders::simulate, region::Region};
+/// use cofre::{geometry::Point, barrier::intruders::simulate, barrier::region::Region};
 /// let region = Region::new(100.0, 100.0);
 /// // A disk covering the whole square detects everything.
 /// let report = simulate(&region, &[Point::new(50.0, 50.0)], 71.0, 200, 7);

@@ -1,0 +1,4 @@
+//! What cofre writes: pictures and files.
+
+pub mod io;
+pub mod svg;

@@ -59,7 +59,7 @@
 //! let starts = scenario.starts();
 //! let instance = Instance { region: scenario.region, starts: &starts, positions: &positions };
 //! let assignment = Solver::Greedy.solve(&instance).unwrap();
-//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment, cofre::plan::Timing::SameSpeed);
+//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment, cofre::solvers::Timing::SameSpeed);
 //! assert!(plan.summary.complete);
 //! assert_eq!(plan.summary.crossings, 0);
 //! ```

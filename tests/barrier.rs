@@ -5,10 +5,11 @@ mod common;
 
 use cofre::barrier::certificate::{SENSING_TOLERANCE, certify, is_certified};
 use cofre::geometry::Point;
+use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
 use cofre::plan::scenario::Scenario;
-use cofre::plan::{Plan, Timing};
-use cofre::solvers::{Instance, Solver};
+use cofre::solvers::Solver;
+use cofre::solvers::Timing;
 use common::Sandbox;
 use serde_json::Value;
 
@@ -26,21 +27,9 @@ fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
 }
 
 fn optimal(s: &Scenario) -> Plan {
-    let (positions, starts) = (s.positions(), s.starts());
-    let instance = Instance {
-        region: s.region,
-        starts: &starts,
-        positions: &positions,
-    };
-    let mut plan = Plan::new(
-        s,
-        &positions,
-        "optimal",
-        &Solver::Optimal.solve(&instance).unwrap(),
-        Timing::SameSpeed,
-    );
-    plan.verify_and_repair(s);
-    plan
+    cofre::plan::pipeline::plan(s, Solver::Optimal, Timing::SameSpeed)
+        .unwrap()
+        .plan
 }
 
 fn radius(s: &Scenario) -> f64 {
@@ -64,11 +53,8 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
             let s = scenario(side, range, None, seed + 10 * k as u64);
             let plan = optimal(&s);
             assert!(plan.summary.certified, "{side} {range} seed {seed}");
-            let formation: Vec<(String, Point)> = plan
-                .moves
-                .iter()
-                .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
-                .collect();
+            let formation: Vec<(String, Point)> =
+                plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
             let report =
                 cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
                     .unwrap();
@@ -111,18 +97,15 @@ fn repair_restores_a_broken_barrier_and_verifies() {
     ] {
         let s = scenario(1000.0, 180.0, uavs, 3);
         let plan = optimal(&s);
-        let formation: Vec<(String, Point)> = plan
-            .moves
-            .iter()
-            .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
-            .collect();
+        let formation: Vec<(String, Point)> =
+            plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
         let critical =
             cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
                 .unwrap()
                 .critical;
-        let fixed = cofre::plan::repair::repair(&s, &plan, &critical).unwrap();
+        let fixed = cofre::plan::repair::repair(&s, &plan, &[], &critical).unwrap();
         assert_eq!(fixed.strategy, strategy);
-        let v = cofre::plan::verify::verify(&s, &fixed.plan);
+        let v = cofre::plan::verify::verify(&s, &fixed.plan, std::slice::from_ref(&plan));
         assert!(v.passed, "{}", v.report());
         assert!(is_certified(&s.region, &fixed.plan.formation(), radius(&s)).unwrap());
     }
@@ -153,12 +136,12 @@ fn an_empty_corner_position_lets_intruders_through_it() {
     let s = scenario(1000.0, 180.0, None, 5);
     let plan = optimal(&s);
     let corner = plan.moves.iter().find(|m| m.position == "p1").unwrap();
-    let hole = Point::new(corner.to[0], corner.to[1]);
+    let hole = corner.to;
     let rest: Vec<Point> = plan
         .moves
         .iter()
         .filter(|m| m.position != "p1")
-        .map(|m| Point::new(m.to[0], m.to[1]))
+        .map(|m| m.to)
         .collect();
     let report = cofre::barrier::intruders::simulate(&s.region, &rest, radius(&s), 2000, 1);
     let missed: Vec<&Vec<[f64; 2]>> = report.kinds.iter().flat_map(|k| &k.undetected).collect();
@@ -250,11 +233,25 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
         "r.json",
     ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let run = sb.cofre(&["verify", "d/scenario.json", "r.json"]);
+    let run = sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "r.json",
+        "--base",
+        "d/plan-optimal.json",
+    ]);
     assert_eq!(run.code, 0, "{}", run.stdout);
     assert!(run.stdout.contains("PASS repair"));
+    // Without its base, a repair plan cannot verify, and says what it needs.
+    let run = sb.cofre(&["verify", "d/scenario.json", "r.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL repair") && run.stdout.contains("--base"));
+    let run = sb.cofre(&["intrude", "d/scenario.json", "r.json", "--paths", "500"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    // The older form, plan alone, still runs, and says whose values it uses.
     let run = sb.cofre(&["intrude", "r.json", "--paths", "500"]);
     assert_eq!(run.code, 0, "{}", run.stdout);
+    assert!(run.stderr.contains("no scenario given"), "{}", run.stderr);
 
     // Bad input: exit 2, one line, nothing written.
     sb.write("bad-points.json", "[[1, 2], [3, \"x\"]]");
@@ -282,11 +279,16 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
     run.assert_bad_input(&["u99", "plan-optimal.json"]);
     assert!(!sb.path("r2.json").exists());
     // A doctored repair plan: its formation names a UAV the scenario lacks.
-    let doctored = sb
-        .read("r.json")
-        .replacen("\"uav\": \"u1\"", "\"uav\": \"u77\"", 1);
-    sb.write("doctored.json", &doctored);
-    let run = sb.cofre(&["verify", "d/scenario.json", "doctored.json"]);
+    let mut doctored: Value = serde_json::from_str(&sb.read("r.json")).unwrap();
+    doctored["repair"]["formation"][0]["uav"] = "u77".into();
+    sb.write("doctored.json", &doctored.to_string());
+    let run = sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "doctored.json",
+        "--base",
+        "d/plan-optimal.json",
+    ]);
     assert_eq!(run.code, 1);
-    assert!(run.stdout.contains("FAIL"), "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL repair"), "{}", run.stdout);
 }

@@ -239,7 +239,7 @@ fn generate_rejects_bad_parameters() {
         "generate", "--width", "10", "--height", "10", "--range", "5", "--uavs", "400", "-o",
         "x.json",
     ]);
-    run.assert_bad_input(&["could not place 400 UAVs"]);
+    run.assert_bad_input(&["--uavs 400", "at most 21 UAVs fit"]);
     assert!(sandbox.files().is_empty());
 }
 

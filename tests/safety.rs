@@ -3,10 +3,13 @@
 
 mod common;
 
+use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::pipeline::deconflict;
+use cofre::plan::report::{CheckName, Status};
 use cofre::plan::scenario::Scenario;
-use cofre::plan::verify::{Status, verify};
-use cofre::plan::{Plan, Timing};
+use cofre::plan::verify::verify;
+use cofre::solvers::Timing;
 use cofre::solvers::{Instance, Solver};
 use common::Sandbox;
 use proptest::prelude::*;
@@ -47,9 +50,9 @@ fn a_crowded_plan_needs_delays_and_the_repaired_plan_verifies() {
     // brings UAVs too close; delays fix it.
     let s = scenario(300.0, 30.0, 0, 12.0);
     let mut plan = planned(&s, Solver::Optimal, Timing::SameSpeed);
-    let before = verify(&s, &plan);
-    assert_eq!(before.status("separation"), Some(Status::Fail));
-    let after = plan.verify_and_repair(&s);
+    let before = verify(&s, &plan, &[]);
+    assert_eq!(before.status(CheckName::Separation), Some(Status::Fail));
+    let after = deconflict(&mut plan, &s, &s.uavs, &[]);
     assert!(after.passed, "{}", after.report());
     assert!(plan.summary.safe && plan.summary.delayed > 0);
     assert!(plan.summary.min_separation.unwrap() >= 12.0);
@@ -182,8 +185,8 @@ fn verify_refuses_bad_input() {
 fn synchronized_flights_arrive_together() {
     let s = scenario(800.0, 150.0, 9, 3.0);
     let mut plan = planned(&s, Solver::Optimal, Timing::Synchronized);
-    let v = plan.verify_and_repair(&s);
-    assert_eq!(v.status("timing"), Some(Status::Pass));
+    let v = deconflict(&mut plan, &s, &s.uavs, &[]);
+    assert_eq!(v.status(CheckName::Timing), Some(Status::Pass));
     let t = plan.summary.max_distance / s.speed;
     assert!(
         plan.moves
@@ -202,13 +205,13 @@ fn capt_instances_meeting_its_condition_never_need_a_delay() {
         let mut s = scenario(600.0, 60.0, seed, 4.5);
         s.safety_distance = 3.0;
         let mut plan = planned(&s, Solver::Capt, Timing::Synchronized);
-        let before = verify(&s, &plan);
+        let before = verify(&s, &plan, &[]);
         assert!(
             before.conflicts.is_empty(),
             "seed {seed}: {}",
             before.report()
         );
-        plan.verify_and_repair(&s);
+        deconflict(&mut plan, &s, &s.uavs, &[]);
         assert_eq!(plan.summary.delayed, 0);
         assert!(plan.summary.safe);
     }
@@ -250,9 +253,9 @@ proptest! {
         for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck, Solver::Capt] {
             let timing = solver.timing().unwrap_or(Timing::SameSpeed);
             let mut plan = planned(&s, solver, timing);
-            plan.verify_and_repair(&s);
+            deconflict(&mut plan, &s, &s.uavs, &[]);
             if plan.summary.safe && plan.summary.complete {
-                let v = verify(&s, &plan);
+                let v = verify(&s, &plan, &[]);
                 prop_assert!(v.passed, "{}: {}", solver.name(), v.report());
             }
         }

@@ -467,13 +467,13 @@ fn optimal_at_fleet_scale_never_crosses() {
     assert!(case.positions.len() > cofre::solvers::optimal::DENSE_LIMIT);
     let a = optimal(&case.instance()).unwrap();
     assert!(case.filled(&a));
-    let region = case.region;
+
     let segments: Vec<Segment> = case
         .moves(&a)
         .iter()
         .map(|&(s, t)| Segment::new(s, t))
         .collect();
-    let counts = cofre::flight::crossings::count_intersections(&region, &segments);
+    let counts = cofre::flight::crossings::count_intersections(&segments);
     assert_eq!(counts.crossings, 0);
     assert_eq!(case.flies_through_hovering(&a), 0);
 }

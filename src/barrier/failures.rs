@@ -20,13 +20,13 @@ use crate::barrier::certificate::{CertificateError, is_certified, overlap_graph}
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// The largest `K` supported (pairs; triples grow as `n³`).
 pub const MAX_FAILURES: usize = 2;
 
 /// What losing UAVs does to the barrier.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FailureReport {
     /// The `K` asked for.
     pub k: usize,

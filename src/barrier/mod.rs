@@ -3,6 +3,7 @@
 //! intruders).
 
 pub mod certificate;
+pub mod coverage;
 pub mod failures;
 pub mod intruders;
 pub mod potential_positions;

@@ -6,7 +6,7 @@
 //! then `T` itself. `S` is never a position, `T` always is.
 //!
 //! Two positions closer than the safety distance (or coincident) cannot both
-//! host a UAV, so the later one (L1 before L2, each from `S` to `T`) is merged
+//! host a UAV (closer than `d · (1 − 10⁻⁹)`: see [`MERGE_TOLERANCE`]), so the later one (L1 before L2, each from `S` to `T`) is merged
 //! into the earlier: the kept position records both barriers and every zone
 //! either original was related to. Positions are numbered `p1, p2, …`
 //! consecutively over the kept ones.
@@ -19,10 +19,16 @@
 use crate::barrier::region::{Barrier, Region};
 use crate::barrier::zones::{Half, ZoneSet, zones_of_half};
 use crate::geometry::Point;
-use std::collections::HashMap;
+use crate::geometry::point_grid::PointGrid;
 
 /// Relative tolerance on arc lengths (see the module docs).
 pub const ARC_TOLERANCE: f64 = 1e-9;
+
+/// Relative tolerance of the merge: positions closer than
+/// `safety_distance · (1 − MERGE_TOLERANCE)` are merged, so that positions
+/// exactly `d` apart in real numbers, a hair closer in floating point, stay
+/// apart (with `r = d`, consecutive positions are `d` apart).
+pub const MERGE_TOLERANCE: f64 = 1e-9;
 
 /// Where a potential position was generated: which line, how far from `S`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -85,7 +91,9 @@ pub fn points_per_line(diagonal: f64, r: f64) -> usize {
             q.ceil()
         }
     };
-    interior as usize + 1
+    // Saturating: an absurd count (r tiny against D) must not wrap to 0;
+    // validation refuses it against the position limit.
+    (interior as usize).saturating_add(1)
 }
 
 fn half_of(arc_length: f64, diagonal: f64) -> Half {
@@ -140,8 +148,8 @@ pub fn potential_positions(
     } else {
         r
     };
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
+    let mut grid = PointGrid::new(cell);
+    let merge_below = safety_distance * (1.0 - MERGE_TOLERANCE);
     for barrier in Barrier::BOTH {
         let (s, t) = (region.start(barrier), region.end(barrier));
         for k in 1..=per_line {
@@ -157,15 +165,11 @@ pub fn potential_positions(
                 half: half_of(arc_length, diagonal),
             };
             let zones = zones_of_half(barrier, origin.half);
-            let (cx, cy) = key(point);
-            let partner = (cx - 1..=cx + 1)
-                .flat_map(|x| (cy - 1..=cy + 1).map(move |y| (x, y)))
-                .filter_map(|c| grid.get(&c))
-                .flatten()
-                .copied()
+            let partner = grid
+                .near(point, cell)
                 .filter(|&i| {
                     let d = kept[i].point.distance(point);
-                    d < safety_distance || d == 0.0
+                    d < merge_below || d == 0.0
                 })
                 .min();
             match partner {
@@ -174,7 +178,7 @@ pub fn potential_positions(
                     kept[i].zones = kept[i].zones.union(zones);
                 }
                 None => {
-                    grid.entry((cx, cy)).or_default().push(kept.len());
+                    grid.insert(kept.len(), point);
                     kept.push(PotentialPosition {
                         point,
                         origins: vec![origin],
@@ -277,6 +281,33 @@ mod tests {
         assert_eq!(p[3].origins[1].arc_length, 500.0);
         assert_eq!(p[1].barriers(), vec![Barrier::L1, Barrier::L2]);
         assert!((p[1].point.distance(region.centre()) - 2.0).abs() < 1e-9);
+    }
+
+    /// With `r` equal to the safety distance, consecutive positions are
+    /// `d` apart in real numbers but often a hair closer in floating point;
+    /// an exact `< d` merge dropped them (642 of 940 positions were kept on
+    /// a 1000 m square with r = d = 3 m).
+    #[test]
+    fn range_equal_to_the_safety_distance_keeps_every_position() {
+        let region = Region::new(1000.0, 1000.0);
+        let p = potential_positions(&region, 3.0, 3.0);
+        let per_line = points_per_line(region.diagonal_length(), 3.0);
+        assert_eq!(per_line, 472);
+        // Both lines, the centre regions apart: nothing merges but nothing
+        // within d of an earlier position survives either.
+        assert_eq!(p.len(), 940, "{} positions", p.len());
+        for (i, a) in p.iter().enumerate() {
+            for b in &p[i + 1..] {
+                assert!(a.point.distance(b.point) >= 3.0 * (1.0 - 1e-9));
+            }
+        }
+    }
+
+    /// A range so small against the diagonal that the count does not fit
+    /// a machine integer: it saturates instead of wrapping to zero.
+    #[test]
+    fn absurd_counts_saturate() {
+        assert_eq!(points_per_line(1414.2, 1e-17), usize::MAX);
     }
 
     #[test]

@@ -14,9 +14,29 @@
 //! first_seed = 0
 //! ```
 
-use crate::plan::Timing;
 use crate::solvers::Solver;
+use crate::solvers::Timing;
 use serde::Deserialize;
+
+/// The most seeds per cell.
+pub const MAX_SEEDS: u64 = 100_000;
+/// The most instances (cells × seeds) in one sweep.
+pub const MAX_INSTANCES: usize = 10_000_000;
+/// The most worker threads (`--threads`).
+pub const MAX_THREADS: usize = 256;
+
+/// How many cells (instances per seed) a sweep has.
+pub fn cell_count(sweep: &Sweep) -> usize {
+    [
+        sweep.sides.len(),
+        sweep.aspect_ratios.len(),
+        sweep.sensing_ranges.len(),
+        sweep.safety_distances.len(),
+        sweep.fleet_factors.len(),
+    ]
+    .iter()
+    .fold(1usize, |a, &b| a.saturating_mul(b))
+}
 
 /// A validated sweep.
 #[derive(Clone, Debug, PartialEq)]
@@ -88,6 +108,32 @@ pub enum ConfigError {
         value: String,
         /// What it should be.
         rule: &'static str,
+    },
+    /// A cell whose instances break a scenario rule or a limit.
+    #[error(
+        "cell width {width} m, height {height} m, range {range} m, safety {safety} m, fleet factor {factor}: {problem}"
+    )]
+    Cell {
+        /// Region width.
+        width: f64,
+        /// Region height.
+        height: f64,
+        /// Sensing range.
+        range: f64,
+        /// Safety distance.
+        safety: f64,
+        /// Fleet factor.
+        factor: f64,
+        /// What is wrong.
+        problem: String,
+    },
+    /// The sweep has more instances than [`MAX_INSTANCES`].
+    #[error("{count} instances (cells × `seeds`), more than the limit of {limit}")]
+    TooManyInstances {
+        /// Instances asked for.
+        count: u128,
+        /// The limit.
+        limit: usize,
     },
     /// A sensing range below a safety distance (the scenario rule).
     #[error(
@@ -250,16 +296,91 @@ impl Sweep {
                 rule: positive,
             });
         }
-        if self.seeds == 0 {
+        if self.seeds == 0 || self.seeds > MAX_SEEDS {
             return Err(ConfigError::Value {
                 field: "seeds",
-                value: "0".into(),
-                rule: "must be at least 1",
+                value: self.seeds.to_string(),
+                rule: "must be at least 1 and at most 100000",
+            });
+        }
+        if self.first_seed.checked_add(self.seeds).is_none() {
+            return Err(ConfigError::Value {
+                field: "first_seed",
+                value: self.first_seed.to_string(),
+                rule: "leaves no room for `seeds` seeds below 2^64",
+            });
+        }
+        let count = cell_count(self) as u128 * self.seeds as u128;
+        if count > MAX_INSTANCES as u128 {
+            return Err(ConfigError::TooManyInstances {
+                count,
+                limit: MAX_INSTANCES,
             });
         }
         for &range in &self.sensing_ranges {
             if let Some(&safety) = self.safety_distances.iter().find(|&&s| range < s) {
                 return Err(ConfigError::RangeBelowSafety { range, safety });
+            }
+        }
+        self.validate_cells()
+    }
+
+    /// Every cell as the generator will see it: the scenario rules and
+    /// limits (position count, fleet size, packing) hold for it, checked
+    /// before anything is allocated for the sweep.
+    fn validate_cells(&self) -> Result<(), ConfigError> {
+        use crate::plan::scenario::{Invalidity, MAX_POSITIONS, MAX_UAVS, Scenario};
+        use crate::validation::Validation;
+        for &width in &self.sides {
+            for &aspect in &self.aspect_ratios {
+                let height = width * aspect;
+                for &range in &self.sensing_ranges {
+                    for &safety in &self.safety_distances {
+                        let cell = |factor: f64, problem: String| ConfigError::Cell {
+                            width,
+                            height,
+                            range,
+                            safety,
+                            factor,
+                            problem,
+                        };
+                        let empty = Scenario {
+                            region: crate::barrier::region::Region::new(width, height),
+                            sensing_range: range,
+                            safety_distance: safety,
+                            speed: self.speed,
+                            uavs: Vec::new(),
+                        };
+                        if let Some(problem) = empty
+                            .invalidities()
+                            .into_iter()
+                            .find(|e| !matches!(e, Invalidity::NoUavs))
+                        {
+                            return Err(cell(self.fleet_factors[0], problem.to_string()));
+                        }
+                        let positions = empty.positions().len();
+                        debug_assert!(positions <= MAX_POSITIONS);
+                        for &factor in &self.fleet_factors {
+                            let uavs = (factor * positions as f64).round();
+                            if uavs > MAX_UAVS as f64 {
+                                return Err(cell(
+                                    factor,
+                                    format!("{uavs} UAVs, more than the limit of {MAX_UAVS}"),
+                                ));
+                            }
+                            let most = crate::plan::generate::packing_bound(width, height, safety);
+                            if uavs > most {
+                                return Err(cell(
+                                    factor,
+                                    format!(
+                                        "{uavs} UAVs cannot fit {safety} m apart (at most {})",
+                                        most.floor()
+                                    ),
+                                ));
+                            }
+                        }
+                    }
+                }
             }
         }
         Ok(())

@@ -25,8 +25,10 @@ pub use config::{ConfigError, Sweep};
 
 use crate::barrier::potential_positions::potential_positions;
 use crate::barrier::region::Region;
+use crate::plan::Plan;
 use crate::plan::generate::{GenerateParams, generate};
-use crate::plan::{Plan, Timing};
+use crate::plan::pipeline::{PlanError, plan};
+use crate::solvers::Timing;
 use crate::solvers::{SolveError, Solver};
 use rayon::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -145,10 +147,17 @@ impl Measures {
     }
 }
 
-/// The instances of a sweep, in their fixed order (cells in the order of
-/// the sweep's lists, seeds innermost).
-pub fn jobs(sweep: &Sweep) -> Vec<Job> {
-    let mut jobs = Vec::new();
+/// One cell of a sweep: every parameter but the seed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Cell {
+    /// The job of this cell with seed 0 (its `seed` field is unused).
+    pub template: Job,
+}
+
+/// The cells of a sweep, in their fixed order (in the order of the sweep's
+/// lists). Small: the product of the list lengths, without seeds.
+pub fn cells(sweep: &Sweep) -> Vec<Cell> {
+    let mut cells = Vec::new();
     for &width in &sweep.sides {
         for &aspect in &sweep.aspect_ratios {
             let height = width * aspect;
@@ -163,8 +172,8 @@ pub fn jobs(sweep: &Sweep) -> Vec<Job> {
                     for &fleet_factor in &sweep.fleet_factors {
                         let uavs =
                             ((fleet_factor * positions as f64).round() as usize).max(positions);
-                        for seed in sweep.first_seed..sweep.first_seed + sweep.seeds {
-                            jobs.push(Job {
+                        cells.push(Cell {
+                            template: Job {
                                 width,
                                 height,
                                 sensing_range,
@@ -173,15 +182,36 @@ pub fn jobs(sweep: &Sweep) -> Vec<Job> {
                                 speed: sweep.speed,
                                 positions,
                                 uavs,
-                                seed,
-                            });
-                        }
+                                seed: 0,
+                            },
+                        });
                     }
                 }
             }
         }
     }
-    jobs
+    cells
+}
+
+/// How many instances a sweep has: cells × seeds.
+pub fn job_count(sweep: &Sweep) -> usize {
+    config::cell_count(sweep).saturating_mul(sweep.seeds as usize)
+}
+
+/// The instances of a sweep, in their fixed order (cells in the order of
+/// the sweep's lists, seeds innermost), made one at a time: a sweep never
+/// holds its whole instance list.
+pub fn jobs(sweep: &Sweep) -> impl Iterator<Item = Job> + '_ {
+    let cells = cells(sweep);
+    let seeds = sweep.seeds;
+    let first = sweep.first_seed;
+    (0..cells.len()).flat_map(move |c| {
+        let template = cells[c].template;
+        (0..seeds).map(move |k| Job {
+            seed: first + k,
+            ..template
+        })
+    })
 }
 
 /// The (solver, timing) pairs run on every instance: each solver with each
@@ -221,13 +251,12 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
                 .collect();
         }
     };
-    let positions = scenario.positions();
     runs.iter()
         .map(|&(solver, timing)| {
-            let outcome = match Plan::solve(&scenario, &positions, solver, timing) {
-                Ok((plan, seconds)) => Outcome::Solved(Measures::of(&plan, seconds)),
-                Err(SolveError::TooLarge { .. }) => Outcome::TooLarge,
-                Err(SolveError::Infeasible { .. }) => Outcome::Infeasible,
+            let outcome = match plan(&scenario, solver, timing) {
+                Ok(p) => Outcome::Solved(Measures::of(&p.plan, p.solve_seconds)),
+                Err(PlanError::Solve(SolveError::TooLarge { .. })) => Outcome::TooLarge,
+                Err(PlanError::Solve(SolveError::Infeasible { .. })) => Outcome::Infeasible,
                 Err(e) => Outcome::Error(e.to_string()),
             };
             row((solver, timing), outcome)
@@ -245,17 +274,22 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
 /// let sweep = Sweep { seeds: 2, sensing_ranges: vec![300.0], ..Sweep::quick() };
 /// let rows = run(&sweep, &|_, _| {});
 /// let per_instance = cofre::experiment::runs(&sweep).len();
-/// assert_eq!(rows.len(), cofre::experiment::jobs(&sweep).len() * per_instance);
+/// assert_eq!(rows.len(), cofre::experiment::job_count(&sweep) * per_instance);
 /// ```
 pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> {
-    let jobs = jobs(sweep);
+    let cells = cells(sweep);
     let runs = runs(sweep);
     let done = AtomicUsize::new(0);
-    let total = jobs.len();
-    let per_job: Vec<Vec<Row>> = jobs
-        .par_iter()
-        .map(|job| {
-            let rows = run_job(job, &runs);
+    let seeds = sweep.seeds as usize;
+    let total = cells.len() * seeds;
+    let per_job: Vec<Vec<Row>> = (0..total)
+        .into_par_iter()
+        .map(|i| {
+            let job = Job {
+                seed: sweep.first_seed + (i % seeds) as u64,
+                ..cells[i / seeds].template
+            };
+            let rows = run_job(&job, &runs);
             progress(done.fetch_add(1, Ordering::SeqCst) + 1, total);
             rows
         })

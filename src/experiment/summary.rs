@@ -3,8 +3,8 @@
 
 use super::plot::{Chart, Series};
 use super::{Job, Outcome, Row, Sweep};
-use crate::plan::Timing;
 use crate::solvers::Solver;
+use crate::solvers::Timing;
 use std::fmt::Write;
 
 /// Mean, sample standard deviation, least, greatest and median.

@@ -1,6 +1,5 @@
 //! Counting how a set of trajectories meet, pair by pair.
 
-use crate::barrier::region::Region;
 use crate::geometry::segment_grid::SegmentGrid;
 use crate::geometry::{Segment, SegmentRelation, segment_relation};
 
@@ -13,7 +12,7 @@ pub struct IntersectionCounts {
     pub touching: usize,
 }
 
-/// Classifies every pair of `segments` (all inside `region`).
+/// Classifies every pair of `segments`.
 ///
 /// Returns the counts of proper crossings and of touching or overlapping
 /// pairs. Expected near-linear time for short segments, through a
@@ -23,30 +22,59 @@ pub struct IntersectionCounts {
 /// ```
 /// use cofre::flight::crossings::count_intersections;
 /// use cofre::geometry::{Point, Segment};
-/// use cofre::barrier::region::Region;
 /// let s = [
 ///     Segment::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)),
 ///     Segment::new(Point::new(0.0, 10.0), Point::new(10.0, 0.0)),
 ///     Segment::new(Point::new(10.0, 10.0), Point::new(10.0, 5.0)),
 /// ];
-/// let c = count_intersections(&Region::new(10.0, 10.0), &s);
+/// let c = count_intersections(&s);
 /// assert_eq!((c.crossings, c.touching), (1, 1));
 /// ```
-pub fn count_intersections(region: &Region, segments: &[Segment]) -> IntersectionCounts {
-    let mut grid = SegmentGrid::new(0.0, 0.0, region.width, region.height, segments.len());
-    let mut counts = IntersectionCounts::default();
+pub fn count_intersections(segments: &[Segment]) -> IntersectionCounts {
+    // Exact copies are classified once, their pairs counted: copies of a
+    // segment all touch (or overlap) each other.
+    let mut index: std::collections::HashMap<[u64; 4], usize> = std::collections::HashMap::new();
+    let mut distinct: Vec<(Segment, usize)> = Vec::new();
     for s in segments {
-        grid.any_candidate(s, |_, t| {
-            match segment_relation(s, t) {
+        let key = [s.a.x, s.a.y, s.b.x, s.b.y].map(|v| (v + 0.0).to_bits());
+        let k = *index.entry(key).or_insert_with(|| {
+            distinct.push((*s, 0));
+            distinct.len() - 1
+        });
+        distinct[k].1 += 1;
+    }
+    let (mut x0, mut y0, mut x1, mut y1) = (
+        f64::INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (s, _) in &distinct {
+        for p in [s.a, s.b] {
+            (x0, y0, x1, y1) = (x0.min(p.x), y0.min(p.y), x1.max(p.x), y1.max(p.y));
+        }
+    }
+    if distinct.is_empty() {
+        (x0, y0, x1, y1) = (0.0, 0.0, 1.0, 1.0);
+    }
+    let mut grid = SegmentGrid::new(x0, y0, x1, y1, distinct.len());
+    let mut counts = IntersectionCounts::default();
+    for &(s, m) in &distinct {
+        counts.touching = counts.touching.saturating_add(m * (m - 1) / 2);
+        grid.any_candidate(&s, |j, t| {
+            let pairs = m * distinct[j].1;
+            match segment_relation(&s, t) {
                 SegmentRelation::Disjoint => {}
-                SegmentRelation::ProperCrossing => counts.crossings += 1,
+                SegmentRelation::ProperCrossing => {
+                    counts.crossings = counts.crossings.saturating_add(pairs)
+                }
                 SegmentRelation::Touching | SegmentRelation::CollinearOverlap => {
-                    counts.touching += 1
+                    counts.touching = counts.touching.saturating_add(pairs)
                 }
             }
             false
         });
-        grid.insert(*s);
+        grid.insert(s);
     }
     counts
 }

@@ -3,7 +3,7 @@
 //!
 //! Starting from the timing model's departures, the earliest remaining
 //! conflict (two UAVs closer than the safety distance, found exactly by
-//! [`separation`]) is resolved by delaying one UAV, and the fleet is checked
+//! [`for_each_conflict`]) is resolved by delaying one UAV, and the fleet is checked
 //! again, until none is left or [`MAX_ROUNDS`] rounds have passed. Who waits
 //! depends on what the two are doing at the conflict:
 //! - one flies past a spot where the other already hovers: the hovering one
@@ -21,7 +21,7 @@
 //! makespans, and whatever still conflicts is reported unresolved.
 
 use crate::flight::motion::Trajectory;
-use crate::flight::separation::separation;
+use crate::flight::separation::{Encounter, for_each_conflict};
 use crate::geometry::Point;
 
 /// The most conflict-resolution rounds before giving up.
@@ -62,7 +62,7 @@ fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
 /// `stationary` ones) come closer than `safety`; `speed` sets the waits.
 ///
 /// Returns each mover's delay and the movers left unresolved. Complexity:
-/// one [`separation`] per round.
+/// one [`for_each_conflict`] pass per round.
 ///
 /// # Examples
 /// ```
@@ -116,13 +116,19 @@ pub fn delay_departures(
             break;
         }
         let fleet = flown(&delays, &stuck);
-        let report = separation(&fleet, safety);
-        let live: Vec<_> = report
-            .conflicts
-            .iter()
-            .filter(|e| ![e.first, e.second].iter().any(|&k| k < n && stuck[k]))
-            .collect();
-        let Some(e) = live.into_iter().min_by(|a, b| a.time.total_cmp(&b.time)) else {
+        // The earliest live conflict (ties: the lowest pair of indices).
+        let mut earliest: Option<Encounter> = None;
+        for_each_conflict(&fleet, safety, |e| {
+            let live = ![e.first, e.second].iter().any(|&k| k < n && stuck[k]);
+            let key = |c: &Encounter| (c.time, c.first, c.second);
+            if live
+                && earliest
+                    .is_none_or(|b| key(&e).partial_cmp(&key(&b)) == Some(std::cmp::Ordering::Less))
+            {
+                earliest = Some(e);
+            }
+        });
+        let Some(e) = earliest else {
             break;
         };
         let (i, j) = (e.first, e.second);
@@ -163,12 +169,10 @@ pub fn delay_departures(
     }
     // Whatever still conflicts at the end is unresolved.
     let fleet = flown(&delays, &vec![false; n]);
-    let mut unresolved: Vec<usize> = separation(&fleet, safety)
-        .conflicts
-        .iter()
-        .flat_map(|e| [e.first, e.second])
-        .filter(|&k| k < n)
-        .collect();
+    let mut unresolved: Vec<usize> = Vec::new();
+    for_each_conflict(&fleet, safety, |e| {
+        unresolved.extend([e.first, e.second].into_iter().filter(|&k| k < n));
+    });
     unresolved.sort_unstable();
     unresolved.dedup();
     unresolved.extend((0..n).filter(|&k| stuck[k]));

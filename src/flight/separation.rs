@@ -25,20 +25,30 @@ pub struct Encounter {
     pub time: f64,
 }
 
+/// The most conflicting pairs a [`SeparationReport`] lists; the rest are
+/// counted. (A plan of 10,000 identical moves has 50 million conflicting
+/// pairs: listing them all would take gigabytes.)
+pub const MAX_LISTED: usize = 1000;
+
 /// What [`separation`] found.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SeparationReport {
     /// The closest pair over all time (`None` with fewer than two UAVs).
     pub closest: Option<Encounter>,
-    /// Every pair closer than the safety distance, by first index.
+    /// Pairs closer than the safety distance, by (first, second) index: the
+    /// first [`MAX_LISTED`] in that order.
     pub conflicts: Vec<Encounter>,
+    /// How many pairs are closer than the safety distance in all.
+    pub conflict_count: usize,
 }
 
 /// Checks every pair of `trajectories` against `safety`.
 ///
-/// Returns the global closest approach and all pairs below `safety`.
-/// Complexity: the grid cells each path crosses, plus one exact test per
-/// pair of paths within `R` of each other (near-linear for a fleet moving in).
+/// Returns the global closest approach, the number of pairs below `safety`
+/// and the first [`MAX_LISTED`] of them. Identical trajectories are decided
+/// once per group (their pairs are counted, not enumerated), so memory is
+/// `O(n + MAX_LISTED)` and a fleet of copies costs no more than one UAV.
+/// Complexity otherwise as [`for_each_conflict`].
 ///
 /// # Examples
 /// ```
@@ -50,53 +60,190 @@ pub struct SeparationReport {
 /// let r = separation(&[a, b], 3.0);
 /// assert_eq!(r.closest.unwrap().distance, 1.0);
 /// assert_eq!(r.conflicts.len(), 1);
+/// // A thousand copies of one flight: half a million conflicting pairs, counted.
+/// let r = separation(&vec![a; 1000], 3.0);
+/// assert_eq!((r.conflict_count, r.conflicts.len()), (499_500, 1000));
 /// ```
 pub fn separation(trajectories: &[Trajectory], safety: f64) -> SeparationReport {
+    let mut conflicts: Vec<Encounter> = Vec::new();
+    let mut conflict_count = 0usize;
+    let keep = |list: &mut Vec<Encounter>, e: Encounter| {
+        list.push(e);
+        if list.len() >= 2 * MAX_LISTED {
+            list.sort_by_key(|c| (c.first, c.second));
+            list.truncate(MAX_LISTED);
+        }
+    };
+    let closest = group_conflicts(trajectories, safety, |a, b, c| {
+        let pairs = if std::ptr::eq(a, b) {
+            a.len() * (a.len() - 1) / 2
+        } else {
+            a.len() * b.len()
+        };
+        conflict_count = conflict_count.saturating_add(pairs);
+        // List the pairs with the lowest indices of the two groups; a group
+        // larger than the list gives its first members only.
+        let take = |g: &[usize]| g.iter().copied().take(2 * MAX_LISTED).collect::<Vec<_>>();
+        let (xs, ys) = (take(a), take(b));
+        for (k, &x) in xs.iter().enumerate() {
+            let others: &[usize] = if std::ptr::eq(a, b) {
+                &xs[k + 1..]
+            } else {
+                &ys
+            };
+            for &y in others {
+                let (first, second) = (x.min(y), x.max(y));
+                keep(
+                    &mut conflicts,
+                    Encounter {
+                        first,
+                        second,
+                        distance: c.distance,
+                        time: c.time,
+                    },
+                );
+            }
+        }
+    });
+    conflicts.sort_by_key(|c| (c.first, c.second));
+    conflicts.truncate(MAX_LISTED);
+    SeparationReport {
+        closest,
+        conflicts,
+        conflict_count,
+    }
+}
+
+/// Calls `visit` with every pair of `trajectories` closer than `safety` at
+/// some instant (each pair once, `first < second`, in no particular order),
+/// and returns the global closest approach (`None` with fewer than two
+/// UAVs).
+///
+/// Complexity: the grid cells each path crosses, plus one exact test per
+/// pair of paths within `R` of each other (near-linear for a fleet moving
+/// in), plus one call per conflicting pair; memory `O(n)`.
+pub fn for_each_conflict(
+    trajectories: &[Trajectory],
+    safety: f64,
+    mut visit: impl FnMut(Encounter),
+) -> Option<Encounter> {
+    group_conflicts(trajectories, safety, |a, b, c| {
+        for (k, &x) in a.iter().enumerate() {
+            let others = if std::ptr::eq(a, b) { &a[k + 1..] } else { b };
+            for &y in others {
+                visit(Encounter {
+                    first: x.min(y),
+                    second: x.max(y),
+                    distance: c.distance,
+                    time: c.time,
+                });
+            }
+        }
+    })
+}
+
+/// The bits of a trajectory, for grouping exact copies.
+fn bits(t: &Trajectory) -> [u64; 6] {
+    [t.from.x, t.from.y, t.to.x, t.to.y, t.depart, t.arrive].map(|v| (v + 0.0).to_bits())
+}
+
+/// The engine: trajectories grouped into exact copies (members ascending);
+/// `visit(a, b, closest)` for every pair of groups closer than `safety`
+/// (`a` and `b` the same slice for the pairs within one group). Returns the
+/// global closest pair.
+fn group_conflicts(
+    trajectories: &[Trajectory],
+    safety: f64,
+    mut visit: impl FnMut(&[usize], &[usize], crate::flight::motion::Closest),
+) -> Option<Encounter> {
     let n = trajectories.len();
+    let mut index: std::collections::HashMap<[u64; 6], usize> = std::collections::HashMap::new();
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    for (i, t) in trajectories.iter().enumerate() {
+        let g = *index.entry(bits(t)).or_insert_with(|| {
+            groups.push(Vec::new());
+            groups.len() - 1
+        });
+        groups[g].push(i);
+    }
+    let reps: Vec<Trajectory> = groups.iter().map(|g| trajectories[g[0]]).collect();
+    let mut closest: Option<Encounter> = None;
+    let offer = |e: Encounter, closest: &mut Option<Encounter>| {
+        if closest.is_none_or(|b| (e.distance, e.first, e.second) < (b.distance, b.first, b.second))
+        {
+            *closest = Some(e);
+        }
+    };
+    // Copies are together all the time: distance 0 from the start.
+    let zero = crate::flight::motion::Closest {
+        distance: 0.0,
+        time: 0.0,
+    };
+    for g in &groups {
+        if g.len() >= 2 {
+            offer(
+                Encounter {
+                    first: g[0],
+                    second: g[1],
+                    distance: 0.0,
+                    time: 0.0,
+                },
+                &mut closest,
+            );
+            if safety > 0.0 {
+                visit(g, g, zero);
+            }
+        }
+    }
+    if reps.len() < 2 {
+        return if n >= 2 { closest } else { None };
+    }
     let (mut lo, mut hi) = (
         Point::new(f64::INFINITY, f64::INFINITY),
         Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
     );
-    for t in trajectories {
+    for t in &reps {
         let (a, b) = t.bounds();
         lo = Point::new(lo.x.min(a.x), lo.y.min(a.y));
         hi = Point::new(hi.x.max(b.x), hi.y.max(b.y));
     }
     let mut radius = if safety > 0.0 { 2.0 * safety } else { 1.0 };
+    let mut first_pass = true;
     loop {
-        let mut closest: Option<Encounter> = None;
-        let mut conflicts = Vec::new();
-        if n >= 2 {
-            let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, n, radius);
-            for (i, t) in trajectories.iter().enumerate() {
-                let path = Segment::new(t.from, t.to);
-                grid.any_candidate(&path, |j, _| {
-                    let c = closest_approach(t, &trajectories[j]);
-                    let e = Encounter {
-                        first: j,
-                        second: i,
+        let mut best: Option<Encounter> = None;
+        let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, reps.len(), radius);
+        for (i, t) in reps.iter().enumerate() {
+            let path = Segment::new(t.from, t.to);
+            grid.any_candidate(&path, |j, _| {
+                let c = closest_approach(t, &reps[j]);
+                if first_pass && c.distance < safety {
+                    visit(&groups[j], &groups[i], c);
+                }
+                let (x, y) = (groups[j][0], groups[i][0]);
+                offer(
+                    Encounter {
+                        first: x.min(y),
+                        second: x.max(y),
                         distance: c.distance,
                         time: c.time,
-                    };
-                    if c.distance < safety {
-                        conflicts.push(e);
-                    }
-                    if closest.is_none_or(|b| {
-                        (e.distance, e.first, e.second) < (b.distance, b.first, b.second)
-                    }) {
-                        closest = Some(e);
-                    }
-                    false
-                });
-                grid.insert(path);
-            }
+                    },
+                    &mut best,
+                );
+                false
+            });
+            grid.insert(path);
         }
-        let settled = closest.is_some_and(|c| c.distance < radius);
-        if settled || n < 2 || !radius.is_finite() {
-            conflicts.sort_by_key(|c| (c.first, c.second));
-            return SeparationReport { closest, conflicts };
+        // Conflicts are all found on the first pass (its reach is twice the
+        // safety distance); later passes only look farther for the closest.
+        let settled = best.is_some_and(|c| c.distance < radius);
+        if settled || !radius.is_finite() {
+            if let Some(b) = best {
+                offer(b, &mut closest);
+            }
+            return closest;
         }
         radius *= 2.0;
+        first_pass = false;
     }
 }
 

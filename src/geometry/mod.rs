@@ -5,6 +5,7 @@
 //! answer for the floating-point inputs as written: no epsilon is involved.
 
 pub mod exact;
+pub mod point_grid;
 pub mod segment_grid;
 
 use serde::{Deserialize, Serialize};
@@ -47,6 +48,24 @@ impl Point {
             self.x + (other.x - self.x) * t,
             self.y + (other.y - self.y) * t,
         )
+    }
+}
+
+/// Serde helpers writing a [`Point`] as a two-element array `[x, y]`, the
+/// form plan files use (`#[serde(with = "cofre::geometry::xy")]`).
+pub mod xy {
+    use super::Point;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    /// Writes `[x, y]`.
+    pub fn serialize<S: Serializer>(p: &Point, s: S) -> Result<S::Ok, S::Error> {
+        [p.x, p.y].serialize(s)
+    }
+
+    /// Reads `[x, y]`.
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
+        let [x, y] = <[f64; 2]>::deserialize(d)?;
+        Ok(Point::new(x, y))
     }
 }
 

@@ -36,10 +36,22 @@ impl Frame {
 }
 
 /// Escapes text for SVG and XML content.
+/// Escapes text for SVG and XML content: markup characters become
+/// entities, and characters XML 1.0 forbids (control characters other
+/// than tab and newline) become `?`, so that any text, however hostile,
+/// keeps the document well formed.
 pub(crate) fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
+    s.chars()
+        .map(|c| match c {
+            '&' => "&amp;".to_string(),
+            '<' => "&lt;".to_string(),
+            '>' => "&gt;".to_string(),
+            '"' => "&quot;".to_string(),
+            '\t' | '\n' => c.to_string(),
+            c if c.is_control() || c == '\u{fffe}' || c == '\u{ffff}' => "?".to_string(),
+            c => c.to_string(),
+        })
+        .collect()
 }
 
 /// Draws `plan` (for the UAVs of `scenario`) as a standalone SVG document.
@@ -55,7 +67,7 @@ pub(crate) fn escape(s: &str) -> String {
 /// let positions = s.positions();
 /// let starts = s.starts();
 /// let instance = cofre::solvers::Instance { region: s.region, starts: &starts, positions: &positions };
-/// let plan = Plan::new(&s, &positions, "greedy", &Solver::Greedy.solve(&instance).unwrap(), cofre::plan::Timing::SameSpeed);
+/// let plan = Plan::new(&s, &positions, "greedy", &Solver::Greedy.solve(&instance).unwrap(), cofre::solvers::Timing::SameSpeed);
 /// assert!(render(&s, &plan).starts_with("<svg"));
 /// ```
 pub fn render(scenario: &Scenario, plan: &Plan) -> String {
@@ -168,10 +180,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     // Trajectories.
     for m in &plan.moves {
         if m.distance > 0.0 {
-            let (a, b) = (
-                f.p(Point::new(m.from[0], m.from[1])),
-                f.p(Point::new(m.to[0], m.to[1])),
-            );
+            let (a, b) = (f.p(m.from), f.p(m.to));
             let _ = writeln!(
                 out,
                 r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{TRAJECTORY}" stroke-width="1.3" marker-end="url(#arrow)"/>"#,
@@ -360,6 +369,43 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     out
 }
 
+/// A line of a picture's side panel, and whether it reports a problem
+/// (drawn in red).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Caption {
+    /// The text.
+    pub text: String,
+    /// How it is drawn.
+    pub severity: Severity,
+}
+
+/// How much a caption line matters.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Severity {
+    /// Information: black.
+    Plain,
+    /// Something went wrong: red.
+    Alarm,
+}
+
+impl Caption {
+    /// A plain line.
+    pub fn plain(text: impl Into<String>) -> Caption {
+        Caption {
+            text: text.into(),
+            severity: Severity::Plain,
+        }
+    }
+
+    /// A line reporting a problem.
+    pub fn alarm(text: impl Into<String>) -> Caption {
+        Caption {
+            text: text.into(),
+            severity: Severity::Alarm,
+        }
+    }
+}
+
 /// How a path is drawn on a barrier picture.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum PathStyle {
@@ -377,9 +423,11 @@ pub enum PathStyle {
 ///
 /// # Examples
 /// ```
-/// use cofre::{geometry::Point, barrier::region::Region, output::svg::{render_barrier, PathStyle}};
+/// use cofre::{geometry::Point, barrier::region::Region};
+/// use cofre::output::svg::{render_barrier, Caption, PathStyle};
 /// let svg = render_barrier(&Region::new(100.0, 100.0), &[Point::new(50.0, 50.0)], 30.0,
-///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole", &["1 disk".into()]);
+///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole",
+///     &[Caption::plain("1 disk"), Caption::alarm("NOT certified")]);
 /// assert!(svg.contains("<polyline"));
 /// ```
 pub fn render_barrier(
@@ -388,7 +436,7 @@ pub fn render_barrier(
     r: f64,
     paths: &[(Vec<[f64; 2]>, PathStyle)],
     title: &str,
-    lines: &[String],
+    lines: &[Caption],
 ) -> String {
     let scale = MAP / region.width.max(region.height);
     let f = Frame {
@@ -476,16 +524,14 @@ pub fn render_barrier(
     );
     y += 28.0;
     for line in lines {
-        let colour =
-            if line.contains("NOT") || (line.contains(" undetected") && !line.contains(": 0 of")) {
-                PROBLEM
-            } else {
-                "black"
-            };
+        let colour = match line.severity {
+            Severity::Alarm => PROBLEM,
+            Severity::Plain => "black",
+        };
         let _ = writeln!(
             out,
             r#"<text x="{px:.1}" y="{y:.1}" font-size="13" fill="{colour}">{}</text>"#,
-            escape(line)
+            escape(&line.text)
         );
         y += 20.0;
     }

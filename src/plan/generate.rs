@@ -9,11 +9,11 @@
 
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::plan::scenario::{Invalidity, Scenario, Uav};
+use crate::geometry::point_grid::PointGrid;
+use crate::plan::scenario::{Invalidity, MAX_UAVS, Scenario, Uav};
 use crate::validation::Validation;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
-use std::collections::HashMap;
 
 /// What to generate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -40,6 +40,22 @@ pub enum GenerateError {
     /// A parameter breaks a scenario rule.
     #[error("{0}")]
     Invalid(Invalidity),
+    /// No packing fits that many UAVs that far apart in the region.
+    #[error(
+        "--uavs {uavs}: at most {most} UAVs fit {safety_distance} m apart in {width} × {height} m (hexagonal packing bound)"
+    )]
+    CannotFit {
+        /// Fleet size asked for.
+        uavs: usize,
+        /// The packing bound.
+        most: usize,
+        /// Minimum spacing.
+        safety_distance: f64,
+        /// Region width.
+        width: f64,
+        /// Region height.
+        height: f64,
+    },
     /// The region is too crowded to place the fleet that far apart.
     #[error(
         "could not place {uavs} UAVs at least {safety_distance} m apart in {width} × {height} m after {attempts} draws"
@@ -68,13 +84,36 @@ fn millimetres(v: f64, side: f64) -> f64 {
     ((v * 1000.0).round() / 1000.0).min(side)
 }
 
+/// The most points that can lie pairwise at least `d` apart in a `w × h`
+/// rectangle: disks of radius `d/2` about them are disjoint and lie in the
+/// rectangle grown by `d/2` (area `wh + (w + h)d + πd²/4`), and no packing
+/// of equal disks in a convex domain is denser than the hexagonal one
+/// (`π/√12`, Fejes Tóth). Infinite for `d = 0`.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::generate::packing_bound;
+/// // A 10 m square holds at most 21 points 3 m apart by this bound.
+/// assert_eq!(packing_bound(10.0, 10.0, 3.0).floor(), 21.0);
+/// ```
+pub fn packing_bound(w: f64, h: f64, d: f64) -> f64 {
+    if d.is_nan() || d <= 0.0 {
+        return f64::INFINITY;
+    }
+    let grown = w * h + (w + h) * d + std::f64::consts::PI * d * d / 4.0;
+    grown * 2.0 / (3f64.sqrt() * d * d)
+}
+
 /// Generates a scenario: UAV starts uniform over the region, pairwise at
 /// least the safety distance apart, ids `u1, u2, …`.
 ///
 /// # Errors
 /// [`GenerateError::Invalid`] for parameters a scenario may not have (and for
-/// fewer UAVs than positions); [`GenerateError::Crowded`] when rejection
-/// sampling gives up after `100·N + 10 000` draws.
+/// fewer UAVs than positions, or more than [`MAX_UAVS`]);
+/// [`GenerateError::CannotFit`] at once when no packing holds the fleet
+/// ([`packing_bound`]); [`GenerateError::Crowded`] when rejection sampling
+/// gives up after `100·N + 10 000` draws (so memory and time stay
+/// proportional to `N`).
 ///
 /// # Examples
 /// ```
@@ -108,13 +147,28 @@ pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
             need,
         }));
     }
+    if count > MAX_UAVS {
+        return Err(GenerateError::Invalid(Invalidity::TooManyUavs {
+            count,
+            limit: MAX_UAVS,
+        }));
+    }
+    let most = packing_bound(params.width, params.height, params.safety_distance);
+    if count as f64 > most {
+        return Err(GenerateError::CannotFit {
+            uavs: count,
+            most: most.floor() as usize,
+            safety_distance: params.safety_distance,
+            width: params.width,
+            height: params.height,
+        });
+    }
     let mut seed = [0u8; 32];
     seed[..8].copy_from_slice(&params.seed.to_le_bytes());
     let mut rng = ChaCha8Rng::from_seed(seed);
     let d = params.safety_distance;
-    let cell = if d > 0.0 { d } else { 1.0 };
-    let key = |p: Point| ((p.x / cell).floor() as i64, (p.y / cell).floor() as i64);
-    let mut grid: HashMap<(i64, i64), Vec<Point>> = HashMap::new();
+    let mut grid = PointGrid::new(d);
+    let mut placed: Vec<Point> = Vec::with_capacity(count);
     let limit = 100 * count + 10_000;
     let mut attempts = 0;
     while scenario.uavs.len() < count {
@@ -131,14 +185,10 @@ pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
         let x = millimetres(unit(&mut rng) * params.width, params.width);
         let y = millimetres(unit(&mut rng) * params.height, params.height);
         let p = Point::new(x, y);
-        let (cx, cy) = key(p);
-        let crowded = (cx - 1..=cx + 1)
-            .flat_map(|a| (cy - 1..=cy + 1).map(move |b| (a, b)))
-            .filter_map(|c| grid.get(&c))
-            .flatten()
-            .any(|q| q.distance(p) < d);
+        let crowded = grid.near(p, d).any(|i| placed[i].distance(p) < d);
         if !crowded {
-            grid.entry((cx, cy)).or_default().push(p);
+            grid.insert(placed.len(), p);
+            placed.push(p);
             scenario.uavs.push(Uav {
                 id: format!("u{}", scenario.uavs.len() + 1),
                 x,
@@ -189,12 +239,28 @@ mod tests {
             width: 10.0,
             height: 10.0,
             sensing_range: 5.0,
-            uavs: Some(500),
+            uavs: Some(20), // under the packing bound (21), beyond random draws
             seed: 1,
             safety_distance: 3.0,
             speed: 10.0,
         };
         assert!(matches!(generate(&p), Err(GenerateError::Crowded { .. })));
+    }
+
+    /// Asking for more UAVs than can fit used to draw `100·N` times before
+    /// giving up (hours for a billion); now it is refused before any draw.
+    #[test]
+    fn impossible_fleets_are_refused_at_once() {
+        let mut p = params(1);
+        p.uavs = Some(1_000_000_000);
+        assert!(matches!(
+            generate(&p),
+            Err(GenerateError::Invalid(Invalidity::TooManyUavs { .. }))
+        ));
+        p.uavs = Some(200_000); // 1000 × 600 m holds about 77,000 at 3 m
+        let started = std::time::Instant::now();
+        assert!(matches!(generate(&p), Err(GenerateError::CannotFit { .. })));
+        assert!(started.elapsed().as_secs_f64() < 1.0);
     }
 
     #[test]

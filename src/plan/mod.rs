@@ -21,7 +21,10 @@
 //! later versions can extend the format without breaking older readers.
 
 pub mod generate;
+pub mod input;
+pub mod pipeline;
 pub mod repair;
+pub mod report;
 pub mod scenario;
 pub mod verify;
 
@@ -29,45 +32,36 @@ use crate::barrier::potential_positions::{PotentialPosition, position_id};
 use crate::barrier::region::Region;
 use crate::flight::crossings::count_intersections;
 use crate::geometry::{Point, Segment};
+use crate::plan::report::{CheckName, Verification};
 use crate::plan::scenario::Scenario;
-use crate::solvers::{Assignment, Fate};
+use crate::solvers::{Assignment, Fate, Timing};
 use serde::{Deserialize, Serialize};
 
 /// The `format` field of every plan this version writes.
 pub const PLAN_FORMAT: &str = "cofre-plan/1";
 
-/// How departures and speeds are chosen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Timing {
-    /// The paper's model: all depart at 0 and fly at the scenario's speed.
-    SameSpeed,
-    /// All depart at 0 and arrive together at `T = longest move / speed`,
-    /// each at its own speed `distance / T`.
-    Synchronized,
-}
-
-impl Timing {
-    /// Both models, `--timing` order.
-    pub const ALL: [Timing; 2] = [Timing::SameSpeed, Timing::Synchronized];
-
-    /// The name used in plan files and on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Timing::SameSpeed => "same-speed",
-            Timing::Synchronized => "synchronized",
-        }
-    }
-}
-
-impl std::str::FromStr for Timing {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Timing::ALL
-            .into_iter()
-            .find(|t| t.name() == s)
-            .ok_or_else(|| format!("unknown timing \"{s}\" (expected same-speed or synchronized)"))
-    }
+/// Why a plan file cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum PlanFileError {
+    /// The file could not be read.
+    #[error(transparent)]
+    Input(#[from] input::InputError),
+    /// The file is not a plan (syntax, missing field, wrong type).
+    #[error("{path}: {message}")]
+    Parse {
+        /// The file.
+        path: String,
+        /// What is wrong, naming the field.
+        message: String,
+    },
+    /// The file is a plan of another format.
+    #[error("{path}: field `format`: expected \"{PLAN_FORMAT}\", got \"{found}\"")]
+    Format {
+        /// The file.
+        path: String,
+        /// The format it names.
+        found: String,
+    },
 }
 
 /// A potential position as written in a plan.
@@ -106,10 +100,12 @@ pub struct Move {
     pub uav: String,
     /// Position id.
     pub position: String,
-    /// Start `[x, y]`.
-    pub from: [f64; 2],
-    /// Position `[x, y]`.
-    pub to: [f64; 2],
+    /// Start, written `[x, y]`.
+    #[serde(with = "crate::geometry::xy")]
+    pub from: Point,
+    /// Position, written `[x, y]`.
+    #[serde(with = "crate::geometry::xy")]
+    pub to: Point,
     /// Straight-line length, metres.
     pub distance: f64,
     /// Departure time, seconds.
@@ -126,8 +122,8 @@ impl Move {
     /// The flight in time: waits at `from` until `depart`, arrives at `to`.
     pub fn trajectory(&self) -> crate::flight::motion::Trajectory {
         crate::flight::motion::Trajectory {
-            from: Point::new(self.from[0], self.from[1]),
-            to: Point::new(self.to[0], self.to[1]),
+            from: self.from,
+            to: self.to,
             depart: self.depart,
             arrive: self.arrive,
         }
@@ -135,10 +131,7 @@ impl Move {
 
     /// The trajectory as a segment.
     pub fn segment(&self) -> Segment {
-        Segment::new(
-            Point::new(self.from[0], self.from[1]),
-            Point::new(self.to[0], self.to[1]),
-        )
+        Segment::new(self.from, self.to)
     }
 }
 
@@ -211,9 +204,14 @@ pub struct Plan {
     /// Headline numbers.
     pub summary: Summary,
     /// The full verification report (see [`crate::plan::verify`]), as written by
-    /// `cofre plan`.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub verification: Option<serde_json::Value>,
+    /// `cofre plan`. Read leniently: a block this version cannot read is
+    /// ignored (it is never trusted anyway).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "report::lenient"
+    )]
+    pub verification: Option<Verification>,
     /// For plans made by `cofre repair`: which UAVs failed and where the
     /// survivors stood when the repair began (the moves start there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -280,8 +278,8 @@ impl Plan {
                     moves.push(Move {
                         uav: uav.id.clone(),
                         position: position_id(p),
-                        from: [uav.x, uav.y],
-                        to: [to.x, to.y],
+                        from: uav.start(),
+                        to,
                         distance,
                         depart: 0.0,
                         arrive: match timing {
@@ -303,7 +301,7 @@ impl Plan {
             .map(|(p, _)| position_id(p))
             .collect();
         let segments: Vec<Segment> = moves.iter().map(Move::segment).collect();
-        let counts = count_intersections(&scenario.region, &segments);
+        let counts = count_intersections(&segments);
         let summary = Summary {
             total_distance: moves.iter().map(|m| m.distance).sum(),
             max_distance: moves.iter().map(|m| m.distance).fold(0.0, f64::max),
@@ -340,113 +338,58 @@ impl Plan {
     /// The formation: where each UAV that serves a position ends, in move
     /// order (idle and unassigned UAVs are spares, not part of it).
     pub fn formation(&self) -> Vec<Point> {
-        self.moves
-            .iter()
-            .map(|m| Point::new(m.to[0], m.to[1]))
-            .collect()
-    }
-
-    /// The radius the barrier checks use: the sensing range enlarged by
-    /// [`crate::barrier::certificate::SENSING_TOLERANCE`].
-    pub fn sensing_radius(&self) -> f64 {
-        self.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE)
-    }
-
-    /// What `cofre plan` does: solves with `solver`, builds the plan flown
-    /// with `timing`, verifies it and repairs its timing
-    /// ([`Plan::verify_and_repair`]), and for `capt` records whether CAPT's
-    /// guarantee applies. Returns the plan and the solver's own time in
-    /// seconds (assignment only, without plan building or verification).
-    ///
-    /// # Errors
-    /// The solver's [`crate::solvers::SolveError`].
-    pub fn solve(
-        scenario: &Scenario,
-        positions: &[PotentialPosition],
-        solver: crate::solvers::Solver,
-        timing: Timing,
-    ) -> Result<(Plan, f64), crate::solvers::SolveError> {
-        let starts = scenario.starts();
-        let instance = crate::solvers::Instance {
-            region: scenario.region,
-            starts: &starts,
-            positions,
-        };
-        let started = std::time::Instant::now();
-        let assignment = solver.solve(&instance)?;
-        let seconds = started.elapsed().as_secs_f64();
-        let mut plan = Plan::new(scenario, positions, solver.name(), &assignment, timing);
-        plan.verify_and_repair(scenario);
-        if solver == crate::solvers::Solver::Capt {
-            let flying: Vec<Point> = plan
-                .moves
-                .iter()
-                .map(|m| Point::new(m.from[0], m.from[1]))
-                .collect();
-            let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
-            plan.summary.capt_guarantee = Some(crate::solvers::capt::capt_condition(
-                &flying,
-                &goals,
-                scenario.safety_distance,
-            ));
-        }
-        Ok((plan, seconds))
-    }
-
-    /// Verifies the plan against `scenario`; when UAVs come too close,
-    /// delays departures ([`crate::flight::schedule::delay_departures`]) and, if that
-    /// resolves every conflict, keeps the delays and verifies again; then
-    /// records the verdicts ([`Plan::record_verification`]).
-    /// The assignment and distances never change. Returns the final report.
-    pub fn verify_and_repair(&mut self, scenario: &Scenario) -> crate::plan::verify::Verification {
-        let mut v = crate::plan::verify::verify(scenario, self);
-        if !v.conflicts.is_empty() {
-            let movers: Vec<crate::flight::motion::Trajectory> =
-                self.moves.iter().map(Move::trajectory).collect();
-            let moved: std::collections::HashSet<&str> =
-                self.moves.iter().map(|m| m.uav.as_str()).collect();
-            // A repair plan's UAVs start where its formation stood.
-            let standing = crate::plan::repair::starting_scenario(scenario, self)
-                .unwrap_or_else(|_| scenario.clone());
-            let stationary: Vec<Point> = standing
-                .uavs
-                .iter()
-                .filter(|u| !moved.contains(u.id.as_str()))
-                .map(|u| u.start())
-                .collect();
-            let schedule = crate::flight::schedule::delay_departures(
-                &movers,
-                &stationary,
-                scenario.safety_distance,
-                scenario.speed,
-            );
-            // A repair that leaves conflicts is not applied: the plan keeps
-            // its timing model's departures and is reported unsafe.
-            if schedule.unresolved.is_empty() {
-                for (m, d) in self.moves.iter_mut().zip(&schedule.delays) {
-                    m.depart += d;
-                    m.arrive += d;
-                    m.delay = *d;
-                }
-                v = crate::plan::verify::verify(scenario, self);
-            }
-        }
-        self.record_verification(&v);
-        v
+        self.moves.iter().map(|m| m.to).collect()
     }
 
     /// Copies a verification's verdicts into the summary and keeps the full
     /// report in the plan.
-    pub fn record_verification(&mut self, v: &crate::plan::verify::Verification) {
-        use crate::plan::verify::Status;
+    pub fn record_verification(&mut self, v: &Verification) {
         self.summary.min_separation = v.closest.as_ref().map(|c| c.distance);
-        self.summary.safe = v.status("separation") == Some(Status::Pass);
-        self.summary.barrier_covered = v.status("barrier") == Some(Status::Pass);
-        self.summary.certified = v.status("certificate") == Some(Status::Pass);
+        self.summary.safe = v.passes(CheckName::Separation);
+        self.summary.barrier_covered = v.passes(CheckName::Barrier);
+        self.summary.certified = v.passes(CheckName::Certificate);
         self.summary.delayed = self.moves.iter().filter(|m| m.delay > 0.0).count();
         self.summary.makespan = self.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
-        self.verification =
-            Some(serde_json::to_value(v).expect("a verification always serializes"));
+        self.verification = Some(v.clone());
+    }
+
+    /// True when the recorded verification passed every check.
+    pub fn verified(&self) -> bool {
+        self.verification.as_ref().is_some_and(|v| v.passed)
+    }
+
+    /// Reads a plan file (leniently: fields this version does not know are
+    /// ignored), naming the file in every error.
+    ///
+    /// # Errors
+    /// [`PlanFileError`] when it cannot be read, is not a plan, or names
+    /// another format.
+    pub fn load(path: &std::path::Path) -> Result<Plan, PlanFileError> {
+        let text = input::read_text(path)?;
+        Plan::from_text(&path.display().to_string(), &text)
+    }
+
+    /// Parses plan JSON read from `shown` (the name used in errors).
+    ///
+    /// # Errors
+    /// As [`Plan::load`].
+    pub fn from_text(shown: &str, text: &str) -> Result<Plan, PlanFileError> {
+        #[derive(Deserialize)]
+        #[serde(transparent)]
+        struct File(#[serde(deserialize_with = "input::object")] Plan);
+        let plan = input::parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text))
+            .map_err(|message| PlanFileError::Parse {
+                path: shown.to_string(),
+                message,
+            })?
+            .0;
+        if plan.format != PLAN_FORMAT {
+            return Err(PlanFileError::Format {
+                path: shown.to_string(),
+                found: plan.format,
+            });
+        }
+        Ok(plan)
     }
 
     /// The plan as pretty JSON.

@@ -18,15 +18,21 @@
 //!   position.) This is greedy, not proven least; if no move helps, the
 //!   repair says so.
 //!
-//! Either way the new plan is verified like any other (timing repaired by
-//! delays when needed) and records where it started
-//! ([`crate::plan::RepairOrigin`]), so `cofre verify` can check it.
+//! The base plan is verified first (against the scenario, or for a chained
+//! repair against its own bases) and an invalid one is refused: a repair
+//! never launders a plan that does not verify. The new plan is verified
+//! like any other (timing repaired by delays when needed) against its base
+//! chain, and records where it started ([`crate::plan::RepairOrigin`]);
+//! `cofre verify --base` checks that record against the base plans, never
+//! trusting it.
 
 use crate::barrier::potential_positions::position_id;
 use crate::geometry::Point;
+use crate::plan::pipeline::deconflict;
 use crate::plan::scenario::{Scenario, Uav};
-use crate::plan::{Plan, RepairOrigin, Station, Timing};
-use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver};
+use crate::plan::verify::{final_fleet, verify};
+use crate::plan::{Plan, RepairOrigin, Station};
+use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver, Timing};
 use std::collections::{HashMap, HashSet};
 
 /// Why a repair cannot be made.
@@ -38,9 +44,9 @@ pub enum RepairError {
     /// No UAV failed.
     #[error("--failed: name at least one UAV")]
     NothingFailed,
-    /// A repair plan's recorded formation does not fit the scenario.
-    #[error("field `repair.formation`: {0}")]
-    Formation(String),
+    /// The base plan does not verify.
+    #[error("the plan to repair does not verify (failed checks: {0}); run `cofre verify` on it")]
+    InvalidBase(String),
     /// The solver failed.
     #[error(transparent)]
     Solve(#[from] SolveError),
@@ -74,112 +80,56 @@ pub struct Repaired {
     pub strategy: Strategy,
 }
 
-/// The scenario a plan's moves start from: `scenario` itself, or for a
-/// repair plan the survivors at their recorded places.
-///
-/// # Errors
-/// [`RepairError::Formation`] when the recorded formation names UAVs the
-/// scenario lacks, lists one twice, lists a failed one, or holds a
-/// non-finite coordinate.
-pub fn starting_scenario(scenario: &Scenario, plan: &Plan) -> Result<Scenario, RepairError> {
-    let Some(origin) = &plan.repair else {
-        return Ok(scenario.clone());
-    };
-    let known: HashSet<&str> = scenario.uavs.iter().map(|u| u.id.as_str()).collect();
-    let failed: HashSet<&str> = origin.failed.iter().map(String::as_str).collect();
-    let mut seen = HashSet::new();
-    for id in &origin.failed {
-        if !known.contains(id.as_str()) {
-            return Err(RepairError::Formation(format!(
-                "failed UAV \"{id}\" is not in the scenario"
-            )));
-        }
+/// Where `plan` leaves the fleet, given the base plans it builds on
+/// (oldest first; none for an ordinary plan): every UAV still in the fleet,
+/// at its final place.
+pub fn standing_fleet(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Vec<Uav> {
+    let mut fleet = scenario.uavs.clone();
+    for p in bases.iter().chain(std::iter::once(plan)) {
+        fleet = final_fleet(scenario, p, &fleet);
     }
-    let mut uavs = Vec::new();
-    for s in &origin.formation {
-        let problem = if !known.contains(s.uav.as_str()) {
-            Some("is not in the scenario")
-        } else if failed.contains(s.uav.as_str()) {
-            Some("is listed as failed")
-        } else if !seen.insert(s.uav.as_str()) {
-            Some("is listed twice")
-        } else if !(s.at[0].is_finite() && s.at[1].is_finite()) {
-            Some("has a non-finite place")
-        } else {
-            None
-        };
-        if let Some(p) = problem {
-            return Err(RepairError::Formation(format!("UAV \"{}\" {p}", s.uav)));
-        }
-        uavs.push(Uav {
-            id: s.uav.clone(),
-            x: s.at[0],
-            y: s.at[1],
-        });
-    }
-    Ok(Scenario {
-        uavs,
-        ..scenario.clone()
-    })
-}
-
-/// Every UAV where `plan` leaves it (moved ones at their positions, the
-/// rest where they started), in the starting scenario's order.
-///
-/// # Errors
-/// As [`starting_scenario`].
-pub fn final_fleet(scenario: &Scenario, plan: &Plan) -> Result<Vec<Uav>, RepairError> {
-    let start = starting_scenario(scenario, plan)?;
-    let to: HashMap<&str, [f64; 2]> = plan.moves.iter().map(|m| (m.uav.as_str(), m.to)).collect();
-    Ok(start
-        .uavs
-        .iter()
-        .map(|u| match to.get(u.id.as_str()) {
-            Some(p) => Uav {
-                id: u.id.clone(),
-                x: p[0],
-                y: p[1],
-            },
-            None => u.clone(),
-        })
-        .collect())
+    fleet
 }
 
 /// Repairs the formation `base` leaves after the UAVs `failed` drop out
-/// (see the module docs for the strategy). The plan flies with the base
-/// plan's timing model (same-speed if unknown).
+/// (see the module docs for the strategy). `bases` are the plans `base`
+/// itself builds on when it is a repair plan (oldest first), else empty.
+/// The plan flies with the base plan's timing model.
 ///
 /// Complexity: one optimal assignment with spares; without, up to
 /// `empty × survivors` certificates.
 ///
 /// # Errors
-/// [`RepairError`] for unknown or no failed UAVs, a bad recorded formation,
-/// or when no shift restores the barrier.
+/// [`RepairError`] for unknown or no failed UAVs, a base plan that does not
+/// verify, or when no shift restores the barrier.
 ///
 /// # Examples
 /// ```
-/// use cofre::{plan::{Plan, Timing}, plan::repair::{repair, Strategy}, solvers::{Instance, Solver}};
+/// use cofre::plan::{pipeline::plan, repair::{repair, Strategy}};
+/// use cofre::solvers::{Solver, Timing};
 /// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
-/// let (positions, starts) = (s.positions(), s.starts());
-/// let instance = Instance { region: s.region, starts: &starts, positions: &positions };
-/// let mut plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
-/// plan.verify_and_repair(&s);
-/// let lost = plan.moves[0].uav.clone();
-/// let fixed = repair(&s, &plan, &[lost]).unwrap();
+/// let base = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+/// let lost = base.moves[0].uav.clone();
+/// let fixed = repair(&s, &base, &[], &[lost]).unwrap();
 /// assert_eq!(fixed.strategy, Strategy::Spares);
 /// assert!(fixed.plan.summary.complete && fixed.plan.summary.certified);
 /// ```
 pub fn repair(
     scenario: &Scenario,
     base: &Plan,
+    bases: &[Plan],
     failed: &[String],
 ) -> Result<Repaired, RepairError> {
     if failed.is_empty() {
         return Err(RepairError::NothingFailed);
     }
-    let fleet = final_fleet(scenario, base)?;
+    let checked = verify(scenario, base, bases);
+    if !checked.passed {
+        return Err(RepairError::InvalidBase(checked.failed_names()));
+    }
+    let fleet = standing_fleet(scenario, base, bases);
     for id in failed {
         if !fleet.iter().any(|u| &u.id == id) {
             return Err(RepairError::UnknownUav(id.clone()));
@@ -218,7 +168,8 @@ pub fn repair(
             })
             .collect(),
     });
-    plan.verify_and_repair(scenario);
+    let chain: Vec<Plan> = bases.iter().chain(std::iter::once(base)).cloned().collect();
+    deconflict(&mut plan, scenario, &survivors.uavs, &chain);
     Ok(Repaired { plan, strategy })
 }
 
@@ -242,7 +193,7 @@ fn shift(
             None => Fate::Idle,
         })
         .collect();
-    let radius = survivors.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
+    let radius = survivors.sensing_radius();
     let formation = |fates: &[Fate]| -> Vec<Point> {
         fates
             .iter()
@@ -266,7 +217,9 @@ fn shift(
         let disks = formation(fates);
         crate::barrier::region::Barrier::BOTH
             .iter()
-            .flat_map(|&b| crate::plan::verify::diagonal_gaps(&survivors.region, b, &disks, radius))
+            .flat_map(|&b| {
+                crate::barrier::coverage::diagonal_gaps(&survivors.region, b, &disks, radius)
+            })
             .map(|(from, to)| to - from)
             .sum()
     };
@@ -333,15 +286,9 @@ mod tests {
             speed: 10.0,
         })
         .unwrap();
-        let (positions, starts) = (s.positions(), s.starts());
-        let instance = Instance {
-            region: s.region,
-            starts: &starts,
-            positions: &positions,
-        };
-        let assignment = Solver::Optimal.solve(&instance).unwrap();
-        let mut plan = Plan::new(&s, &positions, "optimal", &assignment, Timing::SameSpeed);
-        plan.verify_and_repair(&s);
+        let plan = crate::plan::pipeline::plan(&s, Solver::Optimal, Timing::SameSpeed)
+            .unwrap()
+            .plan;
         (s, plan)
     }
 
@@ -359,7 +306,7 @@ mod tests {
     fn a_spare_flies_into_the_gap() {
         let (s, plan) = standing(Some(20));
         let lost = on(&plan, "p1");
-        let fixed = repair(&s, &plan, std::slice::from_ref(&lost)).unwrap();
+        let fixed = repair(&s, &plan, &[], std::slice::from_ref(&lost)).unwrap();
         assert_eq!(fixed.strategy, Strategy::Spares);
         let p = &fixed.plan;
         assert!(
@@ -373,7 +320,7 @@ mod tests {
         assert_eq!(flying[0].position, "p1");
         assert!(plan.idle.contains(&flying[0].uav));
         assert!(!p.moves.iter().any(|m| m.uav == lost));
-        let v = crate::plan::verify::verify(&s, p);
+        let v = verify(&s, p, std::slice::from_ref(&plan));
         assert!(v.passed, "{}", v.report());
     }
 
@@ -387,40 +334,43 @@ mod tests {
                 .moves
                 .iter()
                 .filter(|m| m.uav != lost)
-                .map(|m| Point::new(m.to[0], m.to[1]))
+                .map(|m| m.to)
                 .collect::<Vec<_>>(),
-            plan.sensing_radius(),
+            s.sensing_radius(),
         )
         .unwrap();
         assert!(!before, "losing the corner UAV must break the barrier");
-        let fixed = repair(&s, &plan, &[lost]).unwrap();
+        let fixed = repair(&s, &plan, &[], &[lost]).unwrap();
         assert_eq!(fixed.strategy, Strategy::Shift);
         let p = &fixed.plan;
         assert!(p.summary.certified);
         assert_eq!(p.moves.iter().filter(|m| m.distance > 0.0).count(), 1);
-        let v = crate::plan::verify::verify(&s, p);
+        let v = verify(&s, p, std::slice::from_ref(&plan));
         assert!(v.passed, "{}", v.report());
-        assert_eq!(v.status("filled"), Some(crate::plan::verify::Status::Info));
+        assert_eq!(
+            v.status(crate::plan::report::CheckName::Filled),
+            Some(crate::plan::report::Status::Info)
+        );
     }
 
     #[test]
     fn an_interior_loss_needs_no_move_without_spares() {
         let (s, plan) = standing(None);
-        let fixed = repair(&s, &plan, &[on(&plan, "p3")]).unwrap();
+        let fixed = repair(&s, &plan, &[], &[on(&plan, "p3")]).unwrap();
         assert_eq!(fixed.strategy, Strategy::Unneeded);
         assert!(fixed.plan.moves.iter().all(|m| m.distance == 0.0));
-        assert!(crate::plan::verify::verify(&s, &fixed.plan).passed);
+        assert!(verify(&s, &fixed.plan, std::slice::from_ref(&plan)).passed);
     }
 
     #[test]
     fn unknown_and_missing_failures_are_errors() {
         let (s, plan) = standing(None);
         assert!(matches!(
-            repair(&s, &plan, &["u999".into()]),
+            repair(&s, &plan, &[], &["u999".into()]),
             Err(RepairError::UnknownUav(_))
         ));
         assert!(matches!(
-            repair(&s, &plan, &[]),
+            repair(&s, &plan, &[], &[]),
             Err(RepairError::NothingFailed)
         ));
     }
@@ -428,9 +378,16 @@ mod tests {
     #[test]
     fn repairs_chain() {
         let (s, plan) = standing(Some(20));
-        let first = repair(&s, &plan, &[on(&plan, "p1")]).unwrap().plan;
-        let second = repair(&s, &first, &[on(&first, "p2")]).unwrap().plan;
+        let first = repair(&s, &plan, &[], &[on(&plan, "p1")]).unwrap().plan;
+        let chain = [plan.clone()];
+        let second = repair(&s, &first, &chain, &[on(&first, "p2")])
+            .unwrap()
+            .plan;
         assert!(second.summary.complete && second.summary.certified);
-        assert!(crate::plan::verify::verify(&s, &second).passed);
+        let v = verify(&s, &second, &[plan.clone(), first.clone()]);
+        assert!(v.passed, "{}", v.report());
+        // Without its bases, or with them in the wrong order, it fails.
+        assert!(!verify(&s, &second, &[]).passed);
+        assert!(!verify(&s, &second, &[first, plan]).passed);
     }
 }

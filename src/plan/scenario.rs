@@ -14,6 +14,8 @@ use crate::barrier::potential_positions::{
 };
 use crate::barrier::region::Region;
 use crate::geometry::Point;
+use crate::geometry::point_grid::close_pairs;
+use crate::plan::input::{InputError, parse_json, read_text};
 use crate::validation::Validation;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -27,6 +29,18 @@ pub const DEFAULT_SAFETY_DISTANCE: f64 = 3.0;
 pub const DEFAULT_SPEED: f64 = 10.0;
 /// The most potential positions a scenario may produce.
 pub const MAX_POSITIONS: usize = 2_000_000;
+/// The most UAVs a scenario may hold.
+pub const MAX_UAVS: usize = 2_000_000;
+/// The largest coordinate or extent, metres (10,000 km: a continent).
+pub const MAX_EXTENT: f64 = 1e7;
+/// The least sensing range, metres (a millimetre).
+pub const MIN_RANGE: f64 = 1e-3;
+/// The largest speed, m/s.
+pub const MAX_SPEED: f64 = 1e4;
+/// The least speed, m/s.
+pub const MIN_SPEED: f64 = 1e-3;
+/// The longest UAV id, in bytes.
+pub const MAX_ID_BYTES: usize = 256;
 
 fn default_safety_distance() -> f64 {
     DEFAULT_SAFETY_DISTANCE
@@ -59,6 +73,7 @@ impl Uav {
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
     /// The region `[0, width] × [0, height]`.
+    #[serde(deserialize_with = "crate::plan::input::object")]
     pub region: Region,
     /// Sensing range `r` of every UAV, metres.
     pub sensing_range: f64,
@@ -69,6 +84,7 @@ pub struct Scenario {
     #[serde(default = "default_speed")]
     pub speed: f64,
     /// The fleet, in input order.
+    #[serde(deserialize_with = "crate::plan::input::objects")]
     pub uavs: Vec<Uav>,
 }
 
@@ -82,6 +98,36 @@ pub enum Invalidity {
         field: &'static str,
         /// Offending value.
         value: f64,
+    },
+    /// A number outside the bounds cofre accepts.
+    #[error("field `{field}`: {value} is outside [{min}, {max}]")]
+    OutOfBounds {
+        /// Field path.
+        field: String,
+        /// Offending value.
+        value: f64,
+        /// Least accepted.
+        min: f64,
+        /// Largest accepted.
+        max: f64,
+    },
+    /// A UAV id that is empty, too long, or holds control characters.
+    #[error("field `uavs[{index}].id`: {problem}: {id:?}")]
+    BadId {
+        /// Index in `uavs`.
+        index: usize,
+        /// The id, escaped.
+        id: String,
+        /// What is wrong with it.
+        problem: &'static str,
+    },
+    /// More UAVs than cofre plans for.
+    #[error("field `uavs`: {count} UAVs, more than the limit of {limit}")]
+    TooManyUavs {
+        /// UAVs given.
+        count: usize,
+        /// The limit, [`MAX_UAVS`].
+        limit: usize,
     },
     /// The safety distance is negative or not finite.
     #[error("field `safety_distance`: must be a finite number at least 0, got {0}")]
@@ -181,13 +227,8 @@ pub enum Invalidity {
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
     /// The file could not be read.
-    #[error("{path}: cannot read: {source}")]
-    Io {
-        /// The file.
-        path: String,
-        /// Cause.
-        source: std::io::Error,
-    },
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// The file is not a well-formed scenario (syntax, missing or unknown field, wrong type).
     #[error("{path}: {message}")]
     Parse {
@@ -213,7 +254,10 @@ impl Scenario {
     /// serde's message (naming the line, column and field) on malformed JSON,
     /// a missing or unknown field, or a value of the wrong type.
     pub fn from_json(text: &str) -> Result<Scenario, String> {
-        parse_json(text)
+        #[derive(Deserialize)]
+        #[serde(transparent)]
+        struct File(#[serde(deserialize_with = "crate::plan::input::object")] Scenario);
+        parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text)).map(|f| f.0)
     }
 
     /// Reads and validates a scenario file.
@@ -222,10 +266,7 @@ impl Scenario {
     /// [`ScenarioError`] naming the file and the first problem.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: shown.clone(),
-            source,
-        })?;
+        let text = read_text(path)?;
         let scenario = Scenario::from_json(&text).map_err(|message| ScenarioError::Parse {
             path: shown.clone(),
             message,
@@ -252,66 +293,22 @@ impl Scenario {
         potential_positions(&self.region, self.sensing_range, self.safety_distance)
     }
 
+    /// The radius every barrier check uses: the sensing range enlarged by
+    /// [`crate::barrier::certificate::SENSING_TOLERANCE`], so that
+    /// positions computed in floating point exactly `r` apart (or `r` from a
+    /// corner) still touch.
+    pub fn sensing_radius(&self) -> f64 {
+        self.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE)
+    }
+
     /// The scenario as pretty JSON.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a scenario always serializes")
     }
 }
 
-/// Parses JSON into `T`, naming the field path in the error (`field
-/// `region.width`: …`) whenever the problem lies inside one.
-pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
-    let mut de = serde_json::Deserializer::from_str(text);
-    let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let path = e.path().to_string();
-        if path == "." || path == "?" || path.is_empty() {
-            e.inner().to_string()
-        } else {
-            format!("field `{path}`: {}", e.inner())
-        }
-    })?;
-    de.end().map_err(|e| e.to_string())?;
-    Ok(value)
-}
-
 fn positive(field: &'static str, value: f64) -> Option<Invalidity> {
     (!(value.is_finite() && value > 0.0)).then_some(Invalidity::NotPositive { field, value })
-}
-
-/// The first pair of points (in input order of the later one) closer than
-/// `min_distance`, found with a hash grid in expected linear time.
-pub fn close_pairs(
-    points: &[Point],
-    min_distance: f64,
-    visit: &mut dyn FnMut(usize, usize, f64) -> ControlFlow<()>,
-) {
-    if min_distance <= 0.0 {
-        return;
-    }
-    let key = |p: Point| {
-        (
-            (p.x / min_distance).floor() as i64,
-            (p.y / min_distance).floor() as i64,
-        )
-    };
-    let mut grid: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-    for (j, &p) in points.iter().enumerate() {
-        let (cx, cy) = key(p);
-        let mut near: Vec<usize> = (cx - 1..=cx + 1)
-            .flat_map(|x| (cy - 1..=cy + 1).map(move |y| (x, y)))
-            .filter_map(|c| grid.get(&c))
-            .flatten()
-            .copied()
-            .filter(|&i| points[i].distance(p) < min_distance)
-            .collect();
-        near.sort_unstable();
-        for i in near {
-            if visit(i, j, points[i].distance(p)).is_break() {
-                return;
-            }
-        }
-        grid.entry((cx, cy)).or_default().push(j);
-    }
 }
 
 impl Validation for Scenario {
@@ -326,21 +323,36 @@ impl Validation for Scenario {
             };
         }
         let mut shape_ok = true;
-        for (field, value) in [
-            ("region.width", self.region.width),
-            ("region.height", self.region.height),
-            ("sensing_range", self.sensing_range),
-            ("speed", self.speed),
+        for (field, value, min, max) in [
+            ("region.width", self.region.width, 0.0, MAX_EXTENT),
+            ("region.height", self.region.height, 0.0, MAX_EXTENT),
+            ("sensing_range", self.sensing_range, MIN_RANGE, MAX_EXTENT),
+            ("speed", self.speed, MIN_SPEED, MAX_SPEED),
         ] {
-            if let Some(e) = positive(field, value) {
+            let problem = positive(field, value).or_else(|| {
+                (value < min || value > max).then(|| Invalidity::OutOfBounds {
+                    field: field.to_string(),
+                    value,
+                    min,
+                    max,
+                })
+            });
+            if let Some(e) = problem {
                 shape_ok &= field == "speed";
                 report!(e);
             }
         }
         let safety = self.safety_distance;
-        let safety_ok = safety.is_finite() && safety >= 0.0;
-        if !safety_ok {
+        let safety_ok = (0.0..=MAX_EXTENT).contains(&safety);
+        if !(safety.is_finite() && safety >= 0.0) {
             report!(Invalidity::BadSafetyDistance(safety));
+        } else if !safety_ok {
+            report!(Invalidity::OutOfBounds {
+                field: "safety_distance".into(),
+                value: safety,
+                min: 0.0,
+                max: MAX_EXTENT
+            });
         }
         if shape_ok && safety_ok && self.sensing_range < safety {
             report!(Invalidity::RangeBelowSafety {
@@ -364,9 +376,32 @@ impl Validation for Scenario {
         if self.uavs.is_empty() {
             report!(Invalidity::NoUavs);
         }
+        if self.uavs.len() > MAX_UAVS {
+            report!(Invalidity::TooManyUavs {
+                count: self.uavs.len(),
+                limit: MAX_UAVS
+            });
+            return;
+        }
         let mut ids: HashMap<&str, usize> = HashMap::new();
         let mut coordinates_ok = true;
         for (index, uav) in self.uavs.iter().enumerate() {
+            let id_problem = if uav.id.is_empty() {
+                Some("empty")
+            } else if uav.id.len() > MAX_ID_BYTES {
+                Some("longer than 256 bytes")
+            } else if uav.id.chars().any(char::is_control) {
+                Some("holds a control character")
+            } else {
+                None
+            };
+            if let Some(problem) = id_problem {
+                report!(Invalidity::BadId {
+                    index,
+                    id: uav.id.chars().take(64).collect(),
+                    problem
+                });
+            }
             if let Some(&first) = ids.get(uav.id.as_str()) {
                 report!(Invalidity::DuplicateId {
                     id: uav.id.clone(),

@@ -1,10 +1,26 @@
-//! An independent check of a plan against its scenario. It shares nothing
-//! with the planners but the geometry primitives and Algorithm 1: it
-//! re-derives the positions, re-measures every move, re-times every flight,
-//! checks every pair's closest approach, the barrier's coverage, and the
-//! exact penetration certificate of the formation ([`crate::barrier::certificate`]).
-//! A repair plan ([`crate::plan::repair`]) is checked against the formation it
-//! records; positions it must leave empty for lack of UAVs are `INFO`.
+//! An independent check of a plan against its scenario (`cofre verify`).
+//!
+//! # What it trusts
+//! Nothing the plan under test says. Every fact a check compares with is
+//! derived from the scenario: the potential positions (re-derived by
+//! Algorithm 1 or the layout), each UAV's start, the region, the sensing
+//! range, the safety distance and the speed. The plan's own copies of those
+//! facts, its moves, times, delays and summary are *claims*, each compared
+//! with what was derived. The separation, the barrier and the certificate
+//! are computed for the motion the plan describes (what would be flown if
+//! it were loaded), against the scenario's safety distance, region and
+//! range, with idle UAVs at their derived starts; a coordinate beyond any
+//! valid one (4 × [`crate::plan::scenario::MAX_EXTENT`]) is replaced by the
+//! derived value there, and fails its own check.
+//!
+//! A repair plan ([`crate::plan::repair`]) starts from where an earlier plan
+//! left the fleet. That starting state is never read from the repair plan
+//! itself: it is the final state of its *base* plans, each verified first
+//! (the oldest against the scenario, every later one against the state the
+//! previous left), passed as `bases`. The repair plan's recorded formation
+//! must then equal that state minus its `failed` UAVs, and `failed` must be
+//! non-empty and name UAVs of it. A plan with a `repair` block and no base
+//! fails, saying the base is needed.
 //!
 //! # Tolerances
 //! Coordinates, distances and times are compared with a relative tolerance
@@ -13,124 +29,27 @@
 //! `TOLERANCE · D` are ignored. Separation is exact: a pair closer than the
 //! safety distance by any amount fails.
 
-use crate::barrier::region::{Barrier, Region};
+use crate::barrier::region::Barrier;
 use crate::flight::motion::Trajectory;
 use crate::flight::separation::separation;
 use crate::geometry::{Point, Segment};
-use crate::plan::Plan;
-use crate::plan::scenario::Scenario;
-use serde::Serialize;
+use crate::plan::report::{Check, CheckName, ClosestPair, Gap, Status, Verification};
+use crate::plan::scenario::{Scenario, Uav};
+use crate::plan::{Move, Plan};
+use crate::solvers::Timing;
 use std::collections::{HashMap, HashSet};
+
+use crate::barrier::coverage::diagonal_gaps;
 
 /// Relative tolerance of the numeric comparisons (see the module docs).
 pub const TOLERANCE: f64 = 1e-9;
-
-/// The outcome of one check.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "UPPERCASE")]
-pub enum Status {
-    /// The plan keeps this property.
-    Pass,
-    /// It does not.
-    Fail,
-    /// Reported only (the paper's crossing criterion: flights in time may
-    /// cross safely).
-    Info,
-}
-
-/// One line of the report.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Check {
-    /// Short name: `repair` (repair plans only), `positions`, `filled`,
-    /// `uavs`, `starts`, `targets`, `distances`, `timing`, `crossings`,
-    /// `separation`, `barrier`, `certificate`; `failures` when asked for.
-    pub name: &'static str,
-    /// Pass, fail or info.
-    pub status: Status,
-    /// The numbers, and the first offenders when it fails.
-    pub detail: String,
-}
-
-/// The closest pair over the whole flight.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct ClosestPair {
-    /// One UAV id.
-    pub first: String,
-    /// The other.
-    pub second: String,
-    /// Their least distance, metres.
-    pub distance: f64,
-    /// When, seconds.
-    pub time: f64,
-}
-
-/// A stretch of a barrier line no sensing disk covers.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Gap {
-    /// 1 for L1, 2 for L2.
-    pub barrier: u8,
-    /// Arc length from the line's `S` corner where the gap starts, metres.
-    pub from: f64,
-    /// Where it ends.
-    pub to: f64,
-}
-
-/// The whole report.
-#[derive(Clone, Debug, PartialEq, Serialize)]
-pub struct Verification {
-    /// True when no check failed.
-    pub passed: bool,
-    /// One entry per check, in a fixed order.
-    pub checks: Vec<Check>,
-    /// The closest approach of any two UAVs (idle ones included).
-    pub closest: Option<ClosestPair>,
-    /// Pairs closer than the safety distance: (first, second, distance, time).
-    pub conflicts: Vec<ClosestPair>,
-    /// Uncovered stretches of the diagonals.
-    pub gaps: Vec<Gap>,
-    /// The exact penetration certificate of the formation (the UAVs on
-    /// positions), with a witness path when it fails.
-    pub certificate: Option<crate::barrier::certificate::Certificate>,
-    /// The failure analysis, when asked for (`cofre verify --failures K`).
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub failures: Option<crate::barrier::failures::FailureReport>,
-}
-
-impl Verification {
-    /// The status of the named check.
-    pub fn status(&self, name: &str) -> Option<Status> {
-        self.checks
-            .iter()
-            .find(|c| c.name == name)
-            .map(|c| c.status)
-    }
-
-    /// One line per check: `PASS name: detail`.
-    pub fn report(&self) -> String {
-        let mut out = String::new();
-        for c in &self.checks {
-            let tag = match c.status {
-                Status::Pass => "PASS",
-                Status::Fail => "FAIL",
-                Status::Info => "INFO",
-            };
-            out.push_str(&format!("{tag} {}: {}\n", c.name, c.detail));
-        }
-        out.push_str(if self.passed {
-            "verified: every check passed\n"
-        } else {
-            "NOT verified: some check failed\n"
-        });
-        out
-    }
-}
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TOLERANCE * (1.0 + a.abs().max(b.abs()))
 }
 
-fn close_point(a: [f64; 2], b: Point) -> bool {
-    close(a[0], b.x) && close(a[1], b.y)
+fn close_point(a: Point, b: Point) -> bool {
+    close(a.x, b.x) && close(a.y, b.y)
 }
 
 /// Lists at most a few items, then how many more.
@@ -139,6 +58,13 @@ fn some(items: &[String]) -> String {
 }
 
 /// The first `shown` items, comma-separated, then `and N more`.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::verify::abbreviate;
+/// let items: Vec<String> = (1..=4).map(|i| format!("u{i}")).collect();
+/// assert_eq!(abbreviate(&items, 2), "u1, u2 and 2 more");
+/// ```
 pub fn abbreviate(items: &[String], shown: usize) -> String {
     let more = items.len().saturating_sub(shown);
     let shown: Vec<&str> = items.iter().take(shown).map(String::as_str).collect();
@@ -149,7 +75,7 @@ pub fn abbreviate(items: &[String], shown: usize) -> String {
     }
 }
 
-fn check(name: &'static str, failures: Vec<String>, pass: String) -> Check {
+fn check(name: CheckName, failures: Vec<String>, pass: String) -> Check {
     if failures.is_empty() {
         Check {
             name,
@@ -165,164 +91,326 @@ fn check(name: &'static str, failures: Vec<String>, pass: String) -> Check {
     }
 }
 
-/// The uncovered stretches of one diagonal, given disk centres and radius.
-pub fn diagonal_gaps(
-    region: &Region,
-    barrier: Barrier,
-    centres: &[Point],
-    r: f64,
-) -> Vec<(f64, f64)> {
-    let d = region.diagonal_length();
-    let (s, t) = (region.start(barrier), region.end(barrier));
-    let dir = ((t.x - s.x) / d, (t.y - s.y) / d);
-    let mut intervals: Vec<(f64, f64)> = centres
-        .iter()
-        .filter_map(|c| {
-            let (ox, oy) = (c.x - s.x, c.y - s.y);
-            let arc = ox * dir.0 + oy * dir.1;
-            let h = (ox * dir.1 - oy * dir.0).abs();
-            (h <= r).then(|| {
-                let half = (r * r - h * h).sqrt();
-                ((arc - half).max(0.0), (arc + half).min(d))
-            })
-        })
-        .filter(|(a, b)| a <= b)
-        .collect();
-    intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let slack = TOLERANCE * d;
-    let mut gaps = Vec::new();
-    let mut covered = 0.0f64;
-    for (a, b) in intervals {
-        if a > covered + slack {
-            gaps.push((covered, a));
-        }
-        covered = covered.max(b);
-    }
-    if covered < d - slack {
-        gaps.push((covered, d));
-    }
-    gaps
-}
-
 /// Verifies `plan` against `scenario` (see the module docs for what is
-/// checked and with which tolerances).
+/// checked, what is trusted and with which tolerances). `bases` are the
+/// plans a repair plan builds on, oldest first; empty for an ordinary plan.
 ///
 /// # Examples
 /// ```
-/// use cofre::{plan::{Plan, Timing}, solvers::{Instance, Solver}, plan::verify::verify};
+/// use cofre::{plan::Plan, solvers::{Instance, Solver, Timing}, plan::verify::verify};
+/// use cofre::plan::report::{CheckName, Status};
 /// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
 /// let instance = Instance { region: s.region, starts: &starts, positions: &positions };
 /// let plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
-/// let v = verify(&s, &plan);
-/// assert_eq!(v.status("filled"), Some(cofre::plan::verify::Status::Pass));
+/// let v = verify(&s, &plan, &[]);
+/// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
 /// ```
-pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
-    let mut checks = Vec::new();
-    // A repair plan starts from its recorded formation, not the scenario's
-    // starts; a formation that does not fit the scenario fails here.
-    let standing;
-    let scenario = match crate::plan::repair::starting_scenario(scenario, plan) {
-        Ok(s) => {
-            if let Some(origin) = &plan.repair {
-                checks.push(check(
-                    "repair",
-                    Vec::new(),
-                    format!(
-                        "repair of {} failed UAV(s) ({}) from a formation of {}",
-                        origin.failed.len(),
-                        some(&origin.failed),
-                        origin.formation.len()
-                    ),
-                ));
-            }
-            standing = s;
-            &standing
+pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
+    let mut fleet = scenario.uavs.clone();
+    for (k, base) in bases.iter().enumerate() {
+        let v = verify_from(scenario, base, &fleet, k > 0);
+        if !v.passed {
+            let which = if bases.len() == 1 {
+                "the base plan".to_string()
+            } else {
+                format!("base plan {} of {}", k + 1, bases.len())
+            };
+            return Verification::from_checks(vec![Check {
+                name: CheckName::Repair,
+                status: Status::Fail,
+                detail: format!("{which} does not verify (failed: {})", v.failed_names()),
+            }]);
         }
-        Err(e) => {
-            checks.push(check("repair", vec![e.to_string()], String::new()));
-            scenario
-        }
+        fleet = final_fleet(scenario, base, &fleet);
+    }
+    verify_from(scenario, plan, &fleet, !bases.is_empty())
+}
+
+/// The fleet as `plan` leaves it, given where it was when the plan began
+/// (`start`, before any failure the plan records): failed UAVs gone, UAVs
+/// that serve a position on it (the scenario's position, not the plan's
+/// claim), the rest where they were.
+///
+/// The plan is assumed verified; unknown ids are skipped.
+pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> {
+    let positions = scenario.positions();
+    let index: HashMap<String, usize> = (0..positions.len())
+        .map(|i| (crate::barrier::potential_positions::position_id(i), i))
+        .collect();
+    let failed: HashSet<&str> = plan
+        .repair
+        .iter()
+        .flat_map(|r| r.failed.iter().map(String::as_str))
+        .collect();
+    let to: HashMap<&str, Point> = plan
+        .moves
+        .iter()
+        .filter_map(|m| {
+            index
+                .get(&m.position)
+                .map(|&p| (m.uav.as_str(), positions[p].point))
+        })
+        .collect();
+    start
+        .iter()
+        .filter(|u| !failed.contains(u.id.as_str()))
+        .map(|u| match to.get(u.id.as_str()) {
+            Some(p) => Uav {
+                id: u.id.clone(),
+                x: p.x,
+                y: p.y,
+            },
+            None => u.clone(),
+        })
+        .collect()
+}
+
+/// The `repair` check, and the fleet the plan's moves start from; `Err`
+/// when the starting state cannot be known at all (then nothing else is
+/// checked: every comparison would be against the wrong state).
+fn repair_check(
+    plan: &Plan,
+    start: &[Uav],
+    based: bool,
+) -> Result<(Option<Check>, Vec<Uav>), Check> {
+    let fail = |detail: String| Check {
+        name: CheckName::Repair,
+        status: Status::Fail,
+        detail,
     };
+    let Some(origin) = &plan.repair else {
+        return if based {
+            Err(fail(
+                "base plans were given (--base), but this plan has no `repair` block".into(),
+            ))
+        } else {
+            Ok((None, start.to_vec()))
+        };
+    };
+    if !based {
+        return Err(fail(
+            "a repair plan starts where another plan left the fleet: give that plan with \
+             --base BASE (repeat --base for chained repairs, oldest first)"
+                .into(),
+        ));
+    }
+    let place: HashMap<&str, Point> = start.iter().map(|u| (u.id.as_str(), u.start())).collect();
+    let mut problems = Vec::new();
+    if origin.failed.is_empty() {
+        problems.push("`repair.failed` is empty: a repair needs a failed UAV".to_string());
+    }
+    let mut failed = HashSet::new();
+    for id in &origin.failed {
+        if !place.contains_key(id.as_str()) {
+            problems.push(format!(
+                "failed UAV \"{id}\" is not in the base plan's formation"
+            ));
+        } else if !failed.insert(id.as_str()) {
+            problems.push(format!("failed UAV \"{id}\" is listed twice"));
+        }
+    }
+    let mut listed = HashSet::new();
+    for s in &origin.formation {
+        let at = Point::new(s.at[0], s.at[1]);
+        match place.get(s.uav.as_str()) {
+            None => problems.push(format!("UAV \"{}\" is not in the base plan's fleet", s.uav)),
+            Some(_) if failed.contains(s.uav.as_str()) => {
+                problems.push(format!("UAV \"{}\" is listed as failed", s.uav))
+            }
+            Some(_) if !listed.insert(s.uav.as_str()) => {
+                problems.push(format!("UAV \"{}\" is listed twice", s.uav))
+            }
+            Some(&p) if !close_point(at, p) => problems.push(format!(
+                "UAV \"{}\" recorded at ({}, {}) but the base plan leaves it at ({}, {})",
+                s.uav, at.x, at.y, p.x, p.y
+            )),
+            Some(_) => {}
+        }
+    }
+    let survivors: Vec<Uav> = start
+        .iter()
+        .filter(|u| !failed.contains(u.id.as_str()))
+        .cloned()
+        .collect();
+    let missing: Vec<String> = survivors
+        .iter()
+        .filter(|u| !listed.contains(u.id.as_str()))
+        .map(|u| u.id.clone())
+        .collect();
+    if !missing.is_empty() {
+        problems.push(format!(
+            "{} surviving UAV(s) missing from `repair.formation`: {}",
+            missing.len(),
+            some(&missing)
+        ));
+    }
+    let pass = format!(
+        "repair of {} failed UAV(s) ({}) from the base plan's formation of {}",
+        origin.failed.len(),
+        some(&origin.failed),
+        start.len()
+    );
+    Ok((Some(check(CheckName::Repair, problems, pass)), survivors))
+}
+
+/// The plan's copies of scenario facts, and its delays against its times.
+fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
+    let mut wrong = Vec::new();
+    if plan.region != scenario.region {
+        wrong.push(format!(
+            "region {} × {} but the scenario's is {} × {}",
+            plan.region.width, plan.region.height, scenario.region.width, scenario.region.height
+        ));
+    }
+    for (field, claimed, truth) in [
+        ("sensing_range", plan.sensing_range, scenario.sensing_range),
+        (
+            "safety_distance",
+            plan.safety_distance,
+            scenario.safety_distance,
+        ),
+        ("speed", plan.speed, scenario.speed),
+    ] {
+        if !close(claimed, truth) {
+            wrong.push(format!("{field} {claimed} but the scenario's is {truth}"));
+        }
+    }
+    if plan.timing.parse::<Timing>().is_err() {
+        wrong.push(format!(
+            "timing \"{}\" is not same-speed or synchronized",
+            plan.timing
+        ));
+    }
+    for m in &plan.moves {
+        if !(m.delay.is_finite() && m.delay >= 0.0 && close(m.depart, m.delay)) {
+            wrong.push(format!(
+                "{}: delay {} but it departs at {}",
+                m.uav, m.delay, m.depart
+            ));
+        }
+    }
+    check(
+        CheckName::Scenario,
+        wrong,
+        "region, range, safety distance, speed and timing model as in the scenario; delays match departures".into(),
+    )
+}
+
+/// Verifies one plan from the fleet state `start` (`based`: the state comes
+/// from base plans, so the plan must be a repair plan).
+fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> Verification {
+    let mut checks = Vec::new();
+    let (repair, fleet) = match repair_check(plan, start, based) {
+        Ok(found) => found,
+        Err(fatal) => return Verification::from_checks(vec![fatal]),
+    };
+    checks.extend(repair);
+    checks.push(scenario_check(scenario, plan));
+
     let positions = scenario.positions();
     let mut wrong = Vec::new();
     if plan.positions.len() != positions.len() {
         wrong.push(format!(
-            "{} positions listed, Algorithm 1 gives {}",
+            "{} positions listed, the scenario gives {}",
             plan.positions.len(),
             positions.len()
         ));
     }
     for (i, (listed, p)) in plan.positions.iter().zip(&positions).enumerate() {
+        let barriers: Vec<usize> = p.barriers().iter().map(|b| b.number() as usize).collect();
+        let listed_barriers: Vec<usize> = listed.barriers.iter().map(|&b| b as usize).collect();
         if listed.id != crate::barrier::potential_positions::position_id(i)
-            || !close_point([listed.x, listed.y], p.point)
+            || !close_point(Point::new(listed.x, listed.y), p.point)
+            || listed_barriers != barriers
         {
             wrong.push(format!("{} at ({}, {})", listed.id, listed.x, listed.y));
         }
     }
     checks.push(check(
-        "positions",
+        CheckName::Positions,
         wrong,
-        format!("{} positions, as Algorithm 1 gives", positions.len()),
+        format!("{} positions, as the scenario gives", positions.len()),
     ));
 
-    let position_at: HashMap<&str, Point> = plan
-        .positions
+    // Facts by id, from the scenario alone.
+    let position_at: HashMap<String, Point> = positions
         .iter()
-        .map(|p| (p.id.as_str(), Point::new(p.x, p.y)))
+        .enumerate()
+        .map(|(i, p)| (crate::barrier::potential_positions::position_id(i), p.point))
         .collect();
-    let start_of: HashMap<&str, Point> = scenario
-        .uavs
-        .iter()
-        .map(|u| (u.id.as_str(), u.start()))
-        .collect();
+    let start_of: HashMap<&str, Point> = fleet.iter().map(|u| (u.id.as_str(), u.start())).collect();
 
-    // Filled exactly once.
+    // Filled exactly once, and `unfilled` lists the rest.
     let mut hosts: HashMap<&str, usize> = HashMap::new();
-    let mut unknown_positions = Vec::new();
+    let mut filled = Vec::new();
     for m in &plan.moves {
         if position_at.contains_key(m.position.as_str()) {
             *hosts.entry(m.position.as_str()).or_default() += 1;
         } else {
-            unknown_positions.push(format!("{} → unknown position {}", m.uav, m.position));
+            filled.push(format!("{} → unknown position {}", m.uav, m.position));
         }
     }
-    let mut filled = unknown_positions;
-    for p in &plan.positions {
-        match hosts.get(p.id.as_str()).copied().unwrap_or(0) {
-            0 => filled.push(format!("{} empty", p.id)),
+    let mut empty = Vec::new();
+    for i in 0..positions.len() {
+        let id = crate::barrier::potential_positions::position_id(i);
+        match hosts.get(id.as_str()).copied().unwrap_or(0) {
+            0 => empty.push(id),
             1 => {}
-            k => filled.push(format!("{} hosts {k} UAVs", p.id)),
+            k => filled.push(format!("{id} hosts {k} UAVs")),
         }
     }
-    let short_handed = plan.repair.is_some() && scenario.uavs.len() < plan.positions.len();
-    checks.push(if short_handed && !filled.is_empty() {
-        // After a failure with no spare, positions must stay empty; the
-        // certificate below decides whether the barrier holds.
-        Check {
-            name: "filled",
-            status: Status::Info,
-            detail: format!(
-                "{} UAVs for {} positions after the failure: {}",
-                scenario.uavs.len(),
-                plan.positions.len(),
-                some(&filled)
-            ),
-        }
-    } else {
-        check(
-            "filled",
-            filled,
-            format!(
-                "every one of {} positions hosts exactly one UAV",
-                plan.positions.len()
-            ),
-        )
-    });
+    let listed_empty: HashSet<&str> = plan.unfilled.iter().map(String::as_str).collect();
+    if listed_empty.len() != plan.unfilled.len()
+        || listed_empty != empty.iter().map(String::as_str).collect()
+    {
+        filled.push(format!(
+            "`unfilled` lists {} but {} are empty",
+            if plan.unfilled.is_empty() {
+                "none".to_string()
+            } else {
+                some(&plan.unfilled)
+            },
+            if empty.is_empty() {
+                "none".to_string()
+            } else {
+                some(&empty)
+            }
+        ));
+    }
+    let short_handed = plan.repair.is_some() && fleet.len() < positions.len();
+    let empties: Vec<String> = empty.iter().map(|e| format!("{e} empty")).collect();
+    checks.push(
+        if short_handed && filled.is_empty() && !empties.is_empty() {
+            // After a failure with no spare, positions must stay empty; the
+            // certificate below decides whether the barrier holds.
+            Check {
+                name: CheckName::Filled,
+                status: Status::Info,
+                detail: format!(
+                    "{} UAVs for {} positions after the failure: {}",
+                    fleet.len(),
+                    positions.len(),
+                    some(&empties)
+                ),
+            }
+        } else {
+            let mut all = filled;
+            all.extend(empties);
+            check(
+                CheckName::Filled,
+                all,
+                format!(
+                    "every one of {} positions hosts exactly one UAV",
+                    positions.len()
+                ),
+            )
+        },
+    );
 
-    // UAVs used at most once, all known.
+    // Every UAV of the fleet exactly once, none unknown.
     let mut seen: HashMap<&str, usize> = HashMap::new();
     for id in plan
         .moves
@@ -342,22 +430,70 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         }
     }
     uavs.sort();
+    let absent: Vec<String> = fleet
+        .iter()
+        .filter(|u| !seen.contains_key(u.id.as_str()))
+        .map(|u| u.id.clone())
+        .collect();
+    if !absent.is_empty() {
+        uavs.push(format!(
+            "{} UAV(s) of the fleet in no move, `idle` or `unassigned`: {}",
+            absent.len(),
+            some(&absent)
+        ));
+    }
     checks.push(check(
-        "uavs",
+        CheckName::Uavs,
         uavs,
-        format!("{} moves, each UAV at most once", plan.moves.len()),
+        format!(
+            "{} moves; each of the {} UAVs listed exactly once",
+            plan.moves.len(),
+            fleet.len()
+        ),
     ));
 
-    // Starts, targets, distances, timing.
+    // Each move as the scenario says it must be: from the UAV's start to
+    // its position (the plan's claims where an id is unknown; those fail).
+    let derived = |m: &Move| -> (Point, Point) {
+        let from = start_of.get(m.uav.as_str()).copied().unwrap_or(m.from);
+        let to = position_at
+            .get(m.position.as_str())
+            .copied()
+            .unwrap_or(m.to);
+        (from, to)
+    };
+    // Each move as the plan describes it (see the module docs).
+    let sane = |claimed: Point, truth: Point| {
+        let bound = 4.0 * crate::plan::scenario::MAX_EXTENT;
+        if claimed.x.abs() <= bound && claimed.y.abs() <= bound {
+            claimed
+        } else {
+            truth
+        }
+    };
+    let motion = |m: &Move| -> (Point, Point) {
+        let (from, to) = derived(m);
+        (sane(m.from, from), sane(m.to, to))
+    };
     let (mut starts, mut targets, mut distances, mut timing) = (vec![], vec![], vec![], vec![]);
     let mut fastest = 0.0f64;
+    let model: Option<Timing> = plan.timing.parse().ok();
+    let longest = plan
+        .moves
+        .iter()
+        .map(|m| {
+            let (a, b) = derived(m);
+            a.distance(b)
+        })
+        .fold(0.0, f64::max);
     for m in &plan.moves {
+        let (from, to) = derived(m);
         if let Some(&s) = start_of.get(m.uav.as_str())
             && !close_point(m.from, s)
         {
             starts.push(format!(
                 "{} from ({}, {}) but starts at ({}, {})",
-                m.uav, m.from[0], m.from[1], s.x, s.y
+                m.uav, m.from.x, m.from.y, s.x, s.y
             ));
         }
         if let Some(&p) = position_at.get(m.position.as_str())
@@ -365,10 +501,10 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         {
             targets.push(format!(
                 "{} to ({}, {}) but {} is at ({}, {})",
-                m.uav, m.to[0], m.to[1], m.position, p.x, p.y
+                m.uav, m.to.x, m.to.y, m.position, p.x, p.y
             ));
         }
-        let length = Point::new(m.from[0], m.from[1]).distance(Point::new(m.to[0], m.to[1]));
+        let length = from.distance(to);
         if !close(length, m.distance) {
             distances.push(format!(
                 "{}: distance {} but the move is {length} m",
@@ -381,14 +517,29 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
                 "{}: depart {} arrive {}",
                 m.uav, m.depart, m.arrive
             ));
-        } else if length > 0.0 {
+            continue;
+        }
+        let expected = match model {
+            Some(Timing::SameSpeed) => Some(length / scenario.speed),
+            Some(Timing::Synchronized) => Some(longest / scenario.speed),
+            None => None,
+        };
+        if let Some(e) = expected
+            && !close(flight, e)
+        {
+            timing.push(format!(
+                "{}: flies {flight} s, but {} timing gives {e} s",
+                m.uav, plan.timing
+            ));
+        }
+        if length > 0.0 {
             let speed = if flight > 0.0 {
                 length / flight
             } else {
                 f64::INFINITY
             };
             fastest = fastest.max(speed);
-            if speed > plan.speed.min(scenario.speed) * (1.0 + TOLERANCE) {
+            if speed > scenario.speed * (1.0 + TOLERANCE) {
                 timing.push(format!(
                     "{}: {speed:.3} m/s above the limit {}",
                     m.uav, scenario.speed
@@ -397,50 +548,79 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         }
     }
     checks.push(check(
-        "starts",
+        CheckName::Starts,
         starts,
         "every move starts where its UAV is".into(),
     ));
     checks.push(check(
-        "targets",
+        CheckName::Targets,
         targets,
         "every move ends on its position".into(),
     ));
     checks.push(check(
-        "distances",
+        CheckName::Distances,
         distances,
         "every distance matches its move".into(),
     ));
     checks.push(check(
-        "timing",
+        CheckName::Timing,
         timing,
-        format!("fastest flight {fastest:.3} m/s, limit {}", scenario.speed),
+        format!(
+            "{} timing; fastest flight {fastest:.3} m/s, limit {}",
+            plan.timing, scenario.speed
+        ),
     ));
 
     // The paper's criterion, reported.
-    let segments: Vec<Segment> = plan.moves.iter().map(|m| m.segment()).collect();
-    let counts = crate::flight::crossings::count_intersections(&scenario.region, &segments);
+    let segments: Vec<Segment> = plan
+        .moves
+        .iter()
+        .map(|m| {
+            let (a, b) = motion(m);
+            Segment::new(a, b)
+        })
+        .collect();
+    let counts = crate::flight::crossings::count_intersections(&segments);
     checks.push(Check {
-        name: "crossings",
+        name: CheckName::Crossings,
         status: Status::Info,
-        detail: format!("{} proper crossings, {} touching (the paper's criterion; safety is checked in time below)", counts.crossings, counts.touching),
+        detail: format!(
+            "{} proper crossings, {} touching (the paper's criterion; safety is checked in time below)",
+            counts.crossings, counts.touching
+        ),
     });
 
     // Separation in time, idle and unassigned UAVs included.
     let moved: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let mut ids = Vec::new();
-    let mut fleet = Vec::new();
+    let mut flights = Vec::new();
     for m in &plan.moves {
+        let (from, to) = motion(m);
         ids.push(m.uav.clone());
-        fleet.push(m.trajectory());
+        flights.push(Trajectory {
+            from,
+            to,
+            depart: m.depart,
+            arrive: m.arrive,
+        });
     }
-    for u in &scenario.uavs {
+    for u in &fleet {
         if !moved.contains(u.id.as_str()) {
             ids.push(u.id.clone());
-            fleet.push(Trajectory::stationary(u.start()));
+            flights.push(Trajectory::stationary(u.start()));
         }
     }
-    let report = separation(&fleet, scenario.safety_distance);
+    // Times that failed the timing check cannot be flown; the separation
+    // is then computed with them clamped into a valid order.
+    for t in &mut flights {
+        if !(t.depart.is_finite() && t.depart >= 0.0) {
+            t.depart = 0.0;
+        }
+        if !(t.arrive.is_finite() && t.arrive >= t.depart) {
+            t.arrive = t.depart;
+        }
+    }
+    let report = separation(&flights, scenario.safety_distance);
     let pair = |e: &crate::flight::separation::Encounter| ClosestPair {
         first: ids[e.first].clone(),
         second: ids[e.second].clone(),
@@ -450,12 +630,12 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
     let closest = report.closest.as_ref().map(pair);
     let conflicts: Vec<ClosestPair> = report.conflicts.iter().map(pair).collect();
     checks.push(match &closest {
-        Some(c) if !conflicts.is_empty() => Check {
-            name: "separation",
+        Some(c) if report.conflict_count > 0 => Check {
+            name: CheckName::Separation,
             status: Status::Fail,
             detail: format!(
                 "{} pair(s) closer than {} m; closest {} and {} at {:.4} m, t = {:.3} s",
-                conflicts.len(),
+                report.conflict_count,
                 scenario.safety_distance,
                 c.first,
                 c.second,
@@ -464,7 +644,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
             ),
         },
         Some(c) => Check {
-            name: "separation",
+            name: CheckName::Separation,
             status: Status::Pass,
             detail: format!(
                 "closest {} and {} at {:.4} m (t = {:.3} s), safety {} m",
@@ -472,19 +652,19 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
             ),
         },
         None => Check {
-            name: "separation",
+            name: CheckName::Separation,
             status: Status::Pass,
             detail: "fewer than two UAVs".into(),
         },
     });
 
     // The barrier: disks at every UAV's final location.
-    let finals: Vec<Point> = fleet.iter().map(|t| t.to).collect();
+    let finals: Vec<Point> = flights.iter().map(|t| t.to).collect();
     let mut gaps = Vec::new();
     for b in Barrier::BOTH {
         for (from, to) in diagonal_gaps(&scenario.region, b, &finals, scenario.sensing_range) {
             gaps.push(Gap {
-                barrier: b.number(),
+                barrier: b.number() as usize,
                 from,
                 to,
             });
@@ -500,7 +680,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         })
         .collect();
     checks.push(check(
-        "barrier",
+        CheckName::Barrier,
         gap_text,
         format!(
             "both diagonals covered by the {} sensing disks (r = {} m)",
@@ -509,31 +689,109 @@ pub fn verify(scenario: &Scenario, plan: &Plan) -> Verification {
         ),
     ));
 
-    let certificate = certificate_check(scenario, plan, &mut checks);
+    // The certificate: the formation is where the moves end.
+    let formation: Vec<Point> = plan.moves.iter().map(|m| motion(m).1).collect();
+    let certificate = certificate_check(scenario, &formation, &mut checks);
 
-    Verification {
-        passed: checks.iter().all(|c| c.status != Status::Fail),
+    let mut v = Verification {
+        passed: true,
         checks,
         closest,
         conflicts,
+        conflict_count: report.conflict_count,
         gaps,
         certificate,
         failures: None,
+    };
+    let summary = summary_check(plan, &v, &segments, &empty, longest);
+    v.checks.push(summary);
+    v.passed = v.checks.iter().all(|c| c.status != Status::Fail);
+    v
+}
+
+/// The plan's summary against what was derived: the headline numbers must
+/// match, and no verdict may claim better than the truth (a `false` that
+/// is true passes: plans from before a field existed read it as `false`).
+fn summary_check(
+    plan: &Plan,
+    v: &Verification,
+    segments: &[Segment],
+    empty: &[String],
+    longest: f64,
+) -> Check {
+    let s = &plan.summary;
+    let mut wrong = Vec::new();
+    let total: f64 = segments.iter().map(|g| g.length()).sum();
+    let makespan = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
+    for (field, claimed, truth) in [
+        ("total_distance", s.total_distance, total),
+        ("max_distance", s.max_distance, longest),
+        ("makespan", s.makespan, makespan),
+    ] {
+        if !close(claimed, truth) {
+            wrong.push(format!("{field} {claimed} but the moves give {truth}"));
+        }
     }
+    let counts = crate::flight::crossings::count_intersections(segments);
+    if (s.crossings, s.touching) != (counts.crossings, counts.touching) {
+        wrong.push(format!(
+            "{} crossings and {} touching claimed, {} and {} found",
+            s.crossings, s.touching, counts.crossings, counts.touching
+        ));
+    }
+    if s.complete != empty.is_empty() {
+        wrong.push(format!(
+            "complete: {} but {} position(s) are empty",
+            s.complete,
+            empty.len()
+        ));
+    }
+    for (field, claimed, truth) in [
+        ("safe", s.safe, v.passes(CheckName::Separation)),
+        (
+            "barrier_covered",
+            s.barrier_covered,
+            v.passes(CheckName::Barrier),
+        ),
+        ("certified", s.certified, v.passes(CheckName::Certificate)),
+    ] {
+        if claimed && !truth {
+            wrong.push(format!("{field}: true, but it is not"));
+        }
+    }
+    let delayed = plan.moves.iter().filter(|m| m.delay > 0.0).count();
+    if s.delayed != delayed {
+        wrong.push(format!("delayed: {} but {delayed} moves wait", s.delayed));
+    }
+    if let (Some(claimed), Some(c)) = (s.min_separation, &v.closest)
+        && !close(claimed, c.distance)
+    {
+        wrong.push(format!(
+            "min_separation {claimed} but the closest pair is {} m apart",
+            c.distance
+        ));
+    }
+    check(
+        CheckName::Summary,
+        wrong,
+        "the summary's numbers and verdicts match what was verified".into(),
+    )
 }
 
 /// The `certificate` check: the formation's exact penetration certificate.
 fn certificate_check(
     scenario: &Scenario,
-    plan: &Plan,
+    formation: &[Point],
     checks: &mut Vec<Check>,
 ) -> Option<crate::barrier::certificate::Certificate> {
-    let formation = plan.formation();
-    let radius = scenario.sensing_range * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
-    match crate::barrier::certificate::certify(&scenario.region, &formation, radius) {
+    match crate::barrier::certificate::certify(
+        &scenario.region,
+        formation,
+        scenario.sensing_radius(),
+    ) {
         Ok(c) => {
             checks.push(Check {
-                name: "certificate",
+                name: CheckName::Certificate,
                 status: if c.certified {
                     Status::Pass
                 } else {
@@ -544,7 +802,11 @@ fn certificate_check(
             Some(c)
         }
         Err(e) => {
-            checks.push(check("certificate", vec![e.to_string()], String::new()));
+            checks.push(check(
+                CheckName::Certificate,
+                vec![e.to_string()],
+                String::new(),
+            ));
             None
         }
     }

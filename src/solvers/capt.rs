@@ -9,7 +9,7 @@
 use super::lap::{LapError, assign_by};
 use super::{Assignment, Fate, Instance};
 use crate::geometry::Point;
-use crate::plan::scenario::close_pairs;
+use crate::geometry::point_grid::close_pairs;
 use std::ops::ControlFlow;
 
 /// Solves CAPT's assignment: least total squared distance, every position

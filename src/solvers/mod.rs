@@ -23,6 +23,40 @@ pub use greedy_point_movement::greedy_point_movement;
 pub use ilp::ilp;
 pub use optimal::optimal;
 
+/// How departures and speeds are chosen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Timing {
+    /// The paper's model: all depart at 0 and fly at the scenario's speed.
+    SameSpeed,
+    /// All depart at 0 and arrive together at `T = longest move / speed`,
+    /// each at its own speed `distance / T`.
+    Synchronized,
+}
+
+impl Timing {
+    /// Both models, `--timing` order.
+    pub const ALL: [Timing; 2] = [Timing::SameSpeed, Timing::Synchronized];
+
+    /// The name used in plan files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Timing::SameSpeed => "same-speed",
+            Timing::Synchronized => "synchronized",
+        }
+    }
+}
+
+impl FromStr for Timing {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Timing::ALL
+            .into_iter()
+            .find(|t| t.name() == s)
+            .ok_or_else(|| format!("unknown timing \"{s}\" (expected same-speed or synchronized)"))
+    }
+}
+
 /// What a solver works on: where the UAVs start and where the barrier needs them.
 #[derive(Clone, Copy, Debug)]
 pub struct Instance<'a> {
@@ -106,9 +140,9 @@ impl Solver {
 
     /// The timing model the solver's plans are flown with, when it fixes one
     /// (`capt` flies synchronized).
-    pub fn timing(self) -> Option<crate::plan::Timing> {
+    pub fn timing(self) -> Option<Timing> {
         match self {
-            Solver::Capt => Some(crate::plan::Timing::Synchronized),
+            Solver::Capt => Some(Timing::Synchronized),
             _ => None,
         }
     }

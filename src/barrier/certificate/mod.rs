@@ -49,7 +49,7 @@
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use crate::geometry::exact::{Exact, RootNumber, compare_distance};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::cmp::Ordering;
 use std::collections::{HashMap, VecDeque};
 
@@ -58,7 +58,7 @@ use std::collections::{HashMap, VecDeque};
 pub const SENSING_TOLERANCE: f64 = 1e-9;
 
 /// A side of the region, in counter-clockwise order from `(0, 0)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Side {
     /// `y = 0`, walked from `(0, 0)` to `(W, 0)`.
@@ -144,7 +144,7 @@ impl Side {
 }
 
 /// A stretch of the boundary no disk covers (approximate ends, for reports).
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FreeArc {
     /// The sides it touches (two or more when it holds a corner).
     pub sides: Vec<Side>,
@@ -155,7 +155,7 @@ pub struct FreeArc {
 }
 
 /// A path that gets through.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Witness {
     /// The side it enters by.
     pub from: Side,
@@ -168,7 +168,7 @@ pub struct Witness {
 }
 
 /// The answer.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
     /// True when no path from one side to a different side avoids every
     /// closed disk.
@@ -601,7 +601,15 @@ fn prepare(
     let mut contacts: Vec<Vec<Contact>> = Side::ALL.iter().map(|_| Vec::new()).collect();
     let mut disks = Vec::new();
     let mut index = Vec::with_capacity(centres.len());
+    // Coincident centres are one disk (10,000 of them once made the overlap
+    // search quadratic).
+    let mut seen: HashMap<(u64, u64), Option<usize>> = HashMap::new();
     for &c in centres {
+        let key = ((c.x + 0.0).to_bits(), (c.y + 0.0).to_bits());
+        if let Some(&known) = seen.get(&key) {
+            index.push(known);
+            continue;
+        }
         let touching: Vec<(usize, Contact)> = Side::ALL
             .iter()
             .enumerate()
@@ -612,9 +620,11 @@ fn prepare(
                 contacts[k].push(t);
             }
             index.push(Some(disks.len()));
+            seen.insert(key, Some(disks.len()));
             disks.push(c);
         } else {
             index.push(None);
+            seen.insert(key, None);
         }
     }
     (disks, contacts, index)
@@ -1323,6 +1333,21 @@ mod tests {
             certify(&Region::new(0.0, 1.0), &[], 1.0),
             Err(CertificateError::Region(..))
         ));
+    }
+
+    /// 10,000 disks at one point used to take the overlap search through
+    /// 50 million pairs; coincident centres are now one disk.
+    #[test]
+    fn coincident_centres_are_one_disk() {
+        let region = Region::new(100.0, 100.0);
+        let many = vec![Point::new(50.0, 50.0); 10_000];
+        let started = std::time::Instant::now();
+        let c = certify(&region, &many, 80.0).unwrap();
+        assert!(c.certified);
+        assert_eq!(c.disks, 1);
+        let c = certify(&region, &many, 30.0).unwrap();
+        assert!(!c.certified && c.witness.is_some());
+        assert!(started.elapsed().as_secs_f64() < 5.0);
     }
 
     #[test]

@@ -2,11 +2,12 @@
 //! validated [`Config`] that the commands run from.
 
 use clap::{Parser, Subcommand};
-use cofre::plan::Timing;
 use cofre::plan::generate::GenerateParams;
 use cofre::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::Solver;
+use cofre::solvers::Timing;
 use std::ffi::OsString;
+use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -49,6 +50,10 @@ enum Command {
         /// Also test the barrier against the loss of any K UAVs (1 or 2).
         #[arg(long, value_name = "K")]
         failures: Option<usize>,
+        /// For a repair plan: the plan it repairs (repeat for chained
+        /// repairs, oldest first). Each is verified first.
+        #[arg(long = "base", value_name = "BASE_PLAN")]
+        bases: Vec<PathBuf>,
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
@@ -65,9 +70,11 @@ enum Command {
     },
     /// Fly random intruders of the paper's penetration types past a plan's formation.
     Intrude {
-        /// Plan file (JSON, cofre-plan/1).
-        plan: PathBuf,
-        /// Paths per penetration type.
+        /// Scenario file (JSON), then the plan file; or the plan file alone
+        /// (then the region and range are the plan's own, unchecked).
+        #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
+        files: Vec<PathBuf>,
+        /// Paths per penetration type (at most 10,000,000).
         #[arg(long, default_value_t = 1000)]
         paths: usize,
         /// Random seed.
@@ -89,6 +96,10 @@ enum Command {
         /// The failed UAVs, comma-separated (`u7,u9`).
         #[arg(long, value_delimiter = ',', required = true)]
         failed: Vec<String>,
+        /// When PLAN is itself a repair plan: the plans it builds on
+        /// (repeat, oldest first).
+        #[arg(long = "base", value_name = "BASE_PLAN")]
+        bases: Vec<PathBuf>,
         /// Write the repair plan here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -153,7 +164,7 @@ enum Command {
         /// The first seed.
         #[arg(long = "first-seed")]
         first_seed: Option<u64>,
-        /// Worker threads (default: one per core).
+        /// Worker threads (default: one per core; at most 256).
         #[arg(long)]
         threads: Option<usize>,
     },
@@ -198,6 +209,9 @@ enum Command {
     },
 }
 
+/// The most intruder paths per type.
+pub const MAX_PATHS: usize = 10_000_000;
+
 /// A validated command.
 #[derive(Debug)]
 pub enum Config {
@@ -224,6 +238,8 @@ pub enum Config {
         json: bool,
         /// Failure sets to test (`--failures K`).
         failures: Option<usize>,
+        /// Base plans, oldest first.
+        bases: Vec<PathBuf>,
     },
     /// `cofre certify`.
     Certify {
@@ -238,6 +254,8 @@ pub enum Config {
     },
     /// `cofre intrude`.
     Intrude {
+        /// Scenario file (the region and range to use), when given.
+        scenario: Option<PathBuf>,
         /// Plan file.
         plan: PathBuf,
         /// Paths per type (at least 1).
@@ -257,6 +275,8 @@ pub enum Config {
         plan: PathBuf,
         /// Failed UAV ids (at least one, none empty).
         failed: Vec<String>,
+        /// Base plans of the standing plan, oldest first.
+        bases: Vec<PathBuf>,
         /// Plan output (standard output when `None`).
         output: Option<PathBuf>,
         /// SVG output.
@@ -308,7 +328,11 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
                 .take_while(|l| !l.trim().is_empty())
                 .map(str::trim)
                 .collect();
-            eprintln!("{} (see `cofre --help`)", message.join(" "));
+            let _ = writeln!(
+                std::io::stderr(),
+                "{} (see `cofre --help`)",
+                message.join(" ")
+            );
             return Err(ExitCode::from(2));
         }
         Err(e) => {
@@ -317,7 +341,7 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
         }
     };
     validate(cli.command).map_err(|message| {
-        eprintln!("error: {message}");
+        let _ = writeln!(std::io::stderr(), "error: {message}");
         ExitCode::from(2)
     })
 }
@@ -359,6 +383,7 @@ fn validate(command: Command) -> Result<Config, String> {
             plan,
             json,
             failures,
+            bases,
         } => {
             if let Some(k) = failures
                 && !(1..=cofre::barrier::failures::MAX_FAILURES).contains(&k)
@@ -370,6 +395,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 plan,
                 json,
                 failures,
+                bases,
             }
         }
         Command::Certify {
@@ -384,16 +410,20 @@ fn validate(command: Command) -> Result<Config, String> {
             svg,
         },
         Command::Intrude {
-            plan,
+            mut files,
             paths,
             seed,
             svg,
             json,
         } => {
-            if paths == 0 {
-                return Err("--paths 0: fly at least one path per type".into());
+            if paths == 0 || paths > MAX_PATHS {
+                return Err(format!(
+                    "--paths {paths}: fly at least 1 and at most {MAX_PATHS} paths per type"
+                ));
             }
+            let plan = files.pop().expect("clap requires a plan");
             Config::Intrude {
+                scenario: files.pop(),
                 plan,
                 paths,
                 seed,
@@ -405,6 +435,7 @@ fn validate(command: Command) -> Result<Config, String> {
             scenario,
             plan,
             failed,
+            bases,
             output,
             svg,
         } => {
@@ -415,6 +446,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 scenario,
                 plan,
                 failed: failed.iter().map(|f| f.trim().to_string()).collect(),
+                bases,
                 output,
                 svg,
             }
@@ -436,8 +468,13 @@ fn validate(command: Command) -> Result<Config, String> {
             first_seed,
             threads,
         } => {
-            if threads == Some(0) {
-                return Err("--threads 0: use at least one thread".into());
+            if let Some(n) = threads
+                && !(1..=cofre::experiment::config::MAX_THREADS).contains(&n)
+            {
+                return Err(format!(
+                    "--threads {n}: use at least 1 and at most {} threads",
+                    cofre::experiment::config::MAX_THREADS
+                ));
             }
             Config::Experiment {
                 config,

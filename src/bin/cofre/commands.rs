@@ -1,15 +1,25 @@
 //! What each command does, over the library.
+//!
+//! Every command follows one order: reserve its output files (so that an
+//! unwritable or clobbering target fails before any work), read its inputs,
+//! compute, print to standard output and error, and only then commit the
+//! files ([`Outputs::commit`]), all together. An error at any step exits 2
+//! with no file of the run written.
 
 use crate::args::Config;
-use anyhow::{Context, Result, bail};
-use cofre::barrier::potential_positions::PotentialPosition;
+use anyhow::{Context, Result, anyhow, bail};
 use cofre::geometry::Point;
-use cofre::output::svg::PathStyle;
-use cofre::plan::scenario::Scenario;
-use cofre::plan::verify::{Check, Status};
-use cofre::plan::{Plan, PlanPosition, Timing};
-use cofre::solvers::Solver;
+use cofre::output::io::{OutputId, Outputs, StagedDir};
+use cofre::output::svg::{Caption, PathStyle};
+use cofre::plan::input::{parse_json, read_text};
+use cofre::plan::pipeline;
+use cofre::plan::report::{Check, CheckName, Status};
+use cofre::plan::scenario::{MAX_POSITIONS, Scenario, Uav};
+use cofre::plan::{Plan, PlanPosition};
+use cofre::solvers::{Solver, Timing};
 use cofre::validation::Validation;
+use std::cell::Cell;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -34,10 +44,96 @@ impl Outcome {
             Outcome::Failed => ExitCode::from(1),
         }
     }
+
+    fn from_ok(ok: bool) -> Outcome {
+        if ok {
+            Outcome::Success
+        } else {
+            Outcome::Failed
+        }
+    }
+}
+
+/// Standard output and standard error. A closed pipe ends output quietly
+/// (the reader has what it wanted, as with ripgrep); any other write
+/// failure — a full disk, `/dev/full` — is an error (exit 2).
+#[derive(Default)]
+pub struct Console {
+    out_closed: Cell<bool>,
+    err_closed: Cell<bool>,
+}
+
+impl Console {
+    fn write(closed: &Cell<bool>, mut stream: impl Write, what: &str, text: &str) -> Result<()> {
+        if closed.get() {
+            return Ok(());
+        }
+        match stream
+            .write_all(text.as_bytes())
+            .and_then(|()| stream.flush())
+        {
+            Ok(()) => Ok(()),
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
+                closed.set(true);
+                Ok(())
+            }
+            Err(e) => Err(anyhow!("{what}: {e}")),
+        }
+    }
+
+    /// Prints to standard output.
+    pub fn out(&self, text: &str) -> Result<()> {
+        Self::write(
+            &self.out_closed,
+            std::io::stdout().lock(),
+            "standard output",
+            text,
+        )
+    }
+
+    /// Prints a line to standard error.
+    pub fn note(&self, line: &str) -> Result<()> {
+        Self::write(
+            &self.err_closed,
+            std::io::stderr().lock(),
+            "standard error",
+            &format!("{line}\n"),
+        )
+    }
+
+    /// Prints the final error line, ignoring failure (there is no one left
+    /// to tell).
+    pub fn error(&self, line: &str) {
+        let _ = self.note(line);
+    }
+}
+
+/// Reserves an optional output.
+fn reserve(outputs: &mut Outputs, path: Option<&Path>) -> Result<Option<OutputId>> {
+    Ok(match path {
+        Some(p) => Some(outputs.reserve(p)?),
+        None => None,
+    })
+}
+
+/// Puts `text` into the reserved output, or prints it when there is none.
+fn deliver(
+    console: &Console,
+    outputs: &mut Outputs,
+    id: Option<OutputId>,
+    text: String,
+) -> Result<()> {
+    match id {
+        Some(id) => {
+            outputs.set(id, text.into_bytes());
+            Ok(())
+        }
+        None => console.out(&text),
+    }
 }
 
 /// Runs a validated command.
-pub fn run(config: Config) -> Result<Outcome> {
+pub fn run(config: Config, console: &Console) -> Result<Outcome> {
     match config {
         Config::Plan {
             scenario,
@@ -45,53 +141,82 @@ pub fn run(config: Config) -> Result<Outcome> {
             timing,
             output,
             svg,
-        } => plan(&scenario, solver, timing, output.as_deref(), svg.as_deref()),
+        } => plan(
+            console,
+            &scenario,
+            solver,
+            timing,
+            output.as_deref(),
+            svg.as_deref(),
+        ),
         Config::Verify {
             scenario,
             plan,
             json,
             failures,
-        } => verify(&scenario, &plan, json, failures),
+            bases,
+        } => verify(console, &scenario, &plan, &bases, json, failures),
         Config::Certify {
             scenario,
             input,
             json,
             svg,
-        } => certify(&scenario, &input, json, svg.as_deref()),
+        } => certify(console, &scenario, &input, json, svg.as_deref()),
         Config::Intrude {
+            scenario,
             plan,
             paths,
             seed,
             svg,
             json,
-        } => intrude(&plan, paths, seed, svg.as_deref(), json),
+        } => intrude(
+            console,
+            scenario.as_deref(),
+            &plan,
+            paths,
+            seed,
+            svg.as_deref(),
+            json,
+        ),
         Config::Repair {
             scenario,
             plan,
             failed,
+            bases,
             output,
             svg,
-        } => repair(&scenario, &plan, &failed, output.as_deref(), svg.as_deref()),
+        } => repair(
+            console,
+            &scenario,
+            &plan,
+            &bases,
+            &failed,
+            output.as_deref(),
+            svg.as_deref(),
+        ),
         Config::Experiment {
             config,
             overrides,
             quick,
             out,
             threads,
-        } => experiment(config.as_deref(), &overrides, quick, &out, threads),
+        } => experiment(console, config.as_deref(), &overrides, quick, &out, threads),
         Config::Positions { scenario } => {
             let scenario = Scenario::load(&scenario)?;
             let positions = PlanPosition::list(&scenario.positions());
-            println!("{}", serde_json::to_string_pretty(&positions)?);
+            console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
             Ok(Outcome::Success)
         }
         Config::Generate { params, output } => {
+            let mut outputs = Outputs::new(&[]);
+            let id = reserve(&mut outputs, output.as_deref())?;
             let scenario = cofre::plan::generate::generate(&params)
-                .map_err(|e| anyhow::anyhow!(with_flags(&e.to_string())))?;
-            emit(output.as_deref(), &(scenario.to_json() + "\n"))?;
+                .map_err(|e| anyhow!(with_flags(&e.to_string())))?;
+            deliver(console, &mut outputs, id, scenario.to_json() + "\n")?;
+            outputs.commit()?;
             Ok(Outcome::Success)
         }
-        Config::Demo { out } => demo(&out),
+        Config::Demo { out } => demo(console, &out),
     }
 }
 
@@ -117,108 +242,64 @@ fn with_flags(message: &str) -> String {
     )
 }
 
-/// Fails unless the folder `path` would be written into exists.
-fn check_writable(path: &Path) -> Result<()> {
-    let dir = path
-        .parent()
-        .filter(|d| !d.as_os_str().is_empty())
-        .unwrap_or(Path::new("."));
-    if !dir.is_dir() {
-        bail!(
-            "{}: folder {} does not exist",
-            path.display(),
-            dir.display()
-        );
-    }
-    Ok(())
-}
-
-/// Writes `text` to `path` atomically, or prints it when `path` is `None`.
-fn emit(path: Option<&Path>, text: &str) -> Result<()> {
-    match path {
-        Some(p) => {
-            check_writable(p)?;
-            cofre::output::io::write_atomic(p, text.as_bytes())
-                .with_context(|| format!("{}: cannot write", p.display()))
-        }
-        None => {
-            print!("{text}");
-            Ok(())
-        }
-    }
-}
-
-/// Solves, builds the plan with `timing`, verifies it and repairs its timing
-/// when UAVs come too close ([`Plan::solve`]).
-fn solve(
-    scenario: &Scenario,
-    positions: &[PotentialPosition],
-    solver: Solver,
-    timing: Timing,
-) -> Result<Plan> {
-    Ok(Plan::solve(scenario, positions, solver, timing)?.0)
-}
-
-/// Reads a plan file, naming the file in every error.
-fn load_plan(path: &Path) -> Result<Plan> {
-    let shown = path.display().to_string();
-    let text = std::fs::read_to_string(path).with_context(|| format!("{shown}: cannot read"))?;
-    plan_from_text(&shown, &text)
-}
-
-fn plan_from_text(shown: &str, text: &str) -> Result<Plan> {
-    let plan: Plan =
-        cofre::plan::scenario::parse_json(text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
-    if plan.format != cofre::plan::PLAN_FORMAT {
-        bail!(
-            "{shown}: field `format`: expected \"{}\", got \"{}\"",
-            cofre::plan::PLAN_FORMAT,
-            plan.format
-        );
-    }
-    Ok(plan)
-}
-
-/// The formation with UAV ids, as the failure analysis takes it.
-fn named_formation(plan: &Plan) -> Vec<(String, Point)> {
+/// The formation with UAV ids, on the scenario's positions (moves naming
+/// an unknown position are left out; verification reports them).
+fn named_formation(scenario: &Scenario, plan: &Plan) -> Vec<(String, Point)> {
+    let positions = scenario.positions();
+    let at: std::collections::HashMap<String, Point> = positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| (cofre::barrier::potential_positions::position_id(i), p.point))
+        .collect();
     plan.moves
         .iter()
-        .map(|m| (m.uav.clone(), Point::new(m.to[0], m.to[1])))
+        .filter_map(|m| at.get(&m.position).map(|p| (m.uav.clone(), *p)))
         .collect()
 }
 
-fn sensing_radius(scenario: &Scenario) -> f64 {
-    scenario.sensing_range * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE)
+/// Loads the base plans of a repair, oldest first.
+fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
+    bases.iter().map(|b| Ok(Plan::load(b)?)).collect()
 }
 
-fn verify(scenario: &Path, plan: &Path, json: bool, failures: Option<usize>) -> Result<Outcome> {
+fn inputs<'a>(first: &'a Path, rest: &'a [PathBuf]) -> Vec<&'a Path> {
+    std::iter::once(first)
+        .chain(rest.iter().map(PathBuf::as_path))
+        .collect()
+}
+
+fn verify(
+    console: &Console,
+    scenario: &Path,
+    plan: &Path,
+    bases: &[PathBuf],
+    json: bool,
+    failures: Option<usize>,
+) -> Result<Outcome> {
     let scenario = Scenario::load(scenario)?;
-    let plan = load_plan(plan)?;
-    let mut v = cofre::plan::verify::verify(&scenario, &plan);
+    let plan = Plan::load(plan)?;
+    let bases = load_bases(bases)?;
+    let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
     if let Some(k) = failures {
         let report = cofre::barrier::failures::failure_tolerance(
             &scenario.region,
-            &named_formation(&plan),
-            sensing_radius(&scenario),
+            &named_formation(&scenario, &plan),
+            scenario.sensing_radius(),
             k,
         )?;
-        v.checks.push(Check {
-            name: "failures",
+        v.push(Check {
+            name: CheckName::Failures,
             status: Status::Info,
             detail: failures_detail(&report),
         });
         v.failures = Some(report);
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        console.out(&(serde_json::to_string_pretty(&v)? + "\n"))?;
     } else {
-        print!("{}", v.report());
+        console.out(&v.report())?;
     }
-    Ok(if v.passed {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    Ok(Outcome::from_ok(v.passed))
 }
 
 /// `K = 1: 2 of 16 UAVs are critical (u1, u9); …`
@@ -256,104 +337,165 @@ fn failures_detail(r: &cofre::barrier::failures::FailureReport) -> String {
     format!("K = {}: {text}; {} failure sets decided", r.k, r.tested)
 }
 
-fn certify(scenario: &Path, input: &Path, json: bool, svg: Option<&Path>) -> Result<Outcome> {
-    if let Some(p) = svg {
-        check_writable(p)?;
-    }
-    let scenario = Scenario::load(scenario)?;
-    let shown = input.display().to_string();
-    let text = std::fs::read_to_string(input).with_context(|| format!("{shown}: cannot read"))?;
-    let disks: Vec<Point> = if text.trim_start().starts_with('[') {
-        let points: Vec<[f64; 2]> = cofre::plan::scenario::parse_json(&text)
-            .map_err(|e| anyhow::anyhow!("{shown}: expected an array of [x, y] points: {e}"))?;
-        points.iter().map(|p| Point::new(p[0], p[1])).collect()
+/// A plan's formation, or a JSON array of points `[[x, y], …]`.
+fn formation_from(path: &Path) -> Result<Vec<Point>> {
+    let shown = path.display().to_string();
+    let text = read_text(path)?;
+    if text.trim_start().starts_with('[') {
+        let points: Vec<[f64; 2]> = parse_json(&text)
+            .map_err(|e| anyhow!("{shown}: expected an array of [x, y] points: {e}"))?;
+        if points.len() > MAX_POSITIONS {
+            bail!(
+                "{shown}: {} points, more than the limit of {MAX_POSITIONS}",
+                points.len()
+            );
+        }
+        Ok(points.iter().map(|p| Point::new(p[0], p[1])).collect())
     } else {
-        plan_from_text(&shown, &text)?.formation()
-    };
-    let radius = sensing_radius(&scenario);
-    let c = cofre::barrier::certificate::certify(&scenario.region, &disks, radius)
-        .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
-    if let Some(p) = svg {
+        Ok(Plan::from_text(&shown, &text)?.formation())
+    }
+}
+
+fn certify(
+    console: &Console,
+    scenario: &Path,
+    input: &Path,
+    json: bool,
+    svg: Option<&Path>,
+) -> Result<Outcome> {
+    let mut outputs = Outputs::new(&[scenario, input]);
+    let svg_out = reserve(&mut outputs, svg)?;
+    let scenario = Scenario::load(scenario)?;
+    let disks = formation_from(input)?;
+    let shown = input.display();
+    let c =
+        cofre::barrier::certificate::certify(&scenario.region, &disks, scenario.sensing_radius())
+            .map_err(|e| anyhow!("{shown}: {e}"))?;
+    if let Some(id) = svg_out {
         let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = c
             .witness
             .iter()
             .map(|w| (w.path.clone(), PathStyle::Witness))
             .collect();
-        let lines = vec![
-            format!(
+        let mut lines = vec![
+            Caption::plain(format!(
                 "{} sensing disks, r = {} m",
                 disks.len(),
                 scenario.sensing_range
-            ),
+            )),
             if c.certified {
-                "certified: no path crosses unseen".to_string()
+                Caption::plain("certified: no path crosses unseen")
             } else {
-                "NOT certified: a path gets through".to_string()
+                Caption::alarm("NOT certified: a path gets through")
             },
-            format!("free boundary stretches: {}", c.free_arcs.len()),
-            match &c.witness {
-                Some(w) => format!("witness (red): {} → {}", w.from.name(), w.to.name()),
-                None => String::new(),
-            },
+            Caption::plain(format!("free boundary stretches: {}", c.free_arcs.len())),
         ];
-        emit(
-            Some(p),
-            &cofre::output::svg::render_barrier(
+        if let Some(w) = &c.witness {
+            lines.push(Caption::plain(format!(
+                "witness (red): {} → {}",
+                w.from.name(),
+                w.to.name()
+            )));
+        }
+        outputs.set(
+            id,
+            cofre::output::svg::render_barrier(
                 &scenario.region,
                 &disks,
                 scenario.sensing_range,
                 &paths,
                 "cofre certify",
                 &lines,
-            ),
-        )?;
+            )
+            .into_bytes(),
+        );
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&c)?);
+        console.out(&(serde_json::to_string_pretty(&c)? + "\n"))?;
     } else {
-        println!(
-            "{}: {}",
+        console.out(&format!(
+            "{}: {}\n",
             if c.certified {
                 "certified"
             } else {
                 "NOT certified"
             },
             cofre::barrier::certificate::describe(&c, disks.len())
-        );
+        ))?;
     }
-    Ok(if c.certified {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    outputs.commit()?;
+    Ok(Outcome::from_ok(c.certified))
 }
 
 fn intrude(
+    console: &Console,
+    scenario: Option<&Path>,
     path: &Path,
     paths: usize,
     seed: u64,
     svg: Option<&Path>,
     json: bool,
 ) -> Result<Outcome> {
-    if let Some(p) = svg {
-        check_writable(p)?;
-    }
-    let plan = load_plan(path)?;
+    let read: Vec<&Path> = scenario.into_iter().chain([path]).collect();
+    let mut outputs = Outputs::new(&read);
+    let svg_out = reserve(&mut outputs, svg)?;
+    let plan = Plan::load(path)?;
+    // The region and range come from the scenario; a plan alone is trusted
+    // for them only when no scenario is given (the older form), and says so.
+    let (region, range) = match scenario {
+        Some(s) => {
+            let s = Scenario::load(s)?;
+            (s.region, s.sensing_range)
+        }
+        None => {
+            console.note(&format!(
+                "note: no scenario given; using the region and sensing range that {} claims (give SCENARIO PLAN to use the scenario's)",
+                path.display()
+            ))?;
+            let bad = |what: &str, v: f64| {
+                anyhow!(
+                    "{}: field `{what}`: {v} is not a positive finite number",
+                    path.display()
+                )
+            };
+            let bound = cofre::plan::scenario::MAX_EXTENT;
+            for (what, v) in [
+                ("region.width", plan.region.width),
+                ("region.height", plan.region.height),
+                ("sensing_range", plan.sensing_range),
+            ] {
+                if !(v.is_finite() && v > 0.0 && v <= bound) {
+                    return Err(bad(what, v));
+                }
+            }
+            (plan.region, plan.sensing_range)
+        }
+    };
     let formation = plan.formation();
-    let report = cofre::barrier::intruders::simulate(
-        &plan.region,
-        &formation,
-        plan.sensing_radius(),
-        paths,
-        seed,
-    );
-    if let Some(p) = svg {
+    if formation.len() > MAX_POSITIONS {
+        bail!(
+            "{}: {} moves, more than the limit of {MAX_POSITIONS}",
+            path.display(),
+            formation.len()
+        );
+    }
+    if let Some(i) = formation
+        .iter()
+        .position(|p| !(p.x.is_finite() && p.y.is_finite()))
+    {
+        bail!(
+            "{}: field `moves[{i}].to`: not a finite point",
+            path.display()
+        );
+    }
+    let radius = range * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE);
+    let report = cofre::barrier::intruders::simulate(&region, &formation, radius, paths, seed);
+    if let Some(id) = svg_out {
         let mut drawn = Vec::new();
-        let mut lines = vec![format!(
-            "{} UAVs, r = {} m, seed {seed}",
-            formation.len(),
-            plan.sensing_range
-        )];
+        let mut lines = vec![Caption::plain(format!(
+            "{} UAVs, r = {range} m, seed {seed}",
+            formation.len()
+        ))];
         for k in &report.kinds {
             drawn.extend(
                 k.undetected
@@ -366,96 +508,115 @@ fn intrude(
                     .take(3)
                     .map(|d| (d.clone(), PathStyle::Detected)),
             );
-            lines.push(format!(
-                "{}: {} of {} undetected",
-                k.kind.name(),
-                k.tried - k.detected,
-                k.tried
-            ));
+            let missed = k.tried - k.detected;
+            let text = format!("{}: {missed} of {} undetected", k.kind.name(), k.tried);
+            lines.push(if missed > 0 {
+                Caption::alarm(text)
+            } else {
+                Caption::plain(text)
+            });
         }
-        lines.push("I1 top to bottom, I2 left to right,".into());
-        lines.push("I3 turning, random: any side to another".into());
-        lines.push("red: undetected (first few)".into());
-        lines.push("grey: some detected ones".into());
-        emit(
-            Some(p),
-            &cofre::output::svg::render_barrier(
-                &plan.region,
+        for text in [
+            "I1 top to bottom, I2 left to right,",
+            "I3 turning, random: any side to another",
+            "red: undetected (first few)",
+            "grey: some detected ones",
+        ] {
+            lines.push(Caption::plain(text));
+        }
+        outputs.set(
+            id,
+            cofre::output::svg::render_barrier(
+                &region,
                 &formation,
-                plan.sensing_range,
+                range,
                 &drawn,
                 "cofre intrude",
                 &lines,
-            ),
-        )?;
+            )
+            .into_bytes(),
+        );
     }
     if json {
-        println!("{}", serde_json::to_string_pretty(&report)?);
+        console.out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
     } else {
-        println!(
-            "{:<7} {:<40} {:>7} {:>9} {:>10}",
+        let mut text = format!(
+            "{:<7} {:<40} {:>7} {:>9} {:>10}\n",
             "type", "", "tried", "detected", "undetected"
         );
         for k in &report.kinds {
-            println!(
-                "{:<7} {:<40} {:>7} {:>9} {:>10}",
+            text.push_str(&format!(
+                "{:<7} {:<40} {:>7} {:>9} {:>10}\n",
                 k.kind.name(),
                 k.kind.description(),
                 k.tried,
                 k.detected,
                 k.tried - k.detected
-            );
+            ));
             for u in k.undetected.iter().take(3) {
                 let points: Vec<String> = u
                     .iter()
                     .map(|p| format!("({:.1}, {:.1})", p[0], p[1]))
                     .collect();
-                println!("        undetected: {}", points.join(" → "));
+                text.push_str(&format!("        undetected: {}\n", points.join(" → ")));
             }
         }
-        println!(
-            "{}",
-            if report.all_detected {
-                "every path was detected"
-            } else {
-                "some paths got through undetected"
-            }
-        );
+        text.push_str(if report.all_detected {
+            "every path was detected\n"
+        } else {
+            "some paths got through undetected\n"
+        });
+        console.out(&text)?;
     }
-    Ok(if report.all_detected {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    outputs.commit()?;
+    Ok(Outcome::from_ok(report.all_detected))
 }
 
+#[allow(clippy::too_many_arguments)]
 fn repair(
-    scenario: &Path,
-    base: &Path,
+    console: &Console,
+    scenario_path: &Path,
+    base_path: &Path,
+    base_paths: &[PathBuf],
     failed: &[String],
     output: Option<&Path>,
     svg: Option<&Path>,
 ) -> Result<Outcome> {
-    for p in output.iter().chain(svg.iter()) {
-        check_writable(p)?;
-    }
-    let scenario = Scenario::load(scenario)?;
-    let shown = base.display().to_string();
-    let base = load_plan(base)?;
-    let repaired = match cofre::plan::repair::repair(&scenario, &base, failed) {
+    let mut read = inputs(scenario_path, base_paths);
+    read.push(base_path);
+    let mut outputs = Outputs::new(&read);
+    let plan_out = reserve(&mut outputs, output)?;
+    let svg_out = reserve(&mut outputs, svg)?;
+    let scenario = Scenario::load(scenario_path)?;
+    let shown = base_path.display().to_string();
+    let base = Plan::load(base_path)?;
+    let bases = load_bases(base_paths)?;
+    let repaired = match cofre::plan::repair::repair(&scenario, &base, &bases, failed) {
         Ok(r) => r,
         Err(e @ cofre::plan::repair::RepairError::Unrepairable { .. }) => {
-            eprintln!("cannot repair: {e}");
+            console.note(&format!("cannot repair: {e}"))?;
             return Ok(Outcome::Failed);
         }
         Err(e) => bail!("{shown}: {e}"),
     };
     let plan = &repaired.plan;
-    if let Some(p) = svg {
-        let standing = cofre::plan::repair::starting_scenario(&scenario, plan)?;
-        emit(Some(p), &cofre::output::svg::render(&standing, plan))?;
+    if let Some(id) = svg_out {
+        let standing = Scenario {
+            uavs: plan
+                .repair
+                .iter()
+                .flat_map(|r| &r.formation)
+                .map(|s| Uav {
+                    id: s.uav.clone(),
+                    x: s.at[0],
+                    y: s.at[1],
+                })
+                .collect(),
+            ..scenario.clone()
+        };
+        outputs.set(id, cofre::output::svg::render(&standing, plan).into_bytes());
     }
-    emit(output, &(plan.to_json() + "\n"))?;
+    deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
     let how = match repaired.strategy {
         cofre::plan::repair::Strategy::Spares => "spares and survivors fill every position",
         cofre::plan::repair::Strategy::Shift => {
@@ -463,45 +624,41 @@ fn repair(
         }
         cofre::plan::repair::Strategy::Unneeded => "the barrier still certifies; nobody moves",
     };
-    eprintln!("{} ({how})", plan.summary_line());
-    let verified = plan
-        .verification
-        .as_ref()
-        .and_then(|v| v.get("passed"))
-        .and_then(serde_json::Value::as_bool)
-        .unwrap_or(false);
-    Ok(if verified {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    console.note(&format!("{} ({how})", plan.summary_line()))?;
+    outputs.commit()?;
+    Ok(Outcome::from_ok(plan.verified()))
 }
 
 fn plan(
+    console: &Console,
     path: &Path,
     solver: Solver,
     timing: Timing,
     output: Option<&Path>,
     svg: Option<&Path>,
 ) -> Result<Outcome> {
-    for p in output.iter().chain(svg.iter()) {
-        check_writable(p)?;
-    }
+    let mut outputs = Outputs::new(&[path]);
+    let plan_out = reserve(&mut outputs, output)?;
+    let svg_out = reserve(&mut outputs, svg)?;
     let scenario = Scenario::load(path)?;
-    let positions = scenario.positions();
     let started = Instant::now();
-    let plan = solve(&scenario, &positions, solver, timing)?;
+    let planned = pipeline::plan(&scenario, solver, timing)
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
-    if let Some(svg) = svg {
-        emit(Some(svg), &cofre::output::svg::render(&scenario, &plan))?;
+    let plan = planned.plan;
+    if let Some(id) = svg_out {
+        outputs.set(
+            id,
+            cofre::output::svg::render(&scenario, &plan).into_bytes(),
+        );
     }
-    emit(output, &(plan.to_json() + "\n"))?;
-    eprintln!("{} (solved in {seconds:.3} s)", plan.summary_line());
-    Ok(if plan.summary.complete && plan.summary.safe {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
+    console.note(&format!(
+        "{} (solved in {seconds:.3} s)",
+        plan.summary_line()
+    ))?;
+    outputs.commit()?;
+    Ok(Outcome::from_ok(plan.summary.complete && plan.summary.safe))
 }
 
 /// Names the command-line flag for a sweep key in a message.
@@ -523,7 +680,38 @@ fn with_sweep_flags(message: &str) -> String {
     )
 }
 
+/// True when `name` is a file `cofre experiment` writes.
+fn experiment_file(name: &str) -> bool {
+    name == "results.csv" || name == "summary.md" || name.ends_with(".svg")
+}
+
+/// Refuses an `--out` folder that holds anything `experiment` did not
+/// write: replacing the folder as a unit would delete it.
+fn check_experiment_folder(out: &Path) -> Result<()> {
+    let shown = out.display();
+    match std::fs::symlink_metadata(out) {
+        Err(_) => Ok(()),
+        Ok(m) if !m.is_dir() => bail!("--out {shown}: exists and is not a folder"),
+        Ok(_) => {
+            let entries =
+                std::fs::read_dir(out).with_context(|| format!("--out {shown}: cannot list"))?;
+            for entry in entries {
+                let entry = entry.with_context(|| format!("--out {shown}: cannot list"))?;
+                let name = entry.file_name().to_string_lossy().into_owned();
+                let plain = entry.file_type().is_ok_and(|t| t.is_file());
+                if !(plain && experiment_file(&name)) {
+                    bail!(
+                        "--out {shown}: holds {name:?}, which cofre experiment does not write; the folder is replaced as a whole, so give an empty, new or earlier experiment folder"
+                    );
+                }
+            }
+            Ok(())
+        }
+    }
+}
+
 fn experiment(
+    console: &Console,
     config: Option<&Path>,
     overrides: &cofre::experiment::config::Overrides,
     quick: bool,
@@ -539,34 +727,21 @@ fn experiment(
     };
     if let Some(file) = config {
         let shown = file.display();
-        let text =
-            std::fs::read_to_string(file).with_context(|| format!("{shown}: cannot read"))?;
-        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
-        sweep = sweep
-            .with(&o)
-            .map_err(|e| anyhow::anyhow!("{shown}: {e}"))?;
+        let text = read_text(file)?;
+        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
+        sweep = sweep.with(&o).map_err(|e| anyhow!("{shown}: {e}"))?;
     }
     sweep = sweep
         .with(overrides)
-        .map_err(|e| anyhow::anyhow!("{}", with_sweep_flags(&e.to_string())))?;
-    if out.exists() && !out.is_dir() {
-        bail!("--out {}: exists and is not a folder", out.display());
-    }
-    if let Some(parent) = out.parent().filter(|p| !p.as_os_str().is_empty())
-        && !parent.is_dir()
-    {
-        bail!(
-            "--out {}: folder {} does not exist",
-            out.display(),
-            parent.display()
-        );
-    }
+        .map_err(|e| anyhow!("{}", with_sweep_flags(&e.to_string())))?;
+    check_experiment_folder(out)?;
+    let staged = StagedDir::beside(out).map_err(|e| anyhow!("--out {e}"))?;
 
-    let total = experiment::jobs(&sweep).len();
-    eprintln!(
+    let total = experiment::job_count(&sweep);
+    console.note(&format!(
         "experiment: {total} instances × {} solver runs",
         experiment::runs(&sweep).len()
-    );
+    ))?;
     let started = Instant::now();
     let terminal = std::io::stderr().is_terminal();
     let bar = terminal.then(|| {
@@ -585,13 +760,16 @@ fn experiment(
             bar.set_position(done as u64);
             return;
         }
-        // Plain lines, about every tenth of the way.
-        let mut last = last_line.lock().expect("progress lock");
+        // Plain lines, about every tenth of the way; a closed stderr stops them.
+        let Ok(mut last) = last_line.lock() else {
+            return;
+        };
         if done == total || done * 10 / total.max(1) > *last * 10 / total.max(1) {
             *last = done;
             let elapsed = started.elapsed().as_secs_f64();
             let left = elapsed / done as f64 * (total - done) as f64;
-            eprintln!(
+            let _ = writeln!(
+                std::io::stderr(),
                 "experiment: {done}/{total} instances ({}%), {elapsed:.1} s elapsed, about {left:.0} s left",
                 100 * done / total.max(1)
             );
@@ -609,8 +787,6 @@ fn experiment(
         bar.finish_and_clear();
     }
 
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create folder", out.display()))?;
     let command = std::env::args()
         .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
         .collect::<Vec<_>>()
@@ -620,24 +796,20 @@ fn experiment(
         "cargo run --release --",
         1,
     );
-    let write = |name: &str, text: &str| -> Result<()> {
-        let path = out.join(name);
-        cofre::output::io::write_atomic(&path, text.as_bytes())
-            .with_context(|| format!("{}: cannot write", path.display()))
-    };
-    write("results.csv", &experiment::csv::to_csv(&rows))?;
-    write(
+    staged.write("results.csv", experiment::csv::to_csv(&rows).as_bytes())?;
+    staged.write(
         "summary.md",
-        &experiment::summary::markdown(&sweep, &rows, &command),
+        experiment::summary::markdown(&sweep, &rows, &command).as_bytes(),
     )?;
     for (name, chart) in experiment::summary::charts(&sweep, &rows) {
-        write(name, &chart.to_svg())?;
+        debug_assert!(experiment_file(name));
+        staged.write(name, chart.to_svg().as_bytes())?;
     }
     let errors = rows
         .iter()
         .filter(|r| matches!(r.outcome, experiment::Outcome::Error(_)))
         .count();
-    eprintln!(
+    console.note(&format!(
         "experiment: {} rows in {:.1} s; wrote results.csv, summary.md and plots to {}/{}",
         rows.len(),
         started.elapsed().as_secs_f64(),
@@ -647,33 +819,43 @@ fn experiment(
         } else {
             String::new()
         }
-    );
-    Ok(if errors == 0 {
-        Outcome::Success
-    } else {
-        Outcome::Failed
-    })
+    ))?;
+    staged.replace()?;
+    Ok(Outcome::from_ok(errors == 0))
 }
 
-fn demo(out: &Path) -> Result<Outcome> {
+fn demo(console: &Console, out: &Path) -> Result<Outcome> {
     let scenario = Scenario::from_json(DEMO_SCENARIO).map_err(anyhow::Error::msg)?;
     scenario.check().context("embedded demo scenario")?;
+    let created = !out.exists();
     std::fs::create_dir_all(out)
         .with_context(|| format!("{}: cannot create folder", out.display()))?;
-    let file = |name: &str| -> PathBuf { out.join(name) };
-    emit(Some(&file("scenario.json")), &(scenario.to_json() + "\n"))?;
+    let result = demo_into(console, &scenario, out);
+    if result.is_err() && created {
+        let _ = std::fs::remove_dir(out);
+    }
+    result
+}
+
+fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outcome> {
+    let mut outputs = Outputs::new(&[]);
+    let put = |outputs: &mut Outputs, name: &str, text: String| -> Result<()> {
+        let id = outputs.reserve(&out.join(name))?;
+        outputs.set(id, text.into_bytes());
+        Ok(())
+    };
+    put(&mut outputs, "scenario.json", scenario.to_json() + "\n")?;
     let positions = scenario.positions();
-    println!(
-        "cofre demo: {} × {} m region, r = {} m, {} potential positions, {} UAVs",
+    let mut table = format!(
+        "cofre demo: {} × {} m region, r = {} m, {} potential positions, {} UAVs\n\n",
         scenario.region.width,
         scenario.region.height,
         scenario.sensing_range,
         positions.len(),
         scenario.uavs.len()
     );
-    println!();
-    println!(
-        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9}",
+    table.push_str(&format!(
+        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9}\n",
         "solver",
         "total dist m",
         "max dist m",
@@ -686,21 +868,21 @@ fn demo(out: &Path) -> Result<Outcome> {
         "safe",
         "certified",
         "time ms"
-    );
+    ));
     for solver in Solver::ALL {
         let started = Instant::now();
         let timing = solver.timing().unwrap_or(Timing::SameSpeed);
-        let plan = match solve(&scenario, &positions, solver, timing) {
-            Ok(plan) => plan,
+        let plan = match pipeline::plan(scenario, solver, timing) {
+            Ok(p) => p.plan,
             Err(e) => {
-                println!("{:<10} (not run: {e})", solver.name());
+                table.push_str(&format!("{:<10} (not run: {e})\n", solver.name()));
                 continue;
             }
         };
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let s = &plan.summary;
-        println!(
-            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9} {:>9.3}",
+        table.push_str(&format!(
+            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9} {:>9.3}\n",
             solver.name(),
             s.total_distance,
             s.max_distance,
@@ -713,20 +895,23 @@ fn demo(out: &Path) -> Result<Outcome> {
             if s.safe { "yes" } else { "NO" },
             if s.certified { "yes" } else { "NO" },
             ms
-        );
-        emit(
-            Some(&file(&format!("plan-{}.json", solver.name()))),
-            &(plan.to_json() + "\n"),
+        ));
+        put(
+            &mut outputs,
+            &format!("plan-{}.json", solver.name()),
+            plan.to_json() + "\n",
         )?;
-        emit(
-            Some(&file(&format!("plan-{}.svg", solver.name()))),
-            &cofre::output::svg::render(&scenario, &plan),
+        put(
+            &mut outputs,
+            &format!("plan-{}.svg", solver.name()),
+            cofre::output::svg::render(scenario, &plan),
         )?;
     }
-    println!();
-    println!(
-        "wrote the scenario, plans and pictures to {}/",
+    table.push_str(&format!(
+        "\nwrote the scenario, plans and pictures to {}/\n",
         out.display()
-    );
+    ));
+    console.out(&table)?;
+    outputs.commit()?;
     Ok(Outcome::Success)
 }

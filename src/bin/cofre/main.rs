@@ -1,5 +1,7 @@
-//! The `cofre` command: parses arguments, runs the command, maps the outcome
-//! to an exit code (0 success, 1 plan incomplete, 2 bad input or usage).
+//! The `cofre` command: parses arguments into a typed configuration, runs
+//! the command over the library, and maps the outcome to an exit code (0
+//! success, 1 a plan incomplete or unsafe, a check failed; 2 bad input or
+//! usage). A closed pipe on standard output ends the output quietly.
 
 mod args;
 mod commands;
@@ -11,10 +13,11 @@ fn main() -> ExitCode {
         Ok(config) => config,
         Err(exit) => return exit,
     };
-    match commands::run(config) {
+    let console = commands::Console::default();
+    match commands::run(config, &console) {
         Ok(outcome) => outcome.exit_code(),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            console.error(&format!("error: {e:#}"));
             ExitCode::from(2)
         }
     }

@@ -1,0 +1,137 @@
+//! A hash grid of points: which stored points may lie within a distance of
+//! a query point, in expected constant time per answer.
+//!
+//! Points are bucketed by the square cell of side `cell` holding them; a
+//! query of reach `ρ` visits the cells meeting the square `p ± ρ`. The grid
+//! only proposes: callers decide with a distance test (exact where it
+//! matters).
+
+use crate::geometry::Point;
+use std::collections::HashMap;
+
+/// Points bucketed by cell.
+#[derive(Clone, Debug)]
+pub struct PointGrid {
+    cell: f64,
+    buckets: HashMap<(i64, i64), Vec<usize>>,
+}
+
+impl PointGrid {
+    /// An empty grid with square cells of side `cell` (a non-positive or
+    /// non-finite side is taken as 1).
+    pub fn new(cell: f64) -> PointGrid {
+        PointGrid {
+            cell: if cell.is_finite() && cell > 0.0 {
+                cell
+            } else {
+                1.0
+            },
+            buckets: HashMap::new(),
+        }
+    }
+
+    /// A grid holding `points`, indexed by their position in the slice.
+    pub fn from_points(points: &[Point], cell: f64) -> PointGrid {
+        let mut grid = PointGrid::new(cell);
+        for (i, &p) in points.iter().enumerate() {
+            grid.insert(i, p);
+        }
+        grid
+    }
+
+    /// The side of a cell.
+    pub fn cell(&self) -> f64 {
+        self.cell
+    }
+
+    fn key(&self, v: f64) -> i64 {
+        // Saturating: coordinates are bounded by validation, and a huge one
+        // only lands in an edge cell.
+        (v / self.cell).floor() as i64
+    }
+
+    /// Stores point `index` at `p`.
+    pub fn insert(&mut self, index: usize, p: Point) {
+        self.buckets
+            .entry((self.key(p.x), self.key(p.y)))
+            .or_default()
+            .push(index);
+    }
+
+    /// The indices of stored points that may lie within `reach` of `p` (a
+    /// superset of those that do), in no particular order.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::{Point, point_grid::PointGrid};
+    /// let pts = [Point::new(0.0, 0.0), Point::new(2.5, 0.0), Point::new(40.0, 40.0)];
+    /// let grid = PointGrid::from_points(&pts, 3.0);
+    /// let mut near: Vec<usize> = grid.near(Point::new(1.0, 0.0), 3.0).collect();
+    /// near.sort();
+    /// assert_eq!(near, [0, 1]);
+    /// ```
+    pub fn near(&self, p: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
+        let (x0, x1) = (self.key(p.x - reach), self.key(p.x + reach));
+        let (y0, y1) = (self.key(p.y - reach), self.key(p.y + reach));
+        (x0..=x1)
+            .flat_map(move |gx| (y0..=y1).map(move |gy| (gx, gy)))
+            .filter_map(|c| self.buckets.get(&c))
+            .flatten()
+            .copied()
+    }
+
+    /// The indices of stored points that may lie within `reach` of the
+    /// segment `a b` (a superset).
+    pub fn near_segment(&self, a: Point, b: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
+        let (x0, x1) = (
+            self.key(a.x.min(b.x) - reach),
+            self.key(a.x.max(b.x) + reach),
+        );
+        let (y0, y1) = (
+            self.key(a.y.min(b.y) - reach),
+            self.key(a.y.max(b.y) + reach),
+        );
+        (x0..=x1)
+            .flat_map(move |gx| (y0..=y1).map(move |gy| (gx, gy)))
+            .filter_map(|c| self.buckets.get(&c))
+            .flatten()
+            .copied()
+    }
+}
+
+/// Visits, for each point in input order, every earlier point closer than
+/// `min_distance` to it (earlier index first, ascending), with their
+/// distance; stops when `visit` breaks. Expected linear time.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::{Point, point_grid::close_pairs};
+/// use std::ops::ControlFlow;
+/// let pts = [Point::new(0.0, 0.0), Point::new(9.0, 0.0), Point::new(1.0, 0.0)];
+/// let mut pairs = vec![];
+/// close_pairs(&pts, 3.0, &mut |i, j, d| { pairs.push((i, j, d)); ControlFlow::Continue(()) });
+/// assert_eq!(pairs, [(0, 2, 1.0)]);
+/// ```
+pub fn close_pairs(
+    points: &[Point],
+    min_distance: f64,
+    visit: &mut dyn FnMut(usize, usize, f64) -> std::ops::ControlFlow<()>,
+) {
+    if min_distance.is_nan() || min_distance <= 0.0 {
+        return;
+    }
+    let mut grid = PointGrid::new(min_distance);
+    for (j, &p) in points.iter().enumerate() {
+        let mut near: Vec<usize> = grid
+            .near(p, min_distance)
+            .filter(|&i| points[i].distance(p) < min_distance)
+            .collect();
+        near.sort_unstable();
+        for i in near {
+            if visit(i, j, points[i].distance(p)).is_break() {
+                return;
+            }
+        }
+        grid.insert(j, p);
+    }
+}

@@ -1,0 +1,176 @@
+//! Reading the files cofre is given — scenarios, plans, point lists, sweep
+//! files — without trusting them.
+//!
+//! [`read_text`] refuses files above [`MAX_INPUT_BYTES`] before reading
+//! them (and stops reading there, for pipes and devices that do not know
+//! their size), refuses text that is not UTF-8, and skips a UTF-8
+//! byte-order mark. [`parse_json`] names the field path of any problem.
+
+use std::io::Read;
+use std::path::Path;
+
+/// The largest input file cofre reads: 1 GiB (a plan of two million UAVs
+/// is about 600 MB).
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// Why an input file cannot be read.
+#[derive(Debug, thiserror::Error)]
+pub enum InputError {
+    /// The operating system refused.
+    #[error("{path}: cannot read: {error}")]
+    Io {
+        /// The file.
+        path: String,
+        /// What the system said (not a `source`, so it prints once).
+        error: std::io::Error,
+    },
+    /// The file is larger than [`MAX_INPUT_BYTES`].
+    #[error("{path}: larger than the limit of {limit} bytes")]
+    TooLarge {
+        /// The file.
+        path: String,
+        /// The limit.
+        limit: u64,
+    },
+    /// The file is not UTF-8 text.
+    #[error("{path}: not UTF-8 text (byte {offset})")]
+    NotText {
+        /// The file.
+        path: String,
+        /// Where the first invalid byte is.
+        offset: usize,
+    },
+}
+
+/// Reads a whole input file as text (see the module docs).
+///
+/// # Errors
+/// [`InputError`] naming the file.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let p = dir.path().join("s.json");
+/// std::fs::write(&p, "\u{feff}{}").unwrap();
+/// assert_eq!(cofre::plan::input::read_text(&p).unwrap(), "{}");
+/// ```
+pub fn read_text(path: &Path) -> Result<String, InputError> {
+    let shown = || path.display().to_string();
+    let io = |error| InputError::Io {
+        path: shown(),
+        error,
+    };
+    let file = std::fs::File::open(path).map_err(io)?;
+    if let Ok(meta) = file.metadata() {
+        if meta.is_dir() {
+            return Err(io(std::io::Error::other("is a folder")));
+        }
+        if meta.is_file() && meta.len() > MAX_INPUT_BYTES {
+            return Err(InputError::TooLarge {
+                path: shown(),
+                limit: MAX_INPUT_BYTES,
+            });
+        }
+    }
+    let mut bytes = Vec::new();
+    file.take(MAX_INPUT_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(io)?;
+    if bytes.len() as u64 > MAX_INPUT_BYTES {
+        return Err(InputError::TooLarge {
+            path: shown(),
+            limit: MAX_INPUT_BYTES,
+        });
+    }
+    let mut text = String::from_utf8(bytes).map_err(|e| InputError::NotText {
+        path: shown(),
+        offset: e.utf8_error().valid_up_to(),
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
+}
+
+/// Parses JSON into `T`, naming the field path in the error (`field
+/// `region.width`: …`) whenever the problem lies inside one.
+///
+/// # Errors
+/// serde's message with the line and column, prefixed by the field path.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::input::parse_json;
+/// let e = parse_json::<Vec<[f64; 2]>>("[[1, 2], [3, \"x\"]]").unwrap_err();
+/// assert!(e.starts_with("field `[1][1]`"), "{e}");
+/// ```
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let path = e.path().to_string();
+        if path == "." || path == "?" || path.is_empty() {
+            e.inner().to_string()
+        } else {
+            format!("field `{path}`: {}", e.inner())
+        }
+    })?;
+    de.end().map_err(|e| e.to_string())?;
+    Ok(value)
+}
+
+/// Serde helper: deserializes a struct only from a JSON object, refusing
+/// the array form that derived `Deserialize` also accepts (`"region":
+/// [1000, 1000]` would otherwise read as a width and a height).
+///
+/// Use as `#[serde(deserialize_with = "crate::plan::input::object")]`.
+pub fn object<'de, D, T>(deserializer: D) -> Result<T, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    struct Object<T>(std::marker::PhantomData<T>);
+    impl<'de, T: serde::Deserialize<'de>> serde::de::Visitor<'de> for Object<T> {
+        type Value = T;
+        fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> Result<T, A::Error> {
+            T::deserialize(serde::de::value::MapAccessDeserializer::new(map))
+        }
+    }
+    deserializer.deserialize_map(Object(std::marker::PhantomData))
+}
+
+/// [`object`] for every element of a list.
+pub fn objects<'de, D, T>(deserializer: D) -> Result<Vec<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    #[derive(serde::Deserialize)]
+    #[serde(transparent, bound = "T: serde::Deserialize<'de>")]
+    struct One<T>(#[serde(deserialize_with = "object")] T);
+    let list: Vec<One<T>> = serde::Deserialize::deserialize(deserializer)?;
+    Ok(list.into_iter().map(|o| o.0).collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn oversized_and_binary_files_are_refused_by_name() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("bin.json");
+        std::fs::write(&p, [b'{', 0xff, b'}']).unwrap();
+        let e = read_text(&p).unwrap_err().to_string();
+        assert!(e.contains("bin.json") && e.contains("not UTF-8"), "{e}");
+        let e = read_text(&dir.path().join("none.json"))
+            .unwrap_err()
+            .to_string();
+        // The OS error once, not twice.
+        assert_eq!(e.matches("No such file").count(), 1, "{e}");
+        let e = read_text(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("is a folder"), "{e}");
+    }
+}

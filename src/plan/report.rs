@@ -1,0 +1,242 @@
+//! The verification report: what [`crate::plan::verify`] finds, as plans
+//! record it and `cofre verify --json` prints it.
+//!
+//! The types live apart from the verifier so that the plan format can hold
+//! a report without depending on the code that makes one.
+
+use crate::barrier::certificate::Certificate;
+use crate::barrier::failures::FailureReport;
+use serde::{Deserialize, Serialize};
+use std::fmt;
+
+/// The outcome of one check.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "UPPERCASE")]
+pub enum Status {
+    /// The plan keeps this property.
+    Pass,
+    /// It does not.
+    Fail,
+    /// Reported only (the paper's crossing criterion: flights in time may
+    /// cross safely).
+    Info,
+}
+
+impl Status {
+    /// `PASS`, `FAIL` or `INFO`.
+    pub fn tag(self) -> &'static str {
+        match self {
+            Status::Pass => "PASS",
+            Status::Fail => "FAIL",
+            Status::Info => "INFO",
+        }
+    }
+}
+
+/// Which property a check is about, in report order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum CheckName {
+    /// A repair plan: its base plans verified, and its recorded formation
+    /// equal to where they left the fleet.
+    Repair,
+    /// The plan's copies of scenario facts (region, range, safety distance,
+    /// speed, timing model) and every delay against its times.
+    Scenario,
+    /// The potential positions equal those the scenario gives.
+    Positions,
+    /// Every position hosts exactly one UAV; `unfilled` lists the rest.
+    Filled,
+    /// Every UAV of the fleet appears exactly once.
+    Uavs,
+    /// Moves start where their UAVs are.
+    Starts,
+    /// Moves end on their positions.
+    Targets,
+    /// Distances match the moves.
+    Distances,
+    /// Times follow the timing model and keep the speed limit.
+    Timing,
+    /// The paper's crossing criterion (reported only).
+    Crossings,
+    /// No two UAVs closer than the safety distance at any instant.
+    Separation,
+    /// The sensing disks cover every barrier line.
+    Barrier,
+    /// The exact penetration certificate.
+    Certificate,
+    /// The plan's summary agrees with what was verified.
+    Summary,
+    /// The failure analysis (`--failures K`).
+    Failures,
+}
+
+impl CheckName {
+    /// The name as reports print it.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CheckName::Repair => "repair",
+            CheckName::Scenario => "scenario",
+            CheckName::Positions => "positions",
+            CheckName::Filled => "filled",
+            CheckName::Uavs => "uavs",
+            CheckName::Starts => "starts",
+            CheckName::Targets => "targets",
+            CheckName::Distances => "distances",
+            CheckName::Timing => "timing",
+            CheckName::Crossings => "crossings",
+            CheckName::Separation => "separation",
+            CheckName::Barrier => "barrier",
+            CheckName::Certificate => "certificate",
+            CheckName::Summary => "summary",
+            CheckName::Failures => "failures",
+        }
+    }
+}
+
+impl fmt::Display for CheckName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.as_str())
+    }
+}
+
+/// One line of the report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Check {
+    /// Which property.
+    pub name: CheckName,
+    /// Pass, fail or info.
+    pub status: Status,
+    /// The numbers, and the first offenders when it fails.
+    pub detail: String,
+}
+
+/// The closest pair over the whole flight.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ClosestPair {
+    /// One UAV id.
+    pub first: String,
+    /// The other.
+    pub second: String,
+    /// Their least distance, metres.
+    pub distance: f64,
+    /// When, seconds.
+    pub time: f64,
+}
+
+/// A stretch of a barrier line no sensing disk covers.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Gap {
+    /// The line's number (1 for L1, 2 for L2 in the paper's layout).
+    pub barrier: usize,
+    /// Arc length from the line's start where the gap starts, metres.
+    pub from: f64,
+    /// Where it ends.
+    pub to: f64,
+}
+
+/// The whole report.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Verification {
+    /// True when no check failed.
+    pub passed: bool,
+    /// One entry per check, in [`CheckName`] order.
+    pub checks: Vec<Check>,
+    /// The closest approach of any two UAVs (idle ones included).
+    pub closest: Option<ClosestPair>,
+    /// Pairs closer than the safety distance, the first
+    /// [`crate::flight::separation::MAX_LISTED`] of them.
+    pub conflicts: Vec<ClosestPair>,
+    /// How many pairs are closer than the safety distance in all (listed
+    /// or not).
+    #[serde(default)]
+    pub conflict_count: usize,
+    /// Uncovered stretches of the barrier lines.
+    pub gaps: Vec<Gap>,
+    /// The exact penetration certificate of the formation (the UAVs on
+    /// positions), with a witness path when it fails.
+    pub certificate: Option<Certificate>,
+    /// The failure analysis, when asked for (`cofre verify --failures K`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failures: Option<FailureReport>,
+}
+
+impl Verification {
+    /// The status of the named check.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::report::{Check, CheckName, Status, Verification};
+    /// let v = Verification::from_checks(vec![Check {
+    ///     name: CheckName::Timing, status: Status::Pass, detail: String::new() }]);
+    /// assert_eq!(v.status(CheckName::Timing), Some(Status::Pass));
+    /// assert_eq!(v.status(CheckName::Separation), None);
+    /// assert!(v.passed);
+    /// ```
+    pub fn status(&self, name: CheckName) -> Option<Status> {
+        self.checks
+            .iter()
+            .find(|c| c.name == name)
+            .map(|c| c.status)
+    }
+
+    /// True when the named check passed.
+    pub fn passes(&self, name: CheckName) -> bool {
+        self.status(name) == Some(Status::Pass)
+    }
+
+    /// A report holding just `checks` (passed unless one fails).
+    pub fn from_checks(checks: Vec<Check>) -> Verification {
+        Verification {
+            passed: checks.iter().all(|c| c.status != Status::Fail),
+            checks,
+            closest: None,
+            conflicts: Vec::new(),
+            conflict_count: 0,
+            gaps: Vec::new(),
+            certificate: None,
+            failures: None,
+        }
+    }
+
+    /// Adds a check, keeping `passed` true to the checks.
+    pub fn push(&mut self, check: Check) {
+        self.passed &= check.status != Status::Fail;
+        self.checks.push(check);
+    }
+
+    /// The failed checks' names, comma-separated.
+    pub fn failed_names(&self) -> String {
+        self.checks
+            .iter()
+            .filter(|c| c.status == Status::Fail)
+            .map(|c| c.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+
+    /// One line per check: `PASS name: detail`, then the verdict.
+    pub fn report(&self) -> String {
+        let mut out = String::new();
+        for c in &self.checks {
+            out.push_str(&format!("{} {}: {}\n", c.status.tag(), c.name, c.detail));
+        }
+        out.push_str(if self.passed {
+            "verified: every check passed\n"
+        } else {
+            "NOT verified: some check failed\n"
+        });
+        out
+    }
+}
+
+/// Reads a plan's `verification` block when it is one this version
+/// understands, and otherwise ignores it: the block is the planner's record,
+/// never trusted, and a later version may write a richer one.
+pub(crate) fn lenient<'de, D>(deserializer: D) -> Result<Option<Verification>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+{
+    let value: Option<serde_json::Value> = Option::deserialize(deserializer)?;
+    Ok(value.and_then(|v| serde_json::from_value(v).ok()))
+}

@@ -69,9 +69,11 @@ impl Sandbox {
         names
     }
 
-    /// Runs `cofre ARGS` with the folder as working directory.
+    /// Runs `cofre ARGS` with the folder as working directory: this build's
+    /// binary, or the one `COFRE_BIN` names (to run the tests against
+    /// another version, such as the one before a fix).
     pub fn cofre(&self, args: &[&str]) -> Run {
-        let out = Command::new(env!("CARGO_BIN_EXE_cofre"))
+        let out = Command::new(binary())
             .args(args)
             .current_dir(self.dir.path())
             .output()
@@ -82,6 +84,13 @@ impl Sandbox {
             stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
         }
     }
+}
+
+/// The binary under test: `COFRE_BIN` when set, else this build's.
+pub fn binary() -> PathBuf {
+    std::env::var_os("COFRE_BIN")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_BIN_EXE_cofre")))
 }
 
 /// The path of a fixture file under `tests/fixtures`.

@@ -134,7 +134,8 @@ fn a_repair_formation_must_be_where_the_base_left_it() {
 fn the_plans_copies_of_scenario_facts_are_checked() {
     let sb = demo();
     let plan = read(&sb, "d/plan-optimal.json");
-    let cases: Vec<(&str, Box<dyn Fn(&mut Value)>)> = vec![
+    type Edit = Box<dyn Fn(&mut Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
         (
             "scenario",
             Box::new(|p| p["region"]["width"] = 2000.0.into()),

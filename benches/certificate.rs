@@ -44,6 +44,7 @@ fn benches(c: &mut Criterion) {
             seed: 3,
             safety_distance: 0.0,
             speed: 10.0,
+            ..Default::default()
         })
         .unwrap()
         .starts();

@@ -25,6 +25,7 @@ fn toward_the_diagonals(n: usize) -> Vec<Trajectory> {
         seed: 1,
         safety_distance: 3.0,
         speed: 10.0,
+        ..Default::default()
     })
     .expect("fleet");
     s.starts()

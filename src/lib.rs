@@ -1,66 +1,61 @@
 //! # cofre — collision-free UAV reinforced barriers
 //!
 //! cofre plans how a fleet of UAVs flies from where it is to the positions
-//! of a *reinforced barrier* over a rectangular region — both diagonals
-//! covered, so that intruders crossing top-down, side to side or turning are
-//! all detected — without colliding trajectories and with the least flying.
-//! It starts from Kim, Ben-Othman and Bellavista, "On Construction of
-//! Collision-free UAV Reinforced Barrier" (the MUCofRE problem).
+//! of a *reinforced barrier* over one or several regions of interest — a
+//! tree of sensing disks inside each region reaching every corner, so that
+//! intruders crossing top-down, side to side or turning are all detected —
+//! without colliding and with the least flying. It starts from Kim,
+//! Ben-Othman and Bellavista, "On Construction of Collision-free UAV
+//! Reinforced Barrier" (the MUCofRE problem), and its future work: regions
+//! of any shape, several at once, shorter layouts.
 //!
 //! ## Module map
-//! Read in this order:
+//! Data flows one way, top to bottom; no module reaches back up.
 //!
 //! | module | what it holds | paper |
 //! |---|---|---|
-//! | [`geometry`] | points, segments, exact orientation and segment-intersection predicates | — |
-//! | [`region`] | the rectangle, corners `S1 T1 S2 T2`, barrier lines `L1 L2` | §III, Fig. 2(c) |
-//! | [`potential_positions`] | Algorithm 1, with merging of too-close positions | §V-A, Alg. 1 |
-//! | [`zones`] | the four zones and which positions each may use | §V-B, Fig. 4(b) |
-//! | [`scenario`] | the input file, its defaults and its validation | §IV-A |
+//! | [`geometry`] | points, segments, exact predicates ([`geometry::exact`]), polygons ([`geometry::polygon`]), point and segment grids, the seeded draw | — |
 //! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
-//! | [`solvers`] | the solvers by name ([`solvers::Solver`]), their input and output | §IV-C |
-//! | [`solvers::greedy_point_movement`](mod@solvers::greedy_point_movement) | the paper's zone-based greedy | §V-C, Alg. 2 |
-//! | [`solvers::optimal`](mod@solvers::optimal) | the exact MUCofRE optimum, never crossing (why: its module docs) | §IV-C |
+//! | [`barrier::region`] | regions: simple polygons, the paper's rectangle with corners `S1 T1 S2 T2` | §III, Fig. 2(c) |
+//! | [`barrier::layout`] | layouts: the paper's diagonals, MST, Steiner tree, perimeter; their faces (the zones); why a tree reaching every corner is a reinforced barrier | §V-B, Fig. 4(b); §VI |
+//! | [`barrier::potential_positions`] | Algorithm 1 along every layout edge, with merging of too-close positions | §V-A, Alg. 1 |
+//! | [`barrier::zones`] | the paper's zone rule, the reference the faces are checked against | §V-B, Fig. 4(b) |
+//! | [`barrier::coverage`] | which stretches of a layout the disks leave open | — |
+//! | [`barrier::certificate`] | the exact penetration certificate over any simple polygon, with a witness path | §III, Fig. 2 |
+//! | [`barrier::failures`] | which UAVs (and pairs) the barrier cannot lose | — |
+//! | [`barrier::intruders`] | random intruders of types I1, I2, I3 and random polylines | §III, Fig. 2 |
+//! | [`solvers`] | the solvers by name ([`solvers::Solver`]), [`solvers::Timing`], their input and output | §IV-C |
+//! | [`solvers::greedy_point_movement`](mod@solvers::greedy_point_movement) | the paper's zone-based greedy, zones = layout faces | §V-C, Alg. 2 |
+//! | [`solvers::optimal`](mod@solvers::optimal) | the exact MUCofRE optimum over every region, never crossing (why: its module docs) | §IV-C |
 //! | [`solvers::lap`] | dense shortest-augmenting-path assignment, and the every-pair certificate | — |
-//! | [`solvers::line_auction`] | fleet-scale assignment: auction with best-position queries on the lines | — |
+//! | [`solvers::line_auction`] | fleet-scale assignment: auction with best-position queries along the layout's edges | — |
 //! | [`solvers::bottleneck`](mod@solvers::bottleneck) | min-max movement, then min total | §VI |
 //! | [`solvers::ilp`](mod@solvers::ilp) | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
 //! | [`solvers::capt`](mod@solvers::capt) | CAPT: least total squared distance, flown synchronized | — |
-//! | [`motion`] | UAVs in time: wait, fly straight, hover; exact closest approach of two | — |
-//! | [`separation`] | the fleet's least distance at any instant, and every pair too close | — |
-//! | [`verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
-//! | [`schedule`] | repairing timing by delaying departures | — |
-//! | [`certificate`] | the exact penetration certificate: can any path cross unseen? with a witness path | §III, Fig. 2 |
-//! | [`exact`] | exact dyadic arithmetic and signs of sums with square roots, for the certificate | — |
-//! | [`failures`] | which UAVs (and pairs) the barrier cannot lose | — |
-//! | [`repair`] | bringing the barrier back after failures, from the standing formation | — |
-//! | [`intruders`] | random intruders of types I1, I2, I3 and random polylines, detected or not | §III, Fig. 2 |
-//! | [`segment_grid`] | a grid that proposes segment pairs that may meet | — |
-//! | [`crossings`] | counting crossing and touching trajectory pairs | §IV-B |
-//! | [`plan`] | the output file `cofre-plan/1` and its summary | — |
-//! | [`experiment`] | `cofre experiment`: sweeps, `results.csv`, `summary.md`, the charts ([`experiment::config`], [`experiment::csv`], [`experiment::summary`], [`experiment::plot`]) | — |
-//! | [`generate`] | seeded random scenarios, reproducible forever | — |
-//! | [`svg`] | pictures in the style of Fig. 4(c), and barrier pictures with witness and intruder paths | Fig. 4(c) |
-//! | [`io`] | atomic file writes | — |
+//! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
+//! | [`plan::scenario`] | the input file, its defaults, bounds and validation | §IV-A |
+//! | [`plan`] | the plan file `cofre-plan/1`; [`plan::report`] the verification report | — |
+//! | [`plan::verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
+//! | [`plan::pipeline`] | solve → build → verify → deconflict → record (`cofre plan`) | — |
+//! | [`plan::repair`] | bringing the barrier back after failures, from a verified base plan | — |
+//! | [`plan::generate`] | seeded random scenarios, reproducible forever | — |
+//! | [`plan::input`] | reading untrusted files | — |
+//! | [`output`] | pictures ([`output::svg`], in the style of Fig. 4(c)) and all-or-nothing file writes ([`output::io`]) | Fig. 4(c) |
+//! | [`experiment`] | `cofre experiment`: sweeps, `results.csv`, `summary.md`, the charts | — |
 //!
 //! The command-line program (`src/bin/cofre`) parses arguments into a
 //! validated configuration and calls these modules.
 //!
 //! ## Example
 //! ```
-//! use cofre::{plan::Plan, barrier::region::Region, plan::scenario::{Scenario, Uav}, solvers::{Instance, Solver}};
-//! let scenario = Scenario {
-//!     region: Region::new(100.0, 100.0), sensing_range: 80.0,
-//!     safety_distance: 3.0, speed: 10.0,
-//!     uavs: [(50.0, 90.0), (10.0, 50.0), (50.0, 10.0), (90.0, 50.0)].iter().enumerate()
-//!         .map(|(i, &(x, y))| Uav { id: format!("u{}", i + 1), x, y }).collect(),
-//! };
-//! let positions = scenario.positions();
-//! let starts = scenario.starts();
-//! let instance = Instance { region: scenario.region, starts: &starts, positions: &positions };
-//! let assignment = Solver::Greedy.solve(&instance).unwrap();
-//! let plan = Plan::new(&scenario, &positions, "greedy", &assignment, cofre::solvers::Timing::SameSpeed);
-//! assert!(plan.summary.complete);
+//! use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+//! let uavs = [(50.0, 90.0), (10.0, 50.0), (50.0, 10.0), (90.0, 50.0)]
+//!     .iter().enumerate()
+//!     .map(|(i, &(x, y))| Uav { id: format!("u{}", i + 1), x, y })
+//!     .collect();
+//! let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs);
+//! let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+//! assert!(plan.summary.complete && plan.summary.safe && plan.summary.certified);
 //! assert_eq!(plan.summary.crossings, 0);
 //! ```
 
@@ -76,3 +71,12 @@ pub mod solvers;
 #[cfg(test)]
 mod test_rng;
 pub mod validation;
+
+pub use barrier::layout::{Layout, LayoutKind};
+pub use barrier::region::Region;
+pub use barrier::{Field, Site};
+pub use plan::pipeline::{Planned, plan as plan_barrier};
+pub use plan::scenario::{Scenario, Uav};
+pub use plan::verify::verify;
+pub use plan::{Plan, PlanFileError};
+pub use solvers::{Solver, Timing};

@@ -22,6 +22,7 @@ fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
         seed,
         safety_distance: 3.0,
         speed: 10.0,
+        ..Default::default()
     })
     .unwrap()
 }
@@ -55,9 +56,13 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
             assert!(plan.summary.certified, "{side} {range} seed {seed}");
             let formation: Vec<(String, Point)> =
                 plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
-            let report =
-                cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
-                    .unwrap();
+            let report = cofre::barrier::failures::failure_tolerance(
+                &s.field().sites[0].region,
+                &formation,
+                radius(&s),
+                1,
+            )
+            .unwrap();
             // The paper's spacing leaves the two S-corner UAVs critical.
             assert_eq!(
                 report.critical.len(),
@@ -72,7 +77,7 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                     .filter(|f| &f.0 != lost)
                     .map(|f| f.1)
                     .collect();
-                let c = certify(&s.region, &rest, radius(&s)).unwrap();
+                let c = certify(&s.field().sites[0].region, &rest, radius(&s)).unwrap();
                 assert!(!c.certified);
                 let w = c.witness.expect("a witness path");
                 // Through the hole: with the lost disk back, the witness is seen.
@@ -99,15 +104,26 @@ fn repair_restores_a_broken_barrier_and_verifies() {
         let plan = optimal(&s);
         let formation: Vec<(String, Point)> =
             plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
-        let critical =
-            cofre::barrier::failures::failure_tolerance(&s.region, &formation, radius(&s), 1)
-                .unwrap()
-                .critical;
+        let critical = cofre::barrier::failures::failure_tolerance(
+            &s.field().sites[0].region,
+            &formation,
+            radius(&s),
+            1,
+        )
+        .unwrap()
+        .critical;
         let fixed = cofre::plan::repair::repair(&s, &plan, &[], &critical).unwrap();
         assert_eq!(fixed.strategy, strategy);
         let v = cofre::plan::verify::verify(&s, &fixed.plan, std::slice::from_ref(&plan));
         assert!(v.passed, "{}", v.report());
-        assert!(is_certified(&s.region, &fixed.plan.formation(), radius(&s)).unwrap());
+        assert!(
+            is_certified(
+                &s.field().sites[0].region,
+                &fixed.plan.formation(),
+                radius(&s)
+            )
+            .unwrap()
+        );
     }
 }
 
@@ -119,7 +135,7 @@ fn certified_formations_detect_every_intruder() {
         let plan = optimal(&s);
         assert!(plan.summary.certified);
         let report = cofre::barrier::intruders::simulate(
-            &s.region,
+            &s.field().sites[0].region,
             &plan.formation(),
             radius(&s),
             1500,
@@ -143,7 +159,8 @@ fn an_empty_corner_position_lets_intruders_through_it() {
         .filter(|m| m.position != "p1")
         .map(|m| m.to)
         .collect();
-    let report = cofre::barrier::intruders::simulate(&s.region, &rest, radius(&s), 2000, 1);
+    let report =
+        cofre::barrier::intruders::simulate(&s.field().sites[0].region, &rest, radius(&s), 2000, 1);
     let missed: Vec<&Vec<[f64; 2]>> = report.kinds.iter().flat_map(|k| &k.undetected).collect();
     assert!(!missed.is_empty());
     for path in missed {

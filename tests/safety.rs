@@ -24,14 +24,16 @@ fn scenario(width: f64, r: f64, seed: u64, safety: f64) -> Scenario {
         seed,
         safety_distance: safety,
         speed: 10.0,
+        ..Default::default()
     })
     .unwrap()
 }
 
 fn planned(s: &Scenario, solver: Solver, timing: Timing) -> Plan {
     let (positions, starts) = (s.positions(), s.starts());
+    let field = s.field();
     let instance = Instance {
-        region: s.region,
+        field: &field,
         starts: &starts,
         positions: &positions,
     };
@@ -243,11 +245,11 @@ proptest! {
     fn safe_complete_plans_verify(seed in 0u64..10_000, safety in 2.0f64..15.0, extra in 0usize..4) {
         let mut s = generate(&GenerateParams {
             width: 400.0, height: 300.0, sensing_range: 40.0, uavs: None,
-            seed, safety_distance: safety, speed: 10.0,
+            seed, safety_distance: safety, speed: 10.0, ..Default::default()
         }).unwrap();
         let more = generate(&GenerateParams {
             width: 400.0, height: 300.0, sensing_range: 40.0,
-            uavs: Some(s.uavs.len() + extra), seed, safety_distance: safety, speed: 10.0,
+            uavs: Some(s.uavs.len() + extra), seed, safety_distance: safety, speed: 10.0, ..Default::default()
         }).unwrap();
         s.uavs = more.uavs;
         for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck, Solver::Capt] {

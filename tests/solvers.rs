@@ -3,7 +3,30 @@
 //! where ties and shared lines decide what "collision-free" can mean.
 
 use cofre::barrier::potential_positions::{PotentialPosition, potential_positions};
-use cofre::barrier::region::Region;
+use cofre::barrier::{Field, layout::LayoutKind, region};
+
+/// A `w × h` rectangle with the paper's layout, as these tests use it.
+#[derive(Clone, Copy, Debug)]
+struct Region {
+    width: f64,
+    height: f64,
+}
+
+impl Region {
+    fn new(width: f64, height: f64) -> Region {
+        Region { width, height }
+    }
+    fn field(self) -> Field {
+        Field::single(
+            region::Region::new(self.width, self.height),
+            LayoutKind::Diagonals,
+        )
+        .unwrap()
+    }
+    fn diagonal_length(self) -> f64 {
+        self.width.hypot(self.height)
+    }
+}
 use cofre::geometry::{Point, Segment, SegmentRelation, point_on_segment, segment_relation};
 use cofre::solvers::{Assignment, Fate, Instance, bottleneck, greedy_point_movement, ilp, optimal};
 
@@ -25,22 +48,23 @@ impl Rng {
 }
 
 struct Case {
-    region: Region,
+    field: Field,
     positions: Vec<PotentialPosition>,
     starts: Vec<Point>,
 }
 
 impl Case {
     fn new(region: Region, r: f64, starts: Vec<Point>) -> Case {
+        let field = region.field();
         Case {
-            region,
-            positions: potential_positions(&region, r, 0.0),
+            positions: potential_positions(&field, r, 0.0),
+            field,
             starts,
         }
     }
     fn instance(&self) -> Instance<'_> {
         Instance {
-            region: self.region,
+            field: &self.field,
             starts: &self.starts,
             positions: &self.positions,
         }
@@ -163,7 +187,7 @@ fn small_cases() -> Vec<Case> {
         (40.0, 1),
     ] {
         for _ in 0..6 {
-            let n = potential_positions(&region, r, 0.0).len();
+            let n = potential_positions(&region.field(), r, 0.0).len();
             cases.push(Case::new(region, r, rng.starts(region, n + extra)));
         }
     }
@@ -214,7 +238,7 @@ fn optimal_equals_the_papers_ilp() {
     let mut rng = Rng(99);
     for (r, extra) in [(80.0, 0), (80.0, 2), (50.0, 0), (50.0, 2), (40.0, 0)] {
         for trial in 0..4 {
-            let n = potential_positions(&region, r, 0.0).len();
+            let n = potential_positions(&region.field(), r, 0.0).len();
             let case = Case::new(region, r, rng.starts(region, n + extra));
             let o = optimal(&case.instance()).unwrap();
             let x = ilp(&case.instance()).unwrap();
@@ -235,7 +259,7 @@ fn optimal_is_never_worse_than_a_complete_greedy() {
     let mut rng = Rng(5);
     let mut compared = 0;
     for _ in 0..40 {
-        let positions = potential_positions(&region, 180.0, 3.0);
+        let positions = potential_positions(&region.field(), 180.0, 3.0);
         let case = Case::new(region, 180.0, rng.starts(region, positions.len() + 2));
         let g = greedy_point_movement(&case.instance());
         let o = optimal(&case.instance()).unwrap();
@@ -357,7 +381,7 @@ fn uavs_in_a_row() {
 #[test]
 fn uavs_already_on_positions() {
     let region = Region::new(100.0, 100.0);
-    let positions = potential_positions(&region, 50.0, 0.0);
+    let positions = potential_positions(&region.field(), 50.0, 0.0);
     // Every UAV on a position, in a shuffled order: nobody moves.
     let mut starts: Vec<Point> = positions.iter().map(|p| p.point).collect();
     starts.reverse();
@@ -410,7 +434,7 @@ fn symmetric_layouts_with_ties() {
 fn fleet(side: f64, positions_wanted: usize, extra: f64, seed: u64, on_lines: bool) -> Case {
     let region = Region::new(side, side * 0.8);
     let r = region.diagonal_length() / (positions_wanted / 2) as f64;
-    let n = potential_positions(&region, r, 0.0).len();
+    let n = potential_positions(&region.field(), r, 0.0).len();
     let k = n + (n as f64 * extra) as usize;
     let mut rng = Rng(seed);
     let mut starts = rng.starts(region, k);

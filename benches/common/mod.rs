@@ -18,12 +18,13 @@ pub fn square(n: usize, seed: u64) -> Square {
     let diagonal = side.hypot(side);
     let range = diagonal / (n / 2) as f64;
     // k = n exactly: one UAV per position (the centre merge may drop one).
-    let positions = cofre::barrier::potential_positions::potential_positions(
-        &cofre::barrier::region::Region::new(side, side),
-        range,
-        0.05,
+    let field = cofre::barrier::Field::single(
+        cofre::barrier::region::Region::new(side, side),
+        cofre::barrier::layout::LayoutKind::Diagonals,
     )
-    .len();
+    .expect("a square");
+    let positions =
+        cofre::barrier::potential_positions::potential_positions(&field, range, 0.05).len();
     let params = GenerateParams {
         width: side,
         height: side,
@@ -32,11 +33,13 @@ pub fn square(n: usize, seed: u64) -> Square {
         seed,
         safety_distance: 0.05,
         speed: 10.0,
+        ..Default::default()
     };
     let scenario = generate(&params).expect("benchmark instance");
     Square {
         positions: scenario.positions(),
         starts: scenario.starts(),
+        field: scenario.field(),
         scenario,
     }
 }
@@ -49,13 +52,15 @@ pub struct Square {
     pub positions: Vec<PotentialPosition>,
     /// Its UAV starts.
     pub starts: Vec<Point>,
+    /// Its regions and layouts.
+    pub field: cofre::barrier::Field,
 }
 
 impl Square {
     /// The solver input.
     pub fn instance(&self) -> Instance<'_> {
         Instance {
-            region: self.scenario.region,
+            field: &self.field,
             starts: &self.starts,
             positions: &self.positions,
         }

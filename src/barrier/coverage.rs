@@ -1,37 +1,36 @@
-//! Which stretches of a barrier line the sensing disks leave uncovered.
+//! Which stretches of a layout's edges the sensing disks leave uncovered.
 //!
 //! # Tolerances
-//! Each disk covers the interval `arc ± √(r² − h²)` of the line (floating
-//! point); gaps shorter than [`GAP_TOLERANCE`] times the line's length are
+//! Each disk covers the interval `arc ± √(r² − h²)` of an edge (floating
+//! point); gaps shorter than [`GAP_TOLERANCE`] times the edge's length are
 //! ignored, so that disks placed `r` apart by Algorithm 1 meet.
 
-use crate::barrier::region::{Barrier, Region};
+use crate::barrier::layout::Edge;
 use crate::geometry::Point;
 
 /// Relative length below which a gap is ignored (see the module docs).
 pub const GAP_TOLERANCE: f64 = 1e-9;
 
-/// The uncovered stretches of one diagonal, as `(from, to)` arc lengths
-/// from its start, given disk centres and radius `r`.
+/// The uncovered stretches of one edge, as `(from, to)` arc lengths from
+/// its `from` end, given disk centres and radius `r`.
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{coverage::diagonal_gaps, region::{Barrier, Region}};
+/// use cofre::barrier::{coverage::edge_gaps, layout::Edge};
 /// use cofre::geometry::Point;
-/// let region = Region::new(300.0, 400.0); // diagonals of length 500
-/// // One disk of radius 100 at the middle of L2 leaves both ends open.
-/// let gaps = diagonal_gaps(&region, Barrier::L2, &[Point::new(150.0, 200.0)], 100.0);
+/// let edge = Edge { from: Point::new(0.0, 0.0), to: Point::new(300.0, 400.0) }; // length 500
+/// // One disk of radius 100 at the middle leaves both ends open.
+/// let gaps = edge_gaps(&edge, &[Point::new(150.0, 200.0)], 100.0);
 /// assert_eq!(gaps.len(), 2);
 /// assert!((gaps[0].1 - 150.0).abs() < 1e-9 && (gaps[1].0 - 350.0).abs() < 1e-9);
 /// ```
-pub fn diagonal_gaps(
-    region: &Region,
-    barrier: Barrier,
-    centres: &[Point],
-    r: f64,
-) -> Vec<(f64, f64)> {
-    let d = region.diagonal_length();
-    let (s, t) = (region.start(barrier), region.end(barrier));
+pub fn edge_gaps(edge: &Edge, centres: &[Point], r: f64) -> Vec<(f64, f64)> {
+    let d = edge.length();
+    let (s, t) = (edge.from, edge.to);
+    if d == 0.0 {
+        let covered = centres.iter().any(|c| c.distance(s) <= r);
+        return if covered { vec![] } else { vec![(0.0, 0.0)] };
+    }
     let dir = ((t.x - s.x) / d, (t.y - s.y) / d);
     let mut intervals: Vec<(f64, f64)> = centres
         .iter()

@@ -161,6 +161,50 @@ pub fn failure_tolerance(
     Ok(report)
 }
 
+/// [`failure_tolerance`] over every region of `field`: a UAV (or pair) is
+/// critical when its loss opens any region; the formation is intact when
+/// every region certifies.
+///
+/// # Errors
+/// As [`failure_tolerance`].
+pub fn field_tolerance(
+    field: &crate::barrier::Field,
+    formation: &[(String, Point)],
+    r: f64,
+    k: usize,
+) -> Result<FailureReport, FailureError> {
+    let mut merged: Option<FailureReport> = None;
+    for site in &field.sites {
+        let report = failure_tolerance(&site.region, formation, r, k)?;
+        merged = Some(match merged {
+            None => report,
+            Some(mut m) => {
+                m.intact &= report.intact;
+                m.tested += report.tested;
+                for c in report.critical {
+                    if !m.critical.contains(&c) {
+                        m.critical.push(c);
+                    }
+                }
+                for p in report.critical_pairs {
+                    if !m.critical_pairs.contains(&p) {
+                        m.critical_pairs.push(p);
+                    }
+                }
+                m
+            }
+        });
+    }
+    Ok(merged.unwrap_or(FailureReport {
+        k,
+        intact: true,
+        uavs: formation.len(),
+        tested: 0,
+        critical: Vec::new(),
+        critical_pairs: Vec::new(),
+    }))
+}
+
 /// Articulation points of an undirected graph, with vertex `removed`
 /// deleted first (iterative Hopcroft–Tarjan, `O(V + E)`).
 fn articulation_points(adjacency: &[Vec<usize>], removed: Option<usize>) -> Vec<bool> {
@@ -218,7 +262,12 @@ mod tests {
 
     fn paper_formation(r: f64) -> (Region, Vec<(String, Point)>) {
         let region = Region::new(1000.0, 1000.0);
-        let f = potential_positions(&region, r, 3.0)
+        let field = crate::barrier::Field::single(
+            region.clone(),
+            crate::barrier::layout::LayoutKind::Diagonals,
+        )
+        .unwrap();
+        let f = potential_positions(&field, r, 3.0)
             .iter()
             .enumerate()
             .map(|(i, p)| (format!("u{}", i + 1), p.point))
@@ -236,7 +285,7 @@ mod tests {
         let corners: Vec<String> = f
             .iter()
             .filter(|(_, p)| {
-                [region.s1(), region.s2()]
+                [Point::new(0.0, 1000.0), Point::new(0.0, 0.0)]
                     .iter()
                     .any(|s| (s.distance(*p) - r).abs() < 1e-6)
             })

@@ -16,10 +16,10 @@
 //! guarantee; this is the experiment that shows it, or shows the holes.
 //! Paths come from ChaCha8 keyed by the seed: same seed, same paths.
 
-use crate::barrier::certificate::{DiskIndex, Side};
+use crate::barrier::certificate::DiskIndex;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::plan::generate::unit;
+use crate::geometry::random::unit;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use serde::Serialize;
@@ -55,7 +55,21 @@ impl Kind {
         }
     }
 
-    /// A few words on the type.
+    /// A few words on the type in `region` (rectangles and polygons differ:
+    /// see [`random_path`]).
+    pub fn description_in(self, region: &Region) -> &'static str {
+        if region.extent().is_some() {
+            return self.description();
+        }
+        match self {
+            Kind::TopDown => "straight across to the side halfway round",
+            Kind::SideToSide => "straight to a side not next to the entry",
+            Kind::Turning => "enter, turn, leave by an adjacent side",
+            Kind::Random => "random polyline, any side to another",
+        }
+    }
+
+    /// A few words on the type, on the paper's rectangle.
     pub fn description(self) -> &'static str {
         match self {
             Kind::TopDown => "top to bottom",
@@ -98,47 +112,153 @@ pub struct IntrusionReport {
     pub all_detected: bool,
 }
 
-fn point_on(region: &Region, side: Side, rng: &mut ChaCha8Rng) -> Point {
-    let length = match side {
-        Side::Bottom | Side::Top => region.width,
-        Side::Left | Side::Right => region.height,
-    };
-    side.point(region, unit(rng) * length)
+/// The point at arc `t` along side `k` (on a `width`/`height` rectangle,
+/// by the coordinates themselves, as the seeded paths always were).
+fn side_point(region: &Region, k: usize, t: f64) -> Point {
+    if let Some((w, h)) = region.extent() {
+        return match k {
+            0 => Point::new(t, 0.0),
+            1 => Point::new(w, t),
+            2 => Point::new(w - t, h),
+            _ => Point::new(0.0, h - t),
+        };
+    }
+    let s = region.side(k);
+    let length = s.length();
+    if length > 0.0 {
+        s.a.lerp(s.b, t / length)
+    } else {
+        s.a
+    }
 }
 
+fn point_on(region: &Region, side: usize, rng: &mut ChaCha8Rng) -> Point {
+    let length = match region.extent() {
+        Some((w, h)) => {
+            if side.is_multiple_of(2) {
+                w
+            } else {
+                h
+            }
+        }
+        None => region.side(side).length(),
+    };
+    side_point(region, side, unit(rng) * length)
+}
+
+/// A uniform point of the region (rejection from its bounding box).
 fn inside(region: &Region, rng: &mut ChaCha8Rng) -> Point {
-    Point::new(unit(rng) * region.width, unit(rng) * region.height)
+    let (lo, hi) = region.bounds();
+    loop {
+        let p = Point::new(
+            lo.x + unit(rng) * (hi.x - lo.x),
+            lo.y + unit(rng) * (hi.y - lo.y),
+        );
+        if region.extent().is_some() || region.contains(p) {
+            return p;
+        }
+    }
 }
 
 fn pick<T: Copy>(items: &[T], rng: &mut ChaCha8Rng) -> T {
     items[((unit(rng) * items.len() as f64) as usize).min(items.len() - 1)]
 }
 
-/// One random path of `kind`.
-pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Point> {
+/// Sides `0..m`, for picking.
+fn sides(region: &Region) -> Vec<usize> {
+    (0..region.side_count()).collect()
+}
+
+/// One random path of `kind` (see the module docs; on a polygon, I1 runs
+/// straight to the side halfway round, I2 straight to any side not next to
+/// the entry, I3 turns once inside the triangle of its two points and their
+/// shared corner). On a concave region a path that leaves the region is
+/// drawn again, up to 64 times; `None` when every draw left it.
+pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Option<Vec<Point>> {
+    if region.extent().is_some() {
+        return Some(rectangle_path(region, kind, rng));
+    }
+    let m = region.side_count();
+    let polygon = region.polygon();
+    for _ in 0..64 {
+        let path = match kind {
+            Kind::TopDown => {
+                let k = pick(&sides(region), rng);
+                vec![
+                    point_on(region, k, rng),
+                    point_on(region, (k + m / 2) % m, rng),
+                ]
+            }
+            Kind::SideToSide => {
+                let k = pick(&sides(region), rng);
+                let far: Vec<usize> = (0..m)
+                    .filter(|&j| j != k && j != (k + 1) % m && (j + 1) % m != k)
+                    .collect();
+                let j = if far.is_empty() {
+                    (k + 1) % m
+                } else {
+                    pick(&far, rng)
+                };
+                vec![point_on(region, k, rng), point_on(region, j, rng)]
+            }
+            Kind::Turning => {
+                let k = pick(&sides(region), rng);
+                let (j, corner) = if unit(rng) < 0.5 {
+                    ((k + 1) % m, region.corners()[(k + 1) % m])
+                } else {
+                    ((k + m - 1) % m, region.corners()[k])
+                };
+                let (a, b) = (point_on(region, k, rng), point_on(region, j, rng));
+                let (mut fx, mut fy) = (unit(rng), unit(rng));
+                if fx + fy > 1.0 {
+                    (fx, fy) = (1.0 - fx, 1.0 - fy);
+                }
+                let turn = Point::new(
+                    corner.x + fx * (a.x - corner.x) + fy * (b.x - corner.x),
+                    corner.y + fx * (a.y - corner.y) + fy * (b.y - corner.y),
+                );
+                vec![a, turn, b]
+            }
+            Kind::Random => {
+                let from = pick(&sides(region), rng);
+                let others: Vec<usize> = (0..m).filter(|&s| s != from).collect();
+                let to = pick(&others, rng);
+                let mut path = vec![point_on(region, from, rng)];
+                for _ in 0..1 + (unit(rng) * 3.0) as usize {
+                    path.push(inside(region, rng));
+                }
+                path.push(point_on(region, to, rng));
+                path
+            }
+        };
+        if polygon.is_convex()
+            || path
+                .windows(2)
+                .all(|w| polygon.contains_segment(w[0], w[1]))
+        {
+            return Some(path);
+        }
+    }
+    None
+}
+
+/// The paper's paths on a `width`/`height` rectangle (sides 0 bottom, 1
+/// right, 2 top, 3 left), with the seeded stream they always had.
+fn rectangle_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Point> {
+    const ALL: [usize; 4] = [0, 1, 2, 3];
     match kind {
-        Kind::TopDown => vec![
-            point_on(region, Side::Top, rng),
-            point_on(region, Side::Bottom, rng),
-        ],
-        Kind::SideToSide => vec![
-            point_on(region, Side::Left, rng),
-            point_on(region, Side::Right, rng),
-        ],
+        Kind::TopDown => vec![point_on(region, 2, rng), point_on(region, 0, rng)],
+        Kind::SideToSide => vec![point_on(region, 3, rng), point_on(region, 1, rng)],
         Kind::Turning => {
-            let entry_side = pick(&Side::ALL, rng);
-            let k = entry_side as usize;
+            let k = pick(&ALL, rng);
             let exit_side = if unit(rng) < 0.5 {
-                Side::ALL[(k + 1) % 4]
+                ALL[(k + 1) % 4]
             } else {
-                Side::ALL[(k + 3) % 4]
+                ALL[(k + 3) % 4]
             };
-            let (a, b) = (
-                point_on(region, entry_side, rng),
-                point_on(region, exit_side, rng),
-            );
+            let (a, b) = (point_on(region, k, rng), point_on(region, exit_side, rng));
             // The corner shared by the two sides has one coordinate of each.
-            let corner = if matches!(entry_side, Side::Bottom | Side::Top) {
+            let corner = if k.is_multiple_of(2) {
                 Point::new(b.x, a.y)
             } else {
                 Point::new(a.x, b.y)
@@ -161,8 +281,8 @@ pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Poi
             vec![a, turn, b]
         }
         Kind::Random => {
-            let from = pick(&Side::ALL, rng);
-            let others: Vec<Side> = Side::ALL.into_iter().filter(|&s| s != from).collect();
+            let from = pick(&ALL, rng);
+            let others: Vec<usize> = ALL.into_iter().filter(|&s| s != from).collect();
             let to = pick(&others, rng);
             let mut path = vec![point_on(region, from, rng)];
             for _ in 0..1 + (unit(rng) * 3.0) as usize {
@@ -198,20 +318,24 @@ pub fn simulate(
     seed: u64,
 ) -> IntrusionReport {
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let cell = (2.0 * r).max(region.width.max(region.height) / 64.0);
+    let (lo, hi) = region.bounds();
+    let cell = (2.0 * r).max((hi.x - lo.x).max(hi.y - lo.y) / 64.0);
     let index = DiskIndex::new(formation, r, cell);
     let kinds: Vec<KindReport> = Kind::ALL
         .into_iter()
         .map(|kind| {
             let mut report = KindReport {
                 kind,
-                tried: paths,
+                tried: 0,
                 detected: 0,
                 undetected: Vec::new(),
                 detected_sample: Vec::new(),
             };
             for _ in 0..paths {
-                let path = random_path(region, kind, &mut rng);
+                let Some(path) = random_path(region, kind, &mut rng) else {
+                    continue;
+                };
+                report.tried += 1;
                 let seen = path.windows(2).any(|w| index.clearance(w[0], w[1]) <= 0.0);
                 let kept = if seen {
                     &mut report.detected_sample
@@ -244,35 +368,74 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(3);
         for kind in Kind::ALL {
             for _ in 0..200 {
-                let path = random_path(&region, kind, &mut rng);
+                let path = random_path(&region, kind, &mut rng).unwrap();
                 assert!(
                     path.iter().all(|p| region.contains(*p)),
                     "{kind:?} {path:?}"
                 );
                 let (a, b) = (path[0], *path.last().unwrap());
+                // Sides: 0 bottom, 1 right, 2 top, 3 left.
                 let side = |p: Point| {
-                    Side::ALL
-                        .into_iter()
-                        .filter(|s| match s {
-                            Side::Bottom => p.y == 0.0,
-                            Side::Right => p.x == 300.0,
-                            Side::Top => p.y == 200.0,
-                            Side::Left => p.x == 0.0,
-                        })
+                    [p.y == 0.0, p.x == 300.0, p.y == 200.0, p.x == 0.0]
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, on)| **on)
+                        .map(|(k, _)| k)
                         .collect::<Vec<_>>()
                 };
                 let (sa, sb) = (side(a), side(b));
                 assert!(!sa.is_empty() && !sb.is_empty());
                 match kind {
-                    Kind::TopDown => assert!(sa.contains(&Side::Top) && sb.contains(&Side::Bottom)),
-                    Kind::SideToSide => {
-                        assert!(sa.contains(&Side::Left) && sb.contains(&Side::Right))
-                    }
+                    Kind::TopDown => assert!(sa.contains(&2) && sb.contains(&0)),
+                    Kind::SideToSide => assert!(sa.contains(&3) && sb.contains(&1)),
                     Kind::Turning => assert_eq!(path.len(), 3),
                     Kind::Random => assert!((3..=5).contains(&path.len())),
                 }
             }
         }
+    }
+
+    /// On a concave polygon every path stays inside and joins two sides.
+    #[test]
+    fn polygon_paths_stay_inside() {
+        let l = Region::from_corners(
+            "l",
+            vec![
+                Point::new(0.0, 0.0),
+                Point::new(100.0, 0.0),
+                Point::new(100.0, 40.0),
+                Point::new(40.0, 40.0),
+                Point::new(40.0, 100.0),
+                Point::new(0.0, 100.0),
+            ],
+        )
+        .unwrap();
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        let mut flown = 0;
+        for kind in Kind::ALL {
+            for _ in 0..100 {
+                let Some(path) = random_path(&l, kind, &mut rng) else {
+                    continue;
+                };
+                flown += 1;
+                for w in path.windows(2) {
+                    assert!(
+                        l.polygon().contains_segment(w[0], w[1]),
+                        "{kind:?} {path:?}"
+                    );
+                }
+                let on_boundary = |p: Point| {
+                    (0..6).any(|k| {
+                        crate::geometry::point_on_segment(p, &l.side(k)) || {
+                            let s = l.side(k);
+                            crate::barrier::certificate::distance_to_segment(p, s.a, s.b) < 1e-9
+                        }
+                    })
+                };
+                assert!(on_boundary(path[0]) && on_boundary(*path.last().unwrap()));
+            }
+        }
+        assert!(flown > 300, "{flown}");
     }
 
     #[test]

@@ -1,23 +1,31 @@
-//! Potential-Positions (the paper's Algorithm 1), with the merge of positions
-//! too close to host two UAVs.
+//! Potential-Positions (the paper's Algorithm 1) along every edge of every
+//! region's layout, with the merge of positions too close to host two UAVs.
 //!
-//! Along each barrier line from `S` toward `T`, positions are placed at arc
-//! lengths `r, 2r, 3r, …` while the distance left to `T` is greater than `r`;
-//! then `T` itself. `S` is never a position, `T` always is.
+//! Along each edge from its `from` end toward its `to` end, positions are
+//! placed at arc lengths `r, 2r, 3r, …` while the distance left to `to` is
+//! greater than `r`; then `to` itself. `from` is never a position of its
+//! edge, `to` always is. On a rectangle with the `diagonals` layout the
+//! edges are the paper's `L1` (`S1 → T1`) and `L2` (`S2 → T2`): this is
+//! Algorithm 1 exactly, with its numbering. On a tree layout, edges leave a
+//! corner of degree one, so every junction is the `to` of some edge (a
+//! shared position) and every corner lies within `r` of a position; along
+//! every edge consecutive positions are at most `r` apart, so the disks of
+//! radius `r` cover the whole layout.
 //!
-//! Two positions closer than the safety distance (or coincident) cannot both
-//! host a UAV (closer than `d · (1 − 10⁻⁹)`: see [`MERGE_TOLERANCE`]), so the later one (L1 before L2, each from `S` to `T`) is merged
-//! into the earlier: the kept position records both barriers and every zone
-//! either original was related to. Positions are numbered `p1, p2, …`
-//! consecutively over the kept ones.
+//! Two positions closer than the safety distance (or coincident) cannot
+//! both host a UAV (closer than `d · (1 − 10⁻⁹)`: see [`MERGE_TOLERANCE`]),
+//! so the later one (regions in order, edges in order, each from `from` to
+//! `to`) is merged into the earlier: the kept position records every edge
+//! and every zone either original was related to. Positions are numbered
+//! `p1, p2, …` consecutively over the kept ones, across all regions.
 //!
 //! # Tolerances
-//! Arc-length tests are made on `D/r` and `D/2` with a relative tolerance of
-//! [`ARC_TOLERANCE`], so that a diagonal that is an exact multiple of `r` in
-//! decimal (`D = 500`, `r = 100`) is treated as one even when `hypot` rounds.
+//! Arc-length tests are made on `L/r` and on the arcs of an edge's nodes
+//! with a relative tolerance of [`ARC_TOLERANCE`], so that an edge that is
+//! an exact multiple of `r` in decimal (`D = 500`, `r = 100`) is treated as
+//! one even when `hypot` rounds.
 
-use crate::barrier::region::{Barrier, Region};
-use crate::barrier::zones::{Half, ZoneSet, zones_of_half};
+use crate::barrier::Field;
 use crate::geometry::Point;
 use crate::geometry::point_grid::PointGrid;
 
@@ -30,15 +38,17 @@ pub const ARC_TOLERANCE: f64 = 1e-9;
 /// apart (with `r = d`, consecutive positions are `d` apart).
 pub const MERGE_TOLERANCE: f64 = 1e-9;
 
-/// Where a potential position was generated: which line, how far from `S`.
+/// Where a potential position was generated: which region, which edge,
+/// how far along it.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct LinePoint {
-    /// The barrier line.
-    pub barrier: Barrier,
-    /// Arc length from the line's `S` corner, in metres.
+pub struct Origin {
+    /// The region (index into the field's sites).
+    pub region: usize,
+    /// The edge (index into the region's layout edges; files number it
+    /// from 1).
+    pub edge: usize,
+    /// Arc length from the edge's `from` end, in metres.
     pub arc_length: f64,
-    /// The half of the line (by arc length against `D/2`).
-    pub half: Half,
 }
 
 /// A kept potential position.
@@ -47,18 +57,37 @@ pub struct PotentialPosition {
     /// Where a UAV hovers.
     pub point: Point,
     /// The generated points merged here, the kept one first.
-    pub origins: Vec<LinePoint>,
-    /// The zones this position is related to.
-    pub zones: ZoneSet,
+    pub origins: Vec<Origin>,
+    /// The global zones (see [`Field::zone_index`]) this position is
+    /// related to, ascending.
+    pub zones: Vec<usize>,
 }
 
 impl PotentialPosition {
-    /// The barriers this position serves, in order, without repeats.
-    pub fn barriers(&self) -> Vec<Barrier> {
-        let mut b: Vec<Barrier> = self.origins.iter().map(|o| o.barrier).collect();
+    /// The region of the kept point.
+    pub fn region(&self) -> usize {
+        self.origins[0].region
+    }
+
+    /// The edges (1-based numbers) of its region this position serves, in
+    /// order, without repeats. On the paper's layout: 1 for `L1`, 2 for
+    /// `L2`.
+    pub fn barriers(&self) -> Vec<usize> {
+        let region = self.region();
+        let mut b: Vec<usize> = self
+            .origins
+            .iter()
+            .filter(|o| o.region == region)
+            .map(|o| o.edge + 1)
+            .collect();
         b.sort();
         b.dedup();
         b
+    }
+
+    /// True when the position is related to global zone `zone`.
+    pub fn serves_zone(&self, zone: usize) -> bool {
+        self.zones.binary_search(&zone).is_ok()
     }
 }
 
@@ -96,53 +125,43 @@ pub fn points_per_line(diagonal: f64, r: f64) -> usize {
     (interior as usize).saturating_add(1)
 }
 
-fn half_of(arc_length: f64, diagonal: f64) -> Half {
-    let mid = diagonal / 2.0;
-    if (arc_length - mid).abs() <= ARC_TOLERANCE * diagonal {
-        Half::Both
-    } else if arc_length < mid {
-        Half::First
-    } else {
-        Half::Second
-    }
+/// How many positions Algorithm 1 places on a field with range `r`
+/// before any merge (saturating).
+pub fn position_count(field: &Field, r: f64) -> usize {
+    field
+        .sites
+        .iter()
+        .flat_map(|s| &s.layout.edges)
+        .fold(0usize, |n, e| {
+            n.saturating_add(points_per_line(e.length(), r))
+        })
 }
 
-/// Algorithm 1 with merging: the kept potential positions, in numbering order.
+/// Algorithm 1 with merging over every layout edge of `field`: the kept
+/// potential positions, in numbering order (see the module docs).
 ///
-/// Returns the positions of L1 from `S1` toward `T1`, then those of L2 from
-/// `S2` toward `T2`, with any point closer than `safety_distance` to an
-/// earlier kept one (or coincident with it) merged into that one.
 /// Runs in `O(n)` expected time for `n` generated points (a hash grid finds
 /// merge partners).
 ///
 /// # Panics
-/// When `r` or the region's sides are not finite and positive; the scenario
-/// validation rejects such input first.
+/// When `r` is not finite and positive; the scenario validation rejects
+/// such input first (and counts the positions against the limit).
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::region::Region;
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 /// use cofre::barrier::potential_positions::potential_positions;
 /// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
-/// let p = potential_positions(&Region::new(1000.0, 1000.0), 180.0, 3.0);
-/// assert_eq!(p.len(), 16);
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
 /// ```
-pub fn potential_positions(
-    region: &Region,
-    r: f64,
-    safety_distance: f64,
-) -> Vec<PotentialPosition> {
+pub fn potential_positions(field: &Field, r: f64, safety_distance: f64) -> Vec<PotentialPosition> {
     assert!(
         r.is_finite() && r > 0.0,
         "sensing range must be finite and positive"
     );
-    assert!(
-        region.width > 0.0 && region.height > 0.0,
-        "region sides must be positive"
-    );
-    let diagonal = region.diagonal_length();
-    let per_line = points_per_line(diagonal, r);
-    let mut kept: Vec<PotentialPosition> = Vec::with_capacity(2 * per_line);
+    let mut kept: Vec<PotentialPosition> =
+        Vec::with_capacity(position_count(field, r).min(1 << 20));
     let cell = if safety_distance > 0.0 {
         safety_distance
     } else {
@@ -150,40 +169,52 @@ pub fn potential_positions(
     };
     let mut grid = PointGrid::new(cell);
     let merge_below = safety_distance * (1.0 - MERGE_TOLERANCE);
-    for barrier in Barrier::BOTH {
-        let (s, t) = (region.start(barrier), region.end(barrier));
-        for k in 1..=per_line {
-            let (point, arc_length) = if k == per_line {
-                (t, diagonal)
-            } else {
-                let arc = k as f64 * r;
-                (s.lerp(t, arc / diagonal), arc)
-            };
-            let origin = LinePoint {
-                barrier,
-                arc_length,
-                half: half_of(arc_length, diagonal),
-            };
-            let zones = zones_of_half(barrier, origin.half);
-            let partner = grid
-                .near(point, cell)
-                .filter(|&i| {
-                    let d = kept[i].point.distance(point);
-                    d < merge_below || d == 0.0
-                })
-                .min();
-            match partner {
-                Some(i) => {
-                    kept[i].origins.push(origin);
-                    kept[i].zones = kept[i].zones.union(zones);
-                }
-                None => {
-                    grid.insert(kept.len(), point);
-                    kept.push(PotentialPosition {
-                        point,
-                        origins: vec![origin],
-                        zones,
-                    });
+    for (region, site) in field.sites.iter().enumerate() {
+        for (edge, e) in site.layout.edges.iter().enumerate() {
+            let length = e.length();
+            let per_line = points_per_line(length, r);
+            for k in 1..=per_line {
+                let (point, arc_length) = if k == per_line {
+                    (e.to, length)
+                } else {
+                    let arc = k as f64 * r;
+                    (e.from.lerp(e.to, arc / length), arc)
+                };
+                let origin = Origin {
+                    region,
+                    edge,
+                    arc_length,
+                };
+                let zones: Vec<usize> = site
+                    .layout
+                    .zones_at(edge, arc_length)
+                    .into_iter()
+                    .map(|z| field.zone_index(region, z))
+                    .collect();
+                let partner = grid
+                    .near(point, cell)
+                    .filter(|&i| {
+                        let d = kept[i].point.distance(point);
+                        d < merge_below || d == 0.0
+                    })
+                    .min();
+                match partner {
+                    Some(i) => {
+                        kept[i].origins.push(origin);
+                        let mut all = std::mem::take(&mut kept[i].zones);
+                        all.extend(zones);
+                        all.sort_unstable();
+                        all.dedup();
+                        kept[i].zones = all;
+                    }
+                    None => {
+                        grid.insert(kept.len(), point);
+                        kept.push(PotentialPosition {
+                            point,
+                            origins: vec![origin],
+                            zones,
+                        });
+                    }
                 }
             }
         }
@@ -194,39 +225,50 @@ pub fn potential_positions(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::barrier::zones::Zone;
+    use crate::barrier::layout::LayoutKind;
+    use crate::barrier::region::Region;
+
+    fn field(w: f64, h: f64) -> Field {
+        Field::single(Region::new(w, h), LayoutKind::Diagonals).unwrap()
+    }
+
+    fn paper(w: f64, h: f64, r: f64, d: f64) -> Vec<PotentialPosition> {
+        potential_positions(&field(w, h), r, d)
+    }
+
+    /// Zones 0..4 are the paper's zones 1..4 (top, left, bottom, right).
+    const TOP: usize = 0;
 
     #[test]
     fn paper_fig4_square() {
-        let region = Region::new(1000.0, 1000.0);
-        let p = potential_positions(&region, 180.0, 3.0);
+        let p = paper(1000.0, 1000.0, 180.0, 3.0);
         assert_eq!(p.len(), 16);
         // p1 is r from S1 along L1, p8 is T1, p9 is r from S2, p16 is T2.
         let step = 180.0 / 2f64.sqrt();
         assert!(
             (p[0].point.x - step).abs() < 1e-9 && (p[0].point.y - (1000.0 - step)).abs() < 1e-9
         );
-        assert_eq!(p[7].point, region.t1());
-        assert_eq!(p[15].point, region.t2());
+        assert_eq!(p[7].point, Point::new(1000.0, 0.0));
+        assert_eq!(p[15].point, Point::new(1000.0, 1000.0));
         assert!(p.iter().all(|q| q.origins.len() == 1));
-        // D/2 = 707.1 lies between 4r = 720 and 3r = 540: p1..p3 first half, p4.. second.
-        assert_eq!(p[2].origins[0].half, Half::First);
-        assert_eq!(p[3].origins[0].half, Half::Second);
+        // D/2 = 707.1 lies between 4r = 720 and 3r = 540: p1..p3 on the
+        // first half, p4.. on the second.
         // Fig. 4(b) lists p1–p4 and p13–p16 for zone 1, four per line; by arc
         // length p4 (arc 720) lies just past D/2 = 707.1, so the half rule
         // gives zone 1 p1–p3 on L1 and p12–p16 (arcs 720 … D) on L2.
         let zone1: Vec<usize> = (0..16)
-            .filter(|&i| p[i].zones.contains(Zone::Top))
+            .filter(|&i| p[i].serves_zone(TOP))
             .map(|i| i + 1)
             .collect();
         assert_eq!(zone1, vec![1, 2, 3, 12, 13, 14, 15, 16]);
+        assert_eq!(p[2].zones, vec![0, 1]);
+        assert_eq!(p[3].zones, vec![2, 3]);
     }
 
     #[test]
     fn exact_multiple_counts_t_once() {
         // 300 × 400: D = 500 exactly; r = 100 gives 100, 200, 300, 400 and T.
-        let region = Region::new(300.0, 400.0);
-        let p = potential_positions(&region, 100.0, 3.0);
+        let p = paper(300.0, 400.0, 100.0, 3.0);
         assert_eq!(p.len(), 10);
         let arcs: Vec<f64> = p[..5].iter().map(|q| q.origins[0].arc_length).collect();
         assert_eq!(arcs, vec![100.0, 200.0, 300.0, 400.0, 500.0]);
@@ -235,18 +277,16 @@ mod tests {
     #[test]
     fn centre_merge_when_half_diagonal_is_a_multiple_of_r() {
         // D = 500, r = 125: both lines put a point at arc 250, the centre.
-        let region = Region::new(300.0, 400.0);
-        let p = potential_positions(&region, 125.0, 3.0);
+        let p = paper(300.0, 400.0, 125.0, 3.0);
         // 4 per line (125, 250, 375, T), centre shared: 7 kept.
         assert_eq!(p.len(), 7);
         let centre = &p[1];
-        assert_eq!(centre.point, region.centre());
-        assert_eq!(centre.barriers(), vec![Barrier::L1, Barrier::L2]);
+        assert_eq!(centre.point, Point::new(150.0, 200.0));
+        assert_eq!(centre.barriers(), vec![1, 2]);
         assert_eq!(centre.origins.len(), 2);
-        assert!(centre.origins.iter().all(|o| o.half == Half::Both));
-        assert_eq!(centre.zones.iter().count(), 4);
+        assert_eq!(centre.zones, vec![0, 1, 2, 3]);
         // Numbering continues over the kept positions: L2's points are p5..p7.
-        assert_eq!(p[4].origins[0].barrier, Barrier::L2);
+        assert_eq!(p[4].origins[0].edge, 1);
         assert_eq!(p[4].origins[0].arc_length, 125.0);
         assert_eq!(p[5].origins[0].arc_length, 375.0);
     }
@@ -255,32 +295,30 @@ mod tests {
     fn near_centre_points_merge_within_safety_distance() {
         // Points of L1 and L2 near the centre but not on it merge when closer
         // than the safety distance, and not otherwise.
-        let region = Region::new(1000.0, 1000.0);
-        let d = region.diagonal_length();
+        let d = 1000.0f64.hypot(1000.0);
         let r = d / 2.0 - 0.5; // first point 0.5 m short of the centre on both lines
         // The two points are 0.5·√2 ≈ 0.707 m apart.
         // (Each line also ends with a 1 m step to T, which neither value merges.)
-        assert_eq!(potential_positions(&region, r, 0.9).len(), 5);
-        assert_eq!(potential_positions(&region, r, 0.5).len(), 6);
+        assert_eq!(paper(1000.0, 1000.0, r, 0.9).len(), 5);
+        assert_eq!(paper(1000.0, 1000.0, r, 0.5).len(), 6);
     }
 
     #[test]
     fn rectangle_and_last_short_step() {
         // 400 × 300 (D = 500), r = 120: 120, 240, 360, 480 (20 m left ≤ r), T.
-        let region = Region::new(400.0, 300.0);
-        let p = potential_positions(&region, 120.0, 3.0);
+        let p = paper(400.0, 300.0, 120.0, 3.0);
         assert_eq!(p.len(), 10);
-        assert_eq!(p[4].point, region.t1());
+        assert_eq!(p[4].point, Point::new(400.0, 0.0));
         // A last step shorter than the safety distance merges T into the point before.
         // r = 124: 124, 248, 372, 496, then T 4 m on, merged into 496. And
         // arc 248 on both lines lies 2 m short of the centre; the two points
         // are 2.4 m apart, also closer than 5: L2's merges into L1's.
-        let p = potential_positions(&region, 124.0, 5.0);
+        let p = paper(400.0, 300.0, 124.0, 5.0);
         assert_eq!(p.len(), 7);
         assert_eq!(p[3].origins.len(), 2);
         assert_eq!(p[3].origins[1].arc_length, 500.0);
-        assert_eq!(p[1].barriers(), vec![Barrier::L1, Barrier::L2]);
-        assert!((p[1].point.distance(region.centre()) - 2.0).abs() < 1e-9);
+        assert_eq!(p[1].barriers(), vec![1, 2]);
+        assert!((p[1].point.distance(Point::new(200.0, 150.0)) - 2.0).abs() < 1e-9);
     }
 
     /// With `r` equal to the safety distance, consecutive positions are
@@ -289,12 +327,9 @@ mod tests {
     /// a 1000 m square with r = d = 3 m).
     #[test]
     fn range_equal_to_the_safety_distance_keeps_every_position() {
-        let region = Region::new(1000.0, 1000.0);
-        let p = potential_positions(&region, 3.0, 3.0);
-        let per_line = points_per_line(region.diagonal_length(), 3.0);
+        let p = paper(1000.0, 1000.0, 3.0, 3.0);
+        let per_line = points_per_line(1000.0f64.hypot(1000.0), 3.0);
         assert_eq!(per_line, 472);
-        // Both lines, the centre regions apart: nothing merges but nothing
-        // within d of an earlier position survives either.
         assert_eq!(p.len(), 940, "{} positions", p.len());
         for (i, a) in p.iter().enumerate() {
             for b in &p[i + 1..] {
@@ -308,16 +343,56 @@ mod tests {
     #[test]
     fn absurd_counts_saturate() {
         assert_eq!(points_per_line(1414.2, 1e-17), usize::MAX);
+        assert_eq!(position_count(&field(1000.0, 1000.0), 1e-300), usize::MAX);
     }
 
     #[test]
     fn range_larger_than_diagonal_gives_the_corners() {
-        let region = Region::new(30.0, 40.0);
-        let p = potential_positions(&region, 80.0, 3.0);
+        let p = paper(30.0, 40.0, 80.0, 3.0);
         assert_eq!(p.len(), 2);
-        assert_eq!(p[0].point, region.t1());
-        assert_eq!(p[1].point, region.t2());
+        assert_eq!(p[0].point, Point::new(30.0, 0.0));
+        assert_eq!(p[1].point, Point::new(30.0, 40.0));
         // Range exactly the diagonal: still only T.
-        assert_eq!(potential_positions(&region, 50.0, 3.0).len(), 2);
+        assert_eq!(paper(30.0, 40.0, 50.0, 3.0).len(), 2);
+    }
+
+    /// On any layout, consecutive positions along an edge are at most `r`
+    /// apart, the edge's end is a position and every corner is within `r`.
+    #[test]
+    fn every_layout_is_sampled_every_r() {
+        let region = Region::from_corners(
+            "p",
+            vec![
+                Point::new(0.0, 0.0),
+                Point::new(900.0, 100.0),
+                Point::new(1000.0, 700.0),
+                Point::new(400.0, 1000.0),
+                Point::new(-100.0, 600.0),
+            ],
+        )
+        .unwrap();
+        for kind in LayoutKind::ALL {
+            let field = Field::single(region.clone(), kind).unwrap();
+            let r = 97.0;
+            let p = potential_positions(&field, r, 0.0);
+            for c in region.corners() {
+                assert!(
+                    p.iter().any(|q| q.point.distance(*c) <= r * (1.0 + 1e-9)),
+                    "{kind}: corner {c:?}"
+                );
+            }
+            for (e, edge) in field.sites[0].layout.edges.iter().enumerate() {
+                let mut arcs: Vec<f64> = p
+                    .iter()
+                    .flat_map(|q| &q.origins)
+                    .filter(|o| o.edge == e)
+                    .map(|o| o.arc_length)
+                    .collect();
+                arcs.insert(0, 0.0);
+                arcs.sort_by(f64::total_cmp);
+                assert_eq!(*arcs.last().unwrap(), edge.length());
+                assert!(arcs.windows(2).all(|w| w[1] - w[0] <= r * (1.0 + 1e-9)));
+            }
+        }
     }
 }

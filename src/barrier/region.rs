@@ -1,107 +1,253 @@
-//! The rectangular region of interest, its corners and its two diagonals.
+//! Regions of interest: simple polygons, the paper's rectangle among them.
+//!
+//! A region is written in files as an *outline*: `{"width": W, "height":
+//! H}` (the rectangle `(0, 0)–(W, H)`, the paper's case) or `{"polygon":
+//! [[x, y], …]}` (a simple polygon, either orientation), with an optional
+//! `"id"` and `"layout"`. In code it is a validated [`Polygon`] with
+//! counter-clockwise corners; a rectangle's corners are `(0, 0)`, `(W, 0)`,
+//! `(W, H)`, `(0, H)`, named as in the paper's Fig. 2(c): `S2`, `T1`, `T2`,
+//! `S1`.
+//!
+//! Sides are numbered from corner 0 counter-clockwise; in reports a
+//! rectangle's sides are `bottom`, `right`, `top` and `left`, a polygon's
+//! `s1`, `s2`, …
 
+use crate::barrier::layout::LayoutKind;
+use crate::geometry::exact::Exact;
+use crate::geometry::polygon::{Polygon, PolygonError};
 use crate::geometry::{Point, Segment};
 use serde::{Deserialize, Serialize};
 
-/// The axis-aligned rectangle `[0, width] × [0, height]`, in metres.
-///
-/// Corners are named as in the paper (Fig. 2(c), Fig. 4(a)):
-/// `S1 = (0, H)`, `T1 = (W, 0)`, `S2 = (0, 0)`, `T2 = (W, H)`.
+/// A region's outline as files write it (see the module docs).
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Outline {
+    /// The region's name (several regions: required and unique).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub id: Option<String>,
+    /// Rectangle width, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
+    /// Rectangle height, metres.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub height: Option<f64>,
+    /// Polygon corners `[x, y]`, either orientation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub polygon: Option<Vec<[f64; 2]>>,
+    /// This region's layout (else the scenario's, else `diagonals`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layout: Option<LayoutKind>,
+}
+
+impl Outline {
+    /// The rectangle `(0, 0)–(w, h)`.
+    pub fn rectangle(width: f64, height: f64) -> Outline {
+        Outline {
+            width: Some(width),
+            height: Some(height),
+            ..Outline::default()
+        }
+    }
+
+    /// A polygon.
+    pub fn polygon(corners: &[Point]) -> Outline {
+        Outline {
+            polygon: Some(corners.iter().map(|p| [p.x, p.y]).collect()),
+            ..Outline::default()
+        }
+    }
+}
+
+/// Why an outline is not a region.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum RegionError {
+    /// Neither a rectangle nor a polygon, or both.
+    #[error("give either `width` and `height` or `polygon`")]
+    Shape,
+    /// A rectangle side is not a positive finite number.
+    #[error("`{field}`: must be a finite number greater than 0, got {value}")]
+    Side {
+        /// `width` or `height`.
+        field: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The polygon is not simple.
+    #[error("`polygon`: {0}")]
+    Polygon(#[from] PolygonError),
+}
+
+/// What a region is made from.
+#[derive(Clone, Debug, PartialEq)]
+enum Shape {
+    /// `{"width", "height"}`.
+    Rectangle { width: f64, height: f64 },
+    /// `{"polygon"}`, the corners as given.
+    Polygon(Vec<Point>),
+}
+
+/// A region: an id and a simple polygon.
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::region::{Barrier, Region};
-/// let region = Region::new(300.0, 400.0);
-/// assert_eq!(region.diagonal_length(), 500.0);
-/// assert_eq!(region.start(Barrier::L1), region.s1());
+/// use cofre::barrier::region::Region;
+/// use cofre::geometry::Point;
+/// let square = Region::new(1000.0, 1000.0);
+/// assert!(square.is_rectangle() && square.contains(Point::new(0.0, 500.0)));
+/// assert_eq!(square.side_name(2), "top");
+/// let triangle = Region::from_corners("t", vec![
+///     Point::new(0.0, 0.0), Point::new(10.0, 0.0), Point::new(0.0, 10.0)]).unwrap();
+/// assert_eq!(triangle.side_name(1), "s2");
+/// assert!(!triangle.contains(Point::new(6.0, 6.0)));
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct Region {
-    /// Extent along x.
-    pub width: f64,
-    /// Extent along y.
-    pub height: f64,
-}
-
-/// One of the two barrier lines of a reinforced barrier.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub enum Barrier {
-    /// `L1`, the diagonal from `S1 = (0, H)` to `T1 = (W, 0)` (barrier 1).
-    L1,
-    /// `L2`, the diagonal from `S2 = (0, 0)` to `T2 = (W, H)` (barrier 2).
-    L2,
-}
-
-impl Barrier {
-    /// Both barriers, in numbering order.
-    pub const BOTH: [Barrier; 2] = [Barrier::L1, Barrier::L2];
-
-    /// The barrier's number in files: 1 or 2.
-    pub fn number(self) -> u8 {
-        match self {
-            Barrier::L1 => 1,
-            Barrier::L2 => 2,
-        }
-    }
+    /// The region's name (`region` for a scenario's single region).
+    pub id: String,
+    shape: Shape,
+    polygon: Polygon,
 }
 
 impl Region {
-    /// Makes a region.
-    pub const fn new(width: f64, height: f64) -> Self {
-        Region { width, height }
+    /// The rectangle `(0, 0)–(width, height)`, named `region`.
+    ///
+    /// # Panics
+    /// When a side is not positive and finite.
+    pub fn new(width: f64, height: f64) -> Region {
+        Region::rectangle("region", width, height)
     }
 
-    /// Corner `S1 = (0, H)`.
-    pub fn s1(&self) -> Point {
-        Point::new(0.0, self.height)
-    }
-    /// Corner `T1 = (W, 0)`.
-    pub fn t1(&self) -> Point {
-        Point::new(self.width, 0.0)
-    }
-    /// Corner `S2 = (0, 0)`.
-    pub fn s2(&self) -> Point {
-        Point::new(0.0, 0.0)
-    }
-    /// Corner `T2 = (W, H)`.
-    pub fn t2(&self) -> Point {
-        Point::new(self.width, self.height)
-    }
-
-    /// The centre, where the diagonals meet.
-    pub fn centre(&self) -> Point {
-        Point::new(self.width / 2.0, self.height / 2.0)
-    }
-
-    /// Where a barrier line starts (`S1` or `S2`).
-    pub fn start(&self, barrier: Barrier) -> Point {
-        match barrier {
-            Barrier::L1 => self.s1(),
-            Barrier::L2 => self.s2(),
+    /// The rectangle `(0, 0)–(width, height)`.
+    ///
+    /// # Panics
+    /// When a side is not positive and finite.
+    pub fn rectangle(id: &str, width: f64, height: f64) -> Region {
+        Region {
+            id: id.to_string(),
+            shape: Shape::Rectangle { width, height },
+            polygon: Polygon::rectangle(width, height),
         }
     }
 
-    /// Where a barrier line ends (`T1` or `T2`).
-    pub fn end(&self, barrier: Barrier) -> Point {
-        match barrier {
-            Barrier::L1 => self.t1(),
-            Barrier::L2 => self.t2(),
+    /// A polygon region.
+    ///
+    /// # Errors
+    /// [`PolygonError`] when the corners are not a simple polygon.
+    pub fn from_corners(id: &str, corners: Vec<Point>) -> Result<Region, PolygonError> {
+        Ok(Region {
+            id: id.to_string(),
+            polygon: Polygon::new(corners.clone())?,
+            shape: Shape::Polygon(corners),
+        })
+    }
+
+    /// The region an outline describes, named `id` unless it names itself.
+    ///
+    /// # Errors
+    /// [`RegionError`] for a missing or doubled shape, a bad side, or a
+    /// polygon that is not simple.
+    pub fn from_outline(outline: &Outline, id: &str) -> Result<Region, RegionError> {
+        let id = outline.id.as_deref().unwrap_or(id);
+        match (outline.width, outline.height, &outline.polygon) {
+            (Some(w), Some(h), None) => {
+                for (field, value) in [("width", w), ("height", h)] {
+                    if !(value.is_finite() && value > 0.0) {
+                        return Err(RegionError::Side { field, value });
+                    }
+                }
+                Ok(Region::rectangle(id, w, h))
+            }
+            (None, None, Some(corners)) => Ok(Region::from_corners(
+                id,
+                corners.iter().map(|c| Point::new(c[0], c[1])).collect(),
+            )?),
+            _ => Err(RegionError::Shape),
         }
     }
 
-    /// The barrier line as a segment from its `S` corner to its `T` corner.
-    pub fn diagonal(&self, barrier: Barrier) -> Segment {
-        Segment::new(self.start(barrier), self.end(barrier))
+    /// The outline files write for this region (as it was given).
+    pub fn outline(&self) -> Outline {
+        match &self.shape {
+            Shape::Rectangle { width, height } => Outline::rectangle(*width, *height),
+            Shape::Polygon(corners) => Outline::polygon(corners),
+        }
     }
 
-    /// Length `D` of either diagonal.
-    pub fn diagonal_length(&self) -> f64 {
-        self.width.hypot(self.height)
+    /// The polygon, corners counter-clockwise.
+    pub fn polygon(&self) -> &Polygon {
+        &self.polygon
     }
 
-    /// True when `p` lies in the closed rectangle.
+    /// The corners, counter-clockwise.
+    pub fn corners(&self) -> &[Point] {
+        self.polygon.corners()
+    }
+
+    /// Side `k`, from corner `k` to corner `k + 1`.
+    pub fn side(&self, k: usize) -> Segment {
+        self.polygon.side(k)
+    }
+
+    /// How many sides.
+    pub fn side_count(&self) -> usize {
+        self.polygon.len()
+    }
+
+    /// The name reports give side `k` (see the module docs).
+    pub fn side_name(&self, k: usize) -> String {
+        match self.shape {
+            Shape::Rectangle { .. } => ["bottom", "right", "top", "left"][k % 4].to_string(),
+            Shape::Polygon(_) => format!("s{}", k + 1),
+        }
+    }
+
+    /// True when `p` lies in the closed region (exact).
     pub fn contains(&self, p: Point) -> bool {
-        p.x >= 0.0 && p.x <= self.width && p.y >= 0.0 && p.y <= self.height
+        self.polygon.contains(p)
+    }
+
+    /// The least and greatest corner coordinates.
+    pub fn bounds(&self) -> (Point, Point) {
+        self.polygon.bounds()
+    }
+
+    /// True for a rectangle: a `width`/`height` region, or a polygon with
+    /// four corners meeting at exact right angles.
+    pub fn is_rectangle(&self) -> bool {
+        self.rectangle_corners().is_some()
+    }
+
+    /// A rectangle's corners `[S2, T1, T2, S1]` — counter-clockwise from
+    /// the first (for `width`/`height`, `(0, 0)`, `(W, 0)`, `(W, H)`,
+    /// `(0, H)`); `None` for other polygons. Right angles are decided with
+    /// exact arithmetic.
+    pub fn rectangle_corners(&self) -> Option<[Point; 4]> {
+        let c = self.corners();
+        if c.len() != 4 {
+            return None;
+        }
+        let square = |k: usize| {
+            let (a, b, d) = (c[(k + 3) % 4], c[k], c[(k + 1) % 4]);
+            let e = |v: f64| Exact::from_f64(v);
+            let dot = &(&(&e(a.x) - &e(b.x)) * &(&e(d.x) - &e(b.x)))
+                + &(&(&e(a.y) - &e(b.y)) * &(&e(d.y) - &e(b.y)));
+            dot.is_zero()
+        };
+        (0..4).all(square).then(|| [c[0], c[1], c[2], c[3]])
+    }
+
+    /// The width and height of a `width`/`height` region.
+    pub fn extent(&self) -> Option<(f64, f64)> {
+        match self.shape {
+            Shape::Rectangle { width, height } => Some((width, height)),
+            Shape::Polygon(_) => None,
+        }
+    }
+
+    /// The length `D` of a rectangle's diagonal (`hypot`), as Algorithm 1
+    /// measures it; `None` for other polygons.
+    pub fn diagonal_length(&self) -> Option<f64> {
+        self.rectangle_corners()
+            .map(|[s2, _, t2, _]| (t2.x - s2.x).hypot(t2.y - s2.y))
     }
 }

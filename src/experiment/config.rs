@@ -12,8 +12,15 @@
 //! timings = ["same-speed", "synchronized"]
 //! seeds = 20                    # seeds first_seed, first_seed + 1, …
 //! first_seed = 0
+//! shapes = ["rectangle"]        # rectangle, convex, concave, regions
+//! layouts = ["diagonals"]       # diagonals, mst, steiner, perimeter
 //! ```
+//! A cell whose layout cannot be built on its shape (`diagonals` on a
+//! concave polygon whose centroid does not see every corner) is left out,
+//! and `summary.md` lists it.
 
+use crate::barrier::layout::LayoutKind;
+use crate::plan::generate::Shape;
 use crate::solvers::Solver;
 use crate::solvers::Timing;
 use serde::Deserialize;
@@ -30,6 +37,8 @@ pub fn cell_count(sweep: &Sweep) -> usize {
     [
         sweep.sides.len(),
         sweep.aspect_ratios.len(),
+        sweep.shapes.len(),
+        sweep.layouts.len(),
         sweep.sensing_ranges.len(),
         sweep.safety_distances.len(),
         sweep.fleet_factors.len(),
@@ -61,6 +70,10 @@ pub struct Sweep {
     pub seeds: u64,
     /// The first seed.
     pub first_seed: u64,
+    /// Region shapes (in the `side × side·aspect` box).
+    pub shapes: Vec<Shape>,
+    /// Layouts.
+    pub layouts: Vec<LayoutKind>,
 }
 
 /// The sweep as written in a file or on the command line: every field
@@ -88,6 +101,10 @@ pub struct Overrides {
     pub seeds: Option<u64>,
     /// `first_seed`.
     pub first_seed: Option<u64>,
+    /// `shapes`, by name.
+    pub shapes: Option<Vec<String>>,
+    /// `layouts`, by name.
+    pub layouts: Option<Vec<String>>,
 }
 
 /// A sweep that cannot run.
@@ -165,6 +182,8 @@ impl Sweep {
             timings: Timing::ALL.to_vec(),
             seeds: 20,
             first_seed: 0,
+            shapes: vec![Shape::Rectangle],
+            layouts: vec![LayoutKind::Diagonals],
         }
     }
 
@@ -231,7 +250,57 @@ impl Sweep {
                 .collect::<Result<Vec<_>, _>>()?,
             None => self.timings.clone(),
         };
+        let names = |field: &'static str, list: &Option<Vec<String>>, rule: &'static str| {
+            list.as_ref()
+                .map(|names| {
+                    names
+                        .iter()
+                        .map(|n| {
+                            Ok::<String, ConfigError>(n.clone()).and_then(|n| {
+                                if n.is_empty() {
+                                    Err(ConfigError::Value {
+                                        field,
+                                        value: "\"\"".into(),
+                                        rule,
+                                    })
+                                } else {
+                                    Ok(n)
+                                }
+                            })
+                        })
+                        .collect::<Result<Vec<_>, _>>()
+                })
+                .transpose()
+        };
+        let shapes = match names("shapes", &o.shapes, "is not a shape")? {
+            Some(list) => list
+                .iter()
+                .map(|n| {
+                    n.parse::<Shape>().map_err(|_| ConfigError::Value {
+                        field: "shapes",
+                        value: format!("\"{n}\""),
+                        rule: "is not a shape (rectangle, convex, concave, regions)",
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => self.shapes.clone(),
+        };
+        let layouts = match names("layouts", &o.layouts, "is not a layout")? {
+            Some(list) => list
+                .iter()
+                .map(|n| {
+                    n.parse::<LayoutKind>().map_err(|_| ConfigError::Value {
+                        field: "layouts",
+                        value: format!("\"{n}\""),
+                        rule: "is not a layout (diagonals, mst, steiner, perimeter)",
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => self.layouts.clone(),
+        };
         let sweep = Sweep {
+            shapes,
+            layouts,
             sides: pick(&o.sides, &self.sides),
             aspect_ratios: pick(&o.aspect_ratios, &self.aspect_ratios),
             sensing_ranges: pick(&o.sensing_ranges, &self.sensing_ranges),
@@ -286,6 +355,12 @@ impl Sweep {
         if self.solvers.is_empty() {
             return Err(ConfigError::Empty("solvers"));
         }
+        if self.shapes.is_empty() {
+            return Err(ConfigError::Empty("shapes"));
+        }
+        if self.layouts.is_empty() {
+            return Err(ConfigError::Empty("layouts"));
+        }
         if self.timings.is_empty() {
             return Err(ConfigError::Empty("timings"));
         }
@@ -327,56 +402,69 @@ impl Sweep {
 
     /// Every cell as the generator will see it: the scenario rules and
     /// limits (position count, fleet size, packing) hold for it, checked
-    /// before anything is allocated for the sweep.
+    /// before anything is allocated for the sweep. Cells whose layout cannot
+    /// be built on their shape are skipped here (and left out of the run).
     fn validate_cells(&self) -> Result<(), ConfigError> {
-        use crate::plan::scenario::{Invalidity, MAX_POSITIONS, MAX_UAVS, Scenario};
-        use crate::validation::Validation;
+        use crate::plan::scenario::{Invalidity, MAX_UAVS};
         for &width in &self.sides {
             for &aspect in &self.aspect_ratios {
                 let height = width * aspect;
-                for &range in &self.sensing_ranges {
-                    for &safety in &self.safety_distances {
-                        let cell = |factor: f64, problem: String| ConfigError::Cell {
-                            width,
-                            height,
-                            range,
-                            safety,
-                            factor,
-                            problem,
-                        };
-                        let empty = Scenario {
-                            region: crate::barrier::region::Region::new(width, height),
-                            sensing_range: range,
-                            safety_distance: safety,
-                            speed: self.speed,
-                            uavs: Vec::new(),
-                        };
-                        if let Some(problem) = empty
-                            .invalidities()
-                            .into_iter()
-                            .find(|e| !matches!(e, Invalidity::NoUavs))
-                        {
-                            return Err(cell(self.fleet_factors[0], problem.to_string()));
-                        }
-                        let positions = empty.positions().len();
-                        debug_assert!(positions <= MAX_POSITIONS);
-                        for &factor in &self.fleet_factors {
-                            let uavs = (factor * positions as f64).round();
-                            if uavs > MAX_UAVS as f64 {
-                                return Err(cell(
+                for &shape in &self.shapes {
+                    for &layout in &self.layouts {
+                        for &range in &self.sensing_ranges {
+                            for &safety in &self.safety_distances {
+                                let cell = |factor: f64, problem: String| ConfigError::Cell {
+                                    width,
+                                    height,
+                                    range,
+                                    safety,
                                     factor,
-                                    format!("{uavs} UAVs, more than the limit of {MAX_UAVS}"),
-                                ));
-                            }
-                            let most = crate::plan::generate::packing_bound(width, height, safety);
-                            if uavs > most {
-                                return Err(cell(
-                                    factor,
-                                    format!(
-                                        "{uavs} UAVs cannot fit {safety} m apart (at most {})",
-                                        most.floor()
-                                    ),
-                                ));
+                                    problem,
+                                };
+                                let params = crate::plan::generate::GenerateParams {
+                                    width,
+                                    height,
+                                    sensing_range: range,
+                                    uavs: None,
+                                    seed: 0,
+                                    safety_distance: safety,
+                                    speed: self.speed,
+                                    shape,
+                                    layout,
+                                };
+                                let empty = match crate::plan::generate::empty(&params) {
+                                    Ok(s) => s,
+                                    Err(Invalidity::Layout { .. }) => continue,
+                                    Err(problem) => {
+                                        return Err(cell(
+                                            self.fleet_factors[0],
+                                            problem.to_string(),
+                                        ));
+                                    }
+                                };
+                                let positions = empty.positions().len();
+                                for &factor in &self.fleet_factors {
+                                    let uavs = (factor * positions as f64).round();
+                                    if uavs > MAX_UAVS as f64 {
+                                        return Err(cell(
+                                            factor,
+                                            format!(
+                                                "{uavs} UAVs, more than the limit of {MAX_UAVS}"
+                                            ),
+                                        ));
+                                    }
+                                    let most =
+                                        crate::plan::generate::packing_bound(width, height, safety);
+                                    if uavs > most {
+                                        return Err(cell(
+                                            factor,
+                                            format!(
+                                                "{uavs} UAVs cannot fit {safety} m apart (at most {})",
+                                                most.floor()
+                                            ),
+                                        ));
+                                    }
+                                }
                             }
                         }
                     }

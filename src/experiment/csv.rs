@@ -4,8 +4,8 @@ use super::{Outcome, Row};
 
 /// The columns, in order. The first twenty are the contract of issue 6;
 /// `fleet_factor`, `safe`, `complete` and `status` (`ok`, `too-large`,
-/// `infeasible`, or the error) follow.
-pub const COLUMNS: [&str; 24] = [
+/// `infeasible`, or the error) follow, then `shape` and `layout`.
+pub const COLUMNS: [&str; 26] = [
     "seed",
     "width",
     "height",
@@ -30,6 +30,8 @@ pub const COLUMNS: [&str; 24] = [
     "safe",
     "complete",
     "status",
+    "shape",
+    "layout",
 ];
 
 /// Quotes a field when it holds a comma, quote or line break.
@@ -100,6 +102,8 @@ pub fn to_csv(rows: &[Row]) -> String {
             _ => cells.extend([String::new(), String::new()]),
         }
         cells.push(status);
+        cells.push(j.shape.name().to_string());
+        cells.push(j.layout.name().to_string());
         let line: Vec<String> = cells.into_iter().map(field).collect();
         out.push_str(&line.join(","));
         out.push('\n');

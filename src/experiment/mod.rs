@@ -23,10 +23,9 @@ pub mod summary;
 
 pub use config::{ConfigError, Sweep};
 
-use crate::barrier::potential_positions::potential_positions;
-use crate::barrier::region::Region;
+use crate::barrier::layout::LayoutKind;
 use crate::plan::Plan;
-use crate::plan::generate::{GenerateParams, generate};
+use crate::plan::generate::{GenerateParams, Shape, generate};
 use crate::plan::pipeline::{PlanError, plan};
 use crate::solvers::Timing;
 use crate::solvers::{SolveError, Solver};
@@ -36,6 +35,10 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 /// One generated instance of the sweep: a cell and a seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Job {
+    /// The regions' shape in the box.
+    pub shape: Shape,
+    /// Every region's layout.
+    pub layout: LayoutKind,
     /// Region width, metres.
     pub width: f64,
     /// Region height, metres.
@@ -67,6 +70,8 @@ impl Job {
             seed: self.seed,
             safety_distance: self.safety_distance,
             speed: self.speed,
+            shape: self.shape,
+            layout: self.layout,
         }
     }
 }
@@ -155,36 +160,52 @@ pub struct Cell {
 }
 
 /// The cells of a sweep, in their fixed order (in the order of the sweep's
-/// lists). Small: the product of the list lengths, without seeds.
+/// lists). Small: the product of the list lengths, without seeds. Cells
+/// whose layout cannot be built on their shape are left out.
 pub fn cells(sweep: &Sweep) -> Vec<Cell> {
     let mut cells = Vec::new();
     for &width in &sweep.sides {
         for &aspect in &sweep.aspect_ratios {
             let height = width * aspect;
-            for &sensing_range in &sweep.sensing_ranges {
-                for &safety_distance in &sweep.safety_distances {
-                    let positions = potential_positions(
-                        &Region::new(width, height),
-                        sensing_range,
-                        safety_distance,
-                    )
-                    .len();
-                    for &fleet_factor in &sweep.fleet_factors {
-                        let uavs =
-                            ((fleet_factor * positions as f64).round() as usize).max(positions);
-                        cells.push(Cell {
-                            template: Job {
+            for &shape in &sweep.shapes {
+                for &layout in &sweep.layouts {
+                    for &sensing_range in &sweep.sensing_ranges {
+                        for &safety_distance in &sweep.safety_distances {
+                            let params = GenerateParams {
                                 width,
                                 height,
                                 sensing_range,
-                                fleet_factor,
+                                uavs: None,
+                                seed: 0,
                                 safety_distance,
                                 speed: sweep.speed,
-                                positions,
-                                uavs,
-                                seed: 0,
-                            },
-                        });
+                                shape,
+                                layout,
+                            };
+                            let Ok(empty) = crate::plan::generate::empty(&params) else {
+                                continue;
+                            };
+                            let positions = empty.positions().len();
+                            for &fleet_factor in &sweep.fleet_factors {
+                                let uavs = ((fleet_factor * positions as f64).round() as usize)
+                                    .max(positions);
+                                cells.push(Cell {
+                                    template: Job {
+                                        shape,
+                                        layout,
+                                        width,
+                                        height,
+                                        sensing_range,
+                                        fleet_factor,
+                                        safety_distance,
+                                        speed: sweep.speed,
+                                        positions,
+                                        uavs,
+                                        seed: 0,
+                                    },
+                                });
+                            }
+                        }
                     }
                 }
             }
@@ -193,9 +214,37 @@ pub fn cells(sweep: &Sweep) -> Vec<Cell> {
     cells
 }
 
+/// The (shape, layout) pairs a sweep asks for that cannot be built, for
+/// the record.
+pub fn skipped(sweep: &Sweep) -> Vec<(Shape, LayoutKind)> {
+    let mut out = Vec::new();
+    for &shape in &sweep.shapes {
+        for &layout in &sweep.layouts {
+            let params = GenerateParams {
+                width: sweep.sides[0],
+                height: sweep.sides[0] * sweep.aspect_ratios[0],
+                sensing_range: sweep.sensing_ranges[0],
+                uavs: None,
+                seed: 0,
+                safety_distance: sweep.safety_distances[0],
+                speed: sweep.speed,
+                shape,
+                layout,
+            };
+            if matches!(
+                crate::plan::generate::empty(&params),
+                Err(crate::plan::scenario::Invalidity::Layout { .. })
+            ) {
+                out.push((shape, layout));
+            }
+        }
+    }
+    out
+}
+
 /// How many instances a sweep has: cells × seeds.
 pub fn job_count(sweep: &Sweep) -> usize {
-    config::cell_count(sweep).saturating_mul(sweep.seeds as usize)
+    cells(sweep).len().saturating_mul(sweep.seeds as usize)
 }
 
 /// The instances of a sweep, in their fixed order (cells in the order of

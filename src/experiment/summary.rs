@@ -67,6 +67,8 @@ type Solved<'a> = [(&'a Job, &'a super::Measures)];
 /// An instance's parameters without its seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct Cell {
+    shape: crate::plan::generate::Shape,
+    layout: crate::barrier::layout::LayoutKind,
     width: f64,
     height: f64,
     range: f64,
@@ -79,6 +81,8 @@ struct Cell {
 impl Cell {
     fn of(j: &Job) -> Cell {
         Cell {
+            shape: j.shape,
+            layout: j.layout,
             width: j.width,
             height: j.height,
             range: j.sensing_range,

@@ -6,6 +6,8 @@
 
 pub mod exact;
 pub mod point_grid;
+pub mod polygon;
+pub mod random;
 pub mod segment_grid;
 
 use serde::{Deserialize, Serialize};

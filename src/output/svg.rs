@@ -1,6 +1,15 @@
-//! Pictures of a plan, after the paper's Fig. 4(c): region, zones, diagonals,
-//! positions, starts, trajectories, sensing disks, and what went wrong.
+//! Pictures of a plan, after the paper's Fig. 4(c): regions, zones (each
+//! layout's faces, tinted), layout edges, positions, starts, trajectories,
+//! sensing disks, and what went wrong; and barrier pictures (disks with
+//! witness or intruder paths).
+//!
+//! Readable at any fleet size: labels are drawn up to 60 positions, markers
+//! and lines thin out as the fleet grows, and the side panel carries the
+//! numbers.
 
+use crate::barrier::Field;
+use crate::barrier::layout::LayoutKind;
+use crate::barrier::region::Region;
 use crate::geometry::Point;
 use crate::plan::Plan;
 use crate::plan::scenario::Scenario;
@@ -10,7 +19,9 @@ use std::fmt::Write;
 const MAP: f64 = 720.0;
 const MARGIN: f64 = 40.0;
 const PANEL: f64 = 330.0;
-const ZONE_FILLS: [&str; 4] = ["#fde2e4", "#e3f1e8", "#e1e8fb", "#fff3cc"];
+const ZONE_FILLS: [&str; 6] = [
+    "#fde2e4", "#e3f1e8", "#e1e8fb", "#fff3cc", "#efe3fb", "#dff5f5",
+];
 const START: &str = "#1f5fa8";
 const FILLED: &str = "#1a7f37";
 const TRAJECTORY: &str = "#3b3b3b";
@@ -18,24 +29,43 @@ const PROBLEM: &str = "#d1242f";
 const IDLE: &str = "#8c8c8c";
 const DISK: &str = "#2f81f7";
 
+/// Maps metres to picture coordinates (y up in metres, down in SVG).
 struct Frame {
     scale: f64,
-    height: f64,
+    lo: Point,
+    top: f64,
 }
 
 impl Frame {
+    /// A frame holding the box `lo`–`hi` in a `MAP`-sized square.
+    fn new(lo: Point, hi: Point) -> Frame {
+        let extent = (hi.x - lo.x).max(hi.y - lo.y).max(f64::MIN_POSITIVE);
+        Frame {
+            scale: MAP / extent,
+            lo,
+            top: hi.y,
+        }
+    }
     fn x(&self, x: f64) -> f64 {
-        MARGIN + x * self.scale
+        MARGIN + (x - self.lo.x) * self.scale
     }
     fn y(&self, y: f64) -> f64 {
-        MARGIN + (self.height - y) * self.scale
+        MARGIN + (self.top - y) * self.scale
     }
     fn p(&self, p: Point) -> (f64, f64) {
         (self.x(p.x), self.y(p.y))
     }
+    fn points(&self, ring: &[Point]) -> String {
+        ring.iter()
+            .map(|&p| {
+                let (x, y) = self.p(p);
+                format!("{x:.1},{y:.1}")
+            })
+            .collect::<Vec<_>>()
+            .join(" ")
+    }
 }
 
-/// Escapes text for SVG and XML content.
 /// Escapes text for SVG and XML content: markup characters become
 /// entities, and characters XML 1.0 forbids (control characters other
 /// than tab and newline) become `?`, so that any text, however hostile,
@@ -54,34 +84,8 @@ pub(crate) fn escape(s: &str) -> String {
         .collect()
 }
 
-/// Draws `plan` (for the UAVs of `scenario`) as a standalone SVG document.
-///
-/// Labels are drawn when there are at most 60 positions; larger fleets get
-/// the symbols alone, so the picture stays readable.
-///
-/// # Examples
-/// ```
-/// # use cofre::{plan::Plan, solvers::Solver, plan::generate::*, output::svg::render};
-/// let s = generate(&GenerateParams { width: 500.0, height: 500.0, sensing_range: 120.0,
-///     uavs: None, seed: 1, safety_distance: 3.0, speed: 10.0 }).unwrap();
-/// let positions = s.positions();
-/// let starts = s.starts();
-/// let instance = cofre::solvers::Instance { region: s.region, starts: &starts, positions: &positions };
-/// let plan = Plan::new(&s, &positions, "greedy", &Solver::Greedy.solve(&instance).unwrap(), cofre::solvers::Timing::SameSpeed);
-/// assert!(render(&s, &plan).starts_with("<svg"));
-/// ```
-pub fn render(scenario: &Scenario, plan: &Plan) -> String {
-    let region = plan.region;
-    let scale = MAP / region.width.max(region.height);
-    let f = Frame {
-        scale,
-        height: region.height,
-    };
-    let (w, h) = (region.width * scale, region.height * scale);
-    let total_w = MARGIN * 2.0 + w + PANEL;
-    let total_h = (MARGIN * 2.0 + h).max(560.0);
-    let labels = plan.positions.len() <= 60;
-    let mut out = String::new();
+/// The SVG header, background and arrow marker.
+fn header(out: &mut String, total_w: f64, total_h: f64) {
     let _ = writeln!(
         out,
         r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="Helvetica, Arial, sans-serif">"#
@@ -91,39 +95,88 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         r#"<defs><marker id="arrow" viewBox="0 0 10 10" refX="9" refY="5" markerWidth="7" markerHeight="7" orient="auto-start-reverse"><path d="M0,0 L10,5 L0,10 z" fill="{TRAJECTORY}"/></marker></defs>"#
     );
     let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
+}
 
-    // Zones: triangles around the centre, numbered as in Fig. 4(b).
-    let c = region.centre();
-    let corners = [
-        (region.s1(), region.t2()),
-        (region.s1(), region.s2()),
-        (region.s2(), region.t1()),
-        (region.t1(), region.t2()),
-    ];
-    for (i, (a, b)) in corners.iter().enumerate() {
-        let pts = [*a, *b, c].map(|p| f.p(p));
+/// A clip path named `id` made of every region's polygon.
+fn clip(out: &mut String, f: &Frame, regions: &[&Region], id: &str) {
+    let _ = write!(out, r#"<clipPath id="{id}">"#);
+    for r in regions {
+        let _ = write!(out, r#"<polygon points="{}"/>"#, f.points(r.corners()));
+    }
+    let _ = writeln!(out, "</clipPath>");
+}
+
+/// Region outlines.
+fn outlines(out: &mut String, f: &Frame, regions: &[&Region]) {
+    for r in regions {
         let _ = writeln!(
             out,
-            r#"<polygon points="{:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" fill="{}"/>"#,
-            pts[0].0, pts[0].1, pts[1].0, pts[1].1, pts[2].0, pts[2].1, ZONE_FILLS[i]
-        );
-        let centroid = f.p(Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0));
-        let _ = writeln!(
-            out,
-            r##"<text x="{:.1}" y="{:.1}" font-size="15" fill="#9a9a9a" text-anchor="middle" font-weight="bold">Zone {}</text>"##,
-            centroid.0,
-            centroid.1,
-            i + 1
+            r#"<polygon points="{}" fill="none" stroke="black" stroke-width="1.5"/>"#,
+            f.points(r.corners())
         );
     }
+}
 
-    // Sensing disks at filled positions.
+/// Draws `plan` (for the UAVs of `scenario`) as a standalone SVG document.
+///
+/// Labels are drawn when there are at most 60 positions; larger fleets get
+/// the symbols alone, smaller with the fleet, so the picture stays
+/// readable.
+///
+/// # Examples
+/// ```
+/// # use cofre::{plan::pipeline::plan, solvers::{Solver, Timing}, plan::generate::*, output::svg::render};
+/// let s = generate(&GenerateParams { width: 500.0, height: 500.0, sensing_range: 120.0,
+///     uavs: None, seed: 1, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
+/// let p = plan(&s, Solver::Greedy, Timing::SameSpeed).unwrap().plan;
+/// assert!(render(&s, &p).starts_with("<svg"));
+/// ```
+pub fn render(scenario: &Scenario, plan: &Plan) -> String {
+    let field = scenario.field();
+    let (mut lo, mut hi) = field.bounds();
+    for u in &scenario.uavs {
+        lo = Point::new(lo.x.min(u.x), lo.y.min(u.y));
+        hi = Point::new(hi.x.max(u.x), hi.y.max(u.y));
+    }
+    let f = Frame::new(lo, hi);
+    let (w, h) = ((hi.x - lo.x) * f.scale, (hi.y - lo.y) * f.scale);
+    let total_w = MARGIN * 2.0 + w + PANEL;
+    let total_h = (MARGIN * 2.0 + h).max(560.0);
+    let labels = plan.positions.len() <= 60;
+    let crowd = plan.moves.len().max(scenario.uavs.len());
+    // Marker sizes and line widths thin out for large fleets.
+    let dot = match crowd {
+        0..=100 => 4.0,
+        101..=1000 => 2.0,
+        1001..=5000 => 1.2,
+        _ => 0.7,
+    };
+    let line = match crowd {
+        0..=100 => 1.3,
+        101..=1000 => 0.6,
+        _ => 0.3,
+    };
+    let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
+    let mut out = String::new();
+    header(&mut out, total_w, total_h);
+
+    // Where UAVs may start, when that is not just the regions.
+    if let Some(area) = &field.area {
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
+            f.points(area.corners())
+        );
+    }
+    zones(&mut out, &f, &field, labels);
+
+    // Sensing disks at filled positions, clipped to the regions.
     let filled: HashSet<&str> = plan.moves.iter().map(|m| m.position.as_str()).collect();
-    let r = plan.sensing_range * scale;
-    let _ = writeln!(
-        out,
-        r#"<clipPath id="region"><rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}"/></clipPath><g clip-path="url(#region)">"#
-    );
+    let r = plan.sensing_range * f.scale;
+    clip(&mut out, &f, &regions, "regions");
+    out.push_str(r#"<g clip-path="url(#regions)">"#);
+    out.push('\n');
+    let disk_opacity = if crowd > 1000 { 0.04 } else { 0.07 };
     for p in plan
         .positions
         .iter()
@@ -131,73 +184,43 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     {
         let _ = writeln!(
             out,
-            r#"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="{DISK}" fill-opacity="0.07" stroke="{DISK}" stroke-opacity="0.35" stroke-width="1"/>"#,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="{DISK}" fill-opacity="{disk_opacity}" stroke="{DISK}" stroke-opacity="0.35" stroke-width="{}"/>"#,
             f.x(p.x),
-            f.y(p.y)
+            f.y(p.y),
+            if crowd > 1000 { 0.3 } else { 1.0 }
         );
     }
-
     out.push_str("</g>\n");
-
-    // Region outline and diagonals.
-    let _ = writeln!(
-        out,
-        r#"<rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}" fill="none" stroke="black" stroke-width="1.5"/>"#
-    );
-    for (a, b, name) in [
-        (region.s1(), region.t1(), "L1"),
-        (region.s2(), region.t2(), "L2"),
-    ] {
-        let (pa, pb) = (f.p(a), f.p(b));
-        let _ = writeln!(
-            out,
-            r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#777" stroke-width="1" stroke-dasharray="6 4"/>"##,
-            pa.0, pa.1, pb.0, pb.1
-        );
-        let m = f.p(a.lerp(b, 0.1));
-        let _ = writeln!(
-            out,
-            r##"<text x="{:.1}" y="{:.1}" font-size="13" fill="#555" font-style="italic">{name}</text>"##,
-            m.0 + 8.0,
-            m.1 + 4.0
-        );
-    }
-    for (p, name, dx, dy) in [
-        (region.s1(), "S1", -22.0, -6.0),
-        (region.t1(), "T1", 8.0, 18.0),
-        (region.s2(), "S2", -22.0, 16.0),
-        (region.t2(), "T2", 8.0, 18.0),
-    ] {
-        let q = f.p(p);
-        let _ = writeln!(
-            out,
-            r#"<text x="{:.1}" y="{:.1}" font-size="13" font-weight="bold">{name}</text>"#,
-            q.0 + dx,
-            q.1 + dy
-        );
-    }
+    outlines(&mut out, &f, &regions);
+    layout_edges(&mut out, &f, &field);
 
     // Trajectories.
     for m in &plan.moves {
         if m.distance > 0.0 {
             let (a, b) = (f.p(m.from), f.p(m.to));
+            let arrow = if crowd <= 500 {
+                r#" marker-end="url(#arrow)""#
+            } else {
+                ""
+            };
             let _ = writeln!(
                 out,
-                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{TRAJECTORY}" stroke-width="1.3" marker-end="url(#arrow)"/>"#,
+                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{TRAJECTORY}" stroke-width="{line}"{arrow}/>"#,
                 a.0, a.1, b.0, b.1
             );
         }
     }
 
     // Positions: filled ones solid, unfilled ones as red crossed squares.
+    let square = 2.0 * dot;
     for p in &plan.positions {
         let (x, y) = (f.x(p.x), f.y(p.y));
         if filled.contains(p.id.as_str()) {
             let _ = writeln!(
                 out,
-                r#"<rect x="{:.1}" y="{:.1}" width="8" height="8" fill="{FILLED}"/>"#,
-                x - 4.0,
-                y - 4.0
+                r#"<rect x="{:.1}" y="{:.1}" width="{square:.1}" height="{square:.1}" fill="{FILLED}"/>"#,
+                x - dot,
+                y - dot
             );
         } else {
             let _ = writeln!(
@@ -238,15 +261,11 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
                 out,
                 r#"<circle cx="{x:.1}" cy="{y:.1}" r="8" fill="none" stroke="{PROBLEM}" stroke-width="2.5"/><circle cx="{x:.1}" cy="{y:.1}" r="3.5" fill="{PROBLEM}"/>"#
             );
-        } else if idle.contains(id) {
-            let _ = writeln!(
-                out,
-                r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{IDLE}"/>"#
-            );
         } else {
+            let colour = if idle.contains(id) { IDLE } else { START };
             let _ = writeln!(
                 out,
-                r#"<circle cx="{x:.1}" cy="{y:.1}" r="4" fill="{START}"/>"#
+                r#"<circle cx="{x:.1}" cy="{y:.1}" r="{dot}" fill="{colour}"/>"#
             );
         }
         if labels {
@@ -321,52 +340,253 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     }
     y += 16.0;
     let s = &plan.summary;
-    let rows = [
-        format!(
-            "UAVs: {}   positions: {}",
-            scenario.uavs.len(),
-            plan.positions.len()
+    let paper = field.sites.len() == 1
+        && field.sites[0].layout.kind == LayoutKind::Diagonals
+        && field.sites[0].region.is_rectangle();
+    let covered_word = if paper {
+        "diagonals covered"
+    } else {
+        "layout covered"
+    };
+    let mut rows: Vec<(String, bool)> = vec![
+        (
+            format!(
+                "UAVs: {}   positions: {}",
+                scenario.uavs.len(),
+                plan.positions.len()
+            ),
+            false,
         ),
-        format!("total distance: {:.1} m", s.total_distance),
-        format!("max distance: {:.1} m", s.max_distance),
-        format!("makespan: {:.1} s at {} m/s", s.makespan, plan.speed),
-        format!("crossings: {}   touching: {}", s.crossings, s.touching),
-        format!(
-            "min separation: {} (safety {} m)",
-            s.min_separation
-                .map_or("not checked".to_string(), |d| format!("{d:.2} m")),
-            plan.safety_distance
+        (format!("total distance: {:.1} m", s.total_distance), false),
+        (format!("max distance: {:.1} m", s.max_distance), false),
+        (
+            format!("makespan: {:.1} s at {} m/s", s.makespan, plan.speed),
+            false,
         ),
-        format!(
-            "delayed departures: {}   timing: {}",
-            s.delayed, plan.timing
+        (
+            format!("crossings: {}   touching: {}", s.crossings, s.touching),
+            false,
         ),
-        format!("safe in time: {}", if s.safe { "yes" } else { "NO" }),
-        format!(
-            "diagonals covered: {}   certified: {}",
-            if s.barrier_covered { "yes" } else { "NO" },
-            if s.certified { "yes" } else { "NO" }
+        (
+            format!(
+                "min separation: {} (safety {} m)",
+                s.min_separation
+                    .map_or("not checked".to_string(), |d| format!("{d:.2} m")),
+                plan.safety_distance
+            ),
+            false,
         ),
-        if s.complete {
-            "positions: all filled".to_string()
-        } else {
-            format!("positions: {} EMPTY", plan.unfilled.len())
-        },
+        (
+            format!(
+                "delayed departures: {}   timing: {}",
+                s.delayed, plan.timing
+            ),
+            false,
+        ),
+        (
+            format!("safe in time: {}", if s.safe { "yes" } else { "NO" }),
+            !s.safe,
+        ),
+        (
+            format!(
+                "{covered_word}: {}   certified: {}",
+                if s.barrier_covered { "yes" } else { "NO" },
+                if s.certified { "yes" } else { "NO" }
+            ),
+            !(s.barrier_covered && s.certified),
+        ),
+        (
+            if s.complete {
+                "positions: all filled".to_string()
+            } else {
+                format!("positions: {} EMPTY", plan.unfilled.len())
+            },
+            !s.complete,
+        ),
     ];
-    for (i, row) in rows.iter().enumerate() {
-        let alarm = (i == rows.len() - 1 && !s.complete)
-            || (i == rows.len() - 2 && !(s.barrier_covered && s.certified))
-            || (i == rows.len() - 3 && !s.safe);
+    if !paper {
+        for site in &field.sites {
+            rows.push((
+                format!(
+                    "region {}: {} layout, {:.0} m",
+                    site.region.id, site.layout.kind, site.layout.quality.length
+                ),
+                false,
+            ));
+        }
+    }
+    for (row, alarm) in rows {
         let colour = if alarm { PROBLEM } else { "black" };
         let _ = writeln!(
             out,
             r#"<text x="{px:.1}" y="{y:.1}" font-size="13" fill="{colour}">{}</text>"#,
-            escape(row)
+            escape(&row)
         );
         y += 20.0;
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// Draws the regions of `field` with their layouts (faces tinted as
+/// zones, edges dashed) and the potential positions: the picture of
+/// `cofre layout --svg`.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::potential_positions::potential_positions;
+/// let field = Field::single(Region::new(800.0, 400.0), LayoutKind::Steiner).unwrap();
+/// let svg = cofre::output::svg::render_layout(&field, &potential_positions(&field, 50.0, 3.0));
+/// assert!(svg.contains("steiner"));
+/// ```
+pub fn render_layout(
+    field: &Field,
+    positions: &[crate::barrier::potential_positions::PotentialPosition],
+) -> String {
+    let (lo, hi) = field.bounds();
+    let f = Frame::new(lo, hi);
+    let (w, h) = ((hi.x - lo.x) * f.scale, (hi.y - lo.y) * f.scale);
+    let total_w = MARGIN * 2.0 + w + PANEL;
+    let total_h = (MARGIN * 2.0 + h).max(400.0);
+    let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
+    let mut out = String::new();
+    header(&mut out, total_w, total_h);
+    if let Some(area) = &field.area {
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
+            f.points(area.corners())
+        );
+    }
+    zones(&mut out, &f, field, positions.len() <= 60);
+    outlines(&mut out, &f, &regions);
+    layout_edges(&mut out, &f, field);
+    let dot = match positions.len() {
+        0..=200 => 3.5,
+        201..=2000 => 1.5,
+        _ => 0.8,
+    };
+    for p in positions {
+        let _ = writeln!(
+            out,
+            r#"<circle cx="{:.1}" cy="{:.1}" r="{dot}" fill="{FILLED}"/>"#,
+            f.x(p.point.x),
+            f.y(p.point.y)
+        );
+    }
+    let px = MARGIN * 2.0 + w + 20.0;
+    let mut y = MARGIN + 4.0;
+    let _ = writeln!(
+        out,
+        r#"<text x="{px:.1}" y="{y:.1}" font-size="16" font-weight="bold">cofre layout</text>"#
+    );
+    y += 28.0;
+    for (k, site) in field.sites.iter().enumerate() {
+        let q = &site.layout.quality;
+        let count = positions.iter().filter(|p| p.region() == k).count();
+        for line in [
+            format!("{}: {}", site.region.id, site.layout.kind),
+            format!(
+                "  {} edges, {:.1} m ({:.1}% of the MST)",
+                site.layout.edges.len(),
+                q.length,
+                100.0 * q.length / q.mst_length
+            ),
+            format!("  {count} positions, {} zones", site.layout.faces.len()),
+        ] {
+            let _ = writeln!(
+                out,
+                r#"<text x="{px:.1}" y="{y:.1}" font-size="13">{}</text>"#,
+                escape(&line)
+            );
+            y += 20.0;
+        }
+    }
+    out.push_str("</svg>\n");
+    out
+}
+
+/// Each layout's faces, tinted, numbered when there is room.
+fn zones(out: &mut String, f: &Frame, field: &Field, labels: bool) {
+    for site in &field.sites {
+        for face in &site.layout.faces {
+            let fill = ZONE_FILLS[(face.zone - 1) % ZONE_FILLS.len()];
+            let _ = writeln!(
+                out,
+                r#"<polygon points="{}" fill="{fill}"/>"#,
+                f.points(&face.outline)
+            );
+            if labels && face.outline.len() >= 3 {
+                let n = face.outline.len() as f64;
+                let (sx, sy) = face
+                    .outline
+                    .iter()
+                    .fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
+                let c = f.p(Point::new(sx / n, sy / n));
+                let _ = writeln!(
+                    out,
+                    r##"<text x="{:.1}" y="{:.1}" font-size="15" fill="#9a9a9a" text-anchor="middle" font-weight="bold">Zone {}</text>"##,
+                    c.0, c.1, face.zone
+                );
+            }
+        }
+    }
+}
+
+/// The layout edges, dashed; on the paper's layout labelled `L1`, `L2`
+/// with the corners `S1 T1 S2 T2`.
+fn layout_edges(out: &mut String, f: &Frame, field: &Field) {
+    for site in &field.sites {
+        let paper = site.layout.kind == LayoutKind::Diagonals && site.region.is_rectangle();
+        for (k, e) in site.layout.edges.iter().enumerate() {
+            let (pa, pb) = (f.p(e.from), f.p(e.to));
+            let _ = writeln!(
+                out,
+                r##"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="#777" stroke-width="1" stroke-dasharray="6 4"/>"##,
+                pa.0, pa.1, pb.0, pb.1
+            );
+            if paper {
+                let m = f.p(e.from.lerp(e.to, 0.1));
+                let _ = writeln!(
+                    out,
+                    r##"<text x="{:.1}" y="{:.1}" font-size="13" fill="#555" font-style="italic">L{}</text>"##,
+                    m.0 + 8.0,
+                    m.1 + 4.0,
+                    k + 1
+                );
+            }
+        }
+        if let (true, Some([s2, t1, t2, s1])) = (
+            site.layout.kind == LayoutKind::Diagonals,
+            site.region.rectangle_corners(),
+        ) {
+            for (p, name, dx, dy) in [
+                (s1, "S1", -22.0, -6.0),
+                (t1, "T1", 8.0, 18.0),
+                (s2, "S2", -22.0, 16.0),
+                (t2, "T2", 8.0, 18.0),
+            ] {
+                let q = f.p(p);
+                let _ = writeln!(
+                    out,
+                    r#"<text x="{:.1}" y="{:.1}" font-size="13" font-weight="bold">{name}</text>"#,
+                    q.0 + dx,
+                    q.1 + dy
+                );
+            }
+        } else if field.sites.len() > 1 {
+            let (lo, hi) = site.region.bounds();
+            let q = f.p(Point::new((lo.x + hi.x) / 2.0, hi.y));
+            let _ = writeln!(
+                out,
+                r#"<text x="{:.1}" y="{:.1}" font-size="13" font-weight="bold" text-anchor="middle">{}</text>"#,
+                q.0,
+                q.1 - 6.0,
+                escape(&site.region.id)
+            );
+        }
+    }
 }
 
 /// A line of a picture's side panel, and whether it reports a problem
@@ -417,7 +637,7 @@ pub enum PathStyle {
     Detected,
 }
 
-/// Draws a formation's sensing disks over the region, with paths on top:
+/// Draws a formation's sensing disks over the regions, with paths on top:
 /// the picture of `cofre certify --svg` and `cofre intrude --svg`.
 /// `lines` are printed in the side panel under `title`.
 ///
@@ -425,51 +645,50 @@ pub enum PathStyle {
 /// ```
 /// use cofre::{geometry::Point, barrier::region::Region};
 /// use cofre::output::svg::{render_barrier, Caption, PathStyle};
-/// let svg = render_barrier(&Region::new(100.0, 100.0), &[Point::new(50.0, 50.0)], 30.0,
+/// let svg = render_barrier(&[Region::new(100.0, 100.0)], &[Point::new(50.0, 50.0)], 30.0,
 ///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole",
 ///     &[Caption::plain("1 disk"), Caption::alarm("NOT certified")]);
 /// assert!(svg.contains("<polyline"));
 /// ```
 pub fn render_barrier(
-    region: &crate::barrier::region::Region,
+    regions: &[Region],
     disks: &[Point],
     r: f64,
     paths: &[(Vec<[f64; 2]>, PathStyle)],
     title: &str,
     lines: &[Caption],
 ) -> String {
-    let scale = MAP / region.width.max(region.height);
-    let f = Frame {
-        scale,
-        height: region.height,
-    };
-    let (w, h) = (region.width * scale, region.height * scale);
+    let mut boxes = regions.iter().map(Region::bounds);
+    let first = boxes
+        .next()
+        .unwrap_or((Point::new(0.0, 0.0), Point::new(1.0, 1.0)));
+    let (lo, hi) = boxes.fold(first, |(lo, hi), (a, b)| {
+        (
+            Point::new(lo.x.min(a.x), lo.y.min(a.y)),
+            Point::new(hi.x.max(b.x), hi.y.max(b.y)),
+        )
+    });
+    let f = Frame::new(lo, hi);
+    let (w, h) = ((hi.x - lo.x) * f.scale, (hi.y - lo.y) * f.scale);
     let total_w = MARGIN * 2.0 + w + PANEL;
     let total_h = (MARGIN * 2.0 + h).max(400.0);
+    let refs: Vec<&Region> = regions.iter().collect();
     let mut out = String::new();
-    let _ = writeln!(
-        out,
-        r#"<svg xmlns="http://www.w3.org/2000/svg" width="{total_w:.0}" height="{total_h:.0}" viewBox="0 0 {total_w:.0} {total_h:.0}" font-family="Helvetica, Arial, sans-serif">"#
-    );
-    let _ = writeln!(out, r#"<rect width="100%" height="100%" fill="white"/>"#);
-    let _ = writeln!(
-        out,
-        r#"<clipPath id="region"><rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}"/></clipPath><g clip-path="url(#region)">"#
-    );
+    header(&mut out, total_w, total_h);
+    clip(&mut out, &f, &refs, "region");
+    out.push_str(r#"<g clip-path="url(#region)">"#);
+    out.push('\n');
     for c in disks {
         let _ = writeln!(
             out,
             r#"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="{DISK}" fill-opacity="0.18" stroke="{DISK}" stroke-opacity="0.6" stroke-width="1"/>"#,
             f.x(c.x),
             f.y(c.y),
-            r * scale
+            r * f.scale
         );
     }
     out.push_str("</g>\n");
-    let _ = writeln!(
-        out,
-        r#"<rect x="{MARGIN}" y="{MARGIN}" width="{w:.1}" height="{h:.1}" fill="none" stroke="black" stroke-width="1.5"/>"#
-    );
+    outlines(&mut out, &f, &refs);
     // Centre dots, smaller for crowds and left out for thousands.
     let dot = match disks.len() {
         0..=300 => 3.0,

@@ -4,19 +4,79 @@
 //! eight little-endian bytes followed by zeros; each coordinate takes one
 //! 64-bit draw, maps its top 53 bits to `[0, 1)`, scales it to the side and
 //! rounds to the millimetre. A draw closer than the safety distance to an
-//! earlier UAV is rejected and drawn again. Nothing here depends on `rand`'s
-//! distribution code, whose output may change between versions.
+//! earlier UAV, or outside where UAVs may start, is rejected and drawn
+//! again. Nothing here depends on `rand`'s distribution code, whose output
+//! may change between versions.
+//!
+//! Shapes ([`Shape`]): the `width × height` rectangle (the paper's case,
+//! and the stream it always had); a convex polygon (six corners on the
+//! ellipse inscribed in the box, at angles drawn from a second stream keyed
+//! by the seed and `b"polygon"`); an L-shaped concave polygon (the box
+//! without its top-right quarter); or three regions of different sizes in
+//! the box (the paper's Fig. 5), with the whole box as the area UAVs start
+//! in.
 
-use crate::barrier::region::Region;
+use crate::barrier::layout::LayoutKind;
+use crate::barrier::region::Outline;
 use crate::geometry::Point;
 use crate::geometry::point_grid::PointGrid;
 use crate::plan::scenario::{Invalidity, MAX_UAVS, Scenario, Uav};
 use crate::validation::Validation;
 use rand_chacha::ChaCha8Rng;
-use rand_chacha::rand_core::{Rng, SeedableRng};
+use rand_chacha::rand_core::SeedableRng;
+
+/// The shape of a generated scenario's regions (see the module docs).
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "lowercase")]
+pub enum Shape {
+    /// The `width × height` rectangle.
+    #[default]
+    Rectangle,
+    /// A convex hexagon inscribed in the box.
+    Convex,
+    /// An L-shaped polygon: the box without its top-right quarter.
+    Concave,
+    /// Three regions of different sizes in the box, starts anywhere in it.
+    Regions,
+}
+
+impl Shape {
+    /// Every shape, in `--shapes` order.
+    pub const ALL: [Shape; 4] = [
+        Shape::Rectangle,
+        Shape::Convex,
+        Shape::Concave,
+        Shape::Regions,
+    ];
+
+    /// The name in files and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Shape::Rectangle => "rectangle",
+            Shape::Convex => "convex",
+            Shape::Concave => "concave",
+            Shape::Regions => "regions",
+        }
+    }
+}
+
+impl std::str::FromStr for Shape {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Shape::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                format!("unknown shape \"{s}\" (expected rectangle, convex, concave or regions)")
+            })
+    }
+}
 
 /// What to generate.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct GenerateParams {
     /// Region width, metres.
     pub width: f64,
@@ -32,6 +92,124 @@ pub struct GenerateParams {
     pub safety_distance: f64,
     /// UAV speed, m/s.
     pub speed: f64,
+    /// The regions' shape inside the `width × height` box.
+    pub shape: Shape,
+    /// The layout of every region.
+    pub layout: LayoutKind,
+}
+
+/// The regions (and start area) of `shape` in the `w × h` box.
+fn outlines(
+    shape: Shape,
+    w: f64,
+    h: f64,
+    seed: u64,
+) -> (Option<Outline>, Option<Vec<Outline>>, Option<Outline>) {
+    let poly = |pts: &[(f64, f64)]| {
+        Outline::polygon(
+            &pts.iter()
+                .map(|&(x, y)| Point::new(x, y))
+                .collect::<Vec<_>>(),
+        )
+    };
+    match shape {
+        Shape::Rectangle => (Some(Outline::rectangle(w, h)), None, None),
+        Shape::Convex => {
+            let mut key = [0u8; 32];
+            key[..8].copy_from_slice(&seed.to_le_bytes());
+            key[8..15].copy_from_slice(b"polygon");
+            let mut rng = ChaCha8Rng::from_seed(key);
+            // Six angles, one in each sixth of the turn: convex on the ellipse.
+            let corners: Vec<Point> = (0..6)
+                .map(|k| {
+                    let a = (k as f64 + 0.15 + 0.7 * unit(&mut rng)) / 6.0 * std::f64::consts::TAU;
+                    Point::new(
+                        millimetres(w / 2.0 * (1.0 + a.cos()), w),
+                        millimetres(h / 2.0 * (1.0 + a.sin()), h),
+                    )
+                })
+                .collect();
+            (Some(Outline::polygon(&corners)), None, None)
+        }
+        Shape::Concave => (
+            Some(poly(&[
+                (0.0, 0.0),
+                (w, 0.0),
+                (w, h / 2.0),
+                (w / 2.0, h / 2.0),
+                (w / 2.0, h),
+                (0.0, h),
+            ])),
+            None,
+            None,
+        ),
+        Shape::Regions => {
+            let named = |id: &str, o: Outline| Outline {
+                id: Some(id.to_string()),
+                ..o
+            };
+            (
+                None,
+                Some(vec![
+                    named(
+                        "west",
+                        poly(&[
+                            (0.0, 0.0),
+                            (0.4 * w, 0.0),
+                            (0.4 * w, 0.5 * h),
+                            (0.0, 0.5 * h),
+                        ]),
+                    ),
+                    named(
+                        "east",
+                        poly(&[(0.5 * w, 0.0), (w, 0.0), (w, 0.35 * h), (0.5 * w, 0.35 * h)]),
+                    ),
+                    named(
+                        "north",
+                        poly(&[(0.2 * w, 0.6 * h), (0.9 * w, 0.6 * h), (0.5 * w, h)]),
+                    ),
+                ]),
+                Some(Outline::rectangle(w, h)),
+            )
+        }
+    }
+}
+
+/// The scenario `params` describe, without UAVs, validated (but for the
+/// empty fleet): its regions, area, layout and parameters.
+///
+/// # Errors
+/// The first [`Invalidity`] of the box or the shaped scenario.
+pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
+    let (region, regions, area) = outlines(params.shape, params.width, params.height, params.seed);
+    let scenario = Scenario {
+        region,
+        regions,
+        area,
+        layout: (params.layout != LayoutKind::Diagonals).then_some(params.layout),
+        sensing_range: params.sensing_range,
+        safety_distance: params.safety_distance,
+        speed: params.speed,
+        uavs: Vec::new(),
+    };
+    // The box itself must be a valid rectangle before shapes are cut in it.
+    let boxed = Scenario {
+        region: Some(Outline::rectangle(params.width, params.height)),
+        regions: None,
+        area: None,
+        layout: None,
+        ..scenario.clone()
+    };
+    for s in [&boxed, &scenario] {
+        if let Some(problem) = s
+            .invalidities()
+            .into_iter()
+            .find(|e| !matches!(e, Invalidity::NoUavs))
+        {
+            return Err(problem);
+        }
+    }
+    Ok(scenario)
 }
 
 /// Generation failed.
@@ -74,11 +252,7 @@ pub enum GenerateError {
     },
 }
 
-/// The `[0, 1)` value of one 64-bit draw.
-/// A uniform draw in `[0, 1)` with 53 random bits.
-pub(crate) fn unit(rng: &mut ChaCha8Rng) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-}
+use crate::geometry::random::unit;
 
 fn millimetres(v: f64, side: f64) -> f64 {
     ((v * 1000.0).round() / 1000.0).min(side)
@@ -119,26 +293,14 @@ pub fn packing_bound(w: f64, h: f64, d: f64) -> f64 {
 /// ```
 /// use cofre::plan::generate::{generate, GenerateParams};
 /// let params = GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 180.0,
-///     uavs: None, seed: 7, safety_distance: 3.0, speed: 10.0 };
+///     uavs: None, seed: 7, safety_distance: 3.0, speed: 10.0, ..Default::default() };
 /// let a = generate(&params).unwrap();
 /// assert_eq!(a.uavs.len(), 16);
 /// assert_eq!(a, generate(&params).unwrap()); // same seed, same scenario
 /// ```
 pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
-    let mut scenario = Scenario {
-        region: Region::new(params.width, params.height),
-        sensing_range: params.sensing_range,
-        safety_distance: params.safety_distance,
-        speed: params.speed,
-        uavs: Vec::new(),
-    };
-    if let Some(problem) = scenario
-        .invalidities()
-        .into_iter()
-        .find(|e| !matches!(e, Invalidity::NoUavs))
-    {
-        return Err(GenerateError::Invalid(problem));
-    }
+    let mut scenario = empty(params).map_err(GenerateError::Invalid)?;
+    let field = scenario.field();
     let need = scenario.positions().len();
     let count = params.uavs.unwrap_or(need);
     if count < need {
@@ -186,7 +348,7 @@ pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
         let y = millimetres(unit(&mut rng) * params.height, params.height);
         let p = Point::new(x, y);
         let crowded = grid.near(p, d).any(|i| placed[i].distance(p) < d);
-        if !crowded {
+        if !crowded && (params.shape == Shape::Rectangle || field.may_start_at(p)) {
             grid.insert(placed.len(), p);
             placed.push(p);
             scenario.uavs.push(Uav {
@@ -212,6 +374,7 @@ mod tests {
             seed,
             safety_distance: 3.0,
             speed: 10.0,
+            ..Default::default()
         }
     }
 
@@ -243,6 +406,7 @@ mod tests {
             seed: 1,
             safety_distance: 3.0,
             speed: 10.0,
+            ..Default::default()
         };
         assert!(matches!(generate(&p), Err(GenerateError::Crowded { .. })));
     }

@@ -141,6 +141,32 @@ where
     deserializer.deserialize_map(Object(std::marker::PhantomData))
 }
 
+/// [`object`] for an optional field (`null` or absent: `None`).
+pub fn optional_object<'de, D, T>(deserializer: D) -> Result<Option<T>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    #[derive(serde::Deserialize)]
+    #[serde(transparent, bound = "T: serde::Deserialize<'de>")]
+    struct One<T>(#[serde(deserialize_with = "object")] T);
+    let value: Option<One<T>> = serde::Deserialize::deserialize(deserializer)?;
+    Ok(value.map(|o| o.0))
+}
+
+/// [`objects`] for an optional field.
+pub fn optional_objects<'de, D, T>(deserializer: D) -> Result<Option<Vec<T>>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    T: serde::Deserialize<'de>,
+{
+    #[derive(serde::Deserialize)]
+    #[serde(transparent, bound = "T: serde::Deserialize<'de>")]
+    struct Many<T>(#[serde(deserialize_with = "objects")] Vec<T>);
+    let value: Option<Many<T>> = serde::Deserialize::deserialize(deserializer)?;
+    Ok(value.map(|m| m.0))
+}
+
 /// [`object`] for every element of a list.
 pub fn objects<'de, D, T>(deserializer: D) -> Result<Vec<T>, D::Error>
 where

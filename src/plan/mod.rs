@@ -28,8 +28,9 @@ pub mod report;
 pub mod scenario;
 pub mod verify;
 
+use crate::barrier::Field;
 use crate::barrier::potential_positions::{PotentialPosition, position_id};
-use crate::barrier::region::Region;
+use crate::barrier::region::Outline;
 use crate::flight::crossings::count_intersections;
 use crate::geometry::{Point, Segment};
 use crate::plan::report::{CheckName, Verification};
@@ -73,13 +74,22 @@ pub struct PlanPosition {
     pub x: f64,
     /// y, metres.
     pub y: f64,
-    /// Barrier numbers served (1 for L1, 2 for L2).
-    pub barriers: Vec<u8>,
+    /// Layout edges served, numbered from 1 within the region (on the
+    /// paper's layout: 1 for L1, 2 for L2).
+    pub barriers: Vec<usize>,
+    /// The region's id (absent in plans from before regions).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region: Option<String>,
+    /// The edge the position was generated on (1-based; absent in plans
+    /// from before layouts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge: Option<usize>,
 }
 
 impl PlanPosition {
-    /// The potential positions as plans (and `cofre positions`) list them.
-    pub fn list(positions: &[PotentialPosition]) -> Vec<PlanPosition> {
+    /// The potential positions of `field` as plans (and `cofre positions`)
+    /// list them.
+    pub fn list(field: &Field, positions: &[PotentialPosition]) -> Vec<PlanPosition> {
         positions
             .iter()
             .enumerate()
@@ -87,10 +97,26 @@ impl PlanPosition {
                 id: position_id(i),
                 x: p.point.x,
                 y: p.point.y,
-                barriers: p.barriers().iter().map(|b| b.number()).collect(),
+                barriers: p.barriers(),
+                region: Some(field.sites[p.region()].region.id.clone()),
+                edge: Some(p.origins[0].edge + 1),
             })
             .collect()
     }
+}
+
+/// One region's line in a plan's summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RegionSummary {
+    /// The region's id.
+    pub id: String,
+    /// Its potential positions.
+    pub positions: usize,
+    /// How many of them host a UAV.
+    pub filled: usize,
+    /// Whether the formation certifies the region (after verification).
+    #[serde(default)]
+    pub certified: bool,
 }
 
 /// One UAV's flight.
@@ -172,6 +198,9 @@ pub struct Summary {
     /// apart).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub capt_guarantee: Option<bool>,
+    /// Per region: positions, how many are filled, certified.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub regions: Vec<RegionSummary>,
 }
 
 /// A whole plan file.
@@ -183,8 +212,13 @@ pub struct Plan {
     pub solver: String,
     /// The timing model's name.
     pub timing: String,
-    /// The region.
-    pub region: Region,
+    /// The region (one-region scenarios), as the scenario gives it, with
+    /// its layout when that is not the paper's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub region: Option<Outline>,
+    /// The regions (several-region scenarios).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub regions: Option<Vec<Outline>>,
     /// Sensing range.
     pub sensing_range: f64,
     /// Safety distance.
@@ -216,6 +250,31 @@ pub struct Plan {
     /// survivors stood when the repair began (the moves start there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub repair: Option<RepairOrigin>,
+}
+
+/// Per region: its positions and how many the assignment fills.
+fn region_summaries(
+    field: &Field,
+    positions: &[PotentialPosition],
+    assignment: &Assignment,
+) -> Vec<RegionSummary> {
+    let hosts = assignment.hosts(positions.len());
+    field
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(k, site)| {
+            let mine: Vec<usize> = (0..positions.len())
+                .filter(|&p| positions[p].region() == k)
+                .collect();
+            RegionSummary {
+                id: site.region.id.clone(),
+                positions: mine.len(),
+                filled: mine.iter().filter(|&&p| hosts[p].is_some()).count(),
+                certified: false,
+            }
+        })
+        .collect()
 }
 
 /// Where a repair plan starts from.
@@ -300,6 +359,8 @@ impl Plan {
             .filter(|(_, h)| h.is_none())
             .map(|(p, _)| position_id(p))
             .collect();
+        let field = scenario.field();
+        let (region, regions) = scenario.resolved_outlines();
         let segments: Vec<Segment> = moves.iter().map(Move::segment).collect();
         let counts = count_intersections(&segments);
         let summary = Summary {
@@ -315,16 +376,18 @@ impl Plan {
             delayed: 0,
             certified: false,
             capt_guarantee: None,
+            regions: region_summaries(&field, positions, assignment),
         };
         Plan {
             format: PLAN_FORMAT.to_string(),
             solver: solver.to_string(),
             timing: timing.name().to_string(),
-            region: scenario.region,
+            region,
+            regions,
             sensing_range: scenario.sensing_range,
             safety_distance: scenario.safety_distance,
             speed,
-            positions: PlanPosition::list(positions),
+            positions: PlanPosition::list(&field, positions),
             moves,
             unassigned,
             idle,
@@ -344,6 +407,9 @@ impl Plan {
     /// Copies a verification's verdicts into the summary and keeps the full
     /// report in the plan.
     pub fn record_verification(&mut self, v: &Verification) {
+        for (summary, c) in self.summary.regions.iter_mut().zip(&v.certificates) {
+            summary.certified = c.certified;
+        }
         self.summary.min_separation = v.closest.as_ref().map(|c| c.distance);
         self.summary.safe = v.passes(CheckName::Separation);
         self.summary.barrier_covered = v.passes(CheckName::Barrier);

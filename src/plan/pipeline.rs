@@ -60,7 +60,7 @@ pub enum PlanError {
 /// use cofre::plan::{pipeline::plan, generate::{generate, GenerateParams}};
 /// use cofre::solvers::{Solver, Timing};
 /// let s = generate(&GenerateParams { width: 600.0, height: 600.0, sensing_range: 120.0,
-///     uavs: None, seed: 5, safety_distance: 3.0, speed: 10.0 }).unwrap();
+///     uavs: None, seed: 5, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap();
 /// assert!(planned.plan.summary.complete && planned.plan.summary.certified);
 /// assert!(plan(&s, Solver::Capt, Timing::SameSpeed).is_err());
@@ -75,10 +75,15 @@ pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Plann
             fixed: fixed.name(),
         });
     }
-    let positions = scenario.positions();
+    let field = scenario.field();
+    let positions = crate::barrier::potential_positions::potential_positions(
+        &field,
+        scenario.sensing_range,
+        scenario.safety_distance,
+    );
     let starts = scenario.starts();
     let instance = Instance {
-        region: scenario.region,
+        field: &field,
         starts: &starts,
         positions: &positions,
     };

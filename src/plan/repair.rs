@@ -12,7 +12,7 @@
 //!   still certifies ([`crate::barrier::certificate`]) nothing moves; otherwise
 //!   survivors shift to empty positions one at a time, each time the
 //!   cheapest move (of a UAV not yet moved, keeping the safety distance from
-//!   the others along its path) that certifies or shrinks the diagonals'
+//!   the others along its path) that certifies or shrinks the layout's
 //!   uncovered length, until the barrier certifies. (With the paper's
 //!   spacing `r`, the UAV next to a failed corner UAV moves onto the corner
 //!   position.) This is greedy, not proven least; if no move helps, the
@@ -109,7 +109,7 @@ pub fn standing_fleet(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Vec<U
 /// use cofre::solvers::{Solver, Timing};
 /// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
-///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
+///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let base = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
 /// let lost = base.moves[0].uav.clone();
 /// let fixed = repair(&s, &base, &[], &[lost]).unwrap();
@@ -147,8 +147,9 @@ pub fn repair(
     let positions = survivors.positions();
     let starts = survivors.starts();
     let (assignment, strategy) = if survivors.uavs.len() >= positions.len() {
+        let field = survivors.field();
         let instance = Instance {
-            region: survivors.region,
+            field: &field,
             starts: &starts,
             positions: &positions,
         };
@@ -203,23 +204,26 @@ fn shift(
             })
             .collect()
     };
+    let field = survivors.field();
     let certified = |fates: &[Fate]| {
-        crate::barrier::certificate::is_certified(&survivors.region, &formation(fates), radius)
-            .unwrap_or(false)
+        let disks = formation(fates);
+        field.sites.iter().all(|s| {
+            crate::barrier::certificate::is_certified(&s.region, &disks, radius).unwrap_or(false)
+        })
     };
     if certified(&fates) {
         return Ok((Assignment { fates }, Strategy::Unneeded));
     }
     // Greedy shifts: each time the cheapest move of a UAV not yet moved to
-    // an empty position that shrinks the diagonals' uncovered length and
+    // an empty position that shrinks the layout's uncovered length and
     // keeps clear of the others, until the barrier certifies.
     let uncovered = |fates: &[Fate]| -> f64 {
         let disks = formation(fates);
-        crate::barrier::region::Barrier::BOTH
+        field
+            .sites
             .iter()
-            .flat_map(|&b| {
-                crate::barrier::coverage::diagonal_gaps(&survivors.region, b, &disks, radius)
-            })
+            .flat_map(|s| &s.layout.edges)
+            .flat_map(|e| crate::barrier::coverage::edge_gaps(e, &disks, radius))
             .map(|(from, to)| to - from)
             .sum()
     };
@@ -284,6 +288,7 @@ mod tests {
             seed: 4,
             safety_distance: 3.0,
             speed: 10.0,
+            ..Default::default()
         })
         .unwrap();
         let plan = crate::plan::pipeline::plan(&s, Solver::Optimal, Timing::SameSpeed)
@@ -329,7 +334,7 @@ mod tests {
         let (s, plan) = standing(None);
         let lost = on(&plan, "p1");
         let before = crate::barrier::certificate::is_certified(
-            &s.region,
+            &s.field().sites[0].region,
             &plan
                 .moves
                 .iter()

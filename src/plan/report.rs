@@ -127,7 +127,11 @@ pub struct ClosestPair {
 /// A stretch of a barrier line no sensing disk covers.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Gap {
-    /// The line's number (1 for L1, 2 for L2 in the paper's layout).
+    /// The region's id.
+    #[serde(default)]
+    pub region: String,
+    /// The line's number within its region's layout, from 1 (1 for L1, 2
+    /// for L2 in the paper's layout).
     pub barrier: usize,
     /// Arc length from the line's start where the gap starts, metres.
     pub from: f64,
@@ -154,8 +158,12 @@ pub struct Verification {
     /// Uncovered stretches of the barrier lines.
     pub gaps: Vec<Gap>,
     /// The exact penetration certificate of the formation (the UAVs on
-    /// positions), with a witness path when it fails.
+    /// positions), with a witness path when it fails: for a one-region
+    /// scenario (see `certificates` for every region).
     pub certificate: Option<Certificate>,
+    /// One certificate per region, in scenario order.
+    #[serde(default)]
+    pub certificates: Vec<Certificate>,
     /// The failure analysis, when asked for (`cofre verify --failures K`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failures: Option<FailureReport>,
@@ -195,6 +203,7 @@ impl Verification {
             conflict_count: 0,
             gaps: Vec::new(),
             certificate: None,
+            certificates: Vec::new(),
             failures: None,
         }
     }

@@ -1,18 +1,34 @@
-//! The scenario file: the region, the UAVs and their parameters; reading it
-//! and validating it.
+//! The scenario file: the regions, the UAVs and their parameters; reading
+//! it and validating it.
 //!
 //! ```json
 //! {"region": {"width": 1000, "height": 1000}, "sensing_range": 180,
 //!  "safety_distance": 3.0, "speed": 10.0,
 //!  "uavs": [{"id": "u1", "x": 12.5, "y": 900.1}]}
 //! ```
-//! `safety_distance` (minimum centre-to-centre distance, metres) defaults to
-//! 3.0 and `speed` (m/s) to 10.0. Unknown fields are rejected.
+//! - `region` is an outline ([`crate::barrier::region`]): `{"width",
+//!   "height"}` or `{"polygon": [[x, y], …]}`; or, instead, `regions`: a
+//!   list of outlines with unique `id`s that must not overlap.
+//! - `area` (optional): an outline where UAVs may start; without it every
+//!   UAV starts in a region.
+//! - `layout` (optional, also per region): `diagonals` (the default),
+//!   `mst`, `steiner` or `perimeter` ([`crate::barrier::layout`]).
+//! - `safety_distance` (minimum centre-to-centre distance, metres) defaults
+//!   to 3.0 and `speed` (m/s) to 10.0. Unknown fields are rejected, and
+//!   every object must be written as one (not as an array).
+//!
+//! # Bounds
+//! Every coordinate and extent within ±[`MAX_EXTENT`] (10,000 km),
+//! `sensing_range` in [[`MIN_RANGE`], [`MAX_EXTENT`]], `speed` in
+//! [[`MIN_SPEED`], [`MAX_SPEED`]], at most [`MAX_POSITIONS`] positions,
+//! [`MAX_UAVS`] UAVs and [`crate::geometry::polygon::MAX_CORNERS`] corners
+//! per polygon; ids non-empty, at most [`MAX_ID_BYTES`] bytes, without
+//! control characters.
 
-use crate::barrier::potential_positions::{
-    PotentialPosition, points_per_line, potential_positions,
-};
-use crate::barrier::region::Region;
+use crate::barrier::layout::{Layout, LayoutKind};
+use crate::barrier::potential_positions::{PotentialPosition, position_count, potential_positions};
+use crate::barrier::region::{Outline, Region, RegionError};
+use crate::barrier::{Field, Site};
 use crate::geometry::Point;
 use crate::geometry::point_grid::close_pairs;
 use crate::plan::input::{InputError, parse_json, read_text};
@@ -31,6 +47,8 @@ pub const DEFAULT_SPEED: f64 = 10.0;
 pub const MAX_POSITIONS: usize = 2_000_000;
 /// The most UAVs a scenario may hold.
 pub const MAX_UAVS: usize = 2_000_000;
+/// The most regions.
+pub const MAX_REGIONS: usize = 1000;
 /// The largest coordinate or extent, metres (10,000 km: a continent).
 pub const MAX_EXTENT: f64 = 1e7;
 /// The least sensing range, metres (a millimetre).
@@ -39,7 +57,7 @@ pub const MIN_RANGE: f64 = 1e-3;
 pub const MAX_SPEED: f64 = 1e4;
 /// The least speed, m/s.
 pub const MIN_SPEED: f64 = 1e-3;
-/// The longest UAV id, in bytes.
+/// The longest UAV or region id, in bytes.
 pub const MAX_ID_BYTES: usize = 256;
 
 fn default_safety_distance() -> f64 {
@@ -72,9 +90,30 @@ impl Uav {
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// The region `[0, width] × [0, height]`.
-    #[serde(deserialize_with = "crate::plan::input::object")]
-    pub region: Region,
+    /// The one region (or use `regions`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_object"
+    )]
+    pub region: Option<Outline>,
+    /// Several regions (or use `region`).
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_objects"
+    )]
+    pub regions: Option<Vec<Outline>>,
+    /// Where UAVs may start; without it, in any region.
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_object"
+    )]
+    pub area: Option<Outline>,
+    /// The layout of every region that names none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layout: Option<LayoutKind>,
     /// Sensing range `r` of every UAV, metres.
     pub sensing_range: f64,
     /// Minimum centre-to-centre distance between two UAVs, metres.
@@ -95,7 +134,7 @@ pub enum Invalidity {
     #[error("field `{field}`: must be a finite number greater than 0, got {value}")]
     NotPositive {
         /// Field path.
-        field: &'static str,
+        field: String,
         /// Offending value.
         value: f64,
     },
@@ -111,12 +150,49 @@ pub enum Invalidity {
         /// Largest accepted.
         max: f64,
     },
+    /// Neither `region` nor `regions`, or both.
+    #[error("field `region`: give `region` (one region) or `regions` (several), not {0}")]
+    RegionCount(&'static str),
+    /// An outline that is not a region.
+    #[error("field `{field}`: {problem}")]
+    Region {
+        /// Field path (`region`, `regions[2]`, `area`).
+        field: String,
+        /// What is wrong.
+        problem: RegionError,
+    },
+    /// A region id that is missing, repeated or malformed.
+    #[error("field `{field}.id`: {problem}")]
+    RegionId {
+        /// Field path.
+        field: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// Two regions overlap.
+    #[error("fields `regions`: \"{first}\" and \"{second}\" overlap ({area:.3} m² in common)")]
+    Overlap {
+        /// The earlier region.
+        first: String,
+        /// The later region.
+        second: String,
+        /// Their common area.
+        area: f64,
+    },
+    /// The layout cannot be built on a region.
+    #[error("field `{field}`: {problem}")]
+    Layout {
+        /// Field path.
+        field: String,
+        /// Why.
+        problem: crate::barrier::layout::LayoutError,
+    },
     /// A UAV id that is empty, too long, or holds control characters.
     #[error("field `uavs[{index}].id`: {problem}: {id:?}")]
     BadId {
         /// Index in `uavs`.
         index: usize,
-        /// The id, escaped.
+        /// The id (its first characters), escaped.
         id: String,
         /// What is wrong with it.
         problem: &'static str,
@@ -149,7 +225,7 @@ pub enum Invalidity {
     TooManyPositions {
         /// Sensing range.
         range: f64,
-        /// Positions it would make.
+        /// Positions it would make (saturating).
         count: usize,
         /// The limit, [`MAX_POSITIONS`].
         limit: usize,
@@ -179,10 +255,8 @@ pub enum Invalidity {
         /// Later index.
         second: usize,
     },
-    /// A UAV starts outside the region.
-    #[error(
-        "field `uavs[{index}]` (id \"{id}\"): start ({x}, {y}) is outside the region [0, {width}] × [0, {height}]"
-    )]
+    /// A UAV starts outside where UAVs may start.
+    #[error("field `uavs[{index}]` (id \"{id}\"): start ({x}, {y}) is outside {place}")]
     OutsideRegion {
         /// Index in `uavs`.
         index: usize,
@@ -192,10 +266,9 @@ pub enum Invalidity {
         x: f64,
         /// Start y.
         y: f64,
-        /// Region width.
-        width: f64,
-        /// Region height.
-        height: f64,
+        /// Where starts must be (`the region [0, W] × [0, H]`, `the
+        /// area`, `every region`).
+        place: String,
     },
     /// Two UAVs start closer than the safety distance.
     #[error(
@@ -247,7 +320,42 @@ pub enum ScenarioError {
     },
 }
 
+/// An id's first problem, if any.
+fn id_problem(id: &str) -> Option<&'static str> {
+    if id.is_empty() {
+        Some("empty")
+    } else if id.len() > MAX_ID_BYTES {
+        Some("longer than 256 bytes")
+    } else if id.chars().any(char::is_control) {
+        Some("holds a control character")
+    } else {
+        None
+    }
+}
+
 impl Scenario {
+    /// A scenario of one `width × height` rectangle with the paper's layout.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::{Scenario, Uav};
+    /// let s = Scenario::rectangle(100.0, 100.0, 80.0, vec![
+    ///     Uav { id: "a".into(), x: 10.0, y: 10.0 }]);
+    /// assert_eq!(s.field().sites.len(), 1);
+    /// ```
+    pub fn rectangle(width: f64, height: f64, sensing_range: f64, uavs: Vec<Uav>) -> Scenario {
+        Scenario {
+            region: Some(Outline::rectangle(width, height)),
+            regions: None,
+            area: None,
+            layout: None,
+            sensing_range,
+            safety_distance: DEFAULT_SAFETY_DISTANCE,
+            speed: DEFAULT_SPEED,
+            uavs,
+        }
+    }
+
     /// Parses a scenario from JSON text without validating it.
     ///
     /// # Errors
@@ -280,17 +388,124 @@ impl Scenario {
         Ok(scenario)
     }
 
+    /// This scenario with every region's layout replaced by `kind` (what
+    /// `--layout` does).
+    pub fn with_layout(mut self, kind: LayoutKind) -> Scenario {
+        self.layout = Some(kind);
+        for o in self
+            .region
+            .iter_mut()
+            .chain(self.regions.iter_mut().flatten())
+        {
+            o.layout = None;
+        }
+        self
+    }
+
+    /// The outlines of the regions, each with its field path and the id it
+    /// goes by.
+    fn outlines(&self) -> Vec<(String, &Outline, String)> {
+        match (&self.region, &self.regions) {
+            (Some(o), _) => vec![(
+                "region".to_string(),
+                o,
+                o.id.clone().unwrap_or_else(|| "region".to_string()),
+            )],
+            (None, Some(list)) => list
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (format!("regions[{i}]"), o, o.id.clone().unwrap_or_default()))
+                .collect(),
+            (None, None) => Vec::new(),
+        }
+    }
+
+    /// The outlines plans record: as the scenario gives them, each with its
+    /// layout when that is not `diagonals` (in `region` or `regions`, as
+    /// the scenario has them).
+    pub fn resolved_outlines(&self) -> (Option<Outline>, Option<Vec<Outline>>) {
+        let resolve = |o: &Outline| {
+            let kind = self.layout_of(o);
+            Outline {
+                layout: (kind != LayoutKind::Diagonals).then_some(kind),
+                ..o.clone()
+            }
+        };
+        (
+            self.region.as_ref().map(resolve),
+            self.regions
+                .as_ref()
+                .map(|list| list.iter().map(resolve).collect()),
+        )
+    }
+
+    /// The layout a region gets: its own, else the scenario's, else
+    /// `diagonals`.
+    pub fn layout_of(&self, outline: &Outline) -> LayoutKind {
+        outline.layout.or(self.layout).unwrap_or_default()
+    }
+
+    /// The regions with their layouts and where UAVs may start, or the
+    /// first problem with them.
+    ///
+    /// # Errors
+    /// The first [`Invalidity`] of the regions, the area or the layouts.
+    pub fn try_field(&self) -> Result<Field, Invalidity> {
+        let mut sites = Vec::new();
+        for (field, outline, id) in self.outlines() {
+            let region =
+                Region::from_outline(outline, &id).map_err(|problem| Invalidity::Region {
+                    field: field.clone(),
+                    problem,
+                })?;
+            let layout = Layout::build(&region, self.layout_of(outline)).map_err(|problem| {
+                Invalidity::Layout {
+                    field: if outline.layout.is_some() {
+                        format!("{field}.layout")
+                    } else {
+                        "layout".into()
+                    },
+                    problem,
+                }
+            })?;
+            sites.push(Site { region, layout });
+        }
+        let area = match &self.area {
+            Some(o) => Some(
+                Region::from_outline(o, "area")
+                    .map_err(|problem| Invalidity::Region {
+                        field: "area".into(),
+                        problem,
+                    })?
+                    .polygon()
+                    .clone(),
+            ),
+            None => None,
+        };
+        Ok(Field::new(sites, area))
+    }
+
+    /// The regions with their layouts and where UAVs may start.
+    ///
+    /// # Panics
+    /// When the regions or layouts are invalid; validate first.
+    pub fn field(&self) -> Field {
+        self.try_field()
+            .unwrap_or_else(|e| panic!("field of an unvalidated scenario: {e}"))
+    }
+
     /// The UAVs' starts, in input order.
     pub fn starts(&self) -> Vec<Point> {
         self.uavs.iter().map(Uav::start).collect()
     }
 
-    /// The potential positions of this scenario's barrier (Algorithm 1).
+    /// The potential positions of this scenario's barrier (Algorithm 1
+    /// along every layout).
     ///
     /// # Panics
-    /// When the region or range is not positive; validate first.
+    /// When the scenario is invalid; validate first.
     pub fn positions(&self) -> Vec<PotentialPosition> {
-        potential_positions(&self.region, self.sensing_range, self.safety_distance)
+        potential_positions(&self.field(), self.sensing_range, self.safety_distance)
     }
 
     /// The radius every barrier check uses: the sensing range enlarged by
@@ -305,10 +520,160 @@ impl Scenario {
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a scenario always serializes")
     }
+
+    /// Validates the regions, area and layouts; returns the field when they
+    /// are sound.
+    fn visit_field(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) -> Option<Field> {
+        macro_rules! report {
+            ($e:expr) => {
+                if visit($e).is_break() {
+                    return None;
+                }
+            };
+        }
+        match (&self.region, &self.regions) {
+            (None, None) => {
+                report!(Invalidity::RegionCount("neither"));
+                return None;
+            }
+            (Some(_), Some(_)) => {
+                report!(Invalidity::RegionCount("both"));
+                return None;
+            }
+            (None, Some(list)) if list.is_empty() => {
+                report!(Invalidity::RegionCount("an empty `regions`"));
+                return None;
+            }
+            (None, Some(list)) if list.len() > MAX_REGIONS => {
+                report!(Invalidity::RegionCount("more than 1000 regions"));
+                return None;
+            }
+            _ => {}
+        }
+        let mut ok = true;
+        let mut bounded =
+            |field: &str, o: &Outline, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>| {
+                let mut values: Vec<(String, f64, f64)> = Vec::new();
+                if let Some(w) = o.width {
+                    values.push((format!("{field}.width"), w, 0.0));
+                }
+                if let Some(h) = o.height {
+                    values.push((format!("{field}.height"), h, 0.0));
+                }
+                for (k, c) in o.polygon.iter().flatten().enumerate() {
+                    values.push((format!("{field}.polygon[{k}][0]"), c[0], -MAX_EXTENT));
+                    values.push((format!("{field}.polygon[{k}][1]"), c[1], -MAX_EXTENT));
+                }
+                for (name, value, min) in values {
+                    if min == 0.0 && !(value.is_finite() && value > 0.0) {
+                        ok = false;
+                        if visit(Invalidity::NotPositive { field: name, value }).is_break() {
+                            return false;
+                        }
+                    } else if !(value >= min && value <= MAX_EXTENT) {
+                        ok = false;
+                        if visit(Invalidity::OutOfBounds {
+                            field: name,
+                            value,
+                            min,
+                            max: MAX_EXTENT,
+                        })
+                        .is_break()
+                        {
+                            return false;
+                        }
+                    }
+                }
+                true
+            };
+        let outlines = self.outlines();
+        for (field, o, _) in &outlines {
+            if !bounded(field, o, visit) {
+                return None;
+            }
+        }
+        if let Some(a) = &self.area
+            && !bounded("area", a, visit)
+        {
+            return None;
+        }
+        if !ok {
+            return None;
+        }
+        // Region ids.
+        if self.regions.is_some() {
+            let mut seen: HashMap<&str, usize> = HashMap::new();
+            for (i, (field, o, _)) in outlines.iter().enumerate() {
+                let problem = match o.id.as_deref() {
+                    None => Some("missing: each of several regions needs an id".to_string()),
+                    Some(id) => id_problem(id).map(|p| format!("{p}: {id:?}")).or_else(|| {
+                        seen.get(id)
+                            .map(|j| format!("\"{id}\" also names regions[{j}]"))
+                    }),
+                };
+                if let Some(problem) = problem {
+                    report!(Invalidity::RegionId {
+                        field: field.clone(),
+                        problem
+                    });
+                    return None;
+                }
+                seen.insert(o.id.as_deref().unwrap_or_default(), i);
+            }
+        } else if let Some(id) = self.region.as_ref().and_then(|o| o.id.as_deref())
+            && let Some(p) = id_problem(id)
+        {
+            report!(Invalidity::RegionId {
+                field: "region".into(),
+                problem: format!("{p}: {id:?}")
+            });
+            return None;
+        }
+        let field = match self.try_field() {
+            Ok(f) => f,
+            Err(e) => {
+                report!(e);
+                return None;
+            }
+        };
+        // Regions must not overlap (their common area, by `geo`'s boolean
+        // operations, below 10⁻⁹ of the smaller one).
+        for i in 0..field.sites.len() {
+            for j in i + 1..field.sites.len() {
+                let (a, b) = (&field.sites[i].region, &field.sites[j].region);
+                let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
+                if common > 1e-9 * a.polygon().area().min(b.polygon().area()) {
+                    report!(Invalidity::Overlap {
+                        first: a.id.clone(),
+                        second: b.id.clone(),
+                        area: common
+                    });
+                }
+            }
+        }
+        Some(field)
+    }
+
+    /// Where starts must be, for messages.
+    fn start_place(&self, field: &Field) -> String {
+        if self.area.is_some() {
+            return "the area".into();
+        }
+        match field.sites.as_slice() {
+            [one] => match one.region.extent() {
+                Some((w, h)) => format!("the region [0, {w}] × [0, {h}]"),
+                None => "the region's polygon".into(),
+            },
+            _ => "every region".into(),
+        }
+    }
 }
 
-fn positive(field: &'static str, value: f64) -> Option<Invalidity> {
-    (!(value.is_finite() && value > 0.0)).then_some(Invalidity::NotPositive { field, value })
+fn positive(field: &str, value: f64) -> Option<Invalidity> {
+    (!(value.is_finite() && value > 0.0)).then(|| Invalidity::NotPositive {
+        field: field.to_string(),
+        value,
+    })
 }
 
 impl Validation for Scenario {
@@ -322,23 +687,30 @@ impl Validation for Scenario {
                 }
             };
         }
-        let mut shape_ok = true;
-        for (field, value, min, max) in [
-            ("region.width", self.region.width, 0.0, MAX_EXTENT),
-            ("region.height", self.region.height, 0.0, MAX_EXTENT),
+        let mut stopped = false;
+        let field = self.visit_field(&mut |e| {
+            let flow = visit(e);
+            stopped |= flow.is_break();
+            flow
+        });
+        if stopped {
+            return;
+        }
+        let mut range_ok = true;
+        for (name, value, min, max) in [
             ("sensing_range", self.sensing_range, MIN_RANGE, MAX_EXTENT),
             ("speed", self.speed, MIN_SPEED, MAX_SPEED),
         ] {
-            let problem = positive(field, value).or_else(|| {
+            let problem = positive(name, value).or_else(|| {
                 (value < min || value > max).then(|| Invalidity::OutOfBounds {
-                    field: field.to_string(),
+                    field: name.to_string(),
                     value,
                     min,
                     max,
                 })
             });
             if let Some(e) = problem {
-                shape_ok &= field == "speed";
+                range_ok &= name == "speed";
                 report!(e);
             }
         }
@@ -354,23 +726,29 @@ impl Validation for Scenario {
                 max: MAX_EXTENT
             });
         }
-        if shape_ok && safety_ok && self.sensing_range < safety {
+        if field.is_some() && range_ok && safety_ok && self.sensing_range < safety {
             report!(Invalidity::RangeBelowSafety {
                 range: self.sensing_range,
                 safety
             });
         }
         let mut positions_needed = None;
-        if shape_ok {
-            let per_line = points_per_line(self.region.diagonal_length(), self.sensing_range);
-            if per_line.saturating_mul(2) > MAX_POSITIONS {
+        if let Some(field) = &field
+            && range_ok
+        {
+            let count = position_count(field, self.sensing_range);
+            if count > MAX_POSITIONS {
                 report!(Invalidity::TooManyPositions {
                     range: self.sensing_range,
-                    count: per_line.saturating_mul(2),
+                    count,
                     limit: MAX_POSITIONS
                 });
-            } else if safety_ok {
-                positions_needed = Some(self.positions().len());
+            } else if safety_ok && self.uavs.len() < count {
+                // Merging only removes positions: with at least `count`
+                // UAVs there are enough, and nothing need be built here.
+                positions_needed = Some(
+                    potential_positions(field, self.sensing_range, self.safety_distance).len(),
+                );
             }
         }
         if self.uavs.is_empty() {
@@ -385,17 +763,9 @@ impl Validation for Scenario {
         }
         let mut ids: HashMap<&str, usize> = HashMap::new();
         let mut coordinates_ok = true;
+        let place = field.as_ref().map(|f| self.start_place(f));
         for (index, uav) in self.uavs.iter().enumerate() {
-            let id_problem = if uav.id.is_empty() {
-                Some("empty")
-            } else if uav.id.len() > MAX_ID_BYTES {
-                Some("longer than 256 bytes")
-            } else if uav.id.chars().any(char::is_control) {
-                Some("holds a control character")
-            } else {
-                None
-            };
-            if let Some(problem) = id_problem {
+            if let Some(problem) = id_problem(&uav.id) {
                 report!(Invalidity::BadId {
                     index,
                     id: uav.id.chars().take(64).collect(),
@@ -422,18 +792,17 @@ impl Validation for Scenario {
                     });
                 }
             }
-            if shape_ok
+            if let (Some(field), Some(place)) = (&field, &place)
                 && uav.x.is_finite()
                 && uav.y.is_finite()
-                && !self.region.contains(uav.start())
+                && !field.may_start_at(uav.start())
             {
                 report!(Invalidity::OutsideRegion {
                     index,
                     id: uav.id.clone(),
                     x: uav.x,
                     y: uav.y,
-                    width: self.region.width,
-                    height: self.region.height
+                    place: place.clone()
                 });
             }
         }
@@ -471,11 +840,10 @@ impl Validation for Scenario {
 
 impl fmt::Display for Scenario {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let regions = self.outlines().len();
         write!(
             f,
-            "{} × {} m, r = {} m, {} UAVs",
-            self.region.width,
-            self.region.height,
+            "{regions} region(s), r = {} m, {} UAVs",
             self.sensing_range,
             self.uavs.len()
         )
@@ -487,13 +855,11 @@ mod tests {
     use super::*;
 
     fn scenario(uavs: &[(f64, f64)]) -> Scenario {
-        Scenario {
-            region: Region::new(100.0, 100.0),
-            sensing_range: 80.0,
-            safety_distance: 3.0,
-            speed: 10.0,
-            uavs: uavs
-                .iter()
+        Scenario::rectangle(
+            100.0,
+            100.0,
+            80.0,
+            uavs.iter()
                 .enumerate()
                 .map(|(i, &(x, y))| Uav {
                     id: format!("u{}", i + 1),
@@ -501,7 +867,7 @@ mod tests {
                     y,
                 })
                 .collect(),
-        }
+        )
     }
 
     #[test]
@@ -560,6 +926,7 @@ mod tests {
                 (b.x.to_bits(), b.y.to_bits())
             );
         }
+        assert_eq!(back, s);
     }
 
     #[test]
@@ -579,5 +946,80 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+    }
+
+    fn parse(text: &str) -> Result<(), String> {
+        let s = Scenario::from_json(text)?;
+        s.check().map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn polygon_and_region_rules_are_named() {
+        let uav = r#""uavs": [{"id": "a", "x": 1, "y": 1}]"#;
+        let cases = [
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,10],[10,0],[0,10]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "field `region`: `polygon`: side 0",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,0]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "2 corners",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"width": 10, "height": 10, "polygon": [[0,0],[1,0],[0,1]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "either `width` and `height` or `polygon`",
+            ),
+            (
+                format!(r#"{{"sensing_range": 50, {uav}}}"#),
+                "give `region`",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"id": "a", "width": 10, "height": 10}}, {{"id": "b", "polygon": [[5,5],[20,5],[20,20]]}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "\"a\" and \"b\" overlap",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"id": "a", "width": 10, "height": 10}}, {{"id": "a", "polygon": [[20,0],[30,0],[30,10]]}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "`regions[1].id`: \"a\" also names regions[0]",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"width": 10, "height": 10}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "`regions[0].id`: missing",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[1e9,0],[0,1]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "`region.polygon[1][0]`",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,0],[10,10],[5,2],[0,10]]}}, "layout": "diagonals", "sensing_range": 50, {uav}}}"#
+                ),
+                "spoke",
+            ),
+        ];
+        for (text, needle) in cases {
+            let e = parse(&text).unwrap_err();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        // Touching regions (a shared side) do not overlap; a start outside
+        // both is named.
+        let ok = String::from(
+            r#"{"regions": [{"id": "a", "width": 10, "height": 10}, {"id": "b", "polygon": [[10,0],[20,0],[20,10],[10,10]]}], "sensing_range": 50, "uavs": [{"id": "u", "x": 30, "y": 1}]}"#,
+        );
+        let e = parse(&ok).unwrap_err();
+        assert!(e.contains("outside every region"), "{e}");
     }
 }

@@ -29,7 +29,7 @@
 //! `TOLERANCE · D` are ignored. Separation is exact: a pair closer than the
 //! safety distance by any amount fails.
 
-use crate::barrier::region::Barrier;
+use crate::barrier::region::Outline;
 use crate::flight::motion::Trajectory;
 use crate::flight::separation::separation;
 use crate::geometry::{Point, Segment};
@@ -39,7 +39,8 @@ use crate::plan::{Move, Plan};
 use crate::solvers::Timing;
 use std::collections::{HashMap, HashSet};
 
-use crate::barrier::coverage::diagonal_gaps;
+use crate::barrier::coverage::edge_gaps;
+use crate::barrier::layout::LayoutKind;
 
 /// Relative tolerance of the numeric comparisons (see the module docs).
 pub const TOLERANCE: f64 = 1e-9;
@@ -101,9 +102,9 @@ fn check(name: CheckName, failures: Vec<String>, pass: String) -> Check {
 /// use cofre::plan::report::{CheckName, Status};
 /// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
-///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0 }).unwrap();
-/// let (positions, starts) = (s.positions(), s.starts());
-/// let instance = Instance { region: s.region, starts: &starts, positions: &positions };
+///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
+/// let (positions, starts, field) = (s.positions(), s.starts(), s.field());
+/// let instance = Instance { field: &field, starts: &starts, positions: &positions };
 /// let plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
 /// let v = verify(&s, &plan, &[]);
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
@@ -259,10 +260,15 @@ fn repair_check(
 /// The plan's copies of scenario facts, and its delays against its times.
 fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     let mut wrong = Vec::new();
-    if plan.region != scenario.region {
+    let (region, regions) = scenario.resolved_outlines();
+    if (&plan.region, &plan.regions) != (&region, &regions) {
+        let shown = |r: &Option<Outline>, rs: &Option<Vec<Outline>>| {
+            serde_json::to_string(&(r, rs)).unwrap_or_default()
+        };
         wrong.push(format!(
-            "region {} × {} but the scenario's is {} × {}",
-            plan.region.width, plan.region.height, scenario.region.width, scenario.region.height
+            "regions {} but the scenario's are {}",
+            shown(&plan.region, &plan.regions),
+            shown(&region, &regions)
         ));
     }
     for (field, claimed, truth) in [
@@ -319,12 +325,14 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             positions.len()
         ));
     }
+    let field = scenario.field();
     for (i, (listed, p)) in plan.positions.iter().zip(&positions).enumerate() {
-        let barriers: Vec<usize> = p.barriers().iter().map(|b| b.number() as usize).collect();
-        let listed_barriers: Vec<usize> = listed.barriers.iter().map(|&b| b as usize).collect();
+        let region = &field.sites[p.region()].region.id;
         if listed.id != crate::barrier::potential_positions::position_id(i)
             || !close_point(Point::new(listed.x, listed.y), p.point)
-            || listed_barriers != barriers
+            || listed.barriers != p.barriers()
+            || listed.region.as_ref().is_some_and(|r| r != region)
+            || listed.edge.is_some_and(|e| e != p.origins[0].edge + 1)
         {
             wrong.push(format!("{} at ({}, {})", listed.id, listed.x, listed.y));
         }
@@ -658,40 +666,63 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         },
     });
 
-    // The barrier: disks at every UAV's final location.
+    // The barrier: disks at every UAV's final location cover every layout
+    // edge of every region.
     let finals: Vec<Point> = flights.iter().map(|t| t.to).collect();
+    let paper = field.sites.len() == 1
+        && field.sites[0].layout.kind == LayoutKind::Diagonals
+        && field.sites[0].region.is_rectangle();
     let mut gaps = Vec::new();
-    for b in Barrier::BOTH {
-        for (from, to) in diagonal_gaps(&scenario.region, b, &finals, scenario.sensing_range) {
-            gaps.push(Gap {
-                barrier: b.number() as usize,
-                from,
-                to,
-            });
+    for site in &field.sites {
+        for (k, edge) in site.layout.edges.iter().enumerate() {
+            for (from, to) in edge_gaps(edge, &finals, scenario.sensing_range) {
+                gaps.push(Gap {
+                    region: site.region.id.clone(),
+                    barrier: k + 1,
+                    from,
+                    to,
+                });
+            }
         }
     }
     let gap_text: Vec<String> = gaps
         .iter()
         .map(|g| {
-            format!(
-                "L{} uncovered from {:.3} to {:.3} m",
-                g.barrier, g.from, g.to
-            )
+            if paper {
+                format!(
+                    "L{} uncovered from {:.3} to {:.3} m",
+                    g.barrier, g.from, g.to
+                )
+            } else {
+                format!(
+                    "region {} edge {} uncovered from {:.3} to {:.3} m",
+                    g.region, g.barrier, g.from, g.to
+                )
+            }
         })
         .collect();
     checks.push(check(
         CheckName::Barrier,
         gap_text,
-        format!(
-            "both diagonals covered by the {} sensing disks (r = {} m)",
-            finals.len(),
-            scenario.sensing_range
-        ),
+        if paper {
+            format!(
+                "both diagonals covered by the {} sensing disks (r = {} m)",
+                finals.len(),
+                scenario.sensing_range
+            )
+        } else {
+            format!(
+                "every layout edge of {} region(s) covered by the {} sensing disks (r = {} m)",
+                field.sites.len(),
+                finals.len(),
+                scenario.sensing_range
+            )
+        },
     ));
 
-    // The certificate: the formation is where the moves end.
+    // The certificates: the formation is where the moves end.
     let formation: Vec<Point> = plan.moves.iter().map(|m| motion(m).1).collect();
-    let certificate = certificate_check(scenario, &formation, &mut checks);
+    let certificates = certificate_check(scenario, &field, &formation, &mut checks);
 
     let mut v = Verification {
         passed: true,
@@ -700,7 +731,8 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         conflicts,
         conflict_count: report.conflict_count,
         gaps,
-        certificate,
+        certificate: (certificates.len() == 1).then(|| certificates[0].clone()),
+        certificates,
         failures: None,
     };
     let summary = summary_check(plan, &v, &segments, &empty, longest);
@@ -778,36 +810,50 @@ fn summary_check(
     )
 }
 
-/// The `certificate` check: the formation's exact penetration certificate.
+/// The `certificate` check: the formation's exact penetration certificate,
+/// one per region; the check passes when every region is certified.
 fn certificate_check(
     scenario: &Scenario,
+    field: &crate::barrier::Field,
     formation: &[Point],
     checks: &mut Vec<Check>,
-) -> Option<crate::barrier::certificate::Certificate> {
-    match crate::barrier::certificate::certify(
-        &scenario.region,
-        formation,
-        scenario.sensing_radius(),
-    ) {
-        Ok(c) => {
-            checks.push(Check {
-                name: CheckName::Certificate,
-                status: if c.certified {
-                    Status::Pass
-                } else {
-                    Status::Fail
-                },
-                detail: crate::barrier::certificate::describe(&c, formation.len()),
-            });
-            Some(c)
-        }
-        Err(e) => {
-            checks.push(check(
-                CheckName::Certificate,
-                vec![e.to_string()],
-                String::new(),
-            ));
-            None
+) -> Vec<crate::barrier::certificate::Certificate> {
+    let mut certificates = Vec::new();
+    let mut problems = Vec::new();
+    for site in &field.sites {
+        match crate::barrier::certificate::certify(
+            &site.region,
+            formation,
+            scenario.sensing_radius(),
+        ) {
+            Ok(c) => certificates.push(c),
+            Err(e) => problems.push(format!("region {}: {e}", site.region.id)),
         }
     }
+    if !problems.is_empty() {
+        checks.push(check(CheckName::Certificate, problems, String::new()));
+        return certificates;
+    }
+    let describe = |c: &crate::barrier::certificate::Certificate| {
+        crate::barrier::certificate::describe(c, formation.len())
+    };
+    let detail = if certificates.len() == 1 {
+        describe(&certificates[0])
+    } else {
+        certificates
+            .iter()
+            .map(|c| format!("{}: {}", c.region, describe(c)))
+            .collect::<Vec<_>>()
+            .join("; ")
+    };
+    checks.push(Check {
+        name: CheckName::Certificate,
+        status: if certificates.iter().all(|c| c.certified) {
+            Status::Pass
+        } else {
+            Status::Fail
+        },
+        detail,
+    });
+    certificates
 }

@@ -2,8 +2,11 @@
 //! total.
 //!
 //! UAVs are taken in input order. Each one's candidates are the free
-//! positions related to its zone (see [`crate::barrier::zones`]), in order of
-//! distance, then position number; it takes the first whose straight
+//! positions related to its zone — the face of its region's layout that
+//! holds it ([`crate::barrier::Field::zone_of`]; on the paper's rectangle
+//! the four triangles of Fig. 4(b)), the positions on that face's edges —
+//! in order of distance, then position number; a UAV outside every region
+//! takes every free position as a candidate; it takes the first whose straight
 //! trajectory meets no trajectory planned so far (closed segments: touching
 //! and collinear overlap count). A taken position leaves every zone.
 //!
@@ -14,9 +17,8 @@
 //! position is taken are [`Fate::Idle`].
 
 use super::{Assignment, Fate, Instance};
-use crate::barrier::zones::zone_of;
 use crate::geometry::segment_grid::SegmentGrid;
-use crate::geometry::{Segment, segment_relation};
+use crate::geometry::{Point, Segment, segment_relation};
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
@@ -58,35 +60,41 @@ impl PartialOrd for Candidate {
 /// ```
 /// use cofre::geometry::Point;
 /// use cofre::barrier::potential_positions::potential_positions;
-/// use cofre::barrier::region::Region;
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{greedy_point_movement, Fate, Instance};
-/// let region = Region::new(100.0, 100.0);
-/// let positions = potential_positions(&region, 80.0, 3.0); // 4 positions
+/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&field, 80.0, 3.0); // 4 positions
 /// let starts = [
 ///     Point::new(50.0, 90.0), Point::new(10.0, 50.0),
 ///     Point::new(50.0, 10.0), Point::new(90.0, 50.0),
 /// ];
-/// let a = greedy_point_movement(&Instance { region, starts: &starts, positions: &positions });
+/// let a = greedy_point_movement(&Instance { field: &field, starts: &starts, positions: &positions });
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {
     let positions = instance.positions;
-    let region = instance.region;
+    let field = instance.field;
     let mut free = vec![true; positions.len()];
     let mut free_count = positions.len();
     let mut fates = vec![Fate::Idle; instance.starts.len()];
+    let (mut lo, mut hi) = field.bounds();
+    for p in instance.starts {
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
     let mut planned = SegmentGrid::new(
-        0.0,
-        0.0,
-        region.width,
-        region.height,
+        lo.x,
+        lo.y,
+        hi.x,
+        hi.y,
         positions.len().min(instance.starts.len()),
     );
     for (uav, &start) in instance.starts.iter().enumerate() {
         if free_count == 0 {
             break;
         }
-        let zone = zone_of(&region, start);
+        // Outside every region, every position is a candidate.
+        let zone = field.zone_of(start);
         let mut related = Vec::new();
         let mut others = Vec::new();
         for (p, position) in positions.iter().enumerate() {
@@ -95,7 +103,7 @@ pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {
                     distance_squared: start.distance_squared(position.point),
                     position: p,
                 });
-                if position.zones.contains(zone) {
+                if zone.is_none_or(|z| position.serves_zone(z)) {
                     related.push(c);
                 } else {
                     others.push(c);
@@ -133,12 +141,17 @@ mod tests {
     use super::*;
     use crate::barrier::potential_positions::potential_positions;
     use crate::barrier::region::Region;
-    use crate::geometry::Point;
+    use crate::barrier::{Field, layout::LayoutKind};
+
+    fn field(region: Region) -> Field {
+        Field::single(region, LayoutKind::Diagonals).unwrap()
+    }
 
     fn run(region: Region, r: f64, starts: &[Point]) -> Vec<Fate> {
-        let positions = potential_positions(&region, r, 3.0);
+        let field = field(region);
+        let positions = potential_positions(&field, r, 3.0);
         greedy_point_movement(&Instance {
-            region,
+            field: &field,
             starts,
             positions: &positions,
         })
@@ -192,7 +205,7 @@ mod tests {
     #[test]
     fn skips_a_crossing_candidate() {
         let region = Region::new(100.0, 100.0);
-        let positions = potential_positions(&region, 80.0, 3.0);
+        let positions = potential_positions(&field(region.clone()), 80.0, 3.0);
         let starts = [Point::new(95.0, 40.0), Point::new(75.0, 30.0)];
         let first = Segment::new(starts[0], positions[0].point);
         let nearest = Segment::new(starts[1], positions[2].point);
@@ -213,7 +226,7 @@ mod tests {
         // u1 at (100, 50) is 50 from both corners: the tie goes to p1.
         // u2 at (100, 60) flies up the side to T2, clear of u1's path down.
         let fates = run(
-            region,
+            region.clone(),
             200.0,
             &[Point::new(100.0, 50.0), Point::new(100.0, 60.0)],
         );

@@ -1,6 +1,8 @@
 //! The MUCofRE assignment at fleet scale: an ε-scaling auction in which UAVs
 //! bid for positions, each bid answered exactly over **every** position by a
-//! best-position query that uses the fact that positions lie on two lines.
+//! best-position query that uses the fact that positions lie on a few
+//! lines: the layout's edges (the paper's two diagonals, a Steiner tree's
+//! five edges, a perimeter's sides).
 //!
 //! # The query
 //! A UAV at arc `s` along a line and at distance `h` from it is at
@@ -25,7 +27,6 @@
 
 use super::lap::{LapSolution, cost};
 use super::{Instance, lap::LapError};
-use crate::barrier::region::Barrier;
 use crate::geometry::Point;
 use rayon::prelude::*;
 use std::cmp::{Ordering, Reverse};
@@ -239,12 +240,16 @@ impl Market<'_> {
             offer(&mut top, o as usize, p);
         }
         heap.clear();
-        let mut frames = [(0.0, 0.0); 2];
-        for (l, line) in self.lines.iter().enumerate() {
+        // The UAV's (arc, height) in a line's frame.
+        let frame = |line: &Line| {
             let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
-            let s = ox * line.dir.0 + oy * line.dir.1;
-            let h = (ox * line.dir.1 - oy * line.dir.0).abs();
-            frames[l] = (s, h);
+            (
+                ox * line.dir.0 + oy * line.dir.1,
+                (ox * line.dir.1 - oy * line.dir.0).abs(),
+            )
+        };
+        for (l, line) in self.lines.iter().enumerate() {
+            let (s, h) = frame(line);
             if !line.arcs.is_empty() {
                 heap.push(Reverse((Key(line.bound(1, s, h)), l as u32, 1)));
             }
@@ -265,7 +270,7 @@ impl Market<'_> {
                     }
                 }
             } else {
-                let (s, h) = frames[line as usize];
+                let (s, h) = frame(l);
                 for child in [2 * node, 2 * node + 1] {
                     let b = l.bound(child, s, h);
                     if b < top[1].1 {
@@ -338,9 +343,10 @@ pub struct AuctionResult {
 /// use cofre::plan::generate::{generate, GenerateParams};
 /// use cofre::solvers::{Instance, lap, line_auction::line_auction};
 /// let s = generate(&GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 20.0,
-///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0 }).unwrap();
+///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
-/// let r = line_auction(&Instance { region: s.region, starts: &starts, positions: &positions }).unwrap();
+/// let field = s.field();
+/// let r = line_auction(&Instance { field: &field, starts: &starts, positions: &positions }).unwrap();
 /// assert!(r.gap <= 1e-9 * r.solution.total);
 /// // The same total as the dense solver, to the proven gap.
 /// let targets: Vec<_> = positions.iter().map(|p| p.point).collect();
@@ -358,33 +364,49 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
     for p in instance.starts {
         assert!(p.x.is_finite() && p.y.is_finite(), "non-finite start {p:?}");
     }
-    let region = instance.region;
-    let diagonal = region.diagonal_length();
     let mut leaves = vec![Vec::new(); n];
     let all_points: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
-    let lines: Vec<Line> = Barrier::BOTH
-        .iter()
-        .enumerate()
-        .map(|(l, &b)| {
-            let (s, t) = (region.start(b), region.end(b));
-            let dir = ((t.x - s.x) / diagonal, (t.y - s.y) / diagonal);
-            let entries: Vec<(f64, usize)> = instance
-                .positions
+    // One line per layout edge of every region (on the paper's layout, L1
+    // and L2), holding the positions generated on it.
+    let mut on_edge: std::collections::HashMap<(usize, usize), Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, p) in instance.positions.iter().enumerate() {
+        for o in &p.origins {
+            let list = on_edge.entry((o.region, o.edge)).or_default();
+            if list.last() != Some(&i) {
+                list.push(i);
+            }
+        }
+    }
+    let mut lines: Vec<Line> = Vec::new();
+    for (region, site) in instance.field.sites.iter().enumerate() {
+        for (edge, e) in site.layout.edges.iter().enumerate() {
+            let Some(members) = on_edge.get(&(region, edge)) else {
+                continue;
+            };
+            let length = e.length();
+            let (s, t) = (e.from, e.to);
+            let dir = if length > 0.0 {
+                ((t.x - s.x) / length, (t.y - s.y) / length)
+            } else {
+                (1.0, 0.0)
+            };
+            let entries: Vec<(f64, usize)> = members
                 .iter()
-                .enumerate()
-                .filter(|(_, p)| p.origins.iter().any(|o| o.barrier == b))
-                .map(|(i, p)| {
-                    let (ox, oy) = (p.point.x - s.x, p.point.y - s.y);
+                .map(|&i| {
+                    let p = all_points[i];
+                    let (ox, oy) = (p.x - s.x, p.y - s.y);
                     (ox * dir.0 + oy * dir.1, i)
                 })
                 .collect();
             let line = Line::new(s, dir, entries, &all_points);
+            let l = lines.len();
             for (leaf, &p) in line.position.iter().enumerate() {
                 leaves[p].push((l, leaf));
             }
-            line
-        })
-        .collect();
+            lines.push(line);
+        }
+    }
     let mut market = Market {
         starts: instance.starts,
         points: instance.positions.iter().map(|p| p.point).collect(),

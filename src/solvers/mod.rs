@@ -11,8 +11,8 @@ pub mod lap;
 pub mod line_auction;
 pub mod optimal;
 
+use crate::barrier::Field;
 use crate::barrier::potential_positions::PotentialPosition;
-use crate::barrier::region::Region;
 use crate::geometry::Point;
 use std::fmt;
 use std::str::FromStr;
@@ -57,11 +57,13 @@ impl FromStr for Timing {
     }
 }
 
-/// What a solver works on: where the UAVs start and where the barrier needs them.
+/// What a solver works on: the field, where the UAVs start and where the
+/// barrier needs them.
 #[derive(Clone, Copy, Debug)]
 pub struct Instance<'a> {
-    /// The region (for zones and spatial indexes).
-    pub region: Region,
+    /// The regions and their layouts (for zones and the lines the auction
+    /// searches along).
+    pub field: &'a Field,
     /// UAV starts, in input order.
     pub starts: &'a [Point],
     /// Potential positions, in numbering order.

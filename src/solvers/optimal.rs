@@ -59,12 +59,12 @@ pub const DENSE_LIMIT: usize = 300;
 /// ```
 /// use cofre::geometry::Point;
 /// use cofre::barrier::potential_positions::potential_positions;
-/// use cofre::barrier::region::Region;
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{optimal, Fate, Instance};
-/// let region = Region::new(100.0, 100.0);
-/// let positions = potential_positions(&region, 80.0, 3.0);
+/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&field, 80.0, 3.0);
 /// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
-/// let a = optimal(&Instance { region, starts: &starts, positions: &positions }).unwrap();
+/// let a = optimal(&Instance { field: &field, starts: &starts, positions: &positions }).unwrap();
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {
@@ -97,9 +97,11 @@ pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {
 /// - a move that passes through another UAV's target, all four points on
 ///   one line, likewise.
 pub fn uncross(instance: &Instance<'_>, assignment: &mut Assignment) {
-    let region = instance.region;
     let positions = instance.positions;
     let starts = instance.starts;
+    if starts.is_empty() {
+        return;
+    }
     let served: Vec<usize> = (0..starts.len())
         .filter(|&u| matches!(assignment.fates[u], Fate::Serves(_)))
         .collect();
@@ -107,8 +109,13 @@ pub fn uncross(instance: &Instance<'_>, assignment: &mut Assignment) {
         Fate::Serves(p) => positions[p].point,
         _ => unreachable!("only served UAVs are uncrossed"),
     };
+    let (mut lo, mut hi) = (starts[0], starts[0]);
+    for p in starts.iter().chain(positions.iter().map(|p| &p.point)) {
+        lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
     for _round in 0..4 * served.len() + 16 {
-        let mut grid = SegmentGrid::new(0.0, 0.0, region.width, region.height, served.len());
+        let mut grid = SegmentGrid::new(lo.x, lo.y, hi.x, hi.y, served.len());
         let mut owner = Vec::with_capacity(served.len());
         let mut swaps: Vec<(usize, usize)> = Vec::new();
         for &u in &served {
@@ -179,13 +186,14 @@ mod tests {
     use super::*;
     use crate::barrier::potential_positions::potential_positions;
     use crate::barrier::region::Region;
+    use crate::barrier::{Field, layout::LayoutKind};
 
     fn two_by_two(starts: &[Point], fates: [Fate; 2]) -> (Vec<Fate>, f64, f64) {
-        let region = Region::new(100.0, 100.0);
+        let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
         // r > D: the positions are T1 = (100, 0) and T2 = (100, 100).
-        let positions = potential_positions(&region, 200.0, 0.0);
+        let positions = potential_positions(&field, 200.0, 0.0);
         let instance = Instance {
-            region,
+            field: &field,
             starts,
             positions: &positions,
         };
@@ -222,12 +230,12 @@ mod tests {
         // Two UAVs on the right side, u0 at (100, 30) behind u1 at (100, 60),
         // and two targets above both, (100, 80) and T2: equal totals either
         // way; the one in front must take the farther, T2.
-        let region = Region::new(100.0, 100.0);
-        let mut positions = potential_positions(&region, 200.0, 0.0);
+        let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+        let mut positions = potential_positions(&field, 200.0, 0.0);
         positions[0].point = Point::new(100.0, 80.0);
         let starts = [Point::new(100.0, 30.0), Point::new(100.0, 60.0)];
         let instance = Instance {
-            region,
+            field: &field,
             starts: &starts,
             positions: &positions,
         };

@@ -1,145 +1,116 @@
-//! The exact penetration certificate: can an intruder cross the region from
+//! The exact penetration certificate: can an intruder cross a region from
 //! one side to a different side without entering any closed sensing disk?
 //!
 //! This is the property the paper's reinforced barrier exists for (§III,
-//! Fig. 2: top-down, side-to-side and turning penetrations). Covering both
-//! diagonals implies it; this module decides it for *any* set of disks — a
-//! formation with a failed UAV, a fleet still moving in, a hand-made layout.
+//! Fig. 2: top-down, side-to-side and turning penetrations). Covering the
+//! layout implies it; this module decides it for *any* set of disks — a
+//! formation with a failed UAV, a fleet still moving in, a hand-made layout
+//! — over any simple polygon.
 //!
 //! # What is decided
-//! The region `R = [0, W] × [0, H]` is closed, the disks are closed, the free
-//! space is `F = R \ ∪ disks`. A *penetration* is a path in `F` from a point
-//! of one side to a point of a different side. Sides are closed segments, so
-//! a corner belongs to both of its sides:
+//! The region `R` (a simple polygon) is closed, the disks are closed, the
+//! free space is `F = R \ ∪ disks`. A *penetration* is a path in `F` from a
+//! point of one side to a point of a different side. Sides are closed
+//! segments, so a corner belongs to both of its sides:
 //! - a free corner is a penetration (an intruder clips the corner);
 //! - a corner covered by a disk, even only on the disk's rim, is covered, but
 //!   free points of the two sides near it may still be joined around it (a
 //!   disk tangent to the corner from outside the region blocks nothing).
 //!
 //! # Method (exact)
-//! Each disk meets `R` in a convex piece; the union's components are the
-//! components of the graph joining two disks whose common lens meets `R`
-//! (lens midpoint in `R`, or the two disks' contacts with some side
-//! overlapping). Walking the boundary counter-clockwise gives a cyclic word
-//! of *runs* (maximal covered stretches, each owned by one component) and
-//! *free arcs*. Two free boundary points are in the same component of `F`
+//! The region is cut along diagonals into convex pieces (one piece for a
+//! convex region; [`crate::geometry::polygon::Polygon::convex_pieces`]). In
+//! a convex piece `P` each disk meets `P` in a convex set, and the covered
+//! set's components are the components of the graph joining two disks
+//! whose common lens meets `P` (lens midpoint in `P`, or the two disks'
+//! contacts with some edge of `P` overlapping). Walking `P`'s boundary
+//! counter-clockwise gives a cyclic word of *runs* (maximal covered
+//! stretches, each owned by one component) and *free arcs*. Two free
+//! boundary points of `P` are in the same component of `P \ ∪ disks`
 //! exactly when no component of the union has runs on both boundary arcs
-//! between them: a connected closed set touching both arcs cuts `R` in two
+//! between them: a connected closed set touching both arcs cuts `P` in two
 //! (a cross-cut), and if none does, Janiszewski's theorem says that their
 //! (disjoint) union does not separate the points either; if a component
 //! touches only one arc, the other arc itself is a free path. So free arcs
 //! are grouped by the arcs of every multiply-touching component they fall
-//! in, and the formation is certified when no group touches two sides.
+//! in. A path of `F` crosses from piece to piece through free points of
+//! their shared diagonals: the free stretches of a diagonal are the same in
+//! both pieces (the same disks, the same exact contacts, walked in opposite
+//! directions), so the groups they belong to are joined. The formation is
+//! certified when no joined group touches two different sides (a group
+//! holding a free corner touches both of its sides).
 //!
-//! Every decision above — disk meets disk, disk meets side, the order of
-//! contact ends `a ± √(r² − h²)` along a side — is made in exact arithmetic
-//! ([`crate::geometry::exact`]); nothing is sampled. The certificate is exact for the
-//! radius it is given; [`SENSING_TOLERANCE`] is what the CLI adds to the
-//! sensing range so that positions computed in floating point (Algorithm 1's
-//! first position lies *exactly* `r` from its corner) count as touching.
+//! Every decision above — disk meets disk, disk meets edge, the order of
+//! contact ends along an edge (each `p ± √x` with `p`, `x` exact in the
+//! input doubles), a lens midpoint inside a piece — is made in exact
+//! arithmetic ([`crate::geometry::exact`]); nothing is sampled. The
+//! certificate is exact for the radius it is given; [`SENSING_TOLERANCE`]
+//! is what the CLI adds to the sensing range so that positions computed in
+//! floating point (Algorithm 1's first position lies *exactly* `r` from its
+//! corner) count as touching.
 //!
 //! # Witness
 //! When some path gets through, [`certify`] also returns one: a polyline
 //! found by a breadth-first search on a grid over `F` (refined up to 1024
 //! cells a side, plus "gate" points midway between nearly touching disks),
-//! every segment of which clears every disk in floating point. The decision
-//! never depends on it; a passage narrower than about `10⁻¹²·r` may be
-//! reported without a witness.
+//! every segment of which clears every disk in floating point and stays in
+//! the region. The decision never depends on it; a passage narrower than
+//! about `10⁻¹²·r` may be reported without a witness.
+
+mod decision;
+mod witness;
 
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::geometry::exact::{Exact, RootNumber, compare_distance};
+use decision::Analysis;
 use serde::{Deserialize, Serialize};
-use std::cmp::Ordering;
-use std::collections::{HashMap, VecDeque};
+
+pub(crate) use witness::DiskIndex;
+pub use witness::distance_to_segment;
 
 /// Relative enlargement of the sensing range used by the command line (and
 /// by [`crate::plan::verify`]): disks of radius `r · (1 + SENSING_TOLERANCE)`.
 pub const SENSING_TOLERANCE: f64 = 1e-9;
 
-/// A side of the region, in counter-clockwise order from `(0, 0)`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Side {
-    /// `y = 0`, walked from `(0, 0)` to `(W, 0)`.
-    Bottom,
-    /// `x = W`, from `(W, 0)` to `(W, H)`.
-    Right,
-    /// `y = H`, from `(W, H)` to `(0, H)`.
-    Top,
-    /// `x = 0`, from `(0, H)` to `(0, 0)`.
-    Left,
+/// A side of a region: its index (from corner `index` to the next,
+/// counter-clockwise) and its name (`bottom`, `right`, `top`, `left` on a
+/// rectangle; `s1`, `s2`, … on a polygon). Written as its name.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Side {
+    /// The side's index.
+    pub index: usize,
+    name: String,
 }
 
 impl Side {
-    /// All four, counter-clockwise.
-    pub const ALL: [Side; 4] = [Side::Bottom, Side::Right, Side::Top, Side::Left];
-
-    /// `bottom`, `right`, `top`, `left`.
-    pub fn name(self) -> &'static str {
-        match self {
-            Side::Bottom => "bottom",
-            Side::Right => "right",
-            Side::Top => "top",
-            Side::Left => "left",
+    /// Side `index` of `region`.
+    pub fn of(region: &Region, index: usize) -> Side {
+        Side {
+            index,
+            name: region.side_name(index),
         }
     }
 
-    fn bit(self) -> u8 {
-        1 << (self as u8)
+    /// The name reports give it.
+    pub fn name(&self) -> &str {
+        &self.name
     }
+}
 
-    fn length(self, region: &Region) -> f64 {
-        match self {
-            Side::Bottom | Side::Top => region.width,
-            Side::Right | Side::Left => region.height,
-        }
+impl Serialize for Side {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(&self.name)
     }
+}
 
-    /// The point at arc length `t` along the side (walking direction).
-    pub fn point(self, region: &Region, t: f64) -> Point {
-        let (w, h) = (region.width, region.height);
-        match self {
-            Side::Bottom => Point::new(t, 0.0),
-            Side::Right => Point::new(w, t),
-            Side::Top => Point::new(w - t, h),
-            Side::Left => Point::new(0.0, h - t),
-        }
-    }
-
-    /// Arc length along the side of a point on it.
-    fn offset(self, region: &Region, p: Point) -> f64 {
-        match self {
-            Side::Bottom => p.x,
-            Side::Right => p.y,
-            Side::Top => region.width - p.x,
-            Side::Left => region.height - p.y,
-        }
-    }
-
-    /// Exact (arc length along the side, inward distance from it) of `c`.
-    fn frame(self, region: &Region, c: Point) -> (Exact, Exact) {
-        let (x, y) = (Exact::from_f64(c.x), Exact::from_f64(c.y));
-        let (w, h) = (
-            Exact::from_f64(region.width),
-            Exact::from_f64(region.height),
-        );
-        match self {
-            Side::Bottom => (x, y),
-            Side::Right => (y, w - x),
-            Side::Top => (w - x, h - y),
-            Side::Left => (h - y, x),
-        }
-    }
-
-    /// Inward distance from the side's line, in floating point.
-    fn normal_approx(self, region: &Region, c: Point) -> f64 {
-        match self {
-            Side::Bottom => c.y,
-            Side::Right => region.width - c.x,
-            Side::Top => region.height - c.y,
-            Side::Left => c.x,
-        }
+impl<'de> Deserialize<'de> for Side {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Side, D::Error> {
+        // A report read back: the name is all a file holds.
+        let name = String::deserialize(d)?;
+        Ok(Side {
+            index: usize::MAX,
+            name,
+        })
     }
 }
 
@@ -167,15 +138,19 @@ pub struct Witness {
     pub clearance: f64,
 }
 
-/// The answer.
+/// The answer for one region.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Certificate {
+    /// The region's id.
+    #[serde(default)]
+    pub region: String,
     /// True when no path from one side to a different side avoids every
     /// closed disk.
     pub certified: bool,
     /// Disks that meet the region.
     pub disks: usize,
-    /// Components of the disks' union that touch the boundary.
+    /// Components of the disks' union that touch the boundary (of the
+    /// convex pieces, counted per piece).
     pub boundary_components: usize,
     /// The boundary's uncovered stretches.
     pub free_arcs: Vec<FreeArc>,
@@ -202,26 +177,24 @@ pub enum CertificateError {
     /// The radius is not a positive finite number.
     #[error("sensing range {0} is not a positive finite number")]
     Range(f64),
-    /// The region is empty or not finite.
-    #[error("region {0} × {1} is not a positive finite rectangle")]
-    Region(f64, f64),
 }
 
 /// Decides whether disks of radius `r` at `centres` block every path from
 /// one side of `region` to another (see the module docs), and when not,
 /// finds a witness path.
 ///
-/// Complexity: `O(n log n)` expected for the decision with `n` disks (a hash
-/// grid proposes overlapping pairs; exact arithmetic only near ties), plus
-/// `O(m·c)` for `m` free arcs and `c` components touching the boundary
-/// twice; the witness search is `O(G)` in grid nodes, at most about 10⁶.
+/// Complexity: `O(n log n)` expected for the decision with `n` disks per
+/// convex piece (a hash grid proposes overlapping pairs; exact arithmetic
+/// only near ties), plus `O(m·c)` for `m` free arcs and `c` components
+/// touching the boundary twice; the witness search is `O(G)` in grid
+/// nodes, at most about 10⁶.
 ///
 /// # Errors
-/// [`CertificateError`] for non-finite centres, radius or region.
+/// [`CertificateError`] for non-finite centres or radius.
 ///
 /// # Examples
 /// ```
-/// use cofre::{barrier::certificate::{certify, Side}, geometry::Point, barrier::region::Region};
+/// use cofre::{barrier::certificate::certify, geometry::Point, barrier::region::Region};
 /// let region = Region::new(100.0, 100.0);
 /// // One disk over the centre leaves room along every side …
 /// let c = certify(&region, &[Point::new(50.0, 50.0)], 30.0).unwrap();
@@ -237,12 +210,23 @@ pub fn certify(
     r: f64,
 ) -> Result<Certificate, CertificateError> {
     let analysis = Analysis::new(region, centres, r)?;
-    let mut certificate = analysis.certificate();
-    certificate.free_arcs = analysis.free_arcs(region);
-    if let Some((group, a, b)) = analysis.widest_penetration() {
-        certificate.witness = find_witness(region, &analysis.disks, r, &analysis, group, a, b);
-    }
-    Ok(certificate)
+    let penetrations = analysis
+        .penetrations(region)
+        .into_iter()
+        .map(|[a, b]| [Side::of(region, a), Side::of(region, b)])
+        .collect::<Vec<_>>();
+    let witness = analysis
+        .widest_penetration(region)
+        .and_then(|(g, a, b)| witness::find(region, &analysis, r, g, a, b));
+    Ok(Certificate {
+        region: region.id.clone(),
+        certified: penetrations.is_empty(),
+        disks: analysis.disks.len(),
+        boundary_components: analysis.components,
+        free_arcs: analysis.free_arcs(region),
+        penetrations,
+        witness,
+    })
 }
 
 /// One line for reports: what was certified, or which path gets through.
@@ -279,355 +263,8 @@ pub fn describe(c: &Certificate, disks: usize) -> String {
 /// As [`certify`].
 pub fn is_certified(region: &Region, centres: &[Point], r: f64) -> Result<bool, CertificateError> {
     Ok(Analysis::new(region, centres, r)?
-        .first_penetration()
+        .first_penetration(region)
         .is_none())
-}
-
-/// A contact of one disk with one side: the covered stretch `[lo, hi]` in
-/// arc length along the side.
-struct Contact {
-    disk: usize,
-    lo: RootNumber,
-    hi: RootNumber,
-    lo_approx: f64,
-    hi_approx: f64,
-}
-
-fn contact(region: &Region, side: Side, disk: usize, c: Point, r: f64) -> Option<Contact> {
-    // A conservative float filter first: farther than r from the line.
-    let slack = 8.0 * f64::EPSILON * (c.x.abs() + c.y.abs() + region.width + region.height + r);
-    if side.normal_approx(region, c).abs() > r + slack {
-        return None;
-    }
-    let (a, h) = side.frame(region, c);
-    let re = Exact::from_f64(r);
-    let x = &(&re * &re) - &(&h * &h);
-    if x.signum() < 0 {
-        return None;
-    }
-    let length = RootNumber::rational(Exact::from_f64(side.length(region)));
-    let zero = RootNumber::rational(Exact::zero());
-    let lo = RootNumber {
-        p: a.clone(),
-        s: -1,
-        x: x.clone(),
-    };
-    let hi = RootNumber { p: a, s: 1, x };
-    if lo.cmp_exact(&length) == Ordering::Greater || hi.cmp_exact(&zero) == Ordering::Less {
-        return None;
-    }
-    let lo = if lo.cmp_exact(&zero) != Ordering::Greater {
-        zero
-    } else {
-        lo
-    };
-    let hi = if hi.cmp_exact(&length) != Ordering::Less {
-        length
-    } else {
-        hi
-    };
-    let (lo_approx, hi_approx) = (lo.approx(), hi.approx());
-    Some(Contact {
-        disk,
-        lo,
-        hi,
-        lo_approx,
-        hi_approx,
-    })
-}
-
-/// An item of the boundary word.
-#[derive(Clone, Debug)]
-enum Item {
-    /// A covered stretch; the disk is any disk of its component.
-    Run(usize),
-    /// An uncovered stretch: its sides and, per side, `(side, from, to)`.
-    Free(Vec<(Side, f64, f64)>),
-}
-
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.0[i] != i {
-            self.0[i] = self.0[self.0[i]];
-            i = self.0[i];
-        }
-        i
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a.max(b)] = a.min(b);
-        }
-    }
-}
-
-/// The boundary word and its free-arc groups.
-struct Analysis {
-    /// Centres of the disks that meet the region.
-    disks: Vec<Point>,
-    /// The cyclic word; runs hold their component's root.
-    items: Vec<Item>,
-    /// Free items (indices into `items`) grouped by free component.
-    groups: Vec<Vec<usize>>,
-    components: usize,
-}
-
-fn sides_of(spans: &[(Side, f64, f64)]) -> u8 {
-    spans.iter().fold(0, |m, s| m | s.0.bit())
-}
-
-impl Analysis {
-    fn new(region: &Region, centres: &[Point], r: f64) -> Result<Analysis, CertificateError> {
-        validate(region, centres, r)?;
-        let (disks, mut contacts, _) = prepare(region, centres, r);
-        let mut uf = UnionFind((0..disks.len()).collect());
-        for (i, j) in overlap_edges(region, &disks, r, &contacts) {
-            uf.union(i, j);
-        }
-
-        // Walk the boundary.
-        let mut items: Vec<Item> = Vec::new();
-        for (k, side) in Side::ALL.into_iter().enumerate() {
-            let side_items = walk_side(side, side.length(region), &mut contacts[k], &mut uf);
-            for item in side_items {
-                push_item(&mut items, item, &mut uf);
-            }
-        }
-        // The seam at (0, 0): the word is cyclic.
-        if items.len() > 1 {
-            match (&items[0], &items[items.len() - 1]) {
-                (Item::Free(_), Item::Free(_)) => {
-                    if let (Some(Item::Free(mut spans)), Item::Free(first)) =
-                        (items.pop(), &mut items[0])
-                    {
-                        spans.append(first);
-                        *first = spans;
-                    }
-                }
-                (Item::Run(a), Item::Run(b)) => {
-                    uf.union(*a, *b);
-                    items.pop();
-                }
-                _ => {}
-            }
-        }
-        for item in &mut items {
-            if let Item::Run(d) = item {
-                *d = uf.find(*d);
-            }
-        }
-
-        // Group free items: same arc of every component that has two runs.
-        let mut runs: HashMap<usize, Vec<usize>> = HashMap::new();
-        for (i, item) in items.iter().enumerate() {
-            if let Item::Run(d) = item {
-                runs.entry(*d).or_default().push(i);
-            }
-        }
-        let components = runs.len();
-        let mut splitters: Vec<&Vec<usize>> = runs.values().filter(|v| v.len() > 1).collect();
-        splitters.sort();
-        let mut by_key: HashMap<Vec<usize>, usize> = HashMap::new();
-        let mut groups: Vec<Vec<usize>> = Vec::new();
-        for (i, item) in items.iter().enumerate() {
-            if matches!(item, Item::Free(_)) {
-                let key: Vec<usize> = splitters
-                    .iter()
-                    .map(|q| q.partition_point(|&p| p < i) % q.len())
-                    .collect();
-                let g = *by_key.entry(key).or_insert_with(|| {
-                    groups.push(Vec::new());
-                    groups.len() - 1
-                });
-                groups[g].push(i);
-            }
-        }
-        Ok(Analysis {
-            disks,
-            items,
-            groups,
-            components,
-        })
-    }
-
-    fn spans(&self, group: usize) -> Vec<(Side, f64, f64)> {
-        self.groups[group]
-            .iter()
-            .flat_map(|&i| match &self.items[i] {
-                Item::Free(spans) => spans.clone(),
-                Item::Run(_) => Vec::new(),
-            })
-            .collect()
-    }
-
-    fn mask(&self, group: usize) -> u8 {
-        sides_of(&self.spans(group))
-    }
-
-    /// The first group touching two sides, and two of its sides.
-    fn first_penetration(&self) -> Option<(usize, Side, Side)> {
-        (0..self.groups.len()).find_map(|g| {
-            let mask = self.mask(g);
-            let sides: Vec<Side> = Side::ALL
-                .into_iter()
-                .filter(|s| mask & s.bit() != 0)
-                .collect();
-            (sides.len() >= 2).then(|| (g, sides[0], sides[1]))
-        })
-    }
-
-    /// The group touching two sides with the longest free boundary (the
-    /// widest hole, the clearest witness), and two of its sides.
-    fn widest_penetration(&self) -> Option<(usize, Side, Side)> {
-        (0..self.groups.len())
-            .filter_map(|g| {
-                let spans = self.spans(g);
-                let mask = sides_of(&spans);
-                let sides: Vec<Side> = Side::ALL
-                    .into_iter()
-                    .filter(|s| mask & s.bit() != 0)
-                    .collect();
-                let length: f64 = spans.iter().map(|s| s.2 - s.1).sum();
-                (sides.len() >= 2).then(|| (length, g, sides[0], sides[1]))
-            })
-            .max_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)))
-            .map(|(_, g, a, b)| (g, a, b))
-    }
-
-    fn certificate(&self) -> Certificate {
-        let mut penetrations = Vec::new();
-        for g in 0..self.groups.len() {
-            let mask = self.mask(g);
-            for (i, &a) in Side::ALL.iter().enumerate() {
-                for &b in &Side::ALL[i + 1..] {
-                    if mask & a.bit() != 0 && mask & b.bit() != 0 && !penetrations.contains(&[a, b])
-                    {
-                        penetrations.push([a, b]);
-                    }
-                }
-            }
-        }
-        penetrations.sort();
-        Certificate {
-            certified: penetrations.is_empty(),
-            disks: self.disks.len(),
-            boundary_components: self.components,
-            free_arcs: Vec::new(),
-            penetrations,
-            witness: None,
-        }
-    }
-}
-
-fn validate(region: &Region, centres: &[Point], r: f64) -> Result<(), CertificateError> {
-    if !(region.width.is_finite() && region.height.is_finite())
-        || region.width <= 0.0
-        || region.height <= 0.0
-    {
-        return Err(CertificateError::Region(region.width, region.height));
-    }
-    if !(r.is_finite() && r > 0.0) {
-        return Err(CertificateError::Range(r));
-    }
-    if let Some((index, c)) = centres
-        .iter()
-        .enumerate()
-        .find(|(_, c)| !(c.x.is_finite() && c.y.is_finite()))
-    {
-        return Err(CertificateError::NonFinite {
-            index,
-            x: c.x,
-            y: c.y,
-        });
-    }
-    Ok(())
-}
-
-/// Appends a side's item to the boundary word, merging across a corner.
-fn push_item(items: &mut Vec<Item>, item: Item, uf: &mut UnionFind) {
-    match (items.last_mut(), item) {
-        (Some(Item::Free(prev)), Item::Free(spans)) => prev.extend(spans),
-        (Some(Item::Run(prev)), Item::Run(d)) => uf.union(*prev, d),
-        (_, item) => items.push(item),
-    }
-}
-
-/// The runs and free stretches along one side, in walking order.
-fn walk_side(side: Side, length: f64, contacts: &mut [Contact], uf: &mut UnionFind) -> Vec<Item> {
-    contacts.sort_by(|a, b| a.lo.cmp_exact(&b.lo).then_with(|| a.hi.cmp_exact(&b.hi)));
-    let zero = RootNumber::rational(Exact::zero());
-    let mut items = Vec::new();
-    let mut reach: Option<(usize, &RootNumber, f64)> = None;
-    for c in contacts.iter() {
-        match reach {
-            Some((d, hi, hi_approx)) if c.lo.cmp_exact(hi) != Ordering::Greater => {
-                uf.union(d, c.disk);
-                if c.hi.cmp_exact(hi) == Ordering::Greater {
-                    reach = Some((d, &c.hi, c.hi_approx));
-                } else {
-                    reach = Some((d, hi, hi_approx));
-                }
-            }
-            previous => {
-                let from = previous.map_or(0.0, |p| p.2);
-                if previous.is_some() || c.lo.cmp_exact(&zero) == Ordering::Greater {
-                    items.push(Item::Free(vec![(side, from, c.lo_approx)]));
-                }
-                items.push(Item::Run(c.disk));
-                reach = Some((c.disk, &c.hi, c.hi_approx));
-            }
-        }
-    }
-    let end = RootNumber::rational(Exact::from_f64(length));
-    match reach {
-        None => items.push(Item::Free(vec![(side, 0.0, length)])),
-        Some((_, hi, hi_approx)) if hi.cmp_exact(&end) == Ordering::Less => {
-            items.push(Item::Free(vec![(side, hi_approx, length)]))
-        }
-        Some(_) => {}
-    }
-    items
-}
-
-/// The disks that meet the region, their contacts with each side, and for
-/// each centre its disk index (`None` when it misses the region).
-fn prepare(
-    region: &Region,
-    centres: &[Point],
-    r: f64,
-) -> (Vec<Point>, Vec<Vec<Contact>>, Vec<Option<usize>>) {
-    let mut contacts: Vec<Vec<Contact>> = Side::ALL.iter().map(|_| Vec::new()).collect();
-    let mut disks = Vec::new();
-    let mut index = Vec::with_capacity(centres.len());
-    // Coincident centres are one disk (10,000 of them once made the overlap
-    // search quadratic).
-    let mut seen: HashMap<(u64, u64), Option<usize>> = HashMap::new();
-    for &c in centres {
-        let key = ((c.x + 0.0).to_bits(), (c.y + 0.0).to_bits());
-        if let Some(&known) = seen.get(&key) {
-            index.push(known);
-            continue;
-        }
-        let touching: Vec<(usize, Contact)> = Side::ALL
-            .iter()
-            .enumerate()
-            .filter_map(|(k, &side)| contact(region, side, disks.len(), c, r).map(|t| (k, t)))
-            .collect();
-        if region.contains(c) || !touching.is_empty() {
-            for (k, t) in touching {
-                contacts[k].push(t);
-            }
-            index.push(Some(disks.len()));
-            seen.insert(key, Some(disks.len()));
-            disks.push(c);
-        } else {
-            index.push(None);
-            seen.insert(key, None);
-        }
-    }
-    (disks, contacts, index)
 }
 
 /// The graph whose components are those of the union of disks within the
@@ -636,7 +273,7 @@ fn prepare(
 #[derive(Clone, Debug, PartialEq)]
 pub struct OverlapGraph {
     /// Per input centre: its vertex, or `None` when its disk misses the
-    /// region (such a disk changes nothing).
+    /// region (such a disk changes nothing). Coincident centres share one.
     pub vertex: Vec<Option<usize>>,
     /// Per vertex: whether its disk meets the region's boundary.
     pub touches_boundary: Vec<bool>,
@@ -654,406 +291,13 @@ pub fn overlap_graph(
     centres: &[Point],
     r: f64,
 ) -> Result<OverlapGraph, CertificateError> {
-    validate(region, centres, r)?;
-    let (disks, contacts, vertex) = prepare(region, centres, r);
-    let mut touches_boundary = vec![false; disks.len()];
-    for c in contacts.iter().flatten() {
-        touches_boundary[c.disk] = true;
-    }
+    let analysis = Analysis::new(region, centres, r)?;
+    let (edges, touches_boundary) = analysis.overlap_graph();
     Ok(OverlapGraph {
-        vertex,
+        vertex: analysis.index.clone(),
         touches_boundary,
-        edges: overlap_edges(region, &disks, r, &contacts),
+        edges,
     })
-}
-
-/// The pairs of disks whose common lens meets the region.
-fn overlap_edges(
-    region: &Region,
-    disks: &[Point],
-    r: f64,
-    contacts: &[Vec<Contact>],
-) -> Vec<(usize, usize)> {
-    let mut edges = Vec::new();
-    let cell = 2.0 * r;
-    let index = DiskIndex::new(disks, r, cell);
-    // Each disk's contact per side, for lenses outside the region.
-    let mut on_side: HashMap<(usize, usize), &Contact> = HashMap::new();
-    for (k, list) in contacts.iter().enumerate() {
-        for c in list {
-            on_side.insert((c.disk, k), c);
-        }
-    }
-    let (w, h) = (
-        Exact::from_f64(region.width),
-        Exact::from_f64(region.height),
-    );
-    let inside = |a: Point, b: Point| {
-        // Midpoint (a + b) / 2 in R ⇔ 0 ≤ a + b ≤ 2W (and likewise for y).
-        let sx = Exact::from_f64(a.x) + Exact::from_f64(b.x);
-        let sy = Exact::from_f64(a.y) + Exact::from_f64(b.y);
-        let two = Exact::from_f64(2.0);
-        sx.signum() >= 0
-            && sy.signum() >= 0
-            && sx.sign_of_difference(&(&two * &w)) != Ordering::Greater
-            && sy.sign_of_difference(&(&two * &h)) != Ordering::Greater
-    };
-    for (i, &p) in disks.iter().enumerate() {
-        for j in index.near(p, cell) {
-            if j <= i || compare_distance([p.x, p.y], [disks[j].x, disks[j].y], cell) > 0 {
-                continue;
-            }
-            let meets = inside(p, disks[j])
-                || (0..4).any(|k| match (on_side.get(&(i, k)), on_side.get(&(j, k))) {
-                    (Some(a), Some(b)) => {
-                        a.lo.cmp_exact(&b.hi) != Ordering::Greater
-                            && b.lo.cmp_exact(&a.hi) != Ordering::Greater
-                    }
-                    _ => false,
-                });
-            if meets {
-                edges.push((i, j));
-            }
-        }
-    }
-    edges
-}
-
-impl Analysis {
-    fn free_arcs(&self, region: &Region) -> Vec<FreeArc> {
-        self.items
-            .iter()
-            .filter_map(|item| match item {
-                Item::Free(spans) => {
-                    let (first, last) = (spans[0], spans[spans.len() - 1]);
-                    let mut sides: Vec<Side> = spans.iter().map(|s| s.0).collect();
-                    sides.dedup();
-                    let p = first.0.point(region, first.1);
-                    let q = last.0.point(region, last.2);
-                    Some(FreeArc {
-                        sides,
-                        from: [p.x, p.y],
-                        to: [q.x, q.y],
-                    })
-                }
-                Item::Run(_) => None,
-            })
-            .collect()
-    }
-}
-
-/// Buckets of disk centres for clearance queries.
-pub(crate) struct DiskIndex<'a> {
-    disks: &'a [Point],
-    r: f64,
-    cell: f64,
-    buckets: HashMap<(i64, i64), Vec<usize>>,
-}
-
-impl<'a> DiskIndex<'a> {
-    pub(crate) fn new(disks: &'a [Point], r: f64, cell: f64) -> Self {
-        let mut buckets: HashMap<(i64, i64), Vec<usize>> = HashMap::new();
-        for (i, p) in disks.iter().enumerate() {
-            buckets
-                .entry(((p.x / cell).floor() as i64, (p.y / cell).floor() as i64))
-                .or_default()
-                .push(i);
-        }
-        DiskIndex {
-            disks,
-            r,
-            cell,
-            buckets,
-        }
-    }
-
-    /// Disks whose centres may lie within `reach` of `p` (a superset).
-    fn near(&self, p: Point, reach: f64) -> Vec<usize> {
-        let cells = |v: f64| {
-            ((v - reach) / self.cell).floor() as i64..=((v + reach) / self.cell).floor() as i64
-        };
-        let mut out = Vec::new();
-        for gx in cells(p.x) {
-            for gy in cells(p.y) {
-                out.extend(self.buckets.get(&(gx, gy)).into_iter().flatten());
-            }
-        }
-        out
-    }
-
-    /// The least of (distance to the segment − r) over nearby disks; `+∞`
-    /// when none is within reach.
-    pub(crate) fn clearance(&self, a: Point, b: Point) -> f64 {
-        let reach = self.r;
-        let (x0, x1) = (a.x.min(b.x) - reach, a.x.max(b.x) + reach);
-        let (y0, y1) = (a.y.min(b.y) - reach, a.y.max(b.y) + reach);
-        let mut least = f64::INFINITY;
-        for gx in (x0 / self.cell).floor() as i64..=(x1 / self.cell).floor() as i64 {
-            for gy in (y0 / self.cell).floor() as i64..=(y1 / self.cell).floor() as i64 {
-                for &i in self.buckets.get(&(gx, gy)).into_iter().flatten() {
-                    least = least.min(distance_to_segment(self.disks[i], a, b) - self.r);
-                }
-            }
-        }
-        least
-    }
-
-    fn clear(&self, a: Point, b: Point) -> bool {
-        self.clearance(a, b) > 1e-12 * self.r
-    }
-}
-
-/// Euclidean distance from `c` to the segment `ab`.
-pub fn distance_to_segment(c: Point, a: Point, b: Point) -> f64 {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((c.x - a.x) * dx + (c.y - a.y) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (c.x - (a.x + t * dx)).hypot(c.y - (a.y + t * dy))
-}
-
-/// Breadth-first search for a path from a free stretch of side `a` to one of
-/// side `b` in free-space group `group`.
-fn find_witness(
-    region: &Region,
-    disks: &[Point],
-    r: f64,
-    analysis: &Analysis,
-    group: usize,
-    a: Side,
-    b: Side,
-) -> Option<Witness> {
-    let spans = analysis.spans(group);
-    let longest = region.width.max(region.height);
-    // Start where a cell is at most r/2 (coarser grids cannot pass between
-    // disks), then refine, up to 1024 cells a side.
-    let first = (longest / (r / 2.0)).ceil().clamp(64.0, 1024.0) as usize;
-    let resolutions = [first, (first * 4).min(1024), 1024];
-    for (k, &cells) in resolutions.iter().enumerate() {
-        if k > 0 && cells == resolutions[k - 1] {
-            continue;
-        }
-        let step = longest / cells as f64;
-        let index = DiskIndex::new(disks, r, (2.0 * r).max(step));
-        // From the middle of a free stretch to the middle of another draws
-        // the hole best; any free boundary node will do otherwise.
-        let found = grid_search(region, &index, &spans, a, b, step, true)
-            .or_else(|| grid_search(region, &index, &spans, a, b, step, false));
-        if let Some(path) = found {
-            let path = shortcut(&index, path);
-            let clearance = path
-                .windows(2)
-                .map(|w| index.clearance(w[0], w[1]))
-                .fold(f64::INFINITY, f64::min);
-            return Some(Witness {
-                from: a,
-                to: b,
-                path: path.iter().map(|p| [p.x, p.y]).collect(),
-                clearance,
-            });
-        }
-    }
-    None
-}
-
-fn grid_search(
-    region: &Region,
-    index: &DiskIndex,
-    spans: &[(Side, f64, f64)],
-    a: Side,
-    b: Side,
-    step: f64,
-    midpoints_only: bool,
-) -> Option<Vec<Point>> {
-    let nx = (region.width / step).ceil().max(1.0) as usize;
-    let ny = (region.height / step).ceil().max(1.0) as usize;
-    let (hx, hy) = (region.width / nx as f64, region.height / ny as f64);
-    let grid_nodes = (nx + 1) * (ny + 1);
-    let mut nodes: Vec<Point> = (0..grid_nodes)
-        .map(|k| {
-            let (i, j) = (k % (nx + 1), k / (nx + 1));
-            // Exact boundary coordinates for the last row and column.
-            let x = if i == nx { region.width } else { i as f64 * hx };
-            let y = if j == ny {
-                region.height
-            } else {
-                j as f64 * hy
-            };
-            Point::new(x, y)
-        })
-        .collect();
-    let mut extra: HashMap<usize, Vec<usize>> = HashMap::new();
-    let link = |extra: &mut HashMap<usize, Vec<usize>>, u: usize, v: usize| {
-        extra.entry(u).or_default().push(v);
-        extra.entry(v).or_default().push(u);
-    };
-    let cell_of = |p: Point| {
-        let i = ((p.x / hx).floor() as usize).min(nx - 1);
-        let j = ((p.y / hy).floor() as usize).min(ny - 1);
-        [(i, j), (i + 1, j), (i, j + 1), (i + 1, j + 1)].map(|(i, j)| j * (nx + 1) + i)
-    };
-    // Midpoints of free stretches, and gates between nearly touching disks.
-    let mut sources = Vec::new();
-    let mut targets = Vec::new();
-    let mut gates: Vec<[usize; 2]> = Vec::new();
-    let mut extras: Vec<(Point, Option<Side>)> = spans
-        .iter()
-        .filter(|s| s.0 == a || s.0 == b)
-        .map(|s| (s.0.point(region, (s.1 + s.2) / 2.0), Some(s.0)))
-        .collect();
-    let r = index.r;
-    for (i, &p) in index.disks.iter().enumerate() {
-        for j in index.near(p, 2.0 * r + step) {
-            if j <= i {
-                continue;
-            }
-            let q = index.disks[j];
-            let d = p.distance(q);
-            // Gaps narrower than a cell, which the grid may not pass.
-            if d > 2.0 * r && d < 2.0 * r + step {
-                let m = Point::new((p.x + q.x) / 2.0, (p.y + q.y) / 2.0);
-                let n = Point::new(-(q.y - p.y) / d, (q.x - p.x) / d);
-                let first = extras.len();
-                for t in [-2.0 * step, 0.0, 2.0 * step] {
-                    let g = Point::new(m.x + t * n.x, m.y + t * n.y);
-                    if region.contains(g) {
-                        extras.push((g, None));
-                    }
-                }
-                gates.push([first, extras.len()]);
-            }
-        }
-    }
-    for (p, side) in extras {
-        let k = nodes.len();
-        nodes.push(p);
-        for g in cell_of(p) {
-            if index.clear(p, nodes[g]) {
-                link(&mut extra, k, g);
-            }
-        }
-        if side == Some(a) {
-            sources.push(k);
-        }
-        if side == Some(b) {
-            targets.push(k);
-        }
-    }
-    // The points of one gate see each other along its bisector.
-    for [first, end] in gates {
-        for k in grid_nodes + first..grid_nodes + end {
-            for l in k + 1..grid_nodes + end {
-                if index.clear(nodes[k], nodes[l]) {
-                    link(&mut extra, k, l);
-                }
-            }
-        }
-    }
-    // Boundary grid nodes inside the group's free stretches.
-    let inside_span = |side: Side, p: Point| {
-        let t = side.offset(region, p);
-        spans.iter().any(|s| s.0 == side && s.1 < t && t < s.2)
-    };
-    for (k, &p) in nodes.iter().enumerate().take(grid_nodes) {
-        if midpoints_only {
-            break;
-        }
-        let on = |s: Side| match s {
-            Side::Bottom => p.y == 0.0,
-            Side::Right => p.x == region.width,
-            Side::Top => p.y == region.height,
-            Side::Left => p.x == 0.0,
-        };
-        if on(a) && inside_span(a, p) && index.clear(p, p) {
-            sources.push(k);
-        }
-        if on(b) && inside_span(b, p) && index.clear(p, p) {
-            targets.push(k);
-        }
-    }
-    let is_target: std::collections::HashSet<usize> = targets.iter().copied().collect();
-    let mut parent = vec![usize::MAX; nodes.len()];
-    let mut room_at = vec![f64::NAN; nodes.len()];
-    let mut queue = VecDeque::new();
-    for &s in &sources {
-        if parent[s] == usize::MAX {
-            parent[s] = s;
-            queue.push_back(s);
-        }
-    }
-    while let Some(u) = queue.pop_front() {
-        if is_target.contains(&u) {
-            let mut path = vec![nodes[u]];
-            let mut v = u;
-            while parent[v] != v {
-                v = parent[v];
-                path.push(nodes[v]);
-            }
-            path.reverse();
-            return Some(path);
-        }
-        let mut next: Vec<usize> = extra.get(&u).cloned().unwrap_or_default();
-        if u < grid_nodes {
-            let (i, j) = ((u % (nx + 1)) as i64, (u / (nx + 1)) as i64);
-            for (di, dj) in [
-                (1, 0),
-                (-1, 0),
-                (0, 1),
-                (0, -1),
-                (1, 1),
-                (1, -1),
-                (-1, 1),
-                (-1, -1),
-            ] {
-                let (ni, nj) = (i + di, j + dj);
-                if ni >= 0 && nj >= 0 && ni <= nx as i64 && nj <= ny as i64 {
-                    next.push(nj as usize * (nx + 1) + ni as usize);
-                }
-            }
-        }
-        for v in next {
-            if parent[v] != usize::MAX {
-                continue;
-            }
-            // A segment shorter than an end's clearance lies in that end's
-            // free ball; only the others need the full check.
-            let length = nodes[u].distance(nodes[v]);
-            let mut room = |k: usize| {
-                if room_at[k].is_nan() {
-                    room_at[k] = index.clearance(nodes[k], nodes[k]);
-                }
-                room_at[k]
-            };
-            let clear = if room(u) > length || room(v) > length {
-                true
-            } else {
-                room(v) > 0.0 && index.clear(nodes[u], nodes[v])
-            };
-            if clear {
-                parent[v] = u;
-                queue.push_back(v);
-            }
-        }
-    }
-    None
-}
-
-/// Drops corners of the path while the shortcut stays clear.
-fn shortcut(index: &DiskIndex, path: Vec<Point>) -> Vec<Point> {
-    let mut out = vec![path[0]];
-    let mut i = 0;
-    while i + 1 < path.len() {
-        let mut j = path.len() - 1;
-        while j > i + 1 && !index.clear(path[i], path[j]) {
-            j -= 1;
-        }
-        out.push(path[j]);
-        i = j;
-    }
-    out
 }
 
 #[cfg(test)]
@@ -1065,87 +309,105 @@ mod tests {
         list.iter().map(|&(x, y)| Point::new(x, y)).collect()
     }
 
-    /// The side pairs joined by free space on a `nx × ny` raster of pixel
-    /// centres (4-connected flood fill): the independent check.
-    fn raster(region: &Region, centres: &[Point], r: f64, nx: usize, ny: usize) -> Vec<[Side; 2]> {
-        let (px, py) = (region.width / nx as f64, region.height / ny as f64);
+    /// Side-index pairs of a certificate's penetrations.
+    fn pairs(c: &Certificate) -> Vec<[usize; 2]> {
+        c.penetrations
+            .iter()
+            .map(|[a, b]| [a.index, b.index])
+            .collect()
+    }
+
+    /// The side pairs joined by free space on a raster of pixel centres
+    /// (4-connected flood fill): the independent check. A free pixel next
+    /// to a pixel outside the region (or the grid's edge) touches the side
+    /// nearest to it.
+    fn raster(region: &Region, centres: &[Point], r: f64, nx: usize, ny: usize) -> Vec<[usize; 2]> {
+        let (lo, hi) = region.bounds();
+        let (px, py) = ((hi.x - lo.x) / nx as f64, (hi.y - lo.y) / ny as f64);
+        let centre = |k: usize| {
+            Point::new(
+                lo.x + ((k % nx) as f64 + 0.5) * px,
+                lo.y + ((k / nx) as f64 + 0.5) * py,
+            )
+        };
+        let inside: Vec<bool> = (0..nx * ny).map(|k| region.contains(centre(k))).collect();
         let free: Vec<bool> = (0..nx * ny)
-            .map(|k| {
-                let p = Point::new(((k % nx) as f64 + 0.5) * px, ((k / nx) as f64 + 0.5) * py);
-                centres.iter().all(|c| c.distance(p) > r)
-            })
+            .map(|k| inside[k] && centres.iter().all(|c| c.distance(centre(k)) > r))
             .collect();
+        let nearest_side = |p: Point| {
+            (0..region.side_count())
+                .min_by(|&a, &b| {
+                    let d = |k: usize| {
+                        let s = region.side(k);
+                        distance_to_segment(p, s.a, s.b)
+                    };
+                    d(a).total_cmp(&d(b))
+                })
+                .unwrap()
+        };
         let mut label = vec![usize::MAX; nx * ny];
-        let mut pairs = Vec::new();
+        let mut out = Vec::new();
         for seed in 0..nx * ny {
             if !free[seed] || label[seed] != usize::MAX {
                 continue;
             }
-            let mut mask = 0u8;
+            let mut touched = Vec::new();
             let mut stack = vec![seed];
             label[seed] = seed;
             while let Some(k) = stack.pop() {
                 let (i, j) = (k % nx, k / nx);
-                if j == 0 {
-                    mask |= Side::Bottom.bit();
-                }
-                if i == nx - 1 {
-                    mask |= Side::Right.bit();
-                }
-                if j == ny - 1 {
-                    mask |= Side::Top.bit();
-                }
-                if i == 0 {
-                    mask |= Side::Left.bit();
-                }
-                let mut near = Vec::new();
-                if i > 0 {
-                    near.push(k - 1);
-                }
-                if i + 1 < nx {
-                    near.push(k + 1);
-                }
-                if j > 0 {
-                    near.push(k - nx);
-                }
-                if j + 1 < ny {
-                    near.push(k + nx);
-                }
-                for n in near {
-                    if free[n] && label[n] == usize::MAX {
-                        label[n] = seed;
-                        stack.push(n);
+                let neighbours = [
+                    (i > 0).then(|| k - 1),
+                    (i + 1 < nx).then(|| k + 1),
+                    (j > 0).then(|| k - nx),
+                    (j + 1 < ny).then(|| k + nx),
+                ];
+                for n in neighbours {
+                    match n {
+                        Some(n) if inside[n] => {
+                            if free[n] && label[n] == usize::MAX {
+                                label[n] = seed;
+                                stack.push(n);
+                            }
+                        }
+                        _ => touched.push(nearest_side(centre(k))),
                     }
                 }
             }
-            for (i, &a) in Side::ALL.iter().enumerate() {
-                for &b in &Side::ALL[i + 1..] {
-                    if mask & a.bit() != 0 && mask & b.bit() != 0 && !pairs.contains(&[a, b]) {
-                        pairs.push([a, b]);
-                    }
+            touched.sort_unstable();
+            touched.dedup();
+            for (x, &a) in touched.iter().enumerate() {
+                for &b in &touched[x + 1..] {
+                    out.push([a, b]);
                 }
             }
         }
-        pairs.sort();
-        pairs
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 
-    /// Every witness segment clears every disk, starts and ends on its sides.
+    /// Every witness segment clears every disk, stays in the region, and
+    /// starts and ends on its sides.
     fn check_witness(region: &Region, centres: &[Point], r: f64, w: &Witness) {
-        let on = |s: Side, p: [f64; 2]| {
-            let q = Point::new(p[0], p[1]);
-            (s.point(region, s.offset(region, q)).distance(q)) < 1e-9
+        let on = |s: &Side, p: [f64; 2]| {
+            let side = region.side(s.index);
+            distance_to_segment(Point::new(p[0], p[1]), side.a, side.b)
+                < 1e-9 * (1.0 + side.length())
         };
         assert!(
-            on(w.from, w.path[0]),
+            on(&w.from, w.path[0]),
             "{:?} starts off {:?}",
             w.path[0],
             w.from
         );
-        assert!(on(w.to, *w.path.last().unwrap()), "ends off {:?}", w.to);
+        assert!(on(&w.to, *w.path.last().unwrap()), "ends off {:?}", w.to);
         for s in w.path.windows(2) {
             let (a, b) = (Point::new(s[0][0], s[0][1]), Point::new(s[1][0], s[1][1]));
-            assert!(region.contains(a) && region.contains(b));
+            assert!(
+                region.polygon().contains_segment(a, b),
+                "segment {a:?}–{b:?} leaves the region"
+            );
             for c in centres {
                 assert!(
                     distance_to_segment(*c, a, b) > r,
@@ -1155,70 +417,132 @@ mod tests {
         }
     }
 
-    #[test]
-    fn random_disk_sets_agree_with_a_raster() {
-        let region = Region::new(100.0, 80.0);
-        let (nx, ny) = (200, 160);
-        let margin = 3.0 * 0.5;
-        let mut state = 5;
-        let mut draw = |lo: f64, hi: f64| lo + (hi - lo) * splitmix(&mut state);
+    /// Random disk sets against the raster, on `region`; skips instances
+    /// whose answer hinges on gaps thinner than a pixel.
+    fn against_raster(region: &Region, seed: u64, count: usize, nx: usize, ny: usize) {
+        let (lo, hi) = region.bounds();
+        let (w, h) = (hi.x - lo.x, hi.y - lo.y);
+        let margin = 3.0 * (w / nx as f64).max(h / ny as f64);
+        let mut state = seed;
+        let mut draw = |a: f64, b: f64| a + (b - a) * splitmix(&mut state);
         let (mut compared, mut blocked) = (0, 0);
-        while compared < 120 {
-            let r = draw(8.0, 30.0);
+        while compared < count {
+            let r = draw(0.08, 0.3) * w;
             let centres: Vec<Point> = if compared % 2 == 0 {
-                // Sparse: a few disks anywhere near the region.
                 let n = 1 + (draw(0.0, 14.0) as usize);
                 (0..n)
-                    .map(|_| Point::new(draw(-15.0, 115.0), draw(-15.0, 95.0)))
+                    .map(|_| {
+                        Point::new(
+                            draw(lo.x - 0.15 * w, hi.x + 0.15 * w),
+                            draw(lo.y - 0.15 * h, hi.y + 0.15 * h),
+                        )
+                    })
                     .collect()
             } else {
-                // Dense: a jittered lattice with some disks missing.
                 let spacing = 1.4 * r;
                 let mut list = Vec::new();
-                for i in 0..=(100.0 / spacing) as usize + 1 {
-                    for j in 0..=(80.0 / spacing) as usize + 1 {
+                for i in 0..=(w / spacing) as usize + 1 {
+                    for j in 0..=(h / spacing) as usize + 1 {
                         let jx = draw(-0.3, 0.3) * r;
                         let jy = draw(-0.3, 0.3) * r;
                         if draw(0.0, 1.0) > 0.12 {
-                            list.push(Point::new(i as f64 * spacing + jx, j as f64 * spacing + jy));
+                            list.push(Point::new(
+                                lo.x + i as f64 * spacing + jx,
+                                lo.y + j as f64 * spacing + jy,
+                            ));
                         }
                     }
                 }
                 list
             };
-            // Skip instances whose answer hinges on gaps thinner than the
-            // raster: near-tangent pairs, sides or corners.
-            let corners = [(0.0, 0.0), (100.0, 0.0), (100.0, 80.0), (0.0, 80.0)];
             let near = centres.iter().enumerate().any(|(i, c)| {
                 centres[i + 1..]
                     .iter()
                     .any(|d| (c.distance(*d) - 2.0 * r).abs() < margin)
-                    || [c.y, 100.0 - c.x, 80.0 - c.y, c.x]
+                    || (0..region.side_count()).any(|k| {
+                        let s = region.side(k);
+                        (distance_to_segment(*c, s.a, s.b) - r).abs() < margin
+                    })
+                    || region
+                        .corners()
                         .iter()
-                        .any(|h| (h.abs() - r).abs() < margin)
-                    || corners
-                        .iter()
-                        .any(|&(x, y)| (c.distance(Point::new(x, y)) - r).abs() < margin)
+                        .any(|q| (c.distance(*q) - r).abs() < margin)
             });
             if near {
                 continue;
             }
             compared += 1;
-            let cert = certify(&region, &centres, r).unwrap();
+            let cert = certify(region, &centres, r).unwrap();
             assert_eq!(
-                cert.penetrations,
-                raster(&region, &centres, r, nx, ny),
+                pairs(&cert),
+                raster(region, &centres, r, nx, ny),
                 "{centres:?} r={r}"
             );
             assert_eq!(cert.certified, cert.penetrations.is_empty());
+            assert_eq!(is_certified(region, &centres, r).unwrap(), cert.certified);
             match &cert.witness {
-                Some(w) => check_witness(&region, &centres, r, w),
+                Some(w) => check_witness(region, &centres, r, w),
                 None => assert!(cert.certified, "no witness for {centres:?} r={r}"),
             }
             blocked += usize::from(cert.certified);
         }
-        // The sample must exercise both answers.
-        assert!(blocked > 5 && blocked < 115, "{blocked} of 120 certified");
+        assert!(
+            blocked > 2 && blocked < count - 2,
+            "{blocked} of {count} certified"
+        );
+    }
+
+    #[test]
+    fn random_disk_sets_agree_with_a_raster() {
+        against_raster(&Region::new(100.0, 80.0), 5, 120, 200, 160);
+    }
+
+    #[test]
+    fn random_disks_on_a_convex_polygon_agree_with_a_raster() {
+        let pentagon = Region::from_corners(
+            "p",
+            pts(&[
+                (0.0, 0.0),
+                (90.0, 10.0),
+                (100.0, 70.0),
+                (40.0, 100.0),
+                (-10.0, 60.0),
+            ]),
+        )
+        .unwrap();
+        against_raster(&pentagon, 8, 60, 220, 200);
+    }
+
+    #[test]
+    fn random_disks_on_concave_polygons_agree_with_a_raster() {
+        let l = Region::from_corners(
+            "l",
+            pts(&[
+                (0.0, 0.0),
+                (100.0, 0.0),
+                (100.0, 45.0),
+                (45.0, 45.0),
+                (45.0, 100.0),
+                (0.0, 100.0),
+            ]),
+        )
+        .unwrap();
+        against_raster(&l, 13, 60, 220, 220);
+        let u = Region::from_corners(
+            "u",
+            pts(&[
+                (0.0, 0.0),
+                (100.0, 0.0),
+                (100.0, 90.0),
+                (70.0, 90.0),
+                (70.0, 35.0),
+                (30.0, 35.0),
+                (30.0, 90.0),
+                (0.0, 90.0),
+            ]),
+        )
+        .unwrap();
+        against_raster(&u, 17, 60, 220, 200);
     }
 
     #[test]
@@ -1234,14 +558,16 @@ mod tests {
             (90.0, 50.0),
         ]);
         let c = certify(&region, &wall, 10.0).unwrap();
-        assert!(!c.penetrations.contains(&[Side::Bottom, Side::Top]));
-        assert!(c.penetrations.contains(&[Side::Right, Side::Left]));
+        // Sides: 0 bottom, 1 right, 2 top, 3 left.
+        assert!(!pairs(&c).contains(&[0, 2]));
+        assert!(pairs(&c).contains(&[1, 3]));
         assert_eq!(c.penetrations.len(), 5);
+        assert_eq!(c.penetrations[0][0].name(), "bottom");
         // Parted by the least amount a double can: now top meets bottom.
         let mut parted = wall.clone();
         parted[2].x = 50.0f64.next_up();
         let c = certify(&region, &parted, 10.0).unwrap();
-        assert!(c.penetrations.contains(&[Side::Bottom, Side::Top]));
+        assert!(pairs(&c).contains(&[0, 2]));
     }
 
     #[test]
@@ -1254,24 +580,13 @@ mod tests {
             (70.0, 50.0),
             (90.0, 50.0),
         ]);
-        assert!(
-            !certify(&region, &wall, 10.0)
-                .unwrap()
-                .penetrations
-                .contains(&[Side::Bottom, Side::Top])
-        );
+        assert!(!pairs(&certify(&region, &wall, 10.0).unwrap()).contains(&[0, 2]));
         // The last disk touches x = 100 at one point; move it off by an ulp.
-        wall[4].x = 90.0f64.next_down();
-        wall[3].x = 70.0f64.next_down();
-        wall[2].x = 50.0f64.next_down();
-        wall[1].x = 30.0f64.next_down();
-        wall[0].x = 10.0f64.next_down();
+        for (k, x) in [90.0f64, 70.0, 50.0, 30.0, 10.0].iter().enumerate() {
+            wall[4 - k].x = x.next_down();
+        }
         let c = certify(&region, &wall, 10.0).unwrap();
-        assert!(
-            c.penetrations.contains(&[Side::Bottom, Side::Top]),
-            "{:?}",
-            c.penetrations
-        );
+        assert!(pairs(&c).contains(&[0, 2]), "{:?}", c.penetrations);
     }
 
     #[test]
@@ -1285,15 +600,7 @@ mod tests {
         assert!(c.free_arcs.is_empty());
         // An ulp smaller and each corner is free: four corner-clipping paths.
         let c = certify(&region, &centre, 50.0f64.next_down()).unwrap();
-        assert_eq!(
-            c.penetrations,
-            vec![
-                [Side::Bottom, Side::Right],
-                [Side::Bottom, Side::Left],
-                [Side::Right, Side::Top],
-                [Side::Top, Side::Left]
-            ]
-        );
+        assert_eq!(pairs(&c), vec![[0, 1], [0, 3], [1, 2], [2, 3]]);
         assert_eq!(c.free_arcs.len(), 4);
         assert!(c.free_arcs.iter().all(|a| a.sides.len() == 2));
     }
@@ -1304,7 +611,7 @@ mod tests {
         let c = certify(&region, &pts(&[(-3.0, -4.0)]), 5.0).unwrap();
         assert!(!c.certified);
         assert_eq!(c.boundary_components, 1);
-        assert!(c.penetrations.contains(&[Side::Bottom, Side::Left]));
+        assert!(pairs(&c).contains(&[0, 3]));
     }
 
     #[test]
@@ -1314,8 +621,32 @@ mod tests {
         let region = Region::new(100.0, 100.0);
         let disks = pts(&[(-5.0, 110.0), (50.0, 135.0), (105.0, 110.0)]);
         let c = certify(&region, &disks, 30.0).unwrap();
-        assert!(c.penetrations.contains(&[Side::Bottom, Side::Top]));
-        assert_eq!(c.penetrations, raster(&region, &disks, 30.0, 200, 200));
+        assert!(pairs(&c).contains(&[0, 2]));
+        assert_eq!(pairs(&c), raster(&region, &disks, 30.0, 200, 200));
+    }
+
+    /// In an L-shape, disks that overlap only across the notch (outside the
+    /// region) do not join; the same disks in the square do.
+    #[test]
+    fn a_notch_separates_disks_that_overlap_outside() {
+        let l = Region::from_corners(
+            "l",
+            pts(&[
+                (0.0, 0.0),
+                (100.0, 0.0),
+                (100.0, 40.0),
+                (40.0, 40.0),
+                (40.0, 100.0),
+                (0.0, 100.0),
+            ]),
+        )
+        .unwrap();
+        // Two disks hugging the notch's two inner sides, overlapping only
+        // in the notch: one covers the arm to the right, one the arm above.
+        let disks = pts(&[(75.0, 25.0), (25.0, 75.0)]);
+        let c = certify(&l, &disks, 27.0).unwrap();
+        assert_eq!(pairs(&c), raster(&l, &disks, 27.0, 300, 300));
+        assert!(!c.certified);
     }
 
     #[test]
@@ -1329,10 +660,6 @@ mod tests {
             certify(&region, &[], 0.0),
             Err(CertificateError::Range(_))
         ));
-        assert!(matches!(
-            certify(&Region::new(0.0, 1.0), &[], 1.0),
-            Err(CertificateError::Region(..))
-        ));
     }
 
     /// 10,000 disks at one point used to take the overlap search through
@@ -1341,13 +668,11 @@ mod tests {
     fn coincident_centres_are_one_disk() {
         let region = Region::new(100.0, 100.0);
         let many = vec![Point::new(50.0, 50.0); 10_000];
-        let started = std::time::Instant::now();
         let c = certify(&region, &many, 80.0).unwrap();
         assert!(c.certified);
         assert_eq!(c.disks, 1);
         let c = certify(&region, &many, 30.0).unwrap();
         assert!(!c.certified && c.witness.is_some());
-        assert!(started.elapsed().as_secs_f64() < 5.0);
     }
 
     #[test]

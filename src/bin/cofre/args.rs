@@ -2,6 +2,7 @@
 //! validated [`Config`] that the commands run from.
 
 use clap::{Parser, Subcommand};
+use cofre::barrier::layout::LayoutKind;
 use cofre::plan::generate::GenerateParams;
 use cofre::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::Solver;
@@ -37,6 +38,9 @@ enum Command {
         /// Also draw the plan as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -54,6 +58,9 @@ enum Command {
         /// repairs, oldest first). Each is verified first.
         #[arg(long = "base", value_name = "BASE_PLAN")]
         bases: Vec<PathBuf>,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
@@ -100,6 +107,9 @@ enum Command {
         /// (repeat, oldest first).
         #[arg(long = "base", value_name = "BASE_PLAN")]
         bases: Vec<PathBuf>,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
         /// Write the repair plan here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -167,11 +177,34 @@ enum Command {
         /// Worker threads (default: one per core; at most 256).
         #[arg(long)]
         threads: Option<usize>,
+        /// Region shapes: rectangle, convex, concave, regions.
+        #[arg(long, value_delimiter = ',')]
+        shapes: Option<Vec<String>>,
+        /// Layouts: diagonals, mst, steiner, perimeter.
+        #[arg(long, value_delimiter = ',')]
+        layouts: Option<Vec<String>>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
         /// Scenario file (JSON).
         scenario: PathBuf,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
+    },
+    /// Show each region's layout: its edges, length and positions.
+    Layout {
+        /// Scenario file (JSON).
+        scenario: PathBuf,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
+        /// Print JSON.
+        #[arg(long)]
+        json: bool,
+        /// Draw the regions, layouts and positions as SVG.
+        #[arg(long)]
+        svg: Option<PathBuf>,
     },
     /// Generate a random scenario from a seed.
     #[command(allow_negative_numbers = true)]
@@ -197,6 +230,12 @@ enum Command {
         /// UAV speed, m/s.
         #[arg(long, default_value_t = DEFAULT_SPEED)]
         speed: f64,
+        /// Region shape in the box: rectangle (default), convex, concave, regions.
+        #[arg(long)]
+        shape: Option<String>,
+        /// Layout of every region (written into the scenario).
+        #[arg(long)]
+        layout: Option<String>,
         /// Write the scenario here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -227,6 +266,8 @@ pub enum Config {
         output: Option<PathBuf>,
         /// SVG output.
         svg: Option<PathBuf>,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
     },
     /// `cofre verify`.
     Verify {
@@ -240,6 +281,8 @@ pub enum Config {
         failures: Option<usize>,
         /// Base plans, oldest first.
         bases: Vec<PathBuf>,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
     },
     /// `cofre certify`.
     Certify {
@@ -277,6 +320,8 @@ pub enum Config {
         failed: Vec<String>,
         /// Base plans of the standing plan, oldest first.
         bases: Vec<PathBuf>,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
         /// Plan output (standard output when `None`).
         output: Option<PathBuf>,
         /// SVG output.
@@ -299,6 +344,19 @@ pub enum Config {
     Positions {
         /// Scenario file.
         scenario: PathBuf,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
+    },
+    /// `cofre layout`.
+    Layout {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
+        /// JSON output.
+        json: bool,
+        /// SVG output.
+        svg: Option<PathBuf>,
     },
     /// `cofre generate`.
     Generate {
@@ -346,6 +404,12 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
     })
 }
 
+/// `--layout NAME`, parsed.
+fn layout_flag(name: Option<String>) -> Result<Option<LayoutKind>, String> {
+    name.map(|n| n.parse().map_err(|e| format!("--layout: {e}")))
+        .transpose()
+}
+
 fn validate(command: Command) -> Result<Config, String> {
     Ok(match command {
         Command::Plan {
@@ -354,6 +418,7 @@ fn validate(command: Command) -> Result<Config, String> {
             timing,
             output,
             svg,
+            layout,
         } => {
             let solver: Solver = solver.parse().map_err(|e| format!("--solver: {e}"))?;
             let asked: Option<Timing> = timing
@@ -376,6 +441,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 timing,
                 output,
                 svg,
+                layout: layout_flag(layout)?,
             }
         }
         Command::Verify {
@@ -384,6 +450,7 @@ fn validate(command: Command) -> Result<Config, String> {
             json,
             failures,
             bases,
+            layout,
         } => {
             if let Some(k) = failures
                 && !(1..=cofre::barrier::failures::MAX_FAILURES).contains(&k)
@@ -396,6 +463,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 json,
                 failures,
                 bases,
+                layout: layout_flag(layout)?,
             }
         }
         Command::Certify {
@@ -438,6 +506,7 @@ fn validate(command: Command) -> Result<Config, String> {
             bases,
             output,
             svg,
+            layout,
         } => {
             if failed.iter().any(|f| f.trim().is_empty()) {
                 return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
@@ -449,9 +518,24 @@ fn validate(command: Command) -> Result<Config, String> {
                 bases,
                 output,
                 svg,
+                layout: layout_flag(layout)?,
             }
         }
-        Command::Positions { scenario } => Config::Positions { scenario },
+        Command::Positions { scenario, layout } => Config::Positions {
+            scenario,
+            layout: layout_flag(layout)?,
+        },
+        Command::Layout {
+            scenario,
+            layout,
+            json,
+            svg,
+        } => Config::Layout {
+            scenario,
+            layout: layout_flag(layout)?,
+            json,
+            svg,
+        },
         Command::Experiment {
             config,
             out,
@@ -467,6 +551,8 @@ fn validate(command: Command) -> Result<Config, String> {
             seeds,
             first_seed,
             threads,
+            shapes,
+            layouts,
         } => {
             if let Some(n) = threads
                 && !(1..=cofre::experiment::config::MAX_THREADS).contains(&n)
@@ -489,6 +575,8 @@ fn validate(command: Command) -> Result<Config, String> {
                     timings,
                     seeds,
                     first_seed,
+                    shapes,
+                    layouts,
                 },
                 quick,
                 out,
@@ -503,6 +591,8 @@ fn validate(command: Command) -> Result<Config, String> {
             seed,
             safety_distance,
             speed,
+            shape,
+            layout,
             output,
         } => Config::Generate {
             params: GenerateParams {
@@ -513,6 +603,11 @@ fn validate(command: Command) -> Result<Config, String> {
                 seed,
                 safety_distance,
                 speed,
+                shape: shape
+                    .map(|s| s.parse().map_err(|e| format!("--shape: {e}")))
+                    .transpose()?
+                    .unwrap_or_default(),
+                layout: layout_flag(layout)?.unwrap_or_default(),
             },
             output,
         },

@@ -8,6 +8,7 @@
 
 use crate::args::Config;
 use anyhow::{Context, Result, anyhow, bail};
+use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::Point;
 use cofre::output::io::{OutputId, Outputs, StagedDir};
 use cofre::output::svg::{Caption, PathStyle};
@@ -141,9 +142,11 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             timing,
             output,
             svg,
+            layout,
         } => plan(
             console,
             &scenario,
+            layout,
             solver,
             timing,
             output.as_deref(),
@@ -155,7 +158,8 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             json,
             failures,
             bases,
-        } => verify(console, &scenario, &plan, &bases, json, failures),
+            layout,
+        } => verify(console, &scenario, layout, &plan, &bases, json, failures),
         Config::Certify {
             scenario,
             input,
@@ -185,9 +189,11 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             bases,
             output,
             svg,
+            layout,
         } => repair(
             console,
             &scenario,
+            layout,
             &plan,
             &bases,
             &failed,
@@ -201,12 +207,19 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             out,
             threads,
         } => experiment(console, config.as_deref(), &overrides, quick, &out, threads),
-        Config::Positions { scenario } => {
-            let scenario = Scenario::load(&scenario)?;
-            let positions = PlanPosition::list(&scenario.positions());
+        Config::Positions { scenario, layout } => {
+            let scenario = load_scenario(&scenario, layout)?;
+            let field = scenario.field();
+            let positions = PlanPosition::list(&field, &scenario.positions());
             console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
             Ok(Outcome::Success)
         }
+        Config::Layout {
+            scenario,
+            layout,
+            json,
+            svg,
+        } => show_layout(console, &scenario, layout, json, svg.as_deref()),
         Config::Generate { params, output } => {
             let mut outputs = Outputs::new(&[]);
             let id = reserve(&mut outputs, output.as_deref())?;
@@ -218,6 +231,98 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
         }
         Config::Demo { out } => demo(console, &out),
     }
+}
+
+/// Reads and validates a scenario; with `--layout`, every region takes that
+/// layout (and the result is validated again: a star may not fit).
+fn load_scenario(path: &Path, layout: Option<LayoutKind>) -> Result<Scenario> {
+    let scenario = Scenario::load(path)?;
+    Ok(match layout {
+        None => scenario,
+        Some(kind) => {
+            let s = scenario.with_layout(kind);
+            s.check()
+                .map_err(|e| anyhow!("{}: with --layout {kind}: {e}", path.display()))?;
+            s
+        }
+    })
+}
+
+/// `cofre layout`: per region its layout, edges, length and positions.
+fn show_layout(
+    console: &Console,
+    path: &Path,
+    layout: Option<LayoutKind>,
+    json: bool,
+    svg: Option<&Path>,
+) -> Result<Outcome> {
+    #[derive(serde::Serialize)]
+    struct Shown {
+        id: String,
+        layout: LayoutKind,
+        edges: Vec<[[f64; 2]; 2]>,
+        length: f64,
+        mst_length: f64,
+        exact: bool,
+        positions: usize,
+    }
+    let mut outputs = Outputs::new(&[path]);
+    let svg_out = reserve(&mut outputs, svg)?;
+    let scenario = load_scenario(path, layout)?;
+    let field = scenario.field();
+    let positions = scenario.positions();
+    let regions: Vec<Shown> = field
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(k, site)| Shown {
+            id: site.region.id.clone(),
+            layout: site.layout.kind,
+            edges: site
+                .layout
+                .edges
+                .iter()
+                .map(|e| [[e.from.x, e.from.y], [e.to.x, e.to.y]])
+                .collect(),
+            length: site.layout.quality.length,
+            mst_length: site.layout.quality.mst_length,
+            exact: site.layout.quality.exact,
+            positions: positions.iter().filter(|p| p.region() == k).count(),
+        })
+        .collect();
+    if let Some(id) = svg_out {
+        outputs.set(
+            id,
+            cofre::output::svg::render_layout(&field, &positions).into_bytes(),
+        );
+    }
+    if json {
+        console.out(
+            &(serde_json::to_string_pretty(&serde_json::json!({ "regions": regions }))? + "\n"),
+        )?;
+    } else {
+        let mut text = String::new();
+        for r in &regions {
+            text.push_str(&format!(
+                "{}: {} layout, {} edges, {:.2} m ({:.1}% of the MST's {:.2} m{}), {} positions\n",
+                r.id,
+                r.layout,
+                r.edges.len(),
+                r.length,
+                100.0 * r.length / r.mst_length,
+                r.mst_length,
+                if r.exact {
+                    ", proven shortest of its kind"
+                } else {
+                    ""
+                },
+                r.positions
+            ));
+        }
+        console.out(&text)?;
+    }
+    outputs.commit()?;
+    Ok(Outcome::Success)
 }
 
 /// `message` with each `(from, to)` replacement made, in order.
@@ -271,18 +376,19 @@ fn inputs<'a>(first: &'a Path, rest: &'a [PathBuf]) -> Vec<&'a Path> {
 fn verify(
     console: &Console,
     scenario: &Path,
+    layout: Option<LayoutKind>,
     plan: &Path,
     bases: &[PathBuf],
     json: bool,
     failures: Option<usize>,
 ) -> Result<Outcome> {
-    let scenario = Scenario::load(scenario)?;
+    let scenario = load_scenario(scenario, layout)?;
     let plan = Plan::load(plan)?;
     let bases = load_bases(bases)?;
     let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
     if let Some(k) = failures {
-        let report = cofre::barrier::failures::failure_tolerance(
-            &scenario.region,
+        let report = cofre::barrier::failures::field_tolerance(
+            &scenario.field(),
             &named_formation(&scenario, &plan),
             scenario.sensing_radius(),
             k,
@@ -366,41 +472,57 @@ fn certify(
     let mut outputs = Outputs::new(&[scenario, input]);
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = Scenario::load(scenario)?;
+    let field = scenario.field();
     let disks = formation_from(input)?;
     let shown = input.display();
-    let c =
-        cofre::barrier::certificate::certify(&scenario.region, &disks, scenario.sensing_radius())
-            .map_err(|e| anyhow!("{shown}: {e}"))?;
+    let certificates = field
+        .sites
+        .iter()
+        .map(|site| {
+            cofre::barrier::certificate::certify(&site.region, &disks, scenario.sensing_radius())
+                .map_err(|e| anyhow!("{shown}: {e}"))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let certified = certificates.iter().all(|c| c.certified);
     if let Some(id) = svg_out {
-        let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = c
-            .witness
+        let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = certificates
             .iter()
+            .flat_map(|c| &c.witness)
             .map(|w| (w.path.clone(), PathStyle::Witness))
             .collect();
-        let mut lines = vec![
-            Caption::plain(format!(
-                "{} sensing disks, r = {} m",
-                disks.len(),
-                scenario.sensing_range
-            )),
-            if c.certified {
-                Caption::plain("certified: no path crosses unseen")
+        let mut lines = vec![Caption::plain(format!(
+            "{} sensing disks, r = {} m",
+            disks.len(),
+            scenario.sensing_range
+        ))];
+        for c in &certificates {
+            let prefix = if certificates.len() > 1 {
+                format!("{}: ", c.region)
             } else {
-                Caption::alarm("NOT certified: a path gets through")
-            },
-            Caption::plain(format!("free boundary stretches: {}", c.free_arcs.len())),
-        ];
-        if let Some(w) = &c.witness {
+                String::new()
+            };
+            lines.push(if c.certified {
+                Caption::plain(format!("{prefix}certified: no path crosses unseen"))
+            } else {
+                Caption::alarm(format!("{prefix}NOT certified: a path gets through"))
+            });
             lines.push(Caption::plain(format!(
-                "witness (red): {} → {}",
-                w.from.name(),
-                w.to.name()
+                "{prefix}free boundary stretches: {}",
+                c.free_arcs.len()
             )));
+            if let Some(w) = &c.witness {
+                lines.push(Caption::plain(format!(
+                    "{prefix}witness (red): {} → {}",
+                    w.from.name(),
+                    w.to.name()
+                )));
+            }
         }
+        let regions: Vec<_> = field.sites.iter().map(|s| s.region.clone()).collect();
         outputs.set(
             id,
             cofre::output::svg::render_barrier(
-                &scenario.region,
+                &regions,
                 &disks,
                 scenario.sensing_range,
                 &paths,
@@ -410,21 +532,38 @@ fn certify(
             .into_bytes(),
         );
     }
-    if json {
-        console.out(&(serde_json::to_string_pretty(&c)? + "\n"))?;
-    } else {
-        console.out(&format!(
-            "{}: {}\n",
+    let verdict = |c: &cofre::barrier::certificate::Certificate| {
+        format!(
+            "{}: {}",
             if c.certified {
                 "certified"
             } else {
                 "NOT certified"
             },
-            cofre::barrier::certificate::describe(&c, disks.len())
-        ))?;
+            cofre::barrier::certificate::describe(c, disks.len())
+        )
+    };
+    if json {
+        let text = if certificates.len() == 1 {
+            serde_json::to_string_pretty(&certificates[0])?
+        } else {
+            serde_json::to_string_pretty(&serde_json::json!({
+                "certified": certified,
+                "regions": certificates,
+            }))?
+        };
+        console.out(&(text + "\n"))?;
+    } else if certificates.len() == 1 {
+        console.out(&(verdict(&certificates[0]) + "\n"))?;
+    } else {
+        let mut text = String::new();
+        for c in &certificates {
+            text.push_str(&format!("{}: {}\n", c.region, verdict(c)));
+        }
+        console.out(&text)?;
     }
     outputs.commit()?;
-    Ok(Outcome::from_ok(c.certified))
+    Ok(Outcome::from_ok(certified))
 }
 
 fn intrude(
@@ -440,35 +579,54 @@ fn intrude(
     let mut outputs = Outputs::new(&read);
     let svg_out = reserve(&mut outputs, svg)?;
     let plan = Plan::load(path)?;
-    // The region and range come from the scenario; a plan alone is trusted
+    // The regions and range come from the scenario; a plan alone is trusted
     // for them only when no scenario is given (the older form), and says so.
-    let (region, range) = match scenario {
+    let (regions, range) = match scenario {
         Some(s) => {
             let s = Scenario::load(s)?;
-            (s.region, s.sensing_range)
+            let field = s.field();
+            (
+                field
+                    .sites
+                    .into_iter()
+                    .map(|s| s.region)
+                    .collect::<Vec<_>>(),
+                s.sensing_range,
+            )
         }
         None => {
             console.note(&format!(
-                "note: no scenario given; using the region and sensing range that {} claims (give SCENARIO PLAN to use the scenario's)",
+                "note: no scenario given; using the regions and sensing range that {} claims (give SCENARIO PLAN to use the scenario's)",
                 path.display()
             ))?;
-            let bad = |what: &str, v: f64| {
-                anyhow!(
-                    "{}: field `{what}`: {v} is not a positive finite number",
-                    path.display()
-                )
+            let claimed = Scenario {
+                region: plan.region.clone(),
+                regions: plan.regions.clone(),
+                area: None,
+                layout: None,
+                sensing_range: plan.sensing_range,
+                safety_distance: 0.0,
+                speed: 1.0,
+                uavs: vec![cofre::plan::scenario::Uav {
+                    id: "probe".into(),
+                    x: f64::NAN,
+                    y: f64::NAN,
+                }],
             };
-            let bound = cofre::plan::scenario::MAX_EXTENT;
-            for (what, v) in [
-                ("region.width", plan.region.width),
-                ("region.height", plan.region.height),
-                ("sensing_range", plan.sensing_range),
-            ] {
-                if !(v.is_finite() && v > 0.0 && v <= bound) {
-                    return Err(bad(what, v));
-                }
+            if let Some(problem) = claimed.invalidities().into_iter().find(|e| {
+                !matches!(
+                    e,
+                    cofre::plan::scenario::Invalidity::NonFiniteCoordinate { .. }
+                        | cofre::plan::scenario::Invalidity::TooFewUavs { .. }
+                )
+            }) {
+                bail!("{}: {problem}", path.display());
             }
-            (plan.region, plan.sensing_range)
+            let field = claimed.field();
+            (
+                field.sites.into_iter().map(|s| s.region).collect(),
+                plan.sensing_range,
+            )
         }
     };
     let formation = plan.formation();
@@ -489,35 +647,55 @@ fn intrude(
         );
     }
     let radius = range * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE);
-    let report = cofre::barrier::intruders::simulate(&region, &formation, radius, paths, seed);
+    let reports: Vec<_> = regions
+        .iter()
+        .map(|region| cofre::barrier::intruders::simulate(region, &formation, radius, paths, seed))
+        .collect();
+    let all_detected = reports.iter().all(|r| r.all_detected);
     if let Some(id) = svg_out {
         let mut drawn = Vec::new();
         let mut lines = vec![Caption::plain(format!(
             "{} UAVs, r = {range} m, seed {seed}",
             formation.len()
         ))];
-        for k in &report.kinds {
-            drawn.extend(
-                k.undetected
-                    .iter()
-                    .map(|u| (u.clone(), PathStyle::Undetected)),
-            );
-            drawn.extend(
-                k.detected_sample
-                    .iter()
-                    .take(3)
-                    .map(|d| (d.clone(), PathStyle::Detected)),
-            );
-            let missed = k.tried - k.detected;
-            let text = format!("{}: {missed} of {} undetected", k.kind.name(), k.tried);
-            lines.push(if missed > 0 {
-                Caption::alarm(text)
-            } else {
-                Caption::plain(text)
-            });
+        for (region, report) in regions.iter().zip(&reports) {
+            for k in &report.kinds {
+                drawn.extend(
+                    k.undetected
+                        .iter()
+                        .map(|u| (u.clone(), PathStyle::Undetected)),
+                );
+                drawn.extend(
+                    k.detected_sample
+                        .iter()
+                        .take(3)
+                        .map(|d| (d.clone(), PathStyle::Detected)),
+                );
+                let missed = k.tried - k.detected;
+                let prefix = if regions.len() > 1 {
+                    format!("{}: ", region.id)
+                } else {
+                    String::new()
+                };
+                let text = format!(
+                    "{prefix}{}: {missed} of {} undetected",
+                    k.kind.name(),
+                    k.tried
+                );
+                lines.push(if missed > 0 {
+                    Caption::alarm(text)
+                } else {
+                    Caption::plain(text)
+                });
+            }
         }
+        let rectangles = regions.iter().all(|r| r.extent().is_some());
         for text in [
-            "I1 top to bottom, I2 left to right,",
+            if rectangles {
+                "I1 top to bottom, I2 left to right,"
+            } else {
+                "I1 straight across, I2 to a far side,"
+            },
             "I3 turning, random: any side to another",
             "red: undetected (first few)",
             "grey: some detected ones",
@@ -527,7 +705,7 @@ fn intrude(
         outputs.set(
             id,
             cofre::output::svg::render_barrier(
-                &region,
+                &regions,
                 &formation,
                 range,
                 &drawn,
@@ -538,30 +716,49 @@ fn intrude(
         );
     }
     if json {
-        console.out(&(serde_json::to_string_pretty(&report)? + "\n"))?;
+        let text = if reports.len() == 1 {
+            serde_json::to_string_pretty(&reports[0])?
+        } else {
+            let per: Vec<serde_json::Value> = regions
+                .iter()
+                .zip(&reports)
+                .map(|(r, rep)| serde_json::json!({"region": r.id, "report": rep}))
+                .collect();
+            serde_json::to_string_pretty(&serde_json::json!({
+                "all_detected": all_detected,
+                "regions": per,
+            }))?
+        };
+        console.out(&(text + "\n"))?;
     } else {
-        let mut text = format!(
-            "{:<7} {:<40} {:>7} {:>9} {:>10}\n",
-            "type", "", "tried", "detected", "undetected"
-        );
-        for k in &report.kinds {
+        let mut text = String::new();
+        for (region, report) in regions.iter().zip(&reports) {
+            if regions.len() > 1 {
+                text.push_str(&format!("region {}\n", region.id));
+            }
             text.push_str(&format!(
                 "{:<7} {:<40} {:>7} {:>9} {:>10}\n",
-                k.kind.name(),
-                k.kind.description(),
-                k.tried,
-                k.detected,
-                k.tried - k.detected
+                "type", "", "tried", "detected", "undetected"
             ));
-            for u in k.undetected.iter().take(3) {
-                let points: Vec<String> = u
-                    .iter()
-                    .map(|p| format!("({:.1}, {:.1})", p[0], p[1]))
-                    .collect();
-                text.push_str(&format!("        undetected: {}\n", points.join(" → ")));
+            for k in &report.kinds {
+                text.push_str(&format!(
+                    "{:<7} {:<40} {:>7} {:>9} {:>10}\n",
+                    k.kind.name(),
+                    k.kind.description_in(region),
+                    k.tried,
+                    k.detected,
+                    k.tried - k.detected
+                ));
+                for u in k.undetected.iter().take(3) {
+                    let points: Vec<String> = u
+                        .iter()
+                        .map(|p| format!("({:.1}, {:.1})", p[0], p[1]))
+                        .collect();
+                    text.push_str(&format!("        undetected: {}\n", points.join(" → ")));
+                }
             }
         }
-        text.push_str(if report.all_detected {
+        text.push_str(if all_detected {
             "every path was detected\n"
         } else {
             "some paths got through undetected\n"
@@ -569,13 +766,14 @@ fn intrude(
         console.out(&text)?;
     }
     outputs.commit()?;
-    Ok(Outcome::from_ok(report.all_detected))
+    Ok(Outcome::from_ok(all_detected))
 }
 
 #[allow(clippy::too_many_arguments)]
 fn repair(
     console: &Console,
     scenario_path: &Path,
+    layout: Option<LayoutKind>,
     base_path: &Path,
     base_paths: &[PathBuf],
     failed: &[String],
@@ -587,7 +785,7 @@ fn repair(
     let mut outputs = Outputs::new(&read);
     let plan_out = reserve(&mut outputs, output)?;
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = Scenario::load(scenario_path)?;
+    let scenario = load_scenario(scenario_path, layout)?;
     let shown = base_path.display().to_string();
     let base = Plan::load(base_path)?;
     let bases = load_bases(base_paths)?;
@@ -632,6 +830,7 @@ fn repair(
 fn plan(
     console: &Console,
     path: &Path,
+    layout: Option<LayoutKind>,
     solver: Solver,
     timing: Timing,
     output: Option<&Path>,
@@ -640,7 +839,7 @@ fn plan(
     let mut outputs = Outputs::new(&[path]);
     let plan_out = reserve(&mut outputs, output)?;
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = Scenario::load(path)?;
+    let scenario = load_scenario(path, layout)?;
     let started = Instant::now();
     let planned = pipeline::plan(&scenario, solver, timing)
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
@@ -846,10 +1045,13 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
     };
     put(&mut outputs, "scenario.json", scenario.to_json() + "\n")?;
     let positions = scenario.positions();
+    let (w, h) = scenario
+        .region
+        .as_ref()
+        .and_then(|o| o.width.zip(o.height))
+        .unwrap_or_default();
     let mut table = format!(
-        "cofre demo: {} × {} m region, r = {} m, {} potential positions, {} UAVs\n\n",
-        scenario.region.width,
-        scenario.region.height,
+        "cofre demo: {w} × {h} m region, r = {} m, {} potential positions, {} UAVs\n\n",
         scenario.sensing_range,
         positions.len(),
         scenario.uavs.len()

@@ -202,6 +202,7 @@ impl Sweep {
     /// # Errors
     /// [`ConfigError::Parse`] with the TOML library's message (which names
     /// the key and line).
+    #[cfg(feature = "toml")]
     pub fn parse_overrides(text: &str) -> Result<Overrides, ConfigError> {
         toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))
     }

@@ -228,7 +228,7 @@ impl Outputs {
         let target = if device {
             Target::Device
         } else {
-            let temp = tempfile::Builder::new()
+            let temp = file_builder()
                 .prefix(".cofre-")
                 .suffix(".tmp")
                 .tempfile_in(&folder)
@@ -320,6 +320,19 @@ impl Outputs {
     }
 }
 
+/// A temporary-file builder whose files get the usual mode (`0666` less
+/// the umask, as `File::create` gives), not `tempfile`'s private `0600`:
+/// the outputs are ordinary files once renamed into place.
+fn file_builder() -> tempfile::Builder<'static, 'static> {
+    let mut builder = tempfile::Builder::new();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        builder.permissions(std::fs::Permissions::from_mode(0o666));
+    }
+    builder
+}
+
 /// Moves an existing file (or symlink) aside to a fresh temporary name in
 /// its folder; the returned path removes it when dropped.
 fn set_aside(path: &Path) -> std::io::Result<tempfile::TempPath> {
@@ -366,7 +379,13 @@ impl StagedDir {
             .file_name()
             .map(|n| n.to_string_lossy().into_owned())
             .unwrap_or_default();
-        let temp = tempfile::Builder::new()
+        let mut builder = tempfile::Builder::new();
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            builder.permissions(std::fs::Permissions::from_mode(0o755));
+        }
+        let temp = builder
             .prefix(&format!(".{name}.cofre-"))
             .tempdir_in(&parent)
             .map_err(|e| io_error(target, e))?;
@@ -521,6 +540,21 @@ mod tests {
         assert_eq!(std::fs::read_to_string(&input).unwrap(), "x");
         let left = names(dir.path());
         assert!(left.iter().all(|n| !n.starts_with(".cofre")), "{left:?}");
+    }
+
+    /// Outputs are ordinary files: `tempfile`'s private mode (0600) made
+    /// plans unreadable to others on a shared machine.
+    #[cfg(unix)]
+    #[test]
+    fn outputs_get_the_usual_mode() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("plan.json");
+        write_atomic(&p, b"x").unwrap();
+        let fresh = dir.path().join("fresh.json");
+        std::fs::write(&fresh, b"x").unwrap();
+        let mode = |q: &Path| std::fs::metadata(q).unwrap().permissions().mode() & 0o777;
+        assert_eq!(mode(&p), mode(&fresh));
     }
 
     #[test]

@@ -156,6 +156,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         101..=1000 => 0.6,
         _ => 0.3,
     };
+    let line_opacity = if crowd > 1000 { 0.4 } else { 1.0 };
     let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
     let mut out = String::new();
     header(&mut out, total_w, total_h);
@@ -205,7 +206,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
             };
             let _ = writeln!(
                 out,
-                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{TRAJECTORY}" stroke-width="{line}"{arrow}/>"#,
+                r#"<line x1="{:.1}" y1="{:.1}" x2="{:.1}" y2="{:.1}" stroke="{TRAJECTORY}" stroke-width="{line}" stroke-opacity="{line_opacity}"{arrow}/>"#,
                 a.0, a.1, b.0, b.1
             );
         }

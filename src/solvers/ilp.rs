@@ -9,8 +9,12 @@
 //! constraints. Its role is the independent proof, in tests, that `optimal`
 //! reaches the paper's constrained optimum.
 
-use super::{Assignment, Fate, Instance, SolveError};
+#[cfg(feature = "ilp")]
+use super::Fate;
+use super::{Assignment, Instance, SolveError};
+#[cfg(feature = "ilp")]
 use crate::geometry::{Segment, segment_relation};
+#[cfg(feature = "ilp")]
 use good_lp::{
     Expression, ProblemVariables, Solution, SolverModel, Variable, constraint, microlp, variable,
 };
@@ -43,14 +47,28 @@ pub const MAX_PAIRS: usize = 256;
 /// ```
 pub fn ilp(instance: &Instance<'_>) -> Result<Assignment, SolveError> {
     let (k, n) = (instance.starts.len(), instance.positions.len());
-    if k * n > MAX_PAIRS {
+    if k.saturating_mul(n) > MAX_PAIRS {
         return Err(SolveError::TooLarge {
             solver: "ilp",
             what: "position × UAV pairs",
-            size: k * n,
+            size: k.saturating_mul(n),
             limit: MAX_PAIRS,
         });
     }
+    solve(instance, k, n)
+}
+
+/// Without the `ilp` feature there is no back end.
+#[cfg(not(feature = "ilp"))]
+fn solve(_: &Instance<'_>, _: usize, _: usize) -> Result<Assignment, SolveError> {
+    Err(SolveError::Backend {
+        solver: "ilp",
+        message: "cofre was built without the `ilp` feature".into(),
+    })
+}
+
+#[cfg(feature = "ilp")]
+fn solve(instance: &Instance<'_>, k: usize, n: usize) -> Result<Assignment, SolveError> {
     let segment =
         |i: usize, p: usize| Segment::new(instance.starts[i], instance.positions[p].point);
     let mut vars = ProblemVariables::new();

@@ -545,6 +545,77 @@ mod tests {
         against_raster(&u, 17, 60, 220, 200);
     }
 
+    /// Every layout's formation certifies on convex and concave regions
+    /// (the tree argument of [`crate::barrier::layout`]), the raster agrees,
+    /// and dropping the positions near a corner opens a hole there.
+    #[test]
+    fn layout_formations_certify_and_agree_with_a_raster() {
+        use crate::barrier::layout::LayoutKind;
+        use crate::barrier::potential_positions::potential_positions;
+        let shapes = [
+            Region::new(1000.0, 600.0),
+            Region::from_corners(
+                "pentagon",
+                pts(&[
+                    (0.0, 0.0),
+                    (900.0, 100.0),
+                    (1000.0, 700.0),
+                    (400.0, 1000.0),
+                    (-100.0, 600.0),
+                ]),
+            )
+            .unwrap(),
+            Region::from_corners(
+                "l",
+                pts(&[
+                    (0.0, 0.0),
+                    (1000.0, 0.0),
+                    (1000.0, 450.0),
+                    (450.0, 450.0),
+                    (450.0, 1000.0),
+                    (0.0, 1000.0),
+                ]),
+            )
+            .unwrap(),
+        ];
+        for region in shapes {
+            for kind in LayoutKind::ALL {
+                let Ok(field) = crate::barrier::Field::single(region.clone(), kind) else {
+                    continue; // diagonals on the L: refused, and rightly
+                };
+                let r = 120.0;
+                let disks: Vec<Point> = potential_positions(&field, r, 3.0)
+                    .iter()
+                    .map(|p| p.point)
+                    .collect();
+                let radius = r * (1.0 + SENSING_TOLERANCE);
+                let c = certify(&region, &disks, radius).unwrap();
+                assert!(c.certified, "{} {kind}: {:?}", region.id, c.penetrations);
+                assert!(
+                    raster(&region, &disks, r * 1.001, 300, 300).is_empty(),
+                    "{} {kind}",
+                    region.id
+                );
+                // Without the disks near corner 0, corner 0 is free.
+                let c0 = region.corners()[0];
+                let holed: Vec<Point> = disks
+                    .iter()
+                    .copied()
+                    .filter(|d| d.distance(c0) > 1.2 * r)
+                    .collect();
+                let c = certify(&region, &holed, radius).unwrap();
+                let sides = region.side_count();
+                assert!(
+                    pairs(&c).contains(&[0, sides - 1]),
+                    "{} {kind}: {:?}",
+                    region.id,
+                    c.penetrations
+                );
+                check_witness(&region, &holed, radius, c.witness.as_ref().unwrap());
+            }
+        }
+    }
+
     #[test]
     fn a_wall_of_tangent_disks_blocks_top_to_bottom_only() {
         // Five disks of radius 10 at x = 10, 30, …, 90: consecutive ones

@@ -436,23 +436,65 @@ fn heuristic(region: &Region, mst: &[(Point, Point)]) -> Vec<(Point, Point)> {
         edges[eb] = (k, far_b);
         edges.push((k, v));
     }
-    // Re-centre each Steiner point at the Weiszfeld point of its
-    // neighbours, when its edges stay inside.
+    recentre(polygon, &mut nodes, &edges, corners, scale);
+    contract_short(polygon, &mut nodes, &mut edges, corners, scale);
+    recentre(polygon, &mut nodes, &edges, corners, scale);
+    edges
+        .iter()
+        .filter(|&&(a, b)| nodes[a] != nodes[b])
+        .map(|&(a, b)| (nodes[a], nodes[b]))
+        .collect()
+}
+
+/// The neighbours of node `s`.
+fn neighbours(edges: &[(usize, usize)], s: usize) -> Vec<usize> {
+    edges
+        .iter()
+        .filter_map(|&(a, b)| match (a == s, b == s) {
+            (true, _) => Some(b),
+            (_, true) => Some(a),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The point of least total distance to `points` (Weiszfeld's iteration).
+fn weiszfeld(points: &[Point], start: Point) -> Point {
+    let mut x = start;
+    for _ in 0..500 {
+        let (mut sx, mut sy, mut sw) = (0.0, 0.0, 0.0);
+        for p in points {
+            let w = 1.0 / p.distance(x).max(1e-300);
+            sx += w * p.x;
+            sy += w * p.y;
+            sw += w;
+        }
+        let next = Point::new(sx / sw, sy / sw);
+        if next == x {
+            break;
+        }
+        x = next;
+    }
+    x
+}
+
+/// Moves each Steiner point to the point of least distance to its
+/// neighbours, when its edges stay inside and the tree gets shorter.
+fn recentre(
+    polygon: &crate::geometry::polygon::Polygon,
+    nodes: &mut [Point],
+    edges: &[(usize, usize)],
+    corners: usize,
+    scale: f64,
+) {
     for _ in 0..50 {
         let mut moved = false;
         for s in corners..nodes.len() {
-            let near: Vec<Point> = edges
-                .iter()
-                .filter_map(|&(a, b)| match (a == s, b == s) {
-                    (true, _) => Some(nodes[b]),
-                    (_, true) => Some(nodes[a]),
-                    _ => None,
-                })
-                .collect();
-            if near.len() != 3 {
+            let near: Vec<Point> = neighbours(edges, s).iter().map(|&j| nodes[j]).collect();
+            if near.len() < 3 {
                 continue;
             }
-            let to = fermat(near[0], near[1], near[2]);
+            let to = weiszfeld(&near, nodes[s]);
             let before: f64 = near.iter().map(|p| p.distance(nodes[s])).sum();
             let after: f64 = near.iter().map(|p| p.distance(to)).sum();
             if after < before - 1e-12 * scale
@@ -466,11 +508,82 @@ fn heuristic(region: &Region, mst: &[(Point, Point)]) -> Vec<(Point, Point)> {
             break;
         }
     }
-    edges
-        .iter()
-        .filter(|&&(a, b)| nodes[a] != nodes[b])
-        .map(|&(a, b)| (nodes[a], nodes[b]))
-        .collect()
+}
+
+/// Contracts edges shorter than 2% of the region's size that end at a
+/// Steiner point (insertions around one node leave chains of them, each a
+/// junction where positions crowd): the Steiner point merges into a corner
+/// at the other end, or two Steiner points merge at the point of least
+/// distance to their neighbours — when every edge of the merged node stays
+/// inside. Steiner points left with two edges are dropped for the straight
+/// edge when it stays inside.
+fn contract_short(
+    polygon: &crate::geometry::polygon::Polygon,
+    nodes: &mut [Point],
+    edges: &mut Vec<(usize, usize)>,
+    corners: usize,
+    scale: f64,
+) {
+    let short = 0.02 * scale;
+    let mut refused: std::collections::HashSet<(usize, usize)> = std::collections::HashSet::new();
+    loop {
+        let candidate = edges
+            .iter()
+            .copied()
+            .filter(|&(a, b)| (a >= corners || b >= corners) && !refused.contains(&(a, b)))
+            .filter(|&(a, b)| nodes[a].distance(nodes[b]) < short)
+            .min_by(|&(a, b), &(c, d)| {
+                nodes[a]
+                    .distance(nodes[b])
+                    .total_cmp(&nodes[c].distance(nodes[d]))
+            });
+        let Some((a, b)) = candidate else { break };
+        // Keep the corner if there is one; else the merged Steiner point.
+        let (keep, gone) = if b < corners { (b, a) } else { (a, b) };
+        let mut around: Vec<usize> = neighbours(edges, keep)
+            .into_iter()
+            .chain(neighbours(edges, gone))
+            .filter(|&j| j != keep && j != gone)
+            .collect();
+        around.sort_unstable();
+        around.dedup();
+        let at = if keep < corners {
+            nodes[keep]
+        } else {
+            let near: Vec<Point> = around.iter().map(|&j| nodes[j]).collect();
+            weiszfeld(&near, nodes[keep].lerp(nodes[gone], 0.5))
+        };
+        if !around
+            .iter()
+            .all(|&j| polygon.contains_segment(at, nodes[j]))
+        {
+            refused.insert((a, b));
+            continue;
+        }
+        nodes[keep] = at;
+        edges.retain(|&e| e != (a, b) && e != (b, a));
+        for e in edges.iter_mut() {
+            if e.0 == gone {
+                e.0 = keep;
+            }
+            if e.1 == gone {
+                e.1 = keep;
+            }
+        }
+        edges.sort_unstable_by_key(|&(x, y)| (x.min(y), x.max(y)));
+        edges.dedup_by_key(|&mut (x, y)| (x.min(y), x.max(y)));
+    }
+    // Steiner points with two edges: one straight edge when it fits.
+    loop {
+        let two = (corners..nodes.len()).find(|&s| {
+            let n = neighbours(edges, s);
+            n.len() == 2 && polygon.contains_segment(nodes[n[0]], nodes[n[1]])
+        });
+        let Some(s) = two else { break };
+        let n = neighbours(edges, s);
+        edges.retain(|&(x, y)| x != s && y != s);
+        edges.push((n[0], n[1]));
+    }
 }
 
 #[cfg(test)]

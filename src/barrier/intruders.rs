@@ -219,17 +219,7 @@ pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Option<
                 );
                 vec![a, turn, b]
             }
-            Kind::Random => {
-                let from = pick(&sides(region), rng);
-                let others: Vec<usize> = (0..m).filter(|&s| s != from).collect();
-                let to = pick(&others, rng);
-                let mut path = vec![point_on(region, from, rng)];
-                for _ in 0..1 + (unit(rng) * 3.0) as usize {
-                    path.push(inside(region, rng));
-                }
-                path.push(point_on(region, to, rng));
-                path
-            }
+            Kind::Random => random_polyline(region, rng),
         };
         if polygon.is_convex()
             || path
@@ -240,6 +230,21 @@ pub fn random_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Option<
         }
     }
     None
+}
+
+/// From a uniform side to a uniform different side through one to three
+/// uniform interior waypoints.
+fn random_polyline(region: &Region, rng: &mut ChaCha8Rng) -> Vec<Point> {
+    let m = region.side_count();
+    let from = pick(&sides(region), rng);
+    let others: Vec<usize> = (0..m).filter(|&s| s != from).collect();
+    let to = pick(&others, rng);
+    let mut path = vec![point_on(region, from, rng)];
+    for _ in 0..1 + (unit(rng) * 3.0) as usize {
+        path.push(inside(region, rng));
+    }
+    path.push(point_on(region, to, rng));
+    path
 }
 
 /// The paper's paths on a `width`/`height` rectangle (sides 0 bottom, 1
@@ -280,17 +285,7 @@ fn rectangle_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Poin
             );
             vec![a, turn, b]
         }
-        Kind::Random => {
-            let from = pick(&ALL, rng);
-            let others: Vec<usize> = ALL.into_iter().filter(|&s| s != from).collect();
-            let to = pick(&others, rng);
-            let mut path = vec![point_on(region, from, rng)];
-            for _ in 0..1 + (unit(rng) * 3.0) as usize {
-                path.push(inside(region, rng));
-            }
-            path.push(point_on(region, to, rng));
-            path
-        }
+        Kind::Random => random_polyline(region, rng),
     }
 }
 

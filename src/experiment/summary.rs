@@ -94,8 +94,16 @@ impl Cell {
     }
 
     fn columns(&self) -> String {
+        // The paper's case reads as before; other shapes and layouts say so.
+        let shape = if self.shape == crate::plan::generate::Shape::Rectangle
+            && self.layout == crate::barrier::layout::LayoutKind::Diagonals
+        {
+            String::new()
+        } else {
+            format!(" {}, {}", self.shape.name(), self.layout)
+        };
         format!(
-            "| {} × {} | {} | {} | {} | {} | {} ",
+            "| {} × {}{shape} | {} | {} | {} | {} | {} ",
             self.width, self.height, self.range, self.safety, self.positions, self.fleet, self.uavs
         )
     }
@@ -231,6 +239,26 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
         sweep.first_seed + sweep.seeds - 1,
         sweep.seeds
     );
+    let default_shape = sweep.shapes == [crate::plan::generate::Shape::Rectangle]
+        && sweep.layouts == [crate::barrier::layout::LayoutKind::Diagonals];
+    if !default_shape {
+        let _ = writeln!(
+            out,
+            "- shapes {}; layouts {}",
+            sweep
+                .shapes
+                .iter()
+                .map(|s| s.name())
+                .collect::<Vec<_>>()
+                .join(", "),
+            sweep
+                .layouts
+                .iter()
+                .map(|l| l.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     let count = |f: fn(&Outcome) -> bool| rows.iter().filter(|r| f(&r.outcome)).count();
     let _ = writeln!(
         out,
@@ -241,6 +269,22 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
         count(|o| matches!(o, Outcome::Infeasible)),
         count(|o| matches!(o, Outcome::Error(_)))
     );
+
+    if sweep.layouts.len() > 1 || sweep.shapes.len() > 1 {
+        layouts(&mut out, sweep, rows);
+    }
+    let skipped = super::skipped(sweep);
+    if !skipped.is_empty() {
+        let list: Vec<String> = skipped
+            .iter()
+            .map(|(s, l)| format!("{} with {l}", s.name()))
+            .collect();
+        let _ = writeln!(
+            out,
+            "Left out (the layout cannot be built on the shape): {}.\n",
+            list.join(", ")
+        );
+    }
 
     let _ = writeln!(out, "## Total distance (m): mean ± sd over seeds\n");
     pivot(&mut out, sweep, rows, None, &|got| {
@@ -349,6 +393,109 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
     out
 }
 
+/// The layout comparison: per shape, box, range and fleet factor, the
+/// positions each layout needs (UAVs at `k = n`) and the optimum's mean
+/// total distance, with the savings of `steiner` against `diagonals`.
+fn layouts(out: &mut String, sweep: &Sweep, rows: &[Row]) {
+    use crate::barrier::layout::LayoutKind;
+    let _ = writeln!(
+        out,
+        "## Layouts: UAVs needed and total distance\n\nPositions per layout (the UAVs a `k = n` fleet needs) and the `optimal` plan's mean total distance (m); the last columns: `steiner` against `diagonals`, less is better.\n"
+    );
+    let _ = write!(out, "| shape | region (m) | r (m) | k/n ");
+    for l in &sweep.layouts {
+        let _ = write!(out, "| {l}: positions | {l}: distance ");
+    }
+    let compare = sweep.layouts.contains(&LayoutKind::Steiner)
+        && sweep.layouts.contains(&LayoutKind::Diagonals);
+    if compare {
+        let _ = write!(
+            out,
+            "| steiner/diagonals positions | steiner/diagonals distance "
+        );
+    }
+    let _ = writeln!(
+        out,
+        "|\n|---|---|---:|---:{}{}|",
+        "|---:|---:".repeat(sweep.layouts.len()),
+        if compare { "|---:|---:" } else { "" }
+    );
+    let all = cells(rows);
+    let mut seen: Vec<(crate::plan::generate::Shape, f64, f64, f64, f64, f64)> = Vec::new();
+    for c in &all {
+        let key = (c.shape, c.width, c.height, c.range, c.safety, c.fleet);
+        if seen.contains(&key) {
+            continue;
+        }
+        seen.push(key);
+        let _ = write!(
+            out,
+            "| {} | {} × {} | {} | {} ",
+            c.shape.name(),
+            c.width,
+            c.height,
+            c.range,
+            c.fleet
+        );
+        let mut per: Vec<Option<(usize, f64)>> = Vec::new();
+        for &l in &sweep.layouts {
+            let cell = all.iter().find(|d| {
+                (d.shape, d.width, d.height, d.range, d.safety, d.fleet) == key && d.layout == l
+            });
+            let got = cell.map(|d| {
+                let o = solved(
+                    rows,
+                    d,
+                    Solver::Optimal,
+                    Some(reference_timing(sweep, Solver::Optimal)),
+                );
+                (
+                    d.positions,
+                    stat(o.iter().map(|g| g.1), |m| m.total_distance).map(|s| s.mean),
+                )
+            });
+            match got {
+                Some((n, Some(dist))) => {
+                    let _ = write!(out, "| {n} | {dist:.1} ");
+                    per.push(Some((n, dist)));
+                }
+                Some((n, None)) => {
+                    let _ = write!(out, "| {n} | — ");
+                    per.push(None);
+                }
+                None => {
+                    let _ = write!(out, "| — | — ");
+                    per.push(None);
+                }
+            }
+        }
+        if compare {
+            let at = |k: LayoutKind| {
+                sweep
+                    .layouts
+                    .iter()
+                    .position(|&l| l == k)
+                    .and_then(|i| per[i])
+            };
+            match (at(LayoutKind::Steiner), at(LayoutKind::Diagonals)) {
+                (Some((ns, ds)), Some((nd, dd))) => {
+                    let _ = write!(
+                        out,
+                        "| {:+.1}% | {:+.1}% ",
+                        100.0 * (ns as f64 / nd as f64 - 1.0),
+                        100.0 * (ds / dd - 1.0)
+                    );
+                }
+                _ => {
+                    let _ = write!(out, "| — | — ");
+                }
+            }
+        }
+        out.push_str("|\n");
+    }
+    out.push('\n');
+}
+
 /// The charts, with their file names: total distance, greedy unfilled
 /// fraction, solve time (log-log), least separation and delays per timing
 /// model — all against fleet size. Curves over fleet size use the first
@@ -356,7 +503,9 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
 /// unfilled fraction, the first fleet factor).
 pub fn charts(sweep: &Sweep, rows: &[Row]) -> Vec<(&'static str, Chart)> {
     let base = |c: &Cell, fleet: Option<f64>| {
-        c.width == sweep.sides[0]
+        c.shape == sweep.shapes[0]
+            && c.layout == sweep.layouts[0]
+            && c.width == sweep.sides[0]
             && c.height == sweep.sides[0] * sweep.aspect_ratios[0]
             && c.safety == sweep.safety_distances[0]
             && fleet.is_none_or(|f| c.fleet == f)

@@ -162,13 +162,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     header(&mut out, total_w, total_h);
 
     // Where UAVs may start, when that is not just the regions.
-    if let Some(area) = &field.area {
-        let _ = writeln!(
-            out,
-            r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
-            f.points(area.corners())
-        );
-    }
+    area(&mut out, &f, &field);
     zones(&mut out, &f, &field, labels);
 
     // Sensing disks at filled positions, clipped to the regions.
@@ -453,13 +447,7 @@ pub fn render_layout(
     let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
     let mut out = String::new();
     header(&mut out, total_w, total_h);
-    if let Some(area) = &field.area {
-        let _ = writeln!(
-            out,
-            r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
-            f.points(area.corners())
-        );
-    }
+    area(&mut out, &f, field);
     zones(&mut out, &f, field, positions.len() <= 60);
     outlines(&mut out, &f, &regions);
     layout_edges(&mut out, &f, field);
@@ -506,6 +494,18 @@ pub fn render_layout(
     }
     out.push_str("</svg>\n");
     out
+}
+
+/// Where UAVs may start, when that is not just the regions: light grey,
+/// dashed.
+fn area(out: &mut String, f: &Frame, field: &Field) {
+    if let Some(area) = &field.area {
+        let _ = writeln!(
+            out,
+            r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
+            f.points(area.corners())
+        );
+    }
 }
 
 /// Each layout's faces, tinted, numbered when there is room.

@@ -278,20 +278,24 @@ impl Layout {
     }
 }
 
-/// Orients tree edges away from a corner of degree one (the first such
-/// corner), breadth first, each edge listed when reached.
-fn orient_tree(corners: &[Point], tree: &[(Point, Point)]) -> Vec<Edge> {
-    let mut nodes: Vec<Point> = Vec::new();
-    let id = |nodes: &mut Vec<Point>, p: Point| match nodes.iter().position(|&q| q == p) {
+/// The index of `p` among `nodes` (exact equality), adding it when new.
+fn node_id(nodes: &mut Vec<Point>, p: Point) -> usize {
+    match nodes.iter().position(|&q| q == p) {
         Some(i) => i,
         None => {
             nodes.push(p);
             nodes.len() - 1
         }
-    };
+    }
+}
+
+/// Orients tree edges away from a corner of degree one (the first such
+/// corner), breadth first, each edge listed when reached.
+fn orient_tree(corners: &[Point], tree: &[(Point, Point)]) -> Vec<Edge> {
+    let mut nodes: Vec<Point> = Vec::new();
     let links: Vec<(usize, usize)> = tree
         .iter()
-        .map(|&(a, b)| (id(&mut nodes, a), id(&mut nodes, b)))
+        .map(|&(a, b)| (node_id(&mut nodes, a), node_id(&mut nodes, b)))
         .collect();
     let mut adjacency = vec![Vec::new(); nodes.len()];
     for &(a, b) in &links {
@@ -336,13 +340,7 @@ struct NodeGraph {
 fn node_graph(edges: &[Edge]) -> (Vec<Vec<f64>>, NodeGraph) {
     use crate::geometry::{SegmentRelation, point_on_segment, segment_relation};
     let mut nodes: Vec<Point> = Vec::new();
-    let mut id = |p: Point| match nodes.iter().position(|&q| q == p) {
-        Some(i) => i,
-        None => {
-            nodes.push(p);
-            nodes.len() - 1
-        }
-    };
+    let mut id = |p: Point| node_id(&mut nodes, p);
     let mut on_edge: Vec<Vec<(f64, usize)>> = vec![Vec::new(); edges.len()];
     for (e, edge) in edges.iter().enumerate() {
         on_edge[e].push((0.0, id(edge.from)));

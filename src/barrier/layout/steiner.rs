@@ -350,38 +350,19 @@ fn fermat(a: Point, b: Point, c: Point) -> Point {
             return p;
         }
     }
-    let mut x = Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0);
-    for _ in 0..200 {
-        let (mut sx, mut sy, mut sw) = (0.0, 0.0, 0.0);
-        for p in pts {
-            let w = 1.0 / p.distance(x).max(1e-300);
-            sx += w * p.x;
-            sy += w * p.y;
-            sw += w;
-        }
-        let next = Point::new(sx / sw, sy / sw);
-        if next == x {
-            break;
-        }
-        x = next;
-    }
-    x
+    weiszfeld(
+        &pts,
+        Point::new((a.x + b.x + c.x) / 3.0, (a.y + b.y + c.y) / 3.0),
+    )
 }
 
 /// The heuristic of the module docs.
 fn heuristic(region: &Region, mst: &[(Point, Point)]) -> Vec<(Point, Point)> {
     let polygon = region.polygon();
     let mut nodes: Vec<Point> = Vec::new();
-    let id = |nodes: &mut Vec<Point>, p: Point| match nodes.iter().position(|&q| q == p) {
-        Some(i) => i,
-        None => {
-            nodes.push(p);
-            nodes.len() - 1
-        }
-    };
     let mut edges: Vec<(usize, usize)> = mst
         .iter()
-        .map(|&(a, b)| (id(&mut nodes, a), id(&mut nodes, b)))
+        .map(|&(a, b)| (super::node_id(&mut nodes, a), super::node_id(&mut nodes, b)))
         .collect();
     let corners = nodes.len();
     let (lo, hi) = polygon.bounds();

@@ -51,7 +51,7 @@
 //! use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
 //! let uavs = [(50.0, 90.0), (10.0, 50.0), (50.0, 10.0), (90.0, 50.0)]
 //!     .iter().enumerate()
-//!     .map(|(i, &(x, y))| Uav { id: format!("u{}", i + 1), x, y })
+//!     .map(|(i, &(x, y))| Uav::new(format!("u{}", i + 1), x, y))
 //!     .collect();
 //! let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs);
 //! let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;

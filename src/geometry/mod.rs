@@ -5,6 +5,7 @@
 //! answer for the floating-point inputs as written: no epsilon is involved.
 
 pub mod exact;
+pub mod frame;
 pub mod point_grid;
 pub mod polygon;
 pub mod random;

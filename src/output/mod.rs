@@ -1,4 +1,5 @@
-//! What cofre writes: pictures and files.
+//! What cofre writes: pictures, flight files and the files themselves.
 
+pub mod export;
 pub mod io;
 pub mod svg;

@@ -191,6 +191,8 @@ pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
         safety_distance: params.safety_distance,
         speed: params.speed,
         uavs: Vec::new(),
+        frame: None,
+        altitude: None,
     };
     // The box itself must be a valid rectangle before shapes are cut in it.
     let boxed = Scenario {
@@ -351,11 +353,8 @@ pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
         if !crowded && (params.shape == Shape::Rectangle || field.may_start_at(p)) {
             grid.insert(placed.len(), p);
             placed.push(p);
-            scenario.uavs.push(Uav {
-                id: format!("u{}", scenario.uavs.len() + 1),
-                x,
-                y,
-            });
+            let id = format!("u{}", scenario.uavs.len() + 1);
+            scenario.uavs.push(Uav::new(id, x, y));
         }
     }
     Ok(scenario)

@@ -21,6 +21,7 @@
 //! later versions can extend the format without breaking older readers.
 
 pub mod generate;
+pub mod geojson;
 pub mod input;
 pub mod pipeline;
 pub mod repair;
@@ -32,6 +33,7 @@ use crate::barrier::Field;
 use crate::barrier::potential_positions::{PotentialPosition, position_id};
 use crate::barrier::region::Outline;
 use crate::flight::crossings::count_intersections;
+use crate::geometry::frame::GeoFrame;
 use crate::geometry::{Point, Segment};
 use crate::plan::report::{CheckName, Verification};
 use crate::plan::scenario::Scenario;
@@ -225,6 +227,13 @@ pub struct Plan {
     pub safety_distance: f64,
     /// Speed.
     pub speed: f64,
+    /// Where the metres are on the Earth, when the scenario says
+    /// ([`crate::geometry::frame`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<GeoFrame>,
+    /// The formation altitude, when the scenario gives one.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude: Option<f64>,
     /// Every potential position.
     pub positions: Vec<PlanPosition>,
     /// The flights.
@@ -387,6 +396,8 @@ impl Plan {
             sensing_range: scenario.sensing_range,
             safety_distance: scenario.safety_distance,
             speed,
+            frame: scenario.frame,
+            altitude: scenario.altitude,
             positions: PlanPosition::list(&field, positions),
             moves,
             unassigned,
@@ -396,6 +407,27 @@ impl Plan {
             verification: None,
             repair: None,
         }
+    }
+
+    /// The regions and layouts the plan claims (for drawing and exports;
+    /// verification takes them from the scenario instead).
+    ///
+    /// # Errors
+    /// The first problem with the claimed regions or layouts.
+    pub fn claimed_field(&self) -> Result<Field, crate::plan::scenario::Invalidity> {
+        Scenario {
+            region: self.region.clone(),
+            regions: self.regions.clone(),
+            area: None,
+            layout: None,
+            sensing_range: self.sensing_range,
+            safety_distance: self.safety_distance,
+            speed: self.speed,
+            uavs: Vec::new(),
+            frame: self.frame,
+            altitude: self.altitude,
+        }
+        .try_field()
     }
 
     /// The formation: where each UAV that serves a position ends, in move

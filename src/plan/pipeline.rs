@@ -42,6 +42,9 @@ pub enum PlanError {
     /// The solver refused the instance.
     #[error(transparent)]
     Solve(#[from] SolveError),
+    /// The scenario is not valid (validate it first for the file's name).
+    #[error("the scenario: {0}")]
+    Invalid(#[from] crate::plan::scenario::Invalidity),
 }
 
 /// Plans `scenario` with `solver`, flown with `timing`: solves, builds the
@@ -52,8 +55,10 @@ pub enum PlanError {
 /// incomplete or unsafe: its summary and verification say so).
 ///
 /// # Errors
-/// [`PlanError::Timing`] when `solver` flies another timing model;
-/// [`PlanError::Solve`] when the solver refuses the instance.
+/// [`PlanError::Invalid`] for a scenario that does not validate (its
+/// first problem); [`PlanError::Timing`] when `solver` flies another
+/// timing model; [`PlanError::Solve`] when the solver refuses the
+/// instance.
 ///
 /// # Examples
 /// ```
@@ -64,6 +69,11 @@ pub enum PlanError {
 /// let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap();
 /// assert!(planned.plan.summary.complete && planned.plan.summary.certified);
 /// assert!(plan(&s, Solver::Capt, Timing::SameSpeed).is_err());
+/// // An invalid scenario is an error, not a panic.
+/// let mut bad = s.clone();
+/// bad.sensing_range = f64::NAN;
+/// assert!(matches!(plan(&bad, Solver::Optimal, Timing::SameSpeed),
+///     Err(cofre::plan::pipeline::PlanError::Invalid(_))));
 /// ```
 pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Planned, PlanError> {
     if let Some(fixed) = solver.timing()
@@ -75,6 +85,7 @@ pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Plann
             fixed: fixed.name(),
         });
     }
+    crate::validation::Validation::check(scenario)?;
     let field = scenario.field();
     let positions = crate::barrier::potential_positions::potential_positions(
         &field,

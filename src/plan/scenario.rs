@@ -30,6 +30,7 @@ use crate::barrier::potential_positions::{PotentialPosition, position_count, pot
 use crate::barrier::region::{Outline, Region, RegionError};
 use crate::barrier::{Field, Site};
 use crate::geometry::Point;
+use crate::geometry::frame::GeoFrame;
 use crate::geometry::point_grid::close_pairs;
 use crate::plan::input::{InputError, parse_json, read_text};
 use crate::validation::Validation;
@@ -57,6 +58,9 @@ pub const MIN_RANGE: f64 = 1e-3;
 pub const MAX_SPEED: f64 = 1e4;
 /// The least speed, m/s.
 pub const MIN_SPEED: f64 = 1e-3;
+/// The largest formation or UAV altitude, metres above or below the
+/// frame's height (10 km).
+pub const MAX_ALTITUDE: f64 = 1e4;
 /// The longest UAV or region id, in bytes.
 pub const MAX_ID_BYTES: usize = 256;
 
@@ -77,9 +81,31 @@ pub struct Uav {
     pub x: f64,
     /// Start y, metres.
     pub y: f64,
+    /// The altitude the UAV reports, metres above the frame's height (from
+    /// a GeoJSON `altitude`). Planning is in the plane at the formation
+    /// [`Scenario::altitude`]; the flight files climb or descend to it at
+    /// the start.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude: Option<f64>,
 }
 
 impl Uav {
+    /// A UAV at `(x, y)` with no reported altitude.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::Uav;
+    /// assert_eq!(Uav::new("u1", 3.0, 4.0).start().x, 3.0);
+    /// ```
+    pub fn new(id: impl Into<String>, x: f64, y: f64) -> Uav {
+        Uav {
+            id: id.into(),
+            x,
+            y,
+            altitude: None,
+        }
+    }
+
     /// The start as a point.
     pub fn start(&self) -> Point {
         Point::new(self.x, self.y)
@@ -125,6 +151,14 @@ pub struct Scenario {
     /// The fleet, in input order.
     #[serde(deserialize_with = "crate::plan::input::objects")]
     pub uavs: Vec<Uav>,
+    /// Where the metres are on the Earth (scenarios drawn in GeoJSON have
+    /// one; see [`crate::geometry::frame`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<GeoFrame>,
+    /// The formation altitude, metres above the frame's height (default 0:
+    /// the plane of the paper's model). Flight files fly at it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub altitude: Option<f64>,
 }
 
 /// One problem with a scenario, naming the field and the value.
@@ -138,6 +172,9 @@ pub enum Invalidity {
         /// Offending value.
         value: f64,
     },
+    /// The frame's origin is not a place on the Earth.
+    #[error("field `frame`: {0}")]
+    Frame(crate::geometry::frame::FrameError),
     /// A number outside the bounds cofre accepts.
     #[error("field `{field}`: {value} is outside [{min}, {max}]")]
     OutOfBounds {
@@ -311,13 +348,43 @@ pub enum ScenarioError {
         message: String,
     },
     /// The scenario parsed but breaks a rule.
-    #[error("{path}: {invalidity}")]
+    #[error("{path}: {invalidity}{}", feature.as_ref().map(|f| format!(", in {f}")).unwrap_or_default())]
     Invalid {
         /// The file.
         path: String,
         /// The first problem.
         invalidity: Invalidity,
+        /// For GeoJSON scenarios: the feature the problem lies in.
+        feature: Option<String>,
     },
+    /// A GeoJSON scenario that cannot be read as one.
+    #[error("{path}: {error}")]
+    GeoJson {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        error: crate::plan::geojson::GeoJsonError,
+    },
+}
+
+impl Invalidity {
+    /// The field path the problem lies in (`uavs[3]`, `regions[1]`,
+    /// `sensing_range`), when it names one.
+    pub fn field(&self) -> Option<String> {
+        use Invalidity::*;
+        match self {
+            NotPositive { field, .. }
+            | OutOfBounds { field, .. }
+            | Region { field, .. }
+            | RegionId { field, .. }
+            | Layout { field, .. } => Some(field.clone()),
+            BadId { index, .. }
+            | NonFiniteCoordinate { index, .. }
+            | OutsideRegion { index, .. } => Some(format!("uavs[{index}]")),
+            DuplicateId { second, .. } => Some(format!("uavs[{second}]")),
+            _ => None,
+        }
+    }
 }
 
 /// An id's first problem, if any.
@@ -340,7 +407,7 @@ impl Scenario {
     /// ```
     /// use cofre::plan::scenario::{Scenario, Uav};
     /// let s = Scenario::rectangle(100.0, 100.0, 80.0, vec![
-    ///     Uav { id: "a".into(), x: 10.0, y: 10.0 }]);
+    ///     Uav::new("a", 10.0, 10.0)]);
     /// assert_eq!(s.field().sites.len(), 1);
     /// ```
     pub fn rectangle(width: f64, height: f64, sensing_range: f64, uavs: Vec<Uav>) -> Scenario {
@@ -353,6 +420,8 @@ impl Scenario {
             safety_distance: DEFAULT_SAFETY_DISTANCE,
             speed: DEFAULT_SPEED,
             uavs,
+            frame: None,
+            altitude: None,
         }
     }
 
@@ -372,20 +441,80 @@ impl Scenario {
     ///
     /// # Errors
     /// [`ScenarioError`] naming the file and the first problem.
+    ///
+    /// A file whose top-level `type` is `FeatureCollection`, or whose name
+    /// ends in `.geojson`, is read as GeoJSON ([`crate::plan::geojson`]);
+    /// any other as cofre's JSON.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
         let shown = path.display().to_string();
         let text = read_text(path)?;
-        let scenario = Scenario::from_json(&text).map_err(|message| ScenarioError::Parse {
-            path: shown.clone(),
-            message,
-        })?;
+        let geojson = path
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("geojson"))
+            || crate::plan::geojson::is_geojson(&text);
+        let (scenario, drawn) = if geojson {
+            let drawn = crate::plan::geojson::scenario_from_geojson(&text).map_err(|error| {
+                ScenarioError::GeoJson {
+                    path: shown.clone(),
+                    error,
+                }
+            })?;
+            (drawn.scenario.clone(), Some(drawn))
+        } else {
+            let scenario = Scenario::from_json(&text).map_err(|message| ScenarioError::Parse {
+                path: shown.clone(),
+                message,
+            })?;
+            (scenario, None)
+        };
         scenario
             .check()
             .map_err(|invalidity| ScenarioError::Invalid {
                 path: shown,
+                feature: drawn
+                    .as_ref()
+                    .zip(invalidity.field())
+                    .and_then(|(d, f)| d.feature_of(&f)),
                 invalidity,
             })?;
         Ok(scenario)
+    }
+
+    /// Moves everything by `shift` (rectangles become polygons: a
+    /// rectangle outline always has its corner at the origin).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::Point;
+    /// use cofre::plan::scenario::{Scenario, Uav};
+    /// let mut s = Scenario::rectangle(10.0, 10.0, 5.0, vec![Uav::new("u1", 1.0, 2.0)]);
+    /// s.translate(Point::new(-5.0, -5.0));
+    /// assert_eq!((s.uavs[0].x, s.uavs[0].y), (-4.0, -3.0));
+    /// assert_eq!(s.region.unwrap().polygon.unwrap()[2], [5.0, 5.0]);
+    /// ```
+    pub fn translate(&mut self, shift: Point) {
+        let moved = |o: &mut Outline| {
+            let corners: Vec<[f64; 2]> = match (&o.polygon, o.width, o.height) {
+                (Some(c), _, _) => c.clone(),
+                (None, Some(w), Some(h)) => vec![[0.0, 0.0], [w, 0.0], [w, h], [0.0, h]],
+                _ => return,
+            };
+            o.width = None;
+            o.height = None;
+            o.polygon = Some(
+                corners
+                    .into_iter()
+                    .map(|[x, y]| [x + shift.x, y + shift.y])
+                    .collect(),
+            );
+        };
+        self.region.iter_mut().for_each(moved);
+        self.regions.iter_mut().flatten().for_each(moved);
+        self.area.iter_mut().for_each(moved);
+        for u in &mut self.uavs {
+            u.x += shift.x;
+            u.y += shift.y;
+        }
     }
 
     /// This scenario with every region's layout replaced by `kind` (what
@@ -726,6 +855,20 @@ impl Validation for Scenario {
                 max: MAX_EXTENT
             });
         }
+        if let Some(frame) = &self.frame
+            && let Err(problem) = frame.check()
+        {
+            report!(Invalidity::Frame(problem));
+        }
+        let altitude = self.altitude.unwrap_or(0.0);
+        if !(-MAX_ALTITUDE..=MAX_ALTITUDE).contains(&altitude) {
+            report!(Invalidity::OutOfBounds {
+                field: "altitude".into(),
+                value: altitude,
+                min: -MAX_ALTITUDE,
+                max: MAX_ALTITUDE
+            });
+        }
         if field.is_some() && range_ok && safety_ok && self.sensing_range < safety {
             report!(Invalidity::RangeBelowSafety {
                 range: self.sensing_range,
@@ -780,6 +923,16 @@ impl Validation for Scenario {
                 });
             } else {
                 ids.insert(&uav.id, index);
+            }
+            if let Some(a) = uav.altitude
+                && !(-MAX_ALTITUDE..=MAX_ALTITUDE).contains(&a)
+            {
+                report!(Invalidity::OutOfBounds {
+                    field: format!("uavs[{index}].altitude"),
+                    value: a,
+                    min: -MAX_ALTITUDE,
+                    max: MAX_ALTITUDE
+                });
             }
             for (axis, value) in [("x", uav.x), ("y", uav.y)] {
                 if !value.is_finite() {
@@ -861,11 +1014,7 @@ mod tests {
             80.0,
             uavs.iter()
                 .enumerate()
-                .map(|(i, &(x, y))| Uav {
-                    id: format!("u{}", i + 1),
-                    x,
-                    y,
-                })
+                .map(|(i, &(x, y))| Uav::new(format!("u{}", i + 1), x, y))
                 .collect(),
         )
     }

@@ -160,9 +160,9 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> 
         .filter(|u| !failed.contains(u.id.as_str()))
         .map(|u| match to.get(u.id.as_str()) {
             Some(p) => Uav {
-                id: u.id.clone(),
                 x: p.x,
                 y: p.y,
+                ..u.clone()
             },
             None => u.clone(),
         })
@@ -284,6 +284,32 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
             wrong.push(format!("{field} {claimed} but the scenario's is {truth}"));
         }
     }
+    let frames_agree = match (&plan.frame, &scenario.frame) {
+        (None, None) => true,
+        (Some(a), Some(b)) => {
+            close(a.longitude, b.longitude)
+                && close(a.latitude, b.latitude)
+                && close(a.height, b.height)
+        }
+        _ => false,
+    };
+    if !frames_agree {
+        let shown = |f: &Option<crate::geometry::frame::GeoFrame>| {
+            serde_json::to_string(f).unwrap_or_default()
+        };
+        wrong.push(format!(
+            "frame {} but the scenario's is {}",
+            shown(&plan.frame),
+            shown(&scenario.frame)
+        ));
+    }
+    let (claimed, truth) = (
+        plan.altitude.unwrap_or(0.0),
+        scenario.altitude.unwrap_or(0.0),
+    );
+    if !close(claimed, truth) {
+        wrong.push(format!("altitude {claimed} but the scenario's is {truth}"));
+    }
     if plan.timing.parse::<Timing>().is_err() {
         wrong.push(format!(
             "timing \"{}\" is not same-speed or synchronized",
@@ -301,7 +327,7 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     check(
         CheckName::Scenario,
         wrong,
-        "region, range, safety distance, speed and timing model as in the scenario; delays match departures".into(),
+        "region, frame, altitude, range, safety distance, speed and timing model as in the scenario; delays match departures".into(),
     )
 }
 

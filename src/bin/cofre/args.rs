@@ -3,6 +3,8 @@
 
 use clap::{Parser, Subcommand};
 use cofre::barrier::layout::LayoutKind;
+use cofre::geometry::frame::GeoFrame;
+use cofre::output::export::Format;
 use cofre::plan::generate::GenerateParams;
 use cofre::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::Solver;
@@ -236,9 +238,51 @@ enum Command {
         /// Layout of every region (written into the scenario).
         #[arg(long)]
         layout: Option<String>,
+        /// Write GeoJSON in longitude and latitude (the box's corner (0, 0) at --origin) instead of cofre's JSON in metres.
+        #[arg(long)]
+        geojson: bool,
+        /// With --geojson: where the box's (0, 0) corner lies, LON,LAT in degrees.
+        #[arg(long, value_name = "LON,LAT", requires = "geojson")]
+        origin: Option<String>,
         /// Write the scenario here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+    },
+    /// Write a plan as flight files: geojson, qgc (QGroundControl .plan), skybrush (zipped CSV) or wpl (QGC WPL 110).
+    #[command(allow_negative_numbers = true)]
+    Export {
+        /// Scenario file, then the plan file; or the plan file alone. With
+        /// a scenario the plan is verified first, and a plan that fails is
+        /// not exported.
+        #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
+        files: Vec<PathBuf>,
+        /// geojson, qgc, skybrush or wpl.
+        #[arg(long)]
+        format: String,
+        /// Folder for the files (replaced as a whole; one file per UAV for qgc and wpl).
+        #[arg(long, conflicts_with = "output")]
+        out: Option<PathBuf>,
+        /// The file, for the single-file formats (geojson, skybrush).
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// For a plan in metres without a frame: where its (0, 0) lies, LON,LAT in degrees.
+        #[arg(long, value_name = "LON,LAT")]
+        origin: Option<String>,
+        /// Formation altitude, metres above home (default: the plan's).
+        #[arg(long)]
+        altitude: Option<f64>,
+        /// How long each UAV holds at its position, seconds.
+        #[arg(long, default_value_t = 0.0)]
+        hold: f64,
+        /// Skybrush samples per second while a UAV flies.
+        #[arg(long, default_value_t = 4.0)]
+        rate: f64,
+        /// How far the geofence lies outside the region and the start, metres.
+        #[arg(long = "fence-margin", default_value_t = 10.0)]
+        fence_margin: f64,
+        /// Export even when the plan fails verification against SCENARIO.
+        #[arg(long)]
+        unverified: bool,
     },
     /// Run every solver on an embedded scenario like the paper's Fig. 4.
     Demo {
@@ -246,6 +290,33 @@ enum Command {
         #[arg(long = "out", default_value = "cofre-demo")]
         out: PathBuf,
     },
+}
+
+/// Where `cofre export` writes.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ExportTarget {
+    /// `--out DIR`.
+    Folder(PathBuf),
+    /// `-o FILE`.
+    File(PathBuf),
+}
+
+/// Where `generate --geojson` puts the box's corner by default: farmland
+/// in the Beauce, France (longitude, latitude).
+pub const DEFAULT_ORIGIN: &str = "1.6,48.3";
+
+/// Reads `--origin LON,LAT`.
+fn origin_flag(text: &str) -> Result<GeoFrame, String> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    let numbers: Option<Vec<f64>> = parts.iter().map(|p| p.parse().ok()).collect();
+    match numbers.as_deref() {
+        Some(&[lon, lat]) => {
+            GeoFrame::new(lon, lat, 0.0).map_err(|e| format!("--origin {text:?}: {e}"))
+        }
+        _ => Err(format!(
+            "--origin {text:?}: expected LON,LAT in degrees, such as {DEFAULT_ORIGIN}"
+        )),
+    }
 }
 
 /// The most intruder paths per type.
@@ -362,8 +433,34 @@ pub enum Config {
     Generate {
         /// Generator parameters.
         params: GenerateParams,
+        /// `--geojson`: write GeoJSON with this frame (origin at the box's
+        /// corner).
+        geojson: Option<GeoFrame>,
         /// Output (standard output when `None`).
         output: Option<PathBuf>,
+    },
+    /// `cofre export`.
+    Export {
+        /// Scenario file, when given.
+        scenario: Option<PathBuf>,
+        /// Plan file.
+        plan: PathBuf,
+        /// Format.
+        format: Format,
+        /// Where to write.
+        target: ExportTarget,
+        /// `--origin`, for plans without a frame.
+        origin: Option<GeoFrame>,
+        /// `--altitude`.
+        altitude: Option<f64>,
+        /// `--hold`.
+        hold: f64,
+        /// `--rate`.
+        rate: f64,
+        /// `--fence-margin`.
+        fence_margin: f64,
+        /// `--unverified`.
+        unverified: bool,
     },
     /// `cofre demo`.
     Demo {
@@ -593,8 +690,13 @@ fn validate(command: Command) -> Result<Config, String> {
             speed,
             shape,
             layout,
+            geojson,
+            origin,
             output,
         } => Config::Generate {
+            geojson: geojson
+                .then(|| origin_flag(origin.as_deref().unwrap_or(DEFAULT_ORIGIN)))
+                .transpose()?,
             params: GenerateParams {
                 width,
                 height,
@@ -611,6 +713,44 @@ fn validate(command: Command) -> Result<Config, String> {
             },
             output,
         },
+        Command::Export {
+            mut files,
+            format,
+            out,
+            output,
+            origin,
+            altitude,
+            hold,
+            rate,
+            fence_margin,
+            unverified,
+        } => {
+            let format: Format = format.parse().map_err(|e| format!("--format: {e}"))?;
+            let target = match (out, output) {
+                (Some(dir), None) => ExportTarget::Folder(dir),
+                (None, Some(file)) if format.single_file() => ExportTarget::File(file),
+                (None, Some(_)) => {
+                    return Err(format!(
+                        "-o: `{}` writes one file per UAV; give --out DIR",
+                        format.name()
+                    ));
+                }
+                _ => return Err("give --out DIR (or -o FILE for geojson and skybrush)".into()),
+            };
+            let plan = files.pop().expect("clap requires a plan");
+            Config::Export {
+                scenario: files.pop(),
+                plan,
+                format,
+                target,
+                origin: origin.as_deref().map(origin_flag).transpose()?,
+                altitude,
+                hold,
+                rate,
+                fence_margin,
+                unverified,
+            }
+        }
         Command::Demo { out } => Config::Demo { out },
     })
 }

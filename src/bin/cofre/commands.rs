@@ -6,7 +6,7 @@
 //! files ([`Outputs::commit`]), all together. An error at any step exits 2
 //! with no file of the run written.
 
-use crate::args::Config;
+use crate::args::{Config, ExportTarget};
 use anyhow::{Context, Result, anyhow, bail};
 use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::Point;
@@ -220,15 +220,71 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             json,
             svg,
         } => show_layout(console, &scenario, layout, json, svg.as_deref()),
-        Config::Generate { params, output } => {
+        Config::Generate {
+            params,
+            geojson,
+            output,
+        } => {
             let mut outputs = Outputs::new(&[]);
             let id = reserve(&mut outputs, output.as_deref())?;
-            let scenario = cofre::plan::generate::generate(&params)
+            let mut scenario = cofre::plan::generate::generate(&params)
                 .map_err(|e| anyhow!(with_flags(&e.to_string())))?;
-            deliver(console, &mut outputs, id, scenario.to_json() + "\n")?;
+            let text = match geojson {
+                None => scenario.to_json() + "\n",
+                Some(corner) => {
+                    // The box's corner at --origin; the frame at the box's
+                    // centre, so that it reaches MAX_RADIUS in every direction.
+                    let centre = corner.to_geodetic(cofre::geometry::Point::new(
+                        params.width / 2.0,
+                        params.height / 2.0,
+                    ));
+                    let half = params.width.hypot(params.height) / 2.0;
+                    if half > cofre::geometry::frame::MAX_RADIUS {
+                        bail!(
+                            "--width/--height: a {} × {} m box reaches {half:.0} m from its centre; --geojson scenarios stay within {} m of their frame's origin",
+                            params.width,
+                            params.height,
+                            cofre::geometry::frame::MAX_RADIUS
+                        );
+                    }
+                    let frame = cofre::geometry::frame::GeoFrame::new(centre.0, centre.1, 0.0)?;
+                    let shift = frame.to_local(corner.longitude, corner.latitude);
+                    scenario.translate(shift);
+                    scenario.frame = Some(frame);
+                    cofre::plan::geojson::scenario_to_geojson(&scenario)
+                        .expect("the scenario has a frame")
+                }
+            };
+            deliver(console, &mut outputs, id, text)?;
             outputs.commit()?;
             Ok(Outcome::Success)
         }
+        Config::Export {
+            scenario,
+            plan,
+            format,
+            target,
+            origin,
+            altitude,
+            hold,
+            rate,
+            fence_margin,
+            unverified,
+        } => export(
+            console,
+            scenario.as_deref(),
+            &plan,
+            format,
+            &target,
+            ExportFlags {
+                origin,
+                altitude,
+                hold,
+                rate,
+                fence_margin,
+                unverified,
+            },
+        ),
         Config::Demo { out } => demo(console, &out),
     }
 }
@@ -607,11 +663,9 @@ fn intrude(
                 sensing_range: plan.sensing_range,
                 safety_distance: 0.0,
                 speed: 1.0,
-                uavs: vec![cofre::plan::scenario::Uav {
-                    id: "probe".into(),
-                    x: f64::NAN,
-                    y: f64::NAN,
-                }],
+                uavs: vec![cofre::plan::scenario::Uav::new("probe", f64::NAN, f64::NAN)],
+                frame: None,
+                altitude: None,
             };
             if let Some(problem) = claimed.invalidities().into_iter().find(|e| {
                 !matches!(
@@ -804,11 +858,7 @@ fn repair(
                 .repair
                 .iter()
                 .flat_map(|r| &r.formation)
-                .map(|s| Uav {
-                    id: s.uav.clone(),
-                    x: s.at[0],
-                    y: s.at[1],
-                })
+                .map(|s| Uav::new(s.uav.clone(), s.at[0], s.at[1]))
                 .collect(),
             ..scenario.clone()
         };
@@ -884,9 +934,10 @@ fn experiment_file(name: &str) -> bool {
     name == "results.csv" || name == "summary.md" || name.ends_with(".svg")
 }
 
-/// Refuses an `--out` folder that holds anything `experiment` did not
-/// write: replacing the folder as a unit would delete it.
-fn check_experiment_folder(out: &Path) -> Result<()> {
+/// Refuses an `--out` folder that holds anything `command` did not write
+/// (`ours` says what it writes): replacing the folder as a unit would
+/// delete it.
+fn check_owned_folder(out: &Path, command: &str, ours: fn(&str) -> bool) -> Result<()> {
     let shown = out.display();
     match std::fs::symlink_metadata(out) {
         Err(_) => Ok(()),
@@ -898,15 +949,148 @@ fn check_experiment_folder(out: &Path) -> Result<()> {
                 let entry = entry.with_context(|| format!("--out {shown}: cannot list"))?;
                 let name = entry.file_name().to_string_lossy().into_owned();
                 let plain = entry.file_type().is_ok_and(|t| t.is_file());
-                if !(plain && experiment_file(&name)) {
+                if !(plain && ours(&name)) {
                     bail!(
-                        "--out {shown}: holds {name:?}, which cofre experiment does not write; the folder is replaced as a whole, so give an empty, new or earlier experiment folder"
+                        "--out {shown}: holds {name:?}, which cofre {command} does not write; the folder is replaced as a whole, so give an empty, new or earlier {command} folder"
                     );
                 }
             }
             Ok(())
         }
     }
+}
+
+/// What `cofre export --out DIR` writes.
+fn export_file(name: &str) -> bool {
+    name == "index.json"
+        || [".plan", ".waypoints", ".geojson", ".zip"]
+            .iter()
+            .any(|e| name.ends_with(e))
+}
+
+/// `cofre export`'s options beyond the files.
+struct ExportFlags {
+    origin: Option<cofre::geometry::frame::GeoFrame>,
+    altitude: Option<f64>,
+    hold: f64,
+    rate: f64,
+    fence_margin: f64,
+    unverified: bool,
+}
+
+fn export(
+    console: &Console,
+    scenario: Option<&Path>,
+    plan_path: &Path,
+    format: cofre::output::export::Format,
+    target: &ExportTarget,
+    flags: ExportFlags,
+) -> Result<Outcome> {
+    use cofre::output::export::{ExportError, ExportOptions, export};
+    let inputs: Vec<&Path> = scenario.into_iter().chain([plan_path]).collect();
+    let mut outputs = Outputs::new(&inputs);
+    let (file, staged) = match target {
+        ExportTarget::File(path) => (Some(outputs.reserve(path)?), None),
+        ExportTarget::Folder(dir) => {
+            check_owned_folder(dir, "export", export_file)?;
+            if let Ok(out) = dir.canonicalize() {
+                for input in &inputs {
+                    if input.canonicalize().is_ok_and(|i| i.starts_with(&out)) {
+                        bail!(
+                            "--out {}: holds the input {}; the folder is replaced as a whole",
+                            dir.display(),
+                            input.display()
+                        );
+                    }
+                }
+            }
+            (
+                None,
+                Some(StagedDir::beside(dir).map_err(|e| anyhow!("--out {e}"))?),
+            )
+        }
+    };
+    let plan = Plan::load(plan_path)?;
+    let frame = match (plan.frame, flags.origin) {
+        (Some(_), Some(_)) => bail!(
+            "--origin: {} has its own geographic frame; --origin is for plans in metres without one",
+            plan_path.display()
+        ),
+        (frame, origin) => frame.or(origin),
+    };
+    let options = ExportOptions {
+        frame,
+        altitude: flags.altitude.unwrap_or(plan.altitude.unwrap_or(0.0)),
+        hold: flags.hold,
+        rate: flags.rate,
+        fence_margin: flags.fence_margin,
+    };
+    let files = export(&plan, format, &options).map_err(|e| match e {
+        ExportError::Option { .. } => anyhow!("{e}"),
+        _ => anyhow!("{}: {e}", plan_path.display()),
+    })?;
+    match scenario {
+        Some(path) => {
+            let scenario = Scenario::load(path)?;
+            let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
+            if !v.passed {
+                let failed: Vec<String> = v
+                    .checks
+                    .iter()
+                    .filter(|c| c.status == Status::Fail)
+                    .map(|c| c.name.to_string())
+                    .collect();
+                let what = format!(
+                    "{}: does not verify against {} (failed: {})",
+                    plan_path.display(),
+                    path.display(),
+                    failed.join(", ")
+                );
+                if !flags.unverified {
+                    console.note(&format!(
+                        "export: {what}; nothing written (--unverified exports it anyway)"
+                    ))?;
+                    return Ok(Outcome::Failed);
+                }
+                console.note(&format!("warning: {what}; exporting it as asked"))?;
+            }
+        }
+        None => console.note(&format!(
+            "note: {} is not verified against a scenario (give SCENARIO PLAN to verify it first)",
+            plan_path.display()
+        ))?,
+    }
+    let count = files.len();
+    match (file, staged) {
+        (Some(id), _) => {
+            let one = files.into_iter().next().expect("one file");
+            outputs.set(id, one.bytes);
+            outputs.commit()?;
+        }
+        (None, Some(staged)) => {
+            for f in &files {
+                staged
+                    .write(&f.name, &f.bytes)
+                    .map_err(|e| anyhow!("--out {e}"))?;
+            }
+            staged.replace().map_err(|e| anyhow!("--out {e}"))?;
+        }
+        (None, None) => unreachable!("a file or a folder"),
+    }
+    let place = match target {
+        ExportTarget::File(p) | ExportTarget::Folder(p) => p.display(),
+    };
+    console.note(&format!(
+        "export: {} {} file(s) for {} UAV(s) in {place}",
+        count,
+        format.name(),
+        plan.moves.len()
+    ))?;
+    Ok(Outcome::Success)
+}
+
+fn check_experiment_folder(out: &Path) -> Result<()> {
+    check_owned_folder(out, "experiment", experiment_file)
 }
 
 fn experiment(

@@ -1,0 +1,401 @@
+//! Flight files: a plan written in the formats operators fly with.
+//!
+//! | format | files | coordinates |
+//! |---|---|---|
+//! | [`Format::Geojson`] | one FeatureCollection: regions, layout edges, positions, one LineString per move | longitude/latitude with a frame, else the plan's metres (said in the `cofre` member) |
+//! | [`Format::Qgc`] | one QGroundControl `.plan` per UAV ([`qgc`]) | longitude/latitude |
+//! | [`Format::Wpl`] | one `QGC WPL 110` text mission per UAV ([`wpl`]) | longitude/latitude |
+//! | [`Format::Skybrush`] | a zip of one CSV per UAV, `Time_msec,x,y,z` ([`skybrush`]) | the plan's metres, east and north |
+//!
+//! One file per UAV that serves a position, named by its id
+//! ([`file_stems`]); idle and unassigned UAVs stay where they are and get
+//! none. The missions ([`mission`]) share one item list: take off over the
+//! start to the formation altitude, set the speed, hold at the start for
+//! the departure delay (a `NAV_LOITER_TIME`), fly to the position and hold
+//! there. Every mission starts at the same instant; the plan's clock
+//! starts when each UAV is at the formation altitude over its start.
+//!
+//! Nothing here trusts the plan: every coordinate must be finite and,
+//! with a frame, within [`crate::geometry::frame::MAX_RADIUS`] of its
+//! origin; every time finite, non-negative and at most [`MAX_TIME`]; the
+//! number of samples bounded ([`MAX_SAMPLES`]).
+
+pub mod geojson;
+pub mod mission;
+pub mod qgc;
+pub mod skybrush;
+pub mod wpl;
+
+use crate::barrier::Field;
+use crate::geometry::Point;
+use crate::geometry::frame::{GeoFrame, MAX_RADIUS};
+use crate::plan::Plan;
+use crate::plan::scenario::MAX_EXTENT;
+use std::collections::HashSet;
+use std::str::FromStr;
+
+/// The latest time a plan may name, seconds (about 11.6 days).
+pub const MAX_TIME: f64 = 1e6;
+/// The most samples a Skybrush export writes over all UAVs.
+pub const MAX_SAMPLES: usize = 20_000_000;
+/// The longest file stem, bytes.
+pub const MAX_STEM_BYTES: usize = 100;
+
+/// An export format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Format {
+    /// GeoJSON (RFC 7946).
+    Geojson,
+    /// QGroundControl `.plan` files.
+    Qgc,
+    /// Skybrush Studio zipped CSV.
+    Skybrush,
+    /// MAVLink `QGC WPL 110` text.
+    Wpl,
+}
+
+impl Format {
+    /// Every format.
+    pub const ALL: [Format; 4] = [Format::Geojson, Format::Qgc, Format::Skybrush, Format::Wpl];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Geojson => "geojson",
+            Format::Qgc => "qgc",
+            Format::Skybrush => "skybrush",
+            Format::Wpl => "wpl",
+        }
+    }
+
+    /// True when the export is one file (`-o FILE` works).
+    pub fn single_file(self) -> bool {
+        matches!(self, Format::Geojson | Format::Skybrush)
+    }
+
+    /// True when the files need longitude and latitude.
+    pub fn needs_frame(self) -> bool {
+        matches!(self, Format::Qgc | Format::Wpl)
+    }
+
+    /// The name of the file a single-file format writes into `--out DIR`,
+    /// or the extension of each per-UAV file.
+    pub fn extension(self) -> &'static str {
+        match self {
+            Format::Geojson => "geojson",
+            Format::Qgc => "plan",
+            Format::Skybrush => "zip",
+            Format::Wpl => "waypoints",
+        }
+    }
+}
+
+impl FromStr for Format {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Format, String> {
+        Format::ALL
+            .into_iter()
+            .find(|f| f.name() == s)
+            .ok_or_else(|| format!("unknown format {s:?}: expected geojson, qgc, skybrush or wpl"))
+    }
+}
+
+/// How to export.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportOptions {
+    /// Where the metres are on the Earth: the plan's frame, or one given
+    /// for a plan that has none.
+    pub frame: Option<GeoFrame>,
+    /// The formation altitude, metres above the frame's height.
+    pub altitude: f64,
+    /// How long each UAV holds at its position, seconds (a waypoint's hold
+    /// time).
+    pub hold: f64,
+    /// Skybrush samples per second while a UAV flies.
+    pub rate: f64,
+    /// How far the geofence lies outside the region and the start, metres.
+    pub fence_margin: f64,
+}
+
+impl ExportOptions {
+    /// The options a plan implies: its frame and altitude, no hold, 4
+    /// samples a second, a 10 m fence margin.
+    ///
+    /// # Examples
+    /// ```
+    /// # use cofre::output::export::ExportOptions;
+    /// # use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+    /// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
+    /// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
+    /// # let plan = plan_barrier(&Scenario::rectangle(100.0, 100.0, 80.0, uavs), Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    /// let o = ExportOptions::of(&plan);
+    /// assert_eq!((o.altitude, o.rate), (0.0, 4.0));
+    /// ```
+    pub fn of(plan: &Plan) -> ExportOptions {
+        ExportOptions {
+            frame: plan.frame,
+            altitude: plan.altitude.unwrap_or(0.0),
+            hold: 0.0,
+            rate: 4.0,
+            fence_margin: 10.0,
+        }
+    }
+}
+
+/// One file of an export.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ExportFile {
+    /// Its name (no folder).
+    pub name: String,
+    /// Its contents.
+    pub bytes: Vec<u8>,
+}
+
+/// Why a plan cannot be exported.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ExportError {
+    /// Longitude and latitude are needed, and the plan has no frame.
+    #[error(
+        "the plan has no geographic frame (its scenario was in metres); `{0}` files need longitude and latitude: give --origin LON,LAT for the plan's (0, 0)"
+    )]
+    NoFrame(&'static str),
+    /// A mission at or below the ground.
+    #[error(
+        "the formation altitude is {0} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly"
+    )]
+    Grounded(f64),
+    /// An option out of range.
+    #[error("--{name} {value}: {rule}")]
+    Option {
+        /// The flag.
+        name: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        rule: &'static str,
+    },
+    /// A coordinate no flight file can hold.
+    #[error("field `moves[{index}]` (uav \"{uav}\"): {problem}")]
+    Move {
+        /// Index in `moves`.
+        index: usize,
+        /// The UAV.
+        uav: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// A place that is not where the plan says.
+    #[error("{0}")]
+    Plan(String),
+    /// Too many samples.
+    #[error(
+        "the Skybrush export would write {0} samples, more than the limit of {MAX_SAMPLES}: lower --rate"
+    )]
+    TooManySamples(usize),
+}
+
+/// Checks a plan's moves and a place set before exporting (see the module
+/// docs).
+fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
+    for (name, value, ok, rule) in [
+        (
+            "altitude",
+            options.altitude,
+            options.altitude.abs() <= crate::plan::scenario::MAX_ALTITUDE,
+            "must be finite, within ±10,000 m",
+        ),
+        (
+            "hold",
+            options.hold,
+            (0.0..=MAX_TIME).contains(&options.hold),
+            "must be within [0, 1e6] seconds",
+        ),
+        (
+            "rate",
+            options.rate,
+            (0.01..=1000.0).contains(&options.rate),
+            "must be within [0.01, 1000] samples a second",
+        ),
+        (
+            "fence-margin",
+            options.fence_margin,
+            (0.0..=10_000.0).contains(&options.fence_margin),
+            "must be within [0, 10000] metres",
+        ),
+    ] {
+        if !ok {
+            return Err(ExportError::Option { name, value, rule });
+        }
+    }
+    let limit = if options.frame.is_some() {
+        MAX_RADIUS
+    } else {
+        MAX_EXTENT
+    };
+    for (index, m) in plan.moves.iter().enumerate() {
+        let fail = |problem: String| ExportError::Move {
+            index,
+            uav: m.uav.clone(),
+            problem,
+        };
+        for (name, p) in [("from", m.from), ("to", m.to)] {
+            let d = p.x.hypot(p.y);
+            if d.is_nan() || d > limit {
+                return Err(fail(format!(
+                    "`{name}` [{}, {}] lies {d} m from the frame's origin, beyond the limit of {limit} m",
+                    p.x, p.y
+                )));
+            }
+        }
+        let times_ok = (0.0..=MAX_TIME).contains(&m.depart)
+            && (m.depart..=MAX_TIME).contains(&m.arrive)
+            && (0.0..=MAX_TIME).contains(&m.delay);
+        if !times_ok {
+            return Err(fail(format!(
+                "departs at {}, arrives at {}, delay {}: times must satisfy 0 ≤ depart ≤ arrive ≤ {MAX_TIME} s",
+                m.depart, m.arrive, m.delay
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// File stems for `ids`, one each, in order: the id with every character
+/// outside `[A-Za-z0-9._-]` replaced by `_`, no leading dot, at most
+/// [`MAX_STEM_BYTES`] bytes, and a `-2`, `-3`, … suffix where two would
+/// otherwise be equal ignoring case (so that no file system merges them).
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::file_stems;
+/// assert_eq!(file_stems(&["u7", "../etc", "U7", "a b"]), ["u7", "_.._etc", "U7-2", "a_b"]);
+/// ```
+pub fn file_stems(ids: &[&str]) -> Vec<String> {
+    let mut taken = HashSet::new();
+    ids.iter()
+        .map(|id| {
+            let mut stem: String = id
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || matches!(c, '.' | '_' | '-') {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            if stem.starts_with('.') || stem.is_empty() {
+                stem.insert(0, '_');
+            }
+            stem.truncate(MAX_STEM_BYTES);
+            let mut candidate = stem.clone();
+            let mut n = 1;
+            while !taken.insert(candidate.to_ascii_lowercase()) {
+                n += 1;
+                candidate = format!("{stem}-{n}");
+            }
+            candidate
+        })
+        .collect()
+}
+
+/// The regions and layouts a plan claims (for drawing, never for a
+/// verdict).
+fn claimed_field(plan: &Plan) -> Result<Field, ExportError> {
+    plan.claimed_field()
+        .map_err(|e| ExportError::Plan(format!("the plan's regions: {e}")))
+}
+
+/// Converts plan metres to `[longitude, latitude]` (or leaves them as
+/// metres without a frame).
+#[derive(Clone, Copy, Debug)]
+struct Place(Option<GeoFrame>);
+
+impl Place {
+    fn of(&self, p: Point) -> [f64; 2] {
+        match self.0 {
+            Some(f) => {
+                let (lon, lat) = f.to_geodetic(p);
+                [lon, lat]
+            }
+            None => [p.x, p.y],
+        }
+    }
+}
+
+/// Exports `plan` in `format`.
+///
+/// Returns the files, named (for the per-UAV formats, by
+/// [`file_stems`] plus the format's extension, and an `index.json`
+/// listing which file flies which UAV).
+///
+/// # Errors
+/// [`ExportError`] for a plan or options that cannot be exported (see the
+/// module docs).
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::{export, ExportOptions, Format};
+/// # use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+/// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
+/// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
+/// # let plan = plan_barrier(&Scenario::rectangle(100.0, 100.0, 80.0, uavs), Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+/// let files = export(&plan, Format::Skybrush, &ExportOptions::of(&plan)).unwrap();
+/// assert_eq!(files.len(), 1);
+/// // A metre plan has no longitude and latitude for a QGroundControl mission.
+/// assert!(export(&plan, Format::Qgc, &ExportOptions::of(&plan)).is_err());
+/// ```
+pub fn export(
+    plan: &Plan,
+    format: Format,
+    options: &ExportOptions,
+) -> Result<Vec<ExportFile>, ExportError> {
+    check_plan(plan, options)?;
+    if format.needs_frame() {
+        let Some(frame) = options.frame else {
+            return Err(ExportError::NoFrame(format.name()));
+        };
+        if options.altitude <= 0.0 {
+            return Err(ExportError::Grounded(options.altitude));
+        }
+        let field = claimed_field(plan)?;
+        let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
+        let stems = file_stems(&ids);
+        let mut files = Vec::with_capacity(plan.moves.len() + 1);
+        let mut index = Vec::with_capacity(plan.moves.len());
+        for (m, stem) in plan.moves.iter().zip(&stems) {
+            let mission = mission::Mission::of(plan, m, &field, frame, options)?;
+            let name = format!("{stem}.{}", format.extension());
+            let bytes = match format {
+                Format::Qgc => qgc::write(&mission),
+                _ => wpl::write(&mission),
+            };
+            index.push(serde_json::json!({
+                "uav": m.uav, "file": name, "position": m.position,
+                "depart": m.depart, "arrive": m.arrive,
+            }));
+            files.push(ExportFile { name, bytes });
+        }
+        let index = serde_json::json!({
+            "format": format.name(), "plan_solver": plan.solver,
+            "note": "one mission per UAV that serves a position; start them together",
+            "missions": index,
+        });
+        files.push(ExportFile {
+            name: "index.json".into(),
+            bytes: (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes(),
+        });
+        return Ok(files);
+    }
+    let bytes = match format {
+        Format::Geojson => geojson::write(plan, &claimed_field(plan)?, Place(options.frame)),
+        _ => skybrush::write(plan, options)?,
+    };
+    Ok(vec![ExportFile {
+        name: match format {
+            Format::Geojson => "plan.geojson".into(),
+            _ => "skybrush.zip".into(),
+        },
+        bytes,
+    }])
+}

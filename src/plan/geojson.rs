@@ -1,0 +1,711 @@
+//! Scenarios drawn on a map: a GeoJSON FeatureCollection (RFC 7946) in,
+//! a metre [`Scenario`] with its [`GeoFrame`] out, and back.
+//!
+//! ```json
+//! {"type": "FeatureCollection",
+//!  "cofre": {"sensing_range": 90, "safety_distance": 3, "speed": 10},
+//!  "features": [
+//!   {"type": "Feature", "properties": {"role": "region", "id": "north", "layout": "steiner"},
+//!    "geometry": {"type": "Polygon", "coordinates": [[[8.54, 47.39], [8.56, 47.39], [8.55, 47.40], [8.54, 47.39]]]}},
+//!   {"type": "Feature", "properties": {"role": "uav", "id": "u1", "altitude": 30},
+//!    "geometry": {"type": "Point", "coordinates": [8.551, 47.395]}}]}
+//! ```
+//! - Each feature says what it is in the property `role`: `region` (a
+//!   Polygon, optional `id` and `layout`), `area` (a Polygon, at most one:
+//!   where UAVs may start) or `uav` (a Point, an `id`, optional
+//!   `altitude` in metres). The id may also be the feature's own `id`
+//!   member. Regions without an id are named `r1`, `r2`, … when there are
+//!   several.
+//! - The collection's foreign member `cofre` holds the scenario's
+//!   parameters, with the keys of the JSON scenario
+//!   ([`crate::plan::scenario`]): `sensing_range`, `safety_distance`,
+//!   `speed`, `layout`, `altitude`, and optionally `frame` to fix the
+//!   origin. Other foreign members are ignored, as RFC 7946 allows.
+//! - Positions are `[longitude, latitude]` on WGS 84; a third coordinate
+//!   (ellipsoidal height) is ignored. Rings may be closed or not and run
+//!   either way.
+//!
+//! A rectangle drawn on the map is a polygon like any other: the paper's
+//! rectangle (and its two full diagonals) needs corners at exact right
+//! angles, which longitude and latitude do not give, so its `diagonals`
+//! layout is the general polygon's star of half-diagonals.
+//!
+//! # The frame
+//! Without `cofre.frame`, the origin is the area-weighted centroid of the
+//! regions ([`GeoFrame::centred_on`]) at height 0. Every corner and UAV
+//! must lie within [`MAX_RADIUS`] (50 km) of it, where the plane's
+//! distances are true to [`crate::geometry::frame::MAX_SCALE_ERROR`]; see
+//! [`crate::geometry::frame`].
+//!
+//! # Refused, naming the feature
+//! A feature without a `role` or with an unknown one, a region or area
+//! that is not a Polygon (a MultiPolygon, say: give one feature per
+//! region), a polygon with holes, a coordinate outside [−180, 180] ×
+//! [−90, 90], a place beyond [`MAX_RADIUS`], a UAV without an id; in the
+//! `cofre` member, the keys the features give (`region`, `regions`,
+//! `area`, `uavs`).
+
+use crate::barrier::layout::LayoutKind;
+use crate::barrier::region::Outline;
+use crate::geometry::Point;
+use crate::geometry::frame::{FrameError, GeoFrame, MAX_RADIUS, check_lon_lat};
+use crate::plan::input::parse_json;
+use crate::plan::scenario::{Scenario, Uav};
+use geojson::{Feature, FeatureCollection, GeometryValue, JsonObject, JsonValue};
+
+/// Why a GeoJSON document is not a scenario.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum GeoJsonError {
+    /// Not JSON, not a FeatureCollection, or a malformed member.
+    #[error("{0}")]
+    Syntax(String),
+    /// The collection has no `cofre` member, or it is not an object.
+    #[error(
+        "the FeatureCollection needs a foreign member `cofre` holding the scenario parameters (an object such as {{\"sensing_range\": 90}})"
+    )]
+    NoParameters,
+    /// The `cofre` member holds something the features must give.
+    #[error(
+        "member `cofre`: key `{0}` is given by the features (role \"region\", \"area\" or \"uav\"), not here"
+    )]
+    FeatureKey(String),
+    /// The `cofre` member does not read as scenario parameters.
+    #[error("member `cofre`: {0}")]
+    Parameters(String),
+    /// No feature has the role `region`.
+    #[error("no feature has \"role\": \"region\"")]
+    NoRegion,
+    /// One feature is wrong.
+    #[error("{feature}: {problem}")]
+    Feature {
+        /// `features[3]`, with the role and id when known.
+        feature: String,
+        /// What is wrong with it.
+        problem: FeatureProblem,
+    },
+}
+
+/// What is wrong with one feature.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum FeatureProblem {
+    /// No `role` property.
+    #[error("property `role` is missing; give \"region\", \"area\" or \"uav\"")]
+    NoRole,
+    /// A `role` cofre does not know.
+    #[error("property `role`: expected \"region\", \"area\" or \"uav\", got {0}")]
+    UnknownRole(String),
+    /// No geometry.
+    #[error("has no geometry")]
+    NoGeometry,
+    /// The wrong kind of geometry.
+    #[error("geometry: expected a {expected}, got a {found}{hint}")]
+    Geometry {
+        /// What the role needs.
+        expected: &'static str,
+        /// What the feature has.
+        found: &'static str,
+        /// Advice for the common case.
+        hint: &'static str,
+    },
+    /// A polygon with holes.
+    #[error("geometry: a Polygon with {0} holes; regions and areas cannot have holes")]
+    Holes(usize),
+    /// A ring of fewer than three distinct corners.
+    #[error("geometry: the ring has {0} corners; a polygon needs at least 3")]
+    TooFewCorners(usize),
+    /// A coordinate out of range.
+    #[error("geometry.coordinates{at}: {error}")]
+    Coordinate {
+        /// Where in the coordinates (`[0][4]`).
+        at: String,
+        /// What is wrong.
+        error: FrameError,
+    },
+    /// A place too far from the frame's origin.
+    #[error(
+        "geometry.coordinates{at}: [{longitude}, {latitude}] lies {distance:.0} m from the frame's origin [{origin_longitude}, {origin_latitude}]; a local tangent plane represents places within {MAX_RADIUS} m of it (split the mission into scenarios of smaller extent)"
+    )]
+    TooFar {
+        /// Where in the coordinates.
+        at: String,
+        /// The place.
+        longitude: f64,
+        /// The place.
+        latitude: f64,
+        /// Its straight-line distance from the origin, metres.
+        distance: f64,
+        /// The origin.
+        origin_longitude: f64,
+        /// The origin.
+        origin_latitude: f64,
+    },
+    /// A property of the wrong type.
+    #[error("property `{name}`: expected {expected}, got {found}")]
+    Property {
+        /// The property.
+        name: &'static str,
+        /// What it should be.
+        expected: &'static str,
+        /// What it is.
+        found: String,
+    },
+    /// A UAV without an id.
+    #[error("a UAV needs an `id` (property or feature id)")]
+    NoId,
+    /// A second area.
+    #[error("a second feature with \"role\": \"area\"; give at most one")]
+    SecondArea,
+}
+
+/// True when `text` looks like GeoJSON: its top-level `type` member is
+/// `FeatureCollection` (scenario files in cofre's own format have no
+/// `type`). Reads the whole text without building it.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::geojson::is_geojson;
+/// assert!(is_geojson(r#"{"features": [], "type": "FeatureCollection"}"#));
+/// assert!(!is_geojson(r#"{"region": {"width": 1, "height": 1}}"#));
+/// ```
+pub fn is_geojson(text: &str) -> bool {
+    #[derive(serde::Deserialize)]
+    struct Peek {
+        #[serde(rename = "type")]
+        kind: Option<String>,
+    }
+    serde_json::from_str::<Peek>(text).is_ok_and(|p| p.kind.as_deref() == Some("FeatureCollection"))
+}
+
+/// The display of a value in an error: short, one line.
+fn shown(v: &JsonValue) -> String {
+    let mut s = v.to_string();
+    if s.len() > 60 {
+        let cut = (0..=60).rev().find(|&i| s.is_char_boundary(i)).unwrap_or(0);
+        s.truncate(cut);
+        s.push('…');
+    }
+    s
+}
+
+/// The role a feature plays.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Role {
+    Region,
+    Area,
+    Uav,
+}
+
+impl Role {
+    fn name(self) -> &'static str {
+        match self {
+            Role::Region => "region",
+            Role::Area => "area",
+            Role::Uav => "uav",
+        }
+    }
+}
+
+/// One feature as read, before conversion to metres.
+struct Read {
+    /// `features[3] (uav "u7")`.
+    name: String,
+    role: Role,
+    id: Option<String>,
+    layout: Option<LayoutKind>,
+    altitude: Option<f64>,
+    /// Corners (or the one point), `[longitude, latitude]`.
+    places: Vec<[f64; 2]>,
+}
+
+/// A string property, or the feature's own id for `id`.
+fn string_property(
+    feature: &Feature,
+    name: &'static str,
+) -> Result<Option<String>, FeatureProblem> {
+    match feature.property(name) {
+        None | Some(JsonValue::Null) => {}
+        Some(JsonValue::String(s)) => return Ok(Some(s.clone())),
+        Some(JsonValue::Number(n)) if name == "id" => return Ok(Some(n.to_string())),
+        Some(v) => {
+            return Err(FeatureProblem::Property {
+                name,
+                expected: "a string",
+                found: shown(v),
+            });
+        }
+    }
+    if name == "id" {
+        return Ok(match &feature.id {
+            Some(geojson::feature::Id::String(s)) => Some(s.clone()),
+            Some(geojson::feature::Id::Number(n)) => Some(n.to_string()),
+            None => None,
+        });
+    }
+    Ok(None)
+}
+
+/// Checks one position and returns it as `[longitude, latitude]`.
+fn place(position: &geojson::Position, at: String) -> Result<[f64; 2], FeatureProblem> {
+    let c = position.as_slice();
+    let (lon, lat) = (c[0], c[1]);
+    check_lon_lat(lon, lat).map_err(|error| FeatureProblem::Coordinate { at, error })?;
+    Ok([lon, lat])
+}
+
+fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
+    let mut name = format!("features[{index}]");
+    let fail = |name: &str, problem| GeoJsonError::Feature {
+        feature: name.to_string(),
+        problem,
+    };
+    let role = match feature.property("role") {
+        None | Some(JsonValue::Null) => return Err(fail(&name, FeatureProblem::NoRole)),
+        Some(JsonValue::String(s)) if s == "region" => Role::Region,
+        Some(JsonValue::String(s)) if s == "area" => Role::Area,
+        Some(JsonValue::String(s)) if s == "uav" => Role::Uav,
+        Some(v) => return Err(fail(&name, FeatureProblem::UnknownRole(shown(v)))),
+    };
+    let id = string_property(feature, "id").map_err(|p| fail(&name, p))?;
+    name = match &id {
+        Some(id) => format!("{name} ({} {id:?})", role.name()),
+        None => format!("{name} ({})", role.name()),
+    };
+    let layout = match feature.property("layout") {
+        None | Some(JsonValue::Null) => None,
+        Some(v) => Some(
+            serde_json::from_value::<LayoutKind>(v.clone()).map_err(|_| {
+                fail(
+                    &name,
+                    FeatureProblem::Property {
+                        name: "layout",
+                        expected: "\"diagonals\", \"mst\", \"steiner\" or \"perimeter\"",
+                        found: shown(v),
+                    },
+                )
+            })?,
+        ),
+    };
+    let altitude = match feature.property("altitude") {
+        None | Some(JsonValue::Null) => None,
+        Some(JsonValue::Number(n)) => n.as_f64(),
+        Some(v) => {
+            return Err(fail(
+                &name,
+                FeatureProblem::Property {
+                    name: "altitude",
+                    expected: "a number of metres",
+                    found: shown(v),
+                },
+            ));
+        }
+    };
+    let geometry = feature
+        .geometry
+        .as_ref()
+        .ok_or_else(|| fail(&name, FeatureProblem::NoGeometry))?;
+    let places = match (role, &geometry.value) {
+        (Role::Uav, GeometryValue::Point { coordinates }) => {
+            vec![place(coordinates, String::new()).map_err(|p| fail(&name, p))?]
+        }
+        (Role::Uav, other) => {
+            return Err(fail(
+                &name,
+                FeatureProblem::Geometry {
+                    expected: "Point",
+                    found: other.type_name(),
+                    hint: "",
+                },
+            ));
+        }
+        (_, GeometryValue::Polygon { coordinates }) => {
+            if coordinates.len() > 1 {
+                return Err(fail(&name, FeatureProblem::Holes(coordinates.len() - 1)));
+            }
+            let ring = coordinates.first().map(Vec::as_slice).unwrap_or_default();
+            let mut corners = ring
+                .iter()
+                .enumerate()
+                .map(|(k, p)| place(p, format!("[0][{k}]")))
+                .collect::<Result<Vec<_>, _>>()
+                .map_err(|p| fail(&name, p))?;
+            if corners.len() > 1 && corners.first() == corners.last() {
+                corners.pop();
+            }
+            if corners.len() < 3 {
+                return Err(fail(&name, FeatureProblem::TooFewCorners(corners.len())));
+            }
+            corners
+        }
+        (_, other) => {
+            return Err(fail(
+                &name,
+                FeatureProblem::Geometry {
+                    expected: "Polygon",
+                    found: other.type_name(),
+                    hint: if matches!(other, GeometryValue::MultiPolygon { .. }) {
+                        " (give one Polygon feature per region)"
+                    } else {
+                        ""
+                    },
+                },
+            ));
+        }
+    };
+    Ok(Read {
+        name,
+        role,
+        id,
+        layout,
+        altitude,
+        places,
+    })
+}
+
+/// A scenario read from GeoJSON, with which feature each of its regions,
+/// its area and its UAVs came from.
+#[derive(Clone, Debug)]
+pub struct Drawn {
+    /// The scenario in the metres of its frame.
+    pub scenario: Scenario,
+    /// Feature names (`features[3] (uav "u7")`) of the regions, in order.
+    pub region_features: Vec<String>,
+    /// Feature name of the area.
+    pub area_feature: Option<String>,
+    /// Feature names of the UAVs, in order.
+    pub uav_features: Vec<String>,
+}
+
+impl Drawn {
+    /// The feature a scenario field path (`regions[1].polygon`,
+    /// `uavs[4].x`, `area`) came from, for error messages.
+    ///
+    /// # Examples
+    /// ```
+    /// # use cofre::plan::geojson::Drawn;
+    /// # use cofre::plan::scenario::Scenario;
+    /// let d = Drawn { scenario: Scenario::rectangle(1.0, 1.0, 1.0, vec![]),
+    ///     region_features: vec!["features[0] (region)".into()], area_feature: None,
+    ///     uav_features: vec!["features[1] (uav \"a\")".into()] };
+    /// assert_eq!(d.feature_of("uavs[0].x").as_deref(), Some("features[1] (uav \"a\")"));
+    /// assert_eq!(d.feature_of("region.polygon").as_deref(), Some("features[0] (region)"));
+    /// ```
+    pub fn feature_of(&self, field: &str) -> Option<String> {
+        let index = |prefix: &str| -> Option<usize> {
+            field.strip_prefix(prefix)?.split(']').next()?.parse().ok()
+        };
+        if let Some(i) = index("uavs[") {
+            return self.uav_features.get(i).cloned();
+        }
+        if let Some(i) = index("regions[") {
+            return self.region_features.get(i).cloned();
+        }
+        if field == "region" || field.starts_with("region.") {
+            return self.region_features.first().cloned();
+        }
+        if field == "area" || field.starts_with("area.") {
+            return self.area_feature.clone();
+        }
+        None
+    }
+}
+
+/// The scenario a GeoJSON document draws, in the metres of its frame
+/// (not yet validated: [`crate::validation::Validation::check`] does
+/// that), with the features its parts came from.
+///
+/// # Errors
+/// The first [`GeoJsonError`], naming the feature.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::geojson::scenario_from_geojson;
+/// let text = r#"{"type": "FeatureCollection", "cofre": {"sensing_range": 100},
+///   "features": [
+///     {"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon",
+///      "coordinates": [[[10.0, 50.0], [10.01, 50.0], [10.01, 50.01], [10.0, 50.01], [10.0, 50.0]]]}},
+///     {"type": "Feature", "properties": {"role": "uav", "id": "u1"},
+///      "geometry": {"type": "Point", "coordinates": [10.005, 50.005]}}]}"#;
+/// let s = scenario_from_geojson(text).unwrap().scenario;
+/// let u = &s.uavs[0];
+/// assert!(u.x.abs() < 1.0 && u.y.abs() < 1.0); // the UAV stands at the centroid
+/// assert!(s.frame.is_some());
+/// ```
+pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
+    let collection: FeatureCollection = parse_json(text).map_err(GeoJsonError::Syntax)?;
+    let mut parameters: JsonObject = match collection
+        .foreign_members
+        .as_ref()
+        .and_then(|m| m.get("cofre"))
+    {
+        Some(JsonValue::Object(o)) => o.clone(),
+        _ => return Err(GeoJsonError::NoParameters),
+    };
+    for key in ["region", "regions", "area", "uavs"] {
+        if parameters.contains_key(key) {
+            return Err(GeoJsonError::FeatureKey(key.to_string()));
+        }
+    }
+    let read = collection
+        .features
+        .iter()
+        .enumerate()
+        .map(|(i, f)| read_feature(i, f))
+        .collect::<Result<Vec<_>, _>>()?;
+    let regions: Vec<&Read> = read.iter().filter(|r| r.role == Role::Region).collect();
+    if regions.is_empty() {
+        return Err(GeoJsonError::NoRegion);
+    }
+    if let Some(second) = read.iter().filter(|r| r.role == Role::Area).nth(1) {
+        return Err(GeoJsonError::Feature {
+            feature: second.name.clone(),
+            problem: FeatureProblem::SecondArea,
+        });
+    }
+
+    // The frame: given, or at the regions' centroid.
+    let frame = match parameters.remove("frame") {
+        Some(v) => {
+            let f: GeoFrame = serde_json::from_value(v)
+                .map_err(|e| GeoJsonError::Parameters(format!("field `frame`: {e}")))?;
+            f.check()
+                .map_err(|e| GeoJsonError::Parameters(format!("field `frame`: {e}")))?;
+            f
+        }
+        None => {
+            let rings: Vec<Vec<[f64; 2]>> = regions.iter().map(|r| r.places.clone()).collect();
+            GeoFrame::centred_on(&rings, 0.0).expect("at least one region with corners")
+        }
+    };
+    let local = |r: &Read| -> Result<Vec<Point>, GeoJsonError> {
+        r.places
+            .iter()
+            .enumerate()
+            .map(|(k, &[lon, lat])| {
+                let distance = frame.chord_from_origin(lon, lat);
+                if distance.is_nan() || distance > MAX_RADIUS {
+                    return Err(GeoJsonError::Feature {
+                        feature: r.name.clone(),
+                        problem: FeatureProblem::TooFar {
+                            at: if r.role == Role::Uav {
+                                String::new()
+                            } else {
+                                format!("[0][{k}]")
+                            },
+                            longitude: lon,
+                            latitude: lat,
+                            distance,
+                            origin_longitude: frame.longitude,
+                            origin_latitude: frame.latitude,
+                        },
+                    });
+                }
+                Ok(frame.to_local(lon, lat))
+            })
+            .collect()
+    };
+    let outline = |r: &Read, id: Option<String>| -> Result<Outline, GeoJsonError> {
+        Ok(Outline {
+            id,
+            layout: r.layout,
+            ..Outline::polygon(&local(r)?)
+        })
+    };
+    let several = regions.len() > 1;
+    let mut outlines = Vec::new();
+    for (k, r) in regions.iter().enumerate() {
+        let id =
+            r.id.clone()
+                .or_else(|| several.then(|| format!("r{}", k + 1)));
+        outlines.push(outline(r, id)?);
+    }
+    let area = read
+        .iter()
+        .find(|r| r.role == Role::Area)
+        .map(|r| outline(r, r.id.clone()))
+        .transpose()?;
+    let mut uavs = Vec::new();
+    for r in read.iter().filter(|r| r.role == Role::Uav) {
+        let id = r.id.clone().ok_or_else(|| GeoJsonError::Feature {
+            feature: r.name.clone(),
+            problem: FeatureProblem::NoId,
+        })?;
+        let p = local(r)?[0];
+        uavs.push(Uav {
+            id,
+            x: p.x,
+            y: p.y,
+            altitude: r.altitude,
+        });
+    }
+
+    // The parameters, read as the JSON scenario reads them.
+    parameters.insert(
+        "uavs".into(),
+        serde_json::to_value(&uavs).expect("plain data"),
+    );
+    if several {
+        parameters.insert(
+            "regions".into(),
+            serde_json::to_value(&outlines).expect("plain data"),
+        );
+    } else {
+        parameters.insert(
+            "region".into(),
+            serde_json::to_value(&outlines[0]).expect("plain data"),
+        );
+    }
+    if let Some(area) = area {
+        parameters.insert(
+            "area".into(),
+            serde_json::to_value(&area).expect("plain data"),
+        );
+    }
+    let mut scenario: Scenario = serde_path_to_error::deserialize(JsonValue::Object(parameters))
+        .map_err(|e| {
+            let path = e.path().to_string();
+            GeoJsonError::Parameters(if path == "." || path.is_empty() {
+                e.inner().to_string()
+            } else {
+                format!("field `{path}`: {}", e.inner())
+            })
+        })?;
+    scenario.frame = Some(frame);
+    let names = |role: Role| -> Vec<String> {
+        read.iter()
+            .filter(|r| r.role == role)
+            .map(|r| r.name.clone())
+            .collect()
+    };
+    Ok(Drawn {
+        scenario,
+        region_features: names(Role::Region),
+        area_feature: names(Role::Area).into_iter().next(),
+        uav_features: names(Role::Uav),
+    })
+}
+
+/// The scenario as a GeoJSON FeatureCollection in longitude and latitude
+/// (what `cofre generate --geojson` writes): one Polygon feature per region
+/// and for the area, one Point per UAV, the parameters and the frame in
+/// the `cofre` member. `None` when the scenario has no frame.
+///
+/// Reading the result back with [`scenario_from_geojson`] gives the same
+/// scenario to within the frame's round trip (well under a millimetre),
+/// with rectangles become polygons.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::frame::GeoFrame;
+/// use cofre::plan::geojson::{scenario_from_geojson, scenario_to_geojson};
+/// use cofre::plan::scenario::{Scenario, Uav};
+/// let mut s = Scenario::rectangle(500.0, 300.0, 60.0, vec![Uav::new("u1", 10.0, 20.0)]);
+/// s.frame = Some(GeoFrame::new(2.35, 48.85, 0.0).unwrap());
+/// let back = scenario_from_geojson(&scenario_to_geojson(&s).unwrap()).unwrap().scenario;
+/// assert!((back.uavs[0].x - 10.0).abs() < 1e-6 && (back.uavs[0].y - 20.0).abs() < 1e-6);
+/// ```
+pub fn scenario_to_geojson(scenario: &Scenario) -> Option<String> {
+    let frame = scenario.frame?;
+    let lon_lat = |p: Point| -> Vec<f64> {
+        let (lon, lat) = frame.to_geodetic(p);
+        vec![lon, lat]
+    };
+    // Exterior rings counter-clockwise, as RFC 7946 asks (east and north
+    // keep the plane's orientation).
+    let ring = |corners: &[Point]| -> Vec<Vec<geojson::Position>> {
+        let twice_area: f64 = (0..corners.len())
+            .map(|i| {
+                let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
+                a.x * b.y - b.x * a.y
+            })
+            .sum();
+        let mut ring: Vec<geojson::Position> = corners.iter().map(|&p| lon_lat(p).into()).collect();
+        if twice_area < 0.0 {
+            ring.reverse();
+        }
+        ring.push(ring[0].clone());
+        vec![ring]
+    };
+    let feature = |value: GeometryValue, properties: JsonObject| Feature {
+        geometry: Some(geojson::Geometry::new(value)),
+        properties: Some(properties),
+        ..Feature::default()
+    };
+    let mut features = Vec::new();
+    let outlines: Vec<(&Outline, &str)> = scenario
+        .region
+        .iter()
+        .chain(scenario.regions.iter().flatten())
+        .map(|o| (o, "region"))
+        .chain(scenario.area.iter().map(|o| (o, "area")))
+        .collect();
+    for (outline, role) in outlines {
+        let corners: Vec<Point> = match (&outline.polygon, outline.width, outline.height) {
+            (Some(c), _, _) => c.iter().map(|&[x, y]| Point::new(x, y)).collect(),
+            (None, Some(w), Some(h)) => vec![
+                Point::new(0.0, 0.0),
+                Point::new(w, 0.0),
+                Point::new(w, h),
+                Point::new(0.0, h),
+            ],
+            _ => continue,
+        };
+        let mut properties = JsonObject::new();
+        properties.insert("role".into(), role.into());
+        if let Some(id) = &outline.id {
+            properties.insert("id".into(), id.clone().into());
+        }
+        if let Some(layout) = outline.layout {
+            properties.insert("layout".into(), layout.name().into());
+        }
+        features.push(feature(
+            GeometryValue::Polygon {
+                coordinates: ring(&corners),
+            },
+            properties,
+        ));
+    }
+    for uav in &scenario.uavs {
+        let mut properties = JsonObject::new();
+        properties.insert("role".into(), "uav".into());
+        properties.insert("id".into(), uav.id.clone().into());
+        if let Some(a) = uav.altitude {
+            properties.insert("altitude".into(), a.into());
+        }
+        features.push(feature(
+            GeometryValue::Point {
+                coordinates: lon_lat(uav.start()).into(),
+            },
+            properties,
+        ));
+    }
+    let mut parameters = JsonObject::new();
+    parameters.insert("sensing_range".into(), scenario.sensing_range.into());
+    parameters.insert("safety_distance".into(), scenario.safety_distance.into());
+    parameters.insert("speed".into(), scenario.speed.into());
+    if let Some(layout) = scenario.layout {
+        parameters.insert("layout".into(), layout.name().into());
+    }
+    if let Some(a) = scenario.altitude {
+        parameters.insert("altitude".into(), a.into());
+    }
+    parameters.insert(
+        "frame".into(),
+        serde_json::to_value(frame).expect("plain data"),
+    );
+    Some(collection_text(&JsonValue::Object(parameters), &features))
+}
+
+/// A FeatureCollection with the `cofre` member `parameters`, written one
+/// feature per line (small diffs, readable heads).
+pub(crate) fn collection_text(parameters: &JsonValue, features: &[Feature]) -> String {
+    let mut text = format!(
+        "{{\"type\": \"FeatureCollection\",\n \"cofre\": {},\n \"features\": [",
+        serde_json::to_string(parameters).expect("plain data")
+    );
+    for (i, f) in features.iter().enumerate() {
+        text.push_str(if i == 0 { "\n  " } else { ",\n  " });
+        text.push_str(&serde_json::to_string(f).expect("plain data"));
+    }
+    text.push_str("\n]}\n");
+    text
+}

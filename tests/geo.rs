@@ -1,0 +1,542 @@
+//! Geographic scenarios in, flight files out: GeoJSON scenarios plan end
+//! to end, and every export parses back (serde for JSON, the `zip` crate
+//! for the archive, the `geojson` crate for GeoJSON) with every waypoint
+//! checked against the plan — longitude and latitude taken forward
+//! through `map_3d` (not through cofre's inverse) to within 1 mm, and
+//! within 1e-7° of cofre's own conversion; times within 1 ms.
+
+mod common;
+
+use cofre::geometry::Point;
+use cofre::geometry::frame::GeoFrame;
+use cofre::output::export::{ExportOptions, Format, export};
+use cofre::plan::Plan;
+use cofre::plan::geojson::scenario_from_geojson;
+use cofre::plan::scenario::Scenario;
+use cofre::{Solver, Timing, plan_barrier};
+use common::Sandbox;
+use std::collections::HashMap;
+use std::io::Read;
+
+const FIELD: &str = include_str!("../data/field.geojson");
+
+/// The shipped field, planned.
+fn field_plan() -> (Scenario, Plan) {
+    let scenario = scenario_from_geojson(FIELD).unwrap().scenario;
+    let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed)
+        .unwrap()
+        .plan;
+    (scenario, plan)
+}
+
+/// East and north of a geodetic place in `frame`, by `map_3d` directly
+/// (at the frame's height).
+fn forward(frame: &GeoFrame, lon: f64, lat: f64) -> Point {
+    let (e, n, _) = map_3d::geodetic2enu(
+        lat.to_radians(),
+        lon.to_radians(),
+        frame.height,
+        frame.latitude.to_radians(),
+        frame.longitude.to_radians(),
+        frame.height,
+        map_3d::Ellipsoid::WGS84,
+    );
+    Point::new(e, n)
+}
+
+/// Asserts that `[lon, lat]` is the plan point `p`.
+fn assert_place(frame: &GeoFrame, lon: f64, lat: f64, p: Point, what: &str) {
+    let back = forward(frame, lon, lat);
+    assert!(back.distance(p) < 1e-3, "{what}: {back:?} vs {p:?}");
+    let (elon, elat) = frame.to_geodetic(p);
+    assert!(
+        (elon - lon).abs() < 1e-7 && (elat - lat).abs() < 1e-7,
+        "{what}: [{lon}, {lat}] vs [{elon}, {elat}]"
+    );
+}
+
+fn moves_by_uav(plan: &Plan) -> HashMap<&str, &cofre::plan::Move> {
+    plan.moves.iter().map(|m| (m.uav.as_str(), m)).collect()
+}
+
+#[test]
+fn the_shipped_field_plans_verifies_and_certifies() {
+    let (scenario, plan) = field_plan();
+    let frame = scenario.frame.expect("a GeoJSON scenario has a frame");
+    assert_eq!(plan.frame, Some(frame));
+    assert_eq!(plan.altitude, Some(40.0));
+    assert!(plan.verified(), "{:?}", plan.verification);
+    assert!(plan.summary.safe && plan.summary.certified && plan.summary.complete);
+    // The origin is the field's centroid: the field polygon's corners
+    // are spread around it, a few km away at most.
+    let region = plan.region.as_ref().unwrap().polygon.as_ref().unwrap();
+    let (mut sx, mut sy) = (0.0, 0.0);
+    for c in region {
+        assert!(c[0].hypot(c[1]) < 3000.0, "{c:?}");
+        sx += c[0];
+        sy += c[1];
+    }
+    assert!((sx / region.len() as f64).abs() < 500.0 && (sy / region.len() as f64).abs() < 500.0);
+    // The UAVs' metres are the features' longitude and latitude, forward.
+    let doc: serde_json::Value = serde_json::from_str(FIELD).unwrap();
+    let features = doc["features"].as_array().unwrap();
+    let uav_features: Vec<_> = features
+        .iter()
+        .filter(|f| f["properties"]["role"] == "uav")
+        .collect();
+    assert_eq!(uav_features.len(), scenario.uavs.len());
+    for (f, u) in uav_features.iter().zip(&scenario.uavs) {
+        let c = &f["geometry"]["coordinates"];
+        let p = forward(&frame, c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
+        assert!(p.distance(u.start()) < 1e-6, "{}", u.id);
+    }
+}
+
+#[test]
+fn a_scenario_round_trips_through_geojson() {
+    use cofre::plan::generate::{GenerateParams, Shape, generate};
+    // A rectangle comes back a polygon whose corners are right angles only
+    // to rounding, so its layout is the general polygon's: the totals are
+    // compared on the shapes that are not rectangles to begin with (the
+    // three regions of `Regions` are rectangles).
+    for shape in [
+        Shape::Rectangle,
+        Shape::Convex,
+        Shape::Concave,
+        Shape::Regions,
+    ] {
+        let mut s = generate(&GenerateParams {
+            width: 3000.0,
+            height: 2000.0,
+            sensing_range: 150.0,
+            seed: 5,
+            safety_distance: 3.0,
+            speed: 10.0,
+            shape,
+            layout: if shape == Shape::Concave {
+                cofre::barrier::layout::LayoutKind::Steiner
+            } else {
+                cofre::barrier::layout::LayoutKind::Diagonals
+            },
+            ..GenerateParams::default()
+        })
+        .unwrap();
+        s.translate(Point::new(-1500.0, -1000.0));
+        s.frame = Some(GeoFrame::new(-73.6, 45.5, 30.0).unwrap());
+        let text = cofre::plan::geojson::scenario_to_geojson(&s).unwrap();
+        text.parse::<geojson::GeoJson>().expect("valid GeoJSON");
+        let back = scenario_from_geojson(&text).unwrap().scenario;
+        assert_eq!(back.frame, s.frame);
+        assert_eq!(back.uavs.len(), s.uavs.len());
+        for (a, b) in s.uavs.iter().zip(&back.uavs) {
+            assert_eq!(a.id, b.id);
+            assert!(a.start().distance(b.start()) < 1e-3, "{shape:?} {}", a.id);
+        }
+        assert_eq!(
+            back.regions.as_ref().map(Vec::len),
+            s.regions.as_ref().map(Vec::len)
+        );
+        if matches!(shape, Shape::Rectangle | Shape::Regions) {
+            continue;
+        }
+        // Planning both gives the same totals (to the round trip).
+        let p1 = plan_barrier(&s, Solver::Optimal, Timing::SameSpeed)
+            .unwrap()
+            .plan;
+        let p2 = plan_barrier(&back, Solver::Optimal, Timing::SameSpeed)
+            .unwrap()
+            .plan;
+        let (t1, t2) = (p1.summary.total_distance, p2.summary.total_distance);
+        assert!(
+            (t1 - t2).abs() <= 1e-6 * t1 + 0.05,
+            "{shape:?}: {t1} vs {t2}"
+        );
+    }
+}
+
+#[test]
+fn geojson_export_parses_and_matches_the_plan() {
+    let (scenario, plan) = field_plan();
+    let frame = scenario.frame.unwrap();
+    let files = export(&plan, Format::Geojson, &ExportOptions::of(&plan)).unwrap();
+    let text = std::str::from_utf8(&files[0].bytes).unwrap();
+    let collection: geojson::FeatureCollection = text.parse().expect("the geojson crate reads it");
+    let by_uav = moves_by_uav(&plan);
+    let mut kinds: HashMap<String, usize> = HashMap::new();
+    for f in &collection.features {
+        let kind = f.property("kind").unwrap().as_str().unwrap().to_string();
+        *kinds.entry(kind.clone()).or_default() += 1;
+        if kind == "move" {
+            let uav = f.property("uav").unwrap().as_str().unwrap();
+            let m = by_uav[uav];
+            let Some(geojson::GeometryValue::LineString { coordinates }) =
+                f.geometry.as_ref().map(|g| &g.value)
+            else {
+                panic!("a move is a LineString");
+            };
+            for (c, p) in coordinates.iter().zip([m.from, m.to]) {
+                assert_place(&frame, c[0], c[1], p, uav);
+            }
+            for (key, value) in [
+                ("depart", m.depart),
+                ("arrive", m.arrive),
+                ("distance", m.distance),
+            ] {
+                let got = f.property(key).unwrap().as_f64().unwrap();
+                assert!((got - value).abs() < 1e-3, "{uav} {key}");
+            }
+        }
+    }
+    assert_eq!(kinds["move"], plan.moves.len());
+    assert_eq!(kinds["position"], plan.positions.len());
+    assert_eq!(kinds["region"], 1);
+    assert!(kinds["layout-edge"] >= 1);
+}
+
+/// The items of a QGroundControl `.plan`, read as plain JSON.
+fn qgc_items(text: &str) -> Vec<serde_json::Value> {
+    let v: serde_json::Value = serde_json::from_str(text).unwrap();
+    assert_eq!(v["fileType"], "Plan");
+    assert!(v["version"].is_u64() && v["version"] == 1, "an integer 1");
+    assert!(v["groundStation"].is_string());
+    assert!(v["mission"]["version"].is_u64() && v["mission"]["version"] == 2);
+    assert!(v["mission"]["firmwareType"].is_u64());
+    assert_eq!(
+        v["mission"]["plannedHomePosition"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
+    assert_eq!(v["geoFence"]["version"], 2);
+    assert!(v["geoFence"]["circles"].is_array());
+    assert_eq!(v["rallyPoints"]["version"], 2);
+    assert!(v["rallyPoints"]["points"].is_array());
+    let fence = &v["geoFence"]["polygons"][0];
+    assert_eq!(
+        (fence["version"].as_u64(), fence["inclusion"].as_bool()),
+        (Some(1), Some(true))
+    );
+    v["mission"]["items"].as_array().unwrap().clone()
+}
+
+#[test]
+fn qgc_and_wpl_missions_fly_every_move() {
+    let (scenario, mut plan) = field_plan();
+    let frame = scenario.frame.unwrap();
+    // Delay one UAV so that the hold at the start is exercised.
+    plan.moves[3].depart = 12.5;
+    plan.moves[3].arrive += 12.5;
+    plan.moves[3].delay = 12.5;
+    let options = ExportOptions {
+        hold: 30.0,
+        ..ExportOptions::of(&plan)
+    };
+    let qgc = export(&plan, Format::Qgc, &options).unwrap();
+    let wpl = export(&plan, Format::Wpl, &options).unwrap();
+    assert_eq!(qgc.len(), plan.moves.len() + 1, "one per UAV and an index");
+    let index: serde_json::Value = serde_json::from_slice(&qgc.last().unwrap().bytes).unwrap();
+    for (i, m) in plan.moves.iter().enumerate() {
+        assert_eq!(index["missions"][i]["uav"], m.uav.as_str());
+        assert_eq!(qgc[i].name, format!("{}.plan", m.uav));
+        assert_eq!(wpl[i].name, format!("{}.waypoints", m.uav));
+        // QGroundControl: takeoff over the start, speed, (hold), waypoint.
+        let items = qgc_items(std::str::from_utf8(&qgc[i].bytes).unwrap());
+        let commands: Vec<u64> = items
+            .iter()
+            .map(|x| x["command"].as_u64().unwrap())
+            .collect();
+        let want: &[u64] = if m.depart > 0.0 {
+            &[22, 178, 19, 16]
+        } else {
+            &[22, 178, 16]
+        };
+        assert_eq!(commands, want, "{}", m.uav);
+        for item in &items {
+            let p = item["params"].as_array().unwrap();
+            assert_eq!(p.len(), 7);
+            let (lat, lon, alt) = (
+                p[4].as_f64().unwrap(),
+                p[5].as_f64().unwrap(),
+                p[6].as_f64().unwrap(),
+            );
+            match item["command"].as_u64().unwrap() {
+                22 | 19 => {
+                    assert_place(&frame, lon, lat, m.from, &m.uav);
+                    assert_eq!((item["frame"].as_u64(), alt), (Some(3), 40.0));
+                    assert_eq!(item["Altitude"], 40.0);
+                    assert_eq!(item["AltitudeMode"], 1);
+                    assert!(item["AMSLAltAboveTerrain"].is_null());
+                }
+                16 => {
+                    assert_place(&frame, lon, lat, m.to, &m.uav);
+                    assert_eq!(p[0].as_f64(), Some(30.0), "hold time");
+                    assert!(p[3].is_null(), "yaw left to the vehicle");
+                }
+                178 => assert_eq!(
+                    (p[0].as_f64(), p[1].as_f64()),
+                    (Some(1.0), Some(plan.speed))
+                ),
+                c => panic!("unexpected command {c}"),
+            }
+            if item["command"] == 19 {
+                assert!(
+                    (p[0].as_f64().unwrap() - m.depart).abs() < 1e-3,
+                    "delay as loiter time"
+                );
+            }
+        }
+        // QGC WPL 110: the same items after a home row, TAB-separated.
+        let text = std::str::from_utf8(&wpl[i].bytes).unwrap();
+        assert!(!text.contains('\r') && text.ends_with('\n') && !text.ends_with("\n\n"));
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("QGC WPL 110"));
+        let rows: Vec<Vec<&str>> = lines.map(|l| l.split('\t').collect()).collect();
+        assert_eq!(rows.len(), items.len() + 1);
+        for (k, row) in rows.iter().enumerate() {
+            assert_eq!(row.len(), 12, "{row:?}");
+            assert_eq!(row[0], k.to_string());
+            assert_eq!(row[1], if k == 0 { "1" } else { "0" });
+            if k == 0 {
+                continue;
+            }
+            let item = &items[k - 1];
+            assert_eq!(row[3], item["command"].to_string());
+            if item["frame"] == 3 {
+                let (lat, lon): (f64, f64) = (row[8].parse().unwrap(), row[9].parse().unwrap());
+                let p = if item["command"] == 16 { m.to } else { m.from };
+                assert_place(&frame, lon, lat, p, &m.uav);
+            }
+        }
+    }
+}
+
+#[test]
+fn skybrush_zip_samples_every_trajectory() {
+    let (_, plan) = field_plan();
+    let options = ExportOptions::of(&plan);
+    let files = export(&plan, Format::Skybrush, &options).unwrap();
+    let mut archive = zip::ZipArchive::new(std::io::Cursor::new(files[0].bytes.clone())).unwrap();
+    assert_eq!(archive.len(), plan.moves.len());
+    let end = plan.summary.makespan;
+    let by_uav = moves_by_uav(&plan);
+    for i in 0..archive.len() {
+        let mut entry = archive.by_index(i).unwrap();
+        let name = entry.name().unwrap().to_string();
+        let uav = name.strip_suffix(".csv").unwrap().to_string();
+        let m = by_uav[uav.as_str()];
+        let mut text = String::new();
+        entry.read_to_string(&mut text).unwrap();
+        let mut lines = text.lines();
+        assert_eq!(lines.next(), Some("Time_msec,x,y,z"));
+        let rows: Vec<[f64; 4]> = lines
+            .map(|l| {
+                let v: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+                [v[0], v[1], v[2], v[3]]
+            })
+            .collect();
+        assert_eq!(rows[0][0], 0.0, "{uav}: starts at 0");
+        assert!(
+            (rows.last().unwrap()[0] - end * 1000.0).abs() < 1.0,
+            "{uav}: ends at the makespan"
+        );
+        let t = m.trajectory();
+        for r in &rows {
+            let p = t.at(r[0] / 1000.0);
+            assert!(
+                p.distance(Point::new(r[1], r[2])) < 1e-3,
+                "{uav} at {} ms",
+                r[0]
+            );
+            assert_eq!(r[3], 40.0);
+        }
+        // Every breakpoint is a row, and no gap while flying exceeds 1/rate.
+        for b in [m.depart, m.arrive] {
+            assert!(
+                rows.iter().any(|r| (r[0] - b * 1000.0).abs() < 1.0),
+                "{uav}: breakpoint {b}"
+            );
+        }
+        for w in rows.windows(2) {
+            let (a, b) = (w[0][0] / 1000.0, w[1][0] / 1000.0);
+            assert!(b > a);
+            if a >= m.depart && b <= m.arrive {
+                assert!(b - a <= 1.0 / options.rate + 1e-6, "{uav}: gap {a}–{b}");
+            }
+        }
+    }
+}
+
+#[test]
+fn export_through_the_binary() {
+    let sb = Sandbox::new();
+    let field = sb.write("field.geojson", FIELD);
+    let run = sb.cofre(&["plan", "field.geojson", "-o", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    for format in ["geojson", "qgc", "skybrush", "wpl"] {
+        let out = format!("out-{format}");
+        let run = sb.cofre(&[
+            "export",
+            "field.geojson",
+            "plan.json",
+            "--format",
+            format,
+            "--out",
+            &out,
+        ]);
+        assert_eq!(run.code, 0, "{format}: {}", run.stderr);
+        assert!(std::fs::read_dir(sb.path(&out)).unwrap().count() >= 1);
+        // Again into the same folder: replaced as a whole.
+        let run = sb.cofre(&["export", "plan.json", "--format", format, "--out", &out]);
+        assert_eq!(run.code, 0, "{format}: {}", run.stderr);
+        assert!(run.stderr.contains("not verified"), "{}", run.stderr);
+    }
+    let run = sb.cofre(&[
+        "export",
+        "plan.json",
+        "--format",
+        "skybrush",
+        "-o",
+        "show.zip",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(sb.path("show.zip").is_file());
+    // Refusals: per-UAV formats need a folder; a folder with other files
+    // is not replaced; a forged plan is not exported against its scenario.
+    sb.cofre(&["export", "plan.json", "--format", "qgc", "-o", "x.plan"])
+        .assert_bad_input(&["-o", "qgc", "--out"]);
+    std::fs::create_dir(sb.path("mine")).unwrap();
+    sb.write("mine/notes.txt", "");
+    sb.cofre(&["export", "plan.json", "--format", "qgc", "--out", "mine"])
+        .assert_bad_input(&["mine", "notes.txt"]);
+    assert!(sb.path("mine/notes.txt").exists());
+    let mut forged: serde_json::Value = serde_json::from_str(&sb.read("plan.json")).unwrap();
+    forged["moves"][0]["to"][0] =
+        serde_json::json!(forged["moves"][0]["to"][0].as_f64().unwrap() + 50.0);
+    sb.write("forged.json", &forged.to_string());
+    let run = sb.cofre(&[
+        "export",
+        "field.geojson",
+        "forged.json",
+        "--format",
+        "qgc",
+        "--out",
+        "forged",
+    ]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(
+        run.stderr.contains("does not verify") && run.stderr.contains("targets"),
+        "{}",
+        run.stderr
+    );
+    assert!(!sb.path("forged").exists(), "nothing written");
+    // A metre plan needs --origin for missions, and a positive altitude.
+    let run = sb.cofre(&[
+        "generate", "--width", "500", "--height", "500", "--range", "80", "-o", "m.json",
+    ]);
+    assert_eq!(run.code, 0);
+    assert_eq!(sb.cofre(&["plan", "m.json", "-o", "mp.json"]).code, 0);
+    sb.cofre(&["export", "mp.json", "--format", "wpl", "--out", "w"])
+        .assert_bad_input(&["mp.json", "--origin"]);
+    sb.cofre(&[
+        "export",
+        "mp.json",
+        "--format",
+        "wpl",
+        "--out",
+        "w",
+        "--origin",
+        "2.35,48.85",
+    ])
+    .assert_bad_input(&["altitude"]);
+    let run = sb.cofre(&[
+        "export",
+        "mp.json",
+        "--format",
+        "wpl",
+        "--out",
+        "w",
+        "--origin",
+        "2.35,48.85",
+        "--altitude",
+        "25",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    drop(field);
+}
+
+#[test]
+fn bad_geojson_is_refused_naming_the_feature() {
+    let sb = Sandbox::new();
+    let region = r#"{"type": "Feature", "properties": {"role": "region", "id": "f"}, "geometry": {"type": "Polygon", "coordinates": [[[10.0, 50.0], [10.01, 50.0], [10.01, 50.01], [10.0, 50.01], [10.0, 50.0]]]}}"#;
+    let uav = |id: &str, lon: f64, lat: f64| {
+        format!(
+            r#"{{"type": "Feature", "properties": {{"role": "uav", "id": "{id}"}}, "geometry": {{"type": "Point", "coordinates": [{lon}, {lat}]}}}}"#
+        )
+    };
+    let doc = |features: &[String]| {
+        format!(
+            r#"{{"type": "FeatureCollection", "cofre": {{"sensing_range": 100}}, "features": [{}]}}"#,
+            features.join(",")
+        )
+    };
+    let cases: Vec<(String, Vec<&str>)> = vec![
+        (
+            doc(&[region.into(), r#"{"type": "Feature", "properties": {"id": "x"}, "geometry": {"type": "Point", "coordinates": [10, 50]}}"#.into()]),
+            vec!["features[1]", "role"],
+        ),
+        (doc(&[region.into(), uav("u1", 190.0, 50.0)]), vec!["features[1]", "u1", "longitude 190"]),
+        (doc(&[region.into(), uav("u1", 10.0, -91.0)]), vec!["features[1]", "latitude -91"]),
+        (
+            doc(&[r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "MultiPolygon", "coordinates": []}}"#.into()]),
+            vec!["features[0]", "MultiPolygon", "one Polygon feature per region"],
+        ),
+        (
+            doc(&[r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon", "coordinates": [[[10.0, 50.0], [10.1, 50.0], [10.1, 50.1], [10.0, 50.0]], [[10.01, 50.01], [10.02, 50.01], [10.02, 50.02], [10.01, 50.01]]]}}"#.into()]),
+            vec!["features[0]", "holes"],
+        ),
+        (doc(&[region.into(), uav("far", 11.0, 50.0)]), vec!["features[1]", "far", "50000 m"]),
+        (
+            doc(&[r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon", "coordinates": [[[10.0, 50.0], [11.0, 50.0], [11.0, 51.0], [10.0, 50.0]]]}}"#.into()]),
+            vec!["features[0]", "from the frame's origin"],
+        ),
+        (doc(&[region.into(), uav("u1", 10.02, 50.005)]), vec!["uavs[0]", "outside", "features[1] (uav \"u1\")"]),
+        (
+            r#"{"type": "FeatureCollection", "features": []}"#.into(),
+            vec!["member `cofre`"],
+        ),
+        (
+            r#"{"type": "FeatureCollection", "cofre": {"sensing_range": 100, "uavs": []}, "features": []}"#.into(),
+            vec!["`uavs`", "features"],
+        ),
+        (
+            format!(r#"{{"type": "FeatureCollection", "cofre": {{"sensing_range": "far"}}, "features": [{region}, {}]}}"#, uav("u1", 10.005, 50.005)),
+            vec!["cofre", "sensing_range"],
+        ),
+    ];
+    for (i, (text, needles)) in cases.iter().enumerate() {
+        let name = format!("bad{i}.geojson");
+        sb.write(&name, text);
+        let mut all = needles.clone();
+        all.push(&name);
+        sb.cofre(&["plan", &name, "-o", "never.json"])
+            .assert_bad_input(&all);
+        assert!(!sb.path("never.json").exists());
+    }
+    // Either orientation and an unclosed ring are accepted.
+    let cw = r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon", "coordinates": [[[10.0, 50.0], [10.0, 50.01], [10.01, 50.01], [10.01, 50.0]]]}}"#;
+    let ok = doc(&[
+        cw.into(),
+        uav("u1", 10.005, 50.005),
+        uav("u2", 10.002, 50.002),
+        uav("u3", 10.008, 50.008),
+        uav("u4", 10.002, 50.008),
+        uav("u5", 10.008, 50.002),
+    ]);
+    sb.write(
+        "ok.geojson",
+        &ok.replace("\"sensing_range\": 100", "\"sensing_range\": 700"),
+    );
+    let run = sb.cofre(&["positions", "ok.geojson"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+}

@@ -14,7 +14,8 @@
 //!
 //! | module | what it holds | paper |
 //! |---|---|---|
-//! | [`geometry`] | points, segments, exact predicates ([`geometry::exact`]), polygons ([`geometry::polygon`]), point and segment grids, the seeded draw | — |
+//! | [`geometry`] | points, segments, exact predicates ([`geometry::exact`]), polygons ([`geometry::polygon`]), point and segment grids, the closest pair, the seeded draw | — |
+//! | [`geometry::frame`] | longitude/latitude ↔ metres: a WGS 84 east-north-up frame, with its error bound | — |
 //! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
 //! | [`barrier::region`] | regions: simple polygons, the paper's rectangle with corners `S1 T1 S2 T2` | §III, Fig. 2(c) |
 //! | [`barrier::layout`] | layouts: the paper's diagonals, MST, Steiner tree, perimeter; their faces (the zones); why a tree reaching every corner is a reinforced barrier | §V-B, Fig. 4(b); §VI |
@@ -34,6 +35,7 @@
 //! | [`solvers::capt`](mod@solvers::capt) | CAPT: least total squared distance, flown synchronized | — |
 //! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
 //! | [`plan::scenario`] | the input file, its defaults, bounds and validation | §IV-A |
+//! | [`plan::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |
 //! | [`plan`] | the plan file `cofre-plan/1`; [`plan::report`] the verification report | — |
 //! | [`plan::verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
 //! | [`plan::pipeline`] | solve → build → verify → deconflict → record (`cofre plan`) | — |
@@ -41,6 +43,8 @@
 //! | [`plan::generate`] | seeded random scenarios, reproducible forever | — |
 //! | [`plan::input`] | reading untrusted files | — |
 //! | [`output`] | pictures ([`output::svg`], in the style of Fig. 4(c)) and all-or-nothing file writes ([`output::io`]) | Fig. 4(c) |
+//! | [`output::export`] | flight files: GeoJSON, QGroundControl `.plan`, `QGC WPL 110`, Skybrush zipped CSV | — |
+//! | [`output::viewer`] | the interactive page that plays a plan in time (`cofre view`) | — |
 //! | [`experiment`] | `cofre experiment`: sweeps, `results.csv`, `summary.md`, the charts | — |
 //!
 //! The command-line program (`src/bin/cofre`) parses arguments into a

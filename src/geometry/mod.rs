@@ -4,6 +4,7 @@
 //! [`robust`] crate), so [`orient`] and [`segment_relation`] give the exact
 //! answer for the floating-point inputs as written: no epsilon is involved.
 
+pub mod closest_pair;
 pub mod exact;
 pub mod frame;
 pub mod point_grid;

@@ -3,3 +3,4 @@
 pub mod export;
 pub mod io;
 pub mod svg;
+pub mod viewer;

@@ -284,6 +284,19 @@ enum Command {
         #[arg(long)]
         unverified: bool,
     },
+    /// Write an interactive page (one self-contained HTML file) that plays the plan in time.
+    View {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Plan file.
+        plan: PathBuf,
+        /// Write the page here instead of standard output.
+        #[arg(short = 'o', long = "output")]
+        output: Option<PathBuf>,
+        /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
+        #[arg(long)]
+        layout: Option<String>,
+    },
     /// Run every solver on an embedded scenario like the paper's Fig. 4.
     Demo {
         /// Folder for the scenario, plans and pictures.
@@ -461,6 +474,17 @@ pub enum Config {
         fence_margin: f64,
         /// `--unverified`.
         unverified: bool,
+    },
+    /// `cofre view`.
+    View {
+        /// Scenario file.
+        scenario: PathBuf,
+        /// Plan file.
+        plan: PathBuf,
+        /// Page output (standard output when `None`).
+        output: Option<PathBuf>,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
     },
     /// `cofre demo`.
     Demo {
@@ -751,6 +775,17 @@ fn validate(command: Command) -> Result<Config, String> {
                 unverified,
             }
         }
+        Command::View {
+            scenario,
+            plan,
+            output,
+            layout,
+        } => Config::View {
+            scenario,
+            plan,
+            output,
+            layout: layout_flag(layout)?,
+        },
         Command::Demo { out } => Config::Demo { out },
     })
 }

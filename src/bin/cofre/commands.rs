@@ -285,6 +285,12 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
                 unverified,
             },
         ),
+        Config::View {
+            scenario,
+            plan,
+            output,
+            layout,
+        } => view(console, &scenario, layout, &plan, output.as_deref()),
         Config::Demo { out } => demo(console, &out),
     }
 }
@@ -1089,6 +1095,36 @@ fn export(
     Ok(Outcome::Success)
 }
 
+/// `cofre view`: the plan as an interactive page, verified afresh.
+fn view(
+    console: &Console,
+    scenario: &Path,
+    layout: Option<LayoutKind>,
+    plan_path: &Path,
+    output: Option<&Path>,
+) -> Result<Outcome> {
+    let mut outputs = Outputs::new(&[scenario, plan_path]);
+    let id = reserve(&mut outputs, output)?;
+    let scenario = load_scenario(scenario, layout)?;
+    let plan = Plan::load(plan_path)?;
+    let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
+    let page = cofre::output::viewer::render(&scenario, &plan, &v);
+    deliver(console, &mut outputs, id, page)?;
+    outputs.commit()?;
+    if let Some(path) = output {
+        console.note(&format!(
+            "view: {} ({}; open it in a browser, or add #t=SECONDS to open at a time)",
+            path.display(),
+            if v.passed {
+                "the plan verifies"
+            } else {
+                "the plan does NOT verify: the page shows why"
+            }
+        ))?;
+    }
+    Ok(Outcome::Success)
+}
+
 fn check_experiment_folder(out: &Path) -> Result<()> {
     check_owned_folder(out, "experiment", experiment_file)
 }
@@ -1292,9 +1328,17 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
             &format!("plan-{}.svg", solver.name()),
             cofre::output::svg::render(scenario, &plan),
         )?;
+        if solver == Solver::Optimal {
+            let v = cofre::plan::verify::verify(scenario, &plan, &[]);
+            put(
+                &mut outputs,
+                "optimal.html",
+                cofre::output::viewer::render(scenario, &plan, &v),
+            )?;
+        }
     }
     table.push_str(&format!(
-        "\nwrote the scenario, plans and pictures to {}/\n",
+        "\nwrote the scenario, plans and pictures to {}/ (open optimal.html to watch the optimal plan fly)\n",
         out.display()
     ));
     console.out(&table)?;

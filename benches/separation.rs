@@ -39,12 +39,7 @@ fn toward_the_diagonals(n: usize) -> Vec<Trajectory> {
             } else {
                 f1
             };
-            Trajectory {
-                from: p,
-                to,
-                depart: 0.0,
-                arrive: p.distance(to) / 10.0,
-            }
+            Trajectory::planar(p, to, 0.0, p.distance(to) / 10.0)
         })
         .collect()
 }
@@ -71,12 +66,7 @@ fn bench(c: &mut Criterion) {
         .filter_map(|(f, &from)| match f {
             cofre::solvers::Fate::Serves(p) => {
                 let to = square.positions[*p].point;
-                Some(Trajectory {
-                    from,
-                    to,
-                    depart: 0.0,
-                    arrive: from.distance(to) / 10.0,
-                })
+                Some(Trajectory::planar(from, to, 0.0, from.distance(to) / 10.0))
             }
             _ => None,
         })

@@ -236,8 +236,10 @@ fn qgc_and_wpl_missions_fly_every_move() {
     let wpl = export(&plan, Format::Wpl, &options).unwrap();
     assert_eq!(qgc.len(), plan.moves.len() + 1, "one per UAV and an index");
     let index: serde_json::Value = serde_json::from_slice(&qgc.last().unwrap().bytes).unwrap();
+    assert_eq!(index["files"].as_array().unwrap().len(), plan.moves.len());
     for (i, m) in plan.moves.iter().enumerate() {
-        assert_eq!(index["missions"][i]["uav"], m.uav.as_str());
+        assert_eq!(index["uavs"][i]["uav"], m.uav.as_str());
+        assert_eq!(index["uavs"][i]["file"], qgc[i].name.as_str());
         assert_eq!(qgc[i].name, format!("{}.plan", m.uav));
         assert_eq!(wpl[i].name, format!("{}.waypoints", m.uav));
         // QGroundControl: takeoff over the start, speed, (hold), waypoint.
@@ -316,6 +318,10 @@ fn skybrush_zip_samples_every_trajectory() {
     let (_, plan) = field_plan();
     let options = ExportOptions::of(&plan);
     let files = export(&plan, Format::Skybrush, &options).unwrap();
+    assert_eq!(
+        (files.len(), files[0].name.as_str(), files[1].name.as_str()),
+        (2, "skybrush.zip", "index.json")
+    );
     let mut archive = zip::ZipArchive::new(std::io::Cursor::new(files[0].bytes.clone())).unwrap();
     assert_eq!(archive.len(), plan.moves.len());
     let end = plan.summary.makespan;

@@ -350,7 +350,7 @@ fn extreme_numbers_are_refused_by_name() {
             "`region.width`",
         ),
         (scenario(square.clone(), 180.0, 1e300, 1.0), "`speed`"),
-        (scenario(square.clone(), 180.0, 10.0, 1e300), "`uavs[0]`"),
+        (scenario(square.clone(), 180.0, 10.0, 1e300), "`uavs[0].x`"),
     ];
     for (text, field) in cases {
         sb.write("s.json", &text);

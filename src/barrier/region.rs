@@ -18,6 +18,9 @@ use crate::geometry::polygon::{Polygon, PolygonError};
 use crate::geometry::{Point, Segment};
 use serde::{Deserialize, Serialize};
 
+/// The least width or height of a rectangle region, metres.
+pub const MIN_SIDE: f64 = 1e-3;
+
 /// A region's outline as files write it (see the module docs).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -32,7 +35,11 @@ pub struct Outline {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub height: Option<f64>,
     /// Polygon corners `[x, y]`, either orientation.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::geometry::xy::optional_pairs"
+    )]
     pub polygon: Option<Vec<[f64; 2]>>,
     /// This region's layout (else the scenario's, else `diagonals`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -65,7 +72,10 @@ pub enum RegionError {
     #[error("give either `width` and `height` or `polygon`")]
     Shape,
     /// A rectangle side is not a positive finite number.
-    #[error("`{field}`: must be a finite number greater than 0, got {value}")]
+    #[error(
+        "`{field}`: must be a finite number of at least {MIN_SIDE} m (a millimetre), got {}",
+        crate::geometry::Num(*.value)
+    )]
     Side {
         /// `width` or `height`.
         field: &'static str,
@@ -151,7 +161,7 @@ impl Region {
         match (outline.width, outline.height, &outline.polygon) {
             (Some(w), Some(h), None) => {
                 for (field, value) in [("width", w), ("height", h)] {
-                    if !(value.is_finite() && value > 0.0) {
+                    if !(value.is_finite() && value >= MIN_SIDE) {
                         return Err(RegionError::Side { field, value });
                     }
                 }

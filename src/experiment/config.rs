@@ -204,7 +204,20 @@ impl Sweep {
     /// the key and line).
     #[cfg(feature = "toml")]
     pub fn parse_overrides(text: &str) -> Result<Overrides, ConfigError> {
-        toml::from_str(text).map_err(|e| ConfigError::Parse(e.message().to_string()))
+        toml::from_str(text).map_err(|e| {
+            // Name the line and the key, as every other input error does.
+            let at = e.span().map(|r| r.start.min(text.len())).unwrap_or(0);
+            let line_start = text[..at].rfind('\n').map_or(0, |i| i + 1);
+            let line_no = text[..at].matches('\n').count() + 1;
+            let line = text[line_start..].lines().next().unwrap_or("");
+            let key = line.split('=').next().unwrap_or("").trim();
+            let place = if key.is_empty() || key.starts_with('[') || key.contains(' ') {
+                format!("line {line_no}")
+            } else {
+                format!("line {line_no}, key `{key}`")
+            };
+            ConfigError::Parse(format!("{place}: {}", e.message()))
+        })
     }
 
     /// This sweep with `o`'s values put in, validated.

@@ -70,8 +70,8 @@ fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
 /// use cofre::flight::motion::Trajectory;
 /// use cofre::flight::schedule::delay_departures;
 /// // Two UAVs crossing the same point at the same time: one must wait.
-/// let a = Trajectory { from: Point::new(0.0, 50.0), to: Point::new(100.0, 50.0), depart: 0.0, arrive: 10.0 };
-/// let b = Trajectory { from: Point::new(50.0, 0.0), to: Point::new(50.0, 100.0), depart: 0.0, arrive: 10.0 };
+/// let a = Trajectory::planar(Point::new(0.0, 50.0), Point::new(100.0, 50.0), 0.0, 10.0);
+/// let b = Trajectory::planar(Point::new(50.0, 0.0), Point::new(50.0, 100.0), 0.0, 10.0);
 /// let s = delay_departures(&[a, b], &[], 3.0, 10.0);
 /// assert!(s.unresolved.is_empty());
 /// assert_eq!(s.delays.iter().filter(|d| **d > 0.0).count(), 1);
@@ -188,12 +188,7 @@ mod tests {
 
     fn tr(ax: f64, ay: f64, bx: f64, by: f64, speed: f64) -> Trajectory {
         let (from, to) = (Point::new(ax, ay), Point::new(bx, by));
-        Trajectory {
-            from,
-            to,
-            depart: 0.0,
-            arrive: from.distance(to) / speed,
-        }
+        Trajectory::planar(from, to, 0.0, from.distance(to) / speed)
     }
 
     #[test]

@@ -55,7 +55,7 @@ pub struct SeparationReport {
 /// use cofre::geometry::Point;
 /// use cofre::flight::motion::Trajectory;
 /// use cofre::flight::separation::separation;
-/// let a = Trajectory { from: Point::new(0.0, 0.0), to: Point::new(10.0, 0.0), depart: 0.0, arrive: 1.0 };
+/// let a = Trajectory::planar(Point::new(0.0, 0.0), Point::new(10.0, 0.0), 0.0, 1.0);
 /// let b = Trajectory::stationary(Point::new(5.0, 1.0));
 /// let r = separation(&[a, b], 3.0);
 /// assert_eq!(r.closest.unwrap().distance, 1.0);
@@ -143,8 +143,11 @@ pub fn for_each_conflict(
 }
 
 /// The bits of a trajectory, for grouping exact copies.
-fn bits(t: &Trajectory) -> [u64; 6] {
-    [t.from.x, t.from.y, t.to.x, t.to.y, t.depart, t.arrive].map(|v| (v + 0.0).to_bits())
+fn bits(t: &Trajectory) -> [u64; 8] {
+    [
+        t.from.x, t.from.y, t.to.x, t.to.y, t.depart, t.arrive, t.layer, t.climb,
+    ]
+    .map(|v| (v + 0.0).to_bits())
 }
 
 /// The engine: trajectories grouped into exact copies (members ascending);
@@ -157,7 +160,7 @@ fn group_conflicts(
     mut visit: impl FnMut(&[usize], &[usize], crate::flight::motion::Closest),
 ) -> Option<Encounter> {
     let n = trajectories.len();
-    let mut index: std::collections::HashMap<[u64; 6], usize> = std::collections::HashMap::new();
+    let mut index: std::collections::HashMap<[u64; 8], usize> = std::collections::HashMap::new();
     let mut groups: Vec<Vec<usize>> = Vec::new();
     for (i, t) in trajectories.iter().enumerate() {
         let g = *index.entry(bits(t)).or_insert_with(|| {
@@ -265,12 +268,7 @@ mod tests {
                 }
                 let to = Point::new(r() * 500.0, r() * 500.0);
                 let depart = r() * 4.0;
-                Trajectory {
-                    from,
-                    to,
-                    depart,
-                    arrive: depart + from.distance(to) / 10.0,
-                }
+                Trajectory::planar(from, to, depart, depart + from.distance(to) / 10.0)
             })
             .collect();
         let report = separation(&fleet, 3.0);

@@ -275,6 +275,51 @@ impl GeoFrame {
     }
 }
 
+/// Why a ring of `[longitude, latitude]` corners cannot be written as
+/// plain longitude and latitude.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
+pub enum RingProblem {
+    /// A side crosses the ±180° meridian (RFC 7946 would split the ring; a
+    /// QGroundControl fence cannot be split).
+    #[error("crosses the antimeridian (±180° longitude)")]
+    Antimeridian,
+    /// The ring goes around a pole.
+    #[error("goes around a pole")]
+    Pole,
+}
+
+/// Checks that a ring (not closed) can be drawn in plain longitude and
+/// latitude: no side crosses the antimeridian (taking each side the short
+/// way round) and the ring does not wind around a pole.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::frame::{ring_is_plain, RingProblem};
+/// assert_eq!(ring_is_plain(&[[10.0, 50.0], [10.1, 50.0], [10.1, 50.1]]), Ok(()));
+/// assert_eq!(ring_is_plain(&[[179.9, 0.0], [-179.9, 0.0], [-179.9, 0.1]]), Err(RingProblem::Antimeridian));
+/// let around: Vec<[f64; 2]> = (0..8).map(|k| [k as f64 * 45.0 - 180.0, 89.9]).collect();
+/// assert_eq!(ring_is_plain(&around), Err(RingProblem::Pole));
+/// ```
+pub fn ring_is_plain(ring: &[[f64; 2]]) -> Result<(), RingProblem> {
+    // Each side the short way round; a ring around a pole winds 360°.
+    let mut winding = 0.0;
+    let mut crossing = false;
+    for (i, a) in ring.iter().enumerate() {
+        let b = ring[(i + 1) % ring.len()];
+        let raw = b[0] - a[0];
+        let short = raw - 360.0 * (raw / 360.0).round();
+        crossing |= (raw - short).abs() > 1e-9;
+        winding += short;
+    }
+    if winding.abs() > 180.0 {
+        Err(RingProblem::Pole)
+    } else if crossing {
+        Err(RingProblem::Antimeridian)
+    } else {
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -68,8 +68,59 @@ pub mod xy {
 
     /// Reads `[x, y]`.
     pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Point, D::Error> {
-        let [x, y] = <[f64; 2]>::deserialize(d)?;
+        let [x, y] = pair(d)?;
         Ok(Point::new(x, y))
+    }
+
+    /// Reads `[x, y]` as an array, saying how many numbers a point of
+    /// another length has (serde's own message for a fixed-size array is
+    /// "trailing characters").
+    pub fn pair<'de, D: Deserializer<'de>>(d: D) -> Result<[f64; 2], D::Error> {
+        let v = Vec::<f64>::deserialize(d)?;
+        match v[..] {
+            [x, y] => Ok([x, y]),
+            _ => Err(serde::de::Error::custom(format!(
+                "expected a point [x, y], got {} number(s)",
+                v.len()
+            ))),
+        }
+    }
+
+    /// Reads an optional list of `[x, y]` points (see [`pair`]).
+    pub fn optional_pairs<'de, D: Deserializer<'de>>(
+        d: D,
+    ) -> Result<Option<Vec<[f64; 2]>>, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(transparent)]
+        struct One(#[serde(deserialize_with = "pair")] [f64; 2]);
+        let list: Option<Vec<One>> = Option::deserialize(d)?;
+        Ok(list.map(|l| l.into_iter().map(|o| o.0).collect()))
+    }
+}
+
+/// A number as messages show it: as Rust writes it, but in scientific
+/// notation when that would take more than about 15 digits (`1e308`, not
+/// 309 of them; `2.5e-9`).
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Num;
+/// assert_eq!(Num(1e308).to_string(), "1e308");
+/// assert_eq!(Num(1234.5).to_string(), "1234.5");
+/// assert_eq!(Num(-3e-9).to_string(), "-3e-9");
+/// assert_eq!(Num(f64::NAN).to_string(), "NaN");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Num(pub f64);
+
+impl std::fmt::Display for Num {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let v = self.0;
+        if v.is_finite() && v != 0.0 && !(1e-6..1e15).contains(&v.abs()) {
+            write!(f, "{v:e}")
+        } else {
+            write!(f, "{v}")
+        }
     }
 }
 

@@ -68,7 +68,7 @@ pub enum PolygonError {
     )]
     SelfIntersecting(usize, usize),
     /// The area is zero.
-    #[error("the polygon has no area")]
+    #[error("the polygon has no area (or less than 1e-9 of its extent squared: a line)")]
     NoArea,
 }
 
@@ -121,8 +121,19 @@ impl Polygon {
                 }
             }
         }
+        // No area, or so little against its extent (below 10⁻⁹ of the
+        // square of its bounding box's diagonal) that it is a line drawn
+        // with rounding noise: three corners on one meridian, projected.
         let area = signed_area(&corners);
-        if area == 0.0 || !area.is_finite() {
+        let (lo, hi) = corners
+            .iter()
+            .fold((corners[0], corners[0]), |(lo, hi), p| {
+                (
+                    Point::new(lo.x.min(p.x), lo.y.min(p.y)),
+                    Point::new(hi.x.max(p.x), hi.y.max(p.y)),
+                )
+            });
+        if !area.is_finite() || area.abs() <= 1e-9 * lo.distance_squared(hi) {
             return Err(PolygonError::NoArea);
         }
         let mut corners = corners;
@@ -381,6 +392,48 @@ pub fn ring_contains(ring: &[Point], p: Point) -> bool {
     winding != 0
 }
 
+/// True when the interiors of two polygons meet (they overlap in an area,
+/// however small); polygons that only touch along sides or at corners do
+/// not. Exact: each polygon is cut into convex pieces
+/// ([`Polygon::convex_pieces`]), and two convex pieces have disjoint
+/// interiors iff the line of some side of one of them has the whole other
+/// piece on its closed outer side (the separating axis theorem), decided by
+/// exact orientation tests. `O(p·q·(n + m))` for `p` and `q` pieces after a
+/// bounding-box test.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::{Point, polygon::{Polygon, interiors_meet}};
+/// let square = |x: f64, y: f64, s: f64| Polygon::new(vec![Point::new(x, y), Point::new(x + s, y),
+///     Point::new(x + s, y + s), Point::new(x, y + s)]).unwrap();
+/// assert!(!interiors_meet(&square(0.0, 0.0, 1.0), &square(1.0, 0.0, 1.0))); // a shared side
+/// assert!(interiors_meet(&square(0.0, 0.0, 1e7), &square(5e6, 5e6, 0.005))); // 5 mm inside 10,000 km
+/// ```
+pub fn interiors_meet(a: &Polygon, b: &Polygon) -> bool {
+    let (alo, ahi) = a.bounds();
+    let (blo, bhi) = b.bounds();
+    if ahi.x <= blo.x || bhi.x <= alo.x || ahi.y <= blo.y || bhi.y <= alo.y {
+        return false;
+    }
+    let pieces = |p: &Polygon| -> Vec<Vec<Point>> {
+        p.convex_pieces()
+            .into_iter()
+            .map(|piece| piece.into_iter().map(|k| p.corners()[k]).collect())
+            .collect()
+    };
+    // Some side of `p` leaves all of `q` on its closed outer (right) side.
+    let separates = |p: &[Point], q: &[Point]| {
+        (0..p.len()).any(|i| {
+            let (u, v) = (p[i], p[(i + 1) % p.len()]);
+            q.iter()
+                .all(|&w| orient(u, v, w) != Orientation::CounterClockwise)
+        })
+    };
+    let (pa, pb) = (pieces(a), pieces(b));
+    pa.iter()
+        .any(|p| pb.iter().any(|q| !separates(p, q) && !separates(q, p)))
+}
+
 /// The area two polygons have in common (floating point, by `geo`'s
 /// boolean operations): zero when they only touch.
 ///
@@ -446,6 +499,40 @@ fn join_if_convex(c: &[Point], p: &[usize], q: &[usize]) -> Option<Vec<usize>> {
 
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn interiors_meet_agrees_with_the_common_area() {
+        use crate::test_rng::splitmix;
+        let mut state = 41;
+        let mut star = |cx: f64, cy: f64| -> Option<Polygon> {
+            let n = 4 + (splitmix(&mut state) * 8.0) as usize;
+            let corners: Vec<Point> = (0..n)
+                .map(|k| {
+                    let a = k as f64 / n as f64 * std::f64::consts::TAU;
+                    let r = 2.0 + (splitmix(&mut state) * 6.0).floor();
+                    Point::new(cx + (r * a.cos()).round(), cy + (r * a.sin()).round())
+                })
+                .collect();
+            Polygon::new(corners).ok()
+        };
+        let (mut met, mut apart) = (0, 0);
+        for k in 0..400 {
+            let dx = (k % 20) as f64 - 6.0;
+            let (Some(a), Some(b)) = (star(0.0, 0.0), star(dx, 0.0)) else {
+                continue;
+            };
+            let common = common_area(&a, &b);
+            if interiors_meet(&a, &b) {
+                met += 1;
+                assert!(common > 1e-9, "meet but no area: {a:?} {b:?}");
+            } else {
+                apart += 1;
+                assert!(common < 1e-9, "apart with area {common}: {a:?} {b:?}");
+            }
+            assert_eq!(interiors_meet(&a, &b), interiors_meet(&b, &a));
+        }
+        assert!(met > 50 && apart > 50, "{met} {apart}");
+    }
+
     use super::*;
     use crate::test_rng::splitmix;
 

@@ -198,7 +198,13 @@ impl Outputs {
                 folder: folder.display().to_string(),
             });
         }
-        if path.is_dir() {
+        // `out/` names a folder even when there is none yet.
+        let trailing = path
+            .as_os_str()
+            .as_encoded_bytes()
+            .last()
+            .is_some_and(|&b| std::path::is_separator(b as char));
+        if path.is_dir() || trailing {
             return Err(OutputError::IsFolder(shown));
         }
         let device = is_device(path);
@@ -262,6 +268,14 @@ impl Outputs {
             match s.target {
                 Target::Device => devices.push((s.path, bytes)),
                 Target::File(mut temp) => {
+                    // A file replaced keeps its permissions (a read-only
+                    // file stays read-only); a symlink's target's are not
+                    // taken, since the link itself is replaced.
+                    if let Ok(meta) = std::fs::symlink_metadata(&s.path)
+                        && meta.is_file()
+                    {
+                        let _ = temp.as_file().set_permissions(meta.permissions());
+                    }
                     temp.write_all(&bytes)
                         .and_then(|()| temp.as_file().sync_all())
                         .map_err(|e| io_error(&s.path, e))?;

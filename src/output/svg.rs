@@ -480,7 +480,7 @@ pub fn render_layout(
                 "  {} edges, {:.1} m ({:.1}% of the MST)",
                 site.layout.edges.len(),
                 q.length,
-                100.0 * q.length / q.mst_length
+                100.0 * q.length / site.layout.mst_length(&site.region)
             ),
             format!("  {count} positions, {} zones", site.layout.faces.len()),
         ] {

@@ -120,15 +120,23 @@ fn outlines(
             key[8..15].copy_from_slice(b"polygon");
             let mut rng = ChaCha8Rng::from_seed(key);
             // Six angles, one in each sixth of the turn: convex on the ellipse.
-            let corners: Vec<Point> = (0..6)
+            let exact: Vec<Point> = (0..6)
                 .map(|k| {
                     let a = (k as f64 + 0.15 + 0.7 * unit(&mut rng)) / 6.0 * std::f64::consts::TAU;
-                    Point::new(
-                        millimetres(w / 2.0 * (1.0 + a.cos()), w),
-                        millimetres(h / 2.0 * (1.0 + a.sin()), h),
-                    )
+                    Point::new(w / 2.0 * (1.0 + a.cos()), h / 2.0 * (1.0 + a.sin()))
                 })
                 .collect();
+            // Corners to the millimetre, unless the box is so small that
+            // rounding would spoil the hexagon.
+            let rounded: Vec<Point> = exact
+                .iter()
+                .map(|p| Point::new(millimetres(p.x, w), millimetres(p.y, h)))
+                .collect();
+            let corners = if crate::geometry::polygon::Polygon::new(rounded.clone()).is_ok() {
+                rounded
+            } else {
+                exact
+            };
             (Some(Outline::polygon(&corners)), None, None)
         }
         Shape::Concave => (

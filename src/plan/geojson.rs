@@ -121,6 +121,16 @@ pub enum FeatureProblem {
         /// What is wrong.
         error: FrameError,
     },
+    /// A position of fewer than two numbers.
+    #[error(
+        "geometry.coordinates{at}: a position needs [longitude, latitude], got {len} number(s)"
+    )]
+    ShortPosition {
+        /// Where in the coordinates.
+        at: String,
+        /// How many numbers it has.
+        len: usize,
+    },
     /// A place too far from the frame's origin.
     #[error(
         "geometry.coordinates{at}: [{longitude}, {latitude}] lies {distance:.0} m from the frame's origin [{origin_longitude}, {origin_latitude}]; a local tangent plane represents places within {MAX_RADIUS} m of it (split the mission into scenarios of smaller extent)"
@@ -247,7 +257,9 @@ fn string_property(
 /// Checks one position and returns it as `[longitude, latitude]`.
 fn place(position: &geojson::Position, at: String) -> Result<[f64; 2], FeatureProblem> {
     let c = position.as_slice();
-    let (lon, lat) = (c[0], c[1]);
+    let &[lon, lat, ..] = c else {
+        return Err(FeatureProblem::ShortPosition { at, len: c.len() });
+    };
     check_lon_lat(lon, lat).map_err(|error| FeatureProblem::Coordinate { at, error })?;
     Ok([lon, lat])
 }
@@ -465,6 +477,12 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     // The frame: given, or at the regions' centroid.
     let frame = match parameters.remove("frame") {
         Some(v) => {
+            if !v.is_object() {
+                return Err(GeoJsonError::Parameters(format!(
+                    "field `frame`: expected an object {{\"longitude\", \"latitude\", \"height\"}}, got {}",
+                    shown(&v)
+                )));
+            }
             let f: GeoFrame = serde_json::from_value(v)
                 .map_err(|e| GeoJsonError::Parameters(format!("field `frame`: {e}")))?;
             f.check()

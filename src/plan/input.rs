@@ -92,6 +92,8 @@ pub fn read_text(path: &Path) -> Result<String, InputError> {
     Ok(text)
 }
 
+pub use crate::geometry::Num;
+
 /// Parses JSON into `T`, naming the field path in the error (`field
 /// `region.width`: …`) whenever the problem lies inside one.
 ///

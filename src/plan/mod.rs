@@ -149,12 +149,7 @@ pub struct Move {
 impl Move {
     /// The flight in time: waits at `from` until `depart`, arrives at `to`.
     pub fn trajectory(&self) -> crate::flight::motion::Trajectory {
-        crate::flight::motion::Trajectory {
-            from: self.from,
-            to: self.to,
-            depart: self.depart,
-            arrive: self.arrive,
-        }
+        crate::flight::motion::Trajectory::planar(self.from, self.to, self.depart, self.arrive)
     }
 
     /// The trajectory as a segment.
@@ -229,7 +224,11 @@ pub struct Plan {
     pub speed: f64,
     /// Where the metres are on the Earth, when the scenario says
     /// ([`crate::geometry::frame`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_object"
+    )]
     pub frame: Option<GeoFrame>,
     /// The formation altitude, when the scenario gives one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -500,7 +499,7 @@ impl Plan {
         let s = &self.summary;
         format!(
             "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed, min separation {}{}{}{}",
-            self.solver,
+            crate::plan::report::printable(&self.solver),
             self.moves.len(),
             s.total_distance,
             s.max_distance,

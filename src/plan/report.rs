@@ -225,10 +225,18 @@ impl Verification {
     }
 
     /// One line per check: `PASS name: detail`, then the verdict.
+    ///
+    /// Every detail is made [`printable`]: ids and names a hostile plan
+    /// supplies cannot move the cursor, hide text or start a line.
     pub fn report(&self) -> String {
         let mut out = String::new();
         for c in &self.checks {
-            out.push_str(&format!("{} {}: {}\n", c.status.tag(), c.name, c.detail));
+            out.push_str(&format!(
+                "{} {}: {}\n",
+                c.status.tag(),
+                c.name,
+                printable(&c.detail)
+            ));
         }
         out.push_str(if self.passed {
             "verified: every check passed\n"
@@ -237,6 +245,31 @@ impl Verification {
         });
         out
     }
+}
+
+/// `text` with every control character (escape, bell, carriage return,
+/// line feed, …) written as a Rust escape (`\u{1b}`), for printing text
+/// that comes from an untrusted file on a terminal.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::report::printable;
+/// assert_eq!(printable("u1\u{1b}[2J\nPASS"), "u1\\u{1b}[2J\\nPASS");
+/// assert_eq!(printable("plain ünïcode"), "plain ünïcode");
+/// ```
+pub fn printable(text: &str) -> String {
+    if !text.chars().any(char::is_control) {
+        return text.to_string();
+    }
+    text.chars()
+        .map(|c| {
+            if c.is_control() {
+                c.escape_default().to_string()
+            } else {
+                c.to_string()
+            }
+        })
+        .collect()
 }
 
 /// Reads a plan's `verification` block when it is one this version

@@ -32,7 +32,7 @@ use crate::barrier::{Field, Site};
 use crate::geometry::Point;
 use crate::geometry::frame::GeoFrame;
 use crate::geometry::point_grid::close_pairs;
-use crate::plan::input::{InputError, parse_json, read_text};
+use crate::plan::input::{InputError, Num, parse_json, read_text};
 use crate::validation::Validation;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -153,7 +153,11 @@ pub struct Scenario {
     pub uavs: Vec<Uav>,
     /// Where the metres are on the Earth (scenarios drawn in GeoJSON have
     /// one; see [`crate::geometry::frame`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_object"
+    )]
     pub frame: Option<GeoFrame>,
     /// The formation altitude, metres above the frame's height (default 0:
     /// the plane of the paper's model). Flight files fly at it.
@@ -165,7 +169,7 @@ pub struct Scenario {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum Invalidity {
     /// A quantity that must be finite and positive is not.
-    #[error("field `{field}`: must be a finite number greater than 0, got {value}")]
+    #[error("field `{field}`: must be a finite number greater than 0, got {}", Num(*.value))]
     NotPositive {
         /// Field path.
         field: String,
@@ -176,7 +180,7 @@ pub enum Invalidity {
     #[error("field `frame`: {0}")]
     Frame(crate::geometry::frame::FrameError),
     /// A number outside the bounds cofre accepts.
-    #[error("field `{field}`: {value} is outside [{min}, {max}]")]
+    #[error("field `{field}`: {} is outside [{}, {}]", Num(*.value), Num(*.min), Num(*.max))]
     OutOfBounds {
         /// Field path.
         field: String,
@@ -190,6 +194,14 @@ pub enum Invalidity {
     /// Neither `region` nor `regions`, or both.
     #[error("field `region`: give `region` (one region) or `regions` (several), not {0}")]
     RegionCount(&'static str),
+    /// More regions than cofre plans for.
+    #[error("field `regions`: {count} regions, more than the limit of {limit}")]
+    TooManyRegions {
+        /// Regions given.
+        count: usize,
+        /// The limit, [`MAX_REGIONS`].
+        limit: usize,
+    },
     /// An outline that is not a region.
     #[error("field `{field}`: {problem}")]
     Region {
@@ -207,7 +219,9 @@ pub enum Invalidity {
         problem: String,
     },
     /// Two regions overlap.
-    #[error("fields `regions`: \"{first}\" and \"{second}\" overlap ({area:.3} m² in common)")]
+    #[error(
+        "fields `regions`: \"{first}\" and \"{second}\" overlap (about {area:.3e} m² in common)"
+    )]
     Overlap {
         /// The earlier region.
         first: String,
@@ -243,11 +257,11 @@ pub enum Invalidity {
         limit: usize,
     },
     /// The safety distance is negative or not finite.
-    #[error("field `safety_distance`: must be a finite number at least 0, got {0}")]
+    #[error("field `safety_distance`: must be a finite number at least 0, got {}", Num(*.0))]
     BadSafetyDistance(f64),
     /// The sensing range is below the safety distance.
     #[error(
-        "field `sensing_range`: {range} is below `safety_distance` {safety}; positions r apart could not host UAVs"
+        "field `sensing_range`: {} is below `safety_distance` {}; positions r apart could not host UAVs", Num(*.range), Num(*.safety)
     )]
     RangeBelowSafety {
         /// Sensing range.
@@ -257,7 +271,7 @@ pub enum Invalidity {
     },
     /// Too many potential positions would be generated.
     #[error(
-        "field `sensing_range`: {range} gives {count} potential positions, more than the limit of {limit}"
+        "field `sensing_range`: {} gives {count} potential positions, more than the limit of {limit}", Num(*.range)
     )]
     TooManyPositions {
         /// Sensing range.
@@ -293,7 +307,7 @@ pub enum Invalidity {
         second: usize,
     },
     /// A UAV starts outside where UAVs may start.
-    #[error("field `uavs[{index}]` (id \"{id}\"): start ({x}, {y}) is outside {place}")]
+    #[error("field `uavs[{index}]` (id \"{id}\"): start ({}, {}) is outside {place}", Num(*.x), Num(*.y))]
     OutsideRegion {
         /// Index in `uavs`.
         index: usize,
@@ -309,7 +323,7 @@ pub enum Invalidity {
     },
     /// Two UAVs start closer than the safety distance.
     #[error(
-        "field `uavs`: \"{first}\" and \"{second}\" start {distance} m apart, closer than `safety_distance` {safety}"
+        "field `uavs`: \"{first}\" and \"{second}\" start {} m apart, closer than `safety_distance` {}", Num(*.distance), Num(*.safety)
     )]
     TooClose {
         /// Earlier UAV id.
@@ -674,7 +688,10 @@ impl Scenario {
                 return None;
             }
             (None, Some(list)) if list.len() > MAX_REGIONS => {
-                report!(Invalidity::RegionCount("more than 1000 regions"));
+                report!(Invalidity::TooManyRegions {
+                    count: list.len(),
+                    limit: MAX_REGIONS
+                });
                 return None;
             }
             _ => {}
@@ -765,13 +782,14 @@ impl Scenario {
                 return None;
             }
         };
-        // Regions must not overlap (their common area, by `geo`'s boolean
-        // operations, below 10⁻⁹ of the smaller one).
+        // Regions must not overlap: decided exactly
+        // ([`crate::geometry::polygon::interiors_meet`]); the area in common
+        // (floating point, by `geo`) is only reported.
         for i in 0..field.sites.len() {
             for j in i + 1..field.sites.len() {
                 let (a, b) = (&field.sites[i].region, &field.sites[j].region);
-                let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
-                if common > 1e-9 * a.polygon().area().min(b.polygon().area()) {
+                if crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
+                    let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
                     report!(Invalidity::Overlap {
                         first: a.id.clone(),
                         second: b.id.clone(),
@@ -934,20 +952,29 @@ impl Validation for Scenario {
                     max: MAX_ALTITUDE
                 });
             }
+            let mut bounded = true;
             for (axis, value) in [("x", uav.x), ("y", uav.y)] {
                 if !value.is_finite() {
                     coordinates_ok = false;
+                    bounded = false;
                     report!(Invalidity::NonFiniteCoordinate {
                         index,
                         id: uav.id.clone(),
                         axis,
                         value
                     });
+                } else if value.abs() > MAX_EXTENT {
+                    bounded = false;
+                    report!(Invalidity::OutOfBounds {
+                        field: format!("uavs[{index}].{axis}"),
+                        value,
+                        min: -MAX_EXTENT,
+                        max: MAX_EXTENT
+                    });
                 }
             }
             if let (Some(field), Some(place)) = (&field, &place)
-                && uav.x.is_finite()
-                && uav.y.is_finite()
+                && bounded
                 && !field.may_start_at(uav.start())
             {
                 report!(Invalidity::OutsideRegion {

@@ -286,10 +286,13 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     }
     let frames_agree = match (&plan.frame, &scenario.frame) {
         (None, None) => true,
+        // Derived from the same regions by the same arithmetic: equal to
+        // within a micrometre (1e-11°), not the relative tolerance, which
+        // would let a plan shift its frame by decimetres.
         (Some(a), Some(b)) => {
-            close(a.longitude, b.longitude)
-                && close(a.latitude, b.latitude)
-                && close(a.height, b.height)
+            (a.longitude - b.longitude).abs() <= 1e-11
+                && (a.latitude - b.latitude).abs() <= 1e-11
+                && (a.height - b.height).abs() <= 1e-6
         }
         _ => false,
     };
@@ -396,6 +399,25 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             k => filled.push(format!("{id} hosts {k} UAVs")),
         }
     }
+    // Per region: its positions and how many host a UAV, for the summary.
+    let region_truth: Vec<(String, usize, usize)> = field
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(k, site)| {
+            let mine: Vec<usize> = (0..positions.len())
+                .filter(|&i| positions[i].region() == k)
+                .collect();
+            let filled = mine
+                .iter()
+                .filter(|&&i| {
+                    let id = crate::barrier::potential_positions::position_id(i);
+                    hosts.get(id.as_str()).is_some_and(|&c| c >= 1)
+                })
+                .count();
+            (site.region.id.clone(), mine.len(), filled)
+        })
+        .collect();
     let listed_empty: HashSet<&str> = plan.unfilled.iter().map(String::as_str).collect();
     if listed_empty.len() != plan.unfilled.len()
         || listed_empty != empty.iter().map(String::as_str).collect()
@@ -631,12 +653,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     for m in &plan.moves {
         let (from, to) = motion(m);
         ids.push(m.uav.clone());
-        flights.push(Trajectory {
-            from,
-            to,
-            depart: m.depart,
-            arrive: m.arrive,
-        });
+        flights.push(Trajectory::planar(from, to, m.depart, m.arrive));
     }
     for u in &fleet {
         if !moved.contains(u.id.as_str()) {
@@ -761,7 +778,16 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         certificates,
         failures: None,
     };
-    let summary = summary_check(plan, &v, &segments, &empty, longest);
+    let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
+    let claims = Truth {
+        segments: &segments,
+        empty: &empty,
+        longest,
+        regions: &region_truth,
+        goals: &goals,
+        safety: scenario.safety_distance,
+    };
+    let summary = summary_check(plan, &v, &claims);
     v.checks.push(summary);
     v.passed = v.checks.iter().all(|c| c.status != Status::Fail);
     v
@@ -770,13 +796,21 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
 /// The plan's summary against what was derived: the headline numbers must
 /// match, and no verdict may claim better than the truth (a `false` that
 /// is true passes: plans from before a field existed read it as `false`).
-fn summary_check(
-    plan: &Plan,
-    v: &Verification,
-    segments: &[Segment],
-    empty: &[String],
+/// What the summary is checked against, all derived from the scenario and
+/// the verified moves.
+struct Truth<'a> {
+    segments: &'a [Segment],
+    empty: &'a [String],
     longest: f64,
-) -> Check {
+    /// Per region: id, positions, filled.
+    regions: &'a [(String, usize, usize)],
+    /// The scenario's positions.
+    goals: &'a [Point],
+    safety: f64,
+}
+
+fn summary_check(plan: &Plan, v: &Verification, truth: &Truth<'_>) -> Check {
+    let (segments, empty, longest) = (truth.segments, truth.empty, truth.longest);
     let s = &plan.summary;
     let mut wrong = Vec::new();
     let total: f64 = segments.iter().map(|g| g.length()).sum();
@@ -828,6 +862,39 @@ fn summary_check(
             "min_separation {claimed} but the closest pair is {} m apart",
             c.distance
         ));
+    }
+    // Per region, when the summary lists them (plans from before regions
+    // do not).
+    if !s.regions.is_empty() {
+        if s.regions.len() != truth.regions.len() {
+            wrong.push(format!(
+                "regions: {} listed, the scenario has {}",
+                s.regions.len(),
+                truth.regions.len()
+            ));
+        }
+        for (k, (claimed, (id, count, filled))) in s.regions.iter().zip(truth.regions).enumerate() {
+            let certified = v.certificates.get(k).is_some_and(|c| c.certified);
+            if claimed.id != *id
+                || claimed.positions != *count
+                || claimed.filled != *filled
+                || (claimed.certified && !certified)
+            {
+                wrong.push(format!(
+                    "regions[{k}]: {:?} with {} positions, {} filled, certified {} claimed; the plan gives {id:?} with {count}, {filled}, {certified}",
+                    claimed.id, claimed.positions, claimed.filled, claimed.certified
+                ));
+            }
+        }
+    }
+    // CAPT's guarantee, when claimed, must hold for these starts and goals.
+    if s.capt_guarantee == Some(true) {
+        let starts: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
+        if !crate::solvers::capt::capt_condition(&starts, truth.goals, truth.safety) {
+            wrong.push(
+                "capt_guarantee: true, but the starts and positions are not all more than √2 × the safety distance apart".into(),
+            );
+        }
     }
     check(
         CheckName::Summary,

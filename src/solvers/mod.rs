@@ -157,9 +157,15 @@ impl Solver {
         match self {
             Solver::Optimal => Ok(optimal(instance)?),
             Solver::Greedy => Ok(greedy_point_movement(instance)),
-            Solver::Bottleneck => Ok(bottleneck(instance)?),
+            Solver::Bottleneck => {
+                dense_guard("bottleneck", instance)?;
+                Ok(bottleneck(instance)?)
+            }
             Solver::Ilp => ilp(instance),
-            Solver::Capt => Ok(capt(instance)?),
+            Solver::Capt => {
+                dense_guard("capt", instance)?;
+                Ok(capt(instance)?)
+            }
         }
     }
 }
@@ -185,6 +191,27 @@ impl FromStr for Solver {
                 )
             })
     }
+}
+
+/// The most position × UAV pairs the dense solvers (`bottleneck`, `capt`)
+/// take: 9,000,000 (3,000 × 3,000), beyond which their `O(n·k)` memory and
+/// superquadratic time stop being practical; `optimal` has no such limit.
+pub const DENSE_MAX_PAIRS: usize = 9_000_000;
+
+fn dense_guard(solver: &'static str, instance: &Instance<'_>) -> Result<(), SolveError> {
+    let size = instance
+        .positions
+        .len()
+        .saturating_mul(instance.starts.len());
+    if size > DENSE_MAX_PAIRS {
+        return Err(SolveError::TooLarge {
+            solver,
+            what: "position × UAV pairs",
+            size,
+            limit: DENSE_MAX_PAIRS,
+        });
+    }
+    Ok(())
 }
 
 /// A solver refused an instance.

@@ -194,9 +194,27 @@ fn contact(edge: &PieceEdge, disk: usize, c: Point, r: f64) -> Option<Contact> {
 
 /// True when the midpoint of `p` and `q` lies in the closed convex piece
 /// (exact: `cross(b − a, p + q − 2a) ≥ 0` for every edge).
+///
+/// The cross product is the sum of the two orientations `cross(b − a,
+/// p − a)` and `cross(b − a, q − a)`, whose signs Shewchuk's predicate gives
+/// exactly; only when they differ is the sum computed in exact arithmetic.
 fn midpoint_inside(edges: &[PieceEdge], p: Point, q: Point) -> bool {
+    let orient = |a: Point, b: Point, c: Point| {
+        robust::orient2d(
+            robust::Coord { x: a.x, y: a.y },
+            robust::Coord { x: b.x, y: b.y },
+            robust::Coord { x: c.x, y: c.y },
+        )
+    };
     edges.iter().all(|edge| {
         let (a, b) = (edge.a, edge.b);
+        let (sp, sq) = (orient(a, b, p), orient(a, b, q));
+        if sp >= 0.0 && sq >= 0.0 {
+            return true;
+        }
+        if sp <= 0.0 && sq <= 0.0 {
+            return false;
+        }
         let (dx, dy) = (e(b.x) - e(a.x), e(b.y) - e(a.y));
         let two = e(2.0);
         let mx = &(&e(p.x) + &e(q.x)) - &(&two * &e(a.x));

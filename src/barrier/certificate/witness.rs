@@ -80,9 +80,11 @@ impl Boundary {
         }
     }
 
-    /// True when a grid step between two inside points stays inside
-    /// (conservatively: a step touching the boundary is refused).
-    fn step_inside(&mut self, a: Point, b: Point) -> bool {
+    /// True when a grid step between two inside points stays in the closed
+    /// region: at once when it meets no side, else by the exact test (a
+    /// step along a side, or from a grid node on the boundary, is a step
+    /// like any other).
+    fn step_inside(&mut self, region: &Region, a: Point, b: Point) -> bool {
         if self.convex {
             return true;
         }
@@ -90,6 +92,7 @@ impl Boundary {
         !self
             .sides
             .any_candidate(&s, |_, t| segment_relation(&s, t).intersects())
+            || region.polygon().contains_segment(a, b)
     }
 }
 
@@ -349,7 +352,7 @@ fn grid_search(
             if parent[v] != usize::MAX {
                 continue;
             }
-            if !checked && !boundary.step_inside(nodes[u], nodes[v]) {
+            if !checked && !boundary.step_inside(region, nodes[u], nodes[v]) {
                 continue;
             }
             // A segment shorter than an end's clearance lies in that end's

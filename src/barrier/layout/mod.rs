@@ -159,8 +159,10 @@ pub struct Face {
 pub struct Quality {
     /// The total edge length.
     pub length: f64,
-    /// The minimum spanning tree's length, for comparison.
-    pub mst_length: f64,
+    /// The minimum spanning tree's length, for comparison: computed for
+    /// the `mst` and `steiner` layouts, which need the tree; `None` for the
+    /// others (see [`Layout::mst_length`]).
+    pub mst_length: Option<f64>,
     /// True when the layout is proven the shortest of its kind (always for
     /// `mst`; for `steiner` on rectangles and convex polygons of up to
     /// [`steiner::EXACT_LIMIT`] corners).
@@ -216,13 +218,20 @@ impl Layout {
     /// ```
     pub fn build(region: &Region, kind: LayoutKind) -> Result<Layout, LayoutError> {
         let corners = region.corners();
-        let mst = mst::tree(region);
-        let mst_length: f64 = mst.iter().map(|&(a, b)| a.distance(b)).sum();
+        // The spanning tree only where it is needed: on a concave polygon of
+        // many corners it is the costliest part of a layout.
+        let mst = matches!(kind, LayoutKind::Mst | LayoutKind::Steiner).then(|| mst::tree(region));
+        let mst_length = mst
+            .as_ref()
+            .map(|t| t.iter().map(|&(a, b)| a.distance(b)).sum());
         let (edges, exact) = match kind {
             LayoutKind::Diagonals => (diagonals::edges(region)?, false),
-            LayoutKind::Mst => (orient_tree(corners, &mst), true),
+            LayoutKind::Mst => (
+                orient_tree(corners, mst.as_deref().unwrap_or_default()),
+                true,
+            ),
             LayoutKind::Steiner => {
-                let (tree, exact) = steiner::tree(region, &mst);
+                let (tree, exact) = steiner::tree(region, mst.as_deref().unwrap_or_default());
                 (orient_tree(corners, &tree), exact)
             }
             LayoutKind::Perimeter => (
@@ -249,6 +258,23 @@ impl Layout {
                 exact,
             },
         })
+    }
+
+    /// The minimum spanning tree's length of `region` (this layout's
+    /// region), for comparison: the recorded one, or computed now.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::barrier::{layout::{Layout, LayoutKind}, region::Region};
+    /// let r = Region::new(3.0, 1.0);
+    /// let l = Layout::build(&r, LayoutKind::Diagonals).unwrap();
+    /// assert_eq!(l.quality.mst_length, None);
+    /// assert_eq!(l.mst_length(&r), 5.0);
+    /// ```
+    pub fn mst_length(&self, region: &Region) -> f64 {
+        self.quality
+            .mst_length
+            .unwrap_or_else(|| mst::tree(region).iter().map(|&(a, b)| a.distance(b)).sum())
     }
 
     /// The zones a point at arc `arc` of edge `edge` is related to: every

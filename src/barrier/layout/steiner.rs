@@ -367,33 +367,59 @@ fn heuristic(region: &Region, mst: &[(Point, Point)]) -> Vec<(Point, Point)> {
     let corners = nodes.len();
     let (lo, hi) = polygon.bounds();
     let scale = lo.distance(hi);
-    for _ in 0..4 * corners + 16 {
-        let mut best: Option<(f64, usize, usize, usize, Point)> = None;
-        for v in 0..nodes.len() {
-            let around: Vec<(usize, usize)> = edges
-                .iter()
-                .enumerate()
-                .filter_map(|(k, &(a, b))| match (a == v, b == v) {
-                    (true, _) => Some((k, b)),
-                    (_, true) => Some((k, a)),
-                    _ => None,
-                })
-                .collect();
-            for i in 0..around.len() {
-                for j in i + 1..around.len() {
-                    let (ea, a) = around[i];
-                    let (eb, b) = around[j];
-                    let (p, q, r) = (nodes[v], nodes[a], nodes[b]);
-                    let s = fermat(p, q, r);
-                    let gain = p.distance(q) + p.distance(r)
-                        - (s.distance(p) + s.distance(q) + s.distance(r));
-                    if gain > 1e-9 * scale
-                        && best.is_none_or(|b| gain > b.0)
-                        && [p, q, r].iter().all(|&t| polygon.contains_segment(s, t))
-                    {
-                        best = Some((gain, ea, eb, v, s));
-                    }
+    // Each node's edges, by ascending edge index, and its best insertion:
+    // a node's best depends only on it and its neighbours, so after an
+    // insertion only the four nodes whose edges changed are looked at again.
+    let mut adjacent: Vec<Vec<usize>> = vec![Vec::new(); nodes.len()];
+    for (k, &(a, b)) in edges.iter().enumerate() {
+        adjacent[a].push(k);
+        adjacent[b].push(k);
+    }
+    let best_at = |v: usize, nodes: &[Point], edges: &[(usize, usize)], adjacent: &[Vec<usize>]| {
+        let around: Vec<(usize, usize)> = adjacent[v]
+            .iter()
+            .map(|&k| {
+                (
+                    k,
+                    if edges[k].0 == v {
+                        edges[k].1
+                    } else {
+                        edges[k].0
+                    },
+                )
+            })
+            .collect();
+        let mut best: Option<(f64, usize, usize, Point)> = None;
+        for i in 0..around.len() {
+            for j in i + 1..around.len() {
+                let (ea, a) = around[i];
+                let (eb, b) = around[j];
+                let (p, q, r) = (nodes[v], nodes[a], nodes[b]);
+                let s = fermat(p, q, r);
+                let gain =
+                    p.distance(q) + p.distance(r) - (s.distance(p) + s.distance(q) + s.distance(r));
+                if gain > 1e-9 * scale
+                    && best.is_none_or(|b| gain > b.0)
+                    && [p, q, r].iter().all(|&t| polygon.contains_segment(s, t))
+                {
+                    best = Some((gain, ea, eb, s));
                 }
+            }
+        }
+        best
+    };
+    let mut cached: Vec<Option<(f64, usize, usize, Point)>> = (0..nodes.len())
+        .map(|v| best_at(v, &nodes, &edges, &adjacent))
+        .collect();
+    for _ in 0..4 * corners + 16 {
+        // The largest gain; ties to the lowest node (as a full scan in node
+        // order would choose).
+        let mut best: Option<(f64, usize, usize, usize, Point)> = None;
+        for (v, c) in cached.iter().enumerate() {
+            if let Some((gain, ea, eb, s)) = *c
+                && best.is_none_or(|b| gain > b.0)
+            {
+                best = Some((gain, ea, eb, v, s));
             }
         }
         let Some((_, ea, eb, v, s)) = best else {
@@ -416,6 +442,17 @@ fn heuristic(region: &Region, mst: &[(Point, Point)]) -> Vec<(Point, Point)> {
         edges[ea] = (k, far_a);
         edges[eb] = (k, far_b);
         edges.push((k, v));
+        let new_edge = edges.len() - 1;
+        adjacent[v].retain(|&e| e != ea && e != eb);
+        adjacent[v].push(new_edge);
+        adjacent.push(vec![ea, eb, new_edge]);
+        for u in [far_a, far_b, v, k] {
+            adjacent[u].sort_unstable();
+        }
+        cached.push(None);
+        for u in [v, far_a, far_b, k] {
+            cached[u] = best_at(u, &nodes, &edges, &adjacent);
+        }
     }
     recentre(polygon, &mut nodes, &edges, corners, scale);
     contract_short(polygon, &mut nodes, &mut edges, corners, scale);

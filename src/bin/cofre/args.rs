@@ -242,7 +242,12 @@ enum Command {
         #[arg(long)]
         geojson: bool,
         /// With --geojson: where the box's (0, 0) corner lies, LON,LAT in degrees.
-        #[arg(long, value_name = "LON,LAT", requires = "geojson")]
+        #[arg(
+            long,
+            value_name = "LON,LAT",
+            requires = "geojson",
+            allow_hyphen_values = true
+        )]
         origin: Option<String>,
         /// Write the scenario here instead of standard output.
         #[arg(short = 'o', long = "output")]
@@ -266,8 +271,11 @@ enum Command {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// For a plan in metres without a frame: where its (0, 0) lies, LON,LAT in degrees.
-        #[arg(long, value_name = "LON,LAT")]
+        #[arg(long, value_name = "LON,LAT", allow_hyphen_values = true)]
         origin: Option<String>,
+        /// Layout of every region, as the plan was made with (verification against SCENARIO).
+        #[arg(long)]
+        layout: Option<String>,
         /// Formation altitude, metres above home (default: the plan's).
         #[arg(long)]
         altitude: Option<f64>,
@@ -474,6 +482,8 @@ pub enum Config {
         fence_margin: f64,
         /// `--unverified`.
         unverified: bool,
+        /// `--layout`.
+        layout: Option<LayoutKind>,
     },
     /// `cofre view`.
     View {
@@ -507,16 +517,31 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
                 .take_while(|l| !l.trim().is_empty())
                 .map(str::trim)
                 .collect();
-            let _ = writeln!(
-                std::io::stderr(),
-                "{} (see `cofre --help`)",
-                message.join(" ")
-            );
+            let message = message.join(" ");
+            let line = if message.starts_with("error:") {
+                message
+            } else {
+                // No subcommand: clap shows the help, whose first line is
+                // the program's description.
+                "error: no command given".to_string()
+            };
+            let _ = writeln!(std::io::stderr(), "{line} (see `cofre --help`)");
             return Err(ExitCode::from(2));
         }
         Err(e) => {
-            let _ = e.print();
-            return Err(ExitCode::SUCCESS);
+            // --help and --version: their text on standard output, whose
+            // failure (other than a closed pipe) is an error like any other.
+            let text = e.render().to_string();
+            let mut out = std::io::stdout().lock();
+            let written = out.write_all(text.as_bytes()).and_then(|()| out.flush());
+            return Err(match written {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+                Err(e) => {
+                    let _ = writeln!(std::io::stderr(), "error: standard output: {e}");
+                    ExitCode::from(2)
+                }
+            });
         }
     };
     validate(cli.command).map_err(|message| {
@@ -631,6 +656,13 @@ fn validate(command: Command) -> Result<Config, String> {
         } => {
             if failed.iter().any(|f| f.trim().is_empty()) {
                 return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
+            }
+            let mut seen = std::collections::HashSet::new();
+            if let Some(twice) = failed.iter().map(|f| f.trim()).find(|f| !seen.insert(*f)) {
+                return Err(format!(
+                    "--failed {}: {twice:?} is listed twice",
+                    failed.join(",")
+                ));
             }
             Config::Repair {
                 scenario,
@@ -748,6 +780,7 @@ fn validate(command: Command) -> Result<Config, String> {
             rate,
             fence_margin,
             unverified,
+            layout,
         } => {
             let format: Format = format.parse().map_err(|e| format!("--format: {e}"))?;
             let target = match (out, output) {
@@ -773,6 +806,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 rate,
                 fence_margin,
                 unverified,
+                layout: layout_flag(layout)?,
             }
         }
         Command::View {

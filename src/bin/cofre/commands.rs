@@ -83,6 +83,9 @@ impl Console {
     }
 
     /// Prints to standard output.
+    ///
+    /// # Errors
+    /// A write error other than a closed pipe.
     pub fn out(&self, text: &str) -> Result<()> {
         Self::write(
             &self.out_closed,
@@ -270,6 +273,7 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             rate,
             fence_margin,
             unverified,
+            layout,
         } => export(
             console,
             scenario.as_deref(),
@@ -283,6 +287,7 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
                 rate,
                 fence_margin,
                 unverified,
+                layout,
             },
         ),
         Config::View {
@@ -347,7 +352,7 @@ fn show_layout(
                 .map(|e| [[e.from.x, e.from.y], [e.to.x, e.to.y]])
                 .collect(),
             length: site.layout.quality.length,
-            mst_length: site.layout.quality.mst_length,
+            mst_length: site.layout.mst_length(&site.region),
             exact: site.layout.quality.exact,
             positions: positions.iter().filter(|p| p.region() == k).count(),
         })
@@ -516,6 +521,18 @@ fn formation_from(path: &Path) -> Result<Vec<Point>> {
             bail!(
                 "{shown}: {} points, more than the limit of {MAX_POSITIONS}",
                 points.len()
+            );
+        }
+        let limit = cofre::plan::scenario::MAX_EXTENT;
+        if let Some((i, p)) = points
+            .iter()
+            .enumerate()
+            .find(|(_, p)| !(p[0].abs() <= limit && p[1].abs() <= limit))
+        {
+            bail!(
+                "{shown}: point [{i}] [{}, {}] is outside ±{limit} m",
+                cofre::plan::input::Num(p[0]),
+                cofre::plan::input::Num(p[1])
             );
         }
         Ok(points.iter().map(|p| Point::new(p[0], p[1])).collect())
@@ -878,8 +895,8 @@ fn repair(
         }
         cofre::plan::repair::Strategy::Unneeded => "the barrier still certifies; nobody moves",
     };
-    console.note(&format!("{} ({how})", plan.summary_line()))?;
     outputs.commit()?;
+    console.note(&format!("{} ({how})", plan.summary_line()))?;
     Ok(Outcome::from_ok(plan.verified()))
 }
 
@@ -908,11 +925,12 @@ fn plan(
         );
     }
     deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
+    // The files first: a summary is only printed for a run that wrote them.
+    outputs.commit()?;
     console.note(&format!(
         "{} (solved in {seconds:.3} s)",
         plan.summary_line()
     ))?;
-    outputs.commit()?;
     Ok(Outcome::from_ok(plan.summary.complete && plan.summary.safe))
 }
 
@@ -943,8 +961,41 @@ fn experiment_file(name: &str) -> bool {
 /// Refuses an `--out` folder that holds anything `command` did not write
 /// (`ours` says what it writes): replacing the folder as a unit would
 /// delete it.
-fn check_owned_folder(out: &Path, command: &str, ours: fn(&str) -> bool) -> Result<()> {
+///
+/// Also refused: a folder holding one of `inputs` (replacing it would
+/// delete the input), and one that cannot be swapped out whole (`.`, `..`,
+/// `/`, or the working folder or one of its parents).
+fn check_owned_folder(
+    out: &Path,
+    command: &str,
+    ours: &dyn Fn(&str) -> bool,
+    inputs: &[&Path],
+) -> Result<()> {
     let shown = out.display();
+    let name_ok = out
+        .file_name()
+        .is_some_and(|n| n != std::ffi::OsStr::new("."));
+    let canonical = out.canonicalize().ok();
+    let holds_cwd = canonical.as_ref().is_some_and(|c| {
+        std::env::current_dir()
+            .and_then(|d| d.canonicalize())
+            .is_ok_and(|d| d.starts_with(c))
+    });
+    if !name_ok || holds_cwd {
+        bail!(
+            "--out {shown}: the folder is replaced as a whole, so it must be a named folder other than the working folder and its parents"
+        );
+    }
+    if let Some(c) = &canonical {
+        for input in inputs {
+            if input.canonicalize().is_ok_and(|i| i.starts_with(c)) {
+                bail!(
+                    "--out {shown}: holds the input {}; the folder is replaced as a whole",
+                    input.display()
+                );
+            }
+        }
+    }
     match std::fs::symlink_metadata(out) {
         Err(_) => Ok(()),
         Ok(m) if !m.is_dir() => bail!("--out {shown}: exists and is not a folder"),
@@ -966,14 +1017,6 @@ fn check_owned_folder(out: &Path, command: &str, ours: fn(&str) -> bool) -> Resu
     }
 }
 
-/// What `cofre export --out DIR` writes.
-fn export_file(name: &str) -> bool {
-    name == "index.json"
-        || [".plan", ".waypoints", ".geojson", ".zip"]
-            .iter()
-            .any(|e| name.ends_with(e))
-}
-
 /// `cofre export`'s options beyond the files.
 struct ExportFlags {
     origin: Option<cofre::geometry::frame::GeoFrame>,
@@ -982,6 +1025,7 @@ struct ExportFlags {
     rate: f64,
     fence_margin: f64,
     unverified: bool,
+    layout: Option<LayoutKind>,
 }
 
 fn export(
@@ -998,18 +1042,10 @@ fn export(
     let (file, staged) = match target {
         ExportTarget::File(path) => (Some(outputs.reserve(path)?), None),
         ExportTarget::Folder(dir) => {
-            check_owned_folder(dir, "export", export_file)?;
-            if let Ok(out) = dir.canonicalize() {
-                for input in &inputs {
-                    if input.canonicalize().is_ok_and(|i| i.starts_with(&out)) {
-                        bail!(
-                            "--out {}: holds the input {}; the folder is replaced as a whole",
-                            dir.display(),
-                            input.display()
-                        );
-                    }
-                }
-            }
+            // Only the files an earlier export listed in its index are its
+            // own: a hand-made `.plan` or a `backup.zip` is not.
+            let owned = cofre::output::export::owned_files(dir).unwrap_or_default();
+            check_owned_folder(dir, "export", &|name| owned.contains(name), &inputs)?;
             (
                 None,
                 Some(StagedDir::beside(dir).map_err(|e| anyhow!("--out {e}"))?),
@@ -1037,7 +1073,7 @@ fn export(
     })?;
     match scenario {
         Some(path) => {
-            let scenario = Scenario::load(path)?;
+            let scenario = load_scenario(path, flags.layout)?;
             let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
             if !v.passed {
                 let failed: Vec<String> = v
@@ -1069,6 +1105,7 @@ fn export(
     let count = files.len();
     match (file, staged) {
         (Some(id), _) => {
+            // -o FILE: the one file, without the folder's index.
             let one = files.into_iter().next().expect("one file");
             outputs.set(id, one.bytes);
             outputs.commit()?;
@@ -1125,8 +1162,8 @@ fn view(
     Ok(Outcome::Success)
 }
 
-fn check_experiment_folder(out: &Path) -> Result<()> {
-    check_owned_folder(out, "experiment", experiment_file)
+fn check_experiment_folder(out: &Path, inputs: &[&Path]) -> Result<()> {
+    check_owned_folder(out, "experiment", &experiment_file, inputs)
 }
 
 fn experiment(
@@ -1153,7 +1190,7 @@ fn experiment(
     sweep = sweep
         .with(overrides)
         .map_err(|e| anyhow!("{}", with_sweep_flags(&e.to_string())))?;
-    check_experiment_folder(out)?;
+    check_experiment_folder(out, &config.into_iter().collect::<Vec<_>>())?;
     let staged = StagedDir::beside(out).map_err(|e| anyhow!("--out {e}"))?;
 
     let total = experiment::job_count(&sweep);
@@ -1246,12 +1283,25 @@ fn experiment(
 fn demo(console: &Console, out: &Path) -> Result<Outcome> {
     let scenario = Scenario::from_json(DEMO_SCENARIO).map_err(anyhow::Error::msg)?;
     scenario.check().context("embedded demo scenario")?;
-    let created = !out.exists();
-    std::fs::create_dir_all(out)
-        .with_context(|| format!("{}: cannot create folder", out.display()))?;
+    // The folders this run creates, deepest first, to take away again if
+    // it fails (only while empty: nothing of anyone else's is removed).
+    let created: Vec<PathBuf> = out
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    let remove_created = || {
+        for dir in &created {
+            let _ = std::fs::remove_dir(dir);
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(out) {
+        remove_created();
+        return Err(e).with_context(|| format!("{}: cannot create folder", out.display()));
+    }
     let result = demo_into(console, &scenario, out);
-    if result.is_err() && created {
-        let _ = std::fs::remove_dir(out);
+    if result.is_err() {
+        remove_created();
     }
     result
 }

@@ -17,7 +17,9 @@ fn main() -> ExitCode {
     match commands::run(config, &console) {
         Ok(outcome) => outcome.exit_code(),
         Err(e) => {
-            console.error(&format!("error: {e:#}"));
+            // One line, whatever the message quotes from the input.
+            let message = cofre::plan::report::printable(&format!("{e:#}"));
+            console.error(&format!("error: {message}"));
             ExitCode::from(2)
         }
     }

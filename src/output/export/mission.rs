@@ -4,9 +4,15 @@
 //! | # | command | frame | parameters |
 //! |---|---|---|---|
 //! | 1 | `MAV_CMD_NAV_TAKEOFF` (22) | 3, relative altitude | over the start, to the formation altitude |
-//! | 2 | `MAV_CMD_DO_CHANGE_SPEED` (178) | 2, mission | ground speed (1), the plan's speed, throttle unchanged (−1) |
+//! | 2 | `MAV_CMD_DO_CHANGE_SPEED` (178) | 2, mission | ground speed (1), the move's own speed, throttle unchanged (−1) |
 //! | 3 | `MAV_CMD_NAV_LOITER_TIME` (19) | 3 | at the start, for the departure delay (only when there is one) |
 //! | 4 | `MAV_CMD_NAV_WAYPOINT` (16) | 3 | at the position, hold time `--hold` |
+//!
+//! The speed is the move's own, its distance over its flight time: the
+//! scenario's speed for `same-speed` plans, slower for the UAVs of a
+//! `synchronized` plan that must all arrive together (flying them at the
+//! scenario's speed would break the plan's timing, and with it its
+//! separation).
 //!
 //! The delay is a loiter-time item rather than `MAV_CMD_NAV_DELAY`
 //! because it is a place as well as a time: the UAV holds *at its start*,
@@ -69,7 +75,7 @@ pub struct Mission {
     /// Home: `[latitude, longitude, altitude]` (the start, at the frame's
     /// height).
     pub home: [f64; 3],
-    /// The plan's speed, m/s.
+    /// The move's speed, m/s (its distance over its flight time).
     pub speed: f64,
     /// The items, in order (numbered from 1; 0 is home).
     pub items: Vec<Item>,
@@ -139,6 +145,12 @@ impl Mission {
             (lat, lon)
         };
         let alt = options.altitude;
+        let flight = m.arrive - m.depart;
+        let speed = if flight > 0.0 && m.distance > 0.0 {
+            (m.distance / flight).min(plan.speed)
+        } else {
+            plan.speed
+        };
         let place = |command: u16, first: [Option<f64>; 4], p: Point| {
             let (lat, lon) = lat_lon(p);
             Item {
@@ -162,7 +174,7 @@ impl Mission {
                 frame: FRAME_MISSION,
                 params: [
                     Some(1.0),
-                    Some(plan.speed),
+                    Some(speed),
                     Some(-1.0),
                     Some(0.0),
                     Some(0.0),
@@ -207,18 +219,25 @@ impl Mission {
             .flat_map(|s| s.region.polygon().corners().iter().copied())
             .chain([m.to])
             .collect();
-        let fence = fence(&corners, m.from, options.fence_margin)
+        let fence: Vec<[f64; 2]> = fence(&corners, m.from, options.fence_margin)
             .into_iter()
             .map(|p| {
                 let (lat, lon) = lat_lon(p);
                 [lat, lon]
             })
             .collect();
+        let lon_lat: Vec<[f64; 2]> = fence.iter().map(|&[lat, lon]| [lon, lat]).collect();
+        crate::geometry::frame::ring_is_plain(&lon_lat).map_err(|e| {
+            ExportError::Plan(format!(
+                "move of {}: the geofence {e}; QGroundControl fences are plain longitude and latitude",
+                m.uav
+            ))
+        })?;
         let (lat, lon) = lat_lon(m.from);
         Ok(Mission {
             uav: m.uav.clone(),
             home: [lat, lon, frame.height],
-            speed: plan.speed,
+            speed,
             items,
             fence,
         })

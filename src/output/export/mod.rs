@@ -227,12 +227,55 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
             return Err(ExportError::Option { name, value, rule });
         }
     }
-    let limit = if options.frame.is_some() {
-        MAX_RADIUS
-    } else {
-        MAX_EXTENT
-    };
+    if let Some(frame) = &options.frame {
+        frame
+            .check()
+            .map_err(|e| ExportError::Plan(format!("field `frame`: {e}")))?;
+    }
+    for (name, value, max) in [
+        ("speed", plan.speed, crate::plan::scenario::MAX_SPEED),
+        ("sensing_range", plan.sensing_range, MAX_EXTENT),
+        ("safety_distance", plan.safety_distance, MAX_EXTENT),
+    ] {
+        let floor_ok = if name == "safety_distance" {
+            value >= 0.0
+        } else {
+            value > 0.0
+        };
+        if !(floor_ok && value <= max) {
+            return Err(ExportError::Plan(format!(
+                "field `{name}`: {value} is not a number in (0, {max}]"
+            )));
+        }
+    }
+    let limit = place_limit(options);
+    for (index, p) in plan.positions.iter().enumerate() {
+        let d = p.x.hypot(p.y);
+        if d.is_nan() || d > limit {
+            return Err(ExportError::Plan(format!(
+                "field `positions[{index}]` ({}): [{}, {}] lies {d} m from the frame's origin, beyond the limit of {limit} m",
+                crate::plan::report::printable(&p.id),
+                p.x,
+                p.y
+            )));
+        }
+    }
+    let mut seen = HashSet::new();
     for (index, m) in plan.moves.iter().enumerate() {
+        if !seen.insert(m.uav.as_str()) {
+            return Err(ExportError::Move {
+                index,
+                uav: m.uav.clone(),
+                problem: "the UAV has another move before this one".into(),
+            });
+        }
+        if !(m.distance.is_finite() && m.distance >= 0.0) {
+            return Err(ExportError::Move {
+                index,
+                uav: m.uav.clone(),
+                problem: format!("`distance` {} is not a length", m.distance),
+            });
+        }
         let fail = |problem: String| ExportError::Move {
             index,
             uav: m.uav.clone(),
@@ -255,6 +298,53 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
                 "departs at {}, arrives at {}, delay {}: times must satisfy 0 ≤ depart ≤ arrive ≤ {MAX_TIME} s",
                 m.depart, m.arrive, m.delay
             )));
+        }
+    }
+    Ok(())
+}
+
+/// How far from the origin a place may be: [`MAX_RADIUS`] with a frame,
+/// [`MAX_EXTENT`] without.
+fn place_limit(options: &ExportOptions) -> f64 {
+    if options.frame.is_some() {
+        MAX_RADIUS
+    } else {
+        MAX_EXTENT
+    }
+}
+
+/// Checks the regions the plan claims against the same limit as its moves,
+/// and, for the formats in longitude and latitude (`lon_lat`), that each
+/// can be written so ([`crate::geometry::frame::ring_is_plain`]).
+fn check_field(field: &Field, options: &ExportOptions, lon_lat: bool) -> Result<(), ExportError> {
+    let limit = place_limit(options);
+    for site in &field.sites {
+        if let Some(frame) = options.frame.filter(|_| lon_lat) {
+            let ring: Vec<[f64; 2]> = site
+                .region
+                .polygon()
+                .corners()
+                .iter()
+                .map(|&c| {
+                    let (lon, lat) = frame.to_geodetic(c);
+                    [lon, lat]
+                })
+                .collect();
+            crate::geometry::frame::ring_is_plain(&ring).map_err(|e| {
+                ExportError::Plan(format!(
+                    "region {:?} {e}: flight files in longitude and latitude cannot hold it",
+                    site.region.id
+                ))
+            })?;
+        }
+        for c in site.region.polygon().corners() {
+            let d = c.x.hypot(c.y);
+            if d.is_nan() || d > limit {
+                return Err(ExportError::Plan(format!(
+                    "region {:?}: corner [{}, {}] lies {d} m from the frame's origin, beyond the limit of {limit} m",
+                    site.region.id, c.x, c.y
+                )));
+            }
         }
     }
     Ok(())
@@ -341,7 +431,7 @@ impl Place {
 /// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
 /// # let plan = plan_barrier(&Scenario::rectangle(100.0, 100.0, 80.0, uavs), Solver::Optimal, Timing::SameSpeed).unwrap().plan;
 /// let files = export(&plan, Format::Skybrush, &ExportOptions::of(&plan)).unwrap();
-/// assert_eq!(files.len(), 1);
+/// assert_eq!((files[0].name.as_str(), files[1].name.as_str()), ("skybrush.zip", "index.json"));
 /// // A metre plan has no longitude and latitude for a QGroundControl mission.
 /// assert!(export(&plan, Format::Qgc, &ExportOptions::of(&plan)).is_err());
 /// ```
@@ -351,51 +441,90 @@ pub fn export(
     options: &ExportOptions,
 ) -> Result<Vec<ExportFile>, ExportError> {
     check_plan(plan, options)?;
-    if format.needs_frame() {
-        let Some(frame) = options.frame else {
-            return Err(ExportError::NoFrame(format.name()));
-        };
-        if options.altitude <= 0.0 {
-            return Err(ExportError::Grounded(options.altitude));
-        }
-        let field = claimed_field(plan)?;
-        let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
-        let stems = file_stems(&ids);
-        let mut files = Vec::with_capacity(plan.moves.len() + 1);
-        let mut index = Vec::with_capacity(plan.moves.len());
-        for (m, stem) in plan.moves.iter().zip(&stems) {
-            let mission = mission::Mission::of(plan, m, &field, frame, options)?;
-            let name = format!("{stem}.{}", format.extension());
-            let bytes = match format {
-                Format::Qgc => qgc::write(&mission),
-                _ => wpl::write(&mission),
-            };
-            index.push(serde_json::json!({
-                "uav": m.uav, "file": name, "position": m.position,
-                "depart": m.depart, "arrive": m.arrive,
-            }));
-            files.push(ExportFile { name, bytes });
-        }
-        let index = serde_json::json!({
-            "format": format.name(), "plan_solver": plan.solver,
-            "note": "one mission per UAV that serves a position; start them together",
-            "missions": index,
-        });
-        files.push(ExportFile {
-            name: "index.json".into(),
-            bytes: (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes(),
-        });
-        return Ok(files);
-    }
-    let bytes = match format {
-        Format::Geojson => geojson::write(plan, &claimed_field(plan)?, Place(options.frame)),
-        _ => skybrush::write(plan, options)?,
+    let field = claimed_field(plan)?;
+    check_field(&field, options, format != Format::Skybrush)?;
+    let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
+    let stems = file_stems(&ids);
+    let mut files = Vec::with_capacity(plan.moves.len() + 1);
+    let mut entries = Vec::with_capacity(plan.moves.len());
+    let entry = |m: &crate::plan::Move, file: &str| {
+        serde_json::json!({
+            "uav": m.uav, "file": file, "position": m.position,
+            "depart": m.depart, "arrive": m.arrive,
+        })
     };
-    Ok(vec![ExportFile {
-        name: match format {
-            Format::Geojson => "plan.geojson".into(),
-            _ => "skybrush.zip".into(),
-        },
-        bytes,
-    }])
+    let note = match format {
+        Format::Qgc | Format::Wpl => {
+            let Some(frame) = options.frame else {
+                return Err(ExportError::NoFrame(format.name()));
+            };
+            if options.altitude <= 0.0 {
+                return Err(ExportError::Grounded(options.altitude));
+            }
+            for (m, stem) in plan.moves.iter().zip(&stems) {
+                let mission = mission::Mission::of(plan, m, &field, frame, options)?;
+                let name = format!("{stem}.{}", format.extension());
+                let bytes = match format {
+                    Format::Qgc => qgc::write(&mission),
+                    _ => wpl::write(&mission),
+                };
+                entries.push(entry(m, &name));
+                files.push(ExportFile { name, bytes });
+            }
+            "one mission per UAV that serves a position; start them together"
+        }
+        Format::Geojson => {
+            files.push(ExportFile {
+                name: "plan.geojson".into(),
+                bytes: geojson::write(plan, &field, Place(options.frame)),
+            });
+            entries.extend(plan.moves.iter().map(|m| entry(m, "plan.geojson")));
+            "every move is a LineString of plan.geojson"
+        }
+        Format::Skybrush => {
+            files.push(ExportFile {
+                name: "skybrush.zip".into(),
+                bytes: skybrush::write(plan, options)?,
+            });
+            for (m, stem) in plan.moves.iter().zip(&stems) {
+                entries.push(entry(m, &format!("skybrush.zip:{stem}.csv")));
+            }
+            "one CSV per UAV in skybrush.zip, named by its id"
+        }
+    };
+    let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
+    let index = serde_json::json!({
+        "format": format.name(), "plan_solver": plan.solver, "note": note,
+        "files": names, "uavs": entries,
+    });
+    files.push(ExportFile {
+        name: INDEX.into(),
+        bytes: (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes(),
+    });
+    Ok(files)
+}
+
+/// The name of the list of an export's files, written last into `--out`.
+pub const INDEX: &str = "index.json";
+
+/// The files an earlier export wrote into a folder, as its [`INDEX`] lists
+/// them (with the index itself); `None` when there is no readable index.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// std::fs::write(dir.path().join("index.json"), r#"{"files": ["u1.plan"]}"#).unwrap();
+/// let owned = cofre::output::export::owned_files(dir.path()).unwrap();
+/// assert!(owned.contains("u1.plan") && owned.contains("index.json"));
+/// ```
+pub fn owned_files(folder: &std::path::Path) -> Option<HashSet<String>> {
+    #[derive(serde::Deserialize)]
+    struct Index {
+        files: Vec<String>,
+    }
+    let text = crate::plan::input::read_text(&folder.join(INDEX)).ok()?;
+    let index: Index = serde_json::from_str(&text).ok()?;
+    let mut owned: HashSet<String> = index.files.into_iter().collect();
+    owned.insert(INDEX.to_string());
+    Some(owned)
 }

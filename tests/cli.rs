@@ -133,7 +133,11 @@ fn plan_writes_the_documented_format() {
         let dy = from[1].as_f64().unwrap() - to[1].as_f64().unwrap();
         assert!((dx.hypot(dy) - d).abs() < 1e-9);
         assert_eq!(m["depart"], 0.0);
-        assert!((m["arrive"].as_f64().unwrap() - d / 10.0).abs() < 1e-9);
+        // A move lifted to a transit layer (the default `auto` deconfliction
+        // puts one there: greedy's u2 passes u3, which waits unassigned)
+        // also climbs and descends, 3 m at 2 m/s each way.
+        let climbs = if m.get("waypoints").is_some() { 3.0 } else { 0.0 };
+        assert!((m["arrive"].as_f64().unwrap() - d / 10.0 - climbs).abs() < 1e-9);
         total += d;
     }
     assert!((summary["total_distance"].as_f64().unwrap() - total).abs() < 1e-9);

@@ -142,6 +142,60 @@ pub fn for_each_conflict(
     })
 }
 
+/// For each trajectory, the others whose horizontal paths may come within
+/// `reach` of its own (a superset: every pair that does is listed, both
+/// ways). Pairs between two stationary trajectories are left out when
+/// `skip_still` is set. Because a UAV's horizontal path never changes when
+/// its timing does (delays) or when it leaves the plane (layers), these
+/// lists bound every conflict a repair can create: it need only look at
+/// them again. Complexity as [`for_each_conflict`]'s broad phase.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Point;
+/// use cofre::flight::motion::Trajectory;
+/// use cofre::flight::separation::near_pairs;
+/// let a = Trajectory::planar(Point::new(0.0, 0.0), Point::new(100.0, 0.0), 0.0, 10.0);
+/// let b = Trajectory::stationary(Point::new(50.0, 2.0));
+/// let c = Trajectory::stationary(Point::new(50.0, 500.0));
+/// let near = near_pairs(&[a, b, c], 3.0, true);
+/// assert_eq!((near[0].as_slice(), near[1].as_slice()), (&[1u32][..], &[0u32][..]));
+/// assert!(near[2].is_empty());
+/// ```
+pub fn near_pairs(trajectories: &[Trajectory], reach: f64, skip_still: bool) -> Vec<Vec<u32>> {
+    let n = trajectories.len();
+    let mut near: Vec<Vec<u32>> = vec![Vec::new(); n];
+    if n < 2 {
+        return near;
+    }
+    let (mut lo, mut hi) = (
+        Point::new(f64::INFINITY, f64::INFINITY),
+        Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for t in trajectories {
+        let (a, b) = t.bounds();
+        lo = Point::new(lo.x.min(a.x), lo.y.min(a.y));
+        hi = Point::new(hi.x.max(b.x), hi.y.max(b.y));
+    }
+    let still = |t: &Trajectory| t.from == t.to;
+    let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, n, reach.max(0.0));
+    for (i, t) in trajectories.iter().enumerate() {
+        let path = Segment::new(t.from, t.to);
+        grid.any_candidate(&path, |j, _| {
+            if !(skip_still && still(t) && still(&trajectories[j])) {
+                near[i].push(j as u32);
+                near[j].push(i as u32);
+            }
+            false
+        });
+        grid.insert(path);
+    }
+    for list in &mut near {
+        list.sort_unstable();
+    }
+    near
+}
+
 /// The bits of a trajectory, for grouping exact copies.
 fn bits(t: &Trajectory) -> [u64; 8] {
     [

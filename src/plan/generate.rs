@@ -201,6 +201,8 @@ pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
         uavs: Vec::new(),
         frame: None,
         altitude: None,
+        layer_spacing: None,
+        vertical_speed: None,
     };
     // The box itself must be a valid rectangle before shapes are cut in it.
     let boxed = Scenario {

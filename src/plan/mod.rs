@@ -144,12 +144,108 @@ pub struct Move {
     /// departure, to keep the safety distance (0 when it need not).
     #[serde(default)]
     pub delay: f64,
+    /// For a move on a transit layer only: its timed path `[x, y, z, t]`
+    /// (`z` in metres above the frame's height, as the scenario's
+    /// `altitude`): up over the start, the leg, down over the position —
+    /// `[from, altitude, depart]`, `[from, altitude + h, depart + c]`,
+    /// `[to, altitude + h, arrive − c]`, `[to, altitude, arrive]` (see
+    /// [`crate::flight::layers`]). Absent for moves in the plane.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub waypoints: Option<Vec<[f64; 4]>>,
+}
+
+/// A layered move's waypoints, checked: `(layer height h, climb time c)`
+/// when `waypoints` have the shape [`Move::waypoints`] describes for a
+/// move from `from` to `to`, `depart` to `arrive`, at formation altitude
+/// `altitude`; otherwise what is wrong.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Point;
+/// use cofre::plan::layer_of;
+/// let (a, b) = (Point::new(0.0, 0.0), Point::new(10.0, 0.0));
+/// let w = [[0.0, 0.0, 40.0, 0.0], [0.0, 0.0, 43.0, 1.5], [10.0, 0.0, 43.0, 2.5], [10.0, 0.0, 40.0, 4.0]];
+/// assert_eq!(layer_of(&w, a, b, 0.0, 4.0, 40.0), Ok((3.0, 1.5)));
+/// assert!(layer_of(&w[..3], a, b, 0.0, 4.0, 40.0).is_err());
+/// ```
+pub fn layer_of(
+    waypoints: &[[f64; 4]],
+    from: Point,
+    to: Point,
+    depart: f64,
+    arrive: f64,
+    altitude: f64,
+) -> Result<(f64, f64), String> {
+    let [w0, w1, w2, w3] = waypoints else {
+        return Err(format!(
+            "{} waypoints; a layered move has 4 (up, leg, leg, down)",
+            waypoints.len()
+        ));
+    };
+    let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
+    let at = |w: &[f64; 4], p: Point| near(w[0], p.x) && near(w[1], p.y);
+    let (h, c) = (w1[2] - w0[2], w1[3] - w0[3]);
+    let ok = at(w0, from)
+        && at(w1, from)
+        && at(w2, to)
+        && at(w3, to)
+        && near(w0[2], altitude)
+        && near(w3[2], altitude)
+        && near(w2[2], w1[2])
+        && near(w0[3], depart)
+        && near(w3[3], arrive)
+        && near(w3[3] - w2[3], c)
+        && h.is_finite()
+        && h != 0.0
+        && c.is_finite()
+        && c > 0.0
+        && w2[3] >= w1[3];
+    if ok {
+        Ok((h, c))
+    } else {
+        Err(format!(
+            "waypoints {waypoints:?} are not up over the start at {}, a level leg, and down over the position at {} from the formation altitude {altitude}",
+            crate::geometry::Num(depart),
+            crate::geometry::Num(arrive)
+        ))
+    }
 }
 
 impl Move {
     /// The flight in time: waits at `from` until `depart`, arrives at `to`.
+    ///
+    /// A move with waypoints of the layered shape flies on its layer;
+    /// waypoints of any other shape are ignored here (`verify` fails them).
     pub fn trajectory(&self) -> crate::flight::motion::Trajectory {
-        crate::flight::motion::Trajectory::planar(self.from, self.to, self.depart, self.arrive)
+        let planar =
+            crate::flight::motion::Trajectory::planar(self.from, self.to, self.depart, self.arrive);
+        match self.waypoints.as_deref().and_then(|w| {
+            let altitude = w.first()?[2];
+            layer_of(w, self.from, self.to, self.depart, self.arrive, altitude).ok()
+        }) {
+            Some((layer, climb)) => crate::flight::motion::Trajectory {
+                layer,
+                climb,
+                ..planar
+            },
+            None => planar,
+        }
+    }
+
+    /// Puts the move on `trajectory`'s layer (or back in the plane), at
+    /// formation altitude `altitude`: sets its times and waypoints.
+    pub fn fly(&mut self, trajectory: &crate::flight::motion::Trajectory, altitude: f64) {
+        self.depart = trajectory.depart;
+        self.arrive = trajectory.arrive;
+        self.waypoints = (trajectory.layer != 0.0).then(|| {
+            let (f, t, top) = (self.from, self.to, altitude + trajectory.layer);
+            vec![
+                [f.x, f.y, altitude, trajectory.depart],
+                [f.x, f.y, top, trajectory.depart + trajectory.climb],
+                [t.x, t.y, top, trajectory.arrive - trajectory.climb],
+                [t.x, t.y, altitude, trajectory.arrive],
+            ]
+        });
     }
 
     /// The trajectory as a segment.
@@ -198,6 +294,35 @@ pub struct Summary {
     /// Per region: positions, how many are filled, certified.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub regions: Vec<RegionSummary>,
+    /// Transit layers used (moves off the formation plane); absent when
+    /// every move stays in the plane.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub layers: usize,
+    /// How the planner resolved conflicts, when it had to (its record, not
+    /// a verdict: `verify` derives safety and layers itself).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deconflicted: Option<Deconflicted>,
+}
+
+/// How a plan's conflicts were resolved.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Deconflicted {
+    /// `delays`, `layers` or `reassign`.
+    pub by: String,
+    /// Transit layers used.
+    #[serde(default)]
+    pub layers: usize,
+    /// The largest clique of conflicting lifted moves: no colouring uses
+    /// fewer layers ([`crate::flight::layers`]).
+    #[serde(default)]
+    pub layer_lower_bound: usize,
+    /// For `reassign`: metres flown beyond the unconstrained assignment.
+    #[serde(default)]
+    pub extra_distance: f64,
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// A whole plan file.
@@ -354,6 +479,7 @@ impl Plan {
                             Timing::Synchronized => longest / speed,
                         },
                         delay: 0.0,
+                        waypoints: None,
                     });
                 }
                 Fate::Unassigned => unassigned.push(uav.id.clone()),
@@ -385,6 +511,8 @@ impl Plan {
             certified: false,
             capt_guarantee: None,
             regions: region_summaries(&field, positions, assignment),
+            layers: 0,
+            deconflicted: None,
         };
         Plan {
             format: PLAN_FORMAT.to_string(),
@@ -425,6 +553,8 @@ impl Plan {
             uavs: Vec::new(),
             frame: self.frame,
             altitude: self.altitude,
+            layer_spacing: None,
+            vertical_speed: None,
         }
         .try_field()
     }
@@ -446,6 +576,7 @@ impl Plan {
         self.summary.barrier_covered = v.passes(CheckName::Barrier);
         self.summary.certified = v.passes(CheckName::Certificate);
         self.summary.delayed = self.moves.iter().filter(|m| m.delay > 0.0).count();
+        self.summary.layers = v.layers;
         self.summary.makespan = self.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
         self.verification = Some(v.clone());
     }
@@ -498,7 +629,7 @@ impl Plan {
     pub fn summary_line(&self) -> String {
         let s = &self.summary;
         format!(
-            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed, min separation {}{}{}{}",
+            "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed{}, min separation {}{}{}{}",
             crate::plan::report::printable(&self.solver),
             self.moves.len(),
             s.total_distance,
@@ -510,6 +641,15 @@ impl Plan {
             self.unassigned.len(),
             self.idle.len(),
             s.delayed,
+            if s.layers > 0 {
+                format!(
+                    ", {} on {} layer(s)",
+                    self.moves.iter().filter(|m| m.waypoints.is_some()).count(),
+                    s.layers
+                )
+            } else {
+                String::new()
+            },
             s.min_separation
                 .map_or("-".to_string(), |d| format!("{d:.3} m")),
             match (s.complete, s.certified, self.repair.is_some()) {

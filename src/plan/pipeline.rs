@@ -8,6 +8,8 @@
 //! distances never change after the solver, and the verification recorded
 //! in the plan is the independent verifier's ([`crate::plan::verify`]).
 
+use crate::flight::layers::{LayerParams, Layering, assign_layers};
+use crate::flight::motion::Trajectory;
 use crate::flight::schedule::delay_departures;
 use crate::geometry::Point;
 use crate::plan::Plan;
@@ -76,6 +78,19 @@ pub enum PlanError {
 ///     Err(cofre::plan::pipeline::PlanError::Invalid(_))));
 /// ```
 pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Planned, PlanError> {
+    plan_with(scenario, solver, timing, DeconflictOptions::default())
+}
+
+/// [`plan`], deconflicting as `options` say ([`deconflict_with`]).
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_with(
+    scenario: &Scenario,
+    solver: Solver,
+    timing: Timing,
+    options: DeconflictOptions,
+) -> Result<Planned, PlanError> {
     if let Some(fixed) = solver.timing()
         && fixed != timing
     {
@@ -102,7 +117,7 @@ pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Plann
     let assignment = solver.solve(&instance)?;
     let solve_seconds = started.elapsed().as_secs_f64();
     let mut plan = Plan::new(scenario, &positions, solver.name(), &assignment, timing);
-    deconflict(&mut plan, scenario, &scenario.uavs, &[]);
+    deconflict_with(&mut plan, scenario, &scenario.uavs, &[], options);
     if solver == Solver::Capt {
         let flying: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
         let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
@@ -118,48 +133,389 @@ pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Plann
     })
 }
 
+/// How conflicts the timing model leaves are resolved (`--deconflict`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Deconfliction {
+    /// Departure delays only ([`crate::flight::schedule`]).
+    Delays,
+    /// Every conflicting move on a transit layer, then delays
+    /// ([`crate::flight::layers`]).
+    Layers,
+    /// A safety-aware assignment in the plane, then delays
+    /// ([`crate::solvers::reassign`]).
+    Reassign,
+    /// Delays; layers for what delays cannot fix; reassignment where no
+    /// layer is allowed (`max_layers` 0). The default.
+    #[default]
+    Auto,
+}
+
+impl Deconfliction {
+    /// Every mode, by name.
+    pub const ALL: [Deconfliction; 4] = [
+        Deconfliction::Delays,
+        Deconfliction::Layers,
+        Deconfliction::Reassign,
+        Deconfliction::Auto,
+    ];
+
+    /// Its name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Deconfliction::Delays => "delays",
+            Deconfliction::Layers => "layers",
+            Deconfliction::Reassign => "reassign",
+            Deconfliction::Auto => "auto",
+        }
+    }
+}
+
+impl std::str::FromStr for Deconfliction {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Deconfliction, String> {
+        Deconfliction::ALL
+            .into_iter()
+            .find(|d| d.name() == s)
+            .ok_or_else(|| format!("unknown mode {s:?}: expected delays, layers, reassign or auto"))
+    }
+}
+
+/// How to deconflict.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DeconflictOptions {
+    /// The mode.
+    pub mode: Deconfliction,
+    /// The most transit layers (0: none).
+    pub max_layers: usize,
+}
+
+/// The default number of transit layers allowed.
+pub const DEFAULT_MAX_LAYERS: usize = 8;
+
+impl Default for DeconflictOptions {
+    fn default() -> Self {
+        DeconflictOptions {
+            mode: Deconfliction::Auto,
+            max_layers: DEFAULT_MAX_LAYERS,
+        }
+    }
+}
+
+/// The fleet of a plan as trajectories: its movers (in move order) and
+/// the UAVs of `fleet` that stay where they are.
+fn fleet_of(plan: &Plan, fleet: &[Uav]) -> (Vec<Trajectory>, Vec<Point>) {
+    let movers: Vec<_> = plan.moves.iter().map(|m| m.trajectory()).collect();
+    let moved: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
+    let stationary: Vec<Point> = fleet
+        .iter()
+        .filter(|u| !moved.contains(u.id.as_str()))
+        .map(Uav::start)
+        .collect();
+    (movers, stationary)
+}
+
+/// Layers for `lift`, then delays on the whole fleet in 3-D; the flights
+/// when that resolves every conflict, and the movers still unresolved.
+fn layered(
+    movers: &[Trajectory],
+    stationary: &[Point],
+    lift: &[usize],
+    scenario: &Scenario,
+    max_layers: usize,
+) -> Result<(Vec<Trajectory>, Layering), Vec<usize>> {
+    let params = LayerParams {
+        spacing: scenario.layer_spacing(),
+        vertical_speed: scenario.vertical_speed(),
+        max_layers,
+        safety: scenario.safety_distance,
+    };
+    let layering = assign_layers(movers, lift, &params);
+    let lifted: Vec<Trajectory> = movers
+        .iter()
+        .enumerate()
+        .map(|(k, &m)| params.lifted(m, layering.layer[k]))
+        .collect();
+    let schedule = delay_departures(
+        &lifted,
+        stationary,
+        scenario.safety_distance,
+        scenario.speed,
+    );
+    if !schedule.unresolved.is_empty() || !layering.unplaced.is_empty() {
+        let mut left = schedule.unresolved;
+        left.extend(&layering.unplaced);
+        left.sort_unstable();
+        left.dedup();
+        return Err(left);
+    }
+    let flown = lifted
+        .iter()
+        .zip(&schedule.delays)
+        .map(|(t, d)| Trajectory {
+            depart: t.depart + d,
+            arrive: t.arrive + d,
+            ..*t
+        })
+        .collect();
+    Ok((flown, layering))
+}
+
+/// Puts `flown` into the plan's moves (delays against `planned`, the
+/// timing model's departures).
+fn apply(plan: &mut Plan, planned: &[Trajectory], flown: &[Trajectory], altitude: f64) {
+    for ((m, before), after) in plan.moves.iter_mut().zip(planned).zip(flown) {
+        m.delay = after.depart - before.depart;
+        if m.delay.abs() < 1e-12 {
+            m.delay = 0.0;
+        }
+        m.fly(after, altitude);
+    }
+    plan.summary.makespan = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
+    plan.summary.delayed = plan.moves.iter().filter(|m| m.delay > 0.0).count();
+    let mut heights: Vec<f64> = flown
+        .iter()
+        .map(|t| t.layer)
+        .filter(|&h| h != 0.0)
+        .collect();
+    heights.sort_by(f64::total_cmp);
+    heights.dedup();
+    plan.summary.layers = heights.len();
+}
+
 /// Verifies `plan` (whose moves start from `fleet`, the state its `bases`
-/// leave; the scenario's own fleet and no bases for an ordinary plan); when
-/// UAVs come too close, delays departures
-/// ([`crate::flight::schedule::delay_departures`]) and, if that resolves
-/// every conflict, keeps the delays and verifies again; then records the
-/// verdicts in the plan ([`Plan::record_verification`]).
-///
-/// The assignment and distances never change. Returns the final report.
+/// leave; the scenario's own fleet and no bases for an ordinary plan) and
+/// resolves its conflicts with the default options ([`deconflict_with`]).
 pub fn deconflict(
     plan: &mut Plan,
     scenario: &Scenario,
     fleet: &[Uav],
     bases: &[Plan],
 ) -> Verification {
+    deconflict_with(plan, scenario, fleet, bases, DeconflictOptions::default())
+}
+
+/// Verifies `plan` and, when UAVs come too close, resolves what it can as
+/// `options` say ([`Deconfliction`]); keeps a repair only if it resolves
+/// every conflict (otherwise the plan keeps its timing model's flights and
+/// is reported unsafe), verifies again, and records the verdicts in the
+/// plan ([`Plan::record_verification`]).
+///
+/// Delays and layers never change the assignment or the distances;
+/// reassignment changes the assignment (never the positions). Returns the
+/// final report.
+pub fn deconflict_with(
+    plan: &mut Plan,
+    scenario: &Scenario,
+    fleet: &[Uav],
+    bases: &[Plan],
+    options: DeconflictOptions,
+) -> Verification {
     let mut v = verify(scenario, plan, bases);
     if v.conflict_count > 0 {
-        let movers: Vec<_> = plan.moves.iter().map(|m| m.trajectory()).collect();
-        let moved: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
-        let stationary: Vec<Point> = fleet
-            .iter()
-            .filter(|u| !moved.contains(u.id.as_str()))
-            .map(Uav::start)
-            .collect();
-        let schedule = delay_departures(
-            &movers,
-            &stationary,
-            scenario.safety_distance,
-            scenario.speed,
-        );
-        // A repair that leaves conflicts is not applied: the plan keeps
-        // its timing model's departures and is reported unsafe.
-        if schedule.unresolved.is_empty() {
-            for (m, d) in plan.moves.iter_mut().zip(&schedule.delays) {
-                m.depart += d;
-                m.arrive += d;
-                m.delay = *d;
+        let (movers, stationary) = fleet_of(plan, fleet);
+        let altitude = scenario.altitude.unwrap_or(0.0);
+        let safety = scenario.safety_distance;
+        let delays = || delay_departures(&movers, &stationary, safety, scenario.speed);
+        let by_delays = |schedule: &crate::flight::schedule::Schedule| -> Vec<Trajectory> {
+            movers
+                .iter()
+                .zip(&schedule.delays)
+                .map(|(t, d)| Trajectory {
+                    depart: t.depart + d,
+                    arrive: t.arrive + d,
+                    ..*t
+                })
+                .collect()
+        };
+        // Every mover in a conflict of the timing model's flights.
+        let conflicting = || {
+            let all: Vec<Trajectory> = movers
+                .iter()
+                .copied()
+                .chain(stationary.iter().map(|&p| Trajectory::stationary(p)))
+                .collect();
+            let mut lift = Vec::new();
+            crate::flight::separation::for_each_conflict(&all, safety, |e| {
+                lift.extend(
+                    [e.first, e.second]
+                        .into_iter()
+                        .filter(|&k| k < movers.len()),
+                );
+            });
+            lift.sort_unstable();
+            lift.dedup();
+            lift
+        };
+        let mut outcome: Option<(Vec<Trajectory>, Option<Layering>)> = None;
+        match options.mode {
+            Deconfliction::Delays => {
+                let s = delays();
+                if s.unresolved.is_empty() {
+                    outcome = Some((by_delays(&s), None));
+                }
             }
-            plan.summary.makespan = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
-            plan.summary.delayed = plan.moves.iter().filter(|m| m.delay > 0.0).count();
+            Deconfliction::Layers if options.max_layers > 0 => {
+                if let Ok((flown, l)) = layered(
+                    &movers,
+                    &stationary,
+                    &conflicting(),
+                    scenario,
+                    options.max_layers,
+                ) {
+                    outcome = Some((flown, Some(l)));
+                }
+            }
+            Deconfliction::Layers => {}
+            Deconfliction::Reassign => {
+                return reassign(plan, scenario, fleet, bases).unwrap_or_else(|| {
+                    plan.record_verification(&v);
+                    v
+                });
+            }
+            Deconfliction::Auto => {
+                let s = delays();
+                if s.unresolved.is_empty() {
+                    outcome = Some((by_delays(&s), None));
+                } else if options.max_layers == 0 {
+                    if let Some(v) = reassign(plan, scenario, fleet, bases) {
+                        return v;
+                    }
+                } else {
+                    // Layers for what the delays could not fix, widened to
+                    // whatever is still unresolved, a few times.
+                    let mut lift = s.unresolved.clone();
+                    for _ in 0..4 {
+                        match layered(&movers, &stationary, &lift, scenario, options.max_layers) {
+                            Ok((flown, l)) => {
+                                outcome = Some((flown, Some(l)));
+                                break;
+                            }
+                            Err(left) => {
+                                let before = lift.len();
+                                lift.extend(left);
+                                lift.sort_unstable();
+                                lift.dedup();
+                                if lift.len() == before {
+                                    break;
+                                }
+                            }
+                        }
+                    }
+                    if outcome.is_none()
+                        && let Ok((flown, l)) = layered(
+                            &movers,
+                            &stationary,
+                            &conflicting(),
+                            scenario,
+                            options.max_layers,
+                        )
+                    {
+                        outcome = Some((flown, Some(l)));
+                    }
+                }
+            }
+        }
+        if let Some((flown, layering)) = outcome {
+            apply(plan, &movers, &flown, altitude);
+            // Delays alone show in `delayed`; layers are recorded.
+            plan.summary.deconflicted = layering.map(|l| crate::plan::Deconflicted {
+                by: "layers".into(),
+                layers: l.used,
+                layer_lower_bound: l.lower_bound,
+                extra_distance: 0.0,
+            });
             v = verify(scenario, plan, bases);
         }
     }
     plan.record_verification(&v);
     v
+}
+
+/// Re-solves the assignment with penalties on the legs that stay in
+/// conflict ([`crate::solvers::reassign`]), then delays, for a few rounds;
+/// replaces the plan's moves with the first that leaves no conflict and
+/// returns its verification. `None` when no round succeeds, for a repair
+/// plan (its fleet is not the scenario's), or beyond
+/// [`crate::solvers::reassign::MAX_PAIRS`].
+fn reassign(
+    plan: &mut Plan,
+    scenario: &Scenario,
+    fleet: &[Uav],
+    bases: &[Plan],
+) -> Option<Verification> {
+    if !bases.is_empty() || plan.repair.is_some() {
+        return None;
+    }
+    let positions = scenario.positions();
+    let starts = scenario.starts();
+    if positions.len().saturating_mul(starts.len()) > crate::solvers::reassign::MAX_PAIRS {
+        return None;
+    }
+    let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
+    let timing: Timing = plan.timing.parse().unwrap_or(Timing::SameSpeed);
+    let optimum = plan.summary.total_distance;
+    let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance);
+    let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
+    let uav_index: std::collections::HashMap<&str, usize> = scenario
+        .uavs
+        .iter()
+        .enumerate()
+        .map(|(i, u)| (u.id.as_str(), i))
+        .collect();
+    for round in 1..=12 {
+        let uav_of = crate::solvers::reassign::penalised(&targets, &starts, &penalty).ok()?;
+        let mut fates = vec![crate::solvers::Fate::Idle; starts.len()];
+        for (p, &u) in uav_of.iter().enumerate() {
+            fates[u] = crate::solvers::Fate::Serves(p);
+        }
+        let assignment = crate::solvers::Assignment { fates };
+        let mut candidate = Plan::new(scenario, &positions, &plan.solver, &assignment, timing);
+        let (movers, stationary) = fleet_of(&candidate, fleet);
+        let s = delay_departures(
+            &movers,
+            &stationary,
+            scenario.safety_distance,
+            scenario.speed,
+        );
+        if s.unresolved.is_empty() {
+            let flown: Vec<Trajectory> = movers
+                .iter()
+                .zip(&s.delays)
+                .map(|(t, d)| Trajectory {
+                    depart: t.depart + d,
+                    arrive: t.arrive + d,
+                    ..*t
+                })
+                .collect();
+            apply(
+                &mut candidate,
+                &movers,
+                &flown,
+                scenario.altitude.unwrap_or(0.0),
+            );
+            candidate.summary.capt_guarantee = plan.summary.capt_guarantee;
+            candidate.summary.deconflicted = Some(crate::plan::Deconflicted {
+                by: "reassign".into(),
+                layers: 0,
+                layer_lower_bound: 0,
+                extra_distance: candidate.summary.total_distance - optimum,
+            });
+            let v = verify(scenario, &candidate, bases);
+            if v.conflict_count == 0 {
+                candidate.record_verification(&v);
+                *plan = candidate;
+                return Some(v);
+            }
+        }
+        // Make the legs still in conflict dearer, more each round.
+        for k in s.unresolved {
+            let m = &candidate.moves[k];
+            let p = positions.iter().enumerate().position(|(i, _)| {
+                crate::barrier::potential_positions::position_id(i) == m.position
+            })?;
+            let u = *uav_index.get(m.uav.as_str())?;
+            *penalty.entry((p, u)).or_default() += scale * round as f64;
+        }
+    }
+    None
 }

@@ -59,6 +59,9 @@ pub enum CheckName {
     Timing,
     /// The paper's crossing criterion (reported only).
     Crossings,
+    /// The transit layers the moves use (reported only; their safety is
+    /// in the separation check).
+    Layers,
     /// No two UAVs closer than the safety distance at any instant.
     Separation,
     /// The sensing disks cover every barrier line.
@@ -85,6 +88,7 @@ impl CheckName {
             CheckName::Distances => "distances",
             CheckName::Timing => "timing",
             CheckName::Crossings => "crossings",
+            CheckName::Layers => "layers",
             CheckName::Separation => "separation",
             CheckName::Barrier => "barrier",
             CheckName::Certificate => "certificate",
@@ -164,6 +168,9 @@ pub struct Verification {
     /// One certificate per region, in scenario order.
     #[serde(default)]
     pub certificates: Vec<Certificate>,
+    /// Transit layers the moves use (0: all in the plane).
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub layers: usize,
     /// The failure analysis, when asked for (`cofre verify --failures K`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub failures: Option<FailureReport>,
@@ -205,6 +212,7 @@ impl Verification {
             certificate: None,
             certificates: Vec::new(),
             failures: None,
+            layers: 0,
         }
     }
 
@@ -270,6 +278,10 @@ pub fn printable(text: &str) -> String {
             }
         })
         .collect()
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 /// Reads a plan's `verification` block when it is one this version

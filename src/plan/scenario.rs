@@ -44,6 +44,8 @@ use std::path::Path;
 pub const DEFAULT_SAFETY_DISTANCE: f64 = 3.0;
 /// Default UAV speed, m/s.
 pub const DEFAULT_SPEED: f64 = 10.0;
+/// Default climb and descent speed, m/s (Skybrush's default).
+pub const DEFAULT_VERTICAL_SPEED: f64 = 2.0;
 /// The most potential positions a scenario may produce.
 pub const MAX_POSITIONS: usize = 2_000_000;
 /// The most UAVs a scenario may hold.
@@ -163,6 +165,13 @@ pub struct Scenario {
     /// the plane of the paper's model). Flight files fly at it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub altitude: Option<f64>,
+    /// Height between transit layers, metres (default: the safety
+    /// distance; see [`crate::flight::layers`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layer_spacing: Option<f64>,
+    /// Climb and descent speed, m/s (default [`DEFAULT_VERTICAL_SPEED`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vertical_speed: Option<f64>,
 }
 
 /// One problem with a scenario, naming the field and the value.
@@ -436,6 +445,8 @@ impl Scenario {
             uavs,
             frame: None,
             altitude: None,
+            layer_spacing: None,
+            vertical_speed: None,
         }
     }
 
@@ -492,6 +503,20 @@ impl Scenario {
                 invalidity,
             })?;
         Ok(scenario)
+    }
+
+    /// Height between transit layers: `layer_spacing`, else the safety
+    /// distance (at least a millimetre).
+    pub fn layer_spacing(&self) -> f64 {
+        self.layer_spacing
+            .unwrap_or(self.safety_distance)
+            .max(MIN_RANGE)
+    }
+
+    /// Climb and descent speed: `vertical_speed`, else
+    /// [`DEFAULT_VERTICAL_SPEED`].
+    pub fn vertical_speed(&self) -> f64 {
+        self.vertical_speed.unwrap_or(DEFAULT_VERTICAL_SPEED)
     }
 
     /// Moves everything by `shift` (rectangles become polygons: a
@@ -884,6 +909,28 @@ impl Validation for Scenario {
                 field: "altitude".into(),
                 value: altitude,
                 min: -MAX_ALTITUDE,
+                max: MAX_ALTITUDE
+            });
+        }
+        if let Some(v) = self.vertical_speed
+            && let Some(e) = positive("vertical_speed", v).or_else(|| {
+                (!(MIN_SPEED..=MAX_SPEED).contains(&v)).then(|| Invalidity::OutOfBounds {
+                    field: "vertical_speed".into(),
+                    value: v,
+                    min: MIN_SPEED,
+                    max: MAX_SPEED,
+                })
+            })
+        {
+            report!(e);
+        }
+        if let Some(h) = self.layer_spacing
+            && !(h.is_finite() && h >= self.safety_distance.max(MIN_RANGE) && h <= MAX_ALTITUDE)
+        {
+            report!(Invalidity::OutOfBounds {
+                field: "layer_spacing".into(),
+                value: h,
+                min: self.safety_distance.max(MIN_RANGE),
                 max: MAX_ALTITUDE
             });
         }

@@ -533,6 +533,9 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     };
     let (mut starts, mut targets, mut distances, mut timing) = (vec![], vec![], vec![], vec![]);
     let mut fastest = 0.0f64;
+    let mut fastest_vertical = 0.0f64;
+    let mut heights: Vec<f64> = Vec::new();
+    let altitude = scenario.altitude.unwrap_or(0.0);
     let model: Option<Timing> = plan.timing.parse().ok();
     let longest = plan
         .moves
@@ -575,6 +578,31 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             ));
             continue;
         }
+        // A move on a layer: its shape, its vertical speed, and its climb
+        // and descent in the flight time.
+        let mut climbs = 0.0;
+        if let Some(w) = &m.waypoints {
+            match crate::plan::layer_of(w, m.from, m.to, m.depart, m.arrive, altitude) {
+                Ok((h, c)) => {
+                    let vertical = h.abs() / c;
+                    fastest_vertical = fastest_vertical.max(vertical);
+                    if vertical > scenario.vertical_speed() * (1.0 + TOLERANCE) {
+                        timing.push(format!(
+                            "{}: climbs at {vertical:.3} m/s, above the limit {}",
+                            m.uav,
+                            scenario.vertical_speed()
+                        ));
+                    }
+                    climbs = 2.0 * c;
+                    heights.push(h);
+                }
+                Err(e) => {
+                    timing.push(format!("{}: {e}", m.uav));
+                    continue;
+                }
+            }
+        }
+        let flight = flight - climbs;
         let expected = match model {
             Some(Timing::SameSpeed) => Some(length / scenario.speed),
             Some(Timing::Synchronized) => Some(longest / scenario.speed),
@@ -618,13 +646,26 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         distances,
         "every distance matches its move".into(),
     ));
+    // The layers: distinct heights (to the tolerance).
+    heights.sort_by(f64::total_cmp);
+    heights.dedup_by(|a, b| close(*a, *b));
+    let layers = heights.len();
     checks.push(check(
         CheckName::Timing,
         timing,
-        format!(
-            "{} timing; fastest flight {fastest:.3} m/s, limit {}",
-            plan.timing, scenario.speed
-        ),
+        if layers == 0 {
+            format!(
+                "{} timing; fastest flight {fastest:.3} m/s, limit {}",
+                plan.timing, scenario.speed
+            )
+        } else {
+            format!(
+                "{} timing; fastest flight {fastest:.3} m/s, limit {}; fastest climb {fastest_vertical:.3} m/s, limit {}; every layered move ends at the formation altitude",
+                plan.timing,
+                scenario.speed,
+                scenario.vertical_speed()
+            )
+        },
     ));
 
     // The paper's criterion, reported.
@@ -645,6 +686,18 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             counts.crossings, counts.touching
         ),
     });
+    if layers > 0 {
+        let shown: Vec<String> = heights.iter().map(|h| format!("{h:.3} m")).collect();
+        checks.push(Check {
+            name: CheckName::Layers,
+            status: Status::Info,
+            detail: format!(
+                "{} move(s) on {layers} transit layer(s) above the formation plane ({}); their safety is checked in 3-D below",
+                plan.moves.iter().filter(|m| m.waypoints.is_some()).count(),
+                some(&shown)
+            ),
+        });
+    }
 
     // Separation in time, idle and unassigned UAVs included.
     let moved: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
@@ -653,7 +706,16 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     for m in &plan.moves {
         let (from, to) = motion(m);
         ids.push(m.uav.clone());
-        flights.push(Trajectory::planar(from, to, m.depart, m.arrive));
+        let mut flight = Trajectory::planar(from, to, m.depart, m.arrive);
+        if let Some(Ok((layer, climb))) = m
+            .waypoints
+            .as_deref()
+            .map(|w| crate::plan::layer_of(w, m.from, m.to, m.depart, m.arrive, altitude))
+        {
+            flight.layer = layer;
+            flight.climb = climb;
+        }
+        flights.push(flight);
     }
     for u in &fleet {
         if !moved.contains(u.id.as_str()) {
@@ -777,6 +839,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         certificate: (certificates.len() == 1).then(|| certificates[0].clone()),
         certificates,
         failures: None,
+        layers,
     };
     let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
     let claims = Truth {
@@ -886,6 +949,12 @@ fn summary_check(plan: &Plan, v: &Verification, truth: &Truth<'_>) -> Check {
                 ));
             }
         }
+    }
+    if s.layers != v.layers {
+        wrong.push(format!(
+            "layers: {} claimed, the moves use {}",
+            s.layers, v.layers
+        ));
     }
     // CAPT's guarantee, when claimed, must hold for these starts and goals.
     if s.capt_guarantee == Some(true) {

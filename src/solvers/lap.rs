@@ -148,6 +148,45 @@ pub fn assign_by(
     })
 }
 
+/// The least-cost assignment of every row `0..n` to a distinct column
+/// `0..m` under `cost(row, column)` (infinite: not allowed): the column of
+/// each row.
+///
+/// Complexity as [`assign`] (`O(n²·m)` worst case), memory `O(n + m)`
+/// beyond the cost function.
+///
+/// # Errors
+/// [`LapError::TooFewColumns`] for `m < n`; [`LapError::Infeasible`] when
+/// no complete assignment has finite cost.
+///
+/// # Examples
+/// ```
+/// use cofre::solvers::lap::assign_costs;
+/// let c = [[4.0, 1.0], [2.0, 3.0]];
+/// assert_eq!(assign_costs(2, 2, |r, j| c[r][j]).unwrap(), vec![1, 0]);
+/// ```
+pub fn assign_costs(
+    n: usize,
+    m: usize,
+    cost: impl Fn(usize, usize) -> f64,
+) -> Result<Vec<usize>, LapError> {
+    if m < n {
+        return Err(LapError::TooFewColumns {
+            rows: n,
+            columns: m,
+        });
+    }
+    shortest_augmenting_paths(n, m, |r, j| {
+        let c = cost(r, j);
+        assert!(!c.is_nan(), "NaN pair cost");
+        c
+    })
+    .map(|(column_of_row, _, _)| column_of_row)
+    .ok_or(LapError::Infeasible {
+        max_cost: f64::INFINITY,
+    })
+}
+
 type Duals = (Vec<usize>, Vec<f64>, Vec<f64>);
 
 /// The shortest-augmenting-path core over any cost function (infinite

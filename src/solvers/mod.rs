@@ -10,6 +10,7 @@ pub mod ilp;
 pub mod lap;
 pub mod line_auction;
 pub mod optimal;
+pub mod reassign;
 
 use crate::barrier::Field;
 use crate::barrier::potential_positions::PotentialPosition;

@@ -43,6 +43,12 @@ enum Command {
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long)]
         layout: Option<String>,
+        /// How conflicts are resolved: delays, layers (transit layers above the formation), reassign (a safety-aware assignment) or auto (delays, then layers for what they cannot fix).
+        #[arg(long, default_value = "auto")]
+        deconflict: String,
+        /// The most transit layers (0: none; auto then reassigns instead).
+        #[arg(long = "max-layers", default_value_t = cofre::plan::pipeline::DEFAULT_MAX_LAYERS)]
+        max_layers: usize,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -360,6 +366,8 @@ pub enum Config {
         svg: Option<PathBuf>,
         /// `--layout`.
         layout: Option<LayoutKind>,
+        /// `--deconflict` and `--max-layers`.
+        deconflict: cofre::plan::pipeline::DeconflictOptions,
     },
     /// `cofre verify`.
     Verify {
@@ -565,7 +573,16 @@ fn validate(command: Command) -> Result<Config, String> {
             output,
             svg,
             layout,
+            deconflict,
+            max_layers,
         } => {
+            let mode: cofre::plan::pipeline::Deconfliction = deconflict
+                .parse()
+                .map_err(|e| format!("--deconflict: {e}"))?;
+            if max_layers > 1000 {
+                return Err(format!("--max-layers {max_layers}: at most 1000"));
+            }
+            let deconflict = cofre::plan::pipeline::DeconflictOptions { mode, max_layers };
             let solver: Solver = solver.parse().map_err(|e| format!("--solver: {e}"))?;
             let asked: Option<Timing> = timing
                 .map(|t| t.parse().map_err(|e| format!("--timing: {e}")))
@@ -588,6 +605,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 output,
                 svg,
                 layout: layout_flag(layout)?,
+                deconflict,
             }
         }
         Command::Verify {

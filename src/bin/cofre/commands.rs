@@ -146,12 +146,12 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             output,
             svg,
             layout,
+            deconflict,
         } => plan(
             console,
             &scenario,
             layout,
-            solver,
-            timing,
+            (solver, timing, deconflict),
             output.as_deref(),
             svg.as_deref(),
         ),
@@ -689,6 +689,8 @@ fn intrude(
                 uavs: vec![cofre::plan::scenario::Uav::new("probe", f64::NAN, f64::NAN)],
                 frame: None,
                 altitude: None,
+                layer_spacing: None,
+                vertical_speed: None,
             };
             if let Some(problem) = claimed.invalidities().into_iter().find(|e| {
                 !matches!(
@@ -904,8 +906,7 @@ fn plan(
     console: &Console,
     path: &Path,
     layout: Option<LayoutKind>,
-    solver: Solver,
-    timing: Timing,
+    (solver, timing, deconflict): (Solver, Timing, pipeline::DeconflictOptions),
     output: Option<&Path>,
     svg: Option<&Path>,
 ) -> Result<Outcome> {
@@ -914,7 +915,7 @@ fn plan(
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = load_scenario(path, layout)?;
     let started = Instant::now();
-    let planned = pipeline::plan(&scenario, solver, timing)
+    let planned = pipeline::plan_with(&scenario, solver, timing, deconflict)
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
     let plan = planned.plan;

@@ -6,7 +6,8 @@
 //! - `position`: a Point per potential position (`id`, `region`, `edge`,
 //!   `uav`: who fills it, or `null`);
 //! - `move`: a LineString from start to position per move (`uav`,
-//!   `position`, `depart`, `arrive`, `distance`, `delay`).
+//!   `position`, `depart`, `arrive`, `distance`, `delay`, `layer`: the
+//!   transit layer's height above the formation, 0 in the plane).
 //!
 //! With a frame, coordinates are `[longitude, latitude]` (WGS 84, as RFC
 //! 7946 requires) and the collection's `cofre` member holds the frame.
@@ -100,6 +101,7 @@ pub(super) fn write(plan: &Plan, field: &Field, place: Place) -> Vec<u8> {
                 ("arrive", m.arrive.into()),
                 ("distance", m.distance.into()),
                 ("delay", m.delay.into()),
+                ("layer", m.trajectory().layer.into()),
             ]),
         ));
     }

@@ -8,6 +8,11 @@
 //! | 3 | `MAV_CMD_NAV_LOITER_TIME` (19) | 3 | at the start, for the departure delay (only when there is one) |
 //! | 4 | `MAV_CMD_NAV_WAYPOINT` (16) | 3 | at the position, hold time `--hold` |
 //!
+//! A move on a transit layer adds, before the last item, the climb and
+//! descent speeds (`DO_CHANGE_SPEED` types 2 and 3) and two waypoints at
+//! the layer's altitude: over the start (the climb) and over the position
+//! (the leg); the last waypoint then is the descent.
+//!
 //! The speed is the move's own, its distance over its flight time: the
 //! scenario's speed for `same-speed` plans, slower for the UAVs of a
 //! `synchronized` plan that must all arrive together (flying them at the
@@ -145,13 +150,15 @@ impl Mission {
             (lat, lon)
         };
         let alt = options.altitude;
-        let flight = m.arrive - m.depart;
+        let trajectory = m.trajectory();
+        // The leg's own time: the flight less the climb and the descent.
+        let flight = m.arrive - m.depart - 2.0 * trajectory.climb;
         let speed = if flight > 0.0 && m.distance > 0.0 {
             (m.distance / flight).min(plan.speed)
         } else {
             plan.speed
         };
-        let place = |command: u16, first: [Option<f64>; 4], p: Point| {
+        let place_at = |command: u16, first: [Option<f64>; 4], p: Point, z: f64| {
             let (lat, lon) = lat_lon(p);
             Item {
                 command,
@@ -163,10 +170,12 @@ impl Mission {
                     first[3],
                     Some(lat),
                     Some(lon),
-                    Some(alt),
+                    Some(z),
                 ],
             }
         };
+        let place =
+            |command: u16, first: [Option<f64>; 4], p: Point| place_at(command, first, p, alt);
         let mut items = vec![
             place(NAV_TAKEOFF, [Some(0.0), Some(0.0), Some(0.0), None], m.from),
             Item {
@@ -189,6 +198,30 @@ impl Mission {
                 [Some(m.depart), Some(0.0), Some(0.0), Some(0.0)],
                 m.from,
             ));
+        }
+        if trajectory.layer != 0.0 {
+            // Up over the start at the plan's vertical speed, the leg on the
+            // layer, down over the position.
+            let vertical = trajectory.layer.abs() / trajectory.climb;
+            for kind in [2.0, 3.0] {
+                items.push(Item {
+                    command: DO_CHANGE_SPEED,
+                    frame: FRAME_MISSION,
+                    params: [
+                        Some(kind),
+                        Some(vertical),
+                        Some(-1.0),
+                        Some(0.0),
+                        Some(0.0),
+                        Some(0.0),
+                        Some(0.0),
+                    ],
+                });
+            }
+            let top = alt + trajectory.layer;
+            let pass = [Some(0.0), Some(0.0), Some(0.0), None];
+            items.push(place_at(NAV_WAYPOINT, pass, m.from, top));
+            items.push(place_at(NAV_WAYPOINT, pass, m.to, top));
         }
         items.push(place(
             NAV_WAYPOINT,

@@ -269,6 +269,16 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
                 problem: "the UAV has another move before this one".into(),
             });
         }
+        if let Some(w) = &m.waypoints {
+            let z0 = w.first().map_or(f64::NAN, |w| w[2]);
+            if let Err(e) = crate::plan::layer_of(w, m.from, m.to, m.depart, m.arrive, z0) {
+                return Err(ExportError::Move {
+                    index,
+                    uav: m.uav.clone(),
+                    problem: e,
+                });
+            }
+        }
         if !(m.distance.is_finite() && m.distance >= 0.0) {
             return Err(ExportError::Move {
                 index,

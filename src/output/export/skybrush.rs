@@ -16,7 +16,7 @@
 //! `x` is east and `y` north of the plan's origin (Skybrush's show frame
 //! has `x` to the front and `y` to the left: set the show's orientation
 //! so that front is east, or rotate in Studio); `z` is the formation
-//! altitude throughout (the plan is planar). Rows: 0, the departure, the
+//! altitude, plus the layer's height while a move is off the plane. Rows: 0, the departure, the
 //! arrival, the end of the longest flight, and samples at `--rate` per
 //! second while the UAV flies; between rows the UAV moves in a straight
 //! line at constant speed, exactly as the plan has it. Entries are
@@ -28,7 +28,8 @@ use crate::plan::Plan;
 use std::io::Write;
 
 /// The times a move is sampled at, seconds: 0, the departure, every
-/// `1/rate` while it flies, the arrival and `end`.
+/// `1/rate` while it flies, the arrival and `end` (a layered move's
+/// breakpoints are added by [`write`]).
 ///
 /// # Examples
 /// ```
@@ -82,10 +83,18 @@ pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportErro
     let z = options.altitude;
     for (m, stem) in plan.moves.iter().zip(&stems) {
         let trajectory = m.trajectory();
+        let mut times = sample_times(m.depart, m.arrive, options.rate, end);
+        if trajectory.climb > 0.0 {
+            // The top of the climb and of the descent.
+            times.extend([m.depart + trajectory.climb, m.arrive - trajectory.climb]);
+            times.sort_by(f64::total_cmp);
+            times.dedup();
+        }
         let mut csv = String::from("Time_msec,x,y,z\n");
-        for t in sample_times(m.depart, m.arrive, options.rate, end) {
+        for t in times {
             let p = trajectory.at(t);
-            csv.push_str(&format!("{:.3},{:.4},{:.4},{z:.4}\n", t * 1000.0, p.x, p.y));
+            let h = z + trajectory.height(t);
+            csv.push_str(&format!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y));
         }
         zip.start_file(format!("{stem}.csv"), entry)
             .and_then(|()| zip.write_all(csv.as_bytes()).map_err(Into::into))

@@ -73,6 +73,10 @@ struct Fleet {
     distance: Vec<f64>,
     /// Index into the positions, or −1 for an idle UAV.
     position: Vec<i64>,
+    /// Height of the transit layer above the formation (0 in the plane).
+    layer: Vec<f64>,
+    /// Time of the climb and of the descent, seconds.
+    climb: Vec<f64>,
 }
 
 /// The positions, flat.
@@ -195,6 +199,8 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         delay: Vec::new(),
         distance: Vec::new(),
         position: Vec::new(),
+        layer: Vec::new(),
+        climb: Vec::new(),
     };
     let mut trajectories = Vec::new();
     let mut host = vec![-1i64; plan.positions.len()];
@@ -211,7 +217,10 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         fleet.delay.push(m.delay);
         fleet.distance.push(m.distance);
         fleet.position.push(p.map_or(-1, |p| p as i64));
-        trajectories.push(m.trajectory());
+        let t = m.trajectory();
+        fleet.layer.push(t.layer);
+        fleet.climb.push(t.climb);
+        trajectories.push(t);
     }
     let moved: std::collections::HashSet<&str> =
         plan.moves.iter().map(|m| m.uav.as_str()).collect();
@@ -228,6 +237,8 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         fleet.delay.push(0.0);
         fleet.distance.push(0.0);
         fleet.position.push(-1);
+        fleet.layer.push(0.0);
+        fleet.climb.push(0.0);
         trajectories.push(Trajectory::stationary(u.start()));
     }
     let last = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
@@ -306,6 +317,11 @@ fn sample_separation(trajectories: &[Trajectory], end: f64, v: &Verification) ->
     let d: Vec<f64> = times
         .par_iter()
         .map(|&t| {
+            if trajectories.iter().any(|tr| tr.layer != 0.0) {
+                // Off the plane: the exact 3-D distance, pair by pair over
+                // the horizontal neighbours of a grid.
+                return least_3d(trajectories, t);
+            }
             let at: Vec<Point> = trajectories.iter().map(|tr| tr.at(t)).collect();
             closest_pair(&at).map_or(f64::INFINITY, |c| c.2)
         })
@@ -321,6 +337,29 @@ fn sample_separation(trajectories: &[Trajectory], end: f64, v: &Verification) ->
             .collect(),
         d: d.into_iter().filter(|x| x.is_finite()).collect(),
     }
+}
+
+/// The least 3-D distance between any two UAVs at `t`: a closest pair in
+/// the plane bounds it from below; any pair closer in 3-D is closer
+/// horizontally, so only pairs horizontally within that bound's 3-D
+/// distance need the height.
+fn least_3d(trajectories: &[Trajectory], t: f64) -> f64 {
+    let at: Vec<Point> = trajectories.iter().map(|tr| tr.at(t)).collect();
+    let z: Vec<f64> = trajectories.iter().map(|tr| tr.height(t)).collect();
+    let Some((i, j, _)) = closest_pair(&at) else {
+        return f64::INFINITY;
+    };
+    let apart = |a: usize, b: usize| (at[a].distance_squared(at[b]) + (z[a] - z[b]).powi(2)).sqrt();
+    let mut best = apart(i, j);
+    let grid = crate::geometry::point_grid::PointGrid::from_points(&at, best.max(1e-9));
+    for (a, &p) in at.iter().enumerate() {
+        for b in grid.near(p, best) {
+            if b > a {
+                best = best.min(apart(a, b));
+            }
+        }
+    }
+    best
 }
 
 #[cfg(test)]

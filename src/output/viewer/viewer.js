@@ -39,20 +39,30 @@
   // ------------------------------------------------------------ positions
   // Where UAV i is at time t: waits at its start until depart, flies
   // straight at constant speed, hovers at its end from arrive on.
+  // A move on a transit layer climbs over its start for `climb` seconds,
+  // flies its leg at `layer` metres above the formation, and descends over
+  // its position (src/flight/motion.rs).
   const X = new Float64Array(n);
   const Y = new Float64Array(n);
+  const Z = new Float64Array(n);
   function place(time) {
     for (let i = 0; i < n; i++) {
+      const c = U.climb[i], h = U.layer[i];
       const d = U.depart[i], a = U.arrive[i];
+      const s0 = d + c, s1 = a - c;
       const fx = U.from[2 * i], fy = U.from[2 * i + 1];
       const tx = U.to[2 * i], ty = U.to[2 * i + 1];
-      if (time <= d) { X[i] = fx; Y[i] = fy; }
-      else if (time >= a) { X[i] = tx; Y[i] = ty; }
+      if (time <= s0) { X[i] = fx; Y[i] = fy; }
+      else if (time >= s1) { X[i] = tx; Y[i] = ty; }
       else {
-        const s = (time - d) / (a - d);
+        const s = (time - s0) / (s1 - s0);
         X[i] = fx + (tx - fx) * s;
         Y[i] = fy + (ty - fy) * s;
       }
+      if (h === 0 || time <= d || time >= a) Z[i] = 0;
+      else if (time < s0) Z[i] = (h * (time - d)) / c;
+      else if (time > s1) Z[i] = (h * (a - time)) / c;
+      else Z[i] = h;
     }
   }
   function doing(i, time) {
@@ -91,7 +101,7 @@
             if (!b) continue;
             for (const j of b) {
               if (j <= i) continue;
-              const d = Math.hypot(X[i] - X[j], Y[i] - Y[j]);
+              const d = Math.hypot(X[i] - X[j], Y[i] - Y[j], Z[i] - Z[j]);
               if (best === null || d < best.distance) best = { i: i, j: j, distance: d };
             }
           }
@@ -160,7 +170,7 @@
     zones: ["rgba(120,170,230,0.13)", "rgba(230,170,110,0.13)", "rgba(150,200,140,0.13)", "rgba(200,150,210,0.13)"],
     edge: "#2a7a2a", disk: "rgba(60,120,220,0.09)", diskLine: "rgba(60,120,220,0.35)",
     filled: "#17663a", unfilled: "#c0392b", path: big ? "rgba(60,70,90,0.10)" : "rgba(60,70,90,0.45)",
-    waiting: "#e08a00", flying: "#1f5fbf", arrived: "#1b7f3b", idle: "#8a94a3",
+    waiting: "#e08a00", flying: "#1f5fbf", aloft: "#7b2fbf", arrived: "#1b7f3b", idle: "#8a94a3",
     closest: "#d62728", witness: "#b0179b", conflict: "#d62728",
   };
 
@@ -248,10 +258,11 @@
     ctx.drawImage(layer, 0, 0);
     ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
     const radius = big ? 1.6 : Math.max(3, Math.min(6, (safety / 2) * view.scale));
-    for (const state of ["idle", "waiting", "arrived", "flying"]) {
+    for (const state of ["idle", "waiting", "arrived", "flying", "aloft"]) {
       ctx.beginPath();
       for (let i = 0; i < n; i++) {
-        if (doing(i, t) !== state) continue;
+        const now = doing(i, t) === "flying" && Z[i] > 0 ? "aloft" : doing(i, t);
+        if (now !== state) continue;
         const x = sx(X[i]), y = sy(Y[i]);
         if (big) ctx.rect(x - radius, y - radius, 2 * radius, 2 * radius);
         else { ctx.moveTo(x + radius, y); ctx.arc(x, y, radius, 0, 2 * Math.PI); }
@@ -286,7 +297,7 @@
       const cx = Math.floor(X[i] / cell), cy = Math.floor(Y[i] / cell);
       for (let dx = -1; dx <= 1; dx++) for (let dy = -1; dy <= 1; dy++) {
         for (const j of grid.get(key(cx + dx, cy + dy)) || []) {
-          if (Math.hypot(X[i] - X[j], Y[i] - Y[j]) < safety) pairs.push([j, i]);
+          if (Math.hypot(X[i] - X[j], Y[i] - Y[j], Z[i] - Z[j]) < safety) pairs.push([j, i]);
         }
       }
       const k = key(cx, cy);
@@ -370,6 +381,7 @@
     const legend = $("legend");
     const entries = [
       ["waiting UAV", (c) => dot(c, C.waiting)], ["flying UAV", (c) => dot(c, C.flying)],
+      ["UAV on a transit layer", (c) => dot(c, C.aloft)],
       ["arrived UAV", (c) => dot(c, C.arrived)], ["idle UAV", (c) => dot(c, C.idle)],
       ["filled position", (c) => square(c, C.filled, true)], ["empty position", (c) => square(c, C.unfilled, false)],
       ["layout edge", (c) => line(c, C.edge, [6, 4])], ["trajectory", (c) => line(c, "rgba(60,70,90,0.6)", [])],
@@ -430,7 +442,7 @@
     };
     if (!big || full) {
       s.uavs = [];
-      for (let i = 0; i < n; i++) s.uavs.push([U.ids[i], X[i], Y[i]]);
+      for (let i = 0; i < n; i++) s.uavs.push([U.ids[i], X[i], Y[i], Z[i]]);
     }
     return s;
   }
@@ -537,7 +549,8 @@
     if (h.kind === "uav") {
       const i = h.i;
       const p = U.position[i];
-      const lines = ["UAV " + U.ids[i] + " (" + doing(i, t) + ")", "at (" + fmt(X[i], 1) + ", " + fmt(Y[i], 1) + ") m"];
+      const lines = ["UAV " + U.ids[i] + " (" + doing(i, t) + ")", "at (" + fmt(X[i], 1) + ", " + fmt(Y[i], 1) + ") m" + (Z[i] > 0 ? ", " + fmt(Z[i], 1) + " m above the formation" : "")];
+      if (U.layer[i] !== 0) lines.push("on a transit layer " + fmt(U.layer[i], 1) + " m up");
       if (p >= 0) {
         lines.push("to position " + P.ids[p] + ", " + fmt(U.distance[i], 1) + " m");
         lines.push("departs " + fmt(U.depart[i], 2) + " s" + (U.delay[i] > 0 ? " (delayed " + fmt(U.delay[i], 2) + " s)" : "") + ", arrives " + fmt(U.arrive[i], 2) + " s");

@@ -136,7 +136,11 @@ fn plan_writes_the_documented_format() {
         // A move lifted to a transit layer (the default `auto` deconfliction
         // puts one there: greedy's u2 passes u3, which waits unassigned)
         // also climbs and descends, 3 m at 2 m/s each way.
-        let climbs = if m.get("waypoints").is_some() { 3.0 } else { 0.0 };
+        let climbs = if m.get("waypoints").is_some() {
+            3.0
+        } else {
+            0.0
+        };
         assert!((m["arrive"].as_f64().unwrap() - d / 10.0 - climbs).abs() < 1e-9);
         total += d;
     }

@@ -14,6 +14,7 @@
 //! first_seed = 0
 //! shapes = ["rectangle"]        # rectangle, convex, concave, regions
 //! layouts = ["diagonals"]       # diagonals, mst, steiner, perimeter
+//! deconflicts = ["auto"]         # delays, layers, reassign, auto
 //! ```
 //! A cell whose layout cannot be built on its shape (`diagonals` on a
 //! concave polygon whose centroid does not see every corner) is left out,
@@ -21,6 +22,7 @@
 
 use crate::barrier::layout::LayoutKind;
 use crate::plan::generate::Shape;
+use crate::plan::pipeline::Deconfliction;
 use crate::solvers::Solver;
 use crate::solvers::Timing;
 use serde::Deserialize;
@@ -74,6 +76,9 @@ pub struct Sweep {
     pub shapes: Vec<Shape>,
     /// Layouts.
     pub layouts: Vec<LayoutKind>,
+    /// How conflicts are resolved (the first is the one the main tables
+    /// read; several give a comparison, see [`super::summary`]).
+    pub deconflicts: Vec<Deconfliction>,
 }
 
 /// The sweep as written in a file or on the command line: every field
@@ -105,6 +110,8 @@ pub struct Overrides {
     pub shapes: Option<Vec<String>>,
     /// `layouts`, by name.
     pub layouts: Option<Vec<String>>,
+    /// `deconflicts`, by name.
+    pub deconflicts: Option<Vec<String>>,
 }
 
 /// A sweep that cannot run.
@@ -184,6 +191,7 @@ impl Sweep {
             first_seed: 0,
             shapes: vec![Shape::Rectangle],
             layouts: vec![LayoutKind::Diagonals],
+            deconflicts: vec![Deconfliction::Auto],
         }
     }
 
@@ -312,9 +320,23 @@ impl Sweep {
                 .collect::<Result<Vec<_>, _>>()?,
             None => self.layouts.clone(),
         };
+        let deconflicts = match names("deconflicts", &o.deconflicts, "is not a mode")? {
+            Some(list) => list
+                .iter()
+                .map(|n| {
+                    n.parse::<Deconfliction>().map_err(|_| ConfigError::Value {
+                        field: "deconflicts",
+                        value: format!("\"{n}\""),
+                        rule: "is not a deconfliction mode (delays, layers, reassign, auto)",
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?,
+            None => self.deconflicts.clone(),
+        };
         let sweep = Sweep {
             shapes,
             layouts,
+            deconflicts,
             sides: pick(&o.sides, &self.sides),
             aspect_ratios: pick(&o.aspect_ratios, &self.aspect_ratios),
             sensing_ranges: pick(&o.sensing_ranges, &self.sensing_ranges),
@@ -374,6 +396,9 @@ impl Sweep {
         }
         if self.layouts.is_empty() {
             return Err(ConfigError::Empty("layouts"));
+        }
+        if self.deconflicts.is_empty() {
+            return Err(ConfigError::Empty("deconflicts"));
         }
         if self.timings.is_empty() {
             return Err(ConfigError::Empty("timings"));

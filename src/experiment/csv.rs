@@ -4,8 +4,10 @@ use super::{Outcome, Row};
 
 /// The columns, in order. The first twenty are the contract of issue 6;
 /// `fleet_factor`, `safe`, `complete` and `status` (`ok`, `too-large`,
-/// `infeasible`, or the error) follow, then `shape` and `layout`.
-pub const COLUMNS: [&str; 26] = [
+/// `infeasible`, or the error) follow, then `shape` and `layout`, then
+/// `deconflict` (the mode), `layers`, `extra_distance` and
+/// `extra_makespan` (see [`super::Measures`]).
+pub const COLUMNS: [&str; 30] = [
     "seed",
     "width",
     "height",
@@ -32,6 +34,10 @@ pub const COLUMNS: [&str; 26] = [
     "status",
     "shape",
     "layout",
+    "deconflict",
+    "layers",
+    "extra_distance",
+    "extra_makespan",
 ];
 
 /// Quotes a field when it holds a comma, quote or line break.
@@ -104,6 +110,15 @@ pub fn to_csv(rows: &[Row]) -> String {
         cells.push(status);
         cells.push(j.shape.name().to_string());
         cells.push(j.layout.name().to_string());
+        cells.push(row.deconflict.name().to_string());
+        match &row.outcome {
+            Outcome::Solved(m) => cells.extend([
+                m.layers.to_string(),
+                m.extra_distance.to_string(),
+                m.extra_makespan.to_string(),
+            ]),
+            _ => cells.extend(std::iter::repeat_n(String::new(), 3)),
+        }
         let line: Vec<String> = cells.into_iter().map(field).collect();
         out.push_str(&line.join(","));
         out.push('\n');

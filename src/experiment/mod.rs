@@ -26,7 +26,7 @@ pub use config::{ConfigError, Sweep};
 use crate::barrier::layout::LayoutKind;
 use crate::plan::Plan;
 use crate::plan::generate::{GenerateParams, Shape, generate};
-use crate::plan::pipeline::{PlanError, plan};
+use crate::plan::pipeline::{DeconflictOptions, Deconfliction, PlanError, plan_with};
 use crate::solvers::Timing;
 use crate::solvers::{SolveError, Solver};
 use rayon::prelude::*;
@@ -85,6 +85,8 @@ pub struct Row {
     pub solver: Solver,
     /// Timing model.
     pub timing: Timing,
+    /// How conflicts were resolved.
+    pub deconflict: Deconfliction,
     /// The plan's numbers, or why there is none.
     pub outcome: Outcome,
 }
@@ -130,6 +132,13 @@ pub struct Measures {
     pub complete: bool,
     /// The solver's own time, seconds (noisy: instances run in parallel).
     pub solve_seconds: f64,
+    /// Transit layers used.
+    pub layers: usize,
+    /// Metres flown beyond the solver's own assignment (reassignment).
+    pub extra_distance: f64,
+    /// Seconds the last arrival is later than the timing model alone has it
+    /// (delays, climbs and descents).
+    pub extra_makespan: f64,
 }
 
 impl Measures {
@@ -148,7 +157,21 @@ impl Measures {
             safe: s.safe,
             complete: s.complete,
             solve_seconds,
+            layers: s.layers,
+            extra_distance: s.deconflicted.as_ref().map_or(0.0, |d| d.extra_distance),
+            extra_makespan: (s.makespan - undelayed_makespan(plan)).max(0.0),
         }
+    }
+}
+
+/// The last arrival under the plan's timing model alone, for its
+/// assignment: no delay, no layer.
+fn undelayed_makespan(plan: &Plan) -> f64 {
+    let longest = plan.moves.iter().map(|m| m.distance).fold(0.0, f64::max);
+    if plan.speed > 0.0 {
+        longest / plan.speed
+    } else {
+        0.0
     }
 }
 
@@ -283,12 +306,14 @@ pub fn runs(sweep: &Sweep) -> Vec<(Solver, Timing)> {
     out
 }
 
-/// Solves one instance with every (solver, timing) pair.
-pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
-    let row = |(solver, timing): (Solver, Timing), outcome| Row {
+/// Solves one instance with every (solver, timing) pair and every
+/// deconfliction mode (modes innermost).
+pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) -> Vec<Row> {
+    let row = |(solver, timing): (Solver, Timing), deconflict, outcome| Row {
         job: *job,
         solver,
         timing,
+        deconflict,
         outcome,
     };
     let scenario = match generate(&job.params()) {
@@ -296,19 +321,25 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
         Err(e) => {
             return runs
                 .iter()
-                .map(|&r| row(r, Outcome::Error(format!("generate: {e}"))))
+                .flat_map(|&r| modes.iter().map(move |&d| (r, d)))
+                .map(|(r, d)| row(r, d, Outcome::Error(format!("generate: {e}"))))
                 .collect();
         }
     };
     runs.iter()
-        .map(|&(solver, timing)| {
-            let outcome = match plan(&scenario, solver, timing) {
+        .flat_map(|&r| modes.iter().map(move |&d| (r, d)))
+        .map(|((solver, timing), mode)| {
+            let options = DeconflictOptions {
+                mode,
+                ..DeconflictOptions::default()
+            };
+            let outcome = match plan_with(&scenario, solver, timing, options) {
                 Ok(p) => Outcome::Solved(Measures::of(&p.plan, p.solve_seconds)),
                 Err(PlanError::Solve(SolveError::TooLarge { .. })) => Outcome::TooLarge,
                 Err(PlanError::Solve(SolveError::Infeasible { .. })) => Outcome::Infeasible,
                 Err(e) => Outcome::Error(e.to_string()),
             };
-            row((solver, timing), outcome)
+            row((solver, timing), mode, outcome)
         })
         .collect()
 }
@@ -322,7 +353,7 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)]) -> Vec<Row> {
 /// use cofre::experiment::{Sweep, run};
 /// let sweep = Sweep { seeds: 2, sensing_ranges: vec![300.0], ..Sweep::quick() };
 /// let rows = run(&sweep, &|_, _| {});
-/// let per_instance = cofre::experiment::runs(&sweep).len();
+/// let per_instance = cofre::experiment::runs(&sweep).len() * sweep.deconflicts.len();
 /// assert_eq!(rows.len(), cofre::experiment::job_count(&sweep) * per_instance);
 /// ```
 pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> {
@@ -338,7 +369,7 @@ pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> 
                 seed: sweep.first_seed + (i % seeds) as u64,
                 ..cells[i / seeds].template
             };
-            let rows = run_job(&job, &runs);
+            let rows = run_job(&job, &runs, &sweep.deconflicts);
             progress(done.fetch_add(1, Ordering::SeqCst) + 1, total);
             rows
         })

@@ -140,9 +140,14 @@ fn solved<'a>(
     solver: Solver,
     timing: Option<Timing>,
 ) -> Vec<(&'a Job, &'a super::Measures)> {
+    // The main tables read the sweep's first deconfliction mode.
+    let primary = rows.first().map(|r| r.deconflict);
     rows.iter()
         .filter(|r| {
-            Cell::of(&r.job) == *cell && r.solver == solver && timing.is_none_or(|t| r.timing == t)
+            Cell::of(&r.job) == *cell
+                && r.solver == solver
+                && timing.is_none_or(|t| r.timing == t)
+                && Some(r.deconflict) == primary
         })
         .filter_map(|r| match &r.outcome {
             Outcome::Solved(m) => Some((&r.job, m)),
@@ -381,7 +386,7 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
         let _ = writeln!(out, "## Collision safety, {} timing\n", t.name());
         let _ = writeln!(
             out,
-            "Safe plans (no two UAVs ever closer than the safety distance, after delaying departures where that helps); mean delayed UAVs; least separation over the seeds (m).\n"
+            "Safe plans (no two UAVs ever closer than the safety distance, after the sweep's first deconfliction mode); mean delayed UAVs; least separation over the seeds (m).\n"
         );
         pivot(&mut out, sweep, rows, Some(t), &|got| {
             let safe = 100.0 * got.iter().filter(|g| g.1.safe).count() as f64 / got.len() as f64;
@@ -390,7 +395,66 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
             format!("{safe:.0}%, {:.1}, {:.2}", delayed.mean, sep.min)
         });
     }
+    deconfliction(&mut out, sweep, rows);
     out
+}
+
+/// Per deconfliction mode, solver and timing model, over every instance:
+/// how many plans stay unsafe, and what safety costs against the solver's
+/// own plan (extra distance, extra makespan, layers).
+fn deconfliction(out: &mut String, sweep: &Sweep, rows: &[Row]) {
+    let _ = writeln!(
+        out,
+        "## Deconfliction ({})
+
+Over every instance: plans, unsafe plans, and the cost of safety against the solver's own assignment under its timing model alone — mean extra distance (m, reassignment only), mean and largest extra makespan (s: delays, climbs, descents), mean and largest transit layers.
+",
+        sweep
+            .deconflicts
+            .iter()
+            .map(|d| d.name())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        out,
+        "| deconflict | solver | timing | plans | unsafe | extra distance | extra makespan (max) | layers (max) |\n|---|---|---|---:|---:|---:|---:|---:|"
+    );
+    for &mode in &sweep.deconflicts {
+        for (solver, timing) in super::runs(sweep) {
+            let got: Vec<&super::Measures> = rows
+                .iter()
+                .filter(|r| r.deconflict == mode && r.solver == solver && r.timing == timing)
+                .filter_map(|r| match &r.outcome {
+                    Outcome::Solved(m) => Some(m),
+                    _ => None,
+                })
+                .collect();
+            if got.is_empty() {
+                continue;
+            }
+            let n = got.len() as f64;
+            let mean =
+                |f: &dyn Fn(&super::Measures) -> f64| got.iter().map(|m| f(m)).sum::<f64>() / n;
+            let max =
+                |f: &dyn Fn(&super::Measures) -> f64| got.iter().map(|m| f(m)).fold(0.0, f64::max);
+            let _ = writeln!(
+                out,
+                "| {} | {} | {} | {} | {} | {:.1} | {:.1} ({:.1}) | {:.2} ({:.0}) |",
+                mode.name(),
+                solver.name(),
+                timing.name(),
+                got.len(),
+                got.iter().filter(|m| !m.safe).count(),
+                mean(&|m| m.extra_distance),
+                mean(&|m| m.extra_makespan),
+                max(&|m| m.extra_makespan),
+                mean(&|m| m.layers as f64),
+                max(&|m| m.layers as f64),
+            );
+        }
+    }
+    out.push('\n');
 }
 
 /// The layout comparison: per shape, box, range and fleet factor, the

@@ -49,9 +49,12 @@ impl Layout {
             let c = if leftward { c1 - i } else { c0 + i };
             let cx0 = (self.x0 + c as f64 * self.cell_w).max(xmin);
             let cx1 = (self.x0 + (c + 1) as f64 * self.cell_w).min(xmax);
+            // The segment's heights over this column widened by the pad:
+            // a point of the column within `pad` of the segment is within
+            // `pad` of a segment point whose x lies up to `pad` outside it.
             let (ya, yb) = if dx > 0.0 {
                 let at = |x: f64| a.y + (b.y - a.y) * ((x - a.x) / dx).clamp(0.0, 1.0);
-                (at(cx0), at(cx1))
+                (at(cx0 - self.pad), at(cx1 + self.pad))
             } else {
                 (a.y, b.y)
             };
@@ -205,5 +208,76 @@ mod tests {
         }
         assert!(brute > 100, "the fixture should have many intersections");
         assert_eq!(found, brute);
+    }
+
+    /// Distance between two segments (floating point).
+    fn apart(s: &Segment, t: &Segment) -> f64 {
+        if segment_relation(s, t).intersects() {
+            return 0.0;
+        }
+        let d = |p: Point, q: &Segment| {
+            let (dx, dy) = (q.b.x - q.a.x, q.b.y - q.a.y);
+            let len2 = dx * dx + dy * dy;
+            let k = if len2 > 0.0 {
+                (((p.x - q.a.x) * dx + (p.y - q.a.y) * dy) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            (p.x - q.a.x - k * dx).hypot(p.y - q.a.y - k * dy)
+        };
+        d(s.a, t).min(d(s.b, t)).min(d(t.a, s)).min(d(t.b, s))
+    }
+
+    #[test]
+    fn proposes_every_pair_within_reach() {
+        // Steep and shallow segments across cell boundaries (the case a
+        // column-by-column walk once missed), and points.
+        let mut state = 11;
+        let mut segs = Vec::new();
+        for i in 0..600 {
+            let a = Point::new(splitmix(&mut state) * 1000.0, splitmix(&mut state) * 1000.0);
+            let b = match i % 4 {
+                0 => Point::new(
+                    a.x + (splitmix(&mut state) - 0.5) * 10.0,
+                    a.y + (splitmix(&mut state) - 0.5) * 300.0,
+                ),
+                1 => Point::new(
+                    a.x + (splitmix(&mut state) - 0.5) * 300.0,
+                    a.y + (splitmix(&mut state) - 0.5) * 10.0,
+                ),
+                2 => a,
+                _ => Point::new(
+                    a.x + (splitmix(&mut state) - 0.5) * 100.0,
+                    a.y + (splitmix(&mut state) - 0.5) * 100.0,
+                ),
+            };
+            segs.push(Segment::new(a, b));
+        }
+        for reach in [3.0, 10.0, 40.0] {
+            let mut grid = SegmentGrid::with_reach(0.0, 0.0, 1000.0, 1000.0, segs.len(), reach);
+            let mut proposed = std::collections::HashSet::new();
+            for (j, s) in segs.iter().enumerate() {
+                grid.any_candidate(s, |i, _| {
+                    proposed.insert((i, j));
+                    false
+                });
+                grid.insert(*s);
+            }
+            let mut within = 0;
+            for j in 0..segs.len() {
+                for i in 0..j {
+                    if apart(&segs[i], &segs[j]) < reach {
+                        within += 1;
+                        assert!(
+                            proposed.contains(&(i, j)),
+                            "reach {reach}: {:?} and {:?} missed",
+                            segs[i],
+                            segs[j]
+                        );
+                    }
+                }
+            }
+            assert!(within > 50, "{within}");
+        }
     }
 }

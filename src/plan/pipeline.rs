@@ -367,7 +367,7 @@ pub fn deconflict_with(
             }
             Deconfliction::Layers => {}
             Deconfliction::Reassign => {
-                return reassign(plan, scenario, fleet, bases).unwrap_or_else(|| {
+                return reassign(plan, scenario, fleet, bases, 0).unwrap_or_else(|| {
                     plan.record_verification(&v);
                     v
                 });
@@ -377,7 +377,7 @@ pub fn deconflict_with(
                 if s.unresolved.is_empty() {
                     outcome = Some((by_delays(&s), None));
                 } else if options.max_layers == 0 {
-                    if let Some(v) = reassign(plan, scenario, fleet, bases) {
+                    if let Some(v) = reassign(plan, scenario, fleet, bases, 0) {
                         return v;
                     }
                 } else {
@@ -412,6 +412,13 @@ pub fn deconflict_with(
                     {
                         outcome = Some((flown, Some(l)));
                     }
+                    // Last, another assignment, flown with layers where
+                    // delays do not do.
+                    if outcome.is_none()
+                        && let Some(v) = reassign(plan, scenario, fleet, bases, options.max_layers)
+                    {
+                        return v;
+                    }
                 }
             }
         }
@@ -442,31 +449,55 @@ fn reassign(
     scenario: &Scenario,
     fleet: &[Uav],
     bases: &[Plan],
+    max_layers: usize,
 ) -> Option<Verification> {
     if !bases.is_empty() || plan.repair.is_some() {
         return None;
     }
     let positions = scenario.positions();
-    let starts = scenario.starts();
-    if positions.len().saturating_mul(starts.len()) > crate::solvers::reassign::MAX_PAIRS {
-        return None;
-    }
-    let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
-    let timing: Timing = plan.timing.parse().unwrap_or(Timing::SameSpeed);
-    let optimum = plan.summary.total_distance;
-    let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance);
-    let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
+    let index_of = |id: &str| -> Option<usize> {
+        id.strip_prefix('p')?
+            .parse::<usize>()
+            .ok()?
+            .checked_sub(1)
+            .filter(|&i| i < positions.len())
+    };
+    // Who flies and which positions are filled stay the solver's: only who
+    // goes where changes. Rows: the filled positions; columns: the UAVs
+    // that fly.
     let uav_index: std::collections::HashMap<&str, usize> = scenario
         .uavs
         .iter()
         .enumerate()
         .map(|(i, u)| (u.id.as_str(), i))
         .collect();
+    let mut filled = Vec::with_capacity(plan.moves.len());
+    let mut flyers = Vec::with_capacity(plan.moves.len());
+    for m in &plan.moves {
+        filled.push(index_of(&m.position)?);
+        flyers.push(*uav_index.get(m.uav.as_str())?);
+    }
+    if filled.len().saturating_mul(flyers.len()) > crate::solvers::reassign::MAX_PAIRS {
+        return None;
+    }
+    let all_starts = scenario.starts();
+    let targets: Vec<Point> = filled.iter().map(|&p| positions[p].point).collect();
+    let starts: Vec<Point> = flyers.iter().map(|&u| all_starts[u]).collect();
+    let mut base_fates = vec![crate::solvers::Fate::Idle; all_starts.len()];
+    for id in &plan.unassigned {
+        if let Some(&u) = uav_index.get(id.as_str()) {
+            base_fates[u] = crate::solvers::Fate::Unassigned;
+        }
+    }
+    let timing: Timing = plan.timing.parse().unwrap_or(Timing::SameSpeed);
+    let optimum = plan.summary.total_distance;
+    let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance);
+    let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
     for round in 1..=12 {
-        let uav_of = crate::solvers::reassign::penalised(&targets, &starts, &penalty).ok()?;
-        let mut fates = vec![crate::solvers::Fate::Idle; starts.len()];
-        for (p, &u) in uav_of.iter().enumerate() {
-            fates[u] = crate::solvers::Fate::Serves(p);
+        let column_of = crate::solvers::reassign::penalised(&targets, &starts, &penalty).ok()?;
+        let mut fates = base_fates.clone();
+        for (row, &col) in column_of.iter().enumerate() {
+            fates[flyers[col]] = crate::solvers::Fate::Serves(filled[row]);
         }
         let assignment = crate::solvers::Assignment { fates };
         let mut candidate = Plan::new(scenario, &positions, &plan.solver, &assignment, timing);
@@ -477,16 +508,26 @@ fn reassign(
             scenario.safety_distance,
             scenario.speed,
         );
-        if s.unresolved.is_empty() {
-            let flown: Vec<Trajectory> = movers
-                .iter()
-                .zip(&s.delays)
-                .map(|(t, d)| Trajectory {
-                    depart: t.depart + d,
-                    arrive: t.arrive + d,
-                    ..*t
-                })
-                .collect();
+        let flown: Option<Vec<Trajectory>> = if s.unresolved.is_empty() {
+            Some(
+                movers
+                    .iter()
+                    .zip(&s.delays)
+                    .map(|(t, d)| Trajectory {
+                        depart: t.depart + d,
+                        arrive: t.arrive + d,
+                        ..*t
+                    })
+                    .collect(),
+            )
+        } else if max_layers > 0 {
+            layered(&movers, &stationary, &s.unresolved, scenario, max_layers)
+                .ok()
+                .map(|(f, _)| f)
+        } else {
+            None
+        };
+        if let Some(flown) = flown {
             apply(
                 &mut candidate,
                 &movers,
@@ -496,7 +537,7 @@ fn reassign(
             candidate.summary.capt_guarantee = plan.summary.capt_guarantee;
             candidate.summary.deconflicted = Some(crate::plan::Deconflicted {
                 by: "reassign".into(),
-                layers: 0,
+                layers: candidate.summary.layers,
                 layer_lower_bound: 0,
                 extra_distance: candidate.summary.total_distance - optimum,
             });
@@ -510,11 +551,12 @@ fn reassign(
         // Make the legs still in conflict dearer, more each round.
         for k in s.unresolved {
             let m = &candidate.moves[k];
-            let p = positions.iter().enumerate().position(|(i, _)| {
-                crate::barrier::potential_positions::position_id(i) == m.position
-            })?;
+            let row = filled
+                .iter()
+                .position(|&p| Some(p) == index_of(&m.position))?;
             let u = *uav_index.get(m.uav.as_str())?;
-            *penalty.entry((p, u)).or_default() += scale * round as f64;
+            let col = flyers.iter().position(|&f| f == u)?;
+            *penalty.entry((row, col)).or_default() += scale * round as f64;
         }
     }
     None

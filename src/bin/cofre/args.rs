@@ -191,6 +191,9 @@ enum Command {
         /// Layouts: diagonals, mst, steiner, perimeter.
         #[arg(long, value_delimiter = ',')]
         layouts: Option<Vec<String>>,
+        /// Deconfliction modes: delays, layers, reassign, auto (the first feeds the main tables).
+        #[arg(long, value_delimiter = ',')]
+        deconflicts: Option<Vec<String>>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
@@ -724,6 +727,7 @@ fn validate(command: Command) -> Result<Config, String> {
             threads,
             shapes,
             layouts,
+            deconflicts,
         } => {
             if let Some(n) = threads
                 && !(1..=cofre::experiment::config::MAX_THREADS).contains(&n)
@@ -748,6 +752,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     first_seed,
                     shapes,
                     layouts,
+                    deconflicts,
                 },
                 quick,
                 out,

@@ -950,6 +950,7 @@ fn with_sweep_flags(message: &str) -> String {
             ("`timings`", "--timings"),
             ("`seeds`", "--seeds"),
             ("`first_seed`", "--first-seed"),
+            ("`deconflicts`", "--deconflicts"),
         ],
     )
 }

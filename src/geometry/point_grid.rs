@@ -71,31 +71,52 @@ impl PointGrid {
     /// assert_eq!(near, [0, 1]);
     /// ```
     pub fn near(&self, p: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
-        let (x0, x1) = (self.key(p.x - reach), self.key(p.x + reach));
-        let (y0, y1) = (self.key(p.y - reach), self.key(p.y + reach));
-        (x0..=x1)
-            .flat_map(move |gx| (y0..=y1).map(move |gy| (gx, gy)))
-            .filter_map(|c| self.buckets.get(&c))
-            .flatten()
-            .copied()
+        self.in_box(
+            (self.key(p.x - reach), self.key(p.x + reach)),
+            (self.key(p.y - reach), self.key(p.y + reach)),
+        )
+    }
+
+    /// The stored points of the cells `xs × ys` (inclusive key ranges).
+    ///
+    /// A box with more cells than the grid has occupied buckets is answered
+    /// by a scan of the buckets instead, sorted (so a region-wide query
+    /// costs the points, not the area: a 42 km square at 6 m cells is 50
+    /// million empty cells).
+    fn in_box(&self, xs: (i64, i64), ys: (i64, i64)) -> Box<dyn Iterator<Item = usize> + '_> {
+        let span = |(a, b): (i64, i64)| (i128::from(b) - i128::from(a) + 1).max(0);
+        if span(xs) * span(ys) > self.buckets.len() as i128 {
+            let mut all: Vec<usize> = self
+                .buckets
+                .iter()
+                .filter(|((gx, gy), _)| (xs.0..=xs.1).contains(gx) && (ys.0..=ys.1).contains(gy))
+                .flat_map(|(_, v)| v.iter().copied())
+                .collect();
+            all.sort_unstable();
+            return Box::new(all.into_iter());
+        }
+        Box::new(
+            (xs.0..=xs.1)
+                .flat_map(move |gx| (ys.0..=ys.1).map(move |gy| (gx, gy)))
+                .filter_map(|c| self.buckets.get(&c))
+                .flatten()
+                .copied(),
+        )
     }
 
     /// The indices of stored points that may lie within `reach` of the
     /// segment `a b` (a superset).
     pub fn near_segment(&self, a: Point, b: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
-        let (x0, x1) = (
-            self.key(a.x.min(b.x) - reach),
-            self.key(a.x.max(b.x) + reach),
-        );
-        let (y0, y1) = (
-            self.key(a.y.min(b.y) - reach),
-            self.key(a.y.max(b.y) + reach),
-        );
-        (x0..=x1)
-            .flat_map(move |gx| (y0..=y1).map(move |gy| (gx, gy)))
-            .filter_map(|c| self.buckets.get(&c))
-            .flatten()
-            .copied()
+        self.in_box(
+            (
+                self.key(a.x.min(b.x) - reach),
+                self.key(a.x.max(b.x) + reach),
+            ),
+            (
+                self.key(a.y.min(b.y) - reach),
+                self.key(a.y.max(b.y) + reach),
+            ),
+        )
     }
 }
 
@@ -133,5 +154,45 @@ pub fn close_pairs(
             }
         }
         grid.insert(j, p);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_rng::splitmix;
+
+    /// Both ways of answering a box (cell walk, bucket scan) propose every
+    /// point within reach and only points of the box's cells.
+    #[test]
+    fn small_and_region_wide_queries_agree_with_brute_force() {
+        let mut state = 7u64;
+        let mut uniform = |lo: f64, hi: f64| lo + (hi - lo) * splitmix(&mut state);
+        let points: Vec<Point> = (0..400)
+            .map(|_| Point::new(uniform(0.0, 1000.0), uniform(0.0, 1000.0)))
+            .collect();
+        let grid = PointGrid::from_points(&points, 6.0);
+        for (reach, q) in [(5.0, 20), (80.0, 20), (700.0, 5), (5000.0, 2)] {
+            for _ in 0..q {
+                let p = Point::new(uniform(-100.0, 1100.0), uniform(-100.0, 1100.0));
+                let mut got: Vec<usize> = grid.near(p, reach).collect();
+                got.sort_unstable();
+                let n = got.len();
+                got.dedup();
+                assert_eq!(got.len(), n, "a point proposed twice");
+                let cell = |v: f64| (v / 6.0).floor() as i64;
+                let in_box = |c: &Point| {
+                    (cell(p.x - reach)..=cell(p.x + reach)).contains(&cell(c.x))
+                        && (cell(p.y - reach)..=cell(p.y + reach)).contains(&cell(c.y))
+                };
+                let want: Vec<usize> = (0..points.len()).filter(|&i| in_box(&points[i])).collect();
+                assert_eq!(got, want, "reach {reach} at {p:?}");
+                assert!(
+                    (0..points.len())
+                        .filter(|&i| points[i].distance(p) <= reach)
+                        .all(|i| got.contains(&i))
+                );
+            }
+        }
     }
 }

@@ -10,8 +10,12 @@
 //! positions sorted by arc in a segment tree holding the least price below
 //! each node; a node spanning arcs `[a, b]` costs at least
 //! `√(h² + gap²) + min price`, with `gap` the distance from `s` to `[a, b]`.
-//! A best-first walk of both trees yields the two cheapest positions
-//! (cost + price) exactly, visiting only nodes that could beat them. Prices
+//! A depth-first walk of both trees, the child with the lower bound first
+//! and every node pruned against the second cheapest found so far, yields
+//! the two cheapest positions (cost + price) exactly, visiting only nodes
+//! that could beat them (a best-first walk over a heap visits fewer nodes
+//! but spent more time in the heap than it saved: 18 s against 25 s for the
+//! auction at 40,000 UAVs). Prices
 //! of nearby positions are close at equilibrium, so walks stay short.
 //!
 //! # The auction and its certificate
@@ -214,14 +218,14 @@ impl Market<'_> {
     }
 
     /// The two cheapest objects (cost + price) for UAV `i`, exactly: a
-    /// best-first walk over both lines' trees that stops when no node can
-    /// beat the second cheapest found. `idle` holds the cheapest idle
-    /// objects; `heap` is scratch.
+    /// depth-first walk over both lines' trees that skips every node that
+    /// cannot beat the second cheapest found. `idle` holds the cheapest idle
+    /// objects; `stack` is scratch.
     fn best_two(
         &self,
         i: usize,
         idle: &[(f64, u32)],
-        heap: &mut BinaryHeap<Reverse<(Key, u32, u32)>>,
+        stack: &mut Vec<(f64, u32, u32)>,
     ) -> [(usize, f64); 2] {
         let u = self.starts[i];
         let mut top: [(usize, f64); 2] = [(FREE, f64::INFINITY); 2];
@@ -239,7 +243,7 @@ impl Market<'_> {
         for &(p, o) in idle {
             offer(&mut top, o as usize, p);
         }
-        heap.clear();
+        stack.clear();
         // The UAV's (arc, height) in a line's frame.
         let frame = |line: &Line| {
             let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
@@ -251,12 +255,15 @@ impl Market<'_> {
         for (l, line) in self.lines.iter().enumerate() {
             let (s, h) = frame(line);
             if !line.arcs.is_empty() {
-                heap.push(Reverse((Key(line.bound(1, s, h)), l as u32, 1)));
+                stack.push((line.bound(1, s, h), l as u32, 1));
             }
         }
-        while let Some(Reverse((Key(key), line, node))) = heap.pop() {
+        // Depth first, the nearer child first, pruned by the second
+        // cstackest found so far.
+        stack.sort_by(|a, b| b.0.total_cmp(&a.0));
+        while let Some((key, line, node)) = stack.pop() {
             if key >= top[1].1 {
-                break;
+                continue;
             }
             let l = &self.lines[line as usize];
             let node = node as usize;
@@ -271,10 +278,15 @@ impl Market<'_> {
                 }
             } else {
                 let (s, h) = frame(l);
-                for child in [2 * node, 2 * node + 1] {
-                    let b = l.bound(child, s, h);
+                let (b0, b1) = (l.bound(2 * node, s, h), l.bound(2 * node + 1, s, h));
+                let (near, far) = if b0 <= b1 {
+                    ((b0, 2 * node), (b1, 2 * node + 1))
+                } else {
+                    ((b1, 2 * node + 1), (b0, 2 * node))
+                };
+                for (b, child) in [far, near] {
                     if b < top[1].1 {
-                        heap.push(Reverse((Key(b), line, child as u32)));
+                        stack.push((b, line, child as u32));
                     }
                 }
             }
@@ -293,7 +305,7 @@ impl Market<'_> {
         self.owner.iter_mut().for_each(|o| *o = FREE);
         self.held.iter_mut().for_each(|h| *h = FREE);
         let mut free: Vec<usize> = (0..k).rev().collect();
-        let mut heap = BinaryHeap::new();
+        let mut heap = Vec::new();
         while let Some(i) = free.pop() {
             if self.held[i] != FREE {
                 continue;
@@ -422,7 +434,7 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
     let scale = if k == 0 || n == 0 {
         1.0
     } else {
-        let mut heap = BinaryHeap::new();
+        let mut heap = Vec::new();
         let s = (0..k)
             .map(|i| market.best_two(i, &[], &mut heap)[0].1)
             .sum::<f64>()
@@ -443,9 +455,7 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
     let idle = market.cheapest_idle();
     let minima: Vec<f64> = (0..k)
         .into_par_iter()
-        .map_init(BinaryHeap::new, |heap, i| {
-            market.best_two(i, &idle, heap)[0].1
-        })
+        .map_init(Vec::new, |heap, i| market.best_two(i, &idle, heap)[0].1)
         .collect();
     let floor = market.price[n..]
         .iter()

@@ -918,19 +918,17 @@ fn plan(
     let planned = pipeline::plan_with(&scenario, solver, timing, deconflict)
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
-    let plan = planned.plan;
+    let plan = &planned.plan;
     if let Some(id) = svg_out {
-        outputs.set(
-            id,
-            cofre::output::svg::render(&scenario, &plan).into_bytes(),
-        );
+        outputs.set(id, cofre::output::svg::render(&scenario, plan).into_bytes());
     }
     deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
     // The files first: a summary is only printed for a run that wrote them.
     outputs.commit()?;
     console.note(&format!(
-        "{} (solved in {seconds:.3} s)",
-        plan.summary_line()
+        "{} (solved in {:.3} s, planned in {seconds:.3} s)",
+        plan.summary_line(),
+        planned.solve_seconds
     ))?;
     Ok(Outcome::from_ok(plan.summary.complete && plan.summary.safe))
 }

@@ -234,3 +234,99 @@ fn bad_sweeps_are_refused_and_nothing_is_written() {
     left.sort();
     assert_eq!(left, vec!["keep.txt"]);
 }
+
+/// `--shard I/N` slices and `--merge` puts them back: the merged folder
+/// holds the rows, tables and plots of one run of the whole sweep (solve
+/// times and the command line aside), and a slice missing or given twice
+/// is refused.
+#[test]
+fn shards_merge_into_the_whole_sweep() {
+    let sb = Sandbox::new();
+    assert_eq!(tiny(&sb, "whole").code, 0);
+    for (i, name) in ["s1", "s2", "s3"].iter().enumerate() {
+        sb.write(
+            "sweep.toml",
+            "aspect_ratios = [1.0]\nsensing_ranges = [250.0]\nfleet_factors = [1.0, 1.5]\nseeds = 2\nfirst_seed = 7\n",
+        );
+        let shard = format!("{}/3", i + 1);
+        let run = sb.cofre(&[
+            "experiment",
+            "--config",
+            "sweep.toml",
+            "--sides",
+            "900",
+            "--shard",
+            &shard,
+            "--out",
+            name,
+        ]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+    }
+    // The slices are disjoint and of about equal size (4 instances in 3).
+    let sizes: Vec<usize> = ["s1", "s2", "s3"]
+        .iter()
+        .map(|s| rows(&sb.read(&format!("{s}/results.csv"))).len())
+        .collect();
+    let whole = rows(&sb.read("whole/results.csv"));
+    assert_eq!(sizes.iter().sum::<usize>(), whole.len());
+    assert!(sizes.iter().all(|&n| n > 0 && n < whole.len()), "{sizes:?}");
+    // Given in any order.
+    let run = sb.cofre(&["experiment", "--merge", "s3", "s1", "s2", "--out", "merged"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let without_times = |name: &str| -> Vec<HashMap<String, String>> {
+        rows(&sb.read(name))
+            .into_iter()
+            .map(|mut r| {
+                r.remove("solve_seconds").expect("a solve time");
+                r
+            })
+            .collect()
+    };
+    assert_eq!(
+        without_times("merged/results.csv"),
+        without_times("whole/results.csv")
+    );
+    // summary.md: every line but the command and the solve-time table.
+    let steady = |name: &str| -> Vec<String> {
+        let text = sb.read(name);
+        let mut keep = Vec::new();
+        let mut in_times = false;
+        for line in text.lines() {
+            if line.starts_with("## ") {
+                in_times = line.starts_with("## Solve time");
+            }
+            if !in_times && !line.starts_with("Regenerate with") {
+                keep.push(line.to_string());
+            }
+        }
+        keep
+    };
+    assert_eq!(steady("merged/summary.md"), steady("whole/summary.md"));
+    assert_eq!(sb.read("merged/sweep.toml"), sb.read("whole/sweep.toml"));
+    for chart in ["total-distance.svg", "min-separation.svg", "delays.svg"] {
+        assert_eq!(
+            sb.read(&format!("merged/{chart}")),
+            sb.read(&format!("whole/{chart}")),
+            "{chart}"
+        );
+    }
+    // A slice missing, or one given twice: refused, nothing written.
+    for parts in [&["s1", "s2"][..], &["s1", "s2", "s3", "s3"][..]] {
+        let mut args = vec!["experiment", "--merge"];
+        args.extend_from_slice(parts);
+        args.extend_from_slice(&["--out", "bad"]);
+        sb.cofre(&args)
+            .assert_bad_input(&["--merge", "rows in the parts"]);
+        assert!(!sb.path("bad").exists());
+    }
+    // A slice of another sweep.
+    let run = sb.cofre(&["experiment", "--quick", "--shard", "1/2", "--out", "other"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    sb.cofre(&["experiment", "--merge", "s1", "other", "--out", "bad"])
+        .assert_bad_input(&["other/sweep.toml", "not the sweep of"]);
+    // Bad slices.
+    for bad in ["0/3", "4/3", "1/0", "x", "1/2000000"] {
+        sb.cofre(&["experiment", "--quick", "--shard", bad, "--out", "bad"])
+            .assert_bad_input(&["--shard", bad]);
+    }
+}

@@ -83,7 +83,7 @@ pub struct Sweep {
 
 /// The sweep as written in a file or on the command line: every field
 /// optional, names as in the TOML example of the module docs.
-#[derive(Clone, Debug, Default, PartialEq, Deserialize)]
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, serde::Serialize)]
 #[serde(deny_unknown_fields)]
 pub struct Overrides {
     /// `sides`.
@@ -226,6 +226,48 @@ impl Sweep {
             };
             ConfigError::Parse(format!("{place}: {}", e.message()))
         })
+    }
+
+    /// Every value of this sweep as overrides: applied to any sweep, they
+    /// give this one back (what `sweep.toml` in an experiment folder holds).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::experiment::Sweep;
+    /// let s = Sweep { seeds: 3, ..Sweep::quick() };
+    /// assert_eq!(Sweep::default_sweep().with(&s.overrides()).unwrap(), s);
+    /// ```
+    pub fn overrides(&self) -> Overrides {
+        let names = |v: Vec<&str>| Some(v.into_iter().map(String::from).collect());
+        Overrides {
+            sides: Some(self.sides.clone()),
+            aspect_ratios: Some(self.aspect_ratios.clone()),
+            sensing_ranges: Some(self.sensing_ranges.clone()),
+            fleet_factors: Some(self.fleet_factors.clone()),
+            safety_distances: Some(self.safety_distances.clone()),
+            speed: Some(self.speed),
+            solvers: names(self.solvers.iter().map(|s| s.name()).collect()),
+            timings: names(self.timings.iter().map(|t| t.name()).collect()),
+            seeds: Some(self.seeds),
+            first_seed: Some(self.first_seed),
+            shapes: names(self.shapes.iter().map(|s| s.name()).collect()),
+            layouts: names(self.layouts.iter().map(|l| l.name()).collect()),
+            deconflicts: names(self.deconflicts.iter().map(|d| d.name()).collect()),
+        }
+    }
+
+    /// This sweep as a TOML sweep file (`--config` reads it back).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::experiment::Sweep;
+    /// let s = Sweep::quick();
+    /// let back = Sweep::parse_overrides(&s.to_toml()).unwrap();
+    /// assert_eq!(Sweep::default_sweep().with(&back).unwrap(), s);
+    /// ```
+    #[cfg(feature = "toml")]
+    pub fn to_toml(&self) -> String {
+        toml::to_string(&self.overrides()).expect("plain data serializes")
     }
 
     /// This sweep with `o`'s values put in, validated.

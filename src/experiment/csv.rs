@@ -125,3 +125,160 @@ pub fn to_csv(rows: &[Row]) -> String {
     }
     out
 }
+
+/// Why a `results.csv` does not read back.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CsvError {
+    /// The header is not [`COLUMNS`].
+    #[error("line 1: the header is not cofre's results.csv header")]
+    Header,
+    /// A line with the wrong number of fields or a bad quote.
+    #[error("line {line}: {found} fields, results.csv has {}", COLUMNS.len())]
+    Fields {
+        /// Line number (from 1).
+        line: usize,
+        /// Fields found.
+        found: usize,
+    },
+    /// A field that does not read as its column's type.
+    #[error("line {line}, column `{column}`: {value:?} {rule}")]
+    Value {
+        /// Line number (from 1).
+        line: usize,
+        /// Column name.
+        column: &'static str,
+        /// The field.
+        value: String,
+        /// What it should be.
+        rule: &'static str,
+    },
+}
+
+/// Splits one line into fields, undoing [`to_csv`]'s quoting (`None` on an
+/// unterminated quote).
+fn split(line: &str) -> Option<Vec<String>> {
+    let mut fields = vec![String::new()];
+    let mut chars = line.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (false, ',') => fields.push(String::new()),
+            (false, '"') if fields.last().is_some_and(String::is_empty) => quoted = true,
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                fields.last_mut()?.push('"');
+            }
+            (true, '"') => quoted = false,
+            (_, c) => fields.last_mut()?.push(c),
+        }
+    }
+    (!quoted).then_some(fields)
+}
+
+/// Reads a `results.csv` written by [`to_csv`] back into rows (numbers come
+/// back exactly: they were written in shortest round-trip form; solve times
+/// to the microsecond they were written with).
+///
+/// # Errors
+/// [`CsvError`] naming the line and column of the first field that does not
+/// read.
+///
+/// # Examples
+/// ```
+/// use cofre::experiment::{Sweep, csv::{from_csv, to_csv}, run};
+/// let sweep = Sweep { seeds: 1, sensing_ranges: vec![250.0], ..Sweep::quick() };
+/// let text = to_csv(&run(&sweep, &|_, _| {}));
+/// assert_eq!(to_csv(&from_csv(&text).unwrap()), text);
+/// ```
+pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
+    use super::{Job, Measures};
+    let mut lines = text.lines();
+    if lines.next() != Some(COLUMNS.join(",").as_str()) {
+        return Err(CsvError::Header);
+    }
+    let mut rows = Vec::new();
+    for (n, line) in lines.enumerate() {
+        let line_no = n + 2;
+        let f = split(line).ok_or(CsvError::Fields {
+            line: line_no,
+            found: 0,
+        })?;
+        if f.len() != COLUMNS.len() {
+            return Err(CsvError::Fields {
+                line: line_no,
+                found: f.len(),
+            });
+        }
+        fn get<T: std::str::FromStr>(
+            f: &[String],
+            line: usize,
+            c: usize,
+            rule: &'static str,
+        ) -> Result<T, CsvError> {
+            f[c].parse().map_err(|_| CsvError::Value {
+                line,
+                column: COLUMNS[c],
+                value: f[c].clone(),
+                rule,
+            })
+        }
+        let at = |name: &str| COLUMNS.iter().position(|c| *c == name).expect("a column");
+        let num = |name: &str| get::<f64>(&f, line_no, at(name), "is not a number");
+        let count = |name: &str| get::<usize>(&f, line_no, at(name), "is not a count");
+        let flag = |name: &str| get::<bool>(&f, line_no, at(name), "is not true or false");
+        let job = Job {
+            shape: get(&f, line_no, at("shape"), "is not a shape")?,
+            layout: get(&f, line_no, at("layout"), "is not a layout")?,
+            width: num("width")?,
+            height: num("height")?,
+            sensing_range: num("sensing_range")?,
+            fleet_factor: num("fleet_factor")?,
+            safety_distance: num("safety_distance")?,
+            speed: num("speed")?,
+            positions: count("positions")?,
+            uavs: count("uavs")?,
+            seed: get(&f, line_no, at("seed"), "is not a seed")?,
+        };
+        let status = &f[at("status")];
+        let outcome = match status.as_str() {
+            "ok" => Outcome::Solved(Measures {
+                total_distance: num("total_distance")?,
+                max_distance: num("max_distance")?,
+                makespan: num("makespan")?,
+                crossings: count("crossings")?,
+                unassigned: count("unassigned")?,
+                unfilled: count("unfilled")?,
+                min_separation: num("min_separation")?,
+                delayed: count("delayed")?,
+                certified: flag("certified")?,
+                safe: flag("safe")?,
+                complete: flag("complete")?,
+                solve_seconds: num("solve_seconds")?,
+                layers: count("layers")?,
+                extra_distance: num("extra_distance")?,
+                extra_makespan: num("extra_makespan")?,
+            }),
+            "too-large" => Outcome::TooLarge,
+            "infeasible" => Outcome::Infeasible,
+            other => match other.strip_prefix("error: ") {
+                Some(e) => Outcome::Error(e.to_string()),
+                None => {
+                    return Err(CsvError::Value {
+                        line: line_no,
+                        column: "status",
+                        value: other.to_string(),
+                        rule: "is not ok, too-large, infeasible or error: …",
+                    });
+                }
+            },
+        };
+        rows.push(Row {
+            job,
+            solver: get(&f, line_no, at("solver"), "is not a solver")?,
+            timing: get(&f, line_no, at("timing"), "is not a timing model")?,
+            deconflict: get(&f, line_no, at("deconflict"), "is not a deconfliction mode")?,
+            outcome,
+        });
+    }
+    Ok(rows)
+}

@@ -357,12 +357,80 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) ->
 /// assert_eq!(rows.len(), cofre::experiment::job_count(&sweep) * per_instance);
 /// ```
 pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> {
+    run_shard(sweep, Shard::WHOLE, progress)
+}
+
+/// One of `count` disjoint slices of a sweep (`--shard INDEX/COUNT`,
+/// `INDEX` from 1): instance `i` of [`jobs`] belongs to slice
+/// `i mod count + 1`, so slices of a sweep are about equally long and
+/// every cell is spread over all of them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shard {
+    /// Which slice, from 1.
+    pub index: usize,
+    /// How many slices.
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole sweep: slice 1 of 1.
+    pub const WHOLE: Shard = Shard { index: 1, count: 1 };
+    /// The most slices a sweep is cut into.
+    pub const MAX_COUNT: usize = 1_000_000;
+
+    /// Whether instance `i` (in the order of [`jobs`]) is in this slice.
+    pub fn holds(self, i: usize) -> bool {
+        i % self.count == self.index - 1
+    }
+}
+
+impl std::str::FromStr for Shard {
+    type Err = String;
+
+    /// Reads `I/N` with 1 ≤ I ≤ N ≤ [`Shard::MAX_COUNT`].
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::experiment::Shard;
+    /// assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
+    /// assert!("0/4".parse::<Shard>().is_err() && "5/4".parse::<Shard>().is_err());
+    /// ```
+    fn from_str(text: &str) -> Result<Shard, String> {
+        let bad = || {
+            format!(
+                "{text:?} is not I/N with 1 <= I <= N <= {}",
+                Shard::MAX_COUNT
+            )
+        };
+        let (i, n) = text.split_once('/').ok_or_else(bad)?;
+        let (index, count) = (
+            i.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
+        if index == 0 || index > count || count > Shard::MAX_COUNT {
+            return Err(bad());
+        }
+        Ok(Shard { index, count })
+    }
+}
+
+/// Runs the instances of one slice of the sweep, as [`run`] runs them all;
+/// rows come back in the order of [`jobs`] × [`runs`], restricted to the
+/// slice. [`merge`] puts slices back together.
+pub fn run_shard(
+    sweep: &Sweep,
+    shard: Shard,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Vec<Row> {
     let cells = cells(sweep);
     let runs = runs(sweep);
     let done = AtomicUsize::new(0);
     let seeds = sweep.seeds as usize;
-    let total = cells.len() * seeds;
-    let per_job: Vec<Vec<Row>> = (0..total)
+    let mine: Vec<usize> = (0..cells.len() * seeds)
+        .filter(|&i| shard.holds(i))
+        .collect();
+    let total = mine.len();
+    let per_job: Vec<Vec<Row>> = mine
         .into_par_iter()
         .map(|i| {
             let job = Job {
@@ -375,4 +443,104 @@ pub fn run(sweep: &Sweep, progress: &(dyn Fn(usize, usize) + Sync)) -> Vec<Row> 
         })
         .collect();
     per_job.into_iter().flatten().collect()
+}
+
+/// Why slices of a sweep do not make the whole sweep.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum MergeError {
+    /// A row of no instance of the sweep.
+    #[error("row {row} of part {part}: instance (seed {seed}) is not in the sweep")]
+    Foreign {
+        /// Which part (from 1).
+        part: usize,
+        /// Which row of it (from 1).
+        row: usize,
+        /// The row's seed.
+        seed: u64,
+    },
+    /// An instance whose rows are not exactly the sweep's runs × modes.
+    #[error(
+        "instance {instance} (seed {seed}): {found} rows in the parts, the sweep has {expected}"
+    )]
+    Count {
+        /// The instance's place in [`jobs`] (from 1).
+        instance: usize,
+        /// Its seed.
+        seed: u64,
+        /// Rows found over all parts.
+        found: usize,
+        /// Rows one instance has.
+        expected: usize,
+    },
+}
+
+/// The bits of a job, for finding it again (every field, exactly).
+fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 6], usize, usize, u64) {
+    (
+        j.shape,
+        j.layout,
+        [
+            j.width,
+            j.height,
+            j.sensing_range,
+            j.fleet_factor,
+            j.safety_distance,
+            j.speed,
+        ]
+        .map(|v| (v + 0.0).to_bits()),
+        j.positions,
+        j.uavs,
+        j.seed,
+    )
+}
+
+/// Puts the rows of slices of `sweep` (each in its own order, as
+/// [`run_shard`] or [`csv::from_csv`] gives them) back into the order of one
+/// [`run`] of the whole sweep.
+///
+/// # Errors
+/// [`MergeError`] when a row belongs to no instance of the sweep, or an
+/// instance has missing or repeated rows (a slice left out or given twice).
+///
+/// # Examples
+/// ```
+/// use cofre::experiment::{Sweep, Shard, run, run_shard, merge};
+/// let sweep = Sweep { seeds: 1, sensing_ranges: vec![250.0, 180.0], ..Sweep::quick() };
+/// let parts: Vec<_> = (1..=2).map(|index| run_shard(&sweep, Shard { index, count: 2 }, &|_, _| {})).collect();
+/// let merged = merge(&sweep, &parts).unwrap();
+/// let whole = run(&sweep, &|_, _| {});
+/// let numbers = |rows: &[cofre::experiment::Row]| rows.iter().map(|r| (r.job, r.solver, r.timing)).collect::<Vec<_>>();
+/// assert_eq!(numbers(&merged), numbers(&whole));
+/// assert!(merge(&sweep, &parts[..1]).is_err());
+/// ```
+pub fn merge(sweep: &Sweep, parts: &[Vec<Row>]) -> Result<Vec<Row>, MergeError> {
+    let per_job = runs(sweep).len() * sweep.deconflicts.len();
+    let index: std::collections::HashMap<_, usize> = jobs(sweep)
+        .enumerate()
+        .map(|(i, j)| (job_key(&j), i))
+        .collect();
+    let mut slots: Vec<Vec<Row>> = vec![Vec::new(); index.len()];
+    for (p, rows) in parts.iter().enumerate() {
+        for (r, row) in rows.iter().enumerate() {
+            let Some(&i) = index.get(&job_key(&row.job)) else {
+                return Err(MergeError::Foreign {
+                    part: p + 1,
+                    row: r + 1,
+                    seed: row.job.seed,
+                });
+            };
+            slots[i].push(row.clone());
+        }
+    }
+    for (i, (slot, job)) in slots.iter().zip(jobs(sweep)).enumerate() {
+        if slot.len() != per_job {
+            return Err(MergeError::Count {
+                instance: i + 1,
+                seed: job.seed,
+                found: slot.len(),
+                expected: per_job,
+            });
+        }
+    }
+    Ok(slots.into_iter().flatten().collect())
 }

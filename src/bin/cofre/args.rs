@@ -22,6 +22,8 @@ struct Cli {
     command: Command,
 }
 
+// Parsed once per run and upgraded into `Config` at once: its size does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Plan the flights of a scenario's fleet into the barrier.
@@ -194,6 +196,15 @@ enum Command {
         /// Deconfliction modes: delays, layers, reassign, auto (the first feeds the main tables).
         #[arg(long, value_delimiter = ',')]
         deconflicts: Option<Vec<String>>,
+        /// Run only slice I of N of the sweep (I from 1; instance i is in slice i mod N + 1).
+        #[arg(long, value_name = "I/N")]
+        shard: Option<String>,
+        /// Combine the results of these experiment folders (slices of one sweep) instead of running.
+        #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with_all = [
+            "config", "quick", "sides", "aspect_ratios", "sensing_ranges", "fleet_factors",
+            "safety_distances", "speed", "solvers", "timings", "seeds", "first_seed",
+            "shapes", "layouts", "deconflicts", "shard", "threads"])]
+        merge: Vec<PathBuf>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
@@ -435,13 +446,17 @@ pub enum Config {
         /// Sweep file.
         config: Option<PathBuf>,
         /// Command-line values, applied after the file.
-        overrides: cofre::experiment::config::Overrides,
+        overrides: Box<cofre::experiment::config::Overrides>,
         /// Start from the quick sweep.
         quick: bool,
         /// Output folder.
         out: PathBuf,
         /// Worker threads (at least 1).
         threads: Option<usize>,
+        /// The slice of the sweep to run.
+        shard: cofre::experiment::Shard,
+        /// Experiment folders to merge instead of running (empty: run).
+        merge: Vec<PathBuf>,
     },
     /// `cofre positions`.
     Positions {
@@ -728,7 +743,13 @@ fn validate(command: Command) -> Result<Config, String> {
             shapes,
             layouts,
             deconflicts,
+            shard,
+            merge,
         } => {
+            let shard = match shard {
+                None => cofre::experiment::Shard::WHOLE,
+                Some(text) => text.parse().map_err(|e| format!("--shard {e}"))?,
+            };
             if let Some(n) = threads
                 && !(1..=cofre::experiment::config::MAX_THREADS).contains(&n)
             {
@@ -739,7 +760,7 @@ fn validate(command: Command) -> Result<Config, String> {
             }
             Config::Experiment {
                 config,
-                overrides: cofre::experiment::config::Overrides {
+                overrides: Box::new(cofre::experiment::config::Overrides {
                     sides,
                     aspect_ratios,
                     sensing_ranges,
@@ -753,10 +774,12 @@ fn validate(command: Command) -> Result<Config, String> {
                     shapes,
                     layouts,
                     deconflicts,
-                },
+                }),
                 quick,
                 out,
                 threads,
+                shard,
+                merge,
             }
         }
         Command::Generate {

@@ -209,7 +209,22 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             quick,
             out,
             threads,
-        } => experiment(console, config.as_deref(), &overrides, quick, &out, threads),
+            shard,
+            merge,
+        } => {
+            if merge.is_empty() {
+                experiment(
+                    console,
+                    config.as_deref(),
+                    &overrides,
+                    quick,
+                    &out,
+                    (threads, shard),
+                )
+            } else {
+                merge_experiments(console, &merge, &out)
+            }
+        }
         Config::Positions { scenario, layout } => {
             let scenario = load_scenario(&scenario, layout)?;
             let field = scenario.field();
@@ -955,7 +970,7 @@ fn with_sweep_flags(message: &str) -> String {
 
 /// True when `name` is a file `cofre experiment` writes.
 fn experiment_file(name: &str) -> bool {
-    name == "results.csv" || name == "summary.md" || name.ends_with(".svg")
+    name == "results.csv" || name == "summary.md" || name == "sweep.toml" || name.ends_with(".svg")
 }
 
 /// Refuses an `--out` folder that holds anything `command` did not write
@@ -1172,7 +1187,7 @@ fn experiment(
     overrides: &cofre::experiment::config::Overrides,
     quick: bool,
     out: &Path,
-    threads: Option<usize>,
+    (threads, shard): (Option<usize>, cofre::experiment::Shard),
 ) -> Result<Outcome> {
     use cofre::experiment::{self, Sweep};
     use std::io::IsTerminal;
@@ -1193,10 +1208,17 @@ fn experiment(
     check_experiment_folder(out, &config.into_iter().collect::<Vec<_>>())?;
     let staged = StagedDir::beside(out).map_err(|e| anyhow!("--out {e}"))?;
 
-    let total = experiment::job_count(&sweep);
+    let total = (0..experiment::job_count(&sweep))
+        .filter(|&i| shard.holds(i))
+        .count();
     console.note(&format!(
-        "experiment: {total} instances × {} solver runs",
-        experiment::runs(&sweep).len()
+        "experiment: {total} instances × {} solver runs{}",
+        experiment::runs(&sweep).len(),
+        if shard == experiment::Shard::WHOLE {
+            String::new()
+        } else {
+            format!(" (slice {}/{})", shard.index, shard.count)
+        }
     ))?;
     let started = Instant::now();
     let terminal = std::io::stderr().is_terminal();
@@ -1236,13 +1258,38 @@ fn experiment(
             .num_threads(n)
             .build()
             .context("cannot start worker threads")?
-            .install(|| experiment::run(&sweep, &progress)),
-        None => experiment::run(&sweep, &progress),
+            .install(|| experiment::run_shard(&sweep, shard, &progress)),
+        None => experiment::run_shard(&sweep, shard, &progress),
     };
     if let Some(bar) = &bar {
         bar.finish_and_clear();
     }
 
+    let errors = write_experiment(&staged, &sweep, &rows)?;
+    console.note(&format!(
+        "experiment: {} rows in {:.1} s; wrote results.csv, summary.md, sweep.toml and plots to {}/{}",
+        rows.len(),
+        started.elapsed().as_secs_f64(),
+        out.display(),
+        if errors > 0 {
+            format!(" — {errors} rows failed (see the status column)")
+        } else {
+            String::new()
+        }
+    ))?;
+    staged.replace()?;
+    Ok(Outcome::from_ok(errors == 0))
+}
+
+/// Writes an experiment folder's files into `staged`: results.csv,
+/// summary.md (naming this run's command line), sweep.toml and the plots.
+/// Returns how many rows failed.
+fn write_experiment(
+    staged: &StagedDir,
+    sweep: &cofre::experiment::Sweep,
+    rows: &[cofre::experiment::Row],
+) -> Result<usize> {
+    use cofre::experiment;
     let command = std::env::args()
         .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
         .collect::<Vec<_>>()
@@ -1252,29 +1299,77 @@ fn experiment(
         "cargo run --release --",
         1,
     );
-    staged.write("results.csv", experiment::csv::to_csv(&rows).as_bytes())?;
+    staged.write("results.csv", experiment::csv::to_csv(rows).as_bytes())?;
     staged.write(
         "summary.md",
-        experiment::summary::markdown(&sweep, &rows, &command).as_bytes(),
+        experiment::summary::markdown(sweep, rows, &command).as_bytes(),
     )?;
-    for (name, chart) in experiment::summary::charts(&sweep, &rows) {
+    staged.write("sweep.toml", sweep.to_toml().as_bytes())?;
+    for (name, chart) in experiment::summary::charts(sweep, rows) {
         debug_assert!(experiment_file(name));
         staged.write(name, chart.to_svg().as_bytes())?;
     }
-    let errors = rows
+    Ok(rows
         .iter()
         .filter(|r| matches!(r.outcome, experiment::Outcome::Error(_)))
-        .count();
-    console.note(&format!(
-        "experiment: {} rows in {:.1} s; wrote results.csv, summary.md and plots to {}/{}",
-        rows.len(),
-        started.elapsed().as_secs_f64(),
-        out.display(),
-        if errors > 0 {
-            format!(" — {errors} rows failed (see the status column)")
-        } else {
-            String::new()
+        .count())
+}
+
+/// `cofre experiment --merge DIR… --out DIR`: the slices' rows back in the
+/// order of one run of the whole sweep, and the tables and plots of it.
+fn merge_experiments(console: &Console, parts: &[PathBuf], out: &Path) -> Result<Outcome> {
+    use cofre::experiment::{self, Sweep};
+    let mut inputs: Vec<PathBuf> = Vec::new();
+    for dir in parts {
+        inputs.push(dir.join("sweep.toml"));
+        inputs.push(dir.join("results.csv"));
+    }
+    check_experiment_folder(
+        out,
+        &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>(),
+    )?;
+    let mut sweep: Option<(Sweep, &Path)> = None;
+    let mut rows = Vec::new();
+    for dir in parts {
+        let file = dir.join("sweep.toml");
+        let shown = file.display();
+        let text = read_text(&file)?;
+        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
+        let this = Sweep::default_sweep()
+            .with(&o)
+            .map_err(|e| anyhow!("{shown}: {e}"))?;
+        match &sweep {
+            None => sweep = Some((this, dir)),
+            Some((first, at)) if *first != this => bail!(
+                "{shown}: not the sweep of {}; only slices of one sweep merge",
+                at.join("sweep.toml").display()
+            ),
+            Some(_) => {}
         }
+        let file = dir.join("results.csv");
+        let text = read_text(&file)?;
+        rows.push(
+            experiment::csv::from_csv(&text).map_err(|e| anyhow!("{}: {e}", file.display()))?,
+        );
+    }
+    let (sweep, _) = sweep.expect("clap requires at least one folder");
+    let rows = experiment::merge(&sweep, &rows).map_err(|e| {
+        anyhow!(
+            "--merge: {e} (give every slice of the sweep once: {})",
+            parts
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    })?;
+    let staged = StagedDir::beside(out).map_err(|e| anyhow!("--out {e}"))?;
+    let errors = write_experiment(&staged, &sweep, &rows)?;
+    console.note(&format!(
+        "experiment: merged {} folders, {} rows; wrote results.csv, summary.md, sweep.toml and plots to {}/",
+        parts.len(),
+        rows.len(),
+        out.display()
     ))?;
     staged.replace()?;
     Ok(Outcome::from_ok(errors == 0))

@@ -223,6 +223,8 @@ struct Read {
     id: Option<String>,
     layout: Option<LayoutKind>,
     altitude: Option<f64>,
+    /// A UAV's own `speed`, m/s.
+    speed: Option<f64>,
     /// Corners (or the one point), `[longitude, latitude]`.
     places: Vec<[f64; 2]>,
 }
@@ -297,20 +299,26 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
             })?,
         ),
     };
-    let altitude = match feature.property("altitude") {
-        None | Some(JsonValue::Null) => None,
-        Some(JsonValue::Number(n)) => n.as_f64(),
-        Some(v) => {
-            return Err(fail(
+    let number = |key: &'static str| -> Result<Option<f64>, GeoJsonError> {
+        match feature.property(key) {
+            None | Some(JsonValue::Null) => Ok(None),
+            Some(JsonValue::Number(n)) => Ok(n.as_f64()),
+            Some(v) => Err(fail(
                 &name,
                 FeatureProblem::Property {
-                    name: "altitude",
-                    expected: "a number of metres",
+                    name: key,
+                    expected: if key == "speed" {
+                        "a number of metres per second"
+                    } else {
+                        "a number of metres"
+                    },
                     found: shown(v),
                 },
-            ));
+            )),
         }
     };
+    let altitude = number("altitude")?;
+    let speed = number("speed")?;
     let geometry = feature
         .geometry
         .as_ref()
@@ -369,6 +377,7 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
         id,
         layout,
         altitude,
+        speed,
         places,
     })
 }
@@ -553,6 +562,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             x: p.x,
             y: p.y,
             altitude: r.altitude,
+            speed: r.speed,
         });
     }
 
@@ -686,6 +696,9 @@ pub fn scenario_to_geojson(scenario: &Scenario) -> Option<String> {
         let mut properties = JsonObject::new();
         properties.insert("role".into(), "uav".into());
         properties.insert("id".into(), uav.id.clone().into());
+        if let Some(v) = uav.speed {
+            properties.insert("speed".into(), v.into());
+        }
         if let Some(a) = uav.altitude {
             properties.insert("altitude".into(), a.into());
         }

@@ -449,13 +449,16 @@ impl Plan {
             scenario.uavs.len(),
             "one fate per UAV"
         );
-        let speed = scenario.speed;
-        let longest = assignment
+        // Synchronized: everyone arrives when the slowest needed UAV can
+        // (with one speed, the longest move's time).
+        let latest = assignment
             .fates
             .iter()
             .zip(&scenario.uavs)
             .filter_map(|(f, u)| match f {
-                Fate::Serves(p) => Some(u.start().distance(positions[*p].point)),
+                Fate::Serves(p) => {
+                    Some(u.start().distance(positions[*p].point) / scenario.speed_of(u))
+                }
                 _ => None,
             })
             .fold(0.0, f64::max);
@@ -475,8 +478,8 @@ impl Plan {
                         distance,
                         depart: 0.0,
                         arrive: match timing {
-                            Timing::SameSpeed => distance / speed,
-                            Timing::Synchronized => longest / speed,
+                            Timing::SameSpeed => distance / scenario.speed_of(uav),
+                            Timing::Synchronized => latest,
                         },
                         delay: 0.0,
                         waypoints: None,
@@ -522,7 +525,7 @@ impl Plan {
             regions,
             sensing_range: scenario.sensing_range,
             safety_distance: scenario.safety_distance,
-            speed,
+            speed: scenario.speed,
             frame: scenario.frame,
             altitude: scenario.altitude,
             positions: PlanPosition::list(&field, positions),

@@ -114,7 +114,8 @@ pub fn plan_with(
         positions: &positions,
     };
     let started = std::time::Instant::now();
-    let assignment = solver.solve(&instance)?;
+    let speeds: Vec<f64> = scenario.uavs.iter().map(|u| scenario.speed_of(u)).collect();
+    let assignment = solver.solve_fleet(&instance, &speeds)?;
     let solve_seconds = started.elapsed().as_secs_f64();
     let mut plan = Plan::new(scenario, &positions, solver.name(), &assignment, timing);
     deconflict_with(&mut plan, scenario, &scenario.uavs, &[], options);
@@ -239,7 +240,7 @@ fn layered(
         &lifted,
         stationary,
         scenario.safety_distance,
-        scenario.speed,
+        scenario.fastest(),
     );
     if !schedule.unresolved.is_empty() || !layering.unplaced.is_empty() {
         let mut left = schedule.unresolved;
@@ -315,7 +316,7 @@ pub fn deconflict_with(
         let (movers, stationary) = fleet_of(plan, fleet);
         let altitude = scenario.altitude.unwrap_or(0.0);
         let safety = scenario.safety_distance;
-        let delays = || delay_departures(&movers, &stationary, safety, scenario.speed);
+        let delays = || delay_departures(&movers, &stationary, safety, scenario.fastest());
         let by_delays = |schedule: &crate::flight::schedule::Schedule| -> Vec<Trajectory> {
             movers
                 .iter()
@@ -506,7 +507,7 @@ fn reassign(
             &movers,
             &stationary,
             scenario.safety_distance,
-            scenario.speed,
+            scenario.fastest(),
         );
         let flown: Option<Vec<Trajectory>> = if s.unresolved.is_empty() {
             Some(

@@ -89,6 +89,10 @@ pub struct Uav {
     /// the start.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub altitude: Option<f64>,
+    /// This UAV's own speed, m/s (overrides the scenario's `speed`: mixed
+    /// fleets; see [`Scenario::speed_of`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub speed: Option<f64>,
 }
 
 impl Uav {
@@ -105,6 +109,7 @@ impl Uav {
             x,
             y,
             altitude: None,
+            speed: None,
         }
     }
 
@@ -511,6 +516,34 @@ impl Scenario {
         self.layer_spacing
             .unwrap_or(self.safety_distance)
             .max(MIN_RANGE)
+    }
+
+    /// The speed of `uav`: its own `speed`, else the scenario's.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::{Scenario, Uav};
+    /// let mut fast = Uav::new("u2", 1.0, 1.0);
+    /// fast.speed = Some(15.0);
+    /// let s = Scenario::rectangle(10.0, 10.0, 5.0, vec![Uav::new("u1", 1.0, 2.0), fast]);
+    /// assert_eq!((s.speed_of(&s.uavs[0]), s.speed_of(&s.uavs[1])), (s.speed, 15.0));
+    /// ```
+    pub fn speed_of(&self, uav: &Uav) -> f64 {
+        uav.speed.unwrap_or(self.speed)
+    }
+
+    /// Whether some UAV flies at a speed of its own, other than the
+    /// scenario's (a mixed fleet).
+    pub fn mixed_speeds(&self) -> bool {
+        self.uavs.iter().any(|u| self.speed_of(u) != self.speed)
+    }
+
+    /// The fastest speed in the fleet (the scenario's with no UAV).
+    pub fn fastest(&self) -> f64 {
+        self.uavs
+            .iter()
+            .map(|u| self.speed_of(u))
+            .fold(self.speed, f64::max)
     }
 
     /// Climb and descent speed: `vertical_speed`, else
@@ -998,6 +1031,19 @@ impl Validation for Scenario {
                     min: -MAX_ALTITUDE,
                     max: MAX_ALTITUDE
                 });
+            }
+            if let Some(v) = uav.speed {
+                let name = format!("uavs[{index}].speed");
+                if let Some(e) = positive(&name, v).or_else(|| {
+                    (!(MIN_SPEED..=MAX_SPEED).contains(&v)).then(|| Invalidity::OutOfBounds {
+                        field: name.clone(),
+                        value: v,
+                        min: MIN_SPEED,
+                        max: MAX_SPEED,
+                    })
+                }) {
+                    report!(e);
+                }
             }
             let mut bounded = true;
             for (axis, value) in [("x", uav.x), ("y", uav.y)] {

@@ -379,6 +379,18 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         .map(|(i, p)| (crate::barrier::potential_positions::position_id(i), p.point))
         .collect();
     let start_of: HashMap<&str, Point> = fleet.iter().map(|u| (u.id.as_str(), u.start())).collect();
+    let speed_of: HashMap<&str, f64> = fleet
+        .iter()
+        .map(|u| (u.id.as_str(), scenario.speed_of(u)))
+        .collect();
+    // A move of an unknown UAV (which fails the uavs check) is held to the
+    // scenario's speed.
+    let own_speed = |m: &Move| {
+        speed_of
+            .get(m.uav.as_str())
+            .copied()
+            .unwrap_or(scenario.speed)
+    };
 
     // Filled exactly once, and `unfilled` lists the rest.
     let mut hosts: HashMap<&str, usize> = HashMap::new();
@@ -545,6 +557,14 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             a.distance(b)
         })
         .fold(0.0, f64::max);
+    let latest = plan
+        .moves
+        .iter()
+        .map(|m| {
+            let (a, b) = derived(m);
+            a.distance(b) / own_speed(m)
+        })
+        .fold(0.0, f64::max);
     for m in &plan.moves {
         let (from, to) = derived(m);
         if let Some(&s) = start_of.get(m.uav.as_str())
@@ -604,8 +624,8 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         }
         let flight = flight - climbs;
         let expected = match model {
-            Some(Timing::SameSpeed) => Some(length / scenario.speed),
-            Some(Timing::Synchronized) => Some(longest / scenario.speed),
+            Some(Timing::SameSpeed) => Some(length / own_speed(m)),
+            Some(Timing::Synchronized) => Some(latest),
             None => None,
         };
         if let Some(e) = expected
@@ -623,10 +643,11 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
                 f64::INFINITY
             };
             fastest = fastest.max(speed);
-            if speed > scenario.speed * (1.0 + TOLERANCE) {
+            if speed > own_speed(m) * (1.0 + TOLERANCE) {
                 timing.push(format!(
                     "{}: {speed:.3} m/s above the limit {}",
-                    m.uav, scenario.speed
+                    m.uav,
+                    own_speed(m)
                 ));
             }
         }
@@ -656,13 +677,14 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         if layers == 0 {
             format!(
                 "{} timing; fastest flight {fastest:.3} m/s, limit {}",
-                plan.timing, scenario.speed
+                plan.timing,
+                scenario.fastest()
             )
         } else {
             format!(
                 "{} timing; fastest flight {fastest:.3} m/s, limit {}; fastest climb {fastest_vertical:.3} m/s, limit {}; every layered move ends at the formation altitude",
                 plan.timing,
-                scenario.speed,
+                scenario.fastest(),
                 scenario.vertical_speed()
             )
         },

@@ -8,6 +8,17 @@
 //! Hopcroft–Karp maximum matching. Then [`super::lap::assign`] finds the
 //! minimum total with the cap `λ*`. Unlike `optimal`, the result may cross;
 //! the plan reports crossings honestly.
+//!
+//! # Mixed speeds: the time to form
+//! With a speed per UAV, [`makespan`] does the same over flight times
+//! `t = d / v` (the UAV's own speed): the least possible time until the
+//! last UAV arrives (the barrier stands), then the least total *distance*
+//! among the assignments that meet it. The probe at a threshold `T` keeps
+//! the pairs with `d / v ≤ T`, computed exactly as the candidate times are,
+//! so the threshold found is one of them and the capped assignment uses the
+//! same pairs. With one speed for all, `t` is a monotone function of `d`
+//! and [`makespan`] is [`bottleneck`] (it calls it: the same assignment to
+//! the bit).
 
 use super::lap::{LapError, assign, cost};
 use super::{Assignment, Fate, Instance};
@@ -17,18 +28,28 @@ use std::collections::VecDeque;
 /// Whether every row can be matched using only pairs of cost at most
 /// `threshold` (Hopcroft–Karp, `O(E·√V)`; edges are enumerated on the fly).
 pub fn complete_matching_exists(rows: &[Point], columns: &[Point], threshold: f64) -> bool {
-    let adjacency: Vec<Vec<u32>> = rows
-        .iter()
-        .map(|&r| {
-            columns
-                .iter()
-                .enumerate()
-                .filter(|(_, q)| cost(r, **q) <= threshold)
-                .map(|(c, _)| c as u32)
+    matching_within(rows.len(), columns.len(), threshold, &|r, c| {
+        cost(rows[r], columns[c])
+    })
+}
+
+/// Whether every row `0..n` can be matched to a distinct column `0..m`
+/// using only pairs with `weight(r, c) ≤ threshold`.
+fn matching_within(
+    n: usize,
+    m: usize,
+    threshold: f64,
+    weight: &(dyn Fn(usize, usize) -> f64 + Sync),
+) -> bool {
+    let adjacency: Vec<Vec<u32>> = (0..n)
+        .map(|r| {
+            (0..m)
+                .filter(|&c| weight(r, c) <= threshold)
+                .map(|c| c as u32)
                 .collect()
         })
         .collect();
-    hopcroft_karp(&adjacency, columns.len()) == rows.len()
+    hopcroft_karp(&adjacency, m) == n
 }
 
 /// The size of a maximum matching of a bipartite graph given as row adjacency.
@@ -151,6 +172,91 @@ pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
     let solution = assign(&rows, columns, threshold)?;
     let mut fates = vec![Fate::Idle; columns.len()];
     for (p, &uav) in solution.column_of_row.iter().enumerate() {
+        fates[uav] = Fate::Serves(p);
+    }
+    Ok(Assignment { fates })
+}
+
+/// Solves the time to form for a fleet of mixed speeds: the least possible
+/// time until the last UAV arrives, flying straight at its own speed
+/// (`speeds[j]` for UAV `j`, m/s), then the least total distance among the
+/// assignments that meet it.
+///
+/// Returns an assignment filling every position. With one speed for every
+/// UAV it is [`bottleneck`]'s assignment exactly (see the module docs).
+/// Complexity as [`bottleneck`].
+///
+/// # Errors
+/// [`LapError::TooFewColumns`] for fewer UAVs than positions.
+///
+/// # Panics
+/// When `speeds` does not have one positive speed per UAV.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Point;
+/// use cofre::barrier::potential_positions::potential_positions;
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::solvers::{bottleneck::makespan, Fate, Instance};
+/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// // r > D: two positions, the corners (100, 0) and (100, 100).
+/// let positions = potential_positions(&field, 200.0, 0.0);
+/// // A slow UAV near (100, 0) and a fast one far away.
+/// let starts = [Point::new(90.0, 10.0), Point::new(0.0, 50.0), Point::new(95.0, 60.0)];
+/// let a = makespan(&Instance { field: &field, starts: &starts, positions: &positions }, &[1.0, 50.0, 1.0]).unwrap();
+/// // The fast UAV takes the far corner; the nearer slow one the other corner.
+/// assert_eq!(a.fates[1], Fate::Serves(1));
+/// assert_eq!(a.fates[0], Fate::Serves(0));
+/// assert_eq!(a.fates[2], Fate::Idle);
+/// ```
+pub fn makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignment, LapError> {
+    let columns = instance.starts;
+    assert_eq!(speeds.len(), columns.len(), "one speed per UAV");
+    assert!(
+        speeds.iter().all(|v| v.is_finite() && *v > 0.0),
+        "speeds must be positive"
+    );
+    if speeds.windows(2).all(|w| w[0] == w[1]) {
+        return bottleneck(instance);
+    }
+    let rows: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+    let (n, m) = (rows.len(), columns.len());
+    if m < n {
+        return Err(LapError::TooFewColumns {
+            rows: n,
+            columns: m,
+        });
+    }
+    let time = |r: usize, c: usize| cost(rows[r], columns[c]) / speeds[c];
+    let mut times: Vec<f64> = (0..n)
+        .flat_map(|r| (0..m).map(move |c| (r, c)))
+        .map(|(r, c)| time(r, c))
+        .collect();
+    times.sort_unstable_by(f64::total_cmp);
+    times.dedup();
+    let (mut lo, mut hi) = (0usize, times.len().saturating_sub(1));
+    while lo < hi {
+        let mid = lo + (hi - lo) / 2;
+        if matching_within(n, m, times[mid], &time) {
+            hi = mid;
+        } else {
+            lo = mid + 1;
+        }
+    }
+    let threshold = times.get(lo).copied().unwrap_or(0.0);
+    let capped: Vec<f64> = (0..n)
+        .flat_map(|r| (0..m).map(move |c| (r, c)))
+        .map(|(r, c)| {
+            if time(r, c) <= threshold {
+                cost(rows[r], columns[c])
+            } else {
+                f64::INFINITY
+            }
+        })
+        .collect();
+    let column_of_row = super::lap::assign_costs(n, m, |r, c| capped[r * m + c])?;
+    let mut fates = vec![Fate::Idle; m];
+    for (p, &uav) in column_of_row.iter().enumerate() {
         fates[uav] = Fate::Serves(p);
     }
     Ok(Assignment { fates })

@@ -171,6 +171,33 @@ impl Solver {
     }
 }
 
+impl Solver {
+    /// [`Solver::solve`] for a fleet whose UAV `j` flies at `speeds[j]`:
+    /// `bottleneck` then minimises the time to form
+    /// ([`bottleneck::makespan`]: the longest flight *time*, then the total
+    /// distance), which with one speed is its longest-move criterion; the
+    /// other solvers minimise distance and ignore speeds.
+    ///
+    /// # Errors
+    /// As [`Solver::solve`].
+    ///
+    /// # Panics
+    /// When `speeds` does not have one positive speed per UAV.
+    pub fn solve_fleet(
+        self,
+        instance: &Instance<'_>,
+        speeds: &[f64],
+    ) -> Result<Assignment, SolveError> {
+        match self {
+            Solver::Bottleneck => {
+                dense_guard("bottleneck", instance)?;
+                Ok(bottleneck::makespan(instance, speeds)?)
+            }
+            other => other.solve(instance),
+        }
+    }
+}
+
 impl fmt::Display for Solver {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())

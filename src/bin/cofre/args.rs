@@ -51,6 +51,9 @@ enum Command {
         /// The most transit layers (0: none; auto then reassigns instead).
         #[arg(long = "max-layers", default_value_t = cofre::plan::pipeline::DEFAULT_MAX_LAYERS)]
         max_layers: usize,
+        /// What to minimise: distance (total flying, MUCofRE; the default) or makespan (the time until the last UAV arrives, at each UAV's own speed, then the total; solved exactly by bottleneck).
+        #[arg(long, default_value = "distance")]
+        objective: String,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -593,7 +596,20 @@ fn validate(command: Command) -> Result<Config, String> {
             layout,
             deconflict,
             max_layers,
+            objective,
         } => {
+            let solver = match objective.as_str() {
+                "distance" => solver,
+                "makespan" if solver == "optimal" || solver == "bottleneck" => "bottleneck".into(),
+                "makespan" => {
+                    return Err(format!(
+                        "--objective makespan: solved by bottleneck; --solver {solver} minimises distance"
+                    ));
+                }
+                other => {
+                    return Err(format!("--objective {other:?}: use distance or makespan"));
+                }
+            };
             let mode: cofre::plan::pipeline::Deconfliction = deconflict
                 .parse()
                 .map_err(|e| format!("--deconflict: {e}"))?;

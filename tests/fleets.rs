@@ -1,0 +1,333 @@
+//! Mixed fleets: UAVs with speeds of their own, and the time to form
+//! (`--objective makespan`), against brute force, the distance objective and
+//! the verifier.
+
+mod common;
+
+use cofre::barrier::potential_positions::potential_positions;
+use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+use cofre::geometry::Point;
+use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::pipeline::{DeconflictOptions, plan_with};
+use cofre::plan::scenario::Scenario;
+use cofre::solvers::{Assignment, Fate, Instance, Solver, Timing, bottleneck, optimal};
+use cofre::validation::Validation;
+use common::Sandbox;
+
+/// Deterministic pseudo-random numbers (SplitMix64).
+struct Rng(u64);
+impl Rng {
+    fn unit(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// (time of the last arrival, total distance) of an assignment.
+fn score(a: &Assignment, starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64) {
+    let (mut last, mut total) = (0.0f64, 0.0);
+    for (u, f) in a.fates.iter().enumerate() {
+        if let Fate::Serves(p) = f {
+            let d = starts[u].distance(targets[*p]);
+            last = last.max(d / speeds[u]);
+            total += d;
+        }
+    }
+    (last, total)
+}
+
+/// Every injective map of positions to UAVs: the least makespan, then the
+/// least total at it.
+fn brute_force(starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64) {
+    fn go(
+        p: usize,
+        used: &mut Vec<bool>,
+        chosen: &mut Vec<usize>,
+        ctx: (&[Point], &[Point], &[f64]),
+        best: &mut (f64, f64),
+    ) {
+        let (starts, targets, speeds) = ctx;
+        if p == targets.len() {
+            let mut fates = vec![Fate::Idle; starts.len()];
+            for (q, &u) in chosen.iter().enumerate() {
+                fates[u] = Fate::Serves(q);
+            }
+            let s = score(&Assignment { fates }, starts, targets, speeds);
+            if s.0 < best.0 || (s.0 == best.0 && s.1 < best.1) {
+                *best = s;
+            }
+            return;
+        }
+        for u in 0..starts.len() {
+            if !used[u] {
+                used[u] = true;
+                chosen.push(u);
+                go(p + 1, used, chosen, ctx, best);
+                chosen.pop();
+                used[u] = false;
+            }
+        }
+    }
+    let mut best = (f64::INFINITY, f64::INFINITY);
+    go(
+        0,
+        &mut vec![false; starts.len()],
+        &mut Vec::new(),
+        (starts, targets, speeds),
+        &mut best,
+    );
+    best
+}
+
+#[test]
+fn makespan_is_the_brute_force_optimum_on_small_mixed_fleets() {
+    let mut rng = Rng(41);
+    let field = Field::single(Region::new(100.0, 60.0), LayoutKind::Diagonals).unwrap();
+    let mut checked = 0;
+    for case in 0..60 {
+        // 3 to 5 positions, one or two spare UAVs, speeds 1 to 20 m/s.
+        let r = [120.0, 70.0][case % 2];
+        let positions = potential_positions(&field, r, 0.0);
+        let n = positions.len();
+        if n > 5 {
+            continue;
+        }
+        let k = n + case % 3;
+        let starts: Vec<Point> = (0..k)
+            .map(|_| Point::new(rng.unit() * 100.0, rng.unit() * 60.0))
+            .collect();
+        let speeds: Vec<f64> = (0..k).map(|_| 1.0 + 19.0 * rng.unit()).collect();
+        let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
+        let instance = Instance {
+            field: &field,
+            starts: &starts,
+            positions: &positions,
+        };
+        let a = bottleneck::makespan(&instance, &speeds).unwrap();
+        let got = score(&a, &starts, &targets, &speeds);
+        let want = brute_force(&starts, &targets, &speeds);
+        assert_eq!(got.0, want.0, "case {case}: makespan");
+        assert!(
+            (got.1 - want.1).abs() <= 1e-9 * want.1,
+            "case {case}: total {} against {}",
+            got.1,
+            want.1
+        );
+        // Every position filled once.
+        let filled: usize = a
+            .fates
+            .iter()
+            .filter(|f| matches!(f, Fate::Serves(_)))
+            .count();
+        assert_eq!(filled, n);
+        // The distance optimum never forms sooner.
+        let o = optimal(&instance).unwrap();
+        assert!(score(&o, &starts, &targets, &speeds).0 >= got.0);
+        checked += 1;
+    }
+    assert!(checked >= 40, "only {checked} cases were small enough");
+}
+
+#[test]
+fn one_speed_for_all_is_the_bottleneck_exactly() {
+    let mut rng = Rng(5);
+    let field = Field::single(Region::new(300.0, 300.0), LayoutKind::Diagonals).unwrap();
+    let positions = potential_positions(&field, 25.0, 0.0);
+    let starts: Vec<Point> = (0..positions.len() + 6)
+        .map(|_| Point::new(rng.unit() * 300.0, rng.unit() * 300.0))
+        .collect();
+    let instance = Instance {
+        field: &field,
+        starts: &starts,
+        positions: &positions,
+    };
+    let same = bottleneck::makespan(&instance, &vec![7.5; starts.len()]).unwrap();
+    assert_eq!(same, bottleneck(&instance).unwrap());
+}
+
+/// A generated scenario whose UAVs get speeds: every third flies at 25 m/s,
+/// every third at 4 m/s, the rest at the scenario's 10 m/s.
+fn mixed(seed: u64, range: f64) -> Scenario {
+    let mut s = generate(&GenerateParams {
+        width: 1000.0,
+        height: 1000.0,
+        sensing_range: range,
+        uavs: None,
+        seed,
+        safety_distance: 3.0,
+        speed: 10.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let extra = s.uavs.len() / 3;
+    // More UAVs than positions, so that speed can choose who flies.
+    for i in 0..extra {
+        let u = s.uavs[i].clone();
+        let mut spare = cofre::plan::scenario::Uav::new(format!("s{i}"), u.y, u.x);
+        spare.speed = None;
+        s.uavs.push(spare);
+    }
+    for (i, u) in s.uavs.iter_mut().enumerate() {
+        u.speed = match i % 3 {
+            0 => Some(25.0),
+            1 => Some(4.0),
+            _ => None,
+        };
+    }
+    s
+}
+
+#[test]
+fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
+    for seed in 0..4 {
+        let s = mixed(seed, 120.0);
+        s.check().unwrap();
+        let fast = plan_with(
+            &s,
+            Solver::Bottleneck,
+            Timing::SameSpeed,
+            DeconflictOptions::default(),
+        )
+        .unwrap()
+        .plan;
+        let short = plan_with(
+            &s,
+            Solver::Optimal,
+            Timing::SameSpeed,
+            DeconflictOptions::default(),
+        )
+        .unwrap()
+        .plan;
+        for p in [&fast, &short] {
+            let v = cofre::plan::verify::verify(&s, p, &[]);
+            assert!(v.passed, "seed {seed}: {:?}", v.checks);
+            // Each move at its own UAV's speed (before any delay).
+            for m in &p.moves {
+                let u = s.uavs.iter().find(|u| u.id == m.uav).unwrap();
+                let flight = m.arrive - m.depart;
+                if m.waypoints.is_none() && m.distance > 0.0 {
+                    let v = m.distance / flight;
+                    assert!(
+                        (v - s.speed_of(u)).abs() <= 1e-9 * s.speed_of(u),
+                        "{} at {v}",
+                        m.uav
+                    );
+                }
+            }
+        }
+        // Without delays or layers the makespan is the slowest arrival.
+        let undelayed = |p: &cofre::plan::Plan| {
+            p.moves
+                .iter()
+                .map(|m| {
+                    let u = s.uavs.iter().find(|u| u.id == m.uav).unwrap();
+                    m.distance / s.speed_of(u)
+                })
+                .fold(0.0, f64::max)
+        };
+        assert!(
+            undelayed(&fast) <= undelayed(&short) * (1.0 + 1e-12),
+            "seed {seed}"
+        );
+        assert!(fast.summary.total_distance >= short.summary.total_distance * (1.0 - 1e-9));
+    }
+    // The objective matters on these fleets: at least one seed forms
+    // strictly sooner.
+    let s = mixed(1, 120.0);
+    let t = |solver| {
+        let p = plan_with(&s, solver, Timing::SameSpeed, DeconflictOptions::default())
+            .unwrap()
+            .plan;
+        p.moves
+            .iter()
+            .map(|m| m.distance / s.speed_of(s.uavs.iter().find(|u| u.id == m.uav).unwrap()))
+            .fold(0.0, f64::max)
+    };
+    assert!(t(Solver::Bottleneck) < 0.9 * t(Solver::Optimal));
+}
+
+#[test]
+fn synchronized_flights_arrive_when_the_slowest_needed_uav_can() {
+    let s = mixed(2, 180.0);
+    let p = plan_with(
+        &s,
+        Solver::Optimal,
+        Timing::Synchronized,
+        DeconflictOptions::default(),
+    )
+    .unwrap()
+    .plan;
+    let latest = p
+        .moves
+        .iter()
+        .map(|m| m.distance / s.speed_of(s.uavs.iter().find(|u| u.id == m.uav).unwrap()))
+        .fold(0.0, f64::max);
+    for m in &p.moves {
+        if m.waypoints.is_none() {
+            assert_eq!(m.arrive - m.delay, latest, "{}", m.uav);
+        }
+    }
+    assert!(cofre::plan::verify::verify(&s, &p, &[]).passed);
+}
+
+#[test]
+fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
+    let sb = Sandbox::new();
+    let s = mixed(3, 180.0);
+    sb.write("mixed.json", &serde_json::to_string(&s).unwrap());
+    let run = sb.cofre(&[
+        "plan",
+        "mixed.json",
+        "--objective",
+        "makespan",
+        "-o",
+        "plan.json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let run = sb.cofre(&["verify", "mixed.json", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    // The same plan against a fleet where a UAV that moves is slower: its
+    // move is now too fast.
+    let plan: serde_json::Value = serde_json::from_str(&sb.read("plan.json")).unwrap();
+    let mover = plan["moves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|m| m["distance"].as_f64().unwrap() > 1.0)
+        .unwrap()["uav"]
+        .as_str()
+        .unwrap()
+        .to_string();
+    let mut slow = s.clone();
+    slow.uavs.iter_mut().find(|u| u.id == mover).unwrap().speed = Some(1.0);
+    sb.write("slow.json", &serde_json::to_string(&slow).unwrap());
+    let run = sb.cofre(&["verify", "slow.json", "plan.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout.contains(&format!("{mover}: ")) && run.stdout.contains("above the limit 1"),
+        "{}",
+        run.stdout
+    );
+    // A bad speed names its UAV.
+    let mut bad = s.clone();
+    bad.uavs[4].speed = Some(-2.0);
+    sb.write("bad.json", &serde_json::to_string(&bad).unwrap());
+    sb.cofre(&["plan", "bad.json", "-o", "x.json"])
+        .assert_bad_input(&["bad.json", "uavs[4].speed", "-2"]);
+    assert!(!sb.path("x.json").exists());
+    // The makespan objective is the bottleneck's; other solvers minimise distance.
+    sb.cofre(&[
+        "plan",
+        "mixed.json",
+        "--objective",
+        "makespan",
+        "--solver",
+        "greedy",
+    ])
+    .assert_bad_input(&["--objective makespan", "bottleneck"]);
+    sb.cofre(&["plan", "mixed.json", "--objective", "speed"])
+        .assert_bad_input(&["--objective", "distance or makespan"]);
+}

@@ -331,3 +331,90 @@ fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
     sb.cofre(&["plan", "mixed.json", "--objective", "speed"])
         .assert_bad_input(&["--objective", "distance or makespan"]);
 }
+
+/// A sensor cone instead of a range: the range is the footprint at the
+/// altitude, the altitude without one is the best in the band, and the plan
+/// is the plan of the disk scenario with that range and altitude.
+#[test]
+fn a_sensor_cone_plans_as_its_footprint_at_the_best_altitude() {
+    let sb = Sandbox::new();
+    let disk = generate(&GenerateParams {
+        width: 800.0,
+        height: 600.0,
+        sensing_range: 100.0,
+        uavs: Some(40),
+        seed: 9,
+        safety_distance: 3.0,
+        speed: 10.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut cone: serde_json::Value = serde_json::to_value(&disk).unwrap();
+    cone.as_object_mut().unwrap().remove("sensing_range");
+    // θ = 30°, R = 200 m: the best height is R·cos θ ≈ 173.2 m, the
+    // footprint R·sin θ = 100 m.
+    cone["sensor"] = serde_json::json!({"half_angle_deg": 30, "max_range": 200});
+    sb.write("cone.json", &cone.to_string());
+    let run = sb.cofre(&["plan", "cone.json", "-o", "cone-plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan: serde_json::Value = serde_json::from_str(&sb.read("cone-plan.json")).unwrap();
+    let h = plan["altitude"].as_f64().unwrap();
+    assert!((h - 200.0 * 30f64.to_radians().cos()).abs() < 1e-9, "{h}");
+    let r = plan["sensing_range"].as_f64().unwrap();
+    assert!((r - 100.0).abs() < 1e-9, "{r}");
+    // The disk scenario with that range and altitude: the same moves.
+    let mut same = disk.clone();
+    same.sensing_range = r;
+    same.altitude = Some(h);
+    sb.write("disk.json", &serde_json::to_string(&same).unwrap());
+    let run = sb.cofre(&["plan", "disk.json", "-o", "disk-plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let disk_plan: serde_json::Value = serde_json::from_str(&sb.read("disk-plan.json")).unwrap();
+    assert_eq!(plan["moves"], disk_plan["moves"]);
+    assert_eq!(plan["positions"], disk_plan["positions"]);
+    // The cone scenario verifies its plan (and the disk one's: same facts).
+    assert_eq!(sb.cofre(&["verify", "cone.json", "cone-plan.json"]).code, 0);
+    assert_eq!(sb.cofre(&["verify", "cone.json", "disk-plan.json"]).code, 0);
+    // A band that excludes the best height: its nearer end.
+    cone["sensor"]["max_altitude"] = serde_json::json!(120);
+    sb.write("low.json", &cone.to_string());
+    let run = sb.cofre(&["plan", "low.json", "-o", "low-plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let low: serde_json::Value = serde_json::from_str(&sb.read("low-plan.json")).unwrap();
+    assert_eq!(low["altitude"].as_f64(), Some(120.0));
+    let want = 120.0 * 30f64.to_radians().tan();
+    assert!((low["sensing_range"].as_f64().unwrap() - want).abs() < 1e-9);
+    // Bad sensors and altitudes: one line naming the field.
+    for (patch, needles) in [
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 95, "max_range": 200}}),
+            vec!["sensor.half_angle_deg", "95"],
+        ),
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 30, "max_range": -1}}),
+            vec!["sensor.max_range", "-1"],
+        ),
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 30, "max_range": 200}, "altitude": 250}),
+            vec!["altitude", "250", "band"],
+        ),
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 30, "max_range": 200}, "sensing_range": 50}),
+            vec!["sensing_range", "50", "footprint"],
+        ),
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 30, "max_range": 200, "colour": 1}}),
+            vec!["colour"],
+        ),
+    ] {
+        let mut bad = cone.clone();
+        bad.as_object_mut().unwrap().remove("sensor");
+        for (k, v) in patch.as_object().unwrap() {
+            bad[k] = v.clone();
+        }
+        sb.write("bad.json", &bad.to_string());
+        sb.cofre(&["plan", "bad.json", "-o", "bad-plan.json"])
+            .assert_bad_input(&[&["bad.json"][..], &needles[..]].concat());
+        assert!(!sb.path("bad-plan.json").exists());
+    }
+}

@@ -9,6 +9,7 @@ pub mod intruders;
 pub mod layout;
 pub mod potential_positions;
 pub mod region;
+pub mod sensor;
 pub mod zones;
 
 use crate::geometry::Point;

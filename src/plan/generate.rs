@@ -203,6 +203,7 @@ pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
         altitude: None,
         layer_spacing: None,
         vertical_speed: None,
+        sensor: None,
     };
     // The box itself must be a valid rectangle before shapes are cut in it.
     let boxed = Scenario {

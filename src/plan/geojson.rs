@@ -598,6 +598,9 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             })
         })?;
     scenario.frame = Some(frame);
+    scenario
+        .resolve_sensor()
+        .map_err(GeoJsonError::Parameters)?;
     let names = |role: Role| -> Vec<String> {
         read.iter()
             .filter(|r| r.role == role)

@@ -558,6 +558,7 @@ impl Plan {
             altitude: self.altitude,
             layer_spacing: None,
             vertical_speed: None,
+            sensor: None,
         }
         .try_field()
     }

@@ -147,7 +147,9 @@ pub struct Scenario {
     /// The layout of every region that names none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layout: Option<LayoutKind>,
-    /// Sensing range `r` of every UAV, metres.
+    /// Sensing range `r` of every UAV, metres: given, or the ground
+    /// footprint of `sensor` at the formation altitude.
+    #[serde(default = "unset_range")]
     pub sensing_range: f64,
     /// Minimum centre-to-centre distance between two UAVs, metres.
     #[serde(default = "default_safety_distance")]
@@ -177,6 +179,17 @@ pub struct Scenario {
     /// Climb and descent speed, m/s (default [`DEFAULT_VERTICAL_SPEED`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub vertical_speed: Option<f64>,
+    /// A downward sensor cone instead of a disk: the sensing range is then
+    /// its ground footprint at `altitude`, and without an `altitude` the
+    /// formation flies at the height of the largest footprint
+    /// ([`crate::barrier::sensor`]; see [`Scenario::resolve_sensor`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<crate::barrier::sensor::Cone>,
+}
+
+/// `sensing_range` not given (resolved by [`Scenario::resolve_sensor`]).
+fn unset_range() -> f64 {
+    f64::NAN
 }
 
 /// One problem with a scenario, naming the field and the value.
@@ -452,6 +465,7 @@ impl Scenario {
             altitude: None,
             layer_spacing: None,
             vertical_speed: None,
+            sensor: None,
         }
     }
 
@@ -464,7 +478,78 @@ impl Scenario {
         #[derive(Deserialize)]
         #[serde(transparent)]
         struct File(#[serde(deserialize_with = "crate::plan::input::object")] Scenario);
-        parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text)).map(|f| f.0)
+        let mut scenario =
+            parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text)).map(|f| f.0)?;
+        scenario.resolve_sensor()?;
+        Ok(scenario)
+    }
+
+    /// Puts the sensing range in from the `sensor`, when there is one: its
+    /// footprint at `altitude`, and with no `altitude` the altitude of the
+    /// largest footprint in the sensor's band (which this sets). A
+    /// `sensing_range` given beside a sensor must agree with it (to 1e-9
+    /// relative: files cofre wrote carry both). Without a sensor,
+    /// `sensing_range` is required.
+    ///
+    /// # Errors
+    /// One line naming the field: no `sensing_range` and no `sensor`, a bad
+    /// cone, an altitude outside the band or from which the sensor sees
+    /// nothing, or a disagreeing `sensing_range`.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::Scenario;
+    /// let s = Scenario::from_json(r#"{"region": {"width": 1000, "height": 1000},
+    ///     "sensor": {"half_angle_deg": 40, "max_range": 200},
+    ///     "uavs": [{"id": "u1", "x": 5, "y": 5}]}"#).unwrap();
+    /// let h = s.altitude.unwrap();
+    /// assert!((h - 200.0 * 40f64.to_radians().cos()).abs() < 1e-9);
+    /// assert!((s.sensing_range - 200.0 * 40f64.to_radians().sin()).abs() < 1e-9);
+    /// ```
+    pub fn resolve_sensor(&mut self) -> Result<(), String> {
+        let Some(cone) = self.sensor else {
+            return if self.sensing_range.is_nan() {
+                Err("missing field `sensing_range` (or give a `sensor`)".into())
+            } else {
+                Ok(())
+            };
+        };
+        if let Some((field, why)) = cone.problem() {
+            return Err(format!("field `{field}`: {why}"));
+        }
+        let (lo, hi) = cone.band();
+        let h = match self.altitude {
+            None => cone.best_altitude(),
+            Some(h) if !(lo..=hi).contains(&h) => {
+                return Err(format!(
+                    "field `altitude`: {} is outside the sensor's band [{}, {}] m",
+                    Num(h),
+                    Num(lo),
+                    Num(hi)
+                ));
+            }
+            Some(h) => h,
+        };
+        let footprint = cone.footprint(h);
+        if footprint.is_nan() || footprint <= 0.0 {
+            return Err(format!(
+                "field `altitude`: from {} m the sensor (range {} m) sees nothing on the ground",
+                Num(h),
+                Num(cone.max_range)
+            ));
+        }
+        if !self.sensing_range.is_nan() && (self.sensing_range - footprint).abs() > 1e-9 * footprint
+        {
+            return Err(format!(
+                "field `sensing_range`: {} disagrees with the sensor's footprint {} m at altitude {} m; give one or the other",
+                Num(self.sensing_range),
+                Num(footprint),
+                Num(h)
+            ));
+        }
+        self.altitude = Some(h);
+        self.sensing_range = footprint;
+        Ok(())
     }
 
     /// Reads and validates a scenario file.

@@ -706,6 +706,7 @@ fn intrude(
                 altitude: None,
                 layer_spacing: None,
                 vertical_speed: None,
+                sensor: None,
             };
             if let Some(problem) = claimed.invalidities().into_iter().find(|e| {
                 !matches!(

@@ -418,3 +418,80 @@ fn a_sensor_cone_plans_as_its_footprint_at_the_best_altitude() {
         assert!(!sb.path("bad-plan.json").exists());
     }
 }
+
+/// The fleet-scale threshold search against the dense one: the same time to
+/// form exactly, and the same total to the auction's gap, on instances with
+/// mixed and with equal speeds, several layouts and spare UAVs.
+#[test]
+fn the_line_makespan_agrees_with_the_dense_one() {
+    use cofre::solvers::line_bottleneck::line_makespan;
+    let mut checked = 0;
+    for (seed, range, layout, spare, mixed) in [
+        (1, 8.0, LayoutKind::Diagonals, 0, true),
+        (2, 7.0, LayoutKind::Diagonals, 40, true),
+        (3, 9.0, LayoutKind::Steiner, 10, true),
+        (4, 14.0, LayoutKind::Perimeter, 0, true),
+        (5, 9.0, LayoutKind::Diagonals, 0, false),
+        (6, 9.0, LayoutKind::Mst, 25, false),
+    ] {
+        let s = generate(&GenerateParams {
+            width: 700.0,
+            height: 500.0,
+            sensing_range: range,
+            uavs: None,
+            seed,
+            safety_distance: 3.0,
+            speed: 10.0,
+            layout,
+            ..Default::default()
+        })
+        .unwrap();
+        let positions = s.positions();
+        let field = s.field();
+        let mut rng = Rng(seed);
+        let mut starts = s.starts();
+        for _ in 0..spare {
+            starts.push(Point::new(rng.unit() * 700.0, rng.unit() * 500.0));
+        }
+        let speeds: Vec<f64> = (0..starts.len())
+            .map(|j| {
+                if mixed {
+                    [4.0, 10.0, 23.0][j % 3]
+                } else {
+                    10.0
+                }
+            })
+            .collect();
+        let instance = Instance {
+            field: &field,
+            starts: &starts,
+            positions: &positions,
+        };
+        let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
+        let fleet = line_makespan(&instance, &speeds).unwrap();
+        let dense = bottleneck::makespan(&instance, &speeds).unwrap();
+        let (f, d) = (
+            score(&fleet, &starts, &targets, &speeds),
+            score(&dense, &starts, &targets, &speeds),
+        );
+        assert_eq!(f.0, d.0, "seed {seed}: time to form");
+        assert!(
+            (f.1 - d.1).abs() <= 1e-9 * d.1,
+            "seed {seed}: total {} against {}",
+            f.1,
+            d.1
+        );
+        let mut hosts = vec![0; positions.len()];
+        for fate in &fleet.fates {
+            if let Fate::Serves(p) = fate {
+                hosts[*p] += 1;
+            }
+        }
+        assert!(
+            hosts.iter().all(|&h| h == 1),
+            "seed {seed}: every position once"
+        );
+        checked += positions.len();
+    }
+    assert!(checked > 1000, "{checked} positions in all");
+}

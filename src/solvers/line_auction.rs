@@ -63,6 +63,86 @@ impl Ord for Key {
 
 const FREE: usize = usize::MAX;
 
+/// One layout edge's positions in arc order: where they are along the edge
+/// (`arcs`, from `start` in direction `dir`), which positions they are, and
+/// their coordinates. A position where edges meet is on each of them.
+#[derive(Clone, Debug)]
+pub(crate) struct Track {
+    pub(crate) start: Point,
+    pub(crate) dir: (f64, f64),
+    pub(crate) arcs: Vec<f64>,
+    pub(crate) position: Vec<usize>,
+    pub(crate) points: Vec<Point>,
+}
+
+impl Track {
+    /// A point's (arc, height) in this track's frame.
+    pub(crate) fn frame(&self, u: Point) -> (f64, f64) {
+        let (ox, oy) = (u.x - self.start.x, u.y - self.start.y);
+        (
+            ox * self.dir.0 + oy * self.dir.1,
+            (ox * self.dir.1 - oy * self.dir.0).abs(),
+        )
+    }
+}
+
+/// The tracks of every layout edge holding positions, and for each position
+/// its (track, index) places (one, or several where edges meet).
+pub(crate) fn tracks(instance: &Instance<'_>) -> (Vec<Track>, Vec<Vec<(usize, usize)>>) {
+    let n = instance.positions.len();
+    let mut leaves = vec![Vec::new(); n];
+    let all_points: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+    // One track per layout edge of every region (on the paper's layout, L1
+    // and L2), holding the positions generated on it.
+    let mut on_edge: std::collections::HashMap<(usize, usize), Vec<usize>> =
+        std::collections::HashMap::new();
+    for (i, p) in instance.positions.iter().enumerate() {
+        for o in &p.origins {
+            let list = on_edge.entry((o.region, o.edge)).or_default();
+            if list.last() != Some(&i) {
+                list.push(i);
+            }
+        }
+    }
+    let mut tracks: Vec<Track> = Vec::new();
+    for (region, site) in instance.field.sites.iter().enumerate() {
+        for (edge, e) in site.layout.edges.iter().enumerate() {
+            let Some(members) = on_edge.get(&(region, edge)) else {
+                continue;
+            };
+            let length = e.length();
+            let (s, t) = (e.from, e.to);
+            let dir = if length > 0.0 {
+                ((t.x - s.x) / length, (t.y - s.y) / length)
+            } else {
+                (1.0, 0.0)
+            };
+            let mut entries: Vec<(f64, usize)> = members
+                .iter()
+                .map(|&i| {
+                    let p = all_points[i];
+                    let (ox, oy) = (p.x - s.x, p.y - s.y);
+                    (ox * dir.0 + oy * dir.1, i)
+                })
+                .collect();
+            entries.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let track = Track {
+                start: s,
+                dir,
+                arcs: entries.iter().map(|e| e.0).collect(),
+                position: entries.iter().map(|e| e.1).collect(),
+                points: entries.iter().map(|e| all_points[e.1]).collect(),
+            };
+            let l = tracks.len();
+            for (leaf, &p) in track.position.iter().enumerate() {
+                leaves[p].push((l, leaf));
+            }
+            tracks.push(track);
+        }
+    }
+    (tracks, leaves)
+}
+
 /// Positions per leaf bucket of a line's tree: a bucket is scanned exactly.
 const BUCKET: usize = 64;
 
@@ -83,17 +163,17 @@ struct Line {
 }
 
 impl Line {
-    fn new(start: Point, dir: (f64, f64), mut entries: Vec<(f64, usize)>, all: &[Point]) -> Line {
-        entries.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let buckets = entries.len().div_ceil(BUCKET).max(1);
+    fn new(track: Track) -> Line {
+        let buckets = track.arcs.len().div_ceil(BUCKET).max(1);
         let size = buckets.next_power_of_two();
+        let count = track.arcs.len();
         let mut line = Line {
-            start,
-            dir,
-            arcs: entries.iter().map(|e| e.0).collect(),
-            position: entries.iter().map(|e| e.1).collect(),
-            points: entries.iter().map(|e| all[e.1]).collect(),
-            prices: vec![0.0; entries.len()],
+            start: track.start,
+            dir: track.dir,
+            arcs: track.arcs,
+            position: track.position,
+            points: track.points,
+            prices: vec![0.0; count],
             size,
             min: vec![[f64::INFINITY; 3]; 2 * size],
         };
@@ -182,6 +262,9 @@ struct Market<'a> {
     /// Idle objects by price (lazy).
     idle: BinaryHeap<Reverse<(Key, u32)>>,
     bids: usize,
+    /// Per UAV and line, the index range `[lo, hi)` of the positions it may
+    /// take (all, without a restriction).
+    within: Option<&'a [Vec<(u32, u32)>]>,
 }
 
 impl Market<'_> {
@@ -252,9 +335,14 @@ impl Market<'_> {
                 (ox * line.dir.1 - oy * line.dir.0).abs(),
             )
         };
+        let range = |l: usize| match self.within {
+            Some(w) => (w[i][l].0 as usize, w[i][l].1 as usize),
+            None => (0, self.lines[l].arcs.len()),
+        };
         for (l, line) in self.lines.iter().enumerate() {
             let (s, h) = frame(line);
-            if !line.arcs.is_empty() {
+            let (lo, hi) = range(l);
+            if lo < hi {
                 stack.push((line.bound(1, s, h), l as u32, 1));
             }
         }
@@ -267,8 +355,14 @@ impl Market<'_> {
             }
             let l = &self.lines[line as usize];
             let node = node as usize;
+            let (lo, hi) = range(line as usize);
+            let (a, b) = l.span(node);
+            if b < lo || a >= hi {
+                continue;
+            }
             if node >= l.size {
                 let range = l.bucket_range(node - l.size);
+                let range = range.start.max(lo)..range.end.min(hi);
                 let (pts, prices) = (&l.points[range.clone()], &l.prices[range.clone()]);
                 for (j, (&q, &price)) in pts.iter().zip(prices).enumerate() {
                     let value = cost(u, q) + price;
@@ -366,6 +460,18 @@ pub struct AuctionResult {
 /// assert!((r.solution.total - dense.total).abs() <= 1e-9 * dense.total);
 /// ```
 pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> {
+    line_auction_within(instance, None)
+}
+
+/// [`line_auction`] with each UAV `i` allowed only the positions of index
+/// range `within[i][l]` (`[lo, hi)`) on track `l` of [`tracks`] (and idle
+/// objects): the least total over those pairs, to the same proven gap.
+/// The restricted problem must have a complete assignment (or the auction
+/// would raise prices forever).
+pub(crate) fn line_auction_within(
+    instance: &Instance<'_>,
+    within: Option<&[Vec<(u32, u32)>]>,
+) -> Result<AuctionResult, LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {
         return Err(LapError::TooFewColumns {
@@ -376,49 +482,8 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
     for p in instance.starts {
         assert!(p.x.is_finite() && p.y.is_finite(), "non-finite start {p:?}");
     }
-    let mut leaves = vec![Vec::new(); n];
-    let all_points: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
-    // One line per layout edge of every region (on the paper's layout, L1
-    // and L2), holding the positions generated on it.
-    let mut on_edge: std::collections::HashMap<(usize, usize), Vec<usize>> =
-        std::collections::HashMap::new();
-    for (i, p) in instance.positions.iter().enumerate() {
-        for o in &p.origins {
-            let list = on_edge.entry((o.region, o.edge)).or_default();
-            if list.last() != Some(&i) {
-                list.push(i);
-            }
-        }
-    }
-    let mut lines: Vec<Line> = Vec::new();
-    for (region, site) in instance.field.sites.iter().enumerate() {
-        for (edge, e) in site.layout.edges.iter().enumerate() {
-            let Some(members) = on_edge.get(&(region, edge)) else {
-                continue;
-            };
-            let length = e.length();
-            let (s, t) = (e.from, e.to);
-            let dir = if length > 0.0 {
-                ((t.x - s.x) / length, (t.y - s.y) / length)
-            } else {
-                (1.0, 0.0)
-            };
-            let entries: Vec<(f64, usize)> = members
-                .iter()
-                .map(|&i| {
-                    let p = all_points[i];
-                    let (ox, oy) = (p.x - s.x, p.y - s.y);
-                    (ox * dir.0 + oy * dir.1, i)
-                })
-                .collect();
-            let line = Line::new(s, dir, entries, &all_points);
-            let l = lines.len();
-            for (leaf, &p) in line.position.iter().enumerate() {
-                leaves[p].push((l, leaf));
-            }
-            lines.push(line);
-        }
-    }
+    let (tracks, leaves) = tracks(instance);
+    let lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
     let mut market = Market {
         starts: instance.starts,
         points: instance.positions.iter().map(|p| p.point).collect(),
@@ -429,17 +494,20 @@ pub fn line_auction(instance: &Instance<'_>) -> Result<AuctionResult, LapError> 
         held: vec![FREE; k],
         idle: (n..k).map(|o| Reverse((Key(0.0), o as u32))).collect(),
         bids: 0,
+        within,
     };
     // Scale: the mean distance of a UAV to its nearest position.
     let scale = if k == 0 || n == 0 {
         1.0
     } else {
+        // (Over the UAVs that may take some position: with a restriction,
+        // the others can only stay idle.)
         let mut heap = Vec::new();
-        let s = (0..k)
+        let (sum, count) = (0..k)
             .map(|i| market.best_two(i, &[], &mut heap)[0].1)
-            .sum::<f64>()
-            / k as f64;
-        s.max(1e-9)
+            .filter(|m| m.is_finite())
+            .fold((0.0, 0usize), |(s, c), m| (s + m, c + 1));
+        (sum / count.max(1) as f64).max(1e-9)
     };
     let final_epsilon = TARGET_GAP * scale / 2.0;
     let mut epsilon = scale * 2.0;

@@ -9,6 +9,7 @@ pub mod greedy_point_movement;
 pub mod ilp;
 pub mod lap;
 pub mod line_auction;
+pub mod line_bottleneck;
 pub mod optimal;
 pub mod reassign;
 
@@ -158,10 +159,7 @@ impl Solver {
         match self {
             Solver::Optimal => Ok(optimal(instance)?),
             Solver::Greedy => Ok(greedy_point_movement(instance)),
-            Solver::Bottleneck => {
-                dense_guard("bottleneck", instance)?;
-                Ok(bottleneck(instance)?)
-            }
+            Solver::Bottleneck => self.solve_fleet(instance, &vec![1.0; instance.starts.len()]),
             Solver::Ilp => ilp(instance),
             Solver::Capt => {
                 dense_guard("capt", instance)?;
@@ -189,10 +187,12 @@ impl Solver {
         speeds: &[f64],
     ) -> Result<Assignment, SolveError> {
         match self {
-            Solver::Bottleneck => {
-                dense_guard("bottleneck", instance)?;
+            // The dense solver wherever it fits (the plans of old files stay
+            // the same to the bit); beyond, the line solver.
+            Solver::Bottleneck if dense_guard("bottleneck", instance).is_ok() => {
                 Ok(bottleneck::makespan(instance, speeds)?)
             }
+            Solver::Bottleneck => Ok(line_bottleneck::line_makespan(instance, speeds)?),
             other => other.solve(instance),
         }
     }

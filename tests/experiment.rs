@@ -330,3 +330,94 @@ fn shards_merge_into_the_whole_sweep() {
             .assert_bad_input(&["--shard", bad]);
     }
 }
+
+/// A fleet-mix cell: its rows are what `cofre plan` gives for the
+/// generated scenario with the first `round(fraction × uavs)` UAVs flying
+/// `fast_factor` times faster, and the summary has the time to form.
+#[test]
+fn fleet_mixes_are_generated_scenarios_with_fast_uavs() {
+    let sb = Sandbox::new();
+    let run = sb.cofre(&[
+        "experiment",
+        "--quick",
+        "--seeds",
+        "1",
+        "--sensing-ranges",
+        "180",
+        "--fleet-factors",
+        "1.5",
+        "--fast-fractions",
+        "0.5",
+        "--fast-factor",
+        "3",
+        "--solvers",
+        "bottleneck,optimal",
+        "--timings",
+        "same-speed",
+        "--out",
+        "mix",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let rows = rows(&sb.read("mix/results.csv"));
+    assert_eq!(rows.len(), 2);
+    let summary = sb.read("mix/summary.md");
+    assert!(summary.contains("## Time to form (s): mean"), "{summary}");
+    assert!(summary.contains("50% at 3×"), "{summary}");
+    for row in &rows {
+        assert_eq!(
+            (row["fast_fraction"].as_str(), row["fast_factor"].as_str()),
+            ("0.5", "3")
+        );
+        let out = sb.cofre(&[
+            "generate",
+            "--width",
+            &row["width"],
+            "--height",
+            &row["height"],
+            "--range",
+            &row["sensing_range"],
+            "--uavs",
+            &row["uavs"],
+            "--seed",
+            &row["seed"],
+            "--safety-distance",
+            &row["safety_distance"],
+            "--speed",
+            &row["speed"],
+        ]);
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        let mut s: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+        let uavs = s["uavs"].as_array_mut().unwrap();
+        let fast = (0.5 * uavs.len() as f64).round() as usize;
+        let speed: f64 = row["speed"].parse().unwrap();
+        for u in uavs.iter_mut().take(fast) {
+            u["speed"] = serde_json::json!(speed * 3.0);
+        }
+        sb.write("mixed.json", &s.to_string());
+        let plan = sb.cofre(&[
+            "plan",
+            "mixed.json",
+            "--solver",
+            &row["solver"],
+            "-o",
+            "p.json",
+        ]);
+        assert_eq!(plan.code, 0, "{}", plan.stderr);
+        let p: serde_json::Value = serde_json::from_str(&sb.read("p.json")).unwrap();
+        for key in ["total_distance", "makespan"] {
+            let want: f64 = row[key].parse().unwrap();
+            let got = p["summary"][key].as_f64().unwrap();
+            assert!(
+                (got - want).abs() <= 1e-9 * want,
+                "{} {key}: {got} against {want}",
+                row["solver"]
+            );
+        }
+    }
+    let time = |solver: &str| -> f64 {
+        rows.iter().find(|r| r["solver"] == solver).unwrap()["makespan"]
+            .parse()
+            .unwrap()
+    };
+    assert!(time("bottleneck") <= time("optimal"));
+}

@@ -44,6 +44,7 @@ pub fn cell_count(sweep: &Sweep) -> usize {
         sweep.sensing_ranges.len(),
         sweep.safety_distances.len(),
         sweep.fleet_factors.len(),
+        sweep.fast_fractions.len(),
     ]
     .iter()
     .fold(1usize, |a, &b| a.saturating_mul(b))
@@ -79,6 +80,11 @@ pub struct Sweep {
     /// How conflicts are resolved (the first is the one the main tables
     /// read; several give a comparison, see [`super::summary`]).
     pub deconflicts: Vec<Deconfliction>,
+    /// Fleet mixes: the fraction of UAVs that fly `fast_factor` times the
+    /// sweep's speed (0: one speed for all, the paper's fleet).
+    pub fast_fractions: Vec<f64>,
+    /// How much faster the fast UAVs fly.
+    pub fast_factor: f64,
 }
 
 /// The sweep as written in a file or on the command line: every field
@@ -112,6 +118,10 @@ pub struct Overrides {
     pub layouts: Option<Vec<String>>,
     /// `deconflicts`, by name.
     pub deconflicts: Option<Vec<String>>,
+    /// `fast_fractions`.
+    pub fast_fractions: Option<Vec<f64>>,
+    /// `fast_factor`.
+    pub fast_factor: Option<f64>,
 }
 
 /// A sweep that cannot run.
@@ -192,6 +202,8 @@ impl Sweep {
             shapes: vec![Shape::Rectangle],
             layouts: vec![LayoutKind::Diagonals],
             deconflicts: vec![Deconfliction::Auto],
+            fast_fractions: vec![0.0],
+            fast_factor: 2.5,
         }
     }
 
@@ -253,6 +265,8 @@ impl Sweep {
             shapes: names(self.shapes.iter().map(|s| s.name()).collect()),
             layouts: names(self.layouts.iter().map(|l| l.name()).collect()),
             deconflicts: names(self.deconflicts.iter().map(|d| d.name()).collect()),
+            fast_fractions: Some(self.fast_fractions.clone()),
+            fast_factor: Some(self.fast_factor),
         }
     }
 
@@ -389,6 +403,8 @@ impl Sweep {
             timings,
             seeds: o.seeds.unwrap_or(self.seeds),
             first_seed: o.first_seed.unwrap_or(self.first_seed),
+            fast_fractions: pick(&o.fast_fractions, &self.fast_fractions),
+            fast_factor: o.fast_factor.unwrap_or(self.fast_factor),
         };
         sweep.validate()?;
         Ok(sweep)
@@ -397,7 +413,7 @@ impl Sweep {
     fn validate(&self) -> Result<(), ConfigError> {
         let positive = "must be a positive finite number";
         type Rule = fn(f64) -> bool;
-        let lists: [(&'static str, &Vec<f64>, &'static str, Rule); 5] = [
+        let lists: [(&'static str, &Vec<f64>, &'static str, Rule); 6] = [
             ("sides", &self.sides, positive, |v| v.is_finite() && v > 0.0),
             ("aspect_ratios", &self.aspect_ratios, positive, |v| {
                 v.is_finite() && v > 0.0
@@ -416,6 +432,12 @@ impl Sweep {
                 &self.safety_distances,
                 "must be a finite number of at least 0",
                 |v| v.is_finite() && v >= 0.0,
+            ),
+            (
+                "fast_fractions",
+                &self.fast_fractions,
+                "must be a fraction from 0 to 1",
+                |v| (0.0..=1.0).contains(&v),
             ),
         ];
         for (field, values, rule, ok) in lists {
@@ -450,6 +472,18 @@ impl Sweep {
                 field: "speed",
                 value: self.speed.to_string(),
                 rule: positive,
+            });
+        }
+        let fast = self.speed * self.fast_factor;
+        if !(self.fast_factor.is_finite()
+            && self.fast_factor > 0.0
+            && (crate::plan::scenario::MIN_SPEED..=crate::plan::scenario::MAX_SPEED)
+                .contains(&fast))
+        {
+            return Err(ConfigError::Value {
+                field: "fast_factor",
+                value: self.fast_factor.to_string(),
+                rule: "must be positive, and speed × fast_factor within the speeds a scenario accepts",
             });
         }
         if self.seeds == 0 || self.seeds > MAX_SEEDS {

@@ -6,8 +6,9 @@ use super::{Outcome, Row};
 /// `fleet_factor`, `safe`, `complete` and `status` (`ok`, `too-large`,
 /// `infeasible`, or the error) follow, then `shape` and `layout`, then
 /// `deconflict` (the mode), `layers`, `extra_distance` and
-/// `extra_makespan` (see [`super::Measures`]).
-pub const COLUMNS: [&str; 30] = [
+/// `extra_makespan` (see [`super::Measures`]), then the fleet mix:
+/// `fast_fraction` and `fast_factor`.
+pub const COLUMNS: [&str; 32] = [
     "seed",
     "width",
     "height",
@@ -38,6 +39,8 @@ pub const COLUMNS: [&str; 30] = [
     "layers",
     "extra_distance",
     "extra_makespan",
+    "fast_fraction",
+    "fast_factor",
 ];
 
 /// Quotes a field when it holds a comma, quote or line break.
@@ -119,6 +122,8 @@ pub fn to_csv(rows: &[Row]) -> String {
             ]),
             _ => cells.extend(std::iter::repeat_n(String::new(), 3)),
         }
+        cells.push(j.fast_fraction.to_string());
+        cells.push(j.fast_factor.to_string());
         let line: Vec<String> = cells.into_iter().map(field).collect();
         out.push_str(&line.join(","));
         out.push('\n');
@@ -238,6 +243,8 @@ pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
             positions: count("positions")?,
             uavs: count("uavs")?,
             seed: get(&f, line_no, at("seed"), "is not a seed")?,
+            fast_fraction: num("fast_fraction")?,
+            fast_factor: num("fast_factor")?,
         };
         let status = &f[at("status")];
         let outcome = match status.as_str() {

@@ -13,8 +13,10 @@
 //!
 //! Each instance is exactly what `cofre generate` makes from the row's
 //! `width`, `height`, `sensing_range`, `uavs`, `safety_distance`, `speed`
-//! and `seed`, and each row's numbers are what `cofre plan --solver S
-//! --timing T` reports for it (the tests check both).
+//! and `seed` (with a fleet mix, `fast_fraction > 0`, the first UAVs it
+//! draws then fly `fast_factor` times faster: [`Job::scenario`]), and each
+//! row's numbers are what `cofre plan --solver S --timing T` reports for it
+//! (the tests check both).
 
 pub mod config;
 pub mod csv;
@@ -57,9 +59,31 @@ pub struct Job {
     pub uavs: usize,
     /// Generator seed.
     pub seed: u64,
+    /// The fraction of the fleet flying `fast_factor` times `speed` (the
+    /// first UAVs generated: a random subset).
+    pub fast_fraction: f64,
+    /// How much faster they fly.
+    pub fast_factor: f64,
 }
 
 impl Job {
+    /// The instance: what `cofre generate` makes from [`Job::params`], with
+    /// the first `round(fast_fraction × uavs)` UAVs flying `fast_factor`
+    /// times faster.
+    ///
+    /// # Errors
+    /// As [`generate`].
+    pub fn scenario(
+        &self,
+    ) -> Result<crate::plan::scenario::Scenario, crate::plan::generate::GenerateError> {
+        let mut s = generate(&self.params())?;
+        let fast = (self.fast_fraction * s.uavs.len() as f64).round() as usize;
+        for u in s.uavs.iter_mut().take(fast) {
+            u.speed = Some(self.speed * self.fast_factor);
+        }
+        Ok(s)
+    }
+
     /// The generator parameters that make this instance.
     pub fn params(&self) -> GenerateParams {
         GenerateParams {
@@ -212,21 +236,25 @@ pub fn cells(sweep: &Sweep) -> Vec<Cell> {
                             for &fleet_factor in &sweep.fleet_factors {
                                 let uavs = ((fleet_factor * positions as f64).round() as usize)
                                     .max(positions);
-                                cells.push(Cell {
-                                    template: Job {
-                                        shape,
-                                        layout,
-                                        width,
-                                        height,
-                                        sensing_range,
-                                        fleet_factor,
-                                        safety_distance,
-                                        speed: sweep.speed,
-                                        positions,
-                                        uavs,
-                                        seed: 0,
-                                    },
-                                });
+                                for &fast_fraction in &sweep.fast_fractions {
+                                    cells.push(Cell {
+                                        template: Job {
+                                            shape,
+                                            layout,
+                                            width,
+                                            height,
+                                            sensing_range,
+                                            fleet_factor,
+                                            safety_distance,
+                                            speed: sweep.speed,
+                                            positions,
+                                            uavs,
+                                            seed: 0,
+                                            fast_fraction,
+                                            fast_factor: sweep.fast_factor,
+                                        },
+                                    });
+                                }
                             }
                         }
                     }
@@ -316,7 +344,7 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) ->
         deconflict,
         outcome,
     };
-    let scenario = match generate(&job.params()) {
+    let scenario = match job.scenario() {
         Ok(s) => s,
         Err(e) => {
             return runs
@@ -475,7 +503,7 @@ pub enum MergeError {
 }
 
 /// The bits of a job, for finding it again (every field, exactly).
-fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 6], usize, usize, u64) {
+fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 8], usize, usize, u64) {
     (
         j.shape,
         j.layout,
@@ -486,6 +514,8 @@ fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 6], usize, usize, u64) {
             j.fleet_factor,
             j.safety_distance,
             j.speed,
+            j.fast_fraction,
+            j.fast_factor,
         ]
         .map(|v| (v + 0.0).to_bits()),
         j.positions,

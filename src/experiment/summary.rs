@@ -76,6 +76,8 @@ struct Cell {
     fleet: f64,
     positions: usize,
     uavs: usize,
+    fast: f64,
+    factor: f64,
 }
 
 impl Cell {
@@ -90,6 +92,8 @@ impl Cell {
             fleet: j.fleet_factor,
             positions: j.positions,
             uavs: j.uavs,
+            fast: j.fast_fraction,
+            factor: j.fast_factor,
         }
     }
 
@@ -101,6 +105,12 @@ impl Cell {
             String::new()
         } else {
             format!(" {}, {}", self.shape.name(), self.layout)
+        };
+        // A mixed fleet says so too.
+        let shape = if self.fast > 0.0 {
+            format!("{shape}, {}% at {}×", 100.0 * self.fast, self.factor)
+        } else {
+            shape
         };
         format!(
             "| {} × {}{shape} | {} | {} | {} | {} | {} ",
@@ -225,6 +235,15 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
         list(&sweep.safety_distances),
         sweep.speed
     );
+    if sweep.fast_fractions.iter().any(|&f| f > 0.0) {
+        let _ = writeln!(
+            out,
+            "- fleet mixes: fractions {} of the fleet fly {}× faster ({} m/s)",
+            list(&sweep.fast_fractions),
+            sweep.fast_factor,
+            sweep.speed * sweep.fast_factor
+        );
+    }
     let _ = writeln!(
         out,
         "- solvers {}; timing models {}; seeds {}–{} ({} per cell)",
@@ -367,6 +386,20 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
         format!(
             "{:.1}",
             stat(got.iter().map(|g| g.1), |m| m.max_distance)
+                .expect("nonempty")
+                .mean
+        )
+    });
+
+    let _ = writeln!(out, "## Time to form (s): mean\n");
+    let _ = writeln!(
+        out,
+        "The last arrival, when the barrier stands (after deconfliction). `bottleneck` minimises it, each UAV at its own speed; `optimal` minimises the total distance.\n"
+    );
+    pivot(&mut out, sweep, rows, None, &|got| {
+        format!(
+            "{:.1}",
+            stat(got.iter().map(|g| g.1), |m| m.makespan)
                 .expect("nonempty")
                 .mean
         )

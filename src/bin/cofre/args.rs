@@ -199,6 +199,16 @@ enum Command {
         /// Deconfliction modes: delays, layers, reassign, auto (the first feeds the main tables).
         #[arg(long, value_delimiter = ',')]
         deconflicts: Option<Vec<String>>,
+        /// Fleet mixes: fractions of the fleet that fly --fast-factor times faster (0: one speed).
+        #[arg(
+            long = "fast-fractions",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        fast_fractions: Option<Vec<f64>>,
+        /// How much faster the fast UAVs fly (default 2.5).
+        #[arg(long = "fast-factor", allow_negative_numbers = true)]
+        fast_factor: Option<f64>,
         /// Run only slice I of N of the sweep (I from 1; instance i is in slice i mod N + 1).
         #[arg(long, value_name = "I/N")]
         shard: Option<String>,
@@ -206,7 +216,7 @@ enum Command {
         #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with_all = [
             "config", "quick", "sides", "aspect_ratios", "sensing_ranges", "fleet_factors",
             "safety_distances", "speed", "solvers", "timings", "seeds", "first_seed",
-            "shapes", "layouts", "deconflicts", "shard", "threads"])]
+            "shapes", "layouts", "deconflicts", "shard", "threads", "fast_fractions", "fast_factor"])]
         merge: Vec<PathBuf>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
@@ -761,6 +771,8 @@ fn validate(command: Command) -> Result<Config, String> {
             deconflicts,
             shard,
             merge,
+            fast_fractions,
+            fast_factor,
         } => {
             let shard = match shard {
                 None => cofre::experiment::Shard::WHOLE,
@@ -790,6 +802,8 @@ fn validate(command: Command) -> Result<Config, String> {
                     shapes,
                     layouts,
                     deconflicts,
+                    fast_fractions,
+                    fast_factor,
                 }),
                 quick,
                 out,

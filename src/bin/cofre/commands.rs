@@ -965,6 +965,8 @@ fn with_sweep_flags(message: &str) -> String {
             ("`seeds`", "--seeds"),
             ("`first_seed`", "--first-seed"),
             ("`deconflicts`", "--deconflicts"),
+            ("`fast_fractions`", "--fast-fractions"),
+            ("`fast_factor`", "--fast-factor"),
         ],
     )
 }

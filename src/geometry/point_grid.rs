@@ -70,7 +70,7 @@ impl PointGrid {
     /// near.sort();
     /// assert_eq!(near, [0, 1]);
     /// ```
-    pub fn near(&self, p: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
+    pub fn near(&self, p: Point, reach: f64) -> Near<'_> {
         self.in_box(
             (self.key(p.x - reach), self.key(p.x + reach)),
             (self.key(p.y - reach), self.key(p.y + reach)),
@@ -83,7 +83,7 @@ impl PointGrid {
     /// by a scan of the buckets instead, sorted (so a region-wide query
     /// costs the points, not the area: a 42 km square at 6 m cells is 50
     /// million empty cells).
-    fn in_box(&self, xs: (i64, i64), ys: (i64, i64)) -> Box<dyn Iterator<Item = usize> + '_> {
+    fn in_box(&self, xs: (i64, i64), ys: (i64, i64)) -> Near<'_> {
         let span = |(a, b): (i64, i64)| (i128::from(b) - i128::from(a) + 1).max(0);
         if span(xs) * span(ys) > self.buckets.len() as i128 {
             let mut all: Vec<usize> = self
@@ -93,20 +93,20 @@ impl PointGrid {
                 .flat_map(|(_, v)| v.iter().copied())
                 .collect();
             all.sort_unstable();
-            return Box::new(all.into_iter());
+            return Near::Listed(all.into_iter());
         }
-        Box::new(
-            (xs.0..=xs.1)
-                .flat_map(move |gx| (ys.0..=ys.1).map(move |gy| (gx, gy)))
-                .filter_map(|c| self.buckets.get(&c))
-                .flatten()
-                .copied(),
-        )
+        Near::Cells {
+            grid: self,
+            xs,
+            ys,
+            at: (xs.0 <= xs.1 && ys.0 <= ys.1).then_some((xs.0, ys.0)),
+            bucket: [].iter(),
+        }
     }
 
     /// The indices of stored points that may lie within `reach` of the
     /// segment `a b` (a superset).
-    pub fn near_segment(&self, a: Point, b: Point, reach: f64) -> impl Iterator<Item = usize> + '_ {
+    pub fn near_segment(&self, a: Point, b: Point, reach: f64) -> Near<'_> {
         self.in_box(
             (
                 self.key(a.x.min(b.x) - reach),
@@ -117,6 +117,58 @@ impl PointGrid {
                 self.key(a.y.max(b.y) + reach),
             ),
         )
+    }
+}
+
+/// The answer to a [`PointGrid`] query: the cells walked one by one, or
+/// the points of a region-wide box listed.
+pub enum Near<'a> {
+    /// Walking the cells `xs × ys`, at cell `at`, in `bucket`.
+    Cells {
+        /// The grid.
+        grid: &'a PointGrid,
+        /// Column keys, inclusive.
+        xs: (i64, i64),
+        /// Row keys, inclusive.
+        ys: (i64, i64),
+        /// The next cell to open (none: all opened).
+        at: Option<(i64, i64)>,
+        /// What is left of the open cell.
+        bucket: std::slice::Iter<'a, usize>,
+    },
+    /// The points, listed.
+    Listed(std::vec::IntoIter<usize>),
+}
+
+impl Iterator for Near<'_> {
+    type Item = usize;
+
+    fn next(&mut self) -> Option<usize> {
+        match self {
+            Near::Listed(list) => list.next(),
+            Near::Cells {
+                grid,
+                xs,
+                ys,
+                at,
+                bucket,
+            } => loop {
+                if let Some(&i) = bucket.next() {
+                    return Some(i);
+                }
+                let cell = (*at)?;
+                *at = if cell.1 < ys.1 {
+                    Some((cell.0, cell.1 + 1))
+                } else if cell.0 < xs.1 {
+                    Some((cell.0 + 1, ys.0))
+                } else {
+                    None
+                };
+                if let Some(v) = grid.buckets.get(&cell) {
+                    *bucket = v.iter();
+                }
+            },
+        }
     }
 }
 

@@ -275,3 +275,82 @@ fn plans_with_fields_from_later_versions_still_verify() {
         0
     );
 }
+
+/// The paper's greedy leaves a spare standing within the safety distance of
+/// a position another UAV flies to (seed 1, r = 60 m, k = 1.5n): no wait or
+/// layer separates them, so `auto` lets the spare take that position and
+/// the other UAV stay put. The plan is then safe, and it verifies.
+#[test]
+fn a_spare_standing_on_a_position_takes_it_under_auto() {
+    let s = generate(&GenerateParams {
+        width: 1000.0,
+        height: 1000.0,
+        sensing_range: 60.0,
+        uavs: Some(72),
+        seed: 1,
+        safety_distance: 3.0,
+        speed: 10.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let options = |mode| cofre::plan::pipeline::DeconflictOptions {
+        mode,
+        ..Default::default()
+    };
+    use cofre::plan::pipeline::{Deconfliction, plan_with};
+    // With layers alone it stays unsafe: a spare is too close to a position.
+    let layered = plan_with(
+        &s,
+        Solver::Greedy,
+        Timing::SameSpeed,
+        options(Deconfliction::Layers),
+    )
+    .unwrap()
+    .plan;
+    assert!(!layered.summary.safe);
+    let spare_near = |p: &Plan| {
+        let moved: std::collections::HashSet<&str> =
+            p.moves.iter().map(|m| m.uav.as_str()).collect();
+        s.uavs.iter().any(|u| {
+            !moved.contains(u.id.as_str())
+                && p.moves
+                    .iter()
+                    .any(|m| u.start().distance(m.to) < s.safety_distance)
+        })
+    };
+    assert!(spare_near(&layered));
+    let auto = plan_with(
+        &s,
+        Solver::Greedy,
+        Timing::SameSpeed,
+        options(Deconfliction::Auto),
+    )
+    .unwrap()
+    .plan;
+    assert!(
+        auto.summary.safe,
+        "min separation {:?}",
+        auto.summary.min_separation
+    );
+    assert!(!spare_near(&auto));
+    assert_eq!(
+        auto.summary.deconflicted.as_ref().map(|d| d.by.as_str()),
+        Some("reassign")
+    );
+    // The same positions are filled, and the fleet flies less.
+    let filled = |p: &Plan| {
+        let mut v: Vec<String> = p.moves.iter().map(|m| m.position.clone()).collect();
+        v.sort();
+        v
+    };
+    assert_eq!(filled(&auto), filled(&layered));
+    assert!(auto.summary.total_distance < layered.summary.total_distance);
+    // The verifier agrees (the greedy's barrier stays incomplete: that
+    // check fails, as it should).
+    let v = verify(&s, &auto, &[]);
+    assert_eq!(v.status(CheckName::Separation), Some(Status::Pass));
+    assert_eq!(
+        verify(&s, &layered, &[]).status(CheckName::Separation),
+        Some(Status::Fail)
+    );
+}

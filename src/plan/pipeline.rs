@@ -463,9 +463,9 @@ fn reassign(
             .checked_sub(1)
             .filter(|&i| i < positions.len())
     };
-    // Who flies and which positions are filled stay the solver's: only who
-    // goes where changes. Rows: the filled positions; columns: the UAVs
-    // that fly.
+    // Which positions are filled stays the solver's, and who flies (but
+    // for the spares below); who goes where changes. Rows: the filled
+    // positions; columns: the UAVs that fly.
     let uav_index: std::collections::HashMap<&str, usize> = scenario
         .uavs
         .iter()
@@ -482,6 +482,36 @@ fn reassign(
         return None;
     }
     let all_starts = scenario.starts();
+    // A UAV that does not fly but stands within the safety distance of a
+    // filled position (the paper's greedy leaves such spares) can never be
+    // kept apart from whoever flies there, by any wait or layer: it takes
+    // that position instead, and the UAV that was to fly there stays put.
+    let safety = scenario.safety_distance;
+    if safety > 0.0 {
+        let flying: HashSet<usize> = flyers.iter().copied().collect();
+        let standing: Vec<usize> = (0..all_starts.len())
+            .filter(|u| !flying.contains(u))
+            .collect();
+        let points: Vec<Point> = standing.iter().map(|&u| all_starts[u]).collect();
+        let grid = crate::geometry::point_grid::PointGrid::from_points(&points, safety);
+        let mut taken = vec![false; standing.len()];
+        for (row, &p) in filled.iter().enumerate() {
+            let goal = positions[p].point;
+            let nearest = grid
+                .near(goal, safety)
+                .filter(|&i| !taken[i] && points[i].distance(goal) < safety)
+                .min_by(|&a, &b| {
+                    points[a]
+                        .distance(goal)
+                        .total_cmp(&points[b].distance(goal))
+                        .then(a.cmp(&b))
+                });
+            if let Some(i) = nearest {
+                taken[i] = true;
+                flyers[row] = standing[i];
+            }
+        }
+    }
     let targets: Vec<Point> = filled.iter().map(|&p| positions[p].point).collect();
     let starts: Vec<Point> = flyers.iter().map(|&u| all_starts[u]).collect();
     let mut base_fates = vec![crate::solvers::Fate::Idle; all_starts.len()];

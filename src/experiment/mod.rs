@@ -166,7 +166,7 @@ pub struct Measures {
 }
 
 impl Measures {
-    fn of(plan: &Plan, solve_seconds: f64) -> Measures {
+    fn of(plan: &Plan, scenario: &crate::plan::scenario::Scenario, solve_seconds: f64) -> Measures {
         let s = &plan.summary;
         Measures {
             total_distance: s.total_distance,
@@ -183,20 +183,24 @@ impl Measures {
             solve_seconds,
             layers: s.layers,
             extra_distance: s.deconflicted.as_ref().map_or(0.0, |d| d.extra_distance),
-            extra_makespan: (s.makespan - undelayed_makespan(plan)).max(0.0),
+            extra_makespan: (s.makespan - undelayed_makespan(plan, scenario)).max(0.0),
         }
     }
 }
 
 /// The last arrival under the plan's timing model alone, for its
 /// assignment: no delay, no layer.
-fn undelayed_makespan(plan: &Plan) -> f64 {
-    let longest = plan.moves.iter().map(|m| m.distance).fold(0.0, f64::max);
-    if plan.speed > 0.0 {
-        longest / plan.speed
-    } else {
-        0.0
-    }
+fn undelayed_makespan(plan: &Plan, scenario: &crate::plan::scenario::Scenario) -> f64 {
+    let speed: std::collections::HashMap<&str, f64> = scenario
+        .uavs
+        .iter()
+        .map(|u| (u.id.as_str(), scenario.speed_of(u)))
+        .collect();
+    plan.moves
+        .iter()
+        .map(|m| m.distance / speed.get(m.uav.as_str()).copied().unwrap_or(plan.speed))
+        .filter(|t| t.is_finite())
+        .fold(0.0, f64::max)
 }
 
 /// One cell of a sweep: every parameter but the seed.
@@ -362,7 +366,7 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) ->
                 ..DeconflictOptions::default()
             };
             let outcome = match plan_with(&scenario, solver, timing, options) {
-                Ok(p) => Outcome::Solved(Measures::of(&p.plan, p.solve_seconds)),
+                Ok(p) => Outcome::Solved(Measures::of(&p.plan, &scenario, p.solve_seconds)),
                 Err(PlanError::Solve(SolveError::TooLarge { .. })) => Outcome::TooLarge,
                 Err(PlanError::Solve(SolveError::Infeasible { .. })) => Outcome::Infeasible,
                 Err(e) => Outcome::Error(e.to_string()),

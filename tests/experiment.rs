@@ -421,3 +421,74 @@ fn fleet_mixes_are_generated_scenarios_with_fast_uavs() {
     };
     assert!(time("bottleneck") <= time("optimal"));
 }
+
+/// Review findings on `--merge`: a sweep whose list repeats a value merges
+/// (it panicked), a row of another run in an instance's place is refused
+/// (it was merged), and non-finite or negative measures are refused.
+#[test]
+fn merge_takes_repeated_cells_and_refuses_wrong_rows() {
+    let sb = Sandbox::new();
+    for (i, out) in ["d1", "d2"].iter().enumerate() {
+        let shard = format!("{}/2", i + 1);
+        let run = sb.cofre(&[
+            "experiment",
+            "--quick",
+            "--sensing-ranges",
+            "250,250",
+            "--solvers",
+            "optimal,greedy",
+            "--shard",
+            &shard,
+            "--out",
+            out,
+        ]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+    }
+    let run = sb.cofre(&["experiment", "--merge", "d1", "d2", "--out", "dm"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let whole = sb.cofre(&[
+        "experiment",
+        "--quick",
+        "--sensing-ranges",
+        "250,250",
+        "--solvers",
+        "optimal,greedy",
+        "--out",
+        "dw",
+    ]);
+    assert_eq!(whole.code, 0, "{}", whole.stderr);
+    let strip = |name: &str| -> Vec<HashMap<String, String>> {
+        rows(&sb.read(name))
+            .into_iter()
+            .map(|mut r| {
+                r.remove("solve_seconds");
+                r
+            })
+            .collect()
+    };
+    assert_eq!(strip("dm/results.csv"), strip("dw/results.csv"));
+    // Another run's row where optimal's should be.
+    let text = sb.read("d1/results.csv");
+    let swapped = text.replacen("same-speed,optimal", "same-speed,greedy", 1);
+    assert_ne!(swapped, text);
+    std::fs::create_dir_all(sb.path("e1")).unwrap();
+    sb.write("e1/results.csv", &swapped);
+    sb.write("e1/sweep.toml", &sb.read("d1/sweep.toml"));
+    sb.cofre(&["experiment", "--merge", "e1", "d2", "--out", "bad"])
+        .assert_bad_input(&[
+            "--merge",
+            "a row of greedy same-speed",
+            "optimal same-speed",
+        ]);
+    // Measures that are not finite, or negative.
+    for bad in ["NaN", "inf", "-5"] {
+        let mut lines: Vec<String> = text.lines().map(String::from).collect();
+        let mut cells: Vec<String> = lines[1].split(',').map(String::from).collect();
+        cells[10] = bad.to_string(); // total_distance
+        lines[1] = cells.join(",");
+        sb.write("e1/results.csv", &(lines.join("\n") + "\n"));
+        sb.cofre(&["experiment", "--merge", "e1", "d2", "--out", "bad"])
+            .assert_bad_input(&["e1/results.csv", "line 2", "total_distance", bad]);
+        assert!(!sb.path("bad").exists());
+    }
+}

@@ -330,6 +330,37 @@ fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
     .assert_bad_input(&["--objective makespan", "bottleneck"]);
     sb.cofre(&["plan", "mixed.json", "--objective", "speed"])
         .assert_bad_input(&["--objective", "distance or makespan"]);
+    sb.cofre(&[
+        "plan",
+        "mixed.json",
+        "--objective",
+        "makespan",
+        "--solver",
+        "optimal",
+    ])
+    .assert_bad_input(&["--objective makespan", "--solver optimal"]);
+    sb.cofre(&[
+        "plan",
+        "mixed.json",
+        "--objective",
+        "distance",
+        "--solver",
+        "bottleneck",
+    ])
+    .assert_bad_input(&["--objective distance", "bottleneck"]);
+    // `--solver bottleneck` alone keeps working, as it always did.
+    assert_eq!(
+        sb.cofre(&[
+            "plan",
+            "mixed.json",
+            "--solver",
+            "bottleneck",
+            "-o",
+            "b.json"
+        ])
+        .code,
+        0
+    );
 }
 
 /// A sensor cone instead of a range: the range is the footprint at the
@@ -405,6 +436,14 @@ fn a_sensor_cone_plans_as_its_footprint_at_the_best_altitude() {
         (
             serde_json::json!({"sensor": {"half_angle_deg": 30, "max_range": 200, "colour": 1}}),
             vec!["colour"],
+        ),
+        (
+            serde_json::json!({"sensor": [30, 200]}),
+            vec!["sensor", "expected an object"],
+        ),
+        (
+            serde_json::json!({"sensor": {"half_angle_deg": 40, "max_range": 1e7}}),
+            vec!["sensor.max_range", "max_altitude"],
         ),
     ] {
         let mut bad = cone.clone();
@@ -494,4 +533,84 @@ fn the_line_makespan_agrees_with_the_dense_one() {
         checked += positions.len();
     }
     assert!(checked > 1000, "{checked} positions in all");
+}
+
+/// Flight files fly each UAV at its own speed: a mixed fleet's fast UAVs
+/// are not slowed to the scenario's speed in their missions.
+#[test]
+fn exported_missions_keep_each_uavs_own_speed() {
+    let sb = Sandbox::new();
+    let s = mixed(3, 180.0);
+    sb.write("mixed.json", &serde_json::to_string(&s).unwrap());
+    let run = sb.cofre(&["plan", "mixed.json", "-o", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let run = sb.cofre(&[
+        "export",
+        "mixed.json",
+        "plan.json",
+        "--format",
+        "qgc",
+        "--origin",
+        "1.6,48.3",
+        "--altitude",
+        "30",
+        "--out",
+        "qgc",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan: serde_json::Value = serde_json::from_str(&sb.read("plan.json")).unwrap();
+    let mut fast_checked = 0;
+    for m in plan["moves"].as_array().unwrap() {
+        let id = m["uav"].as_str().unwrap();
+        let own = s.speed_of(s.uavs.iter().find(|u| u.id == id).unwrap());
+        if m["distance"].as_f64().unwrap() < 1.0 || m.get("waypoints").is_some() || own <= s.speed {
+            continue;
+        }
+        let qgc: serde_json::Value =
+            serde_json::from_str(&sb.read(&format!("qgc/{id}.plan"))).unwrap();
+        let set: Vec<f64> = qgc["mission"]["items"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|i| i["command"] == 178)
+            .map(|i| i["params"][1].as_f64().unwrap())
+            .collect();
+        assert!(!set.is_empty(), "{id}: no speed item");
+        for v in set {
+            assert!(
+                (v - own).abs() <= 1e-6 * own,
+                "{id}: mission speed {v}, its own {own}"
+            );
+        }
+        fast_checked += 1;
+    }
+    assert!(fast_checked > 0);
+}
+
+/// Every position already has a UAV on it, and there are spares: the time
+/// to form is 0 and nothing flies (the restricted auction once fought a
+/// price war of tiny ε here for minutes).
+#[test]
+fn the_line_makespan_of_a_fleet_already_in_place_is_zero() {
+    use cofre::solvers::line_bottleneck::line_makespan;
+    let field = Field::single(Region::new(600.0, 400.0), LayoutKind::Diagonals).unwrap();
+    let positions = potential_positions(&field, 6.0, 3.0);
+    let mut starts: Vec<Point> = positions.iter().map(|p| p.point).collect();
+    let mut rng = Rng(8);
+    for _ in 0..40 {
+        starts.push(Point::new(rng.unit() * 600.0, rng.unit() * 400.0));
+    }
+    let instance = Instance {
+        field: &field,
+        starts: &starts,
+        positions: &positions,
+    };
+    let a = line_makespan(&instance, &vec![10.0; starts.len()]).unwrap();
+    let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
+    assert_eq!(
+        score(&a, &starts, &targets, &vec![10.0; starts.len()]),
+        (0.0, 0.0)
+    );
+    let idle = a.fates.iter().filter(|f| matches!(f, Fate::Idle)).count();
+    assert_eq!(idle, 40);
 }

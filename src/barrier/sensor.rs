@@ -21,6 +21,7 @@
 //!
 //! Tolerances: none beyond floating point; `ρ` is evaluated as written.
 
+use crate::geometry::Num;
 use serde::{Deserialize, Serialize};
 
 /// A downward sensor cone (`"sensor"` in a scenario).
@@ -92,26 +93,29 @@ impl Cone {
         if !(a.is_finite() && a > 0.0 && a < 90.0) {
             return Some((
                 "sensor.half_angle_deg",
-                format!("{a} is not an angle strictly between 0 and 90 degrees"),
+                format!(
+                    "{} is not an angle strictly between 0 and 90 degrees",
+                    Num(a)
+                ),
             ));
         }
         let r = self.max_range;
         if !(r.is_finite() && r > 0.0) {
             return Some((
                 "sensor.max_range",
-                format!("{r} is not a positive number of metres"),
+                format!("{} is not a positive number of metres", Num(r)),
             ));
         }
         let (lo, hi) = self.band();
         for (field, v) in [("sensor.min_altitude", lo), ("sensor.max_altitude", hi)] {
             if !(v.is_finite() && v >= 0.0) {
-                return Some((field, format!("{v} is not a height of 0 m or more")));
+                return Some((field, format!("{} is not a height of 0 m or more", Num(v))));
             }
         }
         if lo > hi {
             return Some((
                 "sensor.min_altitude",
-                format!("{lo} is above max_altitude {hi}"),
+                format!("{} is above max_altitude {}", Num(lo), Num(hi)),
             ));
         }
         None

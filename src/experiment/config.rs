@@ -482,7 +482,7 @@ impl Sweep {
         {
             return Err(ConfigError::Value {
                 field: "fast_factor",
-                value: self.fast_factor.to_string(),
+                value: crate::geometry::Num(self.fast_factor).to_string(),
                 rule: "must be positive, and speed × fast_factor within the speeds a scenario accepts",
             });
         }

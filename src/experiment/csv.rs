@@ -220,15 +220,47 @@ pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
             c: usize,
             rule: &'static str,
         ) -> Result<T, CsvError> {
-            f[c].parse().map_err(|_| CsvError::Value {
+            f[c].parse().map_err(|_| bad(f, line, c, rule))
+        }
+        fn bad(f: &[String], line: usize, c: usize, rule: &'static str) -> CsvError {
+            // At most 80 characters of a hostile field in a message.
+            let mut value: String = f[c].chars().take(80).collect();
+            if value.len() < f[c].len() {
+                value.push('…');
+            }
+            CsvError::Value {
                 line,
                 column: COLUMNS[c],
-                value: f[c].clone(),
+                value,
                 rule,
-            })
+            }
         }
         let at = |name: &str| COLUMNS.iter().position(|c| *c == name).expect("a column");
         let num = |name: &str| get::<f64>(&f, line_no, at(name), "is not a number");
+        // A measure: a finite number, at least 0 unless `signed` (+∞ only
+        // for a least separation: a plan with one UAV has no pair).
+        let measure = |name: &str, signed: bool| -> Result<f64, CsvError> {
+            let v = num(name)?;
+            let ok = if name == "min_separation" {
+                v >= 0.0
+            } else {
+                v.is_finite() && (signed || v >= 0.0)
+            };
+            if ok {
+                Ok(v)
+            } else {
+                Err(bad(
+                    &f,
+                    line_no,
+                    at(name),
+                    if signed {
+                        "is not a finite number"
+                    } else {
+                        "is not a finite number of at least 0"
+                    },
+                ))
+            }
+        };
         let count = |name: &str| get::<usize>(&f, line_no, at(name), "is not a count");
         let flag = |name: &str| get::<bool>(&f, line_no, at(name), "is not true or false");
         let job = Job {
@@ -249,33 +281,33 @@ pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
         let status = &f[at("status")];
         let outcome = match status.as_str() {
             "ok" => Outcome::Solved(Measures {
-                total_distance: num("total_distance")?,
-                max_distance: num("max_distance")?,
-                makespan: num("makespan")?,
+                total_distance: measure("total_distance", false)?,
+                max_distance: measure("max_distance", false)?,
+                makespan: measure("makespan", false)?,
                 crossings: count("crossings")?,
                 unassigned: count("unassigned")?,
                 unfilled: count("unfilled")?,
-                min_separation: num("min_separation")?,
+                min_separation: measure("min_separation", false)?,
                 delayed: count("delayed")?,
                 certified: flag("certified")?,
                 safe: flag("safe")?,
                 complete: flag("complete")?,
-                solve_seconds: num("solve_seconds")?,
+                solve_seconds: measure("solve_seconds", false)?,
                 layers: count("layers")?,
-                extra_distance: num("extra_distance")?,
-                extra_makespan: num("extra_makespan")?,
+                extra_distance: measure("extra_distance", true)?,
+                extra_makespan: measure("extra_makespan", false)?,
             }),
             "too-large" => Outcome::TooLarge,
             "infeasible" => Outcome::Infeasible,
             other => match other.strip_prefix("error: ") {
                 Some(e) => Outcome::Error(e.to_string()),
                 None => {
-                    return Err(CsvError::Value {
-                        line: line_no,
-                        column: "status",
-                        value: other.to_string(),
-                        rule: "is not ok, too-large, infeasible or error: …",
-                    });
+                    return Err(bad(
+                        &f,
+                        line_no,
+                        at("status"),
+                        "is not ok, too-large, infeasible or error: …",
+                    ));
                 }
             },
         };

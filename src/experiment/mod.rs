@@ -490,6 +490,19 @@ pub enum MergeError {
         /// The row's seed.
         seed: u64,
     },
+    /// An instance's rows in another order or of other runs than the
+    /// sweep's (solver, timing model, deconfliction mode).
+    #[error("instance {instance} (seed {seed}): a row of {found} where the sweep has {expected}")]
+    Runs {
+        /// The instance's place in [`jobs`] (from 1).
+        instance: usize,
+        /// Its seed.
+        seed: u64,
+        /// The row's run.
+        found: String,
+        /// The sweep's run there.
+        expected: String,
+    },
     /// An instance whose rows are not exactly the sweep's runs × modes.
     #[error(
         "instance {instance} (seed {seed}): {found} rows in the parts, the sweep has {expected}"
@@ -548,25 +561,38 @@ fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 8], usize, usize, u64) {
 /// assert!(merge(&sweep, &parts[..1]).is_err());
 /// ```
 pub fn merge(sweep: &Sweep, parts: &[Vec<Row>]) -> Result<Vec<Row>, MergeError> {
-    let per_job = runs(sweep).len() * sweep.deconflicts.len();
-    let index: std::collections::HashMap<_, usize> = jobs(sweep)
-        .enumerate()
-        .map(|(i, j)| (job_key(&j), i))
+    let runs = runs(sweep);
+    // The (solver, timing, mode) of each row of one instance, in order.
+    let expected: Vec<(Solver, Timing, Deconfliction)> = runs
+        .iter()
+        .flat_map(|&(s, t)| sweep.deconflicts.iter().map(move |&d| (s, t, d)))
         .collect();
-    let mut slots: Vec<Vec<Row>> = vec![Vec::new(); index.len()];
+    let per_job = expected.len();
+    let all: Vec<Job> = jobs(sweep).collect();
+    // A sweep whose lists repeat a value has identical instances: a row
+    // goes to the first of them with room.
+    let mut index: std::collections::HashMap<_, Vec<usize>> = std::collections::HashMap::new();
+    for (i, j) in all.iter().enumerate() {
+        index.entry(job_key(j)).or_default().push(i);
+    }
+    let mut slots: Vec<Vec<Row>> = vec![Vec::new(); all.len()];
     for (p, rows) in parts.iter().enumerate() {
         for (r, row) in rows.iter().enumerate() {
-            let Some(&i) = index.get(&job_key(&row.job)) else {
-                return Err(MergeError::Foreign {
-                    part: p + 1,
-                    row: r + 1,
-                    seed: row.job.seed,
-                });
+            let foreign = || MergeError::Foreign {
+                part: p + 1,
+                row: r + 1,
+                seed: row.job.seed,
             };
+            let candidates = index.get(&job_key(&row.job)).ok_or_else(foreign)?;
+            let i = candidates
+                .iter()
+                .copied()
+                .find(|&i| slots[i].len() < per_job)
+                .unwrap_or(candidates[0]);
             slots[i].push(row.clone());
         }
     }
-    for (i, (slot, job)) in slots.iter().zip(jobs(sweep)).enumerate() {
+    for (i, (slot, job)) in slots.iter().zip(&all).enumerate() {
         if slot.len() != per_job {
             return Err(MergeError::Count {
                 instance: i + 1,
@@ -574,6 +600,21 @@ pub fn merge(sweep: &Sweep, parts: &[Vec<Row>]) -> Result<Vec<Row>, MergeError> 
                 found: slot.len(),
                 expected: per_job,
             });
+        }
+        for (row, &(solver, timing, mode)) in slot.iter().zip(&expected) {
+            if (row.solver, row.timing, row.deconflict) != (solver, timing, mode) {
+                return Err(MergeError::Runs {
+                    instance: i + 1,
+                    seed: job.seed,
+                    found: format!(
+                        "{} {} {}",
+                        row.solver,
+                        row.timing.name(),
+                        row.deconflict.name()
+                    ),
+                    expected: format!("{solver} {} {}", timing.name(), mode.name()),
+                });
+            }
         }
     }
     Ok(slots.into_iter().flatten().collect())

@@ -183,7 +183,11 @@ pub struct Scenario {
     /// its ground footprint at `altitude`, and without an `altitude` the
     /// formation flies at the height of the largest footprint
     /// ([`crate::barrier::sensor`]; see [`Scenario::resolve_sensor`]).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
+    #[serde(
+        default,
+        skip_serializing_if = "Option::is_none",
+        deserialize_with = "crate::plan::input::optional_object"
+    )]
     pub sensor: Option<crate::barrier::sensor::Cone>,
 }
 
@@ -519,7 +523,29 @@ impl Scenario {
         }
         let (lo, hi) = cone.band();
         let h = match self.altitude {
-            None => cone.best_altitude(),
+            // Chosen here: a bad choice is the sensor's, not an altitude the
+            // user never wrote.
+            None => {
+                let h = cone.best_altitude();
+                let footprint = cone.footprint(h);
+                if h > MAX_ALTITUDE {
+                    return Err(format!(
+                        "field `sensor.max_range`: {} puts the best altitude at {} m, above the highest formation altitude {} m; give `sensor.max_altitude`",
+                        Num(cone.max_range),
+                        Num(h),
+                        Num(MAX_ALTITUDE)
+                    ));
+                }
+                if footprint.is_nan() || footprint <= 0.0 {
+                    return Err(format!(
+                        "field `sensor`: from the best altitude {} m in its band the cone (half-angle {}°, range {} m) sees nothing on the ground",
+                        Num(h),
+                        Num(cone.half_angle_deg),
+                        Num(cone.max_range)
+                    ));
+                }
+                h
+            }
             Some(h) if !(lo..=hi).contains(&h) => {
                 return Err(format!(
                     "field `altitude`: {} is outside the sensor's band [{}, {}] m",
@@ -531,6 +557,14 @@ impl Scenario {
             Some(h) => h,
         };
         let footprint = cone.footprint(h);
+        if footprint > MAX_EXTENT {
+            return Err(format!(
+                "field `sensor.max_range`: the footprint {} m at altitude {} m is above the largest sensing range {} m",
+                Num(footprint),
+                Num(h),
+                Num(MAX_EXTENT)
+            ));
+        }
         if footprint.is_nan() || footprint <= 0.0 {
             return Err(format!(
                 "field `altitude`: from {} m the sensor (range {} m) sees nothing on the ground",

@@ -645,8 +645,9 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             fastest = fastest.max(speed);
             if speed > own_speed(m) * (1.0 + TOLERANCE) {
                 timing.push(format!(
-                    "{}: {speed:.3} m/s above the limit {}",
+                    "{}: {} m/s above the limit {}",
                     m.uav,
+                    crate::geometry::Num(speed),
                     own_speed(m)
                 ));
             }

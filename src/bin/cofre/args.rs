@@ -30,9 +30,9 @@ enum Command {
     Plan {
         /// Scenario file (JSON).
         scenario: PathBuf,
-        /// Solver to run.
-        #[arg(long, default_value = Solver::DEFAULT.name())]
-        solver: String,
+        /// Solver to run (default: optimal; with --objective makespan, bottleneck).
+        #[arg(long)]
+        solver: Option<String>,
         /// Timing model: same-speed (default) or synchronized (`capt` always flies synchronized).
         #[arg(long)]
         timing: Option<String>,
@@ -52,8 +52,8 @@ enum Command {
         #[arg(long = "max-layers", default_value_t = cofre::plan::pipeline::DEFAULT_MAX_LAYERS)]
         max_layers: usize,
         /// What to minimise: distance (total flying, MUCofRE; the default) or makespan (the time until the last UAV arrives, at each UAV's own speed, then the total; solved exactly by bottleneck).
-        #[arg(long, default_value = "distance")]
-        objective: String,
+        #[arg(long)]
+        objective: Option<String>,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -608,15 +608,19 @@ fn validate(command: Command) -> Result<Config, String> {
             max_layers,
             objective,
         } => {
-            let solver = match objective.as_str() {
-                "distance" => solver,
-                "makespan" if solver == "optimal" || solver == "bottleneck" => "bottleneck".into(),
-                "makespan" => {
+            let solver = match (objective.as_deref(), solver.as_deref()) {
+                (None, s) => s.unwrap_or(Solver::DEFAULT.name()).to_string(),
+                (Some("distance"), Some("bottleneck")) => {
+                    return Err("--objective distance: --solver bottleneck minimises the time to form; use optimal, greedy, ilp or capt".into());
+                }
+                (Some("distance"), s) => s.unwrap_or(Solver::DEFAULT.name()).to_string(),
+                (Some("makespan"), None | Some("bottleneck")) => "bottleneck".into(),
+                (Some("makespan"), Some(s)) => {
                     return Err(format!(
-                        "--objective makespan: solved by bottleneck; --solver {solver} minimises distance"
+                        "--objective makespan: solved by bottleneck; --solver {s} minimises distance"
                     ));
                 }
-                other => {
+                (Some(other), _) => {
                     return Err(format!("--objective {other:?}: use distance or makespan"));
                 }
             };

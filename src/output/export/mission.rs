@@ -154,7 +154,9 @@ impl Mission {
         // The leg's own time: the flight less the climb and the descent.
         let flight = m.arrive - m.depart - 2.0 * trajectory.climb;
         let speed = if flight > 0.0 && m.distance > 0.0 {
-            (m.distance / flight).min(plan.speed)
+            // Its own speed (a mixed fleet flies several), bounded for a
+            // plan exported unverified.
+            (m.distance / flight).min(crate::plan::scenario::MAX_SPEED)
         } else {
             plan.speed
         };

@@ -354,3 +354,37 @@ fn a_spare_standing_on_a_position_takes_it_under_auto() {
         Some(Status::Fail)
     );
 }
+
+/// A chain: the UAV a spare displaces stands near another filled position
+/// itself (seed 7, r = 7.5 m, k = 1.5n, the last unsafe plan of the default
+/// sweep): the swaps repeat until none is left, and the plan is safe.
+#[test]
+fn spares_displaced_in_a_chain_are_all_placed() {
+    let s = generate(&GenerateParams {
+        width: 1000.0,
+        height: 1000.0,
+        sensing_range: 7.5,
+        uavs: Some(566),
+        seed: 7,
+        safety_distance: 3.0,
+        speed: 10.0,
+        ..Default::default()
+    })
+    .unwrap();
+    use cofre::plan::pipeline::{DeconflictOptions, plan_with};
+    let plan = plan_with(
+        &s,
+        Solver::Greedy,
+        Timing::SameSpeed,
+        DeconflictOptions::default(),
+    )
+    .unwrap()
+    .plan;
+    assert!(
+        plan.summary.safe,
+        "min separation {:?}",
+        plan.summary.min_separation
+    );
+    let v = verify(&s, &plan, &[]);
+    assert_eq!(v.status(CheckName::Separation), Some(Status::Pass));
+}

@@ -486,29 +486,40 @@ fn reassign(
     // filled position (the paper's greedy leaves such spares) can never be
     // kept apart from whoever flies there, by any wait or layer: it takes
     // that position instead, and the UAV that was to fly there stays put.
+    // The one it displaces may stand near another filled position in
+    // turn: passes repeat until none changes. Each swap gives one more row
+    // a UAV within the safety distance of its position, and no swap takes
+    // that away, so there are at most as many as rows.
     let safety = scenario.safety_distance;
     if safety > 0.0 {
-        let flying: HashSet<usize> = flyers.iter().copied().collect();
-        let standing: Vec<usize> = (0..all_starts.len())
-            .filter(|u| !flying.contains(u))
-            .collect();
-        let points: Vec<Point> = standing.iter().map(|&u| all_starts[u]).collect();
-        let grid = crate::geometry::point_grid::PointGrid::from_points(&points, safety);
-        let mut taken = vec![false; standing.len()];
-        for (row, &p) in filled.iter().enumerate() {
-            let goal = positions[p].point;
-            let nearest = grid
-                .near(goal, safety)
-                .filter(|&i| !taken[i] && points[i].distance(goal) < safety)
-                .min_by(|&a, &b| {
-                    points[a]
-                        .distance(goal)
-                        .total_cmp(&points[b].distance(goal))
-                        .then(a.cmp(&b))
-                });
-            if let Some(i) = nearest {
-                taken[i] = true;
-                flyers[row] = standing[i];
+        let grid = crate::geometry::point_grid::PointGrid::from_points(&all_starts, safety);
+        let mut flying = vec![false; all_starts.len()];
+        for &f in &flyers {
+            flying[f] = true;
+        }
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for (row, &p) in filled.iter().enumerate() {
+                let goal = positions[p].point;
+                if all_starts[flyers[row]].distance(goal) < safety {
+                    continue;
+                }
+                let nearest = grid
+                    .near(goal, safety)
+                    .filter(|&u| !flying[u] && all_starts[u].distance(goal) < safety)
+                    .min_by(|&a, &b| {
+                        all_starts[a]
+                            .distance(goal)
+                            .total_cmp(&all_starts[b].distance(goal))
+                            .then(a.cmp(&b))
+                    });
+                if let Some(u) = nearest {
+                    flying[flyers[row]] = false;
+                    flying[u] = true;
+                    flyers[row] = u;
+                    changed = true;
+                }
             }
         }
     }

@@ -24,6 +24,18 @@ fn tiny(sb: &Sandbox, out: &str) -> common::Run {
     ])
 }
 
+/// The rows of a results.csv, each without its solve time (the one column
+/// that differs between runs of one sweep).
+fn without_solve_times(text: &str) -> Vec<HashMap<String, String>> {
+    rows(text)
+        .into_iter()
+        .map(|mut r| {
+            r.remove("solve_seconds").expect("a solve time");
+            r
+        })
+        .collect()
+}
+
 fn rows(text: &str) -> Vec<HashMap<String, String>> {
     let mut lines = text.lines();
     let header: Vec<String> = lines.next().unwrap().split(',').map(String::from).collect();
@@ -127,18 +139,10 @@ fn a_tiny_sweep_matches_cofre_plan_and_repeats_exactly() {
 
     // Same sweep again: identical but for the solve times.
     assert_eq!(tiny(&sb, "two").code, 0);
-    let strip = |t: &str| -> Vec<Vec<String>> {
-        rows(t)
-            .into_iter()
-            .map(|mut r| {
-                r.remove("solve_seconds");
-                let mut v: Vec<String> = r.into_iter().map(|(k, v)| format!("{k}={v}")).collect();
-                v.sort();
-                v
-            })
-            .collect()
-    };
-    assert_eq!(strip(&csv), strip(&sb.read("two/results.csv")));
+    assert_eq!(
+        without_solve_times(&csv),
+        without_solve_times(&sb.read("two/results.csv"))
+    );
 
     // The plots parse as XML and carry the expected series.
     let expect: &[(&str, &[&str])] = &[
@@ -273,18 +277,9 @@ fn shards_merge_into_the_whole_sweep() {
     // Given in any order.
     let run = sb.cofre(&["experiment", "--merge", "s3", "s1", "s2", "--out", "merged"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
-    let without_times = |name: &str| -> Vec<HashMap<String, String>> {
-        rows(&sb.read(name))
-            .into_iter()
-            .map(|mut r| {
-                r.remove("solve_seconds").expect("a solve time");
-                r
-            })
-            .collect()
-    };
     assert_eq!(
-        without_times("merged/results.csv"),
-        without_times("whole/results.csv")
+        without_solve_times(&sb.read("merged/results.csv")),
+        without_solve_times(&sb.read("whole/results.csv"))
     );
     // summary.md: every line but the command and the solve-time table.
     let steady = |name: &str| -> Vec<String> {
@@ -457,16 +452,10 @@ fn merge_takes_repeated_cells_and_refuses_wrong_rows() {
         "dw",
     ]);
     assert_eq!(whole.code, 0, "{}", whole.stderr);
-    let strip = |name: &str| -> Vec<HashMap<String, String>> {
-        rows(&sb.read(name))
-            .into_iter()
-            .map(|mut r| {
-                r.remove("solve_seconds");
-                r
-            })
-            .collect()
-    };
-    assert_eq!(strip("dm/results.csv"), strip("dw/results.csv"));
+    assert_eq!(
+        without_solve_times(&sb.read("dm/results.csv")),
+        without_solve_times(&sb.read("dw/results.csv"))
+    );
     // Another run's row where optimal's should be.
     let text = sb.read("d1/results.csv");
     let swapped = text.replacen("same-speed,optimal", "same-speed,greedy", 1);

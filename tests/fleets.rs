@@ -12,19 +12,7 @@ use cofre::plan::pipeline::{DeconflictOptions, plan_with};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Assignment, Fate, Instance, Solver, Timing, bottleneck, optimal};
 use cofre::validation::Validation;
-use common::Sandbox;
-
-/// Deterministic pseudo-random numbers (SplitMix64).
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
+use common::{Rng, Sandbox};
 
 /// (time of the last arrival, total distance) of an assignment.
 fn score(a: &Assignment, starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64) {

@@ -2,6 +2,8 @@
 //! assignment, the paper's ILP, and each other; and the degenerate layouts
 //! where ties and shared lines decide what "collision-free" can mean.
 
+mod common;
+
 use cofre::barrier::potential_positions::{PotentialPosition, potential_positions};
 use cofre::barrier::{Field, layout::LayoutKind, region};
 
@@ -29,17 +31,13 @@ impl Region {
 }
 use cofre::geometry::{Point, Segment, SegmentRelation, point_on_segment, segment_relation};
 use cofre::solvers::{Assignment, Fate, Instance, bottleneck, greedy_point_movement, ilp, optimal};
+use common::Rng;
 
-/// Deterministic pseudo-random numbers (SplitMix64).
-struct Rng(u64);
-impl Rng {
-    fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
+/// `k` starts uniform over `region`.
+trait Starts {
+    fn starts(&mut self, region: Region, k: usize) -> Vec<Point>;
+}
+impl Starts for Rng {
     fn starts(&mut self, region: Region, k: usize) -> Vec<Point> {
         (0..k)
             .map(|_| Point::new(self.unit() * region.width, self.unit() * region.height))

@@ -32,7 +32,7 @@
 
 use crate::flight::motion::{Trajectory, closest_approach};
 use crate::flight::separation::near_pairs;
-use crate::geometry::Point;
+use crate::geometry::{Point, Total};
 use std::collections::{BTreeSet, HashMap};
 
 /// The most conflict-resolution rounds before giving up.
@@ -45,6 +45,22 @@ pub struct Schedule {
     pub delays: Vec<f64>,
     /// Movers involved in a conflict that could not be resolved.
     pub unresolved: Vec<usize>,
+}
+
+impl Schedule {
+    /// `movers` (the trajectories it was computed for) flown with these
+    /// delays: each departs and arrives its delay later.
+    pub fn flown(&self, movers: &[Trajectory]) -> Vec<Trajectory> {
+        movers
+            .iter()
+            .zip(&self.delays)
+            .map(|(t, d)| Trajectory {
+                depart: t.depart + d,
+                arrive: t.arrive + d,
+                ..*t
+            })
+            .collect()
+    }
 }
 
 #[derive(Clone, Copy, PartialEq)]
@@ -69,25 +85,10 @@ fn doing(t: &Trajectory, at: f64, idle: bool) -> Doing {
     }
 }
 
-/// A time with a total order, for the set of conflicts.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Time(f64);
-impl Eq for Time {}
-impl PartialOrd for Time {
-    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Time {
-    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&other.0)
-    }
-}
-
 /// The live conflicts: by (time, first, second), and each pair's entry.
 struct Conflicts {
-    ordered: BTreeSet<(Time, u32, u32)>,
-    of_pair: HashMap<(u32, u32), (Time, f64)>,
+    ordered: BTreeSet<(Total, u32, u32)>,
+    of_pair: HashMap<(u32, u32), (Total, f64)>,
 }
 
 impl Conflicts {
@@ -105,7 +106,7 @@ impl Conflicts {
         let (a, b) = (i.min(j) as u32, i.max(j) as u32);
         let c = closest_approach(&fleet[a as usize], &fleet[b as usize]);
         if c.distance < safety {
-            let t = Time(c.time);
+            let t = Total(c.time);
             self.ordered.insert((t, a, b));
             self.of_pair.insert((a, b), (t, c.distance));
         }
@@ -172,7 +173,7 @@ pub fn delay_departures(
         }
         // The earliest live conflict (ties: the lowest pair of indices); a
         // stuck mover's pairs are kept out of the set.
-        let Some(&(Time(time), i, j)) = conflicts.ordered.iter().next() else {
+        let Some(&(Total(time), i, j)) = conflicts.ordered.iter().next() else {
             break;
         };
         let (i, j) = (i as usize, j as usize);
@@ -265,16 +266,7 @@ mod tests {
         let movers = [tr(0., 50., 100., 50., 10.), tr(50., 0., 50., 100., 10.)];
         let s = delay_departures(&movers, &[], 3.0, 10.0);
         assert!(s.unresolved.is_empty());
-        let flown: Vec<Trajectory> = movers
-            .iter()
-            .zip(&s.delays)
-            .map(|(m, d)| Trajectory {
-                depart: m.depart + d,
-                arrive: m.arrive + d,
-                ..*m
-            })
-            .collect();
-        assert!(separation(&flown, 3.0).conflicts.is_empty());
+        assert!(separation(&s.flown(&movers), 3.0).conflicts.is_empty());
     }
 
     #[test]

@@ -9,25 +9,8 @@
 //! [`Point::distance`], as everywhere else; the pair returned is
 //! the one of least such distance (ties: the first found).
 
-use crate::geometry::Point;
-use std::cmp::Ordering;
+use crate::geometry::{Point, Total};
 use std::collections::BTreeSet;
-
-/// A y coordinate and an index, ordered by y then index.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Key(f64, usize);
-
-impl Eq for Key {}
-impl PartialOrd for Key {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Key {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.0.total_cmp(&other.0).then(self.1.cmp(&other.1))
-    }
-}
 
 /// The two closest of `points` and their distance, as `(i, j, d)` with
 /// `i < j`; `None` with fewer than two points or any coordinate not
@@ -50,7 +33,8 @@ pub fn closest_pair(points: &[Point]) -> Option<(usize, usize, f64)> {
     let mut order: Vec<usize> = (0..points.len()).collect();
     order.sort_by(|&a, &b| points[a].x.total_cmp(&points[b].x).then(a.cmp(&b)));
     let mut best: Option<(usize, usize, f64)> = None;
-    let mut active = BTreeSet::new();
+    // The active points by (y, index).
+    let mut active: BTreeSet<(Total, usize)> = BTreeSet::new();
     let mut tail = 0; // first index of `order` still active
     for &j in &order {
         let p = points[j];
@@ -58,14 +42,14 @@ pub fn closest_pair(points: &[Point]) -> Option<(usize, usize, f64)> {
         while tail < order.len() {
             let i = order[tail];
             if p.x - points[i].x > delta {
-                active.remove(&Key(points[i].y, i));
+                active.remove(&(Total(points[i].y), i));
                 tail += 1;
             } else {
                 break;
             }
         }
-        let low = Key(p.y - delta, 0);
-        for &Key(_, i) in active.range(low..) {
+        let low = (Total(p.y - delta), 0);
+        for &(_, i) in active.range(low..) {
             let q = points[i];
             if q.y - p.y > best.map_or(f64::INFINITY, |b| b.2) {
                 break;
@@ -78,7 +62,7 @@ pub fn closest_pair(points: &[Point]) -> Option<(usize, usize, f64)> {
         if best.is_some_and(|b| b.2 == 0.0) {
             return best;
         }
-        active.insert(Key(p.y, j));
+        active.insert((Total(p.y), j));
     }
     best
 }

@@ -124,6 +124,38 @@ impl std::fmt::Display for Num {
     }
 }
 
+/// An `f64` with the total order of [`f64::total_cmp`], equality
+/// included, for ordered sets and heaps (where a NaN must not break the
+/// order).
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Total;
+/// let mut v = [Total(2.0), Total(-1.0), Total(0.5)];
+/// v.sort();
+/// assert_eq!(v.map(|t| t.0), [-1.0, 0.5, 2.0]);
+/// assert_ne!(Total(0.0), Total(-0.0));
+/// ```
+#[derive(Clone, Copy, Debug)]
+pub struct Total(pub f64);
+
+impl PartialEq for Total {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == std::cmp::Ordering::Equal
+    }
+}
+impl Eq for Total {}
+impl PartialOrd for Total {
+    fn partial_cmp(&self, other: &Self) -> Option<std::cmp::Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Total {
+    fn cmp(&self, other: &Self) -> std::cmp::Ordering {
+        self.0.total_cmp(&other.0)
+    }
+}
+
 /// A closed straight segment from `a` to `b`; `a == b` is allowed (a point).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Segment {

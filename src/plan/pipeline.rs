@@ -249,15 +249,7 @@ fn layered(
         left.dedup();
         return Err(left);
     }
-    let flown = lifted
-        .iter()
-        .zip(&schedule.delays)
-        .map(|(t, d)| Trajectory {
-            depart: t.depart + d,
-            arrive: t.arrive + d,
-            ..*t
-        })
-        .collect();
+    let flown = schedule.flown(&lifted);
     Ok((flown, layering))
 }
 
@@ -317,17 +309,6 @@ pub fn deconflict_with(
         let altitude = scenario.altitude.unwrap_or(0.0);
         let safety = scenario.safety_distance;
         let delays = || delay_departures(&movers, &stationary, safety, scenario.fastest());
-        let by_delays = |schedule: &crate::flight::schedule::Schedule| -> Vec<Trajectory> {
-            movers
-                .iter()
-                .zip(&schedule.delays)
-                .map(|(t, d)| Trajectory {
-                    depart: t.depart + d,
-                    arrive: t.arrive + d,
-                    ..*t
-                })
-                .collect()
-        };
         // Every mover in a conflict of the timing model's flights.
         let conflicting = || {
             let all: Vec<Trajectory> = movers
@@ -352,7 +333,7 @@ pub fn deconflict_with(
             Deconfliction::Delays => {
                 let s = delays();
                 if s.unresolved.is_empty() {
-                    outcome = Some((by_delays(&s), None));
+                    outcome = Some((s.flown(&movers), None));
                 }
             }
             Deconfliction::Layers if options.max_layers > 0 => {
@@ -376,7 +357,7 @@ pub fn deconflict_with(
             Deconfliction::Auto => {
                 let s = delays();
                 if s.unresolved.is_empty() {
-                    outcome = Some((by_delays(&s), None));
+                    outcome = Some((s.flown(&movers), None));
                 } else if options.max_layers == 0 {
                     if let Some(v) = reassign(plan, scenario, fleet, bases, 0) {
                         return v;
@@ -551,17 +532,7 @@ fn reassign(
             scenario.fastest(),
         );
         let flown: Option<Vec<Trajectory>> = if s.unresolved.is_empty() {
-            Some(
-                movers
-                    .iter()
-                    .zip(&s.delays)
-                    .map(|(t, d)| Trajectory {
-                        depart: t.depart + d,
-                        arrive: t.arrive + d,
-                        ..*t
-                    })
-                    .collect(),
-            )
+            Some(s.flown(&movers))
         } else if max_layers > 0 {
             layered(&movers, &stationary, &s.unresolved, scenario, max_layers)
                 .ok()

@@ -21,7 +21,7 @@
 //! the bit).
 
 use super::lap::{LapError, assign, cost};
-use super::{Assignment, Fate, Instance};
+use super::{Assignment, Instance};
 use crate::geometry::Point;
 use std::collections::VecDeque;
 
@@ -152,29 +152,36 @@ pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
             columns: columns.len(),
         });
     }
-    let mut costs: Vec<f64> = rows
-        .iter()
-        .flat_map(|&r| columns.iter().map(move |&c| cost(r, c)))
+    let threshold = least_threshold(rows.len(), columns.len(), &|r, c| cost(rows[r], columns[c]));
+    let solution = assign(&rows, columns, threshold)?;
+    Ok(Assignment::from_hosts(
+        &solution.column_of_row,
+        columns.len(),
+    ))
+}
+
+/// The least pair weight `w` such that every row `0..n` can be matched to
+/// a distinct column `0..m` using only pairs of weight at most `w`: binary
+/// search over the sorted distinct weights, a Hopcroft–Karp probe each (0
+/// with no pair).
+fn least_threshold(n: usize, m: usize, weight: &(dyn Fn(usize, usize) -> f64 + Sync)) -> f64 {
+    let mut weights: Vec<f64> = (0..n)
+        .flat_map(|r| (0..m).map(move |c| (r, c)))
+        .map(|(r, c)| weight(r, c))
         .collect();
-    costs.sort_unstable_by(f64::total_cmp);
-    costs.dedup();
-    // The smallest index whose cost admits a complete matching.
-    let (mut lo, mut hi) = (0usize, costs.len().saturating_sub(1));
+    weights.sort_unstable_by(f64::total_cmp);
+    weights.dedup();
+    // The smallest index whose weight admits a complete matching.
+    let (mut lo, mut hi) = (0usize, weights.len().saturating_sub(1));
     while lo < hi {
         let mid = lo + (hi - lo) / 2;
-        if complete_matching_exists(&rows, columns, costs[mid]) {
+        if matching_within(n, m, weights[mid], weight) {
             hi = mid;
         } else {
             lo = mid + 1;
         }
     }
-    let threshold = costs.get(lo).copied().unwrap_or(0.0);
-    let solution = assign(&rows, columns, threshold)?;
-    let mut fates = vec![Fate::Idle; columns.len()];
-    for (p, &uav) in solution.column_of_row.iter().enumerate() {
-        fates[uav] = Fate::Serves(p);
-    }
-    Ok(Assignment { fates })
+    weights.get(lo).copied().unwrap_or(0.0)
 }
 
 /// Solves the time to form for a fleet of mixed speeds: the least possible
@@ -228,22 +235,7 @@ pub fn makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignment, L
         });
     }
     let time = |r: usize, c: usize| cost(rows[r], columns[c]) / speeds[c];
-    let mut times: Vec<f64> = (0..n)
-        .flat_map(|r| (0..m).map(move |c| (r, c)))
-        .map(|(r, c)| time(r, c))
-        .collect();
-    times.sort_unstable_by(f64::total_cmp);
-    times.dedup();
-    let (mut lo, mut hi) = (0usize, times.len().saturating_sub(1));
-    while lo < hi {
-        let mid = lo + (hi - lo) / 2;
-        if matching_within(n, m, times[mid], &time) {
-            hi = mid;
-        } else {
-            lo = mid + 1;
-        }
-    }
-    let threshold = times.get(lo).copied().unwrap_or(0.0);
+    let threshold = least_threshold(n, m, &time);
     let capped: Vec<f64> = (0..n)
         .flat_map(|r| (0..m).map(move |c| (r, c)))
         .map(|(r, c)| {
@@ -255,9 +247,5 @@ pub fn makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignment, L
         })
         .collect();
     let column_of_row = super::lap::assign_costs(n, m, |r, c| capped[r * m + c])?;
-    let mut fates = vec![Fate::Idle; m];
-    for (p, &uav) in column_of_row.iter().enumerate() {
-        fates[uav] = Fate::Serves(p);
-    }
-    Ok(Assignment { fates })
+    Ok(Assignment::from_hosts(&column_of_row, m))
 }

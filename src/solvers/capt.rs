@@ -7,7 +7,7 @@
 //! ([`capt_condition`]).
 
 use super::lap::{LapError, assign_by};
-use super::{Assignment, Fate, Instance};
+use super::{Assignment, Instance};
 use crate::geometry::Point;
 use crate::geometry::point_grid::close_pairs;
 use std::ops::ControlFlow;
@@ -37,11 +37,10 @@ pub fn capt(instance: &Instance<'_>) -> Result<Assignment, LapError> {
     let solution = assign_by(&targets, instance.starts, f64::INFINITY, |a, b| {
         a.distance_squared(b)
     })?;
-    let mut fates = vec![Fate::Idle; instance.starts.len()];
-    for (p, &uav) in solution.column_of_row.iter().enumerate() {
-        fates[uav] = Fate::Serves(p);
-    }
-    Ok(Assignment { fates })
+    Ok(Assignment::from_hosts(
+        &solution.column_of_row,
+        instance.starts.len(),
+    ))
 }
 
 /// True when CAPT's guarantee applies: the starts of the UAVs that fly, and

@@ -31,35 +31,15 @@
 
 use super::lap::{LapSolution, cost};
 use super::{Instance, lap::LapError};
-use crate::geometry::Point;
+use crate::geometry::{Point, Total};
 use rayon::prelude::*;
-use std::cmp::{Ordering, Reverse};
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 /// The relative optimality gap the auction aims to prove.
 pub const TARGET_GAP: f64 = 1e-10;
 /// The factor by which ε shrinks per phase.
 pub const SHRINK: f64 = 3.0;
-
-/// An `f64` ordered by `total_cmp`, for heaps (values are never NaN).
-#[derive(Clone, Copy, Debug)]
-struct Key(f64);
-impl PartialEq for Key {
-    fn eq(&self, other: &Self) -> bool {
-        self.cmp(other) == Ordering::Equal
-    }
-}
-impl Eq for Key {}
-impl PartialOrd for Key {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-impl Ord for Key {
-    fn cmp(&self, other: &Self) -> Ordering {
-        self.0.total_cmp(&other.0)
-    }
-}
 
 const FREE: usize = usize::MAX;
 
@@ -260,7 +240,7 @@ struct Market<'a> {
     owner: Vec<usize>,
     held: Vec<usize>,
     /// Idle objects by price (lazy).
-    idle: BinaryHeap<Reverse<(Key, u32)>>,
+    idle: BinaryHeap<Reverse<(Total, u32)>>,
     bids: usize,
     /// Per UAV and line, the index range `[lo, hi)` of the positions it may
     /// take (all, without a restriction).
@@ -279,7 +259,7 @@ impl Market<'_> {
                 self.lines[line].set(leaf, p);
             }
         } else {
-            self.idle.push(Reverse((Key(p), object as u32)));
+            self.idle.push(Reverse((Total(p), object as u32)));
         }
     }
 
@@ -287,7 +267,7 @@ impl Market<'_> {
     fn cheapest_idle(&mut self) -> Vec<(f64, u32)> {
         let mut taken = Vec::with_capacity(2);
         while taken.len() < 2 {
-            let Some(Reverse((Key(p), o))) = self.idle.pop() else {
+            let Some(Reverse((Total(p), o))) = self.idle.pop() else {
                 break;
             };
             if self.price[o as usize] == p && !taken.contains(&(p, o)) {
@@ -295,7 +275,7 @@ impl Market<'_> {
             }
         }
         for &(p, o) in &taken {
-            self.idle.push(Reverse((Key(p), o)));
+            self.idle.push(Reverse((Total(p), o)));
         }
         taken
     }
@@ -492,7 +472,7 @@ pub(crate) fn line_auction_within(
         price: vec![0.0; k],
         owner: vec![FREE; k],
         held: vec![FREE; k],
-        idle: (n..k).map(|o| Reverse((Key(0.0), o as u32))).collect(),
+        idle: (n..k).map(|o| Reverse((Total(0.0), o as u32))).collect(),
         bids: 0,
         within,
     };

@@ -317,21 +317,14 @@ pub fn line_makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignme
         .map(|p| lines.time(best.uav_of[p], p))
         .fold(0.0, f64::max);
     debug_assert!(threshold <= hi_t);
-    let mut fates = vec![Fate::Idle; k];
     if threshold == 0.0 {
         // Every position has a UAV standing on it: that matching is the
         // least total too (0), and the auction, whose costs would all tie
         // at 0 with the idle objects, need not run (with spares it fought
         // price wars of tiny ε for minutes).
-        for (p, &uav) in best.uav_of.iter().enumerate() {
-            fates[uav] = Fate::Serves(p);
-        }
-        return Ok(Assignment { fates });
+        return Ok(Assignment::from_hosts(&best.uav_of, k));
     }
     let within = lines.intervals(threshold);
     let solution = line_auction_within(instance, Some(&within))?.solution;
-    for (p, &uav) in solution.column_of_row.iter().enumerate() {
-        fates[uav] = Fate::Serves(p);
-    }
-    Ok(Assignment { fates })
+    Ok(Assignment::from_hosts(&solution.column_of_row, k))
 }

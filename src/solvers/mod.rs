@@ -91,6 +91,25 @@ pub struct Assignment {
 }
 
 impl Assignment {
+    /// The assignment in which UAV `column_of_row[p]` serves position `p`
+    /// and the rest of the `uavs` UAVs are [`Fate::Idle`] (the inverse of
+    /// [`Assignment::hosts`] for a complete assignment).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::solvers::{Assignment, Fate};
+    /// let a = Assignment::from_hosts(&[2, 0], 3);
+    /// assert_eq!(a.fates, [Fate::Serves(1), Fate::Idle, Fate::Serves(0)]);
+    /// assert_eq!(a.hosts(2), [Some(2), Some(0)]);
+    /// ```
+    pub fn from_hosts(column_of_row: &[usize], uavs: usize) -> Assignment {
+        let mut fates = vec![Fate::Idle; uavs];
+        for (p, &uav) in column_of_row.iter().enumerate() {
+            fates[uav] = Fate::Serves(p);
+        }
+        Assignment { fates }
+    }
+
     /// For each position, the UAV serving it, if any.
     pub fn hosts(&self, positions: usize) -> Vec<Option<usize>> {
         let mut hosts = vec![None; positions];

@@ -74,11 +74,7 @@ pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {
     } else {
         line_auction(instance)?.solution
     };
-    let mut fates = vec![Fate::Idle; instance.starts.len()];
-    for (p, &uav) in solution.column_of_row.iter().enumerate() {
-        fates[uav] = Fate::Serves(p);
-    }
-    let mut assignment = Assignment { fates };
+    let mut assignment = Assignment::from_hosts(&solution.column_of_row, instance.starts.len());
     uncross(instance, &mut assignment);
     Ok(assignment)
 }

@@ -509,20 +509,8 @@ pub enum Config {
         format: Format,
         /// Where to write.
         target: ExportTarget,
-        /// `--origin`, for plans without a frame.
-        origin: Option<GeoFrame>,
-        /// `--altitude`.
-        altitude: Option<f64>,
-        /// `--hold`.
-        hold: f64,
-        /// `--rate`.
-        rate: f64,
-        /// `--fence-margin`.
-        fence_margin: f64,
-        /// `--unverified`.
-        unverified: bool,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
+        /// The options beyond the files.
+        flags: ExportFlags,
     },
     /// `cofre view`.
     View {
@@ -590,6 +578,25 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
 }
 
 /// `--layout NAME`, parsed.
+/// `cofre export`'s options beyond the files.
+#[derive(Debug)]
+pub struct ExportFlags {
+    /// `--origin`, for plans without a frame.
+    pub origin: Option<GeoFrame>,
+    /// `--altitude`.
+    pub altitude: Option<f64>,
+    /// `--hold`.
+    pub hold: f64,
+    /// `--rate`.
+    pub rate: f64,
+    /// `--fence-margin`.
+    pub fence_margin: f64,
+    /// `--unverified`.
+    pub unverified: bool,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+}
+
 fn layout_flag(name: Option<String>) -> Result<Option<LayoutKind>, String> {
     name.map(|n| n.parse().map_err(|e| format!("--layout: {e}")))
         .transpose()
@@ -880,13 +887,15 @@ fn validate(command: Command) -> Result<Config, String> {
                 plan,
                 format,
                 target,
-                origin: origin.as_deref().map(origin_flag).transpose()?,
-                altitude,
-                hold,
-                rate,
-                fence_margin,
-                unverified,
-                layout: layout_flag(layout)?,
+                flags: ExportFlags {
+                    origin: origin.as_deref().map(origin_flag).transpose()?,
+                    altitude,
+                    hold,
+                    rate,
+                    fence_margin,
+                    unverified,
+                    layout: layout_flag(layout)?,
+                },
             }
         }
         Command::View {

@@ -6,7 +6,7 @@
 //! files ([`Outputs::commit`]), all together. An error at any step exits 2
 //! with no file of the run written.
 
-use crate::args::{Config, ExportTarget};
+use crate::args::{Config, ExportFlags, ExportTarget};
 use anyhow::{Context, Result, anyhow, bail};
 use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::Point;
@@ -282,29 +282,8 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             plan,
             format,
             target,
-            origin,
-            altitude,
-            hold,
-            rate,
-            fence_margin,
-            unverified,
-            layout,
-        } => export(
-            console,
-            scenario.as_deref(),
-            &plan,
-            format,
-            &target,
-            ExportFlags {
-                origin,
-                altitude,
-                hold,
-                rate,
-                fence_margin,
-                unverified,
-                layout,
-            },
-        ),
+            flags,
+        } => export(console, scenario.as_deref(), &plan, format, &target, flags),
         Config::View {
             scenario,
             plan,
@@ -1035,17 +1014,6 @@ fn check_owned_folder(
     }
 }
 
-/// `cofre export`'s options beyond the files.
-struct ExportFlags {
-    origin: Option<cofre::geometry::frame::GeoFrame>,
-    altitude: Option<f64>,
-    hold: f64,
-    rate: f64,
-    fence_margin: f64,
-    unverified: bool,
-    layout: Option<LayoutKind>,
-}
-
 fn export(
     console: &Console,
     scenario: Option<&Path>,
@@ -1200,10 +1168,7 @@ fn experiment(
         Sweep::default_sweep()
     };
     if let Some(file) = config {
-        let shown = file.display();
-        let text = read_text(file)?;
-        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
-        sweep = sweep.with(&o).map_err(|e| anyhow!("{shown}: {e}"))?;
+        sweep = read_sweep(file, &sweep)?;
     }
     sweep = sweep
         .with(overrides)
@@ -1318,6 +1283,15 @@ fn write_experiment(
         .count())
 }
 
+/// The sweep file `file` (TOML) applied to `base`, validated.
+fn read_sweep(file: &Path, base: &cofre::experiment::Sweep) -> Result<cofre::experiment::Sweep> {
+    let shown = file.display();
+    let text = read_text(file)?;
+    let o =
+        cofre::experiment::Sweep::parse_overrides(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
+    base.with(&o).map_err(|e| anyhow!("{shown}: {e}"))
+}
+
 /// `cofre experiment --merge DIR… --out DIR`: the slices' rows back in the
 /// order of one run of the whole sweep, and the tables and plots of it.
 fn merge_experiments(console: &Console, parts: &[PathBuf], out: &Path) -> Result<Outcome> {
@@ -1336,11 +1310,7 @@ fn merge_experiments(console: &Console, parts: &[PathBuf], out: &Path) -> Result
     for dir in parts {
         let file = dir.join("sweep.toml");
         let shown = file.display();
-        let text = read_text(&file)?;
-        let o = Sweep::parse_overrides(&text).map_err(|e| anyhow!("{shown}: {e}"))?;
-        let this = Sweep::default_sweep()
-            .with(&o)
-            .map_err(|e| anyhow!("{shown}: {e}"))?;
+        let this = read_sweep(&file, &Sweep::default_sweep())?;
         match &sweep {
             None => sweep = Some((this, dir)),
             Some((first, at)) if *first != this => bail!(

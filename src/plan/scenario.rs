@@ -651,12 +651,6 @@ impl Scenario {
         uav.speed.unwrap_or(self.speed)
     }
 
-    /// Whether some UAV flies at a speed of its own, other than the
-    /// scenario's (a mixed fleet).
-    pub fn mixed_speeds(&self) -> bool {
-        self.uavs.iter().any(|u| self.speed_of(u) != self.speed)
-    }
-
     /// The fastest speed in the fleet (the scenario's with no UAV).
     pub fn fastest(&self) -> f64 {
         self.uavs

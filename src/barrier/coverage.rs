@@ -25,16 +25,47 @@ pub const GAP_TOLERANCE: f64 = 1e-9;
 /// assert!((gaps[0].1 - 150.0).abs() < 1e-9 && (gaps[1].0 - 350.0).abs() < 1e-9);
 /// ```
 pub fn edge_gaps(edge: &Edge, centres: &[Point], r: f64) -> Vec<(f64, f64)> {
+    gaps_with(edge, centres, |_| r)
+}
+
+/// [`edge_gaps`] with a radius per disk: disk `i` has centre `centres[i]`
+/// and radius `radii[i]` (a mixed fleet).
+///
+/// # Panics
+/// Unless there are as many radii as centres.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{coverage::edge_gaps_mixed, layout::Edge};
+/// use cofre::geometry::Point;
+/// let edge = Edge { from: Point::new(0.0, 0.0), to: Point::new(100.0, 0.0) };
+/// let centres = [Point::new(30.0, 0.0), Point::new(100.0, 0.0)];
+/// // 30 + 40 reach x = 70 from both sides: covered …
+/// assert!(edge_gaps_mixed(&edge, &centres, &[30.0, 40.0]).is_empty());
+/// // … but not with the second range 30.
+/// assert_eq!(edge_gaps_mixed(&edge, &centres, &[30.0, 30.0]).len(), 1);
+/// ```
+pub fn edge_gaps_mixed(edge: &Edge, centres: &[Point], radii: &[f64]) -> Vec<(f64, f64)> {
+    assert_eq!(centres.len(), radii.len(), "one radius per centre");
+    gaps_with(edge, centres, |i| radii[i])
+}
+
+fn gaps_with(edge: &Edge, centres: &[Point], radius: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     let d = edge.length();
     let (s, t) = (edge.from, edge.to);
     if d == 0.0 {
-        let covered = centres.iter().any(|c| c.distance(s) <= r);
+        let covered = centres
+            .iter()
+            .enumerate()
+            .any(|(i, c)| c.distance(s) <= radius(i));
         return if covered { vec![] } else { vec![(0.0, 0.0)] };
     }
     let dir = ((t.x - s.x) / d, (t.y - s.y) / d);
     let mut intervals: Vec<(f64, f64)> = centres
         .iter()
-        .filter_map(|c| {
+        .enumerate()
+        .filter_map(|(i, c)| {
+            let r = radius(i);
             let (ox, oy) = (c.x - s.x, c.y - s.y);
             let arc = ox * dir.0 + oy * dir.1;
             let h = (ox * dir.1 - oy * dir.0).abs();

@@ -315,7 +315,8 @@ pub fn simulate(
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (lo, hi) = region.bounds();
     let cell = (2.0 * r).max((hi.x - lo.x).max(hi.y - lo.y) / 64.0);
-    let index = DiskIndex::new(formation, r, cell);
+    let radii = vec![r; formation.len()];
+    let index = DiskIndex::new(formation, &radii, cell);
     let kinds: Vec<KindReport> = Kind::ALL
         .into_iter()
         .map(|kind| {

@@ -295,6 +295,37 @@ pub fn compare_distance(a: [f64; 2], b: [f64; 2], d: f64) -> i8 {
     exact.signum()
 }
 
+/// Compares the distance between `a` and `b` with `r1 + r2` (the sum taken
+/// exactly): farther (1), equal (0) or closer (−1). Whether two disks of
+/// radii `r1`, `r2` meet, decided as [`compare_distance`] decides it.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::exact::compare_distance_sum;
+/// assert_eq!(compare_distance_sum([0.0, 0.0], [3.0, 4.0], 2.0, 3.0), 0);
+/// // 0.1 + 0.2 is not 0.3 in floating point; the sum is taken exactly.
+/// assert_eq!(compare_distance_sum([0.0, 0.0], [0.3, 0.0], 0.1, 0.2), -1);
+/// ```
+pub fn compare_distance_sum(a: [f64; 2], b: [f64; 2], r1: f64, r2: f64) -> i8 {
+    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
+    let d = r1 + r2;
+    let (sq, d2) = (dx * dx + dy * dy, d * d);
+    let bound = 64.0 * f64::EPSILON * (sq + d2);
+    if sq - d2 > bound {
+        return 1;
+    }
+    if d2 - sq > bound {
+        return -1;
+    }
+    let (ex, ey) = (
+        Exact::from_f64(a[0]) - Exact::from_f64(b[0]),
+        Exact::from_f64(a[1]) - Exact::from_f64(b[1]),
+    );
+    let ed = Exact::from_f64(r1) + Exact::from_f64(r2);
+    let exact = &(&(&ex * &ex) + &(&ey * &ey)) - &(&ed * &ed);
+    exact.signum()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

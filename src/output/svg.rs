@@ -166,17 +166,27 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     zones(&mut out, &f, &field, labels);
 
     // Sensing disks at filled positions, clipped to the regions.
-    let filled: HashSet<&str> = plan.moves.iter().map(|m| m.position.as_str()).collect();
-    let r = plan.sensing_range * f.scale;
+    // Each disk with its UAV's own range (a mixed fleet's moves carry it).
+    let range_at: HashMap<&str, f64> = plan
+        .moves
+        .iter()
+        .map(|m| {
+            (
+                m.position.as_str(),
+                m.sensing_range.unwrap_or(plan.sensing_range),
+            )
+        })
+        .collect();
     clip(&mut out, &f, &regions, "regions");
     out.push_str(r#"<g clip-path="url(#regions)">"#);
     out.push('\n');
     let disk_opacity = if crowd > 1000 { 0.04 } else { 0.07 };
-    for p in plan
+    for (p, range) in plan
         .positions
         .iter()
-        .filter(|p| filled.contains(p.id.as_str()))
+        .filter_map(|p| range_at.get(p.id.as_str()).map(|&r| (p, r)))
     {
+        let r = range * f.scale;
         let _ = writeln!(
             out,
             r#"<circle cx="{:.1}" cy="{:.1}" r="{r:.1}" fill="{DISK}" fill-opacity="{disk_opacity}" stroke="{DISK}" stroke-opacity="0.35" stroke-width="{}"/>"#,
@@ -210,7 +220,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     let square = 2.0 * dot;
     for p in &plan.positions {
         let (x, y) = (f.x(p.x), f.y(p.y));
-        if filled.contains(p.id.as_str()) {
+        if range_at.contains_key(p.id.as_str()) {
             let _ = writeln!(
                 out,
                 r#"<rect x="{:.1}" y="{:.1}" width="{square:.1}" height="{square:.1}" fill="{FILLED}"/>"#,
@@ -293,7 +303,24 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         "UAV start".to_string(),
         "trajectory".to_string(),
         "filled position".to_string(),
-        format!("sensing disk (r = {} m)", plan.sensing_range),
+        match plan.spacing {
+            // A mixed fleet: every range that serves.
+            Some(_) => {
+                let mut ranges: Vec<f64> = plan
+                    .moves
+                    .iter()
+                    .map(|m| m.sensing_range.unwrap_or(plan.sensing_range))
+                    .collect();
+                ranges.sort_by(|a, b| b.total_cmp(a));
+                ranges.dedup();
+                let shown: Vec<String> = ranges
+                    .iter()
+                    .map(|r| crate::geometry::Num(*r).to_string())
+                    .collect();
+                format!("sensing disks (r = {} m)", shown.join(", "))
+            }
+            None => format!("sensing disk (r = {} m)", plan.sensing_range),
+        },
         format!("unfilled position ({})", plan.unfilled.len()),
         format!("unassigned UAV ({})", plan.unassigned.len()),
         format!("idle UAV ({})", plan.idle.len()),
@@ -399,6 +426,26 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
             !s.complete,
         ),
     ];
+    if let Some(spacing) = plan.spacing {
+        rows.push((
+            format!(
+                "positions {} m apart; serving:",
+                crate::geometry::Num(spacing)
+            ),
+            false,
+        ));
+        for c in &s.ranges {
+            rows.push((
+                format!(
+                    "  {} of {} UAVs of range {} m",
+                    c.serving,
+                    c.uavs,
+                    crate::geometry::Num(c.range)
+                ),
+                false,
+            ));
+        }
+    }
     if !paper {
         for site in &field.sites {
             rows.push((

@@ -13,7 +13,7 @@
 //! - Each feature says what it is in the property `role`: `region` (a
 //!   Polygon, optional `id` and `layout`), `area` (a Polygon, at most one:
 //!   where UAVs may start) or `uav` (a Point, an `id`, optional
-//!   `altitude` in metres). The id may also be the feature's own `id`
+//!   `altitude` and `sensing_range` in metres, optional `speed` in m/s). The id may also be the feature's own `id`
 //!   member. Regions without an id are named `r1`, `r2`, … when there are
 //!   several.
 //! - The collection's foreign member `cofre` holds the scenario's
@@ -225,6 +225,8 @@ struct Read {
     altitude: Option<f64>,
     /// A UAV's own `speed`, m/s.
     speed: Option<f64>,
+    /// A UAV's own `sensing_range`, m.
+    sensing_range: Option<f64>,
     /// Corners (or the one point), `[longitude, latitude]`.
     places: Vec<[f64; 2]>,
 }
@@ -319,6 +321,7 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
     };
     let altitude = number("altitude")?;
     let speed = number("speed")?;
+    let sensing_range = number("sensing_range")?;
     let geometry = feature
         .geometry
         .as_ref()
@@ -378,6 +381,7 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
         layout,
         altitude,
         speed,
+        sensing_range,
         places,
     })
 }
@@ -563,6 +567,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             y: p.y,
             altitude: r.altitude,
             speed: r.speed,
+            sensing_range: r.sensing_range,
         });
     }
 
@@ -701,6 +706,9 @@ pub fn scenario_to_geojson(scenario: &Scenario) -> Option<String> {
         properties.insert("id".into(), uav.id.clone().into());
         if let Some(v) = uav.speed {
             properties.insert("speed".into(), v.into());
+        }
+        if let Some(v) = uav.sensing_range {
+            properties.insert("sensing_range".into(), v.into());
         }
         if let Some(a) = uav.altitude {
             properties.insert("altitude".into(), a.into());

@@ -121,6 +121,17 @@ pub struct RegionSummary {
     pub certified: bool,
 }
 
+/// One range class of a mixed fleet, in a plan's summary.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct RangeUse {
+    /// The sensing range, metres.
+    pub range: f64,
+    /// UAVs with this range.
+    pub uavs: usize,
+    /// How many of them serve a position.
+    pub serving: usize,
+}
+
 /// One UAV's flight.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Move {
@@ -152,6 +163,11 @@ pub struct Move {
     /// [`crate::flight::layers`]). Absent for moves in the plane.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub waypoints: Option<Vec<[f64; 4]>>,
+    /// In a fleet of mixed sensing ranges: this UAV's range, metres (a
+    /// copy of the scenario's, for drawing; verification takes it from
+    /// the scenario). Absent when the fleet has one range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensing_range: Option<f64>,
 }
 
 /// A layered move's waypoints, checked: `(layer height h, climb time c)`
@@ -302,6 +318,10 @@ pub struct Summary {
     /// a verdict: `verify` derives safety and layers itself).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deconflicted: Option<Deconflicted>,
+    /// In a fleet of mixed sensing ranges: per range, longest first, how
+    /// many UAVs have it and how many serve. Absent for one range.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ranges: Vec<RangeUse>,
 }
 
 /// How a plan's conflicts were resolved.
@@ -343,6 +363,12 @@ pub struct Plan {
     pub regions: Option<Vec<Outline>>,
     /// Sensing range.
     pub sensing_range: f64,
+    /// In a fleet of mixed sensing ranges: how far apart the positions
+    /// are (Algorithm 1 with this range; one of the fleet's ranges, and
+    /// only UAVs with at least this range serve). Absent for one range:
+    /// the positions are `sensing_range` apart.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spacing: Option<f64>,
     /// Safety distance.
     pub safety_distance: f64,
     /// Speed.
@@ -383,6 +409,28 @@ pub struct Plan {
     /// survivors stood when the repair began (the moves start there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub repair: Option<RepairOrigin>,
+}
+
+/// Per range class of a mixed fleet: its UAVs and how many serve.
+fn range_uses(scenario: &Scenario, assignment: &Assignment) -> Vec<RangeUse> {
+    scenario
+        .range_classes()
+        .into_iter()
+        .map(|range| {
+            let (mut uavs, mut serving) = (0, 0);
+            for (u, f) in scenario.uavs.iter().zip(&assignment.fates) {
+                if scenario.range_of(u) == range {
+                    uavs += 1;
+                    serving += usize::from(matches!(f, Fate::Serves(_)));
+                }
+            }
+            RangeUse {
+                range,
+                uavs,
+                serving,
+            }
+        })
+        .collect()
 }
 
 /// Per region: its positions and how many the assignment fills.
@@ -462,6 +510,7 @@ impl Plan {
                 _ => None,
             })
             .fold(0.0, f64::max);
+        let mixed = scenario.mixed_ranges();
         let mut moves = Vec::new();
         let mut unassigned = Vec::new();
         let mut idle = Vec::new();
@@ -483,6 +532,7 @@ impl Plan {
                         },
                         delay: 0.0,
                         waypoints: None,
+                        sensing_range: mixed.then(|| scenario.range_of(uav)),
                     });
                 }
                 Fate::Unassigned => unassigned.push(uav.id.clone()),
@@ -516,6 +566,11 @@ impl Plan {
             regions: region_summaries(&field, positions, assignment),
             layers: 0,
             deconflicted: None,
+            ranges: if mixed {
+                range_uses(scenario, assignment)
+            } else {
+                Vec::new()
+            },
         };
         Plan {
             format: PLAN_FORMAT.to_string(),
@@ -524,6 +579,7 @@ impl Plan {
             region,
             regions,
             sensing_range: scenario.sensing_range,
+            spacing: mixed.then_some(scenario.sensing_range),
             safety_distance: scenario.safety_distance,
             speed: scenario.speed,
             frame: scenario.frame,
@@ -537,6 +593,24 @@ impl Plan {
             verification: None,
             repair: None,
         }
+    }
+
+    /// [`Plan::new`] for positions spaced `spacing` apart (a mixed fleet's
+    /// barrier, [`Scenario::positions_at`]); recorded in the plan when the
+    /// fleet's ranges are mixed.
+    pub fn spaced(
+        scenario: &Scenario,
+        positions: &[PotentialPosition],
+        spacing: f64,
+        solver: &str,
+        assignment: &Assignment,
+        timing: Timing,
+    ) -> Plan {
+        let mut plan = Plan::new(scenario, positions, solver, assignment, timing);
+        if plan.spacing.is_some() {
+            plan.spacing = Some(spacing);
+        }
+        plan
     }
 
     /// The regions and layouts the plan claims (for drawing and exports;

@@ -16,6 +16,7 @@ use crate::plan::Plan;
 use crate::plan::report::Verification;
 use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::verify::verify;
+use crate::solvers::mixed_ranges::{Criterion, place_by_class};
 use crate::solvers::{Instance, SolveError, Solver, Timing};
 use std::collections::HashSet;
 
@@ -102,22 +103,47 @@ pub fn plan_with(
     }
     crate::validation::Validation::check(scenario)?;
     let field = scenario.field();
-    let positions = crate::barrier::potential_positions::potential_positions(
-        &field,
-        scenario.sensing_range,
-        scenario.safety_distance,
-    );
     let starts = scenario.starts();
-    let instance = Instance {
-        field: &field,
-        starts: &starts,
-        positions: &positions,
-    };
-    let started = std::time::Instant::now();
     let speeds: Vec<f64> = scenario.uavs.iter().map(|u| scenario.speed_of(u)).collect();
-    let assignment = solver.solve_fleet(&instance, &speeds)?;
+    let started = std::time::Instant::now();
+    let (spacing, positions, assignment) = if scenario.mixed_ranges() {
+        // Positions and assignment chosen together, by range class.
+        let ranges: Vec<f64> = scenario.uavs.iter().map(|u| scenario.range_of(u)).collect();
+        let criterion = if solver == Solver::Bottleneck {
+            Criterion::Makespan
+        } else {
+            Criterion::Distance
+        };
+        let placed = place_by_class(
+            &field,
+            &starts,
+            &ranges,
+            &speeds,
+            scenario.safety_distance,
+            criterion,
+            |instance, speeds| solver.solve_fleet(instance, speeds),
+        )?;
+        let spacing = placed.spacing.expect("a class's spacing");
+        (spacing, placed.positions, placed.assignment)
+    } else {
+        let positions = scenario.positions();
+        let instance = Instance {
+            field: &field,
+            starts: &starts,
+            positions: &positions,
+        };
+        let assignment = solver.solve_fleet(&instance, &speeds)?;
+        (scenario.sensing_range, positions, assignment)
+    };
     let solve_seconds = started.elapsed().as_secs_f64();
-    let mut plan = Plan::new(scenario, &positions, solver.name(), &assignment, timing);
+    let mut plan = Plan::spaced(
+        scenario,
+        &positions,
+        spacing,
+        solver.name(),
+        &assignment,
+        timing,
+    );
     deconflict_with(&mut plan, scenario, &scenario.uavs, &[], options);
     if solver == Solver::Capt {
         let flying: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
@@ -436,7 +462,8 @@ fn reassign(
     if !bases.is_empty() || plan.repair.is_some() {
         return None;
     }
-    let positions = scenario.positions();
+    let spacing = scenario.spacing_of(plan);
+    let positions = scenario.positions_at(spacing);
     let index_of = |id: &str| -> Option<usize> {
         id.strip_prefix('p')?
             .parse::<usize>()
@@ -488,7 +515,12 @@ fn reassign(
                 }
                 let nearest = grid
                     .near(goal, safety)
-                    .filter(|&u| !flying[u] && all_starts[u].distance(goal) < safety)
+                    .filter(|&u| {
+                        !flying[u]
+                            && all_starts[u].distance(goal) < safety
+                            // A mixed fleet's spare must see as far as the spacing.
+                            && scenario.range_of(&scenario.uavs[u]) >= spacing
+                    })
                     .min_by(|&a, &b| {
                         all_starts[a]
                             .distance(goal)
@@ -523,7 +555,14 @@ fn reassign(
             fates[flyers[col]] = crate::solvers::Fate::Serves(filled[row]);
         }
         let assignment = crate::solvers::Assignment { fates };
-        let mut candidate = Plan::new(scenario, &positions, &plan.solver, &assignment, timing);
+        let mut candidate = Plan::spaced(
+            scenario,
+            &positions,
+            spacing,
+            &plan.solver,
+            &assignment,
+            timing,
+        );
         let (movers, stationary) = fleet_of(&candidate, fleet);
         let s = delay_departures(
             &movers,

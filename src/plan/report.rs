@@ -64,6 +64,10 @@ pub enum CheckName {
     Layers,
     /// No two UAVs closer than the safety distance at any instant.
     Separation,
+    /// A fleet of mixed sensing ranges: the positions' spacing is one of
+    /// its ranges, every UAV on a position sees at least that far, and the
+    /// plan's copies of the ranges are the scenario's.
+    Ranges,
     /// The sensing disks cover every barrier line.
     Barrier,
     /// The exact penetration certificate.
@@ -90,6 +94,7 @@ impl CheckName {
             CheckName::Crossings => "crossings",
             CheckName::Layers => "layers",
             CheckName::Separation => "separation",
+            CheckName::Ranges => "ranges",
             CheckName::Barrier => "barrier",
             CheckName::Certificate => "certificate",
             CheckName::Summary => "summary",

@@ -93,6 +93,12 @@ pub struct Uav {
     /// fleets; see [`Scenario::speed_of`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub speed: Option<f64>,
+    /// This UAV's own sensing range, m (overrides the scenario's
+    /// `sensing_range`: mixed fleets; see [`Scenario::range_of`] and
+    /// [`crate::plan::pipeline`] for how a barrier of mixed ranges is
+    /// placed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensing_range: Option<f64>,
 }
 
 impl Uav {
@@ -110,6 +116,7 @@ impl Uav {
             y,
             altitude: None,
             speed: None,
+            sensing_range: None,
         }
     }
 
@@ -279,6 +286,20 @@ pub enum Invalidity {
         /// What is wrong with it.
         problem: &'static str,
     },
+    /// A UAV's own sensing range gives too many positions.
+    #[error(
+        "field `uavs[{index}].sensing_range`: {} gives {count} potential positions, more than the limit of {limit}", Num(*.range)
+    )]
+    UavTooManyPositions {
+        /// The UAV's index.
+        index: usize,
+        /// Its sensing range.
+        range: f64,
+        /// Positions it would make (saturating).
+        count: usize,
+        /// The limit, [`MAX_POSITIONS`].
+        limit: usize,
+    },
     /// More UAVs than cofre plans for.
     #[error("field `uavs`: {count} UAVs, more than the limit of {limit}")]
     TooManyUavs {
@@ -427,6 +448,7 @@ impl Invalidity {
             | NonFiniteCoordinate { index, .. }
             | OutsideRegion { index, .. } => Some(format!("uavs[{index}]")),
             DuplicateId { second, .. } => Some(format!("uavs[{second}]")),
+            UavTooManyPositions { index, .. } => Some(format!("uavs[{index}].sensing_range")),
             _ => None,
         }
     }
@@ -651,6 +673,44 @@ impl Scenario {
         uav.speed.unwrap_or(self.speed)
     }
 
+    /// The sensing range of `uav`: its own `sensing_range`, else the
+    /// scenario's.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::{Scenario, Uav};
+    /// let mut long = Uav::new("u2", 5.0, 5.0);
+    /// long.sensing_range = Some(250.0);
+    /// let s = Scenario::rectangle(1000.0, 1000.0, 180.0, vec![Uav::new("u1", 1.0, 1.0), long]);
+    /// assert_eq!((s.range_of(&s.uavs[0]), s.range_of(&s.uavs[1])), (180.0, 250.0));
+    /// assert_eq!(s.range_classes(), vec![250.0, 180.0]);
+    /// ```
+    pub fn range_of(&self, uav: &Uav) -> f64 {
+        uav.sensing_range.unwrap_or(self.sensing_range)
+    }
+
+    /// The distinct sensing ranges of the fleet, longest first (the
+    /// scenario's alone without UAVs). Each is a possible
+    /// spacing of the barrier's positions (see [`crate::plan::pipeline`]).
+    pub fn range_classes(&self) -> Vec<f64> {
+        let mut classes: Vec<f64> = self.uavs.iter().map(|u| self.range_of(u)).collect();
+        if classes.is_empty() {
+            classes.push(self.sensing_range);
+        }
+        classes.sort_by(|a, b| b.total_cmp(a));
+        classes.dedup();
+        classes
+    }
+
+    /// True when some UAV carries a sensing range other than the
+    /// scenario's: the barrier is then placed for the fleet's ranges
+    /// ([`crate::plan::pipeline`]) and plans record their spacing.
+    pub fn mixed_ranges(&self) -> bool {
+        self.uavs
+            .iter()
+            .any(|u| u.sensing_range.is_some_and(|r| r != self.sensing_range))
+    }
+
     /// The fastest speed in the fleet (the scenario's with no UAV).
     pub fn fastest(&self) -> f64 {
         self.uavs
@@ -819,7 +879,26 @@ impl Scenario {
     /// # Panics
     /// When the scenario is invalid; validate first.
     pub fn positions(&self) -> Vec<PotentialPosition> {
-        potential_positions(&self.field(), self.sensing_range, self.safety_distance)
+        self.positions_at(self.sensing_range)
+    }
+
+    /// The potential positions spaced `spacing` apart (Algorithm 1 with
+    /// range `spacing`): a mixed fleet's barrier, served by the UAVs whose
+    /// range is at least `spacing`.
+    ///
+    /// # Panics
+    /// When the scenario is invalid or `spacing` not positive.
+    pub fn positions_at(&self, spacing: f64) -> Vec<PotentialPosition> {
+        potential_positions(&self.field(), spacing, self.safety_distance)
+    }
+
+    /// How far apart `plan`'s positions are: its `spacing` when it is one
+    /// of the fleet's [`Scenario::range_classes`], else the scenario's
+    /// sensing range (a claim verification checks, never trusts).
+    pub fn spacing_of(&self, plan: &crate::plan::Plan) -> f64 {
+        plan.spacing
+            .filter(|s| self.range_classes().contains(s))
+            .unwrap_or(self.sensing_range)
     }
 
     /// The radius every barrier check uses: the sensing range enlarged by
@@ -1158,6 +1237,30 @@ impl Validation for Scenario {
                     report!(e);
                 }
             }
+            if let Some(r) = uav.sensing_range {
+                let name = format!("uavs[{index}].sensing_range");
+                let least = MIN_RANGE.max(if safety_ok { safety } else { 0.0 });
+                if let Some(e) = positive(&name, r).or_else(|| {
+                    (!(least..=MAX_EXTENT).contains(&r)).then(|| Invalidity::OutOfBounds {
+                        field: name.clone(),
+                        value: r,
+                        min: least,
+                        max: MAX_EXTENT,
+                    })
+                }) {
+                    report!(e);
+                } else if let Some(field) = &field {
+                    let count = position_count(field, r);
+                    if count > MAX_POSITIONS {
+                        report!(Invalidity::UavTooManyPositions {
+                            index,
+                            range: r,
+                            count,
+                            limit: MAX_POSITIONS
+                        });
+                    }
+                }
+            }
             let mut bounded = true;
             for (axis, value) in [("x", uav.x), ("y", uav.y)] {
                 if !value.is_finite() {
@@ -1215,12 +1318,51 @@ impl Validation for Scenario {
         if let Some(need) = positions_needed
             && !self.uavs.is_empty()
             && self.uavs.len() < need
+            && !self.mixed_ranges()
         {
             report!(Invalidity::TooFewUavs {
                 have: self.uavs.len(),
                 need
             });
         }
+        // A mixed fleet needs one range class whose UAVs (those with at
+        // least that range) can fill the positions spaced that far apart.
+        if let Some(field) = &field
+            && range_ok
+            && safety_ok
+            && self.mixed_ranges()
+            && self.uavs.iter().all(|u| {
+                u.sensing_range
+                    .is_none_or(|r| r.is_finite() && r >= safety && r >= MIN_RANGE)
+            })
+            && self
+                .range_classes()
+                .iter()
+                .all(|&r| position_count(field, r) <= MAX_POSITIONS)
+            && self
+                .class_counts(field)
+                .iter()
+                .all(|&(have, need)| have < need)
+        {
+            let (have, need) = *self.class_counts(field).last().expect("a class");
+            report!(Invalidity::TooFewUavs { have, need });
+        }
+    }
+}
+
+impl Scenario {
+    /// Per range class (longest first): how many UAVs have at least that
+    /// range, and how many positions spaced that far apart there are.
+    fn class_counts(&self, field: &Field) -> Vec<(usize, usize)> {
+        let ranges: Vec<f64> = self.uavs.iter().map(|u| self.range_of(u)).collect();
+        self.range_classes()
+            .into_iter()
+            .map(|c| {
+                let have = ranges.iter().filter(|&&r| r >= c).count();
+                let need = potential_positions(field, c, self.safety_distance).len();
+                (have, need)
+            })
+            .collect()
     }
 }
 

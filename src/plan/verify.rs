@@ -39,7 +39,7 @@ use crate::plan::{Move, Plan};
 use crate::solvers::Timing;
 use std::collections::{HashMap, HashSet};
 
-use crate::barrier::coverage::edge_gaps;
+use crate::barrier::coverage::edge_gaps_mixed;
 use crate::barrier::layout::LayoutKind;
 
 /// Relative tolerance of the numeric comparisons (see the module docs).
@@ -137,7 +137,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification 
 ///
 /// The plan is assumed verified; unknown ids are skipped.
 pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> {
-    let positions = scenario.positions();
+    let positions = scenario.positions_at(scenario.spacing_of(plan));
     let index: HashMap<String, usize> = (0..positions.len())
         .map(|i| (crate::barrier::potential_positions::position_id(i), i))
         .collect();
@@ -257,6 +257,94 @@ fn repair_check(
     Ok((Some(check(CheckName::Repair, problems, pass)), survivors))
 }
 
+/// Ranges for a message: `250, 180`.
+fn shown_ranges(ranges: &[f64]) -> String {
+    ranges
+        .iter()
+        .map(|r| crate::geometry::Num(*r).to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The `ranges` check of a mixed fleet (see [`CheckName::Ranges`]): who
+/// stands on a position sees at least `spacing`; the moves' and the
+/// summary's ranges are the scenario's.
+fn ranges_check(scenario: &Scenario, plan: &Plan, fleet: &[Uav], spacing: f64) -> Check {
+    let mut wrong = Vec::new();
+    let by_id: HashMap<&str, &Uav> = fleet.iter().map(|u| (u.id.as_str(), u)).collect();
+    for m in &plan.moves {
+        let Some(u) = by_id.get(m.uav.as_str()) else {
+            continue;
+        };
+        let range = scenario.range_of(u);
+        if range < spacing {
+            wrong.push(format!(
+                "{} (range {} m) serves positions {} m apart",
+                m.uav,
+                crate::geometry::Num(range),
+                crate::geometry::Num(spacing)
+            ));
+        }
+        if m.sensing_range != Some(range) {
+            wrong.push(format!(
+                "{}: sensing_range {} but the scenario's is {}",
+                m.uav,
+                m.sensing_range
+                    .map_or("absent".to_string(), |r| crate::geometry::Num(r)
+                        .to_string()),
+                crate::geometry::Num(range)
+            ));
+        }
+    }
+    let serving: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
+    let truth: Vec<crate::plan::RangeUse> = scenario
+        .range_classes()
+        .into_iter()
+        .map(|range| {
+            let of: Vec<&Uav> = fleet
+                .iter()
+                .filter(|u| scenario.range_of(u) == range)
+                .collect();
+            crate::plan::RangeUse {
+                range,
+                uavs: of.len(),
+                serving: of
+                    .iter()
+                    .filter(|u| serving.contains(u.id.as_str()))
+                    .count(),
+            }
+        })
+        .filter(|c| c.uavs > 0)
+        .collect();
+    if plan.summary.ranges != truth {
+        wrong.push(format!(
+            "the summary's ranges {} but the plan's are {}",
+            serde_json::to_string(&plan.summary.ranges).unwrap_or_default(),
+            serde_json::to_string(&truth).unwrap_or_default()
+        ));
+    }
+    let uses: Vec<String> = truth
+        .iter()
+        .map(|c| {
+            format!(
+                "{} of {} at {} m",
+                c.serving,
+                c.uavs,
+                crate::geometry::Num(c.range)
+            )
+        })
+        .collect();
+    check(
+        CheckName::Ranges,
+        wrong,
+        format!(
+            "positions {} m apart, each served by a UAV seeing at least that far ({} serve)",
+            crate::geometry::Num(spacing),
+            uses.join(", ")
+        ),
+    )
+}
+
 /// The plan's copies of scenario facts, and its delays against its times.
 fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     let mut wrong = Vec::new();
@@ -313,6 +401,24 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     if !close(claimed, truth) {
         wrong.push(format!("altitude {claimed} but the scenario's is {truth}"));
     }
+    let classes = scenario.range_classes();
+    match plan.spacing {
+        None if scenario.mixed_ranges() => wrong.push(format!(
+            "no spacing, but the fleet's ranges are mixed ({})",
+            shown_ranges(&classes)
+        )),
+        Some(s) if scenario.mixed_ranges() && !classes.contains(&s) => wrong.push(format!(
+            "spacing {} is not one of the fleet's ranges ({})",
+            crate::geometry::Num(s),
+            shown_ranges(&classes)
+        )),
+        Some(s) if !scenario.mixed_ranges() && s != scenario.sensing_range => wrong.push(format!(
+            "spacing {} but the fleet has one range, {}",
+            crate::geometry::Num(s),
+            scenario.sensing_range
+        )),
+        _ => {}
+    }
     if plan.timing.parse::<Timing>().is_err() {
         wrong.push(format!(
             "timing \"{}\" is not same-speed or synchronized",
@@ -345,7 +451,8 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     checks.extend(repair);
     checks.push(scenario_check(scenario, plan));
 
-    let positions = scenario.positions();
+    let spacing = scenario.spacing_of(plan);
+    let positions = scenario.positions_at(spacing);
     let mut wrong = Vec::new();
     if plan.positions.len() != positions.len() {
         wrong.push(format!(
@@ -797,13 +904,29 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     // The barrier: disks at every UAV's final location cover every layout
     // edge of every region.
     let finals: Vec<Point> = flights.iter().map(|t| t.to).collect();
+    // Each UAV's own range, from the scenario (an unknown id's: the
+    // scenario's range).
+    let range_of_id: HashMap<&str, f64> = fleet
+        .iter()
+        .map(|u| (u.id.as_str(), scenario.range_of(u)))
+        .collect();
+    let own_range = |id: &str| -> f64 {
+        range_of_id
+            .get(id)
+            .copied()
+            .unwrap_or(scenario.sensing_range)
+    };
+    let final_ranges: Vec<f64> = ids.iter().map(|id| own_range(id)).collect();
+    if scenario.mixed_ranges() {
+        checks.push(ranges_check(scenario, plan, &fleet, spacing));
+    }
     let paper = field.sites.len() == 1
         && field.sites[0].layout.kind == LayoutKind::Diagonals
         && field.sites[0].region.is_rectangle();
     let mut gaps = Vec::new();
     for site in &field.sites {
         for (k, edge) in site.layout.edges.iter().enumerate() {
-            for (from, to) in edge_gaps(edge, &finals, scenario.sensing_range) {
+            for (from, to) in edge_gaps_mixed(edge, &finals, &final_ranges) {
                 gaps.push(Gap {
                     region: site.region.id.clone(),
                     barrier: k + 1,
@@ -829,28 +952,39 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             }
         })
         .collect();
+    let radius_text = if scenario.mixed_ranges() {
+        format!(
+            "each its UAV's range: {} m",
+            shown_ranges(&scenario.range_classes())
+        )
+    } else {
+        format!("r = {} m", scenario.sensing_range)
+    };
     checks.push(check(
         CheckName::Barrier,
         gap_text,
         if paper {
             format!(
-                "both diagonals covered by the {} sensing disks (r = {} m)",
+                "both diagonals covered by the {} sensing disks ({radius_text})",
                 finals.len(),
-                scenario.sensing_range
             )
         } else {
             format!(
-                "every layout edge of {} region(s) covered by the {} sensing disks (r = {} m)",
+                "every layout edge of {} region(s) covered by the {} sensing disks ({radius_text})",
                 field.sites.len(),
                 finals.len(),
-                scenario.sensing_range
             )
         },
     ));
 
     // The certificates: the formation is where the moves end.
     let formation: Vec<Point> = plan.moves.iter().map(|m| motion(m).1).collect();
-    let certificates = certificate_check(scenario, &field, &formation, &mut checks);
+    let radii: Vec<f64> = plan
+        .moves
+        .iter()
+        .map(|m| own_range(&m.uav) * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE))
+        .collect();
+    let certificates = certificate_check(&field, &formation, &radii, &mut checks);
 
     let mut v = Verification {
         passed: true,
@@ -998,19 +1132,15 @@ fn summary_check(plan: &Plan, v: &Verification, truth: &Truth<'_>) -> Check {
 /// The `certificate` check: the formation's exact penetration certificate,
 /// one per region; the check passes when every region is certified.
 fn certificate_check(
-    scenario: &Scenario,
     field: &crate::barrier::Field,
     formation: &[Point],
+    radii: &[f64],
     checks: &mut Vec<Check>,
 ) -> Vec<crate::barrier::certificate::Certificate> {
     let mut certificates = Vec::new();
     let mut problems = Vec::new();
     for site in &field.sites {
-        match crate::barrier::certificate::certify(
-            &site.region,
-            formation,
-            scenario.sensing_radius(),
-        ) {
+        match crate::barrier::certificate::certify_mixed(&site.region, formation, radii) {
             Ok(c) => certificates.push(c),
             Err(e) => problems.push(format!("region {}: {e}", site.region.id)),
         }

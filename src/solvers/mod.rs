@@ -10,6 +10,7 @@ pub mod ilp;
 pub mod lap;
 pub mod line_auction;
 pub mod line_bottleneck;
+pub mod mixed_ranges;
 pub mod optimal;
 pub mod reassign;
 

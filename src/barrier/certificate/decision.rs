@@ -4,7 +4,7 @@
 use super::{CertificateError, Side};
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use crate::geometry::exact::{Exact, RootNumber, compare_distance};
+use crate::geometry::exact::{Exact, RootNumber, compare_distance, compare_distance_sum};
 use crate::geometry::point_grid::PointGrid;
 use std::cmp::Ordering;
 use std::collections::HashMap;
@@ -95,6 +95,12 @@ struct Word {
 pub(super) struct Analysis {
     /// Centres of the distinct disks that meet the region.
     pub disks: Vec<Point>,
+    /// Their radii.
+    pub radii: Vec<f64>,
+    /// The largest radius (the one radius when all are equal).
+    pub r_max: f64,
+    /// The least radius (likewise).
+    pub r_min: f64,
     /// Per input centre, its disk (`None` when it misses the region).
     pub index: Vec<Option<usize>>,
     words: Vec<Word>,
@@ -104,9 +110,40 @@ pub(super) struct Analysis {
     pub components: usize,
 }
 
-pub(super) fn validate(centres: &[Point], r: f64) -> Result<(), CertificateError> {
-    if !(r.is_finite() && r > 0.0) {
-        return Err(CertificateError::Range(r));
+/// The disks' radii: one for all, or one each.
+#[derive(Clone, Copy, Debug)]
+pub(super) enum Radii<'a> {
+    /// Every disk has this radius.
+    One(f64),
+    /// Disk `i` has radius `[i]`.
+    Each(&'a [f64]),
+}
+
+impl Radii<'_> {
+    fn of(&self, i: usize) -> f64 {
+        match self {
+            Radii::One(r) => *r,
+            Radii::Each(list) => list[i],
+        }
+    }
+}
+
+pub(super) fn validate(centres: &[Point], radii: Radii<'_>) -> Result<(), CertificateError> {
+    let bad = |r: f64| !(r.is_finite() && r > 0.0);
+    match radii {
+        Radii::One(r) if bad(r) => return Err(CertificateError::Range(r)),
+        Radii::One(_) => {}
+        Radii::Each(list) => {
+            if list.len() != centres.len() {
+                return Err(CertificateError::Radii {
+                    centres: centres.len(),
+                    radii: list.len(),
+                });
+            }
+            if let Some(&r) = list.iter().find(|&&r| bad(r)) {
+                return Err(CertificateError::Range(r));
+            }
+        }
     }
     if let Some((index, c)) = centres
         .iter()
@@ -223,6 +260,34 @@ fn midpoint_inside(edges: &[PieceEdge], p: Point, q: Point) -> bool {
     })
 }
 
+/// True when a point of the lens of the disks `(p, rp)` and `(q, rq)`
+/// (which meet) lies in the closed convex piece (exact). With equal radii
+/// the point is the midpoint of `p` and `q` ([`midpoint_inside`]); with
+/// unequal ones, the centre of the smaller disk when the larger holds it,
+/// otherwise the chord's midpoint `m = p + t(q − p)`, `t = (D + rp² − rq²)
+/// / 2D` with `D = |q − p|²`, tested as `2D·cross(b − a, p − a) + (D + rp²
+/// − rq²)·cross(b − a, q − p) ≥ 0` for every edge.
+fn lens_inside(edges: &[PieceEdge], p: Point, rp: f64, q: Point, rq: f64) -> bool {
+    if rp == rq {
+        return midpoint_inside(edges, p, q);
+    }
+    let (dx, dy) = (e(q.x) - e(p.x), e(q.y) - e(p.y));
+    let dd = &(&dx * &dx) + &(&dy * &dy);
+    let diff = e(rp) - e(rq);
+    if (&dd - &(&diff * &diff)).signum() <= 0 {
+        return inside(edges, if rp > rq { q } else { p });
+    }
+    let n = &(&dd + &(&e(rp) * &e(rp))) - &(&e(rq) * &e(rq));
+    let two_dd = &e(2.0) * &dd;
+    edges.iter().all(|edge| {
+        let (ex, ey) = (e(edge.b.x) - e(edge.a.x), e(edge.b.y) - e(edge.a.y));
+        let (px, py) = (e(p.x) - e(edge.a.x), e(p.y) - e(edge.a.y));
+        let at_p = &(&ex * &py) - &(&ey * &px);
+        let along = &(&ex * &dy) - &(&ey * &dx);
+        (&(&two_dd * &at_p) + &(&n * &along)).signum() >= 0
+    })
+}
+
 /// True when `c` lies in the closed convex piece (exact).
 fn inside(edges: &[PieceEdge], c: Point) -> bool {
     midpoint_inside(edges, c, c)
@@ -326,7 +391,13 @@ pub(super) fn pieces(region: &Region) -> Vec<Vec<PieceEdge>> {
 impl Word {
     /// The boundary word of one convex piece, over the region's distinct
     /// disks `disks` (those meeting the piece are taken).
-    fn new(edges: Vec<PieceEdge>, disks: &[Point], grid: &PointGrid, r: f64) -> Word {
+    fn new(
+        edges: Vec<PieceEdge>,
+        disks: &[Point],
+        radii: &[f64],
+        grid: &PointGrid,
+        r_max: f64,
+    ) -> Word {
         // The disks that meet the piece: centre inside, or a contact.
         let (mut lo, mut hi) = (edges[0].a, edges[0].a);
         for ed in &edges {
@@ -334,7 +405,7 @@ impl Word {
             hi = Point::new(hi.x.max(ed.a.x), hi.y.max(ed.a.y));
         }
         let mid = Point::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
-        let reach = lo.distance(hi) / 2.0 + r;
+        let reach = lo.distance(hi) / 2.0 + r_max;
         let mut near: Vec<usize> = grid.near(mid, reach).collect();
         near.sort_unstable();
         let mut local: Vec<usize> = Vec::new();
@@ -344,7 +415,7 @@ impl Word {
             let touching: Vec<(usize, Contact)> = edges
                 .iter()
                 .enumerate()
-                .filter_map(|(k, ed)| contact(ed, local.len(), c, r).map(|t| (k, t)))
+                .filter_map(|(k, ed)| contact(ed, local.len(), c, radii[g]).map(|t| (k, t)))
                 .collect();
             if !touching.is_empty() || inside(&edges, c) {
                 for (k, t) in touching {
@@ -361,7 +432,7 @@ impl Word {
                 }
             }
         }
-        let overlaps = overlap_pairs(&edges, &local, disks, r, &contacts);
+        let overlaps = overlap_pairs(&edges, &local, disks, radii, r_max, &contacts);
         let mut uf = UnionFind::new(local.len());
         for &(i, j) in &overlaps {
             uf.union(i, j);
@@ -455,11 +526,13 @@ fn overlap_pairs(
     edges: &[PieceEdge],
     local: &[usize],
     disks: &[Point],
-    r: f64,
+    radii: &[f64],
+    r_max: f64,
     contacts: &[Vec<Contact>],
 ) -> Vec<(usize, usize)> {
-    let cell = 2.0 * r;
+    let cell = 2.0 * r_max;
     let centres: Vec<Point> = local.iter().map(|&g| disks[g]).collect();
+    let rs: Vec<f64> = local.iter().map(|&g| radii[g]).collect();
     let grid = PointGrid::from_points(&centres, cell);
     let mut on_edge: HashMap<(usize, usize), &Contact> = HashMap::new();
     for (k, list) in contacts.iter().enumerate() {
@@ -469,14 +542,19 @@ fn overlap_pairs(
     }
     let mut pairs = Vec::new();
     for (i, &p) in centres.iter().enumerate() {
-        let mut near: Vec<usize> = grid.near(p, cell).filter(|&j| j > i).collect();
+        let mut near: Vec<usize> = grid.near(p, rs[i] + r_max).filter(|&j| j > i).collect();
         near.sort_unstable();
         for j in near {
             let q = centres[j];
-            if compare_distance([p.x, p.y], [q.x, q.y], cell) > 0 {
+            let apart = if rs[i] == rs[j] {
+                compare_distance([p.x, p.y], [q.x, q.y], 2.0 * rs[i])
+            } else {
+                compare_distance_sum([p.x, p.y], [q.x, q.y], rs[i], rs[j])
+            };
+            if apart > 0 {
                 continue;
             }
-            let meets = midpoint_inside(edges, p, q)
+            let meets = lens_inside(edges, p, rs[i], q, rs[j])
                 || (0..edges.len()).any(|k| match (on_edge.get(&(i, k)), on_edge.get(&(j, k))) {
                     (Some(a), Some(b)) => {
                         a.lo.cmp_exact(&b.hi) != Ordering::Greater
@@ -493,12 +571,17 @@ fn overlap_pairs(
 }
 
 impl Analysis {
-    /// Analyses disks of radius `r` at `centres` over `region`.
+    /// Analyses disks of radii `radii` at `centres` over `region`.
     ///
     /// # Errors
-    /// [`CertificateError`] for non-finite centres or radius.
-    pub fn new(region: &Region, centres: &[Point], r: f64) -> Result<Analysis, CertificateError> {
-        validate(centres, r)?;
+    /// [`CertificateError`] for non-finite centres or radii, or as many
+    /// radii as centres.
+    pub fn new(
+        region: &Region,
+        centres: &[Point],
+        radii: Radii<'_>,
+    ) -> Result<Analysis, CertificateError> {
+        validate(centres, radii)?;
         // Coincident centres are one disk (10,000 of them once made the
         // overlap search quadratic); disks missing the region are dropped.
         let sides: Vec<PieceEdge> = (0..region.side_count())
@@ -513,25 +596,38 @@ impl Analysis {
                 }
             })
             .collect();
-        let mut seen: HashMap<(u64, u64), Option<usize>> = HashMap::new();
+        let mut seen: HashMap<(u64, u64, u64), Option<usize>> = HashMap::new();
         let mut disks = Vec::new();
+        let mut kept_radii = Vec::new();
         let mut index = Vec::with_capacity(centres.len());
-        for &c in centres {
-            let key = ((c.x + 0.0).to_bits(), (c.y + 0.0).to_bits());
+        for (i, &c) in centres.iter().enumerate() {
+            let r = radii.of(i);
+            let key = ((c.x + 0.0).to_bits(), (c.y + 0.0).to_bits(), r.to_bits());
             let known = *seen.entry(key).or_insert_with(|| {
                 let meets =
                     region.contains(c) || sides.iter().any(|s| contact(s, 0, c, r).is_some());
                 meets.then(|| {
                     disks.push(c);
+                    kept_radii.push(r);
                     disks.len() - 1
                 })
             });
             index.push(known);
         }
-        let grid = PointGrid::from_points(&disks, (2.0 * r).max(f64::MIN_POSITIVE));
+        let (r_min, r_max) = match radii {
+            Radii::One(r) => (r, r),
+            // Without a disk meeting the region, any radius sizes the
+            // (empty) grid.
+            Radii::Each(_) if kept_radii.is_empty() => (1.0, 1.0),
+            Radii::Each(_) => (
+                kept_radii.iter().copied().fold(f64::INFINITY, f64::min),
+                kept_radii.iter().copied().fold(0.0, f64::max),
+            ),
+        };
+        let grid = PointGrid::from_points(&disks, (2.0 * r_max).max(f64::MIN_POSITIVE));
         let words: Vec<Word> = pieces(region)
             .into_iter()
-            .map(|edges| Word::new(edges, &disks, &grid, r))
+            .map(|edges| Word::new(edges, &disks, &kept_radii, &grid, r_max))
             .collect();
         // Glue groups across shared diagonals.
         let mut offsets = Vec::new();
@@ -595,6 +691,9 @@ impl Analysis {
             .collect();
         Ok(Analysis {
             disks,
+            radii: kept_radii,
+            r_max,
+            r_min,
             index,
             components: words.iter().map(|w| w.components).sum(),
             words,

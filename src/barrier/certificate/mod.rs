@@ -62,7 +62,7 @@ mod witness;
 
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use decision::Analysis;
+use decision::{Analysis, Radii};
 use serde::{Deserialize, Serialize};
 
 pub(crate) use witness::DiskIndex;
@@ -177,6 +177,14 @@ pub enum CertificateError {
     /// The radius is not a positive finite number.
     #[error("sensing range {0} is not a positive finite number")]
     Range(f64),
+    /// Not one radius per centre.
+    #[error("{radii} radii for {centres} disks")]
+    Radii {
+        /// How many centres.
+        centres: usize,
+        /// How many radii.
+        radii: usize,
+    },
 }
 
 /// Decides whether disks of radius `r` at `centres` block every path from
@@ -209,7 +217,44 @@ pub fn certify(
     centres: &[Point],
     r: f64,
 ) -> Result<Certificate, CertificateError> {
-    let analysis = Analysis::new(region, centres, r)?;
+    certify_with(region, centres, Radii::One(r))
+}
+
+/// [`certify`] for disks of different radii: disk `i` has centre
+/// `centres[i]` and radius `radii[i]` (a mixed fleet, each UAV with its
+/// own sensing range). Every predicate stays exact: two disks meet when
+/// `|pq|² ≤ (rp + rq)²` with the sum taken exactly, and their lens is
+/// tested at its chord's midpoint, a rational point (see the private
+/// `lens_inside`). With equal radii it is [`certify`] to the bit.
+///
+/// # Errors
+/// As [`certify`], and [`CertificateError::Radii`] unless there is one
+/// radius per centre.
+///
+/// # Examples
+/// ```
+/// use cofre::{barrier::certificate::certify_mixed, geometry::Point, barrier::region::Region};
+/// let region = Region::new(100.0, 20.0);
+/// // A wall across the strip: radii 30 and 25 meet at x = 55 …
+/// let wall = [Point::new(25.0, 10.0), Point::new(80.0, 10.0)];
+/// assert!(certify_mixed(&region, &wall, &[30.0, 25.0]).unwrap().certified);
+/// // … and 30 and 24.9 leave a passage from bottom to top.
+/// assert!(!certify_mixed(&region, &wall, &[30.0, 24.9]).unwrap().certified);
+/// ```
+pub fn certify_mixed(
+    region: &Region,
+    centres: &[Point],
+    radii: &[f64],
+) -> Result<Certificate, CertificateError> {
+    certify_with(region, centres, Radii::Each(radii))
+}
+
+fn certify_with(
+    region: &Region,
+    centres: &[Point],
+    radii: Radii<'_>,
+) -> Result<Certificate, CertificateError> {
+    let analysis = Analysis::new(region, centres, radii)?;
     let penetrations = analysis
         .penetrations(region)
         .into_iter()
@@ -217,7 +262,7 @@ pub fn certify(
         .collect::<Vec<_>>();
     let witness = analysis
         .widest_penetration(region)
-        .and_then(|(g, a, b)| witness::find(region, &analysis, r, g, a, b));
+        .and_then(|(g, a, b)| witness::find(region, &analysis, g, a, b));
     Ok(Certificate {
         region: region.id.clone(),
         certified: penetrations.is_empty(),
@@ -262,7 +307,21 @@ pub fn describe(c: &Certificate, disks: usize) -> String {
 /// # Errors
 /// As [`certify`].
 pub fn is_certified(region: &Region, centres: &[Point], r: f64) -> Result<bool, CertificateError> {
-    Ok(Analysis::new(region, centres, r)?
+    Ok(Analysis::new(region, centres, Radii::One(r))?
+        .first_penetration(region)
+        .is_none())
+}
+
+/// [`certify_mixed`]'s decision alone.
+///
+/// # Errors
+/// As [`certify_mixed`].
+pub fn is_certified_mixed(
+    region: &Region,
+    centres: &[Point],
+    radii: &[f64],
+) -> Result<bool, CertificateError> {
+    Ok(Analysis::new(region, centres, Radii::Each(radii))?
         .first_penetration(region)
         .is_none())
 }
@@ -291,7 +350,27 @@ pub fn overlap_graph(
     centres: &[Point],
     r: f64,
 ) -> Result<OverlapGraph, CertificateError> {
-    let analysis = Analysis::new(region, centres, r)?;
+    graph_with(region, centres, Radii::One(r))
+}
+
+/// [`overlap_graph`] for disks of different radii (as [`certify_mixed`]).
+///
+/// # Errors
+/// As [`certify_mixed`].
+pub fn overlap_graph_mixed(
+    region: &Region,
+    centres: &[Point],
+    radii: &[f64],
+) -> Result<OverlapGraph, CertificateError> {
+    graph_with(region, centres, Radii::Each(radii))
+}
+
+fn graph_with(
+    region: &Region,
+    centres: &[Point],
+    radii: Radii<'_>,
+) -> Result<OverlapGraph, CertificateError> {
+    let analysis = Analysis::new(region, centres, radii)?;
     let (edges, touches_boundary) = analysis.overlap_graph();
     Ok(OverlapGraph {
         vertex: analysis.index.clone(),
@@ -322,6 +401,17 @@ mod tests {
     /// to a pixel outside the region (or the grid's edge) touches the side
     /// nearest to it.
     fn raster(region: &Region, centres: &[Point], r: f64, nx: usize, ny: usize) -> Vec<[usize; 2]> {
+        raster_mixed(region, centres, &vec![r; centres.len()], nx, ny)
+    }
+
+    /// [`raster`] with a radius per disk.
+    fn raster_mixed(
+        region: &Region,
+        centres: &[Point],
+        radii: &[f64],
+        nx: usize,
+        ny: usize,
+    ) -> Vec<[usize; 2]> {
         let (lo, hi) = region.bounds();
         let (px, py) = ((hi.x - lo.x) / nx as f64, (hi.y - lo.y) / ny as f64);
         let centre = |k: usize| {
@@ -332,7 +422,13 @@ mod tests {
         };
         let inside: Vec<bool> = (0..nx * ny).map(|k| region.contains(centre(k))).collect();
         let free: Vec<bool> = (0..nx * ny)
-            .map(|k| inside[k] && centres.iter().all(|c| c.distance(centre(k)) > r))
+            .map(|k| {
+                inside[k]
+                    && centres
+                        .iter()
+                        .zip(radii)
+                        .all(|(c, &r)| c.distance(centre(k)) > r)
+            })
             .collect();
         let nearest_side = |p: Point| {
             (0..region.side_count())
@@ -390,6 +486,11 @@ mod tests {
     /// Every witness segment clears every disk, stays in the region, and
     /// starts and ends on its sides.
     fn check_witness(region: &Region, centres: &[Point], r: f64, w: &Witness) {
+        check_witness_mixed(region, centres, &vec![r; centres.len()], w)
+    }
+
+    /// [`check_witness`] with a radius per disk.
+    fn check_witness_mixed(region: &Region, centres: &[Point], radii: &[f64], w: &Witness) {
         let on = |s: &Side, p: [f64; 2]| {
             let side = region.side(s.index);
             distance_to_segment(Point::new(p[0], p[1]), side.a, side.b)
@@ -408,7 +509,7 @@ mod tests {
                 region.polygon().contains_segment(a, b),
                 "segment {a:?}–{b:?} leaves the region"
             );
-            for c in centres {
+            for (c, &r) in centres.iter().zip(radii) {
                 assert!(
                     distance_to_segment(*c, a, b) > r,
                     "segment {a:?}–{b:?} enters {c:?}"
@@ -420,6 +521,28 @@ mod tests {
     /// Random disk sets against the raster, on `region`; skips instances
     /// whose answer hinges on gaps thinner than a pixel.
     fn against_raster(region: &Region, seed: u64, count: usize, nx: usize, ny: usize) {
+        raster_trials(region, seed, count, nx, ny, false)
+    }
+
+    /// Where the rims of two disks cross (none, or two points).
+    fn rim_crossings(p: Point, rp: f64, q: Point, rq: f64) -> Vec<Point> {
+        let d = p.distance(q);
+        if d == 0.0 || d > rp + rq || d < (rp - rq).abs() {
+            return Vec::new();
+        }
+        let a = (d * d + rp * rp - rq * rq) / (2.0 * d);
+        let h = (rp * rp - a * a).max(0.0).sqrt();
+        let m = p.lerp(q, a / d);
+        let (ux, uy) = (-(q.y - p.y) / d, (q.x - p.x) / d);
+        vec![
+            Point::new(m.x + h * ux, m.y + h * uy),
+            Point::new(m.x - h * ux, m.y - h * uy),
+        ]
+    }
+
+    /// [`against_raster`]; with `mixed`, each disk's radius is drawn
+    /// between half and one and a half times the instance's.
+    fn raster_trials(region: &Region, seed: u64, count: usize, nx: usize, ny: usize, mixed: bool) {
         let (lo, hi) = region.bounds();
         let (w, h) = (hi.x - lo.x, hi.y - lo.y);
         let margin = 3.0 * (w / nx as f64).max(h / ny as f64);
@@ -455,10 +578,16 @@ mod tests {
                 }
                 list
             };
+            let radii: Vec<f64> = centres
+                .iter()
+                .map(|_| if mixed { r * draw(0.5, 1.5) } else { r })
+                .collect();
             let near = centres.iter().enumerate().any(|(i, c)| {
+                let r = radii[i];
                 centres[i + 1..]
                     .iter()
-                    .any(|d| (c.distance(*d) - 2.0 * r).abs() < margin)
+                    .zip(&radii[i + 1..])
+                    .any(|(d, &rd)| (c.distance(*d) - r - rd).abs() < margin)
                     || (0..region.side_count()).any(|k| {
                         let s = region.side(k);
                         (distance_to_segment(*c, s.a, s.b) - r).abs() < margin
@@ -467,21 +596,37 @@ mod tests {
                         .corners()
                         .iter()
                         .any(|q| (c.distance(*q) - r).abs() < margin)
+                    // Two rims crossing near a side: a lens the raster
+                    // may not resolve.
+                    || centres[i + 1..].iter().zip(&radii[i + 1..]).any(|(d, &rd)| {
+                        rim_crossings(*c, r, *d, rd).into_iter().any(|x| {
+                            (0..region.side_count()).any(|k| {
+                                let s = region.side(k);
+                                distance_to_segment(x, s.a, s.b) < margin
+                            })
+                        })
+                    })
             });
             if near {
                 continue;
             }
             compared += 1;
-            let cert = certify(region, &centres, r).unwrap();
+            let cert = certify_mixed(region, &centres, &radii).unwrap();
+            if !mixed {
+                assert_eq!(cert, certify(region, &centres, r).unwrap());
+            }
             assert_eq!(
                 pairs(&cert),
-                raster(region, &centres, r, nx, ny),
-                "{centres:?} r={r}"
+                raster_mixed(region, &centres, &radii, nx, ny),
+                "{centres:?} radii={radii:?}"
             );
             assert_eq!(cert.certified, cert.penetrations.is_empty());
-            assert_eq!(is_certified(region, &centres, r).unwrap(), cert.certified);
+            assert_eq!(
+                is_certified_mixed(region, &centres, &radii).unwrap(),
+                cert.certified
+            );
             match &cert.witness {
-                Some(w) => check_witness(region, &centres, r, w),
+                Some(w) => check_witness_mixed(region, &centres, &radii, w),
                 None => assert!(cert.certified, "no witness for {centres:?} r={r}"),
             }
             blocked += usize::from(cert.certified);
@@ -495,6 +640,67 @@ mod tests {
     #[test]
     fn random_disk_sets_agree_with_a_raster() {
         against_raster(&Region::new(100.0, 80.0), 5, 120, 200, 160);
+    }
+
+    /// Disks of different radii, on a rectangle, a convex and a concave
+    /// polygon, against the raster.
+    #[test]
+    fn random_mixed_radii_agree_with_a_raster() {
+        raster_trials(&Region::new(100.0, 80.0), 21, 120, 200, 160, true);
+        let pentagon = Region::from_corners(
+            "p",
+            pts(&[
+                (0.0, 0.0),
+                (90.0, 10.0),
+                (100.0, 70.0),
+                (40.0, 100.0),
+                (-10.0, 60.0),
+            ]),
+        )
+        .unwrap();
+        raster_trials(&pentagon, 22, 60, 220, 200, true);
+        let l = Region::from_corners(
+            "l",
+            pts(&[
+                (0.0, 0.0),
+                (100.0, 0.0),
+                (100.0, 45.0),
+                (45.0, 45.0),
+                (45.0, 100.0),
+                (0.0, 100.0),
+            ]),
+        )
+        .unwrap();
+        raster_trials(&l, 23, 60, 220, 220, true);
+    }
+
+    /// A small disk inside a big one, and disks exactly touching with
+    /// radii whose sum rounds in floating point.
+    #[test]
+    fn mixed_radii_nesting_and_exact_touch() {
+        let region = Region::new(100.0, 20.0);
+        // 0.1 + 0.2 > 0.3 in exact arithmetic of the doubles' values? The
+        // doubles 0.1 and 0.2 sum exactly to more than the double 0.3.
+        let tiny = Region::new(1.0, 0.05);
+        let wall = [Point::new(0.0, 0.025), Point::new(0.3, 0.025)];
+        let exact = certify_mixed(&tiny, &wall, &[0.1, 0.2]).unwrap();
+        // They meet (0.1 + 0.2 ≥ 0.3 exactly), yet the strip runs past x = 0.5.
+        assert!(!exact.certified);
+        let graph = overlap_graph_mixed(&tiny, &wall, &[0.1, 0.2]).unwrap();
+        assert_eq!(graph.edges, vec![(0, 1)]);
+        // A disk nested in another joins it.
+        let nested = [Point::new(50.0, 10.0), Point::new(52.0, 10.0)];
+        let g = overlap_graph_mixed(&region, &nested, &[60.0, 3.0]).unwrap();
+        assert_eq!(g.edges, vec![(0, 1)]);
+        assert!(
+            certify_mixed(&region, &nested, &[60.0, 3.0])
+                .unwrap()
+                .certified
+        );
+        assert!(matches!(
+            certify_mixed(&region, &nested, &[1.0]),
+            Err(CertificateError::Radii { .. })
+        ));
     }
 
     #[test]

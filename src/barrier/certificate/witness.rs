@@ -12,26 +12,30 @@ use std::collections::{HashMap, HashSet, VecDeque};
 /// Disk centres bucketed for clearance queries.
 pub(crate) struct DiskIndex<'a> {
     disks: &'a [Point],
+    radii: &'a [f64],
+    /// The largest radius.
     r: f64,
     grid: PointGrid,
 }
 
 impl<'a> DiskIndex<'a> {
-    /// An index of disks of radius `r` with cells of side `cell`.
-    pub(crate) fn new(disks: &'a [Point], r: f64, cell: f64) -> Self {
+    /// An index of disks of radii `radii` (one per disk) with cells of
+    /// side `cell`.
+    pub(crate) fn new(disks: &'a [Point], radii: &'a [f64], cell: f64) -> Self {
         DiskIndex {
             disks,
-            r,
+            radii,
+            r: radii.iter().copied().fold(0.0, f64::max),
             grid: PointGrid::from_points(disks, cell),
         }
     }
 
-    /// The least of (distance to the segment − r) over nearby disks; `+∞`
-    /// when none is within reach.
+    /// The least of (distance to the segment − radius) over nearby disks;
+    /// `+∞` when none is within reach.
     pub(crate) fn clearance(&self, a: Point, b: Point) -> f64 {
         self.grid
             .near_segment(a, b, self.r)
-            .map(|i| distance_to_segment(self.disks[i], a, b) - self.r)
+            .map(|i| distance_to_segment(self.disks[i], a, b) - self.radii[i])
             .fold(f64::INFINITY, f64::min)
     }
 
@@ -101,7 +105,6 @@ impl Boundary {
 pub(super) fn find(
     region: &Region,
     analysis: &Analysis,
-    r: f64,
     group: usize,
     a: usize,
     b: usize,
@@ -138,6 +141,7 @@ pub(super) fn find(
     let longest = (hi.x - lo.x).max(hi.y - lo.y);
     // Start where a cell is at most r/2 (coarser grids cannot pass between
     // disks), then refine, up to 1024 cells a side.
+    let r = analysis.r_min;
     let first = (longest / (r / 2.0)).ceil().clamp(64.0, 1024.0) as usize;
     let resolutions = [first, (first * 4).min(1024), 1024];
     let mut boundary = Boundary::new(region);
@@ -146,7 +150,11 @@ pub(super) fn find(
             continue;
         }
         let step = longest / cells as f64;
-        let index = DiskIndex::new(&analysis.disks, r, (2.0 * r).max(step));
+        let index = DiskIndex::new(
+            &analysis.disks,
+            &analysis.radii,
+            (2.0 * analysis.r_max).max(step),
+        );
         let found = grid_search(region, &mut boundary, &index, &spans, a, b, step, true)
             .or_else(|| grid_search(region, &mut boundary, &index, &spans, a, b, step, false));
         if let Some(path) = found {
@@ -223,20 +231,25 @@ fn grid_search(
             }
         }
     }
-    let r = index.r;
     for (i, &p) in index.disks.iter().enumerate() {
+        let ri = index.radii[i];
         let mut near: Vec<usize> = index
             .grid
-            .near(p, 2.0 * r + step)
+            .near(p, ri + index.r + step)
             .filter(|&j| j > i)
             .collect();
         near.sort_unstable();
         for j in near {
             let q = index.disks[j];
-            let d = p.distance(q);
+            let (d, rj) = (p.distance(q), index.radii[j]);
             // Gaps narrower than a cell, which the grid may not pass.
-            if d > 2.0 * r && d < 2.0 * r + step {
-                let m = Point::new((p.x + q.x) / 2.0, (p.y + q.y) / 2.0);
+            if d > ri + rj && d < ri + rj + step {
+                // The gap's middle: the midpoint for equal radii.
+                let m = if ri == rj {
+                    Point::new((p.x + q.x) / 2.0, (p.y + q.y) / 2.0)
+                } else {
+                    p.lerp(q, (ri + (d - ri - rj) / 2.0) / d)
+                };
                 let nrm = Point::new(-(q.y - p.y) / d, (q.x - p.x) / d);
                 let first = extras.len();
                 for t in [-2.0 * step, 0.0, 2.0 * step] {

@@ -77,6 +77,8 @@ struct Fleet {
     layer: Vec<f64>,
     /// Time of the climb and of the descent, seconds.
     climb: Vec<f64>,
+    /// Each UAV's sensing range, metres (the scenario's).
+    range: Vec<f64>,
 }
 
 /// The positions, flat.
@@ -201,7 +203,13 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         position: Vec::new(),
         layer: Vec::new(),
         climb: Vec::new(),
+        range: Vec::new(),
     };
+    let range_of: HashMap<&str, f64> = scenario
+        .uavs
+        .iter()
+        .map(|u| (u.id.as_str(), scenario.range_of(u)))
+        .collect();
     let mut trajectories = Vec::new();
     let mut host = vec![-1i64; plan.positions.len()];
     for m in &plan.moves {
@@ -220,6 +228,12 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         let t = m.trajectory();
         fleet.layer.push(t.layer);
         fleet.climb.push(t.climb);
+        fleet.range.push(
+            range_of
+                .get(m.uav.as_str())
+                .copied()
+                .unwrap_or(scenario.sensing_range),
+        );
         trajectories.push(t);
     }
     let moved: std::collections::HashSet<&str> =
@@ -239,6 +253,7 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         fleet.position.push(-1);
         fleet.layer.push(0.0);
         fleet.climb.push(0.0);
+        fleet.range.push(scenario.range_of(u));
         trajectories.push(Trajectory::stationary(u.start()));
     }
     let last = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);

@@ -16,6 +16,10 @@
   const V = D.verification;
   const safety = D.safety_distance;
   const r = D.sensing_range;
+  // Each UAV's own range (a mixed fleet's differ), and the ones in use.
+  const ranges = [...new Set(D.uavs.range)].sort((a, b) => b - a);
+  const rangeText = ranges.length > 1 ? ranges.join(", ") : String(ranges.length ? ranges[0] : r);
+  const rMax = ranges.length ? ranges[0] : r;
 
   // ---------------------------------------------------------------- state
   const params = new URLSearchParams(location.hash.replace(/^#/, ""));
@@ -125,7 +129,7 @@
   // shrink the regions to a corner of the view.
   {
     const span = Math.max(world.maxX - world.minX, world.maxY - world.minY);
-    const margin = r <= span * 0.25 ? r : 0;
+    const margin = rMax <= span * 0.25 ? rMax : 0;
     for (let k = 0; k < P.ids.length; k++) {
       grow(P.xy[2 * k] - margin, P.xy[2 * k + 1] - margin);
       grow(P.xy[2 * k] + margin, P.xy[2 * k + 1] + margin);
@@ -204,12 +208,12 @@
       for (const e of reg.edges) { ctx.moveTo(sx(e[0][0]), sy(e[0][1])); ctx.lineTo(sx(e[1][0]), sy(e[1][1])); }
       ctx.strokeStyle = C.edge; ctx.lineWidth = 1.2; ctx.setLineDash([6, 4]); ctx.stroke(); ctx.setLineDash([]);
     }
-    const rpx = r * view.scale;
     if (show.disks) {
       ctx.beginPath();
       for (let i = 0; i < n; i++) {
         if (U.position[i] < 0) continue;
         const x = sx(U.to[2 * i]), y = sy(U.to[2 * i + 1]);
+        const rpx = U.range[i] * view.scale;
         ctx.moveTo(x + rpx, y); ctx.arc(x, y, rpx, 0, 2 * Math.PI);
       }
       ctx.fillStyle = C.disk; ctx.fill();
@@ -385,7 +389,7 @@
       ["arrived UAV", (c) => dot(c, C.arrived)], ["idle UAV", (c) => dot(c, C.idle)],
       ["filled position", (c) => square(c, C.filled, true)], ["empty position", (c) => square(c, C.unfilled, false)],
       ["layout edge", (c) => line(c, C.edge, [6, 4])], ["trajectory", (c) => line(c, "rgba(60,70,90,0.6)", [])],
-      ["sensing disk (r = " + r + " m)", (c) => disk(c)], ["closest pair now", (c) => circle(c, C.closest)],
+      ["sensing disk (r = " + rangeText + " m)", (c) => disk(c)], ["closest pair now", (c) => circle(c, C.closest)],
       ["witness path (certificate fails)", (c) => line(c, C.witness, [7, 4])],
     ];
     for (const [label, draw] of entries) {
@@ -406,7 +410,7 @@
       item(li, "span", "", "certificate " + c.region + (c.witness ? ": a path gets through (drawn)" : c.certified ? ": no path avoids the disks" : ""));
     }
     text($("foot"), "cofre view · " + D.solver + " · " + D.timing + " timing · " + n + " UAVs · " + P.ids.length +
-      " positions · r = " + r + " m · safety " + safety + " m · " + D.speed + " m/s · hover for details, wheel to zoom, drag to pan, double-click to reset; #t=SECONDS opens at a time");
+      " positions · r = " + rangeText + " m · safety " + safety + " m · " + D.speed + " m/s · hover for details, wheel to zoom, drag to pan, double-click to reset; #t=SECONDS opens at a time");
   }
   function dot(c, col) { c.beginPath(); c.arc(11, 7, 4, 0, 7); c.fillStyle = col; c.fill(); }
   function square(c, col, fill) { if (fill) { c.fillStyle = col; c.fillRect(7, 3, 8, 8); } else { c.strokeStyle = col; c.lineWidth = 1.5; c.strokeRect(7, 3, 8, 8); } }

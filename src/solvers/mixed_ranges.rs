@@ -1,0 +1,514 @@
+//! Fleets of mixed sensing ranges: where the barrier's positions go and
+//! who stands on them, chosen together (the paper's future work, "each UAV
+//! has different sensing ranges").
+//!
+//! # The rule
+//! Along each layout edge, from its `from` end to its `to` end, the UAVs
+//! standing on it must keep the paper's spacing rule, generalised: two
+//! consecutive UAVs `i`, `j` stand at most `min(rᵢ, rⱼ)` apart (each
+//! within the other's range, so every point between them is seen twice
+//! over), the first stands within its own range of the edge's `from`
+//! corner, and the edge's `to` end is a position. With one range `r` this
+//! is Algorithm 1's every-`r` placement; with several, which UAV stands
+//! where decides how far apart they may stand.
+//!
+//! # The fleet-scale heuristic ([`place_by_class`])
+//! For a *range class* `c` (one of the fleet's ranges), Algorithm 1 with
+//! range `c` places positions `c` apart, and every UAV of range at least
+//! `c` may stand on any of them: the rule holds whoever stands where. The
+//! heuristic solves the assignment exactly (any [`crate::solvers`]
+//! solver) over those UAVs for the classes whose UAVs can fill their
+//! positions, longest range first, at most [`MAX_CLASSES`] of them, and
+//! keeps the best by: fewest positions with a shorter-range UAV standing
+//! within the safety distance (that UAV stays put, and whoever flies there
+//! would come too close to it: no wait fixes that), fewest unfilled, then
+//! the objective (least total distance, or least makespan then least
+//! total), ties to the longer range (fewer UAVs fly).
+//! The UAVs of shorter range stay idle: a fleet whose long-range UAVs alone
+//! can hold the barrier leaves the others on the ground when that is no
+//! dearer. Since every class's UAVs can take every one of its positions,
+//! the least-total assignment never crosses two trajectories (the
+//! uncrossing argument of [`crate::solvers::optimal`] applies unchanged).
+//!
+//! # The exact solution on small instances ([`ilp_mixed`])
+//! An integer program over the union of every class's positions (exactly
+//! equal points are one candidate): binary `y[c]` (candidate `c` is a
+//! position), `x[i,c]` (UAV `i` stands on it), `Σᵢ x[i,c] = y[c]`,
+//! `Σ_c x[i,c] ≤ 1`, `y = 1` at every edge's `to`, candidates closer than
+//! the safety distance exclusive, no two trajectories meeting (the paper's
+//! constraint, as [`crate::solvers::ilp`]), and the rule as windows: for
+//! UAV `i` on candidate `c` at arcs `[lo, hi]` of edge `e`, some chosen
+//! candidate lies on `e` in `(hi, hi + rᵢ]` unless `hi` is the edge's end,
+//! and in `[lo − rᵢ, lo)` unless `lo ≤ rᵢ` (the next chosen one on a side
+//! is the nearest, so "some within `rᵢ`" is "the next within `rᵢ`").
+//! Minimise the total distance. Every plan of the heuristic is a feasible
+//! point of it (all of one class's positions, each UAV of range at least
+//! the class), so the program's optimum is never above the heuristic's:
+//! the gap the tests and `docs/evaluation.md` report. It is exact over its
+//! candidates, the positions some class would use; a placement off every
+//! class's grid could be shorter still.
+//!
+//! # Tolerances
+//! Windows are widened by [`crate::barrier::potential_positions::ARC_TOLERANCE`]
+//! relative to the range, as Algorithm 1's own arc tests are.
+
+use super::{Assignment, Fate, Instance, SolveError};
+use crate::barrier::Field;
+use crate::barrier::potential_positions::{PotentialPosition, potential_positions};
+use crate::geometry::Point;
+
+/// The most range classes [`place_by_class`] solves for.
+pub const MAX_CLASSES: usize = 4;
+
+/// The most UAV × candidate pairs [`ilp_mixed`] accepts.
+pub const MAX_PAIRS: usize = 400;
+
+/// What a placement minimises.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Criterion {
+    /// Least total distance (MUCofRE).
+    Distance,
+    /// Least time until the last UAV arrives, then least total distance.
+    Makespan,
+}
+
+/// A barrier for a mixed fleet: its positions and who stands on them.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Placement {
+    /// The range class whose spacing the positions keep; `None` for a
+    /// mixed spacing ([`ilp_mixed`]).
+    pub spacing: Option<f64>,
+    /// The positions, numbered as Algorithm 1 numbers them.
+    pub positions: Vec<PotentialPosition>,
+    /// One fate per UAV, into `positions`.
+    pub assignment: Assignment,
+}
+
+impl Placement {
+    /// Total distance flown from `starts`.
+    pub fn total(&self, starts: &[Point]) -> f64 {
+        self.flights(starts, &vec![1.0; starts.len()]).0
+    }
+
+    /// `(total distance, makespan)` for UAVs flying at `speeds`.
+    fn flights(&self, starts: &[Point], speeds: &[f64]) -> (f64, f64) {
+        let (mut total, mut makespan) = (0.0, 0.0f64);
+        for (i, f) in self.assignment.fates.iter().enumerate() {
+            if let Fate::Serves(p) = *f {
+                let d = starts[i].distance(self.positions[p].point);
+                total += d;
+                makespan = makespan.max(d / speeds[i]);
+            }
+        }
+        (total, makespan)
+    }
+
+    /// How many UAVs stand on a position.
+    pub fn serving(&self) -> usize {
+        self.assignment
+            .fates
+            .iter()
+            .filter(|f| matches!(f, Fate::Serves(_)))
+            .count()
+    }
+}
+
+/// The fleet's distinct ranges, longest first.
+fn classes(ranges: &[f64]) -> Vec<f64> {
+    let mut c = ranges.to_vec();
+    c.sort_by(|a, b| b.total_cmp(a));
+    c.dedup();
+    c
+}
+
+/// The range classes [`place_by_class`] solves for: those whose UAVs
+/// (range at least the class) can fill the positions spaced that far
+/// apart, longest first, at most [`MAX_CLASSES`]; when none can, the one
+/// that fills the largest share of its positions.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::solvers::mixed_ranges::candidate_classes;
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// // 16 positions at 180 m, 12 at 250 m: twelve long-range UAVs hold the barrier.
+/// let mut ranges = vec![250.0; 12];
+/// ranges.extend([180.0; 10]);
+/// assert_eq!(candidate_classes(&field, &ranges, 3.0), vec![250.0, 180.0]);
+/// // Eleven cannot: only 180 m is left.
+/// assert_eq!(candidate_classes(&field, &ranges[1..], 3.0), vec![180.0]);
+/// ```
+pub fn candidate_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<f64> {
+    let all = classes(ranges);
+    let counts: Vec<(f64, usize, usize)> = all
+        .iter()
+        .map(|&c| {
+            let have = ranges.iter().filter(|&&r| r >= c).count();
+            (c, have, potential_positions(field, c, safety).len())
+        })
+        .collect();
+    let feasible: Vec<f64> = counts
+        .iter()
+        .filter(|(_, have, need)| have >= need)
+        .map(|&(c, _, _)| c)
+        .take(MAX_CLASSES)
+        .collect();
+    if !feasible.is_empty() {
+        return feasible;
+    }
+    let share = |&(_, have, need): &(f64, usize, usize)| have as f64 / need.max(1) as f64;
+    let best = counts
+        .iter()
+        .fold(None::<&(f64, usize, usize)>, |best, c| match best {
+            Some(b) if share(b) >= share(c) => Some(b),
+            _ => Some(c),
+        });
+    best.map(|&(c, _, _)| vec![c]).unwrap_or_default()
+}
+
+/// The fleet-scale heuristic (see the module docs): per candidate class,
+/// positions spaced by it and `solve` over the UAVs of at least that
+/// range (the others idle), keeping the best by `criterion`.
+///
+/// `solve` gets the class's instance and its UAVs' speeds. Complexity: at
+/// most [`MAX_CLASSES`] solves plus one Algorithm 1 per distinct range.
+///
+/// # Errors
+/// The first error `solve` returns.
+///
+/// # Panics
+/// Unless `ranges` and `speeds` have one entry per start, ranges positive.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::geometry::Point;
+/// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class}};
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let starts: Vec<Point> = (0..30).map(|i| Point::new(30.0 * i as f64 + 10.0, 500.0)).collect();
+/// // Every third UAV sees 250 m, the rest 180 m.
+/// let ranges: Vec<f64> = (0..30).map(|i| if i % 3 == 0 { 250.0 } else { 180.0 }).collect();
+/// let p = place_by_class(&field, &starts, &ranges, &vec![10.0; 30], 3.0, Criterion::Distance,
+///     |inst, _| Solver::Optimal.solve(inst)).unwrap();
+/// assert_eq!(p.spacing, Some(180.0)); // ten long-range UAVs cannot fill twelve positions
+/// assert_eq!(p.serving(), p.positions.len());
+/// ```
+pub fn place_by_class<F>(
+    field: &Field,
+    starts: &[Point],
+    ranges: &[f64],
+    speeds: &[f64],
+    safety: f64,
+    criterion: Criterion,
+    mut solve: F,
+) -> Result<Placement, SolveError>
+where
+    F: FnMut(&Instance<'_>, &[f64]) -> Result<Assignment, SolveError>,
+{
+    assert!(ranges.len() == starts.len() && speeds.len() == starts.len());
+    let mut best: Option<(Placement, [f64; 4])> = None;
+    for c in candidate_classes(field, ranges, safety) {
+        let positions = potential_positions(field, c, safety);
+        let members: Vec<usize> = (0..starts.len()).filter(|&i| ranges[i] >= c).collect();
+        let sub_starts: Vec<Point> = members.iter().map(|&i| starts[i]).collect();
+        let sub_speeds: Vec<f64> = members.iter().map(|&i| speeds[i]).collect();
+        let instance = Instance {
+            field,
+            starts: &sub_starts,
+            positions: &positions,
+        };
+        let sub = solve(&instance, &sub_speeds)?;
+        let mut fates = vec![Fate::Idle; starts.len()];
+        for (k, &i) in members.iter().enumerate() {
+            fates[i] = sub.fates[k];
+        }
+        let placement = Placement {
+            spacing: Some(c),
+            positions,
+            assignment: Assignment { fates },
+        };
+        let (total, makespan) = placement.flights(starts, speeds);
+        let unfilled = (placement.positions.len() - placement.serving()) as f64;
+        let blocked = blocked_positions(&placement.positions, starts, &members, safety) as f64;
+        // Compared in order; a tie keeps the longer range, tried first.
+        let key = match criterion {
+            Criterion::Distance => [blocked, unfilled, total, 0.0],
+            Criterion::Makespan => [blocked, unfilled, makespan, total],
+        };
+        if best.as_ref().is_none_or(|(_, b)| key < *b) {
+            best = Some((placement, key));
+        }
+    }
+    Ok(best.expect("at least one class").0)
+}
+
+/// How many of `positions` have a UAV outside `members` (too short a
+/// range to serve them) starting within `safety` of them: such a UAV stays
+/// where it is, and whoever flies there comes too close to it, whatever
+/// the timing (a member there would simply take the position).
+fn blocked_positions(
+    positions: &[PotentialPosition],
+    starts: &[Point],
+    members: &[usize],
+    safety: f64,
+) -> usize {
+    if safety <= 0.0 {
+        return 0;
+    }
+    let mut member = vec![false; starts.len()];
+    for &i in members {
+        member[i] = true;
+    }
+    let outsiders: Vec<Point> = (0..starts.len())
+        .filter(|&i| !member[i])
+        .map(|i| starts[i])
+        .collect();
+    let grid = crate::geometry::point_grid::PointGrid::from_points(&outsiders, safety);
+    positions
+        .iter()
+        .filter(|p| {
+            grid.near(p.point, safety)
+                .any(|i| outsiders[i].distance(p.point) < safety)
+        })
+        .count()
+}
+
+/// The candidates of [`ilp_mixed`]: the union of every range class's
+/// positions (Algorithm 1 with each of the fleet's ranges), exactly equal
+/// points merged (every class puts a position at each edge's `to` end).
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::solvers::mixed_ranges::candidate_positions;
+/// let field = Field::single(Region::new(300.0, 400.0), LayoutKind::Diagonals).unwrap();
+/// // Diagonals of 500 m: 250 m apart (the centre, shared, and both ends)
+/// // and 100 m apart (5 a line, the same ends): 3 + 8 points.
+/// assert_eq!(candidate_positions(&field, &[100.0, 250.0], 3.0).len(), 11);
+/// ```
+pub fn candidate_positions(field: &Field, ranges: &[f64], safety: f64) -> Vec<PotentialPosition> {
+    let mut all: Vec<PotentialPosition> = Vec::new();
+    for c in classes(ranges) {
+        for p in potential_positions(field, c, safety) {
+            match all.iter_mut().find(|q| q.point == p.point) {
+                Some(q) => {
+                    q.origins.extend(p.origins);
+                    q.zones.extend(p.zones);
+                    q.zones.sort_unstable();
+                    q.zones.dedup();
+                }
+                None => all.push(p),
+            }
+        }
+    }
+    all
+}
+
+/// Per candidate, per edge it lies on: `(region, edge, least arc, greatest arc)`.
+fn spans(c: &PotentialPosition) -> Vec<(usize, usize, f64, f64)> {
+    let mut out: Vec<(usize, usize, f64, f64)> = Vec::new();
+    for o in &c.origins {
+        match out.iter_mut().find(|s| (s.0, s.1) == (o.region, o.edge)) {
+            Some(s) => {
+                s.2 = s.2.min(o.arc_length);
+                s.3 = s.3.max(o.arc_length);
+            }
+            None => out.push((o.region, o.edge, o.arc_length, o.arc_length)),
+        }
+    }
+    out
+}
+
+/// The exact joint placement and assignment over every class's positions
+/// (see the module docs), minimising total distance.
+///
+/// Returns the chosen positions (in candidate order, numbered afresh) and
+/// who stands on each; `spacing` is `None`. Complexity: exponential in the
+/// worst case (branch and bound), `O((k·m)²)` constraints for `k` UAVs and
+/// `m` candidates.
+///
+/// # Errors
+/// [`SolveError::TooLarge`] beyond [`MAX_PAIRS`] UAV × candidate pairs;
+/// [`SolveError::Infeasible`] when no placement keeps the rule;
+/// [`SolveError::Backend`] without the `ilp` feature.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::geometry::Point;
+/// use cofre::solvers::mixed_ranges::ilp_mixed;
+/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let starts = [Point::new(10.0, 50.0), Point::new(90.0, 50.0), Point::new(50.0, 10.0),
+///     Point::new(50.0, 90.0), Point::new(20.0, 20.0)];
+/// let p = ilp_mixed(&field, &starts, &[80.0, 80.0, 80.0, 80.0, 40.0], 3.0).unwrap();
+/// assert_eq!(p.serving(), p.positions.len());
+/// ```
+pub fn ilp_mixed(
+    field: &Field,
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+) -> Result<Placement, SolveError> {
+    let cands = candidate_positions(field, ranges, safety);
+    let size = starts.len().saturating_mul(cands.len());
+    if size > MAX_PAIRS {
+        return Err(SolveError::TooLarge {
+            solver: "ilp (mixed ranges)",
+            what: "UAV × candidate pairs",
+            size,
+            limit: MAX_PAIRS,
+        });
+    }
+    let chosen = solve_ilp(field, starts, ranges, safety, &cands)?;
+    let mut positions = Vec::new();
+    let mut index = vec![usize::MAX; cands.len()];
+    for (c, cand) in cands.iter().enumerate() {
+        if chosen.iter().any(|&(_, k)| k == c) {
+            index[c] = positions.len();
+            positions.push(cand.clone());
+        }
+    }
+    let mut fates = vec![Fate::Idle; starts.len()];
+    for &(i, c) in &chosen {
+        fates[i] = Fate::Serves(index[c]);
+    }
+    Ok(Placement {
+        spacing: None,
+        positions,
+        assignment: Assignment { fates },
+    })
+}
+
+#[cfg(not(feature = "ilp"))]
+fn solve_ilp(
+    _: &Field,
+    _: &[Point],
+    _: &[f64],
+    _: f64,
+    _: &[PotentialPosition],
+) -> Result<Vec<(usize, usize)>, SolveError> {
+    Err(SolveError::Backend {
+        solver: "ilp (mixed ranges)",
+        message: "cofre was built without the `ilp` feature".into(),
+    })
+}
+
+/// The program of the module docs; `(UAV, candidate)` pairs chosen.
+#[cfg(feature = "ilp")]
+fn solve_ilp(
+    field: &Field,
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+    cands: &[PotentialPosition],
+) -> Result<Vec<(usize, usize)>, SolveError> {
+    use crate::barrier::potential_positions::{ARC_TOLERANCE, MERGE_TOLERANCE};
+    use crate::geometry::{Segment, segment_relation};
+    use good_lp::{
+        Expression, ProblemVariables, Solution, SolverModel, Variable, constraint, microlp,
+        variable,
+    };
+    let (k, m) = (starts.len(), cands.len());
+    let mut vars = ProblemVariables::new();
+    let y: Vec<Variable> = (0..m).map(|_| vars.add(variable().binary())).collect();
+    let x: Vec<Vec<Variable>> = (0..k)
+        .map(|_| (0..m).map(|_| vars.add(variable().binary())).collect())
+        .collect();
+    let objective: Expression = (0..k)
+        .flat_map(|i| (0..m).map(move |c| (i, c)))
+        .map(|(i, c)| starts[i].distance(cands[c].point) * x[i][c])
+        .sum();
+    let mut model = vars.minimise(objective).using(microlp);
+    let spans: Vec<Vec<(usize, usize, f64, f64)>> = cands.iter().map(spans).collect();
+    let length = |region: usize, edge: usize| field.sites[region].layout.edges[edge].length();
+    for c in 0..m {
+        let hosted: Expression = x.iter().map(|row| row[c]).sum();
+        model = model.with(constraint!(hosted == y[c]));
+        let is_end = spans[c].iter().any(|&(r, e, _, hi)| {
+            let l = length(r, e);
+            (hi - l).abs() <= ARC_TOLERANCE * l.max(1.0)
+        });
+        if is_end {
+            model = model.with(constraint!(y[c] == 1));
+        }
+        for d in c + 1..m {
+            let gap = cands[c].point.distance(cands[d].point);
+            if gap < safety * (1.0 - MERGE_TOLERANCE) {
+                model = model.with(constraint!(y[c] + y[d] <= 1));
+            }
+        }
+    }
+    for row in &x {
+        let used: Expression = row.iter().copied().sum();
+        model = model.with(constraint!(used <= 1));
+    }
+    // The spacing rule as windows.
+    for i in 0..k {
+        let reach = ranges[i] * (1.0 + ARC_TOLERANCE);
+        for c in 0..m {
+            for &(r, e, lo, hi) in &spans[c] {
+                let l = length(r, e);
+                // The chosen candidates with an arc on this edge in `window`.
+                let on = |window: (f64, f64), open_low: bool| -> Expression {
+                    (0..m)
+                        .filter(|&d| d != c)
+                        .filter(|&d| {
+                            cands[d].origins.iter().any(|o| {
+                                let a = o.arc_length;
+                                (o.region, o.edge) == (r, e)
+                                    && if open_low {
+                                        a > window.0 && a <= window.1
+                                    } else {
+                                        a >= window.0 && a < window.1
+                                    }
+                            })
+                        })
+                        .map(|d| y[d])
+                        .sum()
+                };
+                if (hi - l).abs() > ARC_TOLERANCE * l.max(1.0) {
+                    let ahead = on((hi, hi + reach), true);
+                    model = model.with(constraint!(x[i][c] <= ahead));
+                }
+                if lo > reach {
+                    let behind = on((lo - reach, lo), false);
+                    model = model.with(constraint!(x[i][c] <= behind));
+                }
+            }
+        }
+    }
+    // No two trajectories meet (the paper's constraint).
+    for i in 0..k {
+        for j in i + 1..k {
+            for c in 0..m {
+                for d in 0..m {
+                    let (a, b) = (
+                        Segment::new(starts[i], cands[c].point),
+                        Segment::new(starts[j], cands[d].point),
+                    );
+                    if c != d && segment_relation(&a, &b).intersects() {
+                        model = model.with(constraint!(x[i][c] + x[j][d] <= 1));
+                    }
+                }
+            }
+        }
+    }
+    let solution = model.solve().map_err(|e| match e {
+        good_lp::ResolutionError::Infeasible => SolveError::Infeasible {
+            solver: "ilp (mixed ranges)",
+        },
+        other => SolveError::Backend {
+            solver: "ilp (mixed ranges)",
+            message: other.to_string(),
+        },
+    })?;
+    let mut chosen = Vec::new();
+    for (i, row) in x.iter().enumerate() {
+        for (c, &v) in row.iter().enumerate() {
+            if solution.value(v) > 0.5 {
+                chosen.push((i, c));
+            }
+        }
+    }
+    Ok(chosen)
+}

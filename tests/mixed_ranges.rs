@@ -1,0 +1,468 @@
+//! Fleets of mixed sensing ranges: the joint placement and assignment
+//! (`cofre::solvers::mixed_ranges`) against brute force and the exact
+//! program, plans certified with each UAV's own range, and a verifier that
+//! derives the ranges from the scenario.
+
+mod common;
+
+use cofre::barrier::certificate::is_certified;
+use cofre::barrier::potential_positions::ARC_TOLERANCE;
+use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+use cofre::geometry::{Point, Segment, segment_relation};
+use cofre::plan::Plan;
+use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::pipeline::plan;
+use cofre::plan::report::{CheckName, Status};
+use cofre::plan::scenario::{Scenario, Uav};
+use cofre::plan::verify::verify;
+use cofre::solvers::mixed_ranges::{
+    Criterion, Placement, candidate_positions, ilp_mixed, place_by_class,
+};
+use cofre::solvers::{Fate, Solver, Timing};
+use common::{Rng, Sandbox};
+
+/// True when `chosen` (UAV, candidate) pairs keep the spacing rule, the
+/// safety distance between positions and the paper's no-meeting rule —
+/// checked by sorting each edge's chosen arcs, not by the program's
+/// windows.
+fn keeps_the_rule(
+    field: &Field,
+    cands: &[cofre::barrier::potential_positions::PotentialPosition],
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+    chosen: &[(usize, usize)],
+) -> bool {
+    let slack = |r: f64| r * (1.0 + ARC_TOLERANCE);
+    for (k, site) in field.sites.iter().enumerate() {
+        for (e, edge) in site.layout.edges.iter().enumerate() {
+            let mut arcs: Vec<(f64, f64)> = chosen
+                .iter()
+                .flat_map(|&(u, c)| {
+                    cands[c]
+                        .origins
+                        .iter()
+                        .filter(move |o| (o.region, o.edge) == (k, e))
+                        .map(move |o| (o.arc_length, ranges[u]))
+                })
+                .collect();
+            arcs.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let l = edge.length();
+            let Some(&(first, r)) = arcs.first() else {
+                return false;
+            };
+            if first > slack(r) || (arcs.last().unwrap().0 - l).abs() > 1e-9 * l {
+                return false;
+            }
+            if arcs
+                .windows(2)
+                .any(|w| w[1].0 - w[0].0 > slack(w[0].1.min(w[1].1)))
+            {
+                return false;
+            }
+        }
+    }
+    for (a, &(u, c)) in chosen.iter().enumerate() {
+        for &(v, d) in &chosen[a + 1..] {
+            if cands[c].point.distance(cands[d].point) < safety * (1.0 - 1e-9) {
+                return false;
+            }
+            let (s, t) = (
+                Segment::new(starts[u], cands[c].point),
+                Segment::new(starts[v], cands[d].point),
+            );
+            if segment_relation(&s, &t).intersects() {
+                return false;
+            }
+        }
+    }
+    true
+}
+
+/// The least total of every injective map of UAVs to candidates (or none)
+/// that keeps the rule.
+fn brute_force(field: &Field, starts: &[Point], ranges: &[f64], safety: f64) -> Option<f64> {
+    let cands = candidate_positions(field, ranges, safety);
+    let mut best: Option<f64> = None;
+    let mut pick: Vec<Option<usize>> = vec![None; starts.len()];
+    fn go(
+        i: usize,
+        pick: &mut Vec<Option<usize>>,
+        ctx: &(
+            &Field,
+            &[cofre::barrier::potential_positions::PotentialPosition],
+            &[Point],
+            &[f64],
+            f64,
+        ),
+        best: &mut Option<f64>,
+    ) {
+        let (field, cands, starts, ranges, safety) = *ctx;
+        if i == starts.len() {
+            let chosen: Vec<(usize, usize)> = pick
+                .iter()
+                .enumerate()
+                .filter_map(|(u, c)| c.map(|c| (u, c)))
+                .collect();
+            if keeps_the_rule(field, cands, starts, ranges, safety, &chosen) {
+                let total: f64 = chosen
+                    .iter()
+                    .map(|&(u, c)| starts[u].distance(cands[c].point))
+                    .sum();
+                if best.is_none_or(|b| total < b) {
+                    *best = Some(total);
+                }
+            }
+            return;
+        }
+        for c in (0..cands.len()).map(Some).chain([None]) {
+            if c.is_some() && pick[..i].contains(&c) {
+                continue;
+            }
+            pick[i] = c;
+            go(i + 1, pick, ctx, best);
+        }
+        pick[i] = None;
+    }
+    let ctx = (field, cands.as_slice(), starts, ranges, safety);
+    go(0, &mut pick, &ctx, &mut best);
+    best
+}
+
+fn random_instance(
+    rng: &mut Rng,
+    field: &Field,
+    k: usize,
+    classes: &[f64],
+) -> (Vec<Point>, Vec<f64>) {
+    let (lo, hi) = field.bounds();
+    let starts = (0..k)
+        .map(|_| {
+            Point::new(
+                lo.x + (hi.x - lo.x) * rng.unit(),
+                lo.y + (hi.y - lo.y) * rng.unit(),
+            )
+        })
+        .collect();
+    let ranges = (0..k)
+        .map(|_| classes[(rng.unit() * classes.len() as f64) as usize % classes.len()])
+        .collect();
+    (starts, ranges)
+}
+
+fn chosen_pairs(p: &Placement, field: &Field, ranges: &[f64], safety: f64) -> Vec<(usize, usize)> {
+    // Map the placement's positions back to candidate indices.
+    let cands = candidate_positions(field, ranges, safety);
+    p.assignment
+        .fates
+        .iter()
+        .enumerate()
+        .filter_map(|(u, f)| match *f {
+            Fate::Serves(q) => Some((
+                u,
+                cands
+                    .iter()
+                    .position(|c| c.point == p.positions[q].point)
+                    .expect("a candidate"),
+            )),
+            _ => None,
+        })
+        .collect()
+}
+
+/// The exact program equals brute force over the same candidates, on
+/// small instances of two layouts.
+#[test]
+fn the_program_is_exact_against_brute_force() {
+    let mut rng = Rng(41);
+    let fields = [
+        Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap(),
+        Field::single(Region::new(120.0, 60.0), LayoutKind::Steiner).unwrap(),
+    ];
+    let mut compared = 0;
+    for trial in 0..36 {
+        let field = &fields[trial % 2];
+        let k = 5;
+        let (starts, ranges) = random_instance(&mut rng, field, k, &[50.0, 75.0]);
+        let exact = ilp_mixed(field, &starts, &ranges, 3.0);
+        let brute = brute_force(field, &starts, &ranges, 3.0);
+        match (exact, brute) {
+            (Ok(p), Some(b)) => {
+                let t = p.total(&starts);
+                assert!(
+                    (t - b).abs() <= 1e-6 * (1.0 + b),
+                    "trial {trial}: {t} vs {b}"
+                );
+                let pairs = chosen_pairs(&p, field, &ranges, 3.0);
+                let cands = candidate_positions(field, &ranges, 3.0);
+                assert!(keeps_the_rule(field, &cands, &starts, &ranges, 3.0, &pairs));
+                compared += 1;
+            }
+            (Err(_), None) => {}
+            (e, b) => panic!("trial {trial}: program {e:?}, brute force {b:?}"),
+        }
+    }
+    assert!(compared >= 12, "{compared} feasible instances compared");
+}
+
+/// The heuristic's plans keep the rule and are never shorter than the
+/// exact program's; the gap is printed (and reported in
+/// `docs/evaluation.md`).
+#[test]
+fn the_heuristic_is_never_below_the_program() {
+    let mut rng = Rng(7);
+    let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+    let mut gaps = Vec::new();
+    for trial in 0..30 {
+        let (starts, ranges) = random_instance(&mut rng, &field, 7, &[50.0, 75.0]);
+        // No class able to fill its positions: the solver refuses.
+        let Ok(heuristic) = place_by_class(
+            &field,
+            &starts,
+            &ranges,
+            &[10.0; 7],
+            3.0,
+            Criterion::Distance,
+            |instance, _| Solver::Optimal.solve(instance),
+        ) else {
+            continue;
+        };
+        if heuristic.serving() < heuristic.positions.len() {
+            continue;
+        }
+        let pairs = chosen_pairs(&heuristic, &field, &ranges, 3.0);
+        let cands = candidate_positions(&field, &ranges, 3.0);
+        assert!(
+            keeps_the_rule(&field, &cands, &starts, &ranges, 3.0, &pairs),
+            "trial {trial}: the heuristic breaks the rule"
+        );
+        let exact = ilp_mixed(&field, &starts, &ranges, 3.0).unwrap();
+        let (h, e) = (heuristic.total(&starts), exact.total(&starts));
+        assert!(e <= h * (1.0 + 1e-9), "trial {trial}: exact {e} above {h}");
+        gaps.push(h / e - 1.0);
+    }
+    assert!(gaps.len() >= 20, "{} complete instances", gaps.len());
+    gaps.sort_by(f64::total_cmp);
+    let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
+    println!(
+        "heuristic over exact, {} instances: mean {:.2}%, median {:.2}%, worst {:.2}%, optimal in {}",
+        gaps.len(),
+        100.0 * mean,
+        100.0 * gaps[gaps.len() / 2],
+        100.0 * gaps.last().unwrap(),
+        gaps.iter().filter(|&&g| g < 1e-9).count()
+    );
+}
+
+fn scenario(range: f64, uavs: Vec<Uav>) -> Scenario {
+    let mut s = Scenario::rectangle(1000.0, 1000.0, range, uavs);
+    s.safety_distance = 3.0;
+    s
+}
+
+/// Fourteen long-range UAVs near the middle, thirty short-range ones along
+/// a side: the long-range ones alone hold the barrier.
+fn long_and_short() -> Scenario {
+    let mut rng = Rng(11);
+    let mut uavs = Vec::new();
+    for i in 0..14 {
+        let mut u = Uav::new(
+            format!("L{}", i + 1),
+            100.0 + 800.0 * rng.unit(),
+            100.0 + 800.0 * rng.unit(),
+        );
+        u.sensing_range = Some(250.0);
+        uavs.push(u);
+    }
+    // Along the bottom side, clear of every position.
+    for i in 0..30 {
+        uavs.push(Uav::new(
+            format!("s{}", i + 1),
+            100.0 + 26.0 * i as f64,
+            10.0 + 20.0 * rng.unit(),
+        ));
+    }
+    scenario(120.0, uavs)
+}
+
+#[test]
+fn one_range_given_per_uav_plans_exactly_as_before() {
+    let s = generate(&GenerateParams {
+        width: 800.0,
+        height: 800.0,
+        sensing_range: 90.0,
+        uavs: None,
+        seed: 3,
+        safety_distance: 3.0,
+        speed: 10.0,
+        ..Default::default()
+    })
+    .unwrap();
+    let mut same = s.clone();
+    for u in &mut same.uavs {
+        u.sensing_range = Some(s.sensing_range);
+    }
+    assert!(!same.mixed_ranges());
+    for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck] {
+        let (a, b) = (
+            plan(&s, solver, Timing::SameSpeed).unwrap().plan,
+            plan(&same, solver, Timing::SameSpeed).unwrap().plan,
+        );
+        assert_eq!(a, b, "{solver}");
+        assert!(a.spacing.is_none() && a.summary.ranges.is_empty());
+    }
+}
+
+#[test]
+fn long_range_uavs_alone_hold_the_barrier_and_the_rest_stay_idle() {
+    let s = long_and_short();
+    let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    assert_eq!(planned.spacing, Some(250.0));
+    assert_eq!(planned.positions.len(), 12);
+    let ranges = &planned.summary.ranges;
+    assert_eq!(ranges.len(), 2);
+    assert_eq!(
+        (ranges[0].range, ranges[0].uavs, ranges[0].serving),
+        (250.0, 14, 12)
+    );
+    assert_eq!((ranges[1].range, ranges[1].serving), (120.0, 0));
+    assert!(planned.verified(), "{:?}", planned.verification);
+    assert!(planned.summary.certified && planned.summary.barrier_covered);
+    // The same formation with the scenario's range alone does not hold:
+    // the verifier certified it with each UAV's own.
+    let formation = planned.formation();
+    assert!(!is_certified(&Region::new(1000.0, 1000.0), &formation, 120.0).unwrap());
+    assert!(planned.moves.iter().all(|m| m.sensing_range == Some(250.0)));
+}
+
+/// The short-range UAVs stand on the barrier and the long-range ones far
+/// away: the heuristic takes the short spacing (more UAVs, less flying).
+#[test]
+fn a_distant_long_range_class_is_passed_over_for_less_flying() {
+    let mut rng = Rng(5);
+    let mut uavs = Vec::new();
+    for i in 0..14 {
+        let mut u = Uav::new(format!("L{}", i + 1), 1500.0 + 10.0 * i as f64, 1500.0);
+        u.sensing_range = Some(250.0);
+        uavs.push(u);
+    }
+    for i in 0..40 {
+        // Along one diagonal, 5.7 m off it: clear of its positions.
+        let _ = rng.unit();
+        let t = 25.0 * i as f64;
+        uavs.push(Uav::new(format!("s{}", i + 1), t + 10.0, t + 2.0));
+    }
+    let mut s = scenario(120.0, uavs);
+    s.area = Some(cofre::barrier::region::Outline::rectangle(2000.0, 2000.0));
+    let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    assert_eq!(p.spacing, Some(120.0));
+    assert!(p.verified(), "{:?}", p.verification);
+}
+
+fn check_status(plan: &Plan, s: &Scenario, name: CheckName) -> Status {
+    let v = verify(s, plan, &[]);
+    v.checks
+        .iter()
+        .find(|c| c.name == name)
+        .map(|c| c.status)
+        .unwrap_or_else(|| panic!("no {name} check"))
+}
+
+#[test]
+fn the_verifier_takes_ranges_from_the_scenario() {
+    let s = long_and_short();
+    let good = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    assert!(verify(&s, &good, &[]).passed);
+
+    // A spacing that is no range of the fleet.
+    let mut bad = good.clone();
+    bad.spacing = Some(123.0);
+    assert_eq!(check_status(&bad, &s, CheckName::Scenario), Status::Fail);
+    // Another range's spacing: other positions.
+    let mut bad = good.clone();
+    bad.spacing = Some(120.0);
+    assert_eq!(check_status(&bad, &s, CheckName::Positions), Status::Fail);
+    // A copy of a range that is not the scenario's.
+    let mut bad = good.clone();
+    bad.moves[0].sensing_range = Some(400.0);
+    assert_eq!(check_status(&bad, &s, CheckName::Ranges), Status::Fail);
+    // A claimed tally of serving UAVs that is not the plan's.
+    let mut bad = good.clone();
+    bad.summary.ranges[1].serving = 3;
+    assert_eq!(check_status(&bad, &s, CheckName::Ranges), Status::Fail);
+    // The plan against a scenario in which one serving UAV sees less: it
+    // cannot keep positions 250 m apart.
+    let mut weaker = s.clone();
+    let who = good.moves[0].uav.clone();
+    for u in &mut weaker.uavs {
+        if u.id == who {
+            u.sensing_range = Some(120.0);
+        }
+    }
+    let v = verify(&weaker, &good, &[]);
+    assert!(!v.passed);
+    let failed: Vec<CheckName> = v
+        .checks
+        .iter()
+        .filter(|c| c.status == Status::Fail)
+        .map(|c| c.name)
+        .collect();
+    assert!(failed.contains(&CheckName::Ranges), "{failed:?}");
+}
+
+#[test]
+fn the_command_line_plans_reads_and_refuses_mixed_ranges() {
+    let sb = Sandbox::new();
+    let s = long_and_short();
+    sb.write("s.json", &s.to_json());
+    let run = sb.cofre(&["plan", "s.json", "-o", "p.json", "--svg", "p.svg"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let verified = sb.cofre(&["verify", "s.json", "p.json"]);
+    assert_eq!(verified.code, 0, "{}", verified.stdout);
+    assert!(
+        verified.stdout.contains("PASS ranges"),
+        "{}",
+        verified.stdout
+    );
+    let svg = sb.read("p.svg");
+    assert!(svg.contains("sensing disks (r = 250 m)"), "legend");
+    assert!(svg.contains("12 of 14 UAVs of range 250 m"));
+    // A range below the safety distance, named by field.
+    let mut bad = s.clone();
+    bad.uavs[1].sensing_range = Some(2.0);
+    sb.write("bad.json", &bad.to_json());
+    sb.cofre(&["plan", "bad.json", "-o", "q.json"])
+        .assert_bad_input(&["bad.json", "uavs[1].sensing_range", "2"]);
+    assert!(!sb.path("q.json").exists());
+    // Too few long-range UAVs and too few UAVs in all: no class can fill.
+    let mut few = scenario(50.0, Vec::new());
+    for i in 0..8 {
+        let mut u = Uav::new(format!("u{i}"), 100.0 + 50.0 * i as f64, 500.0);
+        u.sensing_range = Some(if i < 3 { 400.0 } else { 50.0 });
+        few.uavs.push(u);
+    }
+    sb.write("few.json", &few.to_json());
+    sb.cofre(&["plan", "few.json", "-o", "q.json"])
+        .assert_bad_input(&["few.json", "uavs"]);
+}
+
+#[test]
+fn geojson_uavs_carry_their_own_range() {
+    let text = r#"{"type": "FeatureCollection",
+      "cofre": {"sensing_range": 90, "safety_distance": 3, "speed": 10},
+      "features": [
+        {"type": "Feature", "properties": {"role": "region", "id": "f"},
+         "geometry": {"type": "Polygon", "coordinates": [[[11.0, 45.0], [11.01, 45.0], [11.01, 45.01], [11.0, 45.01]]]}},
+        {"type": "Feature", "properties": {"role": "uav", "id": "a", "sensing_range": 150},
+         "geometry": {"type": "Point", "coordinates": [11.005, 45.005]}},
+        {"type": "Feature", "properties": {"role": "uav", "id": "b"},
+         "geometry": {"type": "Point", "coordinates": [11.004, 45.005]}}
+      ]}"#;
+    let s = cofre::plan::geojson::scenario_from_geojson(text)
+        .unwrap()
+        .scenario;
+    assert_eq!(s.uavs[0].sensing_range, Some(150.0));
+    assert_eq!(s.range_of(&s.uavs[1]), 90.0);
+    let back = cofre::plan::geojson::scenario_to_geojson(&s).unwrap();
+    assert!(back.contains("\"sensing_range\":150"), "{back}");
+}

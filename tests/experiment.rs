@@ -417,6 +417,85 @@ fn fleet_mixes_are_generated_scenarios_with_fast_uavs() {
     assert!(time("bottleneck") <= time("optimal"));
 }
 
+/// A range mix: the last UAVs generated see farther; each row is what
+/// `cofre plan` makes of that scenario, and a results file from before the
+/// range mix (32 columns) still reads.
+#[test]
+fn range_mixes_are_generated_scenarios_with_long_range_uavs() {
+    let sb = Sandbox::new();
+    let run = sb.cofre(&[
+        "experiment",
+        "--quick",
+        "--seeds",
+        "2",
+        "--sensing-ranges",
+        "120",
+        "--fleet-factors",
+        "1.5",
+        "--long-fractions",
+        "0.75",
+        "--long-factor",
+        "1.5",
+        "--solvers",
+        "optimal",
+        "--timings",
+        "same-speed",
+        "--out",
+        "mix",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let text = sb.read("mix/results.csv");
+    let rows = rows(&text);
+    assert_eq!(rows.len(), 2);
+    let summary = sb.read("mix/summary.md");
+    assert!(summary.contains("## Mixed ranges"), "{summary}");
+    assert!(summary.contains("75% see 1.5×"), "{summary}");
+    for row in &rows {
+        let out = sb.cofre(&[
+            "generate",
+            "--width",
+            &row["width"],
+            "--height",
+            &row["height"],
+            "--range",
+            &row["sensing_range"],
+            "--uavs",
+            &row["uavs"],
+            "--seed",
+            &row["seed"],
+            "--safety-distance",
+            &row["safety_distance"],
+        ]);
+        assert_eq!(out.code, 0, "{}", out.stderr);
+        let mut s: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+        let uavs = s["uavs"].as_array_mut().unwrap();
+        let long = (0.75 * uavs.len() as f64).round() as usize;
+        for u in uavs.iter_mut().rev().take(long) {
+            u["sensing_range"] = serde_json::json!(180.0);
+        }
+        sb.write("mixed.json", &s.to_string());
+        let plan = sb.cofre(&["plan", "mixed.json", "-o", "p.json"]);
+        assert_eq!(plan.code, 0, "{}", plan.stderr);
+        let p: serde_json::Value = serde_json::from_str(&sb.read("p.json")).unwrap();
+        let want: f64 = row["total_distance"].parse().unwrap();
+        let got = p["summary"]["total_distance"].as_f64().unwrap();
+        assert!((got - want).abs() <= 1e-9 * want, "{got} against {want}");
+        assert_eq!(p["spacing"].as_f64().unwrap().to_string(), row["spacing"]);
+        assert_eq!(
+            p["moves"].as_array().unwrap().len().to_string(),
+            row["serving"]
+        );
+    }
+    // The 32 columns of the file before the range mix read back.
+    let old: Vec<String> = text
+        .lines()
+        .map(|l| l.split(',').take(32).collect::<Vec<_>>().join(","))
+        .collect();
+    let back = cofre::experiment::csv::from_csv(&old.join("\n")).unwrap();
+    assert_eq!(back.len(), 2);
+    assert!(back.iter().all(|r| r.job.long_fraction == 0.0));
+}
+
 /// Review findings on `--merge`: a sweep whose list repeats a value merges
 /// (it panicked), a row of another run in an instance's place is refused
 /// (it was merged), and non-finite or negative measures are refused.

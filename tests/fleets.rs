@@ -602,3 +602,65 @@ fn the_line_makespan_of_a_fleet_already_in_place_is_zero() {
     let idle = a.fates.iter().filter(|f| matches!(f, Fate::Idle)).count();
     assert_eq!(idle, 40);
 }
+
+/// `--altitude auto` flies a sensor cone at the altitude of its largest
+/// footprint (the fewest positions); `verify` given the same flag agrees,
+/// without it the plan's altitude is not the scenario's; a number is held
+/// to the sensor's band; `auto` without a sensor is refused.
+#[test]
+fn altitude_auto_takes_the_largest_footprint() {
+    let sb = Sandbox::new();
+    let mut rng = Rng(9);
+    let uavs: Vec<String> = (0..60)
+        .map(|i| {
+            format!(
+                r#"{{"id": "u{i}", "x": {}, "y": {}}}"#,
+                1000.0 * rng.unit(),
+                1000.0 * rng.unit()
+            )
+        })
+        .collect();
+    let scenario = format!(
+        r#"{{"region": {{"width": 1000, "height": 1000}}, "safety_distance": 3,
+        "sensor": {{"half_angle_deg": 40, "max_range": 200}}, "altitude": 60,
+        "uavs": [{}]}}"#,
+        uavs.join(", ")
+    );
+    sb.write("cone.json", &scenario);
+    let low = sb.cofre(&["plan", "cone.json", "-o", "low.json"]);
+    assert_eq!(low.code, 0, "{}", low.stderr);
+    let best = sb.cofre(&["plan", "cone.json", "--altitude", "auto", "-o", "best.json"]);
+    assert_eq!(best.code, 0, "{}", best.stderr);
+    let read = |f: &str| -> serde_json::Value { serde_json::from_str(&sb.read(f)).unwrap() };
+    let (low, best) = (read("low.json"), read("best.json"));
+    let h = best["altitude"].as_f64().unwrap();
+    assert!((h - 200.0 * 40f64.to_radians().cos()).abs() < 1e-9, "{h}");
+    let (r_low, r_best) = (
+        low["sensing_range"].as_f64().unwrap(),
+        best["sensing_range"].as_f64().unwrap(),
+    );
+    assert!((r_low - 60.0 * 40f64.to_radians().tan()).abs() < 1e-9);
+    assert!((r_best - 200.0 * 40f64.to_radians().sin()).abs() < 1e-9);
+    assert!(
+        best["positions"].as_array().unwrap().len() < low["positions"].as_array().unwrap().len()
+    );
+    assert_eq!(
+        sb.cofre(&["verify", "cone.json", "best.json", "--altitude", "auto"])
+            .code,
+        0
+    );
+    assert_eq!(sb.cofre(&["verify", "cone.json", "best.json"]).code, 1);
+    sb.cofre(&["plan", "cone.json", "--altitude", "500", "-o", "x.json"])
+        .assert_bad_input(&["cone.json", "altitude", "500"]);
+    sb.cofre(&["plan", "cone.json", "--altitude", "high", "-o", "x.json"])
+        .assert_bad_input(&["--altitude", "high"]);
+    assert!(!sb.path("x.json").exists());
+    sb.write(
+        "disk.json",
+        r#"{"region": {"width": 100, "height": 100}, "sensing_range": 80,
+        "uavs": [{"id": "a", "x": 1, "y": 1}, {"id": "b", "x": 50, "y": 50},
+                 {"id": "c", "x": 99, "y": 1}, {"id": "d", "x": 1, "y": 99}]}"#,
+    );
+    sb.cofre(&["plan", "disk.json", "--altitude", "auto"])
+        .assert_bad_input(&["disk.json", "--altitude auto", "sensor"]);
+}

@@ -45,6 +45,7 @@ pub fn cell_count(sweep: &Sweep) -> usize {
         sweep.safety_distances.len(),
         sweep.fleet_factors.len(),
         sweep.fast_fractions.len(),
+        sweep.long_fractions.len(),
     ]
     .iter()
     .fold(1usize, |a, &b| a.saturating_mul(b))
@@ -85,6 +86,11 @@ pub struct Sweep {
     pub fast_fractions: Vec<f64>,
     /// How much faster the fast UAVs fly.
     pub fast_factor: f64,
+    /// Range mixes: the fraction of UAVs sensing `long_factor` times the
+    /// cell's sensing range (0: one range for all, the paper's fleet).
+    pub long_fractions: Vec<f64>,
+    /// How much farther the long-range UAVs see (at least 1).
+    pub long_factor: f64,
 }
 
 /// The sweep as written in a file or on the command line: every field
@@ -122,6 +128,10 @@ pub struct Overrides {
     pub fast_fractions: Option<Vec<f64>>,
     /// `fast_factor`.
     pub fast_factor: Option<f64>,
+    /// `long_fractions`.
+    pub long_fractions: Option<Vec<f64>>,
+    /// `long_factor`.
+    pub long_factor: Option<f64>,
 }
 
 /// A sweep that cannot run.
@@ -204,6 +214,8 @@ impl Sweep {
             deconflicts: vec![Deconfliction::Auto],
             fast_fractions: vec![0.0],
             fast_factor: 2.5,
+            long_fractions: vec![0.0],
+            long_factor: 1.5,
         }
     }
 
@@ -267,6 +279,8 @@ impl Sweep {
             deconflicts: names(self.deconflicts.iter().map(|d| d.name()).collect()),
             fast_fractions: Some(self.fast_fractions.clone()),
             fast_factor: Some(self.fast_factor),
+            long_fractions: Some(self.long_fractions.clone()),
+            long_factor: Some(self.long_factor),
         }
     }
 
@@ -405,6 +419,8 @@ impl Sweep {
             first_seed: o.first_seed.unwrap_or(self.first_seed),
             fast_fractions: pick(&o.fast_fractions, &self.fast_fractions),
             fast_factor: o.fast_factor.unwrap_or(self.fast_factor),
+            long_fractions: pick(&o.long_fractions, &self.long_fractions),
+            long_factor: o.long_factor.unwrap_or(self.long_factor),
         };
         sweep.validate()?;
         Ok(sweep)
@@ -413,7 +429,7 @@ impl Sweep {
     fn validate(&self) -> Result<(), ConfigError> {
         let positive = "must be a positive finite number";
         type Rule = fn(f64) -> bool;
-        let lists: [(&'static str, &Vec<f64>, &'static str, Rule); 6] = [
+        let lists: [(&'static str, &Vec<f64>, &'static str, Rule); 7] = [
             ("sides", &self.sides, positive, |v| v.is_finite() && v > 0.0),
             ("aspect_ratios", &self.aspect_ratios, positive, |v| {
                 v.is_finite() && v > 0.0
@@ -436,6 +452,12 @@ impl Sweep {
             (
                 "fast_fractions",
                 &self.fast_fractions,
+                "must be a fraction from 0 to 1",
+                |v| (0.0..=1.0).contains(&v),
+            ),
+            (
+                "long_fractions",
+                &self.long_fractions,
                 "must be a fraction from 0 to 1",
                 |v| (0.0..=1.0).contains(&v),
             ),
@@ -484,6 +506,17 @@ impl Sweep {
                 field: "fast_factor",
                 value: crate::geometry::Num(self.fast_factor).to_string(),
                 rule: "must be positive, and speed × fast_factor within the speeds a scenario accepts",
+            });
+        }
+        let longest = self.sensing_ranges.iter().copied().fold(0.0, f64::max) * self.long_factor;
+        if !(self.long_factor.is_finite()
+            && self.long_factor >= 1.0
+            && longest <= crate::plan::scenario::MAX_EXTENT)
+        {
+            return Err(ConfigError::Value {
+                field: "long_factor",
+                value: crate::geometry::Num(self.long_factor).to_string(),
+                rule: "must be at least 1, and sensing range × long_factor within the ranges a scenario accepts",
             });
         }
         if self.seeds == 0 || self.seeds > MAX_SEEDS {

@@ -7,8 +7,10 @@ use super::{Outcome, Row};
 /// `infeasible`, or the error) follow, then `shape` and `layout`, then
 /// `deconflict` (the mode), `layers`, `extra_distance` and
 /// `extra_makespan` (see [`super::Measures`]), then the fleet mix:
-/// `fast_fraction` and `fast_factor`.
-pub const COLUMNS: [&str; 32] = [
+/// `fast_fraction` and `fast_factor`, then the range mix: `long_fraction`,
+/// `long_factor`, `spacing` and `serving`. A file of the 32 columns before
+/// the range mix still reads (one range for all).
+pub const COLUMNS: [&str; 36] = [
     "seed",
     "width",
     "height",
@@ -41,7 +43,14 @@ pub const COLUMNS: [&str; 32] = [
     "extra_makespan",
     "fast_fraction",
     "fast_factor",
+    "long_fraction",
+    "long_factor",
+    "spacing",
+    "serving",
 ];
+
+/// How many columns a file had before the range mix.
+const BEFORE_RANGE_MIX: usize = 32;
 
 /// Quotes a field when it holds a comma, quote or line break.
 fn field(text: String) -> String {
@@ -124,6 +133,12 @@ pub fn to_csv(rows: &[Row]) -> String {
         }
         cells.push(j.fast_fraction.to_string());
         cells.push(j.fast_factor.to_string());
+        cells.push(j.long_fraction.to_string());
+        cells.push(j.long_factor.to_string());
+        match &row.outcome {
+            Outcome::Solved(m) => cells.extend([m.spacing.to_string(), m.serving.to_string()]),
+            _ => cells.extend([String::new(), String::new()]),
+        }
         let line: Vec<String> = cells.into_iter().map(field).collect();
         out.push_str(&line.join(","));
         out.push('\n');
@@ -198,21 +213,31 @@ fn split(line: &str) -> Option<Vec<String>> {
 pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
     use super::{Job, Measures};
     let mut lines = text.lines();
-    if lines.next() != Some(COLUMNS.join(",").as_str()) {
+    let header = lines.next();
+    let width = if header == Some(COLUMNS.join(",").as_str()) {
+        COLUMNS.len()
+    } else if header == Some(COLUMNS[..BEFORE_RANGE_MIX].join(",").as_str()) {
+        BEFORE_RANGE_MIX
+    } else {
         return Err(CsvError::Header);
-    }
+    };
     let mut rows = Vec::new();
     for (n, line) in lines.enumerate() {
         let line_no = n + 2;
-        let f = split(line).ok_or(CsvError::Fields {
+        let mut f = split(line).ok_or(CsvError::Fields {
             line: line_no,
             found: 0,
         })?;
-        if f.len() != COLUMNS.len() {
+        if f.len() != width {
             return Err(CsvError::Fields {
                 line: line_no,
                 found: f.len(),
             });
+        }
+        let range_mix = width == COLUMNS.len();
+        if !range_mix {
+            // One range for all: the columns the range mix added.
+            f.extend(["0", "1.5", "", "0"].map(String::from));
         }
         fn get<T: std::str::FromStr>(
             f: &[String],
@@ -277,6 +302,8 @@ pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
             seed: get(&f, line_no, at("seed"), "is not a seed")?,
             fast_fraction: num("fast_fraction")?,
             fast_factor: num("fast_factor")?,
+            long_fraction: num("long_fraction")?,
+            long_factor: num("long_factor")?,
         };
         let status = &f[at("status")];
         let outcome = match status.as_str() {
@@ -296,6 +323,16 @@ pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
                 layers: count("layers")?,
                 extra_distance: measure("extra_distance", true)?,
                 extra_makespan: measure("extra_makespan", false)?,
+                spacing: if range_mix {
+                    measure("spacing", false)?
+                } else {
+                    num("sensing_range")?
+                },
+                serving: if range_mix {
+                    count("serving")?
+                } else {
+                    count("positions")?.saturating_sub(count("unfilled")?)
+                },
             }),
             "too-large" => Outcome::TooLarge,
             "infeasible" => Outcome::Infeasible,

@@ -64,12 +64,18 @@ pub struct Job {
     pub fast_fraction: f64,
     /// How much faster they fly.
     pub fast_factor: f64,
+    /// The fraction of the fleet sensing `long_factor` times
+    /// `sensing_range` (the last UAVs generated: a random subset).
+    pub long_fraction: f64,
+    /// How much farther they see.
+    pub long_factor: f64,
 }
 
 impl Job {
     /// The instance: what `cofre generate` makes from [`Job::params`], with
     /// the first `round(fast_fraction × uavs)` UAVs flying `fast_factor`
-    /// times faster.
+    /// times faster and the last `round(long_fraction × uavs)` sensing
+    /// `long_factor` times farther.
     ///
     /// # Errors
     /// As [`generate`].
@@ -80,6 +86,10 @@ impl Job {
         let fast = (self.fast_fraction * s.uavs.len() as f64).round() as usize;
         for u in s.uavs.iter_mut().take(fast) {
             u.speed = Some(self.speed * self.fast_factor);
+        }
+        let long = (self.long_fraction * s.uavs.len() as f64).round() as usize;
+        for u in s.uavs.iter_mut().rev().take(long) {
+            u.sensing_range = Some(self.sensing_range * self.long_factor);
         }
         Ok(s)
     }
@@ -163,6 +173,11 @@ pub struct Measures {
     /// Seconds the last arrival is later than the timing model alone has it
     /// (delays, climbs and descents).
     pub extra_makespan: f64,
+    /// How far apart the positions are (the sensing range, or with a range
+    /// mix the class the placement chose).
+    pub spacing: f64,
+    /// UAVs standing on a position.
+    pub serving: usize,
 }
 
 impl Measures {
@@ -184,6 +199,8 @@ impl Measures {
             layers: s.layers,
             extra_distance: s.deconflicted.as_ref().map_or(0.0, |d| d.extra_distance),
             extra_makespan: (s.makespan - undelayed_makespan(plan, scenario)).max(0.0),
+            spacing: plan.spacing.unwrap_or(plan.sensing_range),
+            serving: plan.moves.len(),
         }
     }
 }
@@ -240,7 +257,11 @@ pub fn cells(sweep: &Sweep) -> Vec<Cell> {
                             for &fleet_factor in &sweep.fleet_factors {
                                 let uavs = ((fleet_factor * positions as f64).round() as usize)
                                     .max(positions);
-                                for &fast_fraction in &sweep.fast_fractions {
+                                for (&fast_fraction, &long_fraction) in sweep
+                                    .fast_fractions
+                                    .iter()
+                                    .flat_map(|f| sweep.long_fractions.iter().map(move |l| (f, l)))
+                                {
                                     cells.push(Cell {
                                         template: Job {
                                             shape,
@@ -256,6 +277,8 @@ pub fn cells(sweep: &Sweep) -> Vec<Cell> {
                                             seed: 0,
                                             fast_fraction,
                                             fast_factor: sweep.fast_factor,
+                                            long_fraction,
+                                            long_factor: sweep.long_factor,
                                         },
                                     });
                                 }
@@ -520,7 +543,7 @@ pub enum MergeError {
 }
 
 /// The bits of a job, for finding it again (every field, exactly).
-fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 8], usize, usize, u64) {
+fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 10], usize, usize, u64) {
     (
         j.shape,
         j.layout,
@@ -533,6 +556,8 @@ fn job_key(j: &Job) -> (Shape, LayoutKind, [u64; 8], usize, usize, u64) {
             j.speed,
             j.fast_fraction,
             j.fast_factor,
+            j.long_fraction,
+            j.long_factor,
         ]
         .map(|v| (v + 0.0).to_bits()),
         j.positions,

@@ -78,6 +78,8 @@ struct Cell {
     uavs: usize,
     fast: f64,
     factor: f64,
+    long: f64,
+    long_factor: f64,
 }
 
 impl Cell {
@@ -94,6 +96,8 @@ impl Cell {
             uavs: j.uavs,
             fast: j.fast_fraction,
             factor: j.fast_factor,
+            long: j.long_fraction,
+            long_factor: j.long_factor,
         }
     }
 
@@ -109,6 +113,11 @@ impl Cell {
         // A mixed fleet says so too.
         let shape = if self.fast > 0.0 {
             format!("{shape}, {}% at {}×", 100.0 * self.fast, self.factor)
+        } else {
+            shape
+        };
+        let shape = if self.long > 0.0 {
+            format!("{shape}, {}% see {}×", 100.0 * self.long, self.long_factor)
         } else {
             shape
         };
@@ -242,6 +251,14 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
             list(&sweep.fast_fractions),
             sweep.fast_factor,
             sweep.speed * sweep.fast_factor
+        );
+    }
+    if sweep.long_fractions.iter().any(|&f| f > 0.0) {
+        let _ = writeln!(
+            out,
+            "- range mixes: fractions {} of the fleet see {}× the sensing range",
+            list(&sweep.long_fractions),
+            sweep.long_factor
         );
     }
     let _ = writeln!(
@@ -404,6 +421,33 @@ pub fn markdown(sweep: &Sweep, rows: &[Row], command: &str) -> String {
                 .mean
         )
     });
+
+    if sweep.long_fractions.iter().any(|&f| f > 0.0) {
+        let _ = writeln!(out, "## Mixed ranges: UAVs flying, positions saved\n");
+        let _ = writeln!(
+            out,
+            "Mean UAVs standing on a position; in brackets the share of the cell's positions at its one range `r` that the barrier no longer needs (positions spaced by a longer range: [`cofre::solvers::mixed_ranges`]), and the share of plans whose positions the long-range UAVs hold alone.\n"
+        );
+        pivot(&mut out, sweep, rows, None, &|got| {
+            let serving = stat(got.iter().map(|g| g.1), |m| m.serving as f64).expect("nonempty");
+            let n = got.len() as f64;
+            let saved = got
+                .iter()
+                .map(|g| 1.0 - (g.1.serving + g.1.unfilled) as f64 / g.0.positions as f64)
+                .sum::<f64>()
+                / n;
+            let long = got
+                .iter()
+                .filter(|g| g.1.spacing > g.0.sensing_range)
+                .count();
+            format!(
+                "{:.1} ({:.0}% saved, {:.0}% long)",
+                serving.mean,
+                100.0 * saved,
+                100.0 * long as f64 / n
+            )
+        });
+    }
 
     let _ = writeln!(out, "## Solve time (ms): median (max)\n");
     let _ = writeln!(

@@ -399,6 +399,41 @@ pub enum Invalidity {
     },
 }
 
+/// A formation altitude asked for on the command line (`--altitude`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Altitude {
+    /// The altitude of the sensor's largest footprint.
+    Auto,
+    /// This many metres.
+    Metres(f64),
+}
+
+impl std::str::FromStr for Altitude {
+    type Err = String;
+
+    /// `auto` or a finite number of metres.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::Altitude;
+    /// assert_eq!("auto".parse::<Altitude>(), Ok(Altitude::Auto));
+    /// assert_eq!("120".parse::<Altitude>(), Ok(Altitude::Metres(120.0)));
+    /// assert!("high".parse::<Altitude>().is_err());
+    /// ```
+    fn from_str(s: &str) -> Result<Altitude, String> {
+        match s {
+            "auto" => Ok(Altitude::Auto),
+            _ => match s.parse::<f64>() {
+                Ok(h) if h.is_finite() => Ok(Altitude::Metres(h)),
+                _ => Err(format!(
+                    "{:?} is not `auto` or a number of metres",
+                    s.chars().take(40).collect::<String>()
+                )),
+            },
+        }
+    }
+}
+
 /// Reading a scenario failed.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
@@ -606,6 +641,46 @@ impl Scenario {
         self.altitude = Some(h);
         self.sensing_range = footprint;
         Ok(())
+    }
+
+    /// This scenario flown at another formation altitude ([`Altitude`]):
+    /// with a `sensor`, the range is its footprint there, and
+    /// [`Altitude::Auto`] takes the altitude of the largest footprint in
+    /// the sensor's band (the fewest positions); without one, the altitude
+    /// is only where the formation flies.
+    ///
+    /// # Errors
+    /// One line naming the problem: `auto` without a sensor, or what
+    /// [`Scenario::resolve_sensor`] finds at the altitude.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::{Altitude, Scenario};
+    /// let s = Scenario::from_json(r#"{"region": {"width": 1000, "height": 1000},
+    ///     "sensor": {"half_angle_deg": 40, "max_range": 200}, "altitude": 100,
+    ///     "uavs": [{"id": "u1", "x": 5, "y": 5}]}"#).unwrap();
+    /// assert!((s.sensing_range - 100.0 * 40f64.to_radians().tan()).abs() < 1e-9);
+    /// let best = s.with_altitude(Altitude::Auto).unwrap();
+    /// assert!((best.altitude.unwrap() - 200.0 * 40f64.to_radians().cos()).abs() < 1e-9);
+    /// assert!(best.sensing_range > s.sensing_range);
+    /// ```
+    pub fn with_altitude(&self, altitude: Altitude) -> Result<Scenario, String> {
+        let mut s = self.clone();
+        match (altitude, s.sensor.is_some()) {
+            (Altitude::Auto, false) => {
+                return Err(
+                    "--altitude auto: the scenario has no `sensor` whose footprint the altitude changes"
+                        .into(),
+                );
+            }
+            (Altitude::Auto, true) => s.altitude = None,
+            (Altitude::Metres(h), _) => s.altitude = Some(h),
+        }
+        if s.sensor.is_some() {
+            s.sensing_range = f64::NAN;
+            s.resolve_sensor()?;
+        }
+        Ok(s)
     }
 
     /// Reads and validates a scenario file.

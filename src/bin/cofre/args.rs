@@ -54,6 +54,9 @@ enum Command {
         /// What to minimise: distance (total flying, MUCofRE; the default) or makespan (the time until the last UAV arrives, at each UAV's own speed, then the total; solved exactly by bottleneck).
         #[arg(long)]
         objective: Option<String>,
+        /// Formation altitude in metres, or auto: with a sensor cone, the altitude of its largest footprint (the fewest positions); replaces the scenario's (give verify the same).
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -74,6 +77,9 @@ enum Command {
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long)]
         layout: Option<String>,
+        /// Formation altitude in metres, or auto, as `plan --altitude` was given.
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
@@ -209,6 +215,16 @@ enum Command {
         /// How much faster the fast UAVs fly (default 2.5).
         #[arg(long = "fast-factor", allow_negative_numbers = true)]
         fast_factor: Option<f64>,
+        /// Range mixes: fractions of the fleet that see --long-factor times farther (0: one range).
+        #[arg(
+            long = "long-fractions",
+            value_delimiter = ',',
+            allow_negative_numbers = true
+        )]
+        long_fractions: Option<Vec<f64>>,
+        /// How much farther the long-range UAVs see (default 1.5).
+        #[arg(long = "long-factor", allow_negative_numbers = true)]
+        long_factor: Option<f64>,
         /// Run only slice I of N of the sweep (I from 1; instance i is in slice i mod N + 1).
         #[arg(long, value_name = "I/N")]
         shard: Option<String>,
@@ -216,7 +232,8 @@ enum Command {
         #[arg(long, num_args = 1.., value_name = "DIR", conflicts_with_all = [
             "config", "quick", "sides", "aspect_ratios", "sensing_ranges", "fleet_factors",
             "safety_distances", "speed", "solvers", "timings", "seeds", "first_seed",
-            "shapes", "layouts", "deconflicts", "shard", "threads", "fast_fractions", "fast_factor"])]
+            "shapes", "layouts", "deconflicts", "shard", "threads", "fast_fractions", "fast_factor",
+            "long_fractions", "long_factor"])]
         merge: Vec<PathBuf>,
     },
     /// Print the potential positions of a scenario's barrier as JSON.
@@ -393,6 +410,8 @@ pub enum Config {
         svg: Option<PathBuf>,
         /// `--layout`.
         layout: Option<LayoutKind>,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
         /// `--deconflict` and `--max-layers`.
         deconflict: cofre::plan::pipeline::DeconflictOptions,
     },
@@ -410,6 +429,8 @@ pub enum Config {
         bases: Vec<PathBuf>,
         /// `--layout`.
         layout: Option<LayoutKind>,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
     },
     /// `cofre certify`.
     Certify {
@@ -602,6 +623,11 @@ fn layout_flag(name: Option<String>) -> Result<Option<LayoutKind>, String> {
         .transpose()
 }
 
+fn altitude_flag(text: Option<String>) -> Result<Option<cofre::plan::scenario::Altitude>, String> {
+    text.map(|t| t.parse().map_err(|e| format!("--altitude: {e}")))
+        .transpose()
+}
+
 fn validate(command: Command) -> Result<Config, String> {
     Ok(match command {
         Command::Plan {
@@ -614,6 +640,7 @@ fn validate(command: Command) -> Result<Config, String> {
             deconflict,
             max_layers,
             objective,
+            altitude,
         } => {
             let solver = match (objective.as_deref(), solver.as_deref()) {
                 (None, s) => s.unwrap_or(Solver::DEFAULT.name()).to_string(),
@@ -660,6 +687,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 output,
                 svg,
                 layout: layout_flag(layout)?,
+                altitude: altitude_flag(altitude)?,
                 deconflict,
             }
         }
@@ -670,6 +698,7 @@ fn validate(command: Command) -> Result<Config, String> {
             failures,
             bases,
             layout,
+            altitude,
         } => {
             if let Some(k) = failures
                 && !(1..=cofre::barrier::failures::MAX_FAILURES).contains(&k)
@@ -683,6 +712,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 failures,
                 bases,
                 layout: layout_flag(layout)?,
+                altitude: altitude_flag(altitude)?,
             }
         }
         Command::Certify {
@@ -784,6 +814,8 @@ fn validate(command: Command) -> Result<Config, String> {
             merge,
             fast_fractions,
             fast_factor,
+            long_fractions,
+            long_factor,
         } => {
             let shard = match shard {
                 None => cofre::experiment::Shard::WHOLE,
@@ -815,6 +847,8 @@ fn validate(command: Command) -> Result<Config, String> {
                     deconflicts,
                     fast_fractions,
                     fast_factor,
+                    long_fractions,
+                    long_factor,
                 }),
                 quick,
                 out,

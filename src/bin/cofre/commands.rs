@@ -146,11 +146,12 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             output,
             svg,
             layout,
+            altitude,
             deconflict,
         } => plan(
             console,
             &scenario,
-            layout,
+            (layout, altitude),
             (solver, timing, deconflict),
             output.as_deref(),
             svg.as_deref(),
@@ -162,7 +163,16 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             failures,
             bases,
             layout,
-        } => verify(console, &scenario, layout, &plan, &bases, json, failures),
+            altitude,
+        } => verify(
+            console,
+            &scenario,
+            (layout, altitude),
+            &plan,
+            &bases,
+            json,
+            failures,
+        ),
         Config::Certify {
             scenario,
             input,
@@ -297,13 +307,33 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
 /// Reads and validates a scenario; with `--layout`, every region takes that
 /// layout (and the result is validated again: a star may not fit).
 fn load_scenario(path: &Path, layout: Option<LayoutKind>) -> Result<Scenario> {
+    load_scenario_at(path, (layout, None))
+}
+
+/// [`load_scenario`], then with `--altitude` the formation at that
+/// altitude ([`Scenario::with_altitude`]), validated again.
+fn load_scenario_at(
+    path: &Path,
+    (layout, altitude): (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
+) -> Result<Scenario> {
     let scenario = Scenario::load(path)?;
-    Ok(match layout {
+    let scenario = match layout {
         None => scenario,
         Some(kind) => {
             let s = scenario.with_layout(kind);
             s.check()
                 .map_err(|e| anyhow!("{}: with --layout {kind}: {e}", path.display()))?;
+            s
+        }
+    };
+    Ok(match altitude {
+        None => scenario,
+        Some(h) => {
+            let s = scenario
+                .with_altitude(h)
+                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+            s.check()
+                .map_err(|e| anyhow!("{}: with --altitude: {e}", path.display()))?;
             s
         }
     })
@@ -437,13 +467,13 @@ fn inputs<'a>(first: &'a Path, rest: &'a [PathBuf]) -> Vec<&'a Path> {
 fn verify(
     console: &Console,
     scenario: &Path,
-    layout: Option<LayoutKind>,
+    edits: (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
     plan: &Path,
     bases: &[PathBuf],
     json: bool,
     failures: Option<usize>,
 ) -> Result<Outcome> {
-    let scenario = load_scenario(scenario, layout)?;
+    let scenario = load_scenario_at(scenario, edits)?;
     let plan = Plan::load(plan)?;
     let bases = load_bases(bases)?;
     let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
@@ -900,7 +930,7 @@ fn repair(
 fn plan(
     console: &Console,
     path: &Path,
-    layout: Option<LayoutKind>,
+    edits: (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
     (solver, timing, deconflict): (Solver, Timing, pipeline::DeconflictOptions),
     output: Option<&Path>,
     svg: Option<&Path>,
@@ -908,7 +938,7 @@ fn plan(
     let mut outputs = Outputs::new(&[path]);
     let plan_out = reserve(&mut outputs, output)?;
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = load_scenario(path, layout)?;
+    let scenario = load_scenario_at(path, edits)?;
     let started = Instant::now();
     let planned = pipeline::plan_with(&scenario, solver, timing, deconflict)
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;

@@ -7,7 +7,8 @@
 //! without colliding and with the least flying. It starts from Kim,
 //! Ben-Othman and Bellavista, "On Construction of Collision-free UAV
 //! Reinforced Barrier" (the MUCofRE problem), and its future work: regions
-//! of any shape, several at once, shorter layouts.
+//! of any shape, several at once, shorter layouts, different sensing ranges
+//! and speeds, altitude, and the least time to form.
 //!
 //! ## Module map
 //! Data flows one way, top to bottom; no module reaches back up.
@@ -33,6 +34,9 @@
 //! | [`solvers::bottleneck`](mod@solvers::bottleneck) | min-max movement, then min total | §VI |
 //! | [`solvers::ilp`](mod@solvers::ilp) | the paper's ILP, exact, pure-Rust MILP (small instances) | §IV-D |
 //! | [`solvers::capt`](mod@solvers::capt) | CAPT: least total squared distance, flown synchronized | — |
+//! | [`solvers::line_bottleneck`] | the time to form at fleet scale, without listing the pairs | §VI |
+//! | [`solvers::mixed_ranges`] | mixed sensing ranges: positions and assignment chosen together, by range class, and exactly (ILP) on small instances | §VI |
+//! | [`barrier::sensor`] | a downward sensor cone: its ground footprint and best altitude | §VI |
 //! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
 //! | [`plan::scenario`] | the input file, its defaults, bounds and validation | §IV-A |
 //! | [`plan::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |

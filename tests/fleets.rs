@@ -650,6 +650,56 @@ fn altitude_auto_takes_the_largest_footprint() {
         0
     );
     assert_eq!(sb.cofre(&["verify", "cone.json", "best.json"]).code, 1);
+    // Every command that reads the plan's scenario takes the flag too
+    // (repair refused it, and view and certify judged the plan at the
+    // file's altitude).
+    let lost = best["moves"][0]["uav"].as_str().unwrap().to_string();
+    let auto = ["--altitude", "auto"];
+    let with = |args: &[&str]| -> Vec<String> {
+        args.iter().chain(&auto).map(|a| a.to_string()).collect()
+    };
+    let run = |args: Vec<String>| sb.cofre(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    let repaired = run(with(&[
+        "repair",
+        "cone.json",
+        "best.json",
+        "--failed",
+        &lost,
+        "-o",
+        "r.json",
+    ]));
+    assert_eq!(repaired.code, 0, "{}", repaired.stderr);
+    assert_eq!(
+        run(with(&[
+            "verify",
+            "cone.json",
+            "r.json",
+            "--base",
+            "best.json"
+        ]))
+        .code,
+        0
+    );
+    let viewed = run(with(&["view", "cone.json", "best.json", "-o", "v.html"]));
+    assert!(
+        viewed.stderr.contains("the plan verifies"),
+        "{}",
+        viewed.stderr
+    );
+    assert_eq!(run(with(&["certify", "cone.json", "best.json"])).code, 0);
+    assert_eq!(
+        run(with(&[
+            "intrude",
+            "cone.json",
+            "best.json",
+            "--paths",
+            "100"
+        ]))
+        .code,
+        0
+    );
+    sb.cofre(&["intrude", "best.json", "--altitude", "auto"])
+        .assert_bad_input(&["--altitude", "SCENARIO"]);
     sb.cofre(&["plan", "cone.json", "--altitude", "500", "-o", "x.json"])
         .assert_bad_input(&["cone.json", "altitude", "500"]);
     sb.cofre(&["plan", "cone.json", "--altitude", "high", "-o", "x.json"])

@@ -466,3 +466,154 @@ fn geojson_uavs_carry_their_own_range() {
     let back = cofre::plan::geojson::scenario_to_geojson(&s).unwrap();
     assert!(back.contains("\"sensing_range\":150"), "{back}");
 }
+
+/// Findings of a hostile review, each failing on the binary before its fix.
+mod review {
+    use super::common::{Sandbox, fixture};
+
+    fn json(sb: &Sandbox, name: &str) -> serde_json::Value {
+        serde_json::from_str(&sb.read(name)).unwrap()
+    }
+
+    /// `repair` kept the scenario's range as the spacing and let UAVs of
+    /// a shorter range stand on the positions: its plans failed `verify`.
+    #[test]
+    fn repair_keeps_the_spacing_and_its_ranges() {
+        for name in ["mixed-long.json", "mixed-all-own.json"] {
+            let sb = Sandbox::new();
+            let s = fixture(name);
+            assert_eq!(sb.cofre(&["plan", &s, "-o", "base.json"]).code, 0);
+            let base = json(&sb, "base.json");
+            let lost = base["moves"][3]["uav"].as_str().unwrap().to_string();
+            let run = sb.cofre(&["repair", &s, "base.json", "--failed", &lost, "-o", "r.json"]);
+            assert_eq!(run.code, 0, "{name}: {}", run.stderr);
+            let fixed = json(&sb, "r.json");
+            assert_eq!(fixed["spacing"], base["spacing"], "{name}");
+            let spacing = fixed["spacing"].as_f64().unwrap();
+            for m in fixed["moves"].as_array().unwrap() {
+                assert!(
+                    m["sensing_range"].as_f64().unwrap() >= spacing,
+                    "{name}: {m}"
+                );
+            }
+            let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+            assert_eq!(v.code, 0, "{name}: {}", v.stdout);
+        }
+    }
+
+    /// Sixteen 180 m UAVs hover next to the 180 m positions and five
+    /// longer ranges (296–300 m) each have enough UAVs: the four longest
+    /// classes all put a UAV in flight past a hovering one, and the cut at
+    /// four classes left the one safe plan out.
+    #[test]
+    fn a_safe_class_beyond_the_first_four_is_found() {
+        let sb = Sandbox::new();
+        let run = sb.cofre(&["plan", &fixture("mixed-crowd.json"), "-o", "p.json"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let p = json(&sb, "p.json");
+        assert_eq!(p["spacing"].as_f64(), Some(180.0));
+        assert_eq!(p["summary"]["safe"], true);
+    }
+
+    /// The ILP refuses the 180 m class (too many pairs) but takes the
+    /// 250 m one: the plan used to fail with the refusal.
+    #[test]
+    fn a_class_the_solver_refuses_is_passed_over() {
+        let sb = Sandbox::new();
+        let run = sb.cofre(&[
+            "plan",
+            &fixture("mixed-ilp.json"),
+            "--solver",
+            "ilp",
+            "-o",
+            "p.json",
+        ]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        assert_eq!(json(&sb, "p.json")["spacing"].as_f64(), Some(250.0));
+    }
+
+    /// `verify --failures`, `certify` and `intrude` took the scenario's
+    /// positions and one range: they named the wrong UAVs, passed a plan
+    /// with a hole and failed a sound one.
+    #[test]
+    fn failures_certify_and_intrude_use_each_uav_range() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-all-own.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "p.json"]).code, 0);
+        let moves = json(&sb, "p.json")["moves"].as_array().unwrap().len();
+        let v = sb.cofre(&["verify", &s, "p.json", "--failures", "1"]);
+        assert!(
+            v.stdout.contains(&format!("of {moves} UAVs")),
+            "{moves} moves: {}",
+            v.stdout
+        );
+        assert_eq!(sb.cofre(&["certify", &s, "p.json"]).code, 0);
+        let intruded = sb.cofre(&["intrude", &s, "p.json", "--paths", "200"]);
+        assert_eq!(intruded.code, 0, "{}", intruded.stdout);
+        // Two UAVs gone from the formation: a hole, which certify sees.
+        let mut holed = json(&sb, "p.json");
+        let list = holed["moves"].as_array_mut().unwrap();
+        list.remove(8);
+        list.remove(6);
+        sb.write("holed.json", &holed.to_string());
+        assert_eq!(sb.cofre(&["certify", &s, "holed.json"]).code, 1);
+    }
+
+    /// A one-range scenario's plan claiming ranges (a move's copy, a
+    /// tally) passed `verify`.
+    #[test]
+    fn range_claims_in_a_one_range_plan_fail() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-homog.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "p.json"]).code, 0);
+        let mut p = json(&sb, "p.json");
+        p["moves"][0]["sensing_range"] = serde_json::json!(999.0);
+        sb.write("claim.json", &p.to_string());
+        let v = sb.cofre(&["verify", &s, "claim.json"]);
+        assert_eq!(v.code, 1);
+        assert!(v.stdout.contains("FAIL ranges"), "{}", v.stdout);
+        let mut p = json(&sb, "p.json");
+        p["summary"]["ranges"] = serde_json::json!([{"range": 180.0, "uavs": 30, "serving": 16}]);
+        sb.write("tally.json", &p.to_string());
+        assert_eq!(sb.cofre(&["verify", &s, "tally.json"]).code, 1);
+    }
+
+    /// A handful of tiny ranges made validation build millions of
+    /// positions per range (34 s for 20 ranges); now the total over the
+    /// range classes is bounded first. A fleet no class can serve says
+    /// which range comes closest.
+    #[test]
+    fn range_classes_are_bounded_and_named() {
+        let sb = Sandbox::new();
+        let mut uavs: Vec<String> = (0..30)
+            .map(|i| format!(r#"{{"id": "u{i}", "x": {}, "y": 500}}"#, 10 + 30 * i))
+            .collect();
+        for i in 0..20 {
+            uavs.push(format!(
+                r#"{{"id": "t{i}", "x": {}, "y": 100, "sensing_range": {}}}"#,
+                10 + 30 * i,
+                0.002 + 0.0001 * i as f64
+            ));
+        }
+        sb.write(
+            "tiny.json",
+            &format!(
+                r#"{{"region": {{"width": 1000, "height": 1000}}, "sensing_range": 180,
+                "safety_distance": 0, "uavs": [{}]}}"#,
+                uavs.join(", ")
+            ),
+        );
+        sb.cofre(&["plan", "tiny.json", "-o", "x.json"])
+            .assert_bad_input(&["tiny.json", "uavs", "range classes", "2000000"]);
+        sb.write(
+            "few.json",
+            r#"{"region": {"width": 1000, "height": 1000}, "sensing_range": 50,
+            "uavs": [{"id": "a", "x": 10, "y": 10, "sensing_range": 400},
+                     {"id": "b", "x": 990, "y": 10, "sensing_range": 400},
+                     {"id": "c", "x": 500, "y": 700}]}"#,
+        );
+        sb.cofre(&["plan", "few.json"])
+            .assert_bad_input(&["few.json", "uavs", "400"]);
+        assert!(!sb.path("x.json").exists());
+    }
+}

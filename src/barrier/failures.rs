@@ -16,7 +16,7 @@
 //! touches a side or is an articulation point once the first is gone). A
 //! test checks this pruning against certifying every set.
 
-use crate::barrier::certificate::{CertificateError, is_certified, overlap_graph};
+use crate::barrier::certificate::{CertificateError, is_certified_mixed, overlap_graph_mixed};
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use rayon::prelude::*;
@@ -81,11 +81,37 @@ pub fn failure_tolerance(
     r: f64,
     k: usize,
 ) -> Result<FailureReport, FailureError> {
+    failure_tolerance_mixed(region, formation, &vec![r; formation.len()], k)
+}
+
+/// [`failure_tolerance`] for a fleet of mixed ranges: member `i` of the
+/// formation senses `radii[i]` (disks decided as
+/// [`crate::barrier::certificate::certify_mixed`] decides them).
+///
+/// # Errors
+/// As [`failure_tolerance`], and unless there is one radius per member.
+///
+/// # Examples
+/// ```
+/// use cofre::{barrier::failures::failure_tolerance_mixed, geometry::Point, barrier::region::Region};
+/// // A wall of a big disk and a small one: the big one alone is not enough.
+/// let region = Region::new(100.0, 20.0);
+/// let f = vec![("big".to_string(), Point::new(30.0, 10.0)), ("small".to_string(), Point::new(85.0, 10.0))];
+/// let report = failure_tolerance_mixed(&region, &f, &[40.0, 20.0], 1).unwrap();
+/// assert!(report.intact);
+/// assert_eq!(report.critical, vec!["big".to_string(), "small".to_string()]);
+/// ```
+pub fn failure_tolerance_mixed(
+    region: &Region,
+    formation: &[(String, Point)],
+    radii: &[f64],
+    k: usize,
+) -> Result<FailureReport, FailureError> {
     if !(1..=MAX_FAILURES).contains(&k) {
         return Err(FailureError::Unsupported(k));
     }
     let all: Vec<Point> = formation.iter().map(|f| f.1).collect();
-    let intact = is_certified(region, &all, r)?;
+    let intact = is_certified_mixed(region, &all, radii)?;
     let mut report = FailureReport {
         k,
         intact,
@@ -98,15 +124,16 @@ pub fn failure_tolerance(
         return Ok(report);
     }
     let without = |lost: &[usize]| -> Result<bool, CertificateError> {
-        let rest: Vec<Point> = all
+        let (rest, rest_radii): (Vec<Point>, Vec<f64>) = all
             .iter()
+            .zip(radii)
             .enumerate()
             .filter(|(i, _)| !lost.contains(i))
-            .map(|(_, p)| *p)
-            .collect();
-        is_certified(region, &rest, r)
+            .map(|(_, (p, r))| (*p, *r))
+            .unzip();
+        is_certified_mixed(region, &rest, &rest_radii)
     };
-    let graph = overlap_graph(region, &all, r)?;
+    let graph = overlap_graph_mixed(region, &all, radii)?;
     let vertices = graph.touches_boundary.len();
     let mut adjacency = vec![Vec::new(); vertices];
     for &(a, b) in &graph.edges {
@@ -173,9 +200,22 @@ pub fn field_tolerance(
     r: f64,
     k: usize,
 ) -> Result<FailureReport, FailureError> {
+    field_tolerance_mixed(field, formation, &vec![r; formation.len()], k)
+}
+
+/// [`field_tolerance`] with a radius per member ([`failure_tolerance_mixed`]).
+///
+/// # Errors
+/// As [`failure_tolerance_mixed`].
+pub fn field_tolerance_mixed(
+    field: &crate::barrier::Field,
+    formation: &[(String, Point)],
+    radii: &[f64],
+    k: usize,
+) -> Result<FailureReport, FailureError> {
     let mut merged: Option<FailureReport> = None;
     for site in &field.sites {
-        let report = failure_tolerance(&site.region, formation, r, k)?;
+        let report = failure_tolerance_mixed(&site.region, formation, radii, k)?;
         merged = Some(match merged {
             None => report,
             Some(mut m) => {
@@ -348,7 +388,7 @@ mod tests {
                     .filter(|i| !lost.contains(i))
                     .map(|i| pts[i])
                     .collect();
-                is_certified(&region, &rest, r).unwrap()
+                crate::barrier::certificate::is_certified(&region, &rest, r).unwrap()
             };
             let alone: Vec<bool> = (0..n).map(|i| without(&[i])).collect();
             let critical: Vec<String> = (0..n)

@@ -312,11 +312,37 @@ pub fn simulate(
     paths: usize,
     seed: u64,
 ) -> IntrusionReport {
+    simulate_mixed(region, formation, &vec![r; formation.len()], paths, seed)
+}
+
+/// [`simulate`] for a fleet of mixed ranges: UAV `i` senses `radii[i]`.
+/// The same seed draws the same paths as [`simulate`].
+///
+/// # Panics
+/// Unless there is one radius per UAV.
+///
+/// # Examples
+/// ```
+/// use cofre::{barrier::intruders::simulate_mixed, geometry::Point, barrier::region::Region};
+/// let region = Region::new(100.0, 100.0);
+/// let report = simulate_mixed(&region, &[Point::new(50.0, 50.0), Point::new(0.0, 0.0)], &[71.0, 5.0], 100, 7);
+/// assert!(report.all_detected);
+/// ```
+pub fn simulate_mixed(
+    region: &Region,
+    formation: &[Point],
+    radii: &[f64],
+    paths: usize,
+    seed: u64,
+) -> IntrusionReport {
+    assert_eq!(formation.len(), radii.len(), "one radius per UAV");
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (lo, hi) = region.bounds();
-    let cell = (2.0 * r).max((hi.x - lo.x).max(hi.y - lo.y) / 64.0);
-    let radii = vec![r; formation.len()];
-    let index = DiskIndex::new(formation, &radii, cell);
+    let r = radii.iter().copied().fold(0.0, f64::max);
+    let cell = (2.0 * r)
+        .max((hi.x - lo.x).max(hi.y - lo.y) / 64.0)
+        .max(f64::MIN_POSITIVE);
+    let index = DiskIndex::new(formation, radii, cell);
     let kinds: Vec<KindReport> = Kind::ALL
         .into_iter()
         .map(|kind| {

@@ -685,15 +685,16 @@ pub enum PathStyle {
     Detected,
 }
 
-/// Draws a formation's sensing disks over the regions, with paths on top:
-/// the picture of `cofre certify --svg` and `cofre intrude --svg`.
+/// Draws a formation's sensing disks (disk `i` of radius `radii[i]`) over
+/// the regions, with paths on top: the picture of `cofre certify --svg`
+/// and `cofre intrude --svg`.
 /// `lines` are printed in the side panel under `title`.
 ///
 /// # Examples
 /// ```
 /// use cofre::{geometry::Point, barrier::region::Region};
 /// use cofre::output::svg::{render_barrier, Caption, PathStyle};
-/// let svg = render_barrier(&[Region::new(100.0, 100.0)], &[Point::new(50.0, 50.0)], 30.0,
+/// let svg = render_barrier(&[Region::new(100.0, 100.0)], &[Point::new(50.0, 50.0)], &[30.0],
 ///     &[(vec![[0.0, 10.0], [100.0, 10.0]], PathStyle::Witness)], "a hole",
 ///     &[Caption::plain("1 disk"), Caption::alarm("NOT certified")]);
 /// assert!(svg.contains("<polyline"));
@@ -701,7 +702,7 @@ pub enum PathStyle {
 pub fn render_barrier(
     regions: &[Region],
     disks: &[Point],
-    r: f64,
+    radii: &[f64],
     paths: &[(Vec<[f64; 2]>, PathStyle)],
     title: &str,
     lines: &[Caption],
@@ -726,7 +727,7 @@ pub fn render_barrier(
     clip(&mut out, &f, &refs, "region");
     out.push_str(r#"<g clip-path="url(#region)">"#);
     out.push('\n');
-    for c in disks {
+    for (c, r) in disks.iter().zip(radii) {
         let _ = writeln!(
             out,
             r#"<circle cx="{:.1}" cy="{:.1}" r="{:.1}" fill="{DISK}" fill-opacity="0.18" stroke="{DISK}" stroke-opacity="0.6" stroke-width="1"/>"#,

@@ -144,20 +144,38 @@ pub fn repair(
         ..scenario.clone()
     };
     let timing: Timing = base.timing.parse().unwrap_or(Timing::SameSpeed);
-    let positions = survivors.positions();
-    let starts = survivors.starts();
-    let (assignment, strategy) = if survivors.uavs.len() >= positions.len() {
+    // The base's barrier: a mixed fleet keeps its spacing, and only UAVs
+    // seeing at least that far may stand on it.
+    let spacing = scenario.spacing_of(base);
+    let positions = survivors.positions_at(spacing);
+    let able: Vec<usize> = (0..survivors.uavs.len())
+        .filter(|&i| survivors.range_of(&survivors.uavs[i]) >= spacing)
+        .collect();
+    let (assignment, strategy) = if able.len() >= positions.len() {
         let field = survivors.field();
+        let starts: Vec<Point> = able.iter().map(|&i| survivors.uavs[i].start()).collect();
         let instance = Instance {
             field: &field,
             starts: &starts,
             positions: &positions,
         };
-        (Solver::Optimal.solve(&instance)?, Strategy::Spares)
+        let sub = Solver::Optimal.solve(&instance)?;
+        let mut fates = vec![Fate::Idle; survivors.uavs.len()];
+        for (k, &i) in able.iter().enumerate() {
+            fates[i] = sub.fates[k];
+        }
+        (Assignment { fates }, Strategy::Spares)
     } else {
-        shift(&survivors, base, &positions)?
+        shift(&survivors, base, &positions, spacing)?
     };
-    let mut plan = Plan::new(&survivors, &positions, "repair", &assignment, timing);
+    let mut plan = Plan::spaced(
+        &survivors,
+        &positions,
+        spacing,
+        "repair",
+        &assignment,
+        timing,
+    );
     plan.repair = Some(RepairOrigin {
         failed: failed.to_vec(),
         formation: survivors
@@ -179,6 +197,7 @@ fn shift(
     survivors: &Scenario,
     base: &Plan,
     positions: &[crate::barrier::potential_positions::PotentialPosition],
+    spacing: f64,
 ) -> Result<(Assignment, Strategy), RepairError> {
     let index: HashMap<String, usize> = (0..positions.len()).map(|i| (position_id(i), i)).collect();
     let serving: HashMap<&str, usize> = base
@@ -194,7 +213,9 @@ fn shift(
             None => Fate::Idle,
         })
         .collect();
-    let radius = survivors.sensing_radius();
+    // Every UAV on a position sees at least `spacing`: disks of that radius
+    // certifying means the real ones do (for one range, the range itself).
+    let radius = spacing * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
     let formation = |fates: &[Fate]| -> Vec<Point> {
         fates
             .iter()
@@ -241,7 +262,7 @@ fn shift(
         let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
         for e in (0..positions.len()).filter(|p| !filled.contains(p)) {
             for (d, u) in survivors.uavs.iter().enumerate() {
-                if !moved.contains(&d) {
+                if !moved.contains(&d) && survivors.range_of(u) >= spacing {
                     candidates.push((u.start().distance(positions[e].point), d, e));
                 }
             }

@@ -300,6 +300,30 @@ pub enum Invalidity {
         /// The limit, [`MAX_POSITIONS`].
         limit: usize,
     },
+    /// A mixed fleet's range classes give too many positions together.
+    #[error(
+        "field `uavs`: the fleet's {classes} sensing ranges give {count} potential positions over all their range classes, more than the limit of {limit}"
+    )]
+    ClassPositions {
+        /// Distinct ranges.
+        classes: usize,
+        /// Positions over all classes (saturating, before merging).
+        count: usize,
+        /// The limit, [`MAX_POSITIONS`].
+        limit: usize,
+    },
+    /// No range class of a mixed fleet can fill its positions.
+    #[error(
+        "field `uavs`: no sensing range of the fleet has enough UAVs to hold a barrier; closest: {have} UAVs see {} m or more, and positions that far apart need {need}", Num(*.range)
+    )]
+    NoRangeClass {
+        /// The class that comes closest.
+        range: f64,
+        /// UAVs with at least that range.
+        have: usize,
+        /// Its positions.
+        need: usize,
+    },
     /// More UAVs than cofre plans for.
     #[error("field `uavs`: {count} UAVs, more than the limit of {limit}")]
     TooManyUavs {
@@ -678,7 +702,8 @@ impl Scenario {
         }
         if s.sensor.is_some() {
             s.sensing_range = f64::NAN;
-            s.resolve_sensor()?;
+            s.resolve_sensor()
+                .map_err(|e| format!("with --altitude: {e}"))?;
         }
         Ok(s)
     }
@@ -1251,7 +1276,7 @@ impl Validation for Scenario {
                     count,
                     limit: MAX_POSITIONS
                 });
-            } else if safety_ok && self.uavs.len() < count {
+            } else if safety_ok && self.uavs.len() < count && !self.mixed_ranges() {
                 // Merging only removes positions: with at least `count`
                 // UAVs there are enough, and nothing need be built here.
                 positions_needed = Some(
@@ -1400,42 +1425,56 @@ impl Validation for Scenario {
                 need
             });
         }
-        // A mixed fleet needs one range class whose UAVs (those with at
-        // least that range) can fill the positions spaced that far apart.
+        // A mixed fleet: its range classes' positions together within the
+        // limit, and one class whose UAVs (those with at least that range)
+        // can fill the positions spaced that far apart.
         if let Some(field) = &field
             && range_ok
             && safety_ok
             && self.mixed_ranges()
             && self.uavs.iter().all(|u| {
                 u.sensing_range
-                    .is_none_or(|r| r.is_finite() && r >= safety && r >= MIN_RANGE)
+                    .is_none_or(|r| r >= safety && (MIN_RANGE..=MAX_EXTENT).contains(&r))
             })
-            && self
-                .range_classes()
-                .iter()
-                .all(|&r| position_count(field, r) <= MAX_POSITIONS)
-            && self
-                .class_counts(field)
-                .iter()
-                .all(|&(have, need)| have < need)
         {
-            let (have, need) = *self.class_counts(field).last().expect("a class");
-            report!(Invalidity::TooFewUavs { have, need });
+            let classes = self.range_classes();
+            let count = classes
+                .iter()
+                .fold(0usize, |n, &r| n.saturating_add(position_count(field, r)));
+            if count > MAX_POSITIONS {
+                report!(Invalidity::ClassPositions {
+                    classes: classes.len(),
+                    count,
+                    limit: MAX_POSITIONS
+                });
+            } else {
+                let counts = self.class_counts(field);
+                if counts.iter().all(|&(_, have, need)| have < need) {
+                    let (range, have, need) = *counts
+                        .iter()
+                        .max_by(|a, b| {
+                            (a.1 as f64 / a.2 as f64).total_cmp(&(b.1 as f64 / b.2 as f64))
+                        })
+                        .expect("a class");
+                    report!(Invalidity::NoRangeClass { range, have, need });
+                }
+            }
         }
     }
 }
 
 impl Scenario {
-    /// Per range class (longest first): how many UAVs have at least that
-    /// range, and how many positions spaced that far apart there are.
-    fn class_counts(&self, field: &Field) -> Vec<(usize, usize)> {
+    /// Per range class (longest first): the range, how many UAVs have at
+    /// least that range, and how many positions spaced that far apart
+    /// there are.
+    fn class_counts(&self, field: &Field) -> Vec<(f64, usize, usize)> {
         let ranges: Vec<f64> = self.uavs.iter().map(|u| self.range_of(u)).collect();
         self.range_classes()
             .into_iter()
             .map(|c| {
                 let have = ranges.iter().filter(|&&r| r >= c).count();
                 let need = potential_positions(field, c, self.safety_distance).len();
-                (have, need)
+                (c, have, need)
             })
             .collect()
     }

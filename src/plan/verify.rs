@@ -285,14 +285,23 @@ fn ranges_check(scenario: &Scenario, plan: &Plan, fleet: &[Uav], spacing: f64) -
                 crate::geometry::Num(spacing)
             ));
         }
-        if m.sensing_range != Some(range) {
+        let copy = scenario.mixed_ranges().then_some(range);
+        if m.sensing_range != copy {
+            let shown = |r: Option<f64>| {
+                r.map_or("absent".to_string(), |r| {
+                    crate::geometry::Num(r).to_string()
+                })
+            };
             wrong.push(format!(
-                "{}: sensing_range {} but the scenario's is {}",
+                "{}: sensing_range {} but the scenario's is {}{}",
                 m.uav,
-                m.sensing_range
-                    .map_or("absent".to_string(), |r| crate::geometry::Num(r)
-                        .to_string()),
-                crate::geometry::Num(range)
+                shown(m.sensing_range),
+                crate::geometry::Num(range),
+                if copy.is_none() {
+                    " (one range for the fleet: no copy)"
+                } else {
+                    ""
+                }
             ));
         }
     }
@@ -314,7 +323,7 @@ fn ranges_check(scenario: &Scenario, plan: &Plan, fleet: &[Uav], spacing: f64) -
                     .count(),
             }
         })
-        .filter(|c| c.uavs > 0)
+        .filter(|c| c.uavs > 0 && scenario.mixed_ranges())
         .collect();
     if plan.summary.ranges != truth {
         wrong.push(format!(
@@ -917,7 +926,11 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             .unwrap_or(scenario.sensing_range)
     };
     let final_ranges: Vec<f64> = ids.iter().map(|id| own_range(id)).collect();
-    if scenario.mixed_ranges() {
+    // A mixed fleet's ranges, and range claims a one-range plan must not make.
+    if scenario.mixed_ranges()
+        || !plan.summary.ranges.is_empty()
+        || plan.moves.iter().any(|m| m.sensing_range.is_some())
+    {
         checks.push(ranges_check(scenario, plan, &fleet, spacing));
     }
     let paper = field.sites.len() == 1

@@ -18,7 +18,9 @@
 //! `c` may stand on any of them: the rule holds whoever stands where. The
 //! heuristic solves the assignment exactly (any [`crate::solvers`]
 //! solver) over those UAVs for the classes whose UAVs can fill their
-//! positions, longest range first, at most [`MAX_CLASSES`] of them, and
+//! positions, longest range first, at most [`MAX_CLASSES`] of them (more
+//! while every one solved has a blocked position, below; a class the
+//! solver refuses, such as the ILP's size limit, is passed over), and
 //! keeps the best by: fewest positions with a shorter-range UAV standing
 //! within the safety distance (that UAV stays put, and whoever flies there
 //! would come too close to it: no wait fixes that), fewest unfilled, then
@@ -121,10 +123,11 @@ fn classes(ranges: &[f64]) -> Vec<f64> {
     c
 }
 
-/// The range classes [`place_by_class`] solves for: those whose UAVs
-/// (range at least the class) can fill the positions spaced that far
-/// apart, longest first, at most [`MAX_CLASSES`]; when none can, the one
-/// that fills the largest share of its positions.
+/// The range classes whose UAVs (range at least the class) can fill the
+/// positions spaced that far apart, longest first; when none can, the one
+/// that fills the largest share of its positions. [`place_by_class`]
+/// solves the first [`MAX_CLASSES`] of them, and more while every class
+/// solved has a blocked position.
 ///
 /// # Examples
 /// ```
@@ -139,42 +142,52 @@ fn classes(ranges: &[f64]) -> Vec<f64> {
 /// assert_eq!(candidate_classes(&field, &ranges[1..], 3.0), vec![180.0]);
 /// ```
 pub fn candidate_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<f64> {
-    let all = classes(ranges);
-    let counts: Vec<(f64, usize, usize)> = all
-        .iter()
-        .map(|&c| {
+    class_table(field, ranges, safety)
+        .into_iter()
+        .map(|(c, _)| c)
+        .collect()
+}
+
+/// [`candidate_classes`] with each class's positions (built once).
+fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<PotentialPosition>)> {
+    let all: Vec<(f64, usize, Vec<PotentialPosition>)> = classes(ranges)
+        .into_iter()
+        .map(|c| {
             let have = ranges.iter().filter(|&&r| r >= c).count();
-            (c, have, potential_positions(field, c, safety).len())
+            (c, have, potential_positions(field, c, safety))
         })
         .collect();
-    let feasible: Vec<f64> = counts
-        .iter()
-        .filter(|(_, have, need)| have >= need)
-        .map(|&(c, _, _)| c)
-        .take(MAX_CLASSES)
-        .collect();
-    if !feasible.is_empty() {
-        return feasible;
+    if all.iter().any(|(_, have, p)| *have >= p.len()) {
+        return all
+            .into_iter()
+            .filter(|(_, have, p)| *have >= p.len())
+            .map(|(c, _, p)| (c, p))
+            .collect();
     }
-    let share = |&(_, have, need): &(f64, usize, usize)| have as f64 / need.max(1) as f64;
-    let best = counts
-        .iter()
-        .fold(None::<&(f64, usize, usize)>, |best, c| match best {
-            Some(b) if share(b) >= share(c) => Some(b),
-            _ => Some(c),
-        });
-    best.map(|&(c, _, _)| vec![c]).unwrap_or_default()
+    let share = |have: usize, p: &[PotentialPosition]| have as f64 / p.len().max(1) as f64;
+    let mut best: Option<(f64, usize, Vec<PotentialPosition>)> = None;
+    for entry in all {
+        if best
+            .as_ref()
+            .is_none_or(|b| share(entry.1, &entry.2) > share(b.1, &b.2))
+        {
+            best = Some(entry);
+        }
+    }
+    best.map(|(c, _, p)| vec![(c, p)]).unwrap_or_default()
 }
 
 /// The fleet-scale heuristic (see the module docs): per candidate class,
 /// positions spaced by it and `solve` over the UAVs of at least that
 /// range (the others idle), keeping the best by `criterion`.
 ///
-/// `solve` gets the class's instance and its UAVs' speeds. Complexity: at
-/// most [`MAX_CLASSES`] solves plus one Algorithm 1 per distinct range.
+/// `solve` gets the class's instance and its UAVs' speeds. A class `solve`
+/// refuses is passed over. Complexity: at most [`MAX_CLASSES`] solves
+/// (more only while every class solved has a position a shorter-range UAV
+/// stands on) plus one Algorithm 1 per distinct range.
 ///
 /// # Errors
-/// The first error `solve` returns.
+/// The first error `solve` returns, when it refuses every class.
 ///
 /// # Panics
 /// Unless `ranges` and `speeds` have one entry per start, ranges positive.
@@ -207,8 +220,11 @@ where
 {
     assert!(ranges.len() == starts.len() && speeds.len() == starts.len());
     let mut best: Option<(Placement, [f64; 4])> = None;
-    for c in candidate_classes(field, ranges, safety) {
-        let positions = potential_positions(field, c, safety);
+    let mut refused: Option<SolveError> = None;
+    for (tried, (c, positions)) in class_table(field, ranges, safety).into_iter().enumerate() {
+        if tried >= MAX_CLASSES && best.as_ref().is_some_and(|(_, key)| key[0] == 0.0) {
+            break;
+        }
         let members: Vec<usize> = (0..starts.len()).filter(|&i| ranges[i] >= c).collect();
         let sub_starts: Vec<Point> = members.iter().map(|&i| starts[i]).collect();
         let sub_speeds: Vec<f64> = members.iter().map(|&i| speeds[i]).collect();
@@ -217,7 +233,13 @@ where
             starts: &sub_starts,
             positions: &positions,
         };
-        let sub = solve(&instance, &sub_speeds)?;
+        let sub = match solve(&instance, &sub_speeds) {
+            Ok(sub) => sub,
+            Err(e) => {
+                refused.get_or_insert(e);
+                continue;
+            }
+        };
         let mut fates = vec![Fate::Idle; starts.len()];
         for (k, &i) in members.iter().enumerate() {
             fates[i] = sub.fates[k];
@@ -239,7 +261,13 @@ where
             best = Some((placement, key));
         }
     }
-    Ok(best.expect("at least one class").0)
+    match (best, refused) {
+        (Some((p, _)), _) => Ok(p),
+        (None, Some(e)) => Err(e),
+        (None, None) => Err(SolveError::Infeasible {
+            solver: "mixed ranges",
+        }),
+    }
 }
 
 /// How many of `positions` have a UAV outside `members` (too short a

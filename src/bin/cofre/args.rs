@@ -93,6 +93,9 @@ enum Command {
         /// Draw the disks and the witness path as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// Formation altitude in metres, or auto, as `plan --altitude` was given.
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Fly random intruders of the paper's penetration types past a plan's formation.
     Intrude {
@@ -112,6 +115,9 @@ enum Command {
         /// Print the report as JSON.
         #[arg(long)]
         json: bool,
+        /// Formation altitude in metres, or auto, as `plan --altitude` was given.
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Bring the barrier back after UAVs of a standing formation fail.
     Repair {
@@ -135,6 +141,9 @@ enum Command {
         /// Also draw the repair plan as SVG.
         #[arg(long)]
         svg: Option<PathBuf>,
+        /// Formation altitude in metres, or auto, as `plan --altitude` was given.
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Sweep solvers over generated instances: results.csv, summary.md, SVG plots.
     Experiment {
@@ -354,6 +363,9 @@ enum Command {
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long)]
         layout: Option<String>,
+        /// Formation altitude in metres, or auto, as `plan --altitude` was given.
+        #[arg(long, allow_negative_numbers = true)]
+        altitude: Option<String>,
     },
     /// Run every solver on an embedded scenario like the paper's Fig. 4.
     Demo {
@@ -442,6 +454,8 @@ pub enum Config {
         json: bool,
         /// SVG output.
         svg: Option<PathBuf>,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
     },
     /// `cofre intrude`.
     Intrude {
@@ -457,6 +471,8 @@ pub enum Config {
         svg: Option<PathBuf>,
         /// JSON output.
         json: bool,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
     },
     /// `cofre repair`.
     Repair {
@@ -474,6 +490,8 @@ pub enum Config {
         output: Option<PathBuf>,
         /// SVG output.
         svg: Option<PathBuf>,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
     },
     /// `cofre experiment`.
     Experiment {
@@ -543,6 +561,8 @@ pub enum Config {
         output: Option<PathBuf>,
         /// `--layout`.
         layout: Option<LayoutKind>,
+        /// `--altitude`.
+        altitude: Option<cofre::plan::scenario::Altitude>,
     },
     /// `cofre demo`.
     Demo {
@@ -720,11 +740,13 @@ fn validate(command: Command) -> Result<Config, String> {
             input,
             json,
             svg,
+            altitude,
         } => Config::Certify {
             scenario,
             input,
             json,
             svg,
+            altitude: altitude_flag(altitude)?,
         },
         Command::Intrude {
             mut files,
@@ -732,6 +754,7 @@ fn validate(command: Command) -> Result<Config, String> {
             seed,
             svg,
             json,
+            altitude,
         } => {
             if paths == 0 || paths > MAX_PATHS {
                 return Err(format!(
@@ -739,6 +762,11 @@ fn validate(command: Command) -> Result<Config, String> {
                 ));
             }
             let plan = files.pop().expect("clap requires a plan");
+            if altitude.is_some() && files.is_empty() {
+                return Err(
+                    "--altitude: give SCENARIO PLAN (a plan alone has no sensor to fly)".into(),
+                );
+            }
             Config::Intrude {
                 scenario: files.pop(),
                 plan,
@@ -746,6 +774,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 seed,
                 svg,
                 json,
+                altitude: altitude_flag(altitude)?,
             }
         }
         Command::Repair {
@@ -756,6 +785,7 @@ fn validate(command: Command) -> Result<Config, String> {
             output,
             svg,
             layout,
+            altitude,
         } => {
             if failed.iter().any(|f| f.trim().is_empty()) {
                 return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
@@ -775,6 +805,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 output,
                 svg,
                 layout: layout_flag(layout)?,
+                altitude: altitude_flag(altitude)?,
             }
         }
         Command::Positions { scenario, layout } => Config::Positions {
@@ -937,11 +968,13 @@ fn validate(command: Command) -> Result<Config, String> {
             plan,
             output,
             layout,
+            altitude,
         } => Config::View {
             scenario,
             plan,
             output,
             layout: layout_flag(layout)?,
+            altitude: altitude_flag(altitude)?,
         },
         Command::Demo { out } => Config::Demo { out },
     })

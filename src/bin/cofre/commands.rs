@@ -178,7 +178,8 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             input,
             json,
             svg,
-        } => certify(console, &scenario, &input, json, svg.as_deref()),
+            altitude,
+        } => certify(console, (&scenario, altitude), &input, json, svg.as_deref()),
         Config::Intrude {
             scenario,
             plan,
@@ -186,9 +187,10 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             seed,
             svg,
             json,
+            altitude,
         } => intrude(
             console,
-            scenario.as_deref(),
+            (scenario.as_deref(), altitude),
             &plan,
             paths,
             seed,
@@ -203,10 +205,11 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             output,
             svg,
             layout,
+            altitude,
         } => repair(
             console,
             &scenario,
-            layout,
+            (layout, altitude),
             &plan,
             &bases,
             &failed,
@@ -299,7 +302,14 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
             plan,
             output,
             layout,
-        } => view(console, &scenario, layout, &plan, output.as_deref()),
+            altitude,
+        } => view(
+            console,
+            &scenario,
+            (layout, altitude),
+            &plan,
+            output.as_deref(),
+        ),
         Config::Demo { out } => demo(console, &out),
     }
 }
@@ -440,17 +450,37 @@ fn with_flags(message: &str) -> String {
 
 /// The formation with UAV ids, on the scenario's positions (moves naming
 /// an unknown position are left out; verification reports them).
-fn named_formation(scenario: &Scenario, plan: &Plan) -> Vec<(String, Point)> {
-    let positions = scenario.positions();
+///
+/// With each member's sensing radius (its own range from the scenario,
+/// enlarged by the certificate's tolerance; the scenario's for an unknown
+/// id).
+fn named_formation(scenario: &Scenario, plan: &Plan) -> (Vec<(String, Point)>, Vec<f64>) {
+    let positions = scenario.positions_at(scenario.spacing_of(plan));
     let at: std::collections::HashMap<String, Point> = positions
         .iter()
         .enumerate()
         .map(|(i, p)| (cofre::barrier::potential_positions::position_id(i), p.point))
         .collect();
+    let range: std::collections::HashMap<&str, f64> = scenario
+        .uavs
+        .iter()
+        .map(|u| (u.id.as_str(), scenario.range_of(u)))
+        .collect();
     plan.moves
         .iter()
-        .filter_map(|m| at.get(&m.position).map(|p| (m.uav.clone(), *p)))
-        .collect()
+        .filter_map(|m| {
+            at.get(&m.position).map(|p| {
+                let r = range
+                    .get(m.uav.as_str())
+                    .copied()
+                    .unwrap_or(scenario.sensing_range);
+                (
+                    (m.uav.clone(), *p),
+                    r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE),
+                )
+            })
+        })
+        .unzip()
 }
 
 /// Loads the base plans of a repair, oldest first.
@@ -478,10 +508,11 @@ fn verify(
     let bases = load_bases(bases)?;
     let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
     if let Some(k) = failures {
-        let report = cofre::barrier::failures::field_tolerance(
+        let (formation, radii) = named_formation(&scenario, &plan);
+        let report = cofre::barrier::failures::field_tolerance_mixed(
             &scenario.field(),
-            &named_formation(&scenario, &plan),
-            scenario.sensing_radius(),
+            &formation,
+            &radii,
             k,
         )?;
         v.push(Check {
@@ -534,8 +565,57 @@ fn failures_detail(r: &cofre::barrier::failures::FailureReport) -> String {
     format!("K = {}: {text}; {} failure sets decided", r.k, r.tested)
 }
 
-/// A plan's formation, or a JSON array of points `[[x, y], …]`.
-fn formation_from(path: &Path) -> Result<Vec<Point>> {
+/// A plan's formation, or a JSON array of points `[[x, y], …]`, with each
+/// disk's sensing range: a plan's moves take their UAV's own range from
+/// `scenario` (the scenario's for an unknown id), points the scenario's.
+fn formation_from(path: &Path, scenario: &Scenario) -> Result<(Vec<Point>, Vec<f64>)> {
+    let points = points_from(path)?;
+    let ranges = match &points {
+        Disks::Points(p) => vec![scenario.sensing_range; p.len()],
+        Disks::Plan(plan) => {
+            let range: std::collections::HashMap<&str, f64> = scenario
+                .uavs
+                .iter()
+                .map(|u| (u.id.as_str(), scenario.range_of(u)))
+                .collect();
+            plan.moves
+                .iter()
+                .map(|m| {
+                    range
+                        .get(m.uav.as_str())
+                        .copied()
+                        .unwrap_or(scenario.sensing_range)
+                })
+                .collect()
+        }
+    };
+    let centres = match points {
+        Disks::Points(p) => p,
+        Disks::Plan(plan) => plan.formation(),
+    };
+    Ok((centres, ranges))
+}
+
+/// Distinct ranges for a caption, longest first: `250, 180`.
+fn shown_ranges(ranges: &[f64]) -> String {
+    let mut distinct = ranges.to_vec();
+    distinct.sort_by(|a, b| b.total_cmp(a));
+    distinct.dedup();
+    distinct
+        .iter()
+        .map(|r| cofre::plan::input::Num(*r).to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// What `certify` reads: points, or a plan.
+enum Disks {
+    Points(Vec<Point>),
+    Plan(Box<Plan>),
+}
+
+/// Reads a JSON array of points `[[x, y], …]` or a plan.
+fn points_from(path: &Path) -> Result<Disks> {
     let shown = path.display().to_string();
     let text = read_text(path)?;
     if text.trim_start().starts_with('[') {
@@ -559,30 +639,36 @@ fn formation_from(path: &Path) -> Result<Vec<Point>> {
                 cofre::plan::input::Num(p[1])
             );
         }
-        Ok(points.iter().map(|p| Point::new(p[0], p[1])).collect())
+        Ok(Disks::Points(
+            points.iter().map(|p| Point::new(p[0], p[1])).collect(),
+        ))
     } else {
-        Ok(Plan::from_text(&shown, &text)?.formation())
+        Ok(Disks::Plan(Box::new(Plan::from_text(&shown, &text)?)))
     }
 }
 
 fn certify(
     console: &Console,
-    scenario: &Path,
+    (scenario, altitude): (&Path, Option<cofre::plan::scenario::Altitude>),
     input: &Path,
     json: bool,
     svg: Option<&Path>,
 ) -> Result<Outcome> {
     let mut outputs = Outputs::new(&[scenario, input]);
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = Scenario::load(scenario)?;
+    let scenario = load_scenario_at(scenario, (None, altitude))?;
     let field = scenario.field();
-    let disks = formation_from(input)?;
+    let (disks, ranges) = formation_from(input, &scenario)?;
+    let radii: Vec<f64> = ranges
+        .iter()
+        .map(|r| r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE))
+        .collect();
     let shown = input.display();
     let certificates = field
         .sites
         .iter()
         .map(|site| {
-            cofre::barrier::certificate::certify(&site.region, &disks, scenario.sensing_radius())
+            cofre::barrier::certificate::certify_mixed(&site.region, &disks, &radii)
                 .map_err(|e| anyhow!("{shown}: {e}"))
         })
         .collect::<Result<Vec<_>>>()?;
@@ -596,7 +682,7 @@ fn certify(
         let mut lines = vec![Caption::plain(format!(
             "{} sensing disks, r = {} m",
             disks.len(),
-            scenario.sensing_range
+            shown_ranges(&ranges)
         ))];
         for c in &certificates {
             let prefix = if certificates.len() > 1 {
@@ -627,7 +713,7 @@ fn certify(
             cofre::output::svg::render_barrier(
                 &regions,
                 &disks,
-                scenario.sensing_range,
+                &ranges,
                 &paths,
                 "cofre certify",
                 &lines,
@@ -671,7 +757,7 @@ fn certify(
 
 fn intrude(
     console: &Console,
-    scenario: Option<&Path>,
+    (scenario, altitude): (Option<&Path>, Option<cofre::plan::scenario::Altitude>),
     path: &Path,
     paths: usize,
     seed: u64,
@@ -684,17 +770,33 @@ fn intrude(
     let plan = Plan::load(path)?;
     // The regions and range come from the scenario; a plan alone is trusted
     // for them only when no scenario is given (the older form), and says so.
-    let (regions, range) = match scenario {
+    let (regions, ranges) = match scenario {
         Some(s) => {
-            let s = Scenario::load(s)?;
+            let s = load_scenario_at(s, (None, altitude))?;
             let field = s.field();
+            // Each UAV's own range, from the scenario.
+            let range: std::collections::HashMap<&str, f64> = s
+                .uavs
+                .iter()
+                .map(|u| (u.id.as_str(), s.range_of(u)))
+                .collect();
+            let ranges: Vec<f64> = plan
+                .moves
+                .iter()
+                .map(|m| {
+                    range
+                        .get(m.uav.as_str())
+                        .copied()
+                        .unwrap_or(s.sensing_range)
+                })
+                .collect();
             (
                 field
                     .sites
                     .into_iter()
                     .map(|s| s.region)
                     .collect::<Vec<_>>(),
-                s.sensing_range,
+                ranges,
             )
         }
         None => {
@@ -727,10 +829,23 @@ fn intrude(
                 bail!("{}: {problem}", path.display());
             }
             let field = claimed.field();
-            (
-                field.sites.into_iter().map(|s| s.region).collect(),
-                plan.sensing_range,
-            )
+            // The plan's own claims: each move's range, else the plan's.
+            let ranges: Vec<f64> = plan
+                .moves
+                .iter()
+                .map(|m| m.sensing_range.unwrap_or(plan.sensing_range))
+                .collect();
+            if let Some((i, r)) = ranges.iter().enumerate().find(|(_, r)| {
+                !(r.is_finite() && **r > 0.0 && **r <= cofre::plan::scenario::MAX_EXTENT)
+            }) {
+                bail!(
+                    "{}: field `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
+                    path.display(),
+                    cofre::plan::input::Num(*r),
+                    cofre::plan::scenario::MAX_EXTENT
+                );
+            }
+            (field.sites.into_iter().map(|s| s.region).collect(), ranges)
         }
     };
     let formation = plan.formation();
@@ -750,17 +865,23 @@ fn intrude(
             path.display()
         );
     }
-    let radius = range * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE);
+    let radii: Vec<f64> = ranges
+        .iter()
+        .map(|r| r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE))
+        .collect();
     let reports: Vec<_> = regions
         .iter()
-        .map(|region| cofre::barrier::intruders::simulate(region, &formation, radius, paths, seed))
+        .map(|region| {
+            cofre::barrier::intruders::simulate_mixed(region, &formation, &radii, paths, seed)
+        })
         .collect();
     let all_detected = reports.iter().all(|r| r.all_detected);
     if let Some(id) = svg_out {
         let mut drawn = Vec::new();
         let mut lines = vec![Caption::plain(format!(
-            "{} UAVs, r = {range} m, seed {seed}",
-            formation.len()
+            "{} UAVs, r = {} m, seed {seed}",
+            formation.len(),
+            shown_ranges(&ranges)
         ))];
         for (region, report) in regions.iter().zip(&reports) {
             for k in &report.kinds {
@@ -811,7 +932,7 @@ fn intrude(
             cofre::output::svg::render_barrier(
                 &regions,
                 &formation,
-                range,
+                &ranges,
                 &drawn,
                 "cofre intrude",
                 &lines,
@@ -877,7 +998,7 @@ fn intrude(
 fn repair(
     console: &Console,
     scenario_path: &Path,
-    layout: Option<LayoutKind>,
+    edits: (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
     base_path: &Path,
     base_paths: &[PathBuf],
     failed: &[String],
@@ -889,7 +1010,7 @@ fn repair(
     let mut outputs = Outputs::new(&read);
     let plan_out = reserve(&mut outputs, output)?;
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = load_scenario(scenario_path, layout)?;
+    let scenario = load_scenario_at(scenario_path, edits)?;
     let shown = base_path.display().to_string();
     let base = Plan::load(base_path)?;
     let bases = load_bases(base_paths)?;
@@ -1152,13 +1273,13 @@ fn export(
 fn view(
     console: &Console,
     scenario: &Path,
-    layout: Option<LayoutKind>,
+    edits: (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
     plan_path: &Path,
     output: Option<&Path>,
 ) -> Result<Outcome> {
     let mut outputs = Outputs::new(&[scenario, plan_path]);
     let id = reserve(&mut outputs, output)?;
-    let scenario = load_scenario(scenario, layout)?;
+    let scenario = load_scenario_at(scenario, edits)?;
     let plan = Plan::load(plan_path)?;
     let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
     let page = cofre::output::viewer::render(&scenario, &plan, &v);

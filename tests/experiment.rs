@@ -329,6 +329,29 @@ fn shards_merge_into_the_whole_sweep() {
 /// A fleet-mix cell: its rows are what `cofre plan` gives for the
 /// generated scenario with the first `round(fraction × uavs)` UAVs flying
 /// `fast_factor` times faster, and the summary has the time to form.
+/// The scenario `cofre generate` makes from a row's parameters.
+fn generated(sb: &Sandbox, row: &HashMap<String, String>) -> serde_json::Value {
+    let out = sb.cofre(&[
+        "generate",
+        "--width",
+        &row["width"],
+        "--height",
+        &row["height"],
+        "--range",
+        &row["sensing_range"],
+        "--uavs",
+        &row["uavs"],
+        "--seed",
+        &row["seed"],
+        "--safety-distance",
+        &row["safety_distance"],
+        "--speed",
+        &row["speed"],
+    ]);
+    assert_eq!(out.code, 0, "{}", out.stderr);
+    serde_json::from_str(&out.stdout).unwrap()
+}
+
 #[test]
 fn fleet_mixes_are_generated_scenarios_with_fast_uavs() {
     let sb = Sandbox::new();
@@ -363,25 +386,7 @@ fn fleet_mixes_are_generated_scenarios_with_fast_uavs() {
             (row["fast_fraction"].as_str(), row["fast_factor"].as_str()),
             ("0.5", "3")
         );
-        let out = sb.cofre(&[
-            "generate",
-            "--width",
-            &row["width"],
-            "--height",
-            &row["height"],
-            "--range",
-            &row["sensing_range"],
-            "--uavs",
-            &row["uavs"],
-            "--seed",
-            &row["seed"],
-            "--safety-distance",
-            &row["safety_distance"],
-            "--speed",
-            &row["speed"],
-        ]);
-        assert_eq!(out.code, 0, "{}", out.stderr);
-        let mut s: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+        let mut s = generated(&sb, row);
         let uavs = s["uavs"].as_array_mut().unwrap();
         let fast = (0.5 * uavs.len() as f64).round() as usize;
         let speed: f64 = row["speed"].parse().unwrap();
@@ -451,23 +456,7 @@ fn range_mixes_are_generated_scenarios_with_long_range_uavs() {
     assert!(summary.contains("## Mixed ranges"), "{summary}");
     assert!(summary.contains("75% see 1.5×"), "{summary}");
     for row in &rows {
-        let out = sb.cofre(&[
-            "generate",
-            "--width",
-            &row["width"],
-            "--height",
-            &row["height"],
-            "--range",
-            &row["sensing_range"],
-            "--uavs",
-            &row["uavs"],
-            "--seed",
-            &row["seed"],
-            "--safety-distance",
-            &row["safety_distance"],
-        ]);
-        assert_eq!(out.code, 0, "{}", out.stderr);
-        let mut s: serde_json::Value = serde_json::from_str(&out.stdout).unwrap();
+        let mut s = generated(&sb, row);
         let uavs = s["uavs"].as_array_mut().unwrap();
         let long = (0.75 * uavs.len() as f64).round() as usize;
         for u in uavs.iter_mut().rev().take(long) {

@@ -277,22 +277,7 @@ pub fn to_f64(v: &Exact) -> f64 {
 /// assert_eq!(compare_distance([0.1, 0.0], [0.0, 0.2], 0.3), -1);
 /// ```
 pub fn compare_distance(a: [f64; 2], b: [f64; 2], d: f64) -> i8 {
-    let (dx, dy) = (a[0] - b[0], a[1] - b[1]);
-    let (sq, d2) = (dx * dx + dy * dy, d * d);
-    let bound = 16.0 * f64::EPSILON * (sq + d2);
-    if sq - d2 > bound {
-        return 1;
-    }
-    if d2 - sq > bound {
-        return -1;
-    }
-    let (ex, ey) = (
-        Exact::from_f64(a[0]) - Exact::from_f64(b[0]),
-        Exact::from_f64(a[1]) - Exact::from_f64(b[1]),
-    );
-    let ed = Exact::from_f64(d);
-    let exact = &(&(&ex * &ex) + &(&ey * &ey)) - &(&ed * &ed);
-    exact.signum()
+    compare_distance_sum(a, b, d, 0.0)
 }
 
 /// Compares the distance between `a` and `b` with `r1 + r2` (the sum taken

@@ -789,6 +789,26 @@ impl Scenario {
         uav.sensing_range.unwrap_or(self.sensing_range)
     }
 
+    /// The sensing range of each move's UAV, in move order, from this
+    /// scenario (never the plan's copies; the scenario's range for an id
+    /// it does not know).
+    pub fn move_ranges(&self, plan: &crate::plan::Plan) -> Vec<f64> {
+        let range: HashMap<&str, f64> = self
+            .uavs
+            .iter()
+            .map(|u| (u.id.as_str(), self.range_of(u)))
+            .collect();
+        plan.moves
+            .iter()
+            .map(|m| {
+                range
+                    .get(m.uav.as_str())
+                    .copied()
+                    .unwrap_or(self.sensing_range)
+            })
+            .collect()
+    }
+
     /// The distinct sensing ranges of the fleet, longest first (the
     /// scenario's alone without UAVs). Each is a possible
     /// spacing of the barrier's positions (see [`crate::plan::pipeline`]).

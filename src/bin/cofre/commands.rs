@@ -461,19 +461,11 @@ fn named_formation(scenario: &Scenario, plan: &Plan) -> (Vec<(String, Point)>, V
         .enumerate()
         .map(|(i, p)| (cofre::barrier::potential_positions::position_id(i), p.point))
         .collect();
-    let range: std::collections::HashMap<&str, f64> = scenario
-        .uavs
-        .iter()
-        .map(|u| (u.id.as_str(), scenario.range_of(u)))
-        .collect();
     plan.moves
         .iter()
-        .filter_map(|m| {
+        .zip(scenario.move_ranges(plan))
+        .filter_map(|(m, r)| {
             at.get(&m.position).map(|p| {
-                let r = range
-                    .get(m.uav.as_str())
-                    .copied()
-                    .unwrap_or(scenario.sensing_range);
                 (
                     (m.uav.clone(), *p),
                     r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE),
@@ -572,22 +564,7 @@ fn formation_from(path: &Path, scenario: &Scenario) -> Result<(Vec<Point>, Vec<f
     let points = points_from(path)?;
     let ranges = match &points {
         Disks::Points(p) => vec![scenario.sensing_range; p.len()],
-        Disks::Plan(plan) => {
-            let range: std::collections::HashMap<&str, f64> = scenario
-                .uavs
-                .iter()
-                .map(|u| (u.id.as_str(), scenario.range_of(u)))
-                .collect();
-            plan.moves
-                .iter()
-                .map(|m| {
-                    range
-                        .get(m.uav.as_str())
-                        .copied()
-                        .unwrap_or(scenario.sensing_range)
-                })
-                .collect()
-        }
+        Disks::Plan(plan) => scenario.move_ranges(plan),
     };
     let centres = match points {
         Disks::Points(p) => p,
@@ -775,21 +752,7 @@ fn intrude(
             let s = load_scenario_at(s, (None, altitude))?;
             let field = s.field();
             // Each UAV's own range, from the scenario.
-            let range: std::collections::HashMap<&str, f64> = s
-                .uavs
-                .iter()
-                .map(|u| (u.id.as_str(), s.range_of(u)))
-                .collect();
-            let ranges: Vec<f64> = plan
-                .moves
-                .iter()
-                .map(|m| {
-                    range
-                        .get(m.uav.as_str())
-                        .copied()
-                        .unwrap_or(s.sensing_range)
-                })
-                .collect();
+            let ranges = s.move_ranges(&plan);
             (
                 field
                     .sites

@@ -16,7 +16,7 @@ use cofre::plan::report::{CheckName, Status};
 use cofre::plan::scenario::{Scenario, Uav};
 use cofre::plan::verify::verify;
 use cofre::solvers::mixed_ranges::{
-    Criterion, Placement, candidate_positions, ilp_mixed, place_by_class,
+    Criterion, Placement, candidate_positions, ilp_mixed, place_by_class, refine_by_edge,
 };
 use cofre::solvers::{Fate, Solver, Timing};
 use common::{Rng, Sandbox};
@@ -213,10 +213,11 @@ fn the_heuristic_is_never_below_the_program() {
     let mut rng = Rng(7);
     let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
     let mut gaps = Vec::new();
+    let (mut gaps_uniform, mut refined) = (Vec::new(), 0);
     for trial in 0..30 {
         let (starts, ranges) = random_instance(&mut rng, &field, 7, &[50.0, 75.0]);
         // No class able to fill its positions: the solver refuses.
-        let Ok(heuristic) = place_by_class(
+        let Ok(uniform) = place_by_class(
             &field,
             &starts,
             &ranges,
@@ -227,9 +228,17 @@ fn the_heuristic_is_never_below_the_program() {
         ) else {
             continue;
         };
-        if heuristic.serving() < heuristic.positions.len() {
+        if uniform.serving() < uniform.positions.len() {
             continue;
         }
+        // What `cofre plan` does: then spacings mixed edge by edge.
+        let one_spacing = uniform.total(&starts);
+        let heuristic = refine_by_edge(&field, &starts, &ranges, 3.0, uniform);
+        assert!(heuristic.total(&starts) <= one_spacing);
+        if heuristic.total(&starts) < one_spacing {
+            refined += 1;
+        }
+        gaps_uniform.push(one_spacing);
         let pairs = chosen_pairs(&heuristic, &field, &ranges, 3.0);
         let cands = candidate_positions(&field, &ranges, 3.0);
         assert!(
@@ -240,7 +249,15 @@ fn the_heuristic_is_never_below_the_program() {
         let (h, e) = (heuristic.total(&starts), exact.total(&starts));
         assert!(e <= h * (1.0 + 1e-9), "trial {trial}: exact {e} above {h}");
         gaps.push(h / e - 1.0);
+        let last = gaps_uniform.len() - 1;
+        gaps_uniform[last] = gaps_uniform[last] / e - 1.0;
     }
+    let mean_uniform = gaps_uniform.iter().sum::<f64>() / gaps_uniform.len() as f64;
+    println!(
+        "one spacing over exact: mean {:.2}%; mixed spacings improved {refined} of {}",
+        100.0 * mean_uniform,
+        gaps_uniform.len()
+    );
     assert!(gaps.len() >= 20, "{} complete instances", gaps.len());
     gaps.sort_by(f64::total_cmp);
     let mean = gaps.iter().sum::<f64>() / gaps.len() as f64;
@@ -559,6 +576,50 @@ mod review {
         assert_eq!(sb.cofre(&["certify", &s, "holed.json"]).code, 1);
     }
 
+    /// Four long-range UAVs fail and eleven are left for twelve 250 m
+    /// positions (26 survivors in all): the repair leaves one empty and
+    /// still certifies, and `verify` took the whole fleet's count and
+    /// failed it.
+    #[test]
+    fn a_short_handed_mixed_repair_verifies() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-long.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "base.json"]).code, 0);
+        let run = sb.cofre(&[
+            "repair",
+            &s,
+            "base.json",
+            "--failed",
+            "u0,u2,u8,u4",
+            "-o",
+            "r.json",
+        ]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+        assert_eq!(v.code, 0, "{}", v.stdout);
+        assert!(
+            v.stdout.contains("INFO filled: 11 (of 26) able"),
+            "{}",
+            v.stdout
+        );
+    }
+
+    /// A sensor scenario valid only at another altitude: `--altitude`
+    /// was applied after the file was validated at its own.
+    #[test]
+    fn the_altitude_asked_for_is_validated_not_the_file_one() {
+        let sb = Sandbox::new();
+        let s = fixture("sensor-alt50.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "x.json"]).code, 2);
+        let run = sb.cofre(&["plan", &s, "--altitude", "auto", "-o", "p.json"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        assert_eq!(
+            sb.cofre(&["verify", &s, "p.json", "--altitude", "auto"])
+                .code,
+            0
+        );
+    }
+
     /// A one-range scenario's plan claiming ranges (a move's copy, a
     /// tally) passed `verify`.
     #[test]
@@ -616,4 +677,51 @@ mod review {
             .assert_bad_input(&["few.json", "uavs", "400"]);
         assert!(!sb.path("x.json").exists());
     }
+}
+
+/// Six long-range UAVs near L1 and ten short-range ones near L2: `optimal`
+/// spaces L1 by the long range and L2 by the short one; the plan verifies,
+/// the verifier refuses false edge spacings, and a repair keeps them.
+#[test]
+fn spacings_mixed_edge_by_edge_verify_and_repair() {
+    let mut uavs = Vec::new();
+    for i in 0..6 {
+        let t = 150.0 + 140.0 * i as f64;
+        let mut u = Uav::new(format!("L{i}"), t + 20.0, 1000.0 - t);
+        u.sensing_range = Some(300.0);
+        uavs.push(u);
+    }
+    for i in 0..11 {
+        let t = 60.0 + 90.0 * i as f64;
+        uavs.push(Uav::new(format!("s{i}"), t + 20.0, t));
+    }
+    let s = scenario(180.0, uavs);
+    let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    assert_eq!(p.spacing, Some(180.0));
+    assert_eq!(p.edge_spacings.len(), 1, "{:?}", p.edge_spacings);
+    assert_eq!(
+        (p.edge_spacings[0].edge, p.edge_spacings[0].spacing),
+        (1, 300.0)
+    );
+    assert!(p.verified(), "{:?}", p.verification);
+    // Claims the scenario does not back.
+    let mut bad = p.clone();
+    bad.edge_spacings[0].spacing = 250.0;
+    assert_eq!(check_status(&bad, &s, CheckName::Scenario), Status::Fail);
+    let mut bad = p.clone();
+    bad.edge_spacings[0].edge = 3;
+    assert_eq!(check_status(&bad, &s, CheckName::Scenario), Status::Fail);
+    let mut bad = p.clone();
+    bad.edge_spacings.push(bad.edge_spacings[0].clone());
+    assert_eq!(check_status(&bad, &s, CheckName::Scenario), Status::Fail);
+    let mut bad = p.clone();
+    bad.edge_spacings.clear();
+    assert_eq!(check_status(&bad, &s, CheckName::Positions), Status::Fail);
+    // A repair keeps the mixed spacings and verifies against its base.
+    let lost = p.moves[0].uav.clone();
+    let fixed = cofre::plan::repair::repair(&s, &p, &[], &[lost])
+        .unwrap()
+        .plan;
+    assert_eq!(fixed.edge_spacings, p.edge_spacings);
+    assert!(verify(&s, &fixed, std::slice::from_ref(&p)).passed);
 }

@@ -156,22 +156,119 @@ pub fn position_count(field: &Field, r: f64) -> usize {
 /// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
 /// ```
 pub fn potential_positions(field: &Field, r: f64, safety_distance: f64) -> Vec<PotentialPosition> {
+    potential_positions_spaced(field, &Spacing::uniform(r), safety_distance)
+}
+
+/// How far apart Algorithm 1 places positions, edge by edge: one spacing
+/// for every edge (the paper's `r`), or for a fleet of mixed ranges some
+/// edges at another of its ranges ([`crate::solvers::mixed_ranges`]).
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::potential_positions::Spacing;
+/// let s = Spacing::uniform(180.0).with_edge(0, 1, 250.0);
+/// assert_eq!((s.of(0, 0), s.of(0, 1)), (180.0, 250.0));
+/// assert!(!s.is_uniform());
+/// ```
+#[derive(Clone, Debug, PartialEq)]
+pub struct Spacing {
+    /// The spacing of every edge not listed in `edges`.
+    pub base: f64,
+    /// `(region, edge, spacing)` (0-based indices), ascending, each edge
+    /// once, none equal to `base`.
+    pub edges: Vec<(usize, usize, f64)>,
+}
+
+impl Spacing {
+    /// Every edge `r` apart.
+    pub fn uniform(r: f64) -> Spacing {
+        Spacing {
+            base: r,
+            edges: Vec::new(),
+        }
+    }
+
+    /// This spacing with edge `edge` of region `region` spaced `r` apart.
+    pub fn with_edge(mut self, region: usize, edge: usize, r: f64) -> Spacing {
+        self.edges.retain(|&(k, e, _)| (k, e) != (region, edge));
+        if r != self.base {
+            self.edges.push((region, edge, r));
+            self.edges.sort_by_key(|a| (a.0, a.1));
+        }
+        self
+    }
+
+    /// The spacing of edge `edge` of region `region`.
+    pub fn of(&self, region: usize, edge: usize) -> f64 {
+        self.edges
+            .iter()
+            .find(|&&(k, e, _)| (k, e) == (region, edge))
+            .map_or(self.base, |e| e.2)
+    }
+
+    /// True when every edge has the base spacing.
+    pub fn is_uniform(&self) -> bool {
+        self.edges.is_empty()
+    }
+
+    /// The least range a UAV standing on `p` needs: the largest spacing of
+    /// the edges it serves (its neighbours along each stand that far off).
+    pub fn need(&self, p: &PotentialPosition) -> f64 {
+        p.origins
+            .iter()
+            .map(|o| self.of(o.region, o.edge))
+            .fold(0.0, f64::max)
+    }
+}
+
+/// [`potential_positions`] with each edge spaced as `spacing` says
+/// (Algorithm 1 per edge with its own `r`; merging as before). With a
+/// uniform spacing `r` it is [`potential_positions`] with `r`.
+///
+/// # Panics
+/// When a spacing is not finite and positive.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::potential_positions::{Spacing, potential_positions_spaced};
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// // L1 every 180 m (8 positions), L2 every 250 m (6).
+/// let p = potential_positions_spaced(&field, &Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
+/// assert_eq!(p.len(), 14);
+/// ```
+pub fn potential_positions_spaced(
+    field: &Field,
+    spacing: &Spacing,
+    safety_distance: f64,
+) -> Vec<PotentialPosition> {
+    let ok = |r: f64| r.is_finite() && r > 0.0;
     assert!(
-        r.is_finite() && r > 0.0,
+        ok(spacing.base) && spacing.edges.iter().all(|e| ok(e.2)),
         "sensing range must be finite and positive"
     );
-    let mut kept: Vec<PotentialPosition> =
-        Vec::with_capacity(position_count(field, r).min(1 << 20));
+    let count = field.sites.iter().enumerate().fold(0usize, |n, (k, s)| {
+        s.layout.edges.iter().enumerate().fold(n, |n, (e, edge)| {
+            n.saturating_add(points_per_line(edge.length(), spacing.of(k, e)))
+        })
+    });
+    let mut kept: Vec<PotentialPosition> = Vec::with_capacity(count.min(1 << 20));
+    let least = spacing
+        .edges
+        .iter()
+        .map(|e| e.2)
+        .fold(spacing.base, f64::min);
     let cell = if safety_distance > 0.0 {
         safety_distance
     } else {
-        r
+        least
     };
     let mut grid = PointGrid::new(cell);
     let merge_below = safety_distance * (1.0 - MERGE_TOLERANCE);
     for (region, site) in field.sites.iter().enumerate() {
         for (edge, e) in site.layout.edges.iter().enumerate() {
             let length = e.length();
+            let r = spacing.of(region, edge);
             let per_line = points_per_line(length, r);
             for k in 1..=per_line {
                 let (point, arc_length) = if k == per_line {

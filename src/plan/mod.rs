@@ -121,6 +121,17 @@ pub struct RegionSummary {
     pub certified: bool,
 }
 
+/// One layout edge's spacing in a plan of mixed spacings.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct EdgeSpacing {
+    /// The region's id.
+    pub region: String,
+    /// The edge, numbered from 1 within its region (as positions' `edge`).
+    pub edge: usize,
+    /// How far apart its positions are, metres.
+    pub spacing: f64,
+}
+
 /// One range class of a mixed fleet, in a plan's summary.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RangeUse {
@@ -369,6 +380,13 @@ pub struct Plan {
     /// the positions are `sensing_range` apart.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spacing: Option<f64>,
+    /// In a fleet of mixed ranges: the layout edges whose positions are
+    /// spaced otherwise than `spacing` (each another of the fleet's
+    /// ranges; only UAVs seeing at least the largest spacing of the edges
+    /// a position serves stand on it). Absent when every edge keeps
+    /// `spacing`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub edge_spacings: Vec<EdgeSpacing>,
     /// Safety distance.
     pub safety_distance: f64,
     /// Speed.
@@ -580,6 +598,7 @@ impl Plan {
             regions,
             sensing_range: scenario.sensing_range,
             spacing: mixed.then_some(scenario.sensing_range),
+            edge_spacings: Vec::new(),
             safety_distance: scenario.safety_distance,
             speed: scenario.speed,
             frame: scenario.frame,
@@ -595,20 +614,30 @@ impl Plan {
         }
     }
 
-    /// [`Plan::new`] for positions spaced `spacing` apart (a mixed fleet's
-    /// barrier, [`Scenario::positions_at`]); recorded in the plan when the
-    /// fleet's ranges are mixed.
+    /// [`Plan::new`] for positions spaced as `spacing` says (a mixed
+    /// fleet's barrier, [`Scenario::positions_spaced`]); recorded in the
+    /// plan when the fleet's ranges are mixed.
     pub fn spaced(
         scenario: &Scenario,
         positions: &[PotentialPosition],
-        spacing: f64,
+        spacing: &crate::barrier::potential_positions::Spacing,
         solver: &str,
         assignment: &Assignment,
         timing: Timing,
     ) -> Plan {
         let mut plan = Plan::new(scenario, positions, solver, assignment, timing);
         if plan.spacing.is_some() {
-            plan.spacing = Some(spacing);
+            plan.spacing = Some(spacing.base);
+            let field = scenario.field();
+            plan.edge_spacings = spacing
+                .edges
+                .iter()
+                .map(|&(k, e, r)| EdgeSpacing {
+                    region: field.sites[k].region.id.clone(),
+                    edge: e + 1,
+                    spacing: r,
+                })
+                .collect();
         }
         plan
     }

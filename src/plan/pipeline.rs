@@ -8,6 +8,7 @@
 //! distances never change after the solver, and the verification recorded
 //! in the plan is the independent verifier's ([`crate::plan::verify`]).
 
+use crate::barrier::potential_positions::Spacing;
 use crate::flight::layers::{LayerParams, Layering, assign_layers};
 use crate::flight::motion::Trajectory;
 use crate::flight::schedule::delay_departures;
@@ -16,7 +17,7 @@ use crate::plan::Plan;
 use crate::plan::report::Verification;
 use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::verify::verify;
-use crate::solvers::mixed_ranges::{Criterion, place_by_class};
+use crate::solvers::mixed_ranges::{Criterion, place_by_class, refine_by_edge};
 use crate::solvers::{Instance, SolveError, Solver, Timing};
 use std::collections::HashSet;
 
@@ -123,6 +124,12 @@ pub fn plan_with(
             criterion,
             |instance, speeds| solver.solve_fleet(instance, speeds),
         )?;
+        // `optimal` answers MUCofRE: it may also mix spacings edge by edge.
+        let placed = if solver == Solver::Optimal {
+            refine_by_edge(&field, &starts, &ranges, scenario.safety_distance, placed)
+        } else {
+            placed
+        };
         let spacing = placed.spacing.expect("a class's spacing");
         (spacing, placed.positions, placed.assignment)
     } else {
@@ -133,13 +140,17 @@ pub fn plan_with(
             positions: &positions,
         };
         let assignment = solver.solve_fleet(&instance, &speeds)?;
-        (scenario.sensing_range, positions, assignment)
+        (
+            Spacing::uniform(scenario.sensing_range),
+            positions,
+            assignment,
+        )
     };
     let solve_seconds = started.elapsed().as_secs_f64();
     let mut plan = Plan::spaced(
         scenario,
         &positions,
-        spacing,
+        &spacing,
         solver.name(),
         &assignment,
         timing,
@@ -463,7 +474,7 @@ fn reassign(
         return None;
     }
     let spacing = scenario.spacing_of(plan);
-    let positions = scenario.positions_at(spacing);
+    let positions = scenario.positions_spaced(&spacing);
     let index_of = |id: &str| -> Option<usize> {
         id.strip_prefix('p')?
             .parse::<usize>()
@@ -518,8 +529,9 @@ fn reassign(
                     .filter(|&u| {
                         !flying[u]
                             && all_starts[u].distance(goal) < safety
-                            // A mixed fleet's spare must see as far as the spacing.
-                            && scenario.range_of(&scenario.uavs[u]) >= spacing
+                            // A mixed fleet's spare must see as far as the
+                            // position needs.
+                            && scenario.range_of(&scenario.uavs[u]) >= spacing.need(&positions[p])
                     })
                     .min_by(|&a, &b| {
                         all_starts[a]
@@ -558,7 +570,7 @@ fn reassign(
         let mut candidate = Plan::spaced(
             scenario,
             &positions,
-            spacing,
+            &spacing,
             &plan.solver,
             &assignment,
             timing,

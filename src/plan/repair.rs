@@ -145,33 +145,53 @@ pub fn repair(
     };
     let timing: Timing = base.timing.parse().unwrap_or(Timing::SameSpeed);
     // The base's barrier: a mixed fleet keeps its spacing, and only UAVs
-    // seeing at least that far may stand on it.
+    // seeing as far as a position needs may stand on it.
     let spacing = scenario.spacing_of(base);
-    let positions = survivors.positions_at(spacing);
-    let able: Vec<usize> = (0..survivors.uavs.len())
-        .filter(|&i| survivors.range_of(&survivors.uavs[i]) >= spacing)
-        .collect();
-    let (assignment, strategy) = if able.len() >= positions.len() {
-        let field = survivors.field();
-        let starts: Vec<Point> = able.iter().map(|&i| survivors.uavs[i].start()).collect();
-        let instance = Instance {
-            field: &field,
-            starts: &starts,
-            positions: &positions,
-        };
-        let sub = Solver::Optimal.solve(&instance)?;
-        let mut fates = vec![Fate::Idle; survivors.uavs.len()];
-        for (k, &i) in able.iter().enumerate() {
-            fates[i] = sub.fates[k];
+    let positions = survivors.positions_spaced(&spacing);
+    let able =
+        |i: usize, p: usize| survivors.range_of(&survivors.uavs[i]) >= spacing.need(&positions[p]);
+    let spares = if spacing.is_uniform() {
+        let members: Vec<usize> = (0..survivors.uavs.len())
+            .filter(|&i| positions.is_empty() || able(i, 0))
+            .collect();
+        if members.len() >= positions.len() {
+            let field = survivors.field();
+            let starts: Vec<Point> = members.iter().map(|&i| survivors.uavs[i].start()).collect();
+            let instance = Instance {
+                field: &field,
+                starts: &starts,
+                positions: &positions,
+            };
+            let sub = Solver::Optimal.solve(&instance)?;
+            let mut fates = vec![Fate::Idle; survivors.uavs.len()];
+            for (k, &i) in members.iter().enumerate() {
+                fates[i] = sub.fates[k];
+            }
+            Some(Assignment { fates })
+        } else {
+            None
         }
-        (Assignment { fates }, Strategy::Spares)
     } else {
-        shift(&survivors, base, &positions, spacing)?
+        // Mixed spacings (small instances): the least total under each
+        // position's need, when one exists.
+        crate::solvers::lap::assign_costs(positions.len(), survivors.uavs.len(), |p, i| {
+            if able(i, p) {
+                survivors.uavs[i].start().distance(positions[p].point)
+            } else {
+                f64::INFINITY
+            }
+        })
+        .ok()
+        .map(|column_of_row| Assignment::from_hosts(&column_of_row, survivors.uavs.len()))
+    };
+    let (assignment, strategy) = match spares {
+        Some(a) => (a, Strategy::Spares),
+        None => shift(&survivors, base, &positions, &spacing)?,
     };
     let mut plan = Plan::spaced(
         &survivors,
         &positions,
-        spacing,
+        &spacing,
         "repair",
         &assignment,
         timing,
@@ -197,7 +217,7 @@ fn shift(
     survivors: &Scenario,
     base: &Plan,
     positions: &[crate::barrier::potential_positions::PotentialPosition],
-    spacing: f64,
+    spacing: &crate::barrier::potential_positions::Spacing,
 ) -> Result<(Assignment, Strategy), RepairError> {
     let index: HashMap<String, usize> = (0..positions.len()).map(|i| (position_id(i), i)).collect();
     let serving: HashMap<&str, usize> = base
@@ -213,23 +233,27 @@ fn shift(
             None => Fate::Idle,
         })
         .collect();
-    // Every UAV on a position sees at least `spacing`: disks of that radius
-    // certifying means the real ones do (for one range, the range itself).
-    let radius = spacing * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE);
-    let formation = |fates: &[Fate]| -> Vec<Point> {
+    // Every UAV on a position sees at least what the position needs: disks
+    // of that radius certifying means the real ones do (for one range, the
+    // range itself).
+    let radius = |p: usize| {
+        spacing.need(&positions[p]) * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE)
+    };
+    let formation = |fates: &[Fate]| -> (Vec<Point>, Vec<f64>) {
         fates
             .iter()
             .filter_map(|f| match f {
-                Fate::Serves(p) => Some(positions[*p].point),
+                Fate::Serves(p) => Some((positions[*p].point, radius(*p))),
                 _ => None,
             })
-            .collect()
+            .unzip()
     };
     let field = survivors.field();
     let certified = |fates: &[Fate]| {
-        let disks = formation(fates);
+        let (disks, radii) = formation(fates);
         field.sites.iter().all(|s| {
-            crate::barrier::certificate::is_certified(&s.region, &disks, radius).unwrap_or(false)
+            crate::barrier::certificate::is_certified_mixed(&s.region, &disks, &radii)
+                .unwrap_or(false)
         })
     };
     if certified(&fates) {
@@ -239,12 +263,12 @@ fn shift(
     // an empty position that shrinks the layout's uncovered length and
     // keeps clear of the others, until the barrier certifies.
     let uncovered = |fates: &[Fate]| -> f64 {
-        let disks = formation(fates);
+        let (disks, radii) = formation(fates);
         field
             .sites
             .iter()
             .flat_map(|s| &s.layout.edges)
-            .flat_map(|e| crate::barrier::coverage::edge_gaps(e, &disks, radius))
+            .flat_map(|e| crate::barrier::coverage::edge_gaps_mixed(e, &disks, &radii))
             .map(|(from, to)| to - from)
             .sum()
     };
@@ -262,7 +286,7 @@ fn shift(
         let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
         for e in (0..positions.len()).filter(|p| !filled.contains(p)) {
             for (d, u) in survivors.uavs.iter().enumerate() {
-                if !moved.contains(&d) && survivors.range_of(u) >= spacing {
+                if !moved.contains(&d) && survivors.range_of(u) >= spacing.need(&positions[e]) {
                     candidates.push((u.start().distance(positions[e].point), d, e));
                 }
             }

@@ -26,7 +26,9 @@
 //! control characters.
 
 use crate::barrier::layout::{Layout, LayoutKind};
-use crate::barrier::potential_positions::{PotentialPosition, position_count, potential_positions};
+use crate::barrier::potential_positions::{
+    PotentialPosition, Spacing, position_count, potential_positions, potential_positions_spaced,
+};
 use crate::barrier::region::{Outline, Region, RegionError};
 use crate::barrier::{Field, Site};
 use crate::geometry::Point;
@@ -717,6 +719,20 @@ impl Scenario {
     /// ends in `.geojson`, is read as GeoJSON ([`crate::plan::geojson`]);
     /// any other as cofre's JSON.
     pub fn load(path: &Path) -> Result<Scenario, ScenarioError> {
+        Scenario::load_with(path, Ok)
+    }
+
+    /// [`Scenario::load`], with `edit` applied between reading and
+    /// validating (the command line's `--altitude`: a file valid only at
+    /// another altitude is judged at the one asked for). An `edit` error is
+    /// reported as the file's.
+    ///
+    /// # Errors
+    /// As [`Scenario::load`].
+    pub fn load_with(
+        path: &Path,
+        edit: impl FnOnce(Scenario) -> Result<Scenario, String>,
+    ) -> Result<Scenario, ScenarioError> {
         let shown = path.display().to_string();
         let text = read_text(path)?;
         let geojson = path
@@ -738,6 +754,10 @@ impl Scenario {
             })?;
             (scenario, None)
         };
+        let scenario = edit(scenario).map_err(|message| ScenarioError::Parse {
+            path: shown.clone(),
+            message,
+        })?;
         scenario
             .check()
             .map_err(|invalidity| ScenarioError::Invalid {
@@ -1012,13 +1032,39 @@ impl Scenario {
         potential_positions(&self.field(), spacing, self.safety_distance)
     }
 
+    /// The positions spaced as `spacing` says, edge by edge.
+    ///
+    /// # Panics
+    /// When the scenario is invalid or a spacing not positive.
+    pub fn positions_spaced(&self, spacing: &Spacing) -> Vec<PotentialPosition> {
+        potential_positions_spaced(&self.field(), spacing, self.safety_distance)
+    }
+
     /// How far apart `plan`'s positions are: its `spacing` when it is one
     /// of the fleet's [`Scenario::range_classes`], else the scenario's
-    /// sensing range (a claim verification checks, never trusts).
-    pub fn spacing_of(&self, plan: &crate::plan::Plan) -> f64 {
-        plan.spacing
-            .filter(|s| self.range_classes().contains(s))
-            .unwrap_or(self.sensing_range)
+    /// sensing range, and each of its `edge_spacings` that names an edge
+    /// of this scenario and one of the fleet's ranges (claims verification
+    /// checks, never trusts: [`crate::plan::verify`] fails the others).
+    pub fn spacing_of(&self, plan: &crate::plan::Plan) -> Spacing {
+        let classes = self.range_classes();
+        let base = plan
+            .spacing
+            .filter(|s| classes.contains(s))
+            .unwrap_or(self.sensing_range);
+        let mut spacing = Spacing::uniform(base);
+        if !self.mixed_ranges() {
+            return spacing;
+        }
+        let field = self.field();
+        for claim in &plan.edge_spacings {
+            if let Some(k) = field.sites.iter().position(|s| s.region.id == claim.region)
+                && (1..=field.sites[k].layout.edges.len()).contains(&claim.edge)
+                && classes.contains(&claim.spacing)
+            {
+                spacing = spacing.with_edge(k, claim.edge - 1, claim.spacing);
+            }
+        }
+        spacing
     }
 
     /// The radius every barrier check uses: the sensing range enlarged by

@@ -29,6 +29,7 @@
 //! `TOLERANCE · D` are ignored. Separation is exact: a pair closer than the
 //! safety distance by any amount fails.
 
+use crate::barrier::potential_positions::{PotentialPosition, Spacing};
 use crate::barrier::region::Outline;
 use crate::flight::motion::Trajectory;
 use crate::flight::separation::separation;
@@ -137,7 +138,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification 
 ///
 /// The plan is assumed verified; unknown ids are skipped.
 pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> {
-    let positions = scenario.positions_at(scenario.spacing_of(plan));
+    let positions = scenario.positions_spaced(&scenario.spacing_of(plan));
     let index: HashMap<String, usize> = (0..positions.len())
         .map(|i| (crate::barrier::potential_positions::position_id(i), i))
         .collect();
@@ -267,22 +268,35 @@ fn shown_ranges(ranges: &[f64]) -> String {
 }
 
 /// The `ranges` check of a mixed fleet (see [`CheckName::Ranges`]): who
-/// stands on a position sees at least `spacing`; the moves' and the
-/// summary's ranges are the scenario's.
-fn ranges_check(scenario: &Scenario, plan: &Plan, fleet: &[Uav], spacing: f64) -> Check {
+/// stands on a position sees at least what it needs (the largest spacing
+/// of the edges it serves); the moves' and the summary's ranges are the
+/// scenario's.
+fn ranges_check(
+    scenario: &Scenario,
+    plan: &Plan,
+    fleet: &[Uav],
+    (spacing, positions): (&Spacing, &[PotentialPosition]),
+) -> Check {
     let mut wrong = Vec::new();
     let by_id: HashMap<&str, &Uav> = fleet.iter().map(|u| (u.id.as_str(), u)).collect();
+    let index: HashMap<String, usize> = (0..positions.len())
+        .map(|i| (crate::barrier::potential_positions::position_id(i), i))
+        .collect();
     for m in &plan.moves {
         let Some(u) = by_id.get(m.uav.as_str()) else {
             continue;
         };
         let range = scenario.range_of(u);
-        if range < spacing {
+        let need = index
+            .get(&m.position)
+            .map_or(spacing.base, |&p| spacing.need(&positions[p]));
+        if range < need {
             wrong.push(format!(
-                "{} (range {} m) serves positions {} m apart",
+                "{} (range {} m) serves {}, whose neighbours stand {} m off",
                 m.uav,
                 crate::geometry::Num(range),
-                crate::geometry::Num(spacing)
+                m.position,
+                crate::geometry::Num(need)
             ));
         }
         let copy = scenario.mixed_ranges().then_some(range);
@@ -347,8 +361,27 @@ fn ranges_check(scenario: &Scenario, plan: &Plan, fleet: &[Uav], spacing: f64) -
         CheckName::Ranges,
         wrong,
         format!(
-            "positions {} m apart, each served by a UAV seeing at least that far ({} serve)",
-            crate::geometry::Num(spacing),
+            "positions {} m apart{}, each served by a UAV seeing at least that far ({} serve)",
+            crate::geometry::Num(spacing.base),
+            if spacing.is_uniform() {
+                String::new()
+            } else {
+                format!(
+                    " ({} edge(s) otherwise: {})",
+                    spacing.edges.len(),
+                    spacing
+                        .edges
+                        .iter()
+                        .map(|&(k, e, r)| format!(
+                            "region {} edge {} at {} m",
+                            k + 1,
+                            e + 1,
+                            crate::geometry::Num(r)
+                        ))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )
+            },
             uses.join(", ")
         ),
     )
@@ -428,6 +461,41 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
         )),
         _ => {}
     }
+    // Edge spacings: each names an edge of the scenario, once, at another
+    // of the fleet's ranges; a one-range fleet has none.
+    let field = scenario.field();
+    let mut seen: HashSet<(&str, usize)> = HashSet::new();
+    for claim in &plan.edge_spacings {
+        let edges = field
+            .sites
+            .iter()
+            .find(|s| s.region.id == claim.region)
+            .map(|s| s.layout.edges.len());
+        let problem = if !scenario.mixed_ranges() {
+            Some("the fleet has one range".to_string())
+        } else if edges.is_none_or(|n| !(1..=n).contains(&claim.edge)) {
+            Some("no such edge in the scenario".to_string())
+        } else if !classes.contains(&claim.spacing) {
+            Some(format!(
+                "not one of the fleet's ranges ({})",
+                shown_ranges(&classes)
+            ))
+        } else if plan.spacing == Some(claim.spacing) {
+            Some("the plan's own spacing".to_string())
+        } else if !seen.insert((claim.region.as_str(), claim.edge)) {
+            Some("given twice".to_string())
+        } else {
+            None
+        };
+        if let Some(why) = problem {
+            wrong.push(format!(
+                "edge spacing {} for region {:?} edge {}: {why}",
+                crate::geometry::Num(claim.spacing),
+                claim.region.chars().take(40).collect::<String>(),
+                claim.edge
+            ));
+        }
+    }
     if plan.timing.parse::<Timing>().is_err() {
         wrong.push(format!(
             "timing \"{}\" is not same-speed or synchronized",
@@ -461,7 +529,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     checks.push(scenario_check(scenario, plan));
 
     let spacing = scenario.spacing_of(plan);
-    let positions = scenario.positions_at(spacing);
+    let positions = scenario.positions_spaced(&spacing);
     let mut wrong = Vec::new();
     if plan.positions.len() != positions.len() {
         wrong.push(format!(
@@ -564,7 +632,17 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             }
         ));
     }
-    let short_handed = plan.repair.is_some() && fleet.len() < positions.len();
+    // Short-handed: fewer UAVs that could hold a position (for a mixed
+    // fleet, those seeing as far as the least need) than positions.
+    let least_need = positions
+        .iter()
+        .map(|p| spacing.need(p))
+        .fold(f64::INFINITY, f64::min);
+    let able = fleet
+        .iter()
+        .filter(|u| scenario.range_of(u) >= least_need)
+        .count();
+    let short_handed = plan.repair.is_some() && able < positions.len();
     let empties: Vec<String> = empty.iter().map(|e| format!("{e} empty")).collect();
     checks.push(
         if short_handed && filled.is_empty() && !empties.is_empty() {
@@ -575,7 +653,11 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
                 status: Status::Info,
                 detail: format!(
                     "{} UAVs for {} positions after the failure: {}",
-                    fleet.len(),
+                    if able == fleet.len() {
+                        able.to_string()
+                    } else {
+                        format!("{able} (of {}) able", fleet.len())
+                    },
                     positions.len(),
                     some(&empties)
                 ),
@@ -931,7 +1013,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         || !plan.summary.ranges.is_empty()
         || plan.moves.iter().any(|m| m.sensing_range.is_some())
     {
-        checks.push(ranges_check(scenario, plan, &fleet, spacing));
+        checks.push(ranges_check(scenario, plan, &fleet, (&spacing, &positions)));
     }
     let paper = field.sites.len() == 1
         && field.sites[0].layout.kind == LayoutKind::Diagonals

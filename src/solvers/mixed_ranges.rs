@@ -19,7 +19,8 @@
 //! heuristic solves the assignment exactly (any [`crate::solvers`]
 //! solver) over those UAVs for the classes whose UAVs can fill their
 //! positions, longest range first, at most [`MAX_CLASSES`] of them (more
-//! while every one solved has a blocked position, below; a class the
+//! while every one solved has a blocked position, below, up to
+//! [`MAX_BLOCKED_CLASSES`]; a class the
 //! solver refuses, such as the ILP's size limit, is passed over), and
 //! keeps the best by: fewest positions with a shorter-range UAV standing
 //! within the safety distance (that UAV stays put, and whoever flies there
@@ -31,6 +32,15 @@
 //! dearer. Since every class's UAVs can take every one of its positions,
 //! the least-total assignment never crosses two trajectories (the
 //! uncrossing argument of [`crate::solvers::optimal`] applies unchanged).
+//!
+//! # Mixed spacings, edge by edge ([`refine_by_edge`])
+//! `cofre plan` with `optimal` then tries giving one layout edge at a
+//! time another class's spacing (a long-range stretch where the long-range
+//! UAVs are, a short one elsewhere): a position then needs a UAV seeing the
+//! largest spacing of the edges it serves, the assignment is the exact
+//! least total under those needs, and a change is kept when it flies less.
+//! The rule holds edge by edge as before. On instances up to
+//! [`REFINE_MAX_PAIRS`] pairs; at fleet scale the plan keeps one spacing.
 //!
 //! # The exact solution on small instances ([`ilp_mixed`])
 //! An integer program over the union of every class's positions (exactly
@@ -44,8 +54,10 @@
 //! and in `[lo − rᵢ, lo)` unless `lo ≤ rᵢ` (the next chosen one on a side
 //! is the nearest, so "some within `rᵢ`" is "the next within `rᵢ`").
 //! Minimise the total distance. Every plan of the heuristic is a feasible
-//! point of it (all of one class's positions, each UAV of range at least
-//! the class), so the program's optimum is never above the heuristic's:
+//! point of it (each edge's positions those of one class, each UAV of
+//! range at least what its position needs; but for positions merged across
+//! edges of different spacings, whose kept point no class grid may hold),
+//! so the program's optimum is never above the heuristic's:
 //! the gap the tests and `docs/evaluation.md` report. It is exact over its
 //! candidates, the positions some class would use; a placement off every
 //! class's grid could be shorter still.
@@ -56,11 +68,15 @@
 
 use super::{Assignment, Fate, Instance, SolveError};
 use crate::barrier::Field;
-use crate::barrier::potential_positions::{PotentialPosition, potential_positions};
+use crate::barrier::potential_positions::{PotentialPosition, Spacing, potential_positions};
 use crate::geometry::Point;
 
 /// The most range classes [`place_by_class`] solves for.
 pub const MAX_CLASSES: usize = 4;
+
+/// The most range classes [`place_by_class`] solves while every one has a
+/// blocked position (each costs a whole solve).
+pub const MAX_BLOCKED_CLASSES: usize = 16;
 
 /// The most UAV × candidate pairs [`ilp_mixed`] accepts.
 pub const MAX_PAIRS: usize = 400;
@@ -77,9 +93,10 @@ pub enum Criterion {
 /// A barrier for a mixed fleet: its positions and who stands on them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Placement {
-    /// The range class whose spacing the positions keep; `None` for a
-    /// mixed spacing ([`ilp_mixed`]).
-    pub spacing: Option<f64>,
+    /// How far apart the positions are, edge by edge; `None` for the
+    /// exact program's placement ([`ilp_mixed`]), whose positions keep no
+    /// one spacing along an edge.
+    pub spacing: Option<Spacing>,
     /// The positions, numbered as Algorithm 1 numbers them.
     pub positions: Vec<PotentialPosition>,
     /// One fate per UAV, into `positions`.
@@ -184,7 +201,8 @@ fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<Pote
 /// `solve` gets the class's instance and its UAVs' speeds. A class `solve`
 /// refuses is passed over. Complexity: at most [`MAX_CLASSES`] solves
 /// (more only while every class solved has a position a shorter-range UAV
-/// stands on) plus one Algorithm 1 per distinct range.
+/// stands on, up to [`MAX_BLOCKED_CLASSES`]) plus one Algorithm 1 per
+/// distinct range.
 ///
 /// # Errors
 /// The first error `solve` returns, when it refuses every class.
@@ -203,7 +221,8 @@ fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<Pote
 /// let ranges: Vec<f64> = (0..30).map(|i| if i % 3 == 0 { 250.0 } else { 180.0 }).collect();
 /// let p = place_by_class(&field, &starts, &ranges, &vec![10.0; 30], 3.0, Criterion::Distance,
 ///     |inst, _| Solver::Optimal.solve(inst)).unwrap();
-/// assert_eq!(p.spacing, Some(180.0)); // ten long-range UAVs cannot fill twelve positions
+/// // Ten long-range UAVs cannot fill the twelve positions of 250 m.
+/// assert_eq!(p.spacing.as_ref().unwrap().base, 180.0);
 /// assert_eq!(p.serving(), p.positions.len());
 /// ```
 pub fn place_by_class<F>(
@@ -221,8 +240,25 @@ where
     assert!(ranges.len() == starts.len() && speeds.len() == starts.len());
     let mut best: Option<(Placement, [f64; 4])> = None;
     let mut refused: Option<SolveError> = None;
-    for (tried, (c, positions)) in class_table(field, ranges, safety).into_iter().enumerate() {
-        if tried >= MAX_CLASSES && best.as_ref().is_some_and(|(_, key)| key[0] == 0.0) {
+    // Longest first; once the first few are all blocked, the shortest (on
+    // which every UAV may stand, so none blocks) before the ones between.
+    let mut table: Vec<Option<(f64, Vec<PotentialPosition>)>> = class_table(field, ranges, safety)
+        .into_iter()
+        .map(Some)
+        .collect();
+    let n = table.len();
+    let mut order: Vec<usize> = (0..n.min(MAX_CLASSES)).collect();
+    if n > MAX_CLASSES {
+        order.push(n - 1);
+        order.extend(MAX_CLASSES..n - 1);
+    }
+    for (tried, (c, positions)) in order
+        .into_iter()
+        .filter_map(|k| table[k].take())
+        .enumerate()
+    {
+        let unblocked = best.as_ref().is_some_and(|(_, key)| key[0] == 0.0);
+        if tried >= MAX_CLASSES && unblocked || tried >= MAX_BLOCKED_CLASSES {
             break;
         }
         let members: Vec<usize> = (0..starts.len()).filter(|&i| ranges[i] >= c).collect();
@@ -245,7 +281,7 @@ where
             fates[i] = sub.fates[k];
         }
         let placement = Placement {
-            spacing: Some(c),
+            spacing: Some(Spacing::uniform(c)),
             positions,
             assignment: Assignment { fates },
         };
@@ -268,6 +304,166 @@ where
             solver: "mixed ranges",
         }),
     }
+}
+
+/// The most position × UAV pairs [`refine_by_edge`] works on (each trial
+/// is a dense assignment).
+pub const REFINE_MAX_PAIRS: usize = 250_000;
+
+/// The most placements [`refine_by_edge`] tries.
+pub const REFINE_MAX_TRIALS: usize = 64;
+
+/// Mixed spacings, edge by edge (see the module docs): from `start`, a
+/// complete placement of one spacing, gives one layout edge at a time
+/// another of the fleet's ranges and keeps the change when it lowers the
+/// total distance by more than 10⁻⁹ of it without a blocked position;
+/// sweeps the edges again until no change helps, at most
+/// [`REFINE_MAX_TRIALS`] trials. A position then needs a UAV seeing the
+/// largest spacing of the edges it serves
+/// ([`Spacing::need`]), and each trial's assignment is the exact least
+/// total under those needs (a dense shortest-augmenting-path solve); a
+/// UAV may not swap onto a position it cannot hold, so two trajectories
+/// may cross (plans count them).
+///
+/// Returns `start` unchanged when it is not complete, or beyond
+/// [`REFINE_MAX_PAIRS`] pairs. Complexity: at most [`REFINE_MAX_TRIALS`]
+/// dense assignments, `O(n²·k)` each.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::geometry::Point;
+/// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class, refine_by_edge}};
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// // Six long-range UAVs near L1 (S1 (0, 1000) → T1 (1000, 0)), ten short-range ones near L2.
+/// let mut starts = Vec::new();
+/// let mut ranges = Vec::new();
+/// for i in 0..6 {
+///     let t = 150.0 + 140.0 * i as f64;
+///     starts.push(Point::new(t + 20.0, 1000.0 - t));
+///     ranges.push(300.0);
+/// }
+/// for i in 0..10 {
+///     let t = 60.0 + 100.0 * i as f64;
+///     starts.push(Point::new(t + 20.0, t));
+///     ranges.push(180.0);
+/// }
+/// let speeds = vec![10.0; 16];
+/// let uniform = place_by_class(&field, &starts, &ranges, &speeds, 3.0, Criterion::Distance,
+///     |inst, _| Solver::Optimal.solve(inst)).unwrap();
+/// let mixed = refine_by_edge(&field, &starts, &ranges, 3.0, uniform.clone());
+/// assert!(mixed.total(&starts) < uniform.total(&starts));
+/// assert!(!mixed.spacing.unwrap().is_uniform());
+/// ```
+pub fn refine_by_edge(
+    field: &Field,
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+    start: Placement,
+) -> Placement {
+    let Some(first) = start.spacing.clone() else {
+        return start;
+    };
+    let complete = start.serving() == start.positions.len();
+    if !complete
+        || start.positions.len().saturating_mul(starts.len()) > REFINE_MAX_PAIRS
+        || blocked(&start.positions, &first, starts, ranges, safety) > 0
+    {
+        return start;
+    }
+    let edges: Vec<(usize, usize)> = field
+        .sites
+        .iter()
+        .enumerate()
+        .flat_map(|(k, s)| (0..s.layout.edges.len()).map(move |e| (k, e)))
+        .collect();
+    let all = classes(ranges);
+    let mut best = start;
+    let mut best_total = best.total(starts);
+    let mut trials = 0;
+    let mut improved = true;
+    while improved && trials < REFINE_MAX_TRIALS {
+        improved = false;
+        for &(k, e) in &edges {
+            let current = best.spacing.clone().expect("a spacing");
+            for &c in &all {
+                if c == current.of(k, e) || trials >= REFINE_MAX_TRIALS {
+                    continue;
+                }
+                trials += 1;
+                let spacing = current.clone().with_edge(k, e, c);
+                let Some(trial) = assign_under_needs(field, starts, ranges, safety, &spacing)
+                else {
+                    continue;
+                };
+                let total = trial.total(starts);
+                if total < best_total * (1.0 - 1e-9) {
+                    best = trial;
+                    best_total = total;
+                    improved = true;
+                    break;
+                }
+            }
+        }
+    }
+    best
+}
+
+/// The least-total complete assignment to the positions of `spacing`,
+/// each position held by a UAV seeing what it needs; `None` when there is
+/// none, too many pairs, or a position is blocked.
+fn assign_under_needs(
+    field: &Field,
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+    spacing: &Spacing,
+) -> Option<Placement> {
+    let positions =
+        crate::barrier::potential_positions::potential_positions_spaced(field, spacing, safety);
+    if positions.len().saturating_mul(starts.len()) > REFINE_MAX_PAIRS
+        || blocked(&positions, spacing, starts, ranges, safety) > 0
+    {
+        return None;
+    }
+    let needs: Vec<f64> = positions.iter().map(|p| spacing.need(p)).collect();
+    let column_of_row = super::lap::assign_costs(positions.len(), starts.len(), |p, i| {
+        if ranges[i] >= needs[p] {
+            starts[i].distance(positions[p].point)
+        } else {
+            f64::INFINITY
+        }
+    })
+    .ok()?;
+    Some(Placement {
+        spacing: Some(spacing.clone()),
+        assignment: Assignment::from_hosts(&column_of_row, starts.len()),
+        positions,
+    })
+}
+
+/// How many positions have a UAV that cannot hold them (its range below
+/// the position's need) starting within `safety` of them.
+fn blocked(
+    positions: &[PotentialPosition],
+    spacing: &Spacing,
+    starts: &[Point],
+    ranges: &[f64],
+    safety: f64,
+) -> usize {
+    if safety <= 0.0 {
+        return 0;
+    }
+    let grid = crate::geometry::point_grid::PointGrid::from_points(starts, safety);
+    positions
+        .iter()
+        .filter(|p| {
+            let need = spacing.need(p);
+            grid.near(p.point, safety)
+                .any(|i| ranges[i] < need && starts[i].distance(p.point) < safety)
+        })
+        .count()
 }
 
 /// How many of `positions` have a UAV outside `members` (too short a

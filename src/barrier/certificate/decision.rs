@@ -405,7 +405,9 @@ impl Word {
             hi = Point::new(hi.x.max(ed.a.x), hi.y.max(ed.a.y));
         }
         let mid = Point::new((lo.x + hi.x) / 2.0, (lo.y + hi.y) / 2.0);
-        let reach = lo.distance(hi) / 2.0 + r_max;
+        // The grid only proposes candidates: a reach a hair too long costs
+        // nothing, one rounded short would lose a disk.
+        let reach = (lo.distance(hi) / 2.0 + r_max) * (1.0 + 1e-9);
         let mut near: Vec<usize> = grid.near(mid, reach).collect();
         near.sort_unstable();
         let mut local: Vec<usize> = Vec::new();
@@ -542,7 +544,10 @@ fn overlap_pairs(
     }
     let mut pairs = Vec::new();
     for (i, &p) in centres.iter().enumerate() {
-        let mut near: Vec<usize> = grid.near(p, rs[i] + r_max).filter(|&j| j > i).collect();
+        // Widened past rounding: the sum of two radii in floating point
+        // may fall a hair short of a partner exactly that far away.
+        let reach = (rs[i] + r_max) * (1.0 + 1e-9);
+        let mut near: Vec<usize> = grid.near(p, reach).filter(|&j| j > i).collect();
         near.sort_unstable();
         for j in near {
             let q = centres[j];

@@ -703,6 +703,25 @@ mod tests {
         ));
     }
 
+    /// Two disks of different radii exactly tangent inside the square
+    /// (after the CLI's enlargement): the sum of the radii rounded in
+    /// floating point put the partner just past the grid query's reach,
+    /// and the verdict depended on the order of the disks.
+    #[test]
+    fn tangent_mixed_disks_meet_in_either_order() {
+        let region = Region::new(10.0, 10.0);
+        let enlarge = |r: f64| r * (1.0 + SENSING_TOLERANCE);
+        let (a, b) = (
+            Point::new(2.1971392356581285, 5.0),
+            Point::new(15.995086429648245, 5.0),
+        );
+        let (ra, rb) = (enlarge(5.800403973365589), enlarge(7.997543206826578));
+        let ab = certify_mixed(&region, &[a, b], &[ra, rb]).unwrap();
+        let ba = certify_mixed(&region, &[b, a], &[rb, ra]).unwrap();
+        assert_eq!(ab.certified, ba.certified);
+        assert!(ab.certified);
+    }
+
     #[test]
     fn random_disks_on_a_convex_polygon_agree_with_a_raster() {
         let pentagon = Region::from_corners(

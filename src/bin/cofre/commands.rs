@@ -326,27 +326,27 @@ fn load_scenario_at(
     path: &Path,
     (layout, altitude): (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
 ) -> Result<Scenario> {
-    let scenario = Scenario::load(path)?;
-    let scenario = match layout {
-        None => scenario,
-        Some(kind) => {
-            let s = scenario.with_layout(kind);
-            s.check()
-                .map_err(|e| anyhow!("{}: with --layout {kind}: {e}", path.display()))?;
-            s
-        }
+    let Some(h) = altitude else {
+        let scenario = Scenario::load(path)?;
+        return Ok(match layout {
+            None => scenario,
+            Some(kind) => {
+                let s = scenario.with_layout(kind);
+                s.check()
+                    .map_err(|e| anyhow!("{}: with --layout {kind}: {e}", path.display()))?;
+                s
+            }
+        });
     };
-    Ok(match altitude {
-        None => scenario,
-        Some(h) => {
-            let s = scenario
-                .with_altitude(h)
-                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
-            s.check()
-                .map_err(|e| anyhow!("{}: with --altitude: {e}", path.display()))?;
-            s
-        }
-    })
+    // The altitude (and layout) asked for, then the validation: a file
+    // that holds only at another altitude is judged at this one.
+    Ok(Scenario::load_with(path, |s| {
+        let s = match layout {
+            Some(kind) => s.with_layout(kind),
+            None => s,
+        };
+        s.with_altitude(h)
+    })?)
 }
 
 /// `cofre layout`: per region its layout, edges, length and positions.
@@ -455,7 +455,7 @@ fn with_flags(message: &str) -> String {
 /// enlarged by the certificate's tolerance; the scenario's for an unknown
 /// id).
 fn named_formation(scenario: &Scenario, plan: &Plan) -> (Vec<(String, Point)>, Vec<f64>) {
-    let positions = scenario.positions_at(scenario.spacing_of(plan));
+    let positions = scenario.positions_spaced(&scenario.spacing_of(plan));
     let at: std::collections::HashMap<String, Point> = positions
         .iter()
         .enumerate()

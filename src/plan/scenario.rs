@@ -1056,14 +1056,27 @@ impl Scenario {
             return spacing;
         }
         let field = self.field();
+        let site: HashMap<&str, usize> = field
+            .sites
+            .iter()
+            .enumerate()
+            .map(|(k, s)| (s.region.id.as_str(), k))
+            .collect();
+        // The last claim of an edge wins (verify fails repeated ones).
+        let mut edges: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
         for claim in &plan.edge_spacings {
-            if let Some(k) = field.sites.iter().position(|s| s.region.id == claim.region)
+            if let Some(&k) = site.get(claim.region.as_str())
                 && (1..=field.sites[k].layout.edges.len()).contains(&claim.edge)
                 && classes.contains(&claim.spacing)
             {
-                spacing = spacing.with_edge(k, claim.edge - 1, claim.spacing);
+                edges.insert((k, claim.edge - 1), claim.spacing);
             }
         }
+        spacing.edges = edges
+            .into_iter()
+            .filter(|&(_, r)| r != base)
+            .map(|((k, e), r)| (k, e, r))
+            .collect();
         spacing
     }
 

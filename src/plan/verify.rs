@@ -464,13 +464,14 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     // Edge spacings: each names an edge of the scenario, once, at another
     // of the fleet's ranges; a one-range fleet has none.
     let field = scenario.field();
+    let edges_of: HashMap<&str, usize> = field
+        .sites
+        .iter()
+        .map(|s| (s.region.id.as_str(), s.layout.edges.len()))
+        .collect();
     let mut seen: HashSet<(&str, usize)> = HashSet::new();
     for claim in &plan.edge_spacings {
-        let edges = field
-            .sites
-            .iter()
-            .find(|s| s.region.id == claim.region)
-            .map(|s| s.layout.edges.len());
+        let edges = edges_of.get(claim.region.as_str()).copied();
         let problem = if !scenario.mixed_ranges() {
             Some("the fleet has one range".to_string())
         } else if edges.is_none_or(|n| !(1..=n).contains(&claim.edge)) {

@@ -427,11 +427,31 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         ),
     ];
     if let Some(spacing) = plan.spacing {
+        let others: Vec<String> = plan
+            .edge_spacings
+            .iter()
+            .map(|e| {
+                let edge = if paper {
+                    format!("L{}", e.edge)
+                } else {
+                    format!("{} edge {}", e.region, e.edge)
+                };
+                format!("{edge} {} m", crate::geometry::Num(e.spacing))
+            })
+            .collect();
         rows.push((
-            format!(
-                "positions {} m apart; serving:",
-                crate::geometry::Num(spacing)
-            ),
+            if others.is_empty() {
+                format!(
+                    "positions {} m apart; serving:",
+                    crate::geometry::Num(spacing)
+                )
+            } else {
+                format!(
+                    "positions {} m apart ({}); serving:",
+                    crate::geometry::Num(spacing),
+                    others.join(", ")
+                )
+            },
             false,
         ));
         for c in &s.ranges {

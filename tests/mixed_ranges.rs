@@ -202,6 +202,7 @@ fn the_program_is_exact_against_brute_force() {
             (e, b) => panic!("trial {trial}: program {e:?}, brute force {b:?}"),
         }
     }
+    println!("the exact program equals brute force on {compared} feasible instances");
     assert!(compared >= 12, "{compared} feasible instances compared");
 }
 

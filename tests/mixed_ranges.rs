@@ -621,6 +621,79 @@ mod review {
         );
     }
 
+    /// The safety-aware reassignment put short-range UAVs on long-spaced
+    /// positions: `plan` wrote (and exited 0 on) a plan `verify` failed.
+    #[test]
+    fn reassignment_keeps_every_uav_on_a_position_it_can_hold() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-reassign.json");
+        for mode in ["reassign", "auto"] {
+            let run = sb.cofre(&[
+                "plan",
+                &s,
+                "--deconflict",
+                mode,
+                "--max-layers",
+                "0",
+                "-o",
+                "p.json",
+            ]);
+            assert!(run.code <= 1, "{}", run.stderr);
+            let v = sb.cofre(&["verify", &s, "p.json"]);
+            assert!(!v.stdout.contains("FAIL ranges"), "{mode}: {}", v.stdout);
+            if run.code == 0 {
+                assert_eq!(v.code, 0, "{mode}: {}", v.stdout);
+            }
+        }
+    }
+
+    /// Once the failed UAVs were the fleet's only other range, the repair
+    /// plan dropped the spacing and the ranges (the survivors have one
+    /// range), and `verify`, judging the scenario's whole fleet, failed it.
+    #[test]
+    fn a_repair_records_the_ranges_of_the_whole_fleet() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-one-left.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "base.json"]).code, 0);
+        let run = sb.cofre(&["repair", &s, "base.json", "--failed", "s0", "-o", "r.json"]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let r = json(&sb, "r.json");
+        assert!(r["spacing"].is_number(), "{r}");
+        let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+        assert_eq!(v.code, 0, "{}", v.stdout);
+    }
+
+    /// A plan of mixed spacings, two long-range UAVs failed in turn: no
+    /// complete assignment under the needs is left though short-range UAVs
+    /// idle; the repair keeps the barrier with a position empty, which
+    /// `verify` failed (it only counted heads).
+    #[test]
+    fn a_chained_repair_of_mixed_spacings_verifies_short_handed() {
+        let sb = Sandbox::new();
+        let s = fixture("mixed-edges.json");
+        assert_eq!(sb.cofre(&["plan", &s, "-o", "p.json"]).code, 0);
+        assert!(
+            !json(&sb, "p.json")["edge_spacings"]
+                .as_array()
+                .unwrap()
+                .is_empty()
+        );
+        assert_eq!(
+            sb.cofre(&["repair", &s, "p.json", "--failed", "L0", "-o", "r1.json"])
+                .code,
+            0
+        );
+        let run = sb.cofre(&[
+            "repair", &s, "r1.json", "--base", "p.json", "--failed", "L2", "-o", "r2.json",
+        ]);
+        assert_eq!(run.code, 0, "{}", run.stderr);
+        let v = sb.cofre(&[
+            "verify", &s, "r2.json", "--base", "p.json", "--base", "r1.json",
+        ]);
+        assert_eq!(v.code, 0, "{}", v.stdout);
+        assert!(v.stdout.contains("INFO filled"), "{}", v.stdout);
+    }
+
     /// A one-range scenario's plan claiming ranges (a move's copy, a
     /// tally) passed `verify`.
     #[test]
@@ -638,6 +711,11 @@ mod review {
         p["summary"]["ranges"] = serde_json::json!([{"range": 180.0, "uavs": 30, "serving": 16}]);
         sb.write("tally.json", &p.to_string());
         assert_eq!(sb.cofre(&["verify", &s, "tally.json"]).code, 1);
+        // Even its own range as a spacing.
+        let mut p = json(&sb, "p.json");
+        p["spacing"] = serde_json::json!(180.0);
+        sb.write("own.json", &p.to_string());
+        assert_eq!(sb.cofre(&["verify", &s, "own.json"]).code, 1);
     }
 
     /// A handful of tiny ranges made validation build millions of

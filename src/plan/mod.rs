@@ -510,6 +510,25 @@ impl Plan {
         assignment: &Assignment,
         timing: Timing,
     ) -> Plan {
+        Plan::build(
+            scenario,
+            positions,
+            solver,
+            assignment,
+            timing,
+            scenario.mixed_ranges(),
+        )
+    }
+
+    /// [`Plan::new`], recording the ranges of a mixed fleet when `mixed`.
+    fn build(
+        scenario: &Scenario,
+        positions: &[PotentialPosition],
+        solver: &str,
+        assignment: &Assignment,
+        timing: Timing,
+        mixed: bool,
+    ) -> Plan {
         assert_eq!(
             assignment.fates.len(),
             scenario.uavs.len(),
@@ -528,7 +547,6 @@ impl Plan {
                 _ => None,
             })
             .fold(0.0, f64::max);
-        let mixed = scenario.mixed_ranges();
         let mut moves = Vec::new();
         let mut unassigned = Vec::new();
         let mut idle = Vec::new();
@@ -615,17 +633,19 @@ impl Plan {
     }
 
     /// [`Plan::new`] for positions spaced as `spacing` says (a mixed
-    /// fleet's barrier, [`Scenario::positions_spaced`]); recorded in the
-    /// plan when the fleet's ranges are mixed.
+    /// fleet's barrier, [`Scenario::positions_spaced`]); the spacing and
+    /// the ranges are recorded when `mixed` (the fleet the plan was made
+    /// for has mixed ranges: for a repair, the scenario's whole fleet,
+    /// whatever its survivors).
     pub fn spaced(
         scenario: &Scenario,
         positions: &[PotentialPosition],
-        spacing: &crate::barrier::potential_positions::Spacing,
+        (spacing, mixed): (&crate::barrier::potential_positions::Spacing, bool),
         solver: &str,
         assignment: &Assignment,
         timing: Timing,
     ) -> Plan {
-        let mut plan = Plan::new(scenario, positions, solver, assignment, timing);
+        let mut plan = Plan::build(scenario, positions, solver, assignment, timing, mixed);
         if plan.spacing.is_some() {
             plan.spacing = Some(spacing.base);
             let field = scenario.field();

@@ -14,7 +14,7 @@ use crate::flight::motion::Trajectory;
 use crate::flight::schedule::delay_departures;
 use crate::geometry::Point;
 use crate::plan::Plan;
-use crate::plan::report::Verification;
+use crate::plan::report::{CheckName, Verification};
 use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::verify::verify;
 use crate::solvers::mixed_ranges::{Criterion, place_by_class, refine_by_edge};
@@ -150,7 +150,7 @@ pub fn plan_with(
     let mut plan = Plan::spaced(
         scenario,
         &positions,
-        &spacing,
+        (&spacing, scenario.mixed_ranges()),
         solver.name(),
         &assignment,
         timing,
@@ -560,6 +560,17 @@ fn reassign(
     let optimum = plan.summary.total_distance;
     let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance);
     let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
+    // A mixed fleet: no UAV on a position it cannot hold.
+    if scenario.mixed_ranges() {
+        for (row, &p) in filled.iter().enumerate() {
+            let need = spacing.need(&positions[p]);
+            for (col, &u) in flyers.iter().enumerate() {
+                if scenario.range_of(&scenario.uavs[u]) < need {
+                    penalty.insert((row, col), f64::INFINITY);
+                }
+            }
+        }
+    }
     for round in 1..=12 {
         let column_of = crate::solvers::reassign::penalised(&targets, &starts, &penalty).ok()?;
         let mut fates = base_fates.clone();
@@ -570,7 +581,7 @@ fn reassign(
         let mut candidate = Plan::spaced(
             scenario,
             &positions,
-            &spacing,
+            (&spacing, scenario.mixed_ranges()),
             &plan.solver,
             &assignment,
             timing,
@@ -606,7 +617,7 @@ fn reassign(
                 extra_distance: candidate.summary.total_distance - optimum,
             });
             let v = verify(scenario, &candidate, bases);
-            if v.conflict_count == 0 {
+            if v.conflict_count == 0 && !v.fails(CheckName::Ranges) {
                 candidate.record_verification(&v);
                 *plan = candidate;
                 return Some(v);

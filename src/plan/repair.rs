@@ -191,7 +191,7 @@ pub fn repair(
     let mut plan = Plan::spaced(
         &survivors,
         &positions,
-        &spacing,
+        (&spacing, scenario.mixed_ranges()),
         "repair",
         &assignment,
         timing,

@@ -205,6 +205,11 @@ impl Verification {
         self.status(name) == Some(Status::Pass)
     }
 
+    /// True when check `name` was run and failed.
+    pub fn fails(&self, name: CheckName) -> bool {
+        self.status(name) == Some(Status::Fail)
+    }
+
     /// A report holding just `checks` (passed unless one fails).
     pub fn from_checks(checks: Vec<Check>) -> Verification {
         Verification {

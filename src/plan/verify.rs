@@ -282,6 +282,7 @@ fn ranges_check(
     let index: HashMap<String, usize> = (0..positions.len())
         .map(|i| (crate::barrier::potential_positions::position_id(i), i))
         .collect();
+    let field = scenario.field();
     for m in &plan.moves {
         let Some(u) = by_id.get(m.uav.as_str()) else {
             continue;
@@ -374,7 +375,7 @@ fn ranges_check(
                         .iter()
                         .map(|&(k, e, r)| format!(
                             "region {} edge {} at {} m",
-                            k + 1,
+                            field.sites[k].region.id,
                             e + 1,
                             crate::geometry::Num(r)
                         ))
@@ -454,8 +455,8 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
             crate::geometry::Num(s),
             shown_ranges(&classes)
         )),
-        Some(s) if !scenario.mixed_ranges() && s != scenario.sensing_range => wrong.push(format!(
-            "spacing {} but the fleet has one range, {}",
+        Some(s) if !scenario.mixed_ranges() => wrong.push(format!(
+            "spacing {} but the fleet has one range, {} (a one-range plan records none)",
             crate::geometry::Num(s),
             scenario.sensing_range
         )),
@@ -633,17 +634,28 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             }
         ));
     }
-    // Short-handed: fewer UAVs that could hold a position (for a mixed
-    // fleet, those seeing as far as the least need) than positions.
-    let least_need = positions
+    // Short-handed: no complete assignment exists. Needs are thresholds,
+    // so one does exactly when, for every need `t`, the positions needing
+    // at least `t` are no more than the UAVs seeing at least `t` (Hall's
+    // condition on nested neighbourhoods); with one range, when there are
+    // fewer UAVs than positions.
+    let mut needs: Vec<f64> = positions.iter().map(|p| spacing.need(p)).collect();
+    needs.sort_by(|a, b| b.total_cmp(a));
+    let mut ranges: Vec<f64> = fleet.iter().map(|u| scenario.range_of(u)).collect();
+    ranges.sort_by(|a, b| b.total_cmp(a));
+    let able = ranges
         .iter()
-        .map(|p| spacing.need(p))
-        .fold(f64::INFINITY, f64::min);
-    let able = fleet
-        .iter()
-        .filter(|u| scenario.range_of(u) >= least_need)
+        .filter(|&&r| r >= needs.last().copied().unwrap_or(0.0))
         .count();
-    let short_handed = plan.repair.is_some() && able < positions.len();
+    let mut seeing = 0;
+    let mut lacking = false;
+    for (k, &t) in needs.iter().enumerate() {
+        while seeing < ranges.len() && ranges[seeing] >= t {
+            seeing += 1;
+        }
+        lacking |= seeing < k + 1;
+    }
+    let short_handed = plan.repair.is_some() && lacking;
     let empties: Vec<String> = empty.iter().map(|e| format!("{e} empty")).collect();
     checks.push(
         if short_handed && filled.is_empty() && !empties.is_empty() {
@@ -653,11 +665,16 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
                 name: CheckName::Filled,
                 status: Status::Info,
                 detail: format!(
-                    "{} UAVs for {} positions after the failure: {}",
-                    if able == fleet.len() {
-                        able.to_string()
+                    "{} for {} positions after the failure: {}",
+                    if able >= positions.len() {
+                        format!(
+                            "{} UAVs, too few of them seeing as far as the positions need,",
+                            fleet.len()
+                        )
+                    } else if able == fleet.len() {
+                        format!("{able} UAVs")
                     } else {
-                        format!("{able} (of {}) able", fleet.len())
+                        format!("{able} (of {}) able UAVs", fleet.len())
                     },
                     positions.len(),
                     some(&empties)

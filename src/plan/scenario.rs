@@ -16,11 +16,17 @@
 //! - `safety_distance` (minimum centre-to-centre distance, metres) defaults
 //!   to 3.0 and `speed` (m/s) to 10.0. Unknown fields are rejected, and
 //!   every object must be written as one (not as an array).
+//! - A UAV may carry its own `speed` and `sensing_range` (a mixed fleet:
+//!   [`Scenario::speed_of`], [`Scenario::range_of`],
+//!   [`crate::solvers::mixed_ranges`]); a `sensor` cone may stand in for
+//!   `sensing_range` ([`Scenario::resolve_sensor`]).
 //!
 //! # Bounds
 //! Every coordinate and extent within ±[`MAX_EXTENT`] (10,000 km),
-//! `sensing_range` in [[`MIN_RANGE`], [`MAX_EXTENT`]], `speed` in
-//! [[`MIN_SPEED`], [`MAX_SPEED`]], at most [`MAX_POSITIONS`] positions,
+//! `sensing_range` in [[`MIN_RANGE`], [`MAX_EXTENT`]] (a UAV's at least the
+//! safety distance too), `speed` in
+//! [[`MIN_SPEED`], [`MAX_SPEED`]], at most [`MAX_POSITIONS`] positions
+//! (for a mixed fleet, over all its range classes together),
 //! [`MAX_UAVS`] UAVs and [`crate::geometry::polygon::MAX_CORNERS`] corners
 //! per polygon; ids non-empty, at most [`MAX_ID_BYTES`] bytes, without
 //! control characters.

@@ -31,7 +31,7 @@
 //! can hold the barrier leaves the others on the ground when that is no
 //! dearer. Since every class's UAVs can take every one of its positions,
 //! the least-total assignment never crosses two trajectories (the
-//! uncrossing argument of [`crate::solvers::optimal`] applies unchanged).
+//! uncrossing argument of [`crate::solvers::optimal`](mod@crate::solvers::optimal) applies unchanged).
 //!
 //! # Mixed spacings, edge by edge ([`refine_by_edge`])
 //! `cofre plan` with `optimal` then tries giving one layout edge at a
@@ -41,6 +41,9 @@
 //! least total under those needs, and a change is kept when it flies less.
 //! The rule holds edge by edge as before. On instances up to
 //! [`REFINE_MAX_PAIRS`] pairs; at fleet scale the plan keeps one spacing.
+//! A UAV may not swap onto a position it cannot hold, so the uncrossing
+//! argument no longer applies: such plans may cross trajectories (they
+//! count them; the deconfliction keeps them safe in time).
 //!
 //! # The exact solution on small instances ([`ilp_mixed`])
 //! An integer program over the union of every class's positions (exactly
@@ -48,7 +51,7 @@
 //! position), `x[i,c]` (UAV `i` stands on it), `Σᵢ x[i,c] = y[c]`,
 //! `Σ_c x[i,c] ≤ 1`, `y = 1` at every edge's `to`, candidates closer than
 //! the safety distance exclusive, no two trajectories meeting (the paper's
-//! constraint, as [`crate::solvers::ilp`]), and the rule as windows: for
+//! constraint, as [`crate::solvers::ilp`](mod@crate::solvers::ilp)), and the rule as windows: for
 //! UAV `i` on candidate `c` at arcs `[lo, hi]` of edge `e`, some chosen
 //! candidate lies on `e` in `(hi, hi + rᵢ]` unless `hi` is the edge's end,
 //! and in `[lo − rᵢ, lo)` unless `lo ≤ rᵢ` (the next chosen one on a side

@@ -29,7 +29,7 @@ use std::io::Write;
 
 /// The times a move is sampled at, seconds: 0, the departure, every
 /// `1/rate` while it flies, the arrival and `end` (a layered move's
-/// breakpoints are added by [`write`]).
+/// breakpoints are added by [`write()`]).
 ///
 /// # Examples
 /// ```

@@ -128,13 +128,16 @@ pub fn points_per_line(diagonal: f64, r: f64) -> usize {
 /// How many positions Algorithm 1 places on a field with range `r`
 /// before any merge (saturating).
 pub fn position_count(field: &Field, r: f64) -> usize {
-    field
-        .sites
-        .iter()
-        .flat_map(|s| &s.layout.edges)
-        .fold(0usize, |n, e| {
-            n.saturating_add(points_per_line(e.length(), r))
+    count_spaced(field, &Spacing::uniform(r))
+}
+
+/// [`position_count`] with each edge spaced as `spacing` says.
+fn count_spaced(field: &Field, spacing: &Spacing) -> usize {
+    field.sites.iter().enumerate().fold(0usize, |n, (k, s)| {
+        s.layout.edges.iter().enumerate().fold(n, |n, (e, edge)| {
+            n.saturating_add(points_per_line(edge.length(), spacing.of(k, e)))
         })
+    })
 }
 
 /// Algorithm 1 with merging over every layout edge of `field`: the kept
@@ -174,8 +177,8 @@ pub fn potential_positions(field: &Field, r: f64, safety_distance: f64) -> Vec<P
 pub struct Spacing {
     /// The spacing of every edge not listed in `edges`.
     pub base: f64,
-    /// `(region, edge, spacing)` (0-based indices), ascending, each edge
-    /// once, none equal to `base`.
+    /// `(region, edge, spacing)` (0-based indices), ascending by edge (it
+    /// is bisected), each edge once, none equal to `base`.
     pub edges: Vec<(usize, usize, f64)>,
 }
 
@@ -201,9 +204,8 @@ impl Spacing {
     /// The spacing of edge `edge` of region `region`.
     pub fn of(&self, region: usize, edge: usize) -> f64 {
         self.edges
-            .iter()
-            .find(|&&(k, e, _)| (k, e) == (region, edge))
-            .map_or(self.base, |e| e.2)
+            .binary_search_by_key(&(region, edge), |&(k, e, _)| (k, e))
+            .map_or(self.base, |i| self.edges[i].2)
     }
 
     /// True when every edge has the base spacing.
@@ -247,11 +249,7 @@ pub fn potential_positions_spaced(
         ok(spacing.base) && spacing.edges.iter().all(|e| ok(e.2)),
         "sensing range must be finite and positive"
     );
-    let count = field.sites.iter().enumerate().fold(0usize, |n, (k, s)| {
-        s.layout.edges.iter().enumerate().fold(n, |n, (e, edge)| {
-            n.saturating_add(points_per_line(edge.length(), spacing.of(k, e)))
-        })
-    });
+    let count = count_spaced(field, spacing);
     let mut kept: Vec<PotentialPosition> = Vec::with_capacity(count.min(1 << 20));
     let least = spacing
         .edges

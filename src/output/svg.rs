@@ -306,18 +306,15 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         match plan.spacing {
             // A mixed fleet: every range that serves.
             Some(_) => {
-                let mut ranges: Vec<f64> = plan
+                let ranges: Vec<f64> = plan
                     .moves
                     .iter()
                     .map(|m| m.sensing_range.unwrap_or(plan.sensing_range))
                     .collect();
-                ranges.sort_by(|a, b| b.total_cmp(a));
-                ranges.dedup();
-                let shown: Vec<String> = ranges
-                    .iter()
-                    .map(|r| crate::geometry::Num(*r).to_string())
-                    .collect();
-                format!("sensing disks (r = {} m)", shown.join(", "))
+                format!(
+                    "sensing disks (r = {} m)",
+                    crate::plan::scenario::ranges_text(&ranges)
+                )
             }
             None => format!("sensing disk (r = {} m)", plan.sensing_range),
         },

@@ -429,26 +429,45 @@ pub struct Plan {
     pub repair: Option<RepairOrigin>,
 }
 
-/// Per range class of a mixed fleet: its UAVs and how many serve.
-fn range_uses(scenario: &Scenario, assignment: &Assignment) -> Vec<RangeUse> {
-    scenario
-        .range_classes()
-        .into_iter()
-        .map(|range| {
-            let (mut uavs, mut serving) = (0, 0);
-            for (u, f) in scenario.uavs.iter().zip(&assignment.fates) {
-                if scenario.range_of(u) == range {
-                    uavs += 1;
-                    serving += usize::from(matches!(f, Fate::Serves(_)));
+impl RangeUse {
+    /// Per distinct range of `fleet`'s UAVs (each with whether it serves),
+    /// longest first: how many have it and how many of them serve.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::{RangeUse, scenario::{Scenario, Uav}};
+    /// let mut long = Uav::new("b", 5.0, 5.0);
+    /// long.sensing_range = Some(250.0);
+    /// let s = Scenario::rectangle(100.0, 100.0, 80.0, vec![Uav::new("a", 1.0, 1.0), long]);
+    /// let t = RangeUse::tally(&s, s.uavs.iter().map(|u| (u, u.id == "b")));
+    /// assert_eq!((t[0].range, t[0].uavs, t[0].serving), (250.0, 1, 1));
+    /// assert_eq!((t[1].range, t[1].uavs, t[1].serving), (80.0, 1, 0));
+    /// ```
+    pub fn tally<'a>(
+        scenario: &Scenario,
+        fleet: impl IntoIterator<Item = (&'a crate::plan::scenario::Uav, bool)>,
+    ) -> Vec<RangeUse> {
+        let mut all: Vec<(f64, bool)> = fleet
+            .into_iter()
+            .map(|(u, serves)| (scenario.range_of(u), serves))
+            .collect();
+        all.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut out: Vec<RangeUse> = Vec::new();
+        for (range, serves) in all {
+            match out.last_mut() {
+                Some(last) if last.range == range => {
+                    last.uavs += 1;
+                    last.serving += usize::from(serves);
                 }
+                _ => out.push(RangeUse {
+                    range,
+                    uavs: 1,
+                    serving: usize::from(serves),
+                }),
             }
-            RangeUse {
-                range,
-                uavs,
-                serving,
-            }
-        })
-        .collect()
+        }
+        out
+    }
 }
 
 /// Per region: its positions and how many the assignment fills.
@@ -603,7 +622,14 @@ impl Plan {
             layers: 0,
             deconflicted: None,
             ranges: if mixed {
-                range_uses(scenario, assignment)
+                RangeUse::tally(
+                    scenario,
+                    scenario
+                        .uavs
+                        .iter()
+                        .zip(&assignment.fates)
+                        .map(|(u, f)| (u, matches!(f, Fate::Serves(_)))),
+                )
             } else {
                 Vec::new()
             },

@@ -152,7 +152,7 @@ pub fn repair(
         |i: usize, p: usize| survivors.range_of(&survivors.uavs[i]) >= spacing.need(&positions[p]);
     let spares = if spacing.is_uniform() {
         let members: Vec<usize> = (0..survivors.uavs.len())
-            .filter(|&i| positions.is_empty() || able(i, 0))
+            .filter(|&i| survivors.range_of(&survivors.uavs[i]) >= spacing.base)
             .collect();
         if members.len() >= positions.len() {
             let field = survivors.field();

@@ -431,6 +431,24 @@ pub enum Invalidity {
     },
 }
 
+/// Distinct sensing ranges for a message, longest first: `250, 180`.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::scenario::ranges_text;
+/// assert_eq!(ranges_text(&[180.0, 250.0, 180.0]), "250, 180");
+/// ```
+pub fn ranges_text(ranges: &[f64]) -> String {
+    let mut distinct = ranges.to_vec();
+    distinct.sort_by(|a, b| b.total_cmp(a));
+    distinct.dedup();
+    distinct
+        .iter()
+        .map(|r| Num(*r).to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// A formation altitude asked for on the command line (`--altitude`).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Altitude {
@@ -1053,9 +1071,11 @@ impl Scenario {
     /// checks, never trusts: [`crate::plan::verify`] fails the others).
     pub fn spacing_of(&self, plan: &crate::plan::Plan) -> Spacing {
         let classes = self.range_classes();
+        // Longest first: found by bisection (a plan may list many claims).
+        let is_class = |r: f64| classes.binary_search_by(|c| r.total_cmp(c)).is_ok();
         let base = plan
             .spacing
-            .filter(|s| classes.contains(s))
+            .filter(|&s| is_class(s))
             .unwrap_or(self.sensing_range);
         let mut spacing = Spacing::uniform(base);
         if !self.mixed_ranges() {
@@ -1073,7 +1093,7 @@ impl Scenario {
         for claim in &plan.edge_spacings {
             if let Some(&k) = site.get(claim.region.as_str())
                 && (1..=field.sites[k].layout.edges.len()).contains(&claim.edge)
-                && classes.contains(&claim.spacing)
+                && is_class(claim.spacing)
             {
                 edges.insert((k, claim.edge - 1), claim.spacing);
             }
@@ -1554,13 +1574,9 @@ impl Scenario {
     /// there are.
     fn class_counts(&self, field: &Field) -> Vec<(f64, usize, usize)> {
         let ranges: Vec<f64> = self.uavs.iter().map(|u| self.range_of(u)).collect();
-        self.range_classes()
+        crate::solvers::mixed_ranges::range_classes(field, &ranges, self.safety_distance)
             .into_iter()
-            .map(|c| {
-                let have = ranges.iter().filter(|&&r| r >= c).count();
-                let need = potential_positions(field, c, self.safety_distance).len();
-                (c, have, need)
-            })
+            .map(|c| (c.range, c.uavs, c.positions.len()))
             .collect()
     }
 }

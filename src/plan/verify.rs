@@ -35,7 +35,7 @@ use crate::flight::motion::Trajectory;
 use crate::flight::separation::separation;
 use crate::geometry::{Point, Segment};
 use crate::plan::report::{Check, CheckName, ClosestPair, Gap, Status, Verification};
-use crate::plan::scenario::{Scenario, Uav};
+use crate::plan::scenario::{Scenario, Uav, ranges_text};
 use crate::plan::{Move, Plan};
 use crate::solvers::Timing;
 use std::collections::{HashMap, HashSet};
@@ -258,15 +258,6 @@ fn repair_check(
     Ok((Some(check(CheckName::Repair, problems, pass)), survivors))
 }
 
-/// Ranges for a message: `250, 180`.
-fn shown_ranges(ranges: &[f64]) -> String {
-    ranges
-        .iter()
-        .map(|r| crate::geometry::Num(*r).to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
-}
-
 /// The `ranges` check of a mixed fleet (see [`CheckName::Ranges`]): who
 /// stands on a position sees at least what it needs (the largest spacing
 /// of the edges it serves); the moves' and the summary's ranges are the
@@ -283,6 +274,7 @@ fn ranges_check(
         .map(|i| (crate::barrier::potential_positions::position_id(i), i))
         .collect();
     let field = scenario.field();
+    let mixed = scenario.mixed_ranges();
     for m in &plan.moves {
         let Some(u) = by_id.get(m.uav.as_str()) else {
             continue;
@@ -300,7 +292,7 @@ fn ranges_check(
                 crate::geometry::Num(need)
             ));
         }
-        let copy = scenario.mixed_ranges().then_some(range);
+        let copy = mixed.then_some(range);
         if m.sensing_range != copy {
             let shown = |r: Option<f64>| {
                 r.map_or("absent".to_string(), |r| {
@@ -321,25 +313,14 @@ fn ranges_check(
         }
     }
     let serving: HashSet<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
-    let truth: Vec<crate::plan::RangeUse> = scenario
-        .range_classes()
-        .into_iter()
-        .map(|range| {
-            let of: Vec<&Uav> = fleet
-                .iter()
-                .filter(|u| scenario.range_of(u) == range)
-                .collect();
-            crate::plan::RangeUse {
-                range,
-                uavs: of.len(),
-                serving: of
-                    .iter()
-                    .filter(|u| serving.contains(u.id.as_str()))
-                    .count(),
-            }
-        })
-        .filter(|c| c.uavs > 0 && scenario.mixed_ranges())
-        .collect();
+    let truth = if mixed {
+        crate::plan::RangeUse::tally(
+            scenario,
+            fleet.iter().map(|u| (u, serving.contains(u.id.as_str()))),
+        )
+    } else {
+        Vec::new()
+    };
     if plan.summary.ranges != truth {
         wrong.push(format!(
             "the summary's ranges {} but the plan's are {}",
@@ -445,17 +426,20 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
         wrong.push(format!("altitude {claimed} but the scenario's is {truth}"));
     }
     let classes = scenario.range_classes();
+    let mixed = scenario.mixed_ranges();
+    // Longest first: found by bisection (a plan may list many claims).
+    let is_class = |r: f64| classes.binary_search_by(|c| r.total_cmp(c)).is_ok();
     match plan.spacing {
-        None if scenario.mixed_ranges() => wrong.push(format!(
+        None if mixed => wrong.push(format!(
             "no spacing, but the fleet's ranges are mixed ({})",
-            shown_ranges(&classes)
+            ranges_text(&classes)
         )),
-        Some(s) if scenario.mixed_ranges() && !classes.contains(&s) => wrong.push(format!(
+        Some(s) if mixed && !is_class(s) => wrong.push(format!(
             "spacing {} is not one of the fleet's ranges ({})",
             crate::geometry::Num(s),
-            shown_ranges(&classes)
+            ranges_text(&classes)
         )),
-        Some(s) if !scenario.mixed_ranges() => wrong.push(format!(
+        Some(s) if !mixed => wrong.push(format!(
             "spacing {} but the fleet has one range, {} (a one-range plan records none)",
             crate::geometry::Num(s),
             scenario.sensing_range
@@ -473,14 +457,14 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
     let mut seen: HashSet<(&str, usize)> = HashSet::new();
     for claim in &plan.edge_spacings {
         let edges = edges_of.get(claim.region.as_str()).copied();
-        let problem = if !scenario.mixed_ranges() {
+        let problem = if !mixed {
             Some("the fleet has one range".to_string())
         } else if edges.is_none_or(|n| !(1..=n).contains(&claim.edge)) {
             Some("no such edge in the scenario".to_string())
-        } else if !classes.contains(&claim.spacing) {
+        } else if !is_class(claim.spacing) {
             Some(format!(
                 "not one of the fleet's ranges ({})",
-                shown_ranges(&classes)
+                ranges_text(&classes)
             ))
         } else if plan.spacing == Some(claim.spacing) {
             Some("the plan's own spacing".to_string())
@@ -1068,7 +1052,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     let radius_text = if scenario.mixed_ranges() {
         format!(
             "each its UAV's range: {} m",
-            shown_ranges(&scenario.range_classes())
+            ranges_text(&scenario.range_classes())
         )
     } else {
         format!("r = {} m", scenario.sensing_range)

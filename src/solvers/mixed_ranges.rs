@@ -168,14 +168,48 @@ pub fn candidate_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<f64>
         .collect()
 }
 
+/// One of a fleet's range classes: its range, how many UAVs see at least
+/// that far, and the positions Algorithm 1 spaces by it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RangeClass {
+    /// The range, metres.
+    pub range: f64,
+    /// UAVs whose range is at least `range`.
+    pub uavs: usize,
+    /// The positions spaced `range` apart.
+    pub positions: Vec<PotentialPosition>,
+}
+
+/// Every range class of a fleet whose UAV `i` sees `ranges[i]`, longest
+/// first (one Algorithm 1 per distinct range).
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::solvers::mixed_ranges::range_classes;
+/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let c = range_classes(&field, &[180.0, 250.0, 180.0], 3.0);
+/// assert_eq!((c[0].range, c[0].uavs, c[0].positions.len()), (250.0, 1, 12));
+/// assert_eq!((c[1].range, c[1].uavs, c[1].positions.len()), (180.0, 3, 16));
+/// ```
+pub fn range_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<RangeClass> {
+    let mut sorted = ranges.to_vec();
+    sorted.sort_by(|a, b| b.total_cmp(a));
+    classes(ranges)
+        .into_iter()
+        .map(|range| RangeClass {
+            range,
+            uavs: sorted.partition_point(|&r| r >= range),
+            positions: potential_positions(field, range, safety),
+        })
+        .collect()
+}
+
 /// [`candidate_classes`] with each class's positions (built once).
 fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<PotentialPosition>)> {
-    let all: Vec<(f64, usize, Vec<PotentialPosition>)> = classes(ranges)
+    let all: Vec<(f64, usize, Vec<PotentialPosition>)> = range_classes(field, ranges, safety)
         .into_iter()
-        .map(|c| {
-            let have = ranges.iter().filter(|&&r| r >= c).count();
-            (c, have, potential_positions(field, c, safety))
-        })
+        .map(|c| (c.range, c.uavs, c.positions))
         .collect();
     if all.iter().any(|(_, have, p)| *have >= p.len()) {
         return all
@@ -290,7 +324,15 @@ where
         };
         let (total, makespan) = placement.flights(starts, speeds);
         let unfilled = (placement.positions.len() - placement.serving()) as f64;
-        let blocked = blocked_positions(&placement.positions, starts, &members, safety) as f64;
+        // A UAV too short-sighted to serve, standing on a position, stays
+        // where it is, and whoever flies there comes too close to it.
+        let blocked = blocked(
+            &placement.positions,
+            placement.spacing.as_ref().expect("a class"),
+            starts,
+            ranges,
+            safety,
+        ) as f64;
         // Compared in order; a tie keeps the longer range, tried first.
         let key = match criterion {
             Criterion::Distance => [blocked, unfilled, total, 0.0],
@@ -465,37 +507,6 @@ fn blocked(
             let need = spacing.need(p);
             grid.near(p.point, safety)
                 .any(|i| ranges[i] < need && starts[i].distance(p.point) < safety)
-        })
-        .count()
-}
-
-/// How many of `positions` have a UAV outside `members` (too short a
-/// range to serve them) starting within `safety` of them: such a UAV stays
-/// where it is, and whoever flies there comes too close to it, whatever
-/// the timing (a member there would simply take the position).
-fn blocked_positions(
-    positions: &[PotentialPosition],
-    starts: &[Point],
-    members: &[usize],
-    safety: f64,
-) -> usize {
-    if safety <= 0.0 {
-        return 0;
-    }
-    let mut member = vec![false; starts.len()];
-    for &i in members {
-        member[i] = true;
-    }
-    let outsiders: Vec<Point> = (0..starts.len())
-        .filter(|&i| !member[i])
-        .map(|i| starts[i])
-        .collect();
-    let grid = crate::geometry::point_grid::PointGrid::from_points(&outsiders, safety);
-    positions
-        .iter()
-        .filter(|p| {
-            grid.near(p.point, safety)
-                .any(|i| outsiders[i].distance(p.point) < safety)
         })
         .count()
 }

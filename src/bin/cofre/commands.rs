@@ -561,28 +561,13 @@ fn failures_detail(r: &cofre::barrier::failures::FailureReport) -> String {
 /// disk's sensing range: a plan's moves take their UAV's own range from
 /// `scenario` (the scenario's for an unknown id), points the scenario's.
 fn formation_from(path: &Path, scenario: &Scenario) -> Result<(Vec<Point>, Vec<f64>)> {
-    let points = points_from(path)?;
-    let ranges = match &points {
-        Disks::Points(p) => vec![scenario.sensing_range; p.len()],
-        Disks::Plan(plan) => scenario.move_ranges(plan),
-    };
-    let centres = match points {
-        Disks::Points(p) => p,
-        Disks::Plan(plan) => plan.formation(),
-    };
-    Ok((centres, ranges))
-}
-
-/// Distinct ranges for a caption, longest first: `250, 180`.
-fn shown_ranges(ranges: &[f64]) -> String {
-    let mut distinct = ranges.to_vec();
-    distinct.sort_by(|a, b| b.total_cmp(a));
-    distinct.dedup();
-    distinct
-        .iter()
-        .map(|r| cofre::plan::input::Num(*r).to_string())
-        .collect::<Vec<_>>()
-        .join(", ")
+    Ok(match points_from(path)? {
+        Disks::Points(p) => {
+            let ranges = vec![scenario.sensing_range; p.len()];
+            (p, ranges)
+        }
+        Disks::Plan(plan) => (plan.formation(), scenario.move_ranges(&plan)),
+    })
 }
 
 /// What `certify` reads: points, or a plan.
@@ -659,7 +644,7 @@ fn certify(
         let mut lines = vec![Caption::plain(format!(
             "{} sensing disks, r = {} m",
             disks.len(),
-            shown_ranges(&ranges)
+            cofre::plan::scenario::ranges_text(&ranges)
         ))];
         for c in &certificates {
             let prefix = if certificates.len() > 1 {
@@ -844,7 +829,7 @@ fn intrude(
         let mut lines = vec![Caption::plain(format!(
             "{} UAVs, r = {} m, seed {seed}",
             formation.len(),
-            shown_ranges(&ranges)
+            cofre::plan::scenario::ranges_text(&ranges)
         ))];
         for (region, report) in regions.iter().zip(&reports) {
             for k in &report.kinds {

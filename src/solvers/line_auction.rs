@@ -128,18 +128,32 @@ const BUCKET: usize = 64;
 
 /// One barrier line's positions, by arc, with a segment tree over buckets of
 /// [`BUCKET`] consecutive positions holding price minima.
+///
+/// The leaf scan reads the coordinates as two arrays (`xs`, `ys`) so that
+/// the square roots of a bucket are taken two at a time, and each tree node
+/// keeps the arcs of its ends beside its minima, so that a bound reads one
+/// cache line.
 struct Line {
     start: Point,
     dir: (f64, f64),
     arcs: Vec<f64>,
     position: Vec<usize>,
-    /// Coordinates of the positions, in arc order (for cache-friendly scans).
-    points: Vec<Point>,
+    /// Coordinates of the positions, in arc order.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
     prices: Vec<f64>,
     /// Leaves (buckets) in the tree.
     size: usize,
-    /// Per node: least price, least price + arc, least price − arc.
-    min: Vec<[f64; 3]>,
+    /// Per node: least price, least price + arc, least price − arc, and the
+    /// arcs of its first and last positions (empty nodes: infinite minima).
+    nodes: Vec<Node>,
+}
+
+/// A tree node of a [`Line`].
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    min: [f64; 3],
+    ends: (f64, f64),
 }
 
 impl Line {
@@ -152,16 +166,29 @@ impl Line {
             dir: track.dir,
             arcs: track.arcs,
             position: track.position,
-            points: track.points,
+            xs: track.points.iter().map(|p| p.x).collect(),
+            ys: track.points.iter().map(|p| p.y).collect(),
             prices: vec![0.0; count],
             size,
-            min: vec![[f64::INFINITY; 3]; 2 * size],
+            nodes: vec![
+                Node {
+                    min: [f64::INFINITY; 3],
+                    ends: (0.0, 0.0),
+                };
+                2 * size
+            ],
         };
+        for node in 1..2 * size {
+            let (lo, hi) = line.span(node);
+            if lo < count {
+                line.nodes[node].ends = (line.arcs[lo], line.arcs[hi]);
+            }
+        }
         for b in 0..buckets {
-            line.min[size + b] = line.bucket_min(b);
+            line.nodes[size + b].min = line.bucket_min(b);
         }
         for i in (1..size).rev() {
-            line.min[i] = merge(line.min[2 * i], line.min[2 * i + 1]);
+            line.nodes[i].min = merge(line.nodes[2 * i].min, line.nodes[2 * i + 1].min);
         }
         line
     }
@@ -172,20 +199,23 @@ impl Line {
     }
 
     fn bucket_min(&self, bucket: usize) -> [f64; 3] {
-        self.bucket_range(bucket).fold([f64::INFINITY; 3], |m, i| {
-            let (p, a) = (self.prices[i], self.arcs[i]);
-            merge(m, [p, p + a, p - a])
-        })
+        let range = self.bucket_range(bucket);
+        self.prices[range.clone()]
+            .iter()
+            .zip(&self.arcs[range])
+            .fold([f64::INFINITY; 3], |m, (&p, &a)| {
+                merge(m, [p, p + a, p - a])
+            })
     }
 
     fn set(&mut self, leaf: usize, price: f64) {
         self.prices[leaf] = price;
         let bucket = leaf / BUCKET;
         let mut i = self.size + bucket;
-        self.min[i] = self.bucket_min(bucket);
+        self.nodes[i].min = self.bucket_min(bucket);
         while i > 1 {
             i /= 2;
-            self.min[i] = merge(self.min[2 * i], self.min[2 * i + 1]);
+            self.nodes[i].min = merge(self.nodes[2 * i].min, self.nodes[2 * i + 1].min);
         }
     }
 
@@ -203,14 +233,18 @@ impl Line {
     /// the arc, so it lies above its tangent at the node's nearer end, whose
     /// slope `t` has magnitude below 1; cost + price is then at least
     /// `c(end) − t·end + t·min(price ± arc) + (1 − t)·min(price)`.
-    /// On a node spanning the foot, cost ≥ height.
+    /// On a node spanning the foot, cost ≥ height. An empty node (no
+    /// position: an infinite least price; a position's price is finite)
+    /// bounds nothing.
+    #[inline]
     fn bound(&self, node: usize, s: f64, h: f64) -> f64 {
-        let (lo, hi) = self.span(node);
-        if lo >= self.arcs.len() {
+        let Node {
+            min: [m0, m_plus, m_minus],
+            ends: (a, b),
+        } = self.nodes[node];
+        if m0 == f64::INFINITY {
             return f64::INFINITY;
         }
-        let [m0, m_plus, m_minus] = self.min[node];
-        let (a, b) = (self.arcs[lo], self.arcs[hi]);
         let margin = |c: f64| c * (1.0 - 1e-12);
         if a >= s {
             let c = (h * h + (a - s) * (a - s)).sqrt();
@@ -329,6 +363,7 @@ impl Market<'_> {
         // Depth first, the nearer child first, pruned by the second
         // cstackest found so far.
         stack.sort_by(|a, b| b.0.total_cmp(&a.0));
+        let mut values = [0.0f64; BUCKET];
         while let Some((key, line, node)) = stack.pop() {
             if key >= top[1].1 {
                 continue;
@@ -343,9 +378,16 @@ impl Market<'_> {
             if node >= l.size {
                 let range = l.bucket_range(node - l.size);
                 let range = range.start.max(lo)..range.end.min(hi);
-                let (pts, prices) = (&l.points[range.clone()], &l.prices[range.clone()]);
-                for (j, (&q, &price)) in pts.iter().zip(prices).enumerate() {
-                    let value = cost(u, q) + price;
+                // Cost + price of the whole bucket first (no branch: the
+                // square roots are taken two at a time), then the offers.
+                let values = &mut values[..range.len()];
+                let (xs, ys) = (&l.xs[range.clone()], &l.ys[range.clone()]);
+                let prices = &l.prices[range.clone()];
+                for (((v, &x), &y), &price) in values.iter_mut().zip(xs).zip(ys).zip(prices) {
+                    let (dx, dy) = (u.x - x, u.y - y);
+                    *v = (dx * dx + dy * dy).sqrt() + price;
+                }
+                for (j, &value) in values.iter().enumerate() {
                     if value < top[1].1 {
                         offer(&mut top, l.position[range.start + j], value);
                     }

@@ -208,14 +208,27 @@ impl Line {
             })
     }
 
+    /// Sets the price at `leaf` and the minima above it, up to the first
+    /// that does not change (those above it cannot). A raised price that was
+    /// no minimum of its bucket changes none.
     fn set(&mut self, leaf: usize, price: f64) {
-        self.prices[leaf] = price;
+        let old = std::mem::replace(&mut self.prices[leaf], price);
         let bucket = leaf / BUCKET;
         let mut i = self.size + bucket;
-        self.nodes[i].min = self.bucket_min(bucket);
-        while i > 1 {
+        let a = self.arcs[leaf];
+        let was = [old, old + a, old - a];
+        let below = self.nodes[i].min;
+        if price >= old && (0..3).all(|c| was[c] > below[c]) {
+            return;
+        }
+        let mut min = self.bucket_min(bucket);
+        while min != self.nodes[i].min {
+            self.nodes[i].min = min;
+            if i == 1 {
+                break;
+            }
+            min = merge(min, self.nodes[i ^ 1].min);
             i /= 2;
-            self.nodes[i].min = merge(self.nodes[2 * i].min, self.nodes[2 * i + 1].min);
         }
     }
 
@@ -524,9 +537,13 @@ pub(crate) fn line_auction_within(
     } else {
         // (Over the UAVs that may take some position: with a restriction,
         // the others can only stay idle.)
-        let mut heap = Vec::new();
-        let (sum, count) = (0..k)
-            .map(|i| market.best_two(i, &[], &mut heap)[0].1)
+        // (Each UAV's nearest in parallel, summed in UAV order.)
+        let nearest: Vec<f64> = (0..k)
+            .into_par_iter()
+            .map_init(Vec::new, |stack, i| market.best_two(i, &[], stack)[0].1)
+            .collect();
+        let (sum, count) = nearest
+            .into_iter()
             .filter(|m| m.is_finite())
             .fold((0.0, 0usize), |(s, c), m| (s + m, c + 1));
         (sum / count.max(1) as f64).max(1e-9)
@@ -575,4 +592,56 @@ pub(crate) fn line_auction_within(
         gap: (total - dual).max(0.0),
         bids: market.bids,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_rng::splitmix;
+
+    /// A line of `count` positions at random arcs, as [`Line::new`] builds it.
+    fn line(count: usize, state: &mut u64) -> Line {
+        let mut arcs: Vec<f64> = (0..count).map(|_| splitmix(state) * 1000.0).collect();
+        arcs.sort_by(f64::total_cmp);
+        Line::new(Track {
+            start: Point::new(0.0, 0.0),
+            dir: (1.0, 0.0),
+            points: arcs.iter().map(|&a| Point::new(a, 0.0)).collect(),
+            position: (0..count).collect(),
+            arcs,
+        })
+    }
+
+    /// Every node's minima, recomputed from the prices alone.
+    fn fresh_minima(line: &Line) -> Vec<[f64; 3]> {
+        let mut min = vec![[f64::INFINITY; 3]; 2 * line.size];
+        for b in 0..line.arcs.len().div_ceil(BUCKET) {
+            min[line.size + b] = line.bucket_min(b);
+        }
+        for i in (1..line.size).rev() {
+            min[i] = merge(min[2 * i], min[2 * i + 1]);
+        }
+        min
+    }
+
+    /// `set` stops early (a raised price that was no bucket minimum; a node
+    /// whose minima do not change): after thousands of raises, as an auction
+    /// makes them, every node's minima are still those of its prices.
+    #[test]
+    fn minima_stay_exact_under_raises() {
+        let mut state = 7;
+        for count in [1, 63, 64, 65, 300, 1000] {
+            let mut line = line(count, &mut state);
+            for step in 0..4000 {
+                let leaf = (splitmix(&mut state) * count as f64) as usize % count;
+                // Small raises often (prices ε apart), large ones now and then.
+                let raise = if step % 7 == 0 { 50.0 } else { 1e-3 } * splitmix(&mut state);
+                line.set(leaf, line.prices[leaf] + raise);
+            }
+            let fresh = fresh_minima(&line);
+            for (node, want) in fresh.iter().enumerate().skip(1) {
+                assert_eq!(&line.nodes[node].min, want, "count {count}, node {node}");
+            }
+        }
+    }
 }

@@ -543,6 +543,7 @@ pub fn candidate_positions(field: &Field, ranges: &[f64], safety: f64) -> Vec<Po
 }
 
 /// Per candidate, per edge it lies on: `(region, edge, least arc, greatest arc)`.
+#[cfg(feature = "ilp")]
 fn spans(c: &PotentialPosition) -> Vec<(usize, usize, f64, f64)> {
     let mut out: Vec<(usize, usize, f64, f64)> = Vec::new();
     for o in &c.origins {

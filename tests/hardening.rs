@@ -538,3 +538,47 @@ fn readers_refuse_what_they_cannot_trust() {
     let run = sb.cofre(&["certify", "d/scenario.json", "bin.json"]);
     run.assert_bad_input(&["bin.json"]);
 }
+
+/// A run stopped by SIGTERM or SIGINT while it works leaves nothing behind:
+/// its temporary `.cofre-*.tmp` files once stayed in the output folder.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_run_leaves_no_staging_files() {
+    use std::process::{Command, Stdio};
+    let sb = Sandbox::new();
+    // Large enough to be still solving when the signal comes (in a debug
+    // build, seconds).
+    let run = sb.cofre(&[
+        "generate", "--width", "4243", "--height", "4243", "--range", "3", "--seed", "5", "-o",
+        "big.json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    for signal in ["TERM", "INT"] {
+        let child = Command::new(binary())
+            .args(["plan", "big.json", "-o", "plan.json"])
+            .current_dir(sb.path("."))
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The output is reserved (its temporary file made) before solving.
+        let started = std::time::Instant::now();
+        while !sb.files().iter().any(|f| f.starts_with(".cofre-")) {
+            assert!(started.elapsed().as_secs() < 60, "no staging file appeared");
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let kill = Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(130),
+            "SIG{signal}: {:?}",
+            out.status
+        );
+        assert_eq!(sb.files(), ["big.json"], "SIG{signal}");
+    }
+}

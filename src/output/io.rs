@@ -27,9 +27,62 @@
 //!   an old one in one `renameat2(RENAME_EXCHANGE)` (Linux), so a reader, or
 //!   a run killed at any instant, sees the complete old set or the complete
 //!   new set of files.
+//! - **Interrupted, nothing left.** Every temporary file and staged folder
+//!   is recorded for the process; [`remove_staged`], called from a signal
+//!   handler, waits for a commit under way to finish (so that no target is
+//!   left set aside) and removes them all.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
+use std::sync::{Mutex, MutexGuard, PoisonError};
+
+/// The temporary files and staged folders this process has made (some may
+/// since be gone: renamed into place or removed).
+static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
+/// Held while files or folders are moved into place.
+static MOVING: Mutex<()> = Mutex::new(());
+
+fn lock<T>(m: &'static Mutex<T>) -> MutexGuard<'static, T> {
+    m.lock().unwrap_or_else(PoisonError::into_inner)
+}
+
+fn record(path: &Path) {
+    lock(&STAGING).push(path.to_path_buf());
+}
+
+/// Removes every temporary file and staged folder of this process's
+/// outputs, after any commit under way has finished; for a handler of
+/// interrupting signals (SIGINT, SIGTERM), which then exits.
+///
+/// Returns a guard that keeps further commits from starting: hold it until
+/// the process exits. Paths already gone are skipped.
+///
+/// # Examples
+/// ```
+/// use cofre::output::io::{Outputs, remove_staged};
+/// let dir = tempfile::tempdir().unwrap();
+/// let mut outputs = Outputs::new(&[]);
+/// let id = outputs.reserve(&dir.path().join("plan.json")).unwrap();
+/// outputs.set(id, b"{}".to_vec());
+/// let _hold = remove_staged(); // as a signal handler would, mid-run
+/// assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+/// # drop(_hold);
+/// ```
+pub fn remove_staged() -> MutexGuard<'static, ()> {
+    let hold = lock(&MOVING);
+    for path in lock(&STAGING).drain(..) {
+        match std::fs::symlink_metadata(&path) {
+            Ok(meta) if meta.is_dir() => {
+                let _ = std::fs::remove_dir_all(&path);
+            }
+            Ok(_) => {
+                let _ = std::fs::remove_file(&path);
+            }
+            Err(_) => {}
+        }
+    }
+    hold
+}
 
 /// Why an output cannot be written.
 #[derive(Debug, thiserror::Error)]
@@ -239,6 +292,7 @@ impl Outputs {
                 .suffix(".tmp")
                 .tempfile_in(&folder)
                 .map_err(|e| io_error(path, e))?;
+            record(temp.path());
             Target::File(temp)
         };
         self.staged.push(Staged {
@@ -290,7 +344,9 @@ impl Outputs {
                 .and_then(|mut f| f.write_all(bytes))
                 .map_err(|e| io_error(path, e))?;
         }
-        // Rename into place, keeping what each replaces until all are in.
+        // Rename into place, keeping what each replaces until all are in
+        // (an interrupting signal waits for this).
+        let _moving = lock(&MOVING);
         let mut done: Vec<(PathBuf, Option<tempfile::TempPath>)> = Vec::new();
         let mut failure = None;
         for (path, temp) in files {
@@ -403,6 +459,7 @@ impl StagedDir {
             .prefix(&format!(".{name}.cofre-"))
             .tempdir_in(&parent)
             .map_err(|e| io_error(target, e))?;
+        record(temp.path());
         Ok(StagedDir {
             temp,
             target: target.to_path_buf(),
@@ -431,6 +488,7 @@ impl StagedDir {
     /// # Errors
     /// As [`replace_dir`]; the staged folder is then removed.
     pub fn replace(self) -> Result<(), OutputError> {
+        let _moving = lock(&MOVING);
         replace_dir(self.temp.path(), &self.target).map_err(|e| io_error(&self.target, e))?;
         // The old folder now sits at the staged path; dropping removes it.
         drop(self.temp);

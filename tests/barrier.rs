@@ -309,3 +309,62 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
     assert_eq!(run.code, 1);
     assert!(run.stdout.contains("FAIL repair"), "{}", run.stdout);
 }
+
+/// A point merged into a position up to the safety distance away once left
+/// its edge's `from` corner more than `r` from every position: 432 gaps
+/// over 400 random convex hexagons (a side shorter than the safety
+/// distance, two corners' first points merged), every layout, r = 500 and
+/// d = 3, 100 or 300 m. Every edge of every layout is now covered.
+#[test]
+fn merges_leave_no_edge_uncovered() {
+    use cofre::barrier::{
+        Field, coverage::edge_gaps, layout::LayoutKind, potential_positions::potential_positions,
+        region::Region,
+    };
+    let mut state = 1u64;
+    let mut next = || {
+        state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let (mut checked, mut gaps) = (0, Vec::new());
+    for trial in 0..400 {
+        let mut angles: Vec<f64> = (0..6).map(|_| next() * std::f64::consts::TAU).collect();
+        angles.sort_by(f64::total_cmp);
+        let radius = 1000.0 + 2000.0 * next();
+        let corners: Vec<Point> = angles
+            .iter()
+            .map(|a| Point::new(5000.0 + radius * a.cos(), 5000.0 + radius * a.sin()))
+            .collect();
+        let Ok(region) = Region::from_corners("h", corners) else {
+            continue;
+        };
+        for kind in LayoutKind::ALL {
+            let Ok(field) = Field::single(region.clone(), kind) else {
+                continue;
+            };
+            for d in [3.0, 100.0, 300.0] {
+                let centres: Vec<Point> = potential_positions(&field, 500.0, d)
+                    .iter()
+                    .map(|p| p.point)
+                    .collect();
+                for (k, e) in field.sites[0].layout.edges.iter().enumerate() {
+                    checked += 1;
+                    let g = edge_gaps(e, &centres, 500.0);
+                    if !g.is_empty() {
+                        gaps.push(format!("hexagon {trial} {kind:?} d {d} edge {k}: {g:?}"));
+                    }
+                }
+            }
+        }
+    }
+    assert!(checked > 10_000, "{checked} edges checked");
+    assert!(
+        gaps.is_empty(),
+        "{} of {checked} edges: {:?}",
+        gaps.len(),
+        &gaps[..gaps.len().min(5)]
+    );
+}

@@ -19,6 +19,15 @@
 //! and every zone either original was related to. Positions are numbered
 //! `p1, p2, …` consecutively over the kept ones, across all regions.
 //!
+//! A merge moves a point by up to the safety distance, which can leave the
+//! stretch it covered (its edge's `from` corner above all) more than `r`
+//! from every position. So after the merge, on every edge that had one,
+//! each stretch no position covers is filled by new positions on the edge,
+//! each within `r` of the stretch's start and at least the safety distance
+//! from every position (numbered after the others; a stretch with no such
+//! place stays uncovered, and `verify` says so). Without a merge nothing is
+//! added: the paper's rectangles keep Algorithm 1's positions exactly.
+//!
 //! # Tolerances
 //! Arc-length tests are made on `L/r` and on the arcs of an edge's nodes
 //! with a relative tolerance of [`ARC_TOLERANCE`], so that an edge that is
@@ -26,6 +35,8 @@
 //! one even when `hypot` rounds.
 
 use crate::barrier::Field;
+use crate::barrier::coverage::edge_gaps;
+use crate::barrier::layout::Edge;
 use crate::geometry::Point;
 use crate::geometry::point_grid::PointGrid;
 
@@ -263,6 +274,8 @@ pub fn potential_positions_spaced(
     };
     let mut grid = PointGrid::new(cell);
     let merge_below = safety_distance * (1.0 - MERGE_TOLERANCE);
+    // (region, edge, kept position) of every generated point, in order.
+    let mut chains: Vec<(usize, usize, usize)> = Vec::with_capacity(count.min(1 << 20));
     for (region, site) in field.sites.iter().enumerate() {
         for (edge, e) in site.layout.edges.iter().enumerate() {
             let length = e.length();
@@ -293,6 +306,7 @@ pub fn potential_positions_spaced(
                         d < merge_below || d == 0.0
                     })
                     .min();
+                chains.push((region, edge, partner.unwrap_or(kept.len())));
                 match partner {
                     Some(i) => {
                         kept[i].origins.push(origin);
@@ -314,7 +328,127 @@ pub fn potential_positions_spaced(
             }
         }
     }
+    fill_gaps(
+        field,
+        spacing,
+        merge_below,
+        &mut grid,
+        cell,
+        &chains,
+        &mut kept,
+    );
     kept
+}
+
+/// Covers what the merge uncovered. A point merged into a position up to
+/// the safety distance away can leave the stretch it covered, the `from`
+/// corner of its edge above all, more than `r` from every position (a
+/// hexagon with a side shorter than the safety distance, its two corners'
+/// first points merged). Each edge's stretches left uncovered by every
+/// position within reach are filled, one position at a time, at the arc
+/// farthest along (within `r` of the gap's start) that is at least the
+/// safety distance from every position; a gap with no such arc stays
+/// (`verify` reports it). Edges without a merge are skipped: Algorithm 1
+/// leaves no gap.
+fn fill_gaps(
+    field: &Field,
+    spacing: &Spacing,
+    merge_below: f64,
+    grid: &mut PointGrid,
+    cell: f64,
+    chains: &[(usize, usize, usize)],
+    kept: &mut Vec<PotentialPosition>,
+) {
+    let mut start = 0;
+    while start < chains.len() {
+        let (region, edge, _) = chains[start];
+        let end = start
+            + chains[start..]
+                .iter()
+                .take_while(|c| (c.0, c.1) == (region, edge))
+                .count();
+        let chain: Vec<usize> = chains[start..end].iter().map(|c| c.2).collect();
+        start = end;
+        let merged = chain
+            .iter()
+            .any(|&i| kept[i].origins[0].region != region || kept[i].origins[0].edge != edge);
+        if !merged {
+            continue;
+        }
+        let site = &field.sites[region];
+        let e = &site.layout.edges[edge];
+        let (length, r) = (e.length(), spacing.of(region, edge));
+        let mut centres: Vec<Point> = chain.iter().map(|&i| kept[i].point).collect();
+        for _ in 0..=chain.len() + 2 {
+            let gaps = uncovered(e, &centres, r, grid, kept);
+            let Some(&(g0, _)) = gaps.first() else { break };
+            // Candidates from g0 + r back to g0 − r: the first far enough
+            // from every position.
+            let found = (0..=16).find_map(|j| {
+                let arc = (g0 + r - j as f64 * r / 8.0).clamp(0.0, length);
+                let point = if length > 0.0 {
+                    e.from.lerp(e.to, arc / length)
+                } else {
+                    e.to
+                };
+                let crowded = grid
+                    .near(point, cell)
+                    .any(|i| kept[i].point.distance(point) < merge_below);
+                (!crowded && (arc - g0).abs() <= r).then_some((arc, point))
+            });
+            let Some((arc, point)) = found else { break };
+            grid.insert(kept.len(), point);
+            centres.push(point);
+            kept.push(PotentialPosition {
+                point,
+                origins: vec![Origin {
+                    region,
+                    edge,
+                    arc_length: arc,
+                }],
+                zones: site
+                    .layout
+                    .zones_at(edge, arc)
+                    .into_iter()
+                    .map(|z| field.zone_index(region, z))
+                    .collect(),
+            });
+        }
+    }
+}
+
+/// The stretches of `e` that no position covers with radius `r`: first
+/// against `centres` (the edge's own), then each such stretch against every
+/// position within reach of it.
+fn uncovered(
+    e: &Edge,
+    centres: &[Point],
+    r: f64,
+    grid: &PointGrid,
+    kept: &[PotentialPosition],
+) -> Vec<(f64, f64)> {
+    let length = e.length();
+    let at = |arc: f64| {
+        if length > 0.0 {
+            e.from.lerp(e.to, arc / length)
+        } else {
+            e.to
+        }
+    };
+    edge_gaps(e, centres, r)
+        .into_iter()
+        .flat_map(|(a, b)| {
+            let (pa, pb) = (at(a), at(b));
+            let near: Vec<Point> = grid
+                .near_segment(pa, pb, r)
+                .map(|i| kept[i].point)
+                .collect();
+            let piece = Edge { from: pa, to: pb };
+            edge_gaps(&piece, &near, r)
+                .into_iter()
+                .map(move |(x, y)| (a + x, a + y))
+        })
+        .collect()
 }
 
 #[cfg(test)]
@@ -394,8 +528,17 @@ mod tests {
         let r = d / 2.0 - 0.5; // first point 0.5 m short of the centre on both lines
         // The two points are 0.5·√2 ≈ 0.707 m apart.
         // (Each line also ends with a 1 m step to T, which neither value merges.)
-        assert_eq!(paper(1000.0, 1000.0, r, 0.9).len(), 5);
+        let merged = paper(1000.0, 1000.0, r, 0.9);
         assert_eq!(paper(1000.0, 1000.0, r, 0.5).len(), 6);
+        // Merged, L2's first point no longer reaches its corner S2 (it is
+        // r + 0.35 m from L1's point): a position fills the stretch, within
+        // r of S2 and numbered last.
+        assert_eq!(merged.len(), 6);
+        let fill = &merged[5];
+        assert_eq!(fill.origins.len(), 1);
+        assert_eq!(fill.origins[0].edge, 1);
+        assert!(fill.origins[0].arc_length <= r);
+        assert!(merged[..5].iter().all(|p| p.point.distance(fill.point) >= 0.9));
     }
 
     #[test]

@@ -582,3 +582,78 @@ fn an_interrupted_run_leaves_no_staging_files() {
         assert_eq!(sb.files(), ["big.json"], "SIG{signal}");
     }
 }
+
+/// An interrupted `export --out DIR` once left its staged folder half full:
+/// the cleanup listed the folder while the run went on writing into it, so
+/// the folder was no longer empty when removed (15 of 19 runs of a review).
+/// Files are now created under the lock the cleanup holds. And `demo`
+/// interrupted left the empty folder it had made.
+#[cfg(unix)]
+#[test]
+fn an_interrupted_export_or_demo_leaves_no_folder() {
+    use std::process::{Command, Stdio};
+    let sb = demo();
+    // The demo plan's moves, copied under new ids: one flight file each.
+    let mut plan = read(&sb, "d/plan-optimal.json");
+    let moves = plan["moves"].as_array().unwrap().clone();
+    let copies: Vec<Value> = (0..6000)
+        .map(|i| {
+            let mut m = moves[i % moves.len()].clone();
+            m["uav"] = json!(format!("c{i}"));
+            m
+        })
+        .collect();
+    plan["moves"] = Value::Array(copies);
+    sb.write("many.json", &plan.to_string());
+    std::fs::remove_dir_all(sb.path("d")).unwrap();
+    let wait_for = |test: &dyn Fn() -> bool| {
+        let started = std::time::Instant::now();
+        while !test() {
+            assert!(started.elapsed().as_secs() < 60, "timed out");
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+    };
+    let interrupt = |args: &[&str], ready: &dyn Fn() -> bool| {
+        let child = Command::new(binary())
+            .args(args)
+            .current_dir(sb.path("."))
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        wait_for(ready);
+        let kill = Command::new("kill")
+            .args(["-INT".to_string(), child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(kill.success());
+        let out = child.wait_with_output().unwrap();
+        assert_eq!(out.status.code(), Some(130), "{args:?}: {:?}", out.status);
+        assert_eq!(sb.files(), ["many.json"], "{args:?}");
+    };
+    // Interrupted while flight files are being written into the staging folder.
+    let writing = || {
+        sb.files()
+            .iter()
+            .filter(|f| f.starts_with(".D.cofre-"))
+            .any(|f| std::fs::read_dir(sb.path(f)).is_ok_and(|mut d| d.next().is_some()))
+    };
+    let export = [
+        "export",
+        "--format",
+        "qgc",
+        "--out",
+        "D",
+        "--origin",
+        "2.35,48.85",
+        "--altitude",
+        "50",
+        "many.json",
+    ];
+    for _ in 0..3 {
+        interrupt(&export, &writing);
+    }
+    interrupt(&["demo", "--out", "fresh/demo"], &|| {
+        sb.path("fresh/demo").exists()
+    });
+}

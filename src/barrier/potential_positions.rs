@@ -348,7 +348,7 @@ pub fn potential_positions_spaced(
 /// position within reach are filled, one position at a time, at the arc
 /// farthest along (within `r` of the gap's start) that is at least the
 /// safety distance from every position; a gap with no such arc stays
-/// (`verify` reports it). Edges without a merge are skipped: Algorithm 1
+/// (`verify` reports it), and the next is tried. Edges without a merge are skipped: Algorithm 1
 /// leaves no gap.
 fn fill_gaps(
     field: &Field,
@@ -379,9 +379,13 @@ fn fill_gaps(
         let e = &site.layout.edges[edge];
         let (length, r) = (e.length(), spacing.of(region, edge));
         let mut centres: Vec<Point> = chain.iter().map(|&i| kept[i].point).collect();
-        for _ in 0..=chain.len() + 2 {
+        // Gaps ending at or before `passed` had no free place: the next.
+        let mut passed = f64::NEG_INFINITY;
+        for _ in 0..4 * (chain.len() + 2) {
             let gaps = uncovered(e, &centres, r, grid, kept);
-            let Some(&(g0, _)) = gaps.first() else { break };
+            let Some(&(g0, g1)) = gaps.iter().find(|g| g.1 > passed) else {
+                break;
+            };
             // Candidates from g0 + r back to g0 − r: the first far enough
             // from every position.
             let found = (0..=16).find_map(|j| {
@@ -396,7 +400,10 @@ fn fill_gaps(
                     .any(|i| kept[i].point.distance(point) < merge_below);
                 (!crowded && (arc - g0).abs() <= r).then_some((arc, point))
             });
-            let Some((arc, point)) = found else { break };
+            let Some((arc, point)) = found else {
+                passed = g1;
+                continue;
+            };
             grid.insert(kept.len(), point);
             centres.push(point);
             kept.push(PotentialPosition {
@@ -538,7 +545,11 @@ mod tests {
         assert_eq!(fill.origins.len(), 1);
         assert_eq!(fill.origins[0].edge, 1);
         assert!(fill.origins[0].arc_length <= r);
-        assert!(merged[..5].iter().all(|p| p.point.distance(fill.point) >= 0.9));
+        assert!(
+            merged[..5]
+                .iter()
+                .all(|p| p.point.distance(fill.point) >= 0.9)
+        );
     }
 
     #[test]

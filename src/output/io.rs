@@ -36,26 +36,45 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::{Mutex, MutexGuard, PoisonError};
 
-/// The temporary files and staged folders this process has made (some may
-/// since be gone: renamed into place or removed).
-static STAGING: Mutex<Vec<PathBuf>> = Mutex::new(Vec::new());
-/// Held while files or folders are moved into place.
+/// What this process has made that an interrupted run must take away:
+/// temporary files and staged folders (some may since be gone: renamed
+/// into place or removed), and folders the run created for its outputs
+/// (taken away only while empty).
+static STAGING: Mutex<Vec<Made>> = Mutex::new(Vec::new());
+/// Held while files are created in a staging place or moved into place: an
+/// interrupting signal's cleanup takes it, so that no file appears in a
+/// folder being removed, and keeps it until the process exits.
 static MOVING: Mutex<()> = Mutex::new(());
+
+enum Made {
+    Staging(PathBuf),
+    Folder(PathBuf),
+}
 
 fn lock<T>(m: &'static Mutex<T>) -> MutexGuard<'static, T> {
     m.lock().unwrap_or_else(PoisonError::into_inner)
 }
 
 fn record(path: &Path) {
-    lock(&STAGING).push(path.to_path_buf());
+    lock(&STAGING).push(Made::Staging(path.to_path_buf()));
+}
+
+/// Records a folder this run created for its outputs, to be removed by
+/// [`remove_staged`] if it is empty then (folders that hold anything else
+/// stay).
+pub fn record_created_folder(path: &Path) {
+    lock(&STAGING).push(Made::Folder(path.to_path_buf()));
 }
 
 /// Removes every temporary file and staged folder of this process's
-/// outputs, after any commit under way has finished; for a handler of
-/// interrupting signals (SIGINT, SIGTERM), which then exits.
+/// outputs, then the folders recorded by [`record_created_folder`] that are
+/// empty, after any commit under way has finished (its outputs are then in
+/// place); for a handler of interrupting signals (SIGINT, SIGTERM), which
+/// then exits.
 ///
-/// Returns a guard that keeps further commits from starting: hold it until
-/// the process exits. Paths already gone are skipped.
+/// Returns a guard that keeps further outputs from being staged or
+/// committed: hold it until the process exits. Paths already gone are
+/// skipped.
 ///
 /// # Examples
 /// ```
@@ -70,16 +89,31 @@ fn record(path: &Path) {
 /// ```
 pub fn remove_staged() -> MutexGuard<'static, ()> {
     let hold = lock(&MOVING);
-    for path in lock(&STAGING).drain(..) {
-        match std::fs::symlink_metadata(&path) {
-            Ok(meta) if meta.is_dir() => {
-                let _ = std::fs::remove_dir_all(&path);
+    let made = std::mem::take(&mut *lock(&STAGING));
+    for m in &made {
+        if let Made::Staging(path) = m {
+            match std::fs::symlink_metadata(path) {
+                Ok(meta) if meta.is_dir() => {
+                    let _ = std::fs::remove_dir_all(path);
+                }
+                Ok(_) => {
+                    let _ = std::fs::remove_file(path);
+                }
+                Err(_) => {}
             }
-            Ok(_) => {
-                let _ = std::fs::remove_file(&path);
-            }
-            Err(_) => {}
         }
+    }
+    // Deepest first, so that a folder emptied of its subfolder goes too.
+    let mut folders: Vec<&PathBuf> = made
+        .iter()
+        .filter_map(|m| match m {
+            Made::Folder(path) => Some(path),
+            Made::Staging(_) => None,
+        })
+        .collect();
+    folders.sort_by_key(|p| std::cmp::Reverse(p.components().count()));
+    for path in folders {
+        let _ = std::fs::remove_dir(path);
     }
     hold
 }
@@ -287,6 +321,7 @@ impl Outputs {
         let target = if device {
             Target::Device
         } else {
+            let _creating = lock(&MOVING);
             let temp = file_builder()
                 .prefix(".cofre-")
                 .suffix(".tmp")
@@ -455,6 +490,7 @@ impl StagedDir {
             use std::os::unix::fs::PermissionsExt;
             builder.permissions(std::fs::Permissions::from_mode(0o755));
         }
+        let _creating = lock(&MOVING);
         let temp = builder
             .prefix(&format!(".{name}.cofre-"))
             .tempdir_in(&parent)
@@ -477,6 +513,7 @@ impl StagedDir {
     /// The I/O error, naming the file.
     pub fn write(&self, name: &str, bytes: &[u8]) -> Result<(), OutputError> {
         let path = self.temp.path().join(name);
+        let _creating = lock(&MOVING);
         std::fs::File::create(&path)
             .and_then(|mut f| f.write_all(bytes).and_then(|()| f.sync_all()))
             .map_err(|e| io_error(&path, e))

@@ -1466,6 +1466,9 @@ fn demo(console: &Console, out: &Path) -> Result<Outcome> {
         remove_created();
         return Err(e).with_context(|| format!("{}: cannot create folder", out.display()));
     }
+    for dir in &created {
+        cofre::output::io::record_created_folder(dir);
+    }
     let result = demo_into(console, &scenario, out);
     if result.is_err() {
         remove_created();

@@ -539,12 +539,39 @@ fn readers_refuse_what_they_cannot_trust() {
     run.assert_bad_input(&["bin.json"]);
 }
 
+/// Runs cofre with `args` in the sandbox, waits until `ready` holds, sends
+/// `signal` (`TERM`, `INT`) and returns the exit code.
+#[cfg(unix)]
+fn interrupt(sb: &Sandbox, args: &[&str], signal: &str, ready: &dyn Fn() -> bool) -> Option<i32> {
+    use std::process::{Command, Stdio};
+    let child = Command::new(binary())
+        .args(args)
+        .current_dir(sb.path("."))
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let started = std::time::Instant::now();
+    while !ready() {
+        assert!(
+            started.elapsed().as_secs() < 60,
+            "{args:?}: not ready in 60 s"
+        );
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+    let kill = std::process::Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(kill.success());
+    child.wait_with_output().unwrap().status.code()
+}
+
 /// A run stopped by SIGTERM or SIGINT while it works leaves nothing behind:
 /// its temporary `.cofre-*.tmp` files once stayed in the output folder.
 #[cfg(unix)]
 #[test]
 fn an_interrupted_run_leaves_no_staging_files() {
-    use std::process::{Command, Stdio};
     let sb = Sandbox::new();
     // Large enough to be still solving when the signal comes (in a debug
     // build, seconds).
@@ -553,32 +580,16 @@ fn an_interrupted_run_leaves_no_staging_files() {
         "big.json",
     ]);
     assert_eq!(run.code, 0, "{}", run.stderr);
+    // The output is reserved (its temporary file made) before solving.
+    let staging = || sb.files().iter().any(|f| f.starts_with(".cofre-"));
     for signal in ["TERM", "INT"] {
-        let child = Command::new(binary())
-            .args(["plan", "big.json", "-o", "plan.json"])
-            .current_dir(sb.path("."))
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        // The output is reserved (its temporary file made) before solving.
-        let started = std::time::Instant::now();
-        while !sb.files().iter().any(|f| f.starts_with(".cofre-")) {
-            assert!(started.elapsed().as_secs() < 60, "no staging file appeared");
-            std::thread::sleep(std::time::Duration::from_millis(10));
-        }
-        let kill = Command::new("kill")
-            .args([format!("-{signal}"), child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-        let out = child.wait_with_output().unwrap();
-        assert_eq!(
-            out.status.code(),
-            Some(130),
-            "SIG{signal}: {:?}",
-            out.status
+        let code = interrupt(
+            &sb,
+            &["plan", "big.json", "-o", "plan.json"],
+            signal,
+            &staging,
         );
+        assert_eq!(code, Some(130), "SIG{signal}");
         assert_eq!(sb.files(), ["big.json"], "SIG{signal}");
     }
 }
@@ -591,7 +602,6 @@ fn an_interrupted_run_leaves_no_staging_files() {
 #[cfg(unix)]
 #[test]
 fn an_interrupted_export_or_demo_leaves_no_folder() {
-    use std::process::{Command, Stdio};
     let sb = demo();
     // The demo plan's moves, copied under new ids: one flight file each.
     let mut plan = read(&sb, "d/plan-optimal.json");
@@ -606,31 +616,6 @@ fn an_interrupted_export_or_demo_leaves_no_folder() {
     plan["moves"] = Value::Array(copies);
     sb.write("many.json", &plan.to_string());
     std::fs::remove_dir_all(sb.path("d")).unwrap();
-    let wait_for = |test: &dyn Fn() -> bool| {
-        let started = std::time::Instant::now();
-        while !test() {
-            assert!(started.elapsed().as_secs() < 60, "timed out");
-            std::thread::sleep(std::time::Duration::from_millis(2));
-        }
-    };
-    let interrupt = |args: &[&str], ready: &dyn Fn() -> bool| {
-        let child = Command::new(binary())
-            .args(args)
-            .current_dir(sb.path("."))
-            .stdout(Stdio::null())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        wait_for(ready);
-        let kill = Command::new("kill")
-            .args(["-INT".to_string(), child.id().to_string()])
-            .status()
-            .unwrap();
-        assert!(kill.success());
-        let out = child.wait_with_output().unwrap();
-        assert_eq!(out.status.code(), Some(130), "{args:?}: {:?}", out.status);
-        assert_eq!(sb.files(), ["many.json"], "{args:?}");
-    };
     // Interrupted while flight files are being written into the staging folder.
     let writing = || {
         sb.files()
@@ -651,9 +636,11 @@ fn an_interrupted_export_or_demo_leaves_no_folder() {
         "many.json",
     ];
     for _ in 0..3 {
-        interrupt(&export, &writing);
+        assert_eq!(interrupt(&sb, &export, "INT", &writing), Some(130));
+        assert_eq!(sb.files(), ["many.json"], "export");
     }
-    interrupt(&["demo", "--out", "fresh/demo"], &|| {
-        sb.path("fresh/demo").exists()
-    });
+    let made = || sb.path("fresh/demo").exists();
+    let code = interrupt(&sb, &["demo", "--out", "fresh/demo"], "INT", &made);
+    assert_eq!(code, Some(130));
+    assert_eq!(sb.files(), ["many.json"], "demo");
 }

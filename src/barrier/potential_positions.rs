@@ -286,19 +286,14 @@ pub fn potential_positions_spaced(
                     (e.to, length)
                 } else {
                     let arc = k as f64 * r;
-                    (e.from.lerp(e.to, arc / length), arc)
+                    (e.point_at(arc), arc)
                 };
                 let origin = Origin {
                     region,
                     edge,
                     arc_length,
                 };
-                let zones: Vec<usize> = site
-                    .layout
-                    .zones_at(edge, arc_length)
-                    .into_iter()
-                    .map(|z| field.zone_index(region, z))
-                    .collect();
+                let zones = zones_at(field, region, edge, arc_length);
                 let partner = grid
                     .near(point, cell)
                     .filter(|&i| {
@@ -348,8 +343,8 @@ pub fn potential_positions_spaced(
 /// position within reach are filled, one position at a time, at the arc
 /// farthest along (within `r` of the gap's start) that is at least the
 /// safety distance from every position; a gap with no such arc stays
-/// (`verify` reports it), and the next is tried. Edges without a merge are skipped: Algorithm 1
-/// leaves no gap.
+/// (`verify` reports it), and the next is tried. Edges without a merge are
+/// skipped: Algorithm 1 leaves no gap.
 fn fill_gaps(
     field: &Field,
     spacing: &Spacing,
@@ -390,11 +385,7 @@ fn fill_gaps(
             // from every position.
             let found = (0..=16).find_map(|j| {
                 let arc = (g0 + r - j as f64 * r / 8.0).clamp(0.0, length);
-                let point = if length > 0.0 {
-                    e.from.lerp(e.to, arc / length)
-                } else {
-                    e.to
-                };
+                let point = e.point_at(arc);
                 let crowded = grid
                     .near(point, cell)
                     .any(|i| kept[i].point.distance(point) < merge_below);
@@ -413,15 +404,21 @@ fn fill_gaps(
                     edge,
                     arc_length: arc,
                 }],
-                zones: site
-                    .layout
-                    .zones_at(edge, arc)
-                    .into_iter()
-                    .map(|z| field.zone_index(region, z))
-                    .collect(),
+                zones: zones_at(field, region, edge, arc),
             });
         }
     }
+}
+
+/// The field's zones (numbered across regions) of the point at `arc` on an
+/// edge of region `region`.
+fn zones_at(field: &Field, region: usize, edge: usize, arc: f64) -> Vec<usize> {
+    field.sites[region]
+        .layout
+        .zones_at(edge, arc)
+        .into_iter()
+        .map(|z| field.zone_index(region, z))
+        .collect()
 }
 
 /// The stretches of `e` that no position covers with radius `r`: first
@@ -434,18 +431,10 @@ fn uncovered(
     grid: &PointGrid,
     kept: &[PotentialPosition],
 ) -> Vec<(f64, f64)> {
-    let length = e.length();
-    let at = |arc: f64| {
-        if length > 0.0 {
-            e.from.lerp(e.to, arc / length)
-        } else {
-            e.to
-        }
-    };
     edge_gaps(e, centres, r)
         .into_iter()
         .flat_map(|(a, b)| {
-            let (pa, pb) = (at(a), at(b));
+            let (pa, pb) = (e.point_at(a), e.point_at(b));
             let near: Vec<Point> = grid
                 .near_segment(pa, pb, r)
                 .map(|i| kept[i].point)

@@ -184,13 +184,23 @@ impl Line {
                 line.nodes[node].ends = (line.arcs[lo], line.arcs[hi]);
             }
         }
-        for b in 0..buckets {
-            line.nodes[size + b].min = line.bucket_min(b);
-        }
-        for i in (1..size).rev() {
-            line.nodes[i].min = merge(line.nodes[2 * i].min, line.nodes[2 * i + 1].min);
+        let minima = line.minima();
+        for (node, min) in line.nodes.iter_mut().zip(minima) {
+            node.min = min;
         }
         line
+    }
+
+    /// Every node's minima, computed from the prices alone (index 0 unused).
+    fn minima(&self) -> Vec<[f64; 3]> {
+        let mut min = vec![[f64::INFINITY; 3]; 2 * self.size];
+        for b in 0..self.arcs.len().div_ceil(BUCKET) {
+            min[self.size + b] = self.bucket_min(b);
+        }
+        for i in (1..self.size).rev() {
+            min[i] = merge(min[2 * i], min[2 * i + 1]);
+        }
+        min
     }
 
     fn bucket_range(&self, bucket: usize) -> std::ops::Range<usize> {
@@ -397,8 +407,7 @@ impl Market<'_> {
                 let (xs, ys) = (&l.xs[range.clone()], &l.ys[range.clone()]);
                 let prices = &l.prices[range.clone()];
                 for (((v, &x), &y), &price) in values.iter_mut().zip(xs).zip(ys).zip(prices) {
-                    let (dx, dy) = (u.x - x, u.y - y);
-                    *v = (dx * dx + dy * dy).sqrt() + price;
+                    *v = cost(u, Point::new(x, y)) + price;
                 }
                 for (j, &value) in values.iter().enumerate() {
                     if value < top[1].1 {
@@ -536,8 +545,8 @@ pub(crate) fn line_auction_within(
         1.0
     } else {
         // (Over the UAVs that may take some position: with a restriction,
-        // the others can only stay idle.)
-        // (Each UAV's nearest in parallel, summed in UAV order.)
+        // the others can only stay idle. Each UAV's nearest in parallel,
+        // summed in UAV order.)
         let nearest: Vec<f64> = (0..k)
             .into_par_iter()
             .map_init(Vec::new, |stack, i| market.best_two(i, &[], stack)[0].1)
@@ -612,18 +621,6 @@ mod tests {
         })
     }
 
-    /// Every node's minima, recomputed from the prices alone.
-    fn fresh_minima(line: &Line) -> Vec<[f64; 3]> {
-        let mut min = vec![[f64::INFINITY; 3]; 2 * line.size];
-        for b in 0..line.arcs.len().div_ceil(BUCKET) {
-            min[line.size + b] = line.bucket_min(b);
-        }
-        for i in (1..line.size).rev() {
-            min[i] = merge(min[2 * i], min[2 * i + 1]);
-        }
-        min
-    }
-
     /// `set` stops early (a raised price that was no bucket minimum; a node
     /// whose minima do not change): after thousands of raises, as an auction
     /// makes them, every node's minima are still those of its prices.
@@ -638,7 +635,7 @@ mod tests {
                 let raise = if step % 7 == 0 { 50.0 } else { 1e-3 } * splitmix(&mut state);
                 line.set(leaf, line.prices[leaf] + raise);
             }
-            let fresh = fresh_minima(&line);
+            let fresh = line.minima();
             for (node, want) in fresh.iter().enumerate().skip(1) {
                 assert_eq!(&line.nodes[node].min, want, "count {count}, node {node}");
             }

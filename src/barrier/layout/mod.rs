@@ -127,6 +127,25 @@ impl Edge {
     pub fn segment(&self) -> Segment {
         Segment::new(self.from, self.to)
     }
+
+    /// The point at arc length `arc` from `from` (`to` on an edge of no
+    /// length).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::barrier::layout::Edge;
+    /// use cofre::geometry::Point;
+    /// let e = Edge { from: Point::new(0.0, 0.0), to: Point::new(300.0, 400.0) };
+    /// assert_eq!(e.point_at(250.0), Point::new(150.0, 200.0));
+    /// ```
+    pub fn point_at(&self, arc: f64) -> Point {
+        let length = self.length();
+        if length > 0.0 {
+            self.from.lerp(self.to, arc / length)
+        } else {
+            self.to
+        }
+    }
 }
 
 /// A stretch of an edge between two nodes, as arc lengths from its `from`.

@@ -18,6 +18,27 @@
 //! auction at 40,000 UAVs). Prices
 //! of nearby positions are close at equilibrium, so walks stay short.
 //!
+//! # Recall: answers without a walk
+//! Prices only rise, so an object's cost + price for a UAV never falls. A
+//! walk for the `K` cheapest objects (`K` = [`RECALL`]) therefore leaves a
+//! lasting fact: every other object costs at least the `K`-th value found,
+//! the UAV's *floor*. At its next bid, the UAV re-prices its `K` recalled
+//! objects (`K` square roots); if the two cheapest of them are below the
+//! floor and differ, they are the two cheapest of all, and the cheapest is
+//! the one a walk would return (nothing ties with it), so no walk is
+//! needed. Otherwise it walks, seeking only values below its `K`-th recalled
+//! value: `K` real objects cost at most that, so the answer is among the
+//! values below it, or else the second value *is* it, or else the cheapest
+//! ties, and only then is the walk made without that limit ([`Market::walk`]).
+//! The answers are those of a plain walk in every case, ties included (a
+//! test checks every bid of several auctions against one), so plans are
+//! unchanged. Recalls pay in the last phases, once prices settle: on the
+//! dense 40,000-UAV instance, from ε ≈ 10⁻⁶·scale on, 60–99% of the bids are
+//! answered so, against almost none before (where ε-sized raises lift a
+//! UAV's recalled objects over its floor between its bids); so walks keep
+//! `K` objects only in a phase after one in which a sixth of the tries were
+//! answered, and one UAV in [`SAMPLE`] tries in every phase.
+//!
 //! # The auction and its certificate
 //! Bertsekas' forward auction in cost-minimising form, Gauss–Seidel, with ε
 //! shrinking by [`SHRINK`] per phase down to `TARGET_GAP · scale / 2`: a UAV
@@ -320,10 +341,11 @@ impl Market<'_> {
         }
     }
 
-    /// The two cheapest idle objects by price (cleaning stale heap entries).
-    fn cheapest_idle(&mut self) -> Vec<(f64, u32)> {
-        let mut taken = Vec::with_capacity(2);
-        while taken.len() < 2 {
+    /// The `K` cheapest idle objects by price, fewer if fewer exist
+    /// (cleaning stale heap entries).
+    fn cheapest_idle<const K: usize>(&mut self) -> Vec<(f64, u32)> {
+        let mut taken = Vec::with_capacity(K);
+        while taken.len() < K {
             let Some(Reverse((Total(p), o))) = self.idle.pop() else {
                 break;
             };
@@ -337,27 +359,36 @@ impl Market<'_> {
         taken
     }
 
-    /// The two cheapest objects (cost + price) for UAV `i`, exactly: a
-    /// depth-first walk over both lines' trees that skips every node that
-    /// cannot beat the second cheapest found. `idle` holds the cheapest idle
-    /// objects; `stack` is scratch.
-    fn best_two(
+    /// The `K` cheapest objects (cost + price) for UAV `i`, cheapest first,
+    /// exactly: a depth-first walk over every line's tree that skips each
+    /// node that cannot beat the `K`-th cheapest found. `idle` holds the
+    /// cheapest idle objects by price (any idle object left out costs at
+    /// least the last of them); `stack` is scratch. Missing entries are
+    /// `(FREE, limit)`: only objects of value below `limit` are sought.
+    ///
+    /// Among equal values the one met first in the walk comes first. The
+    /// walk's order (the lines by their root bounds, the child of lower
+    /// bound first) does not depend on `K`, only which nodes are skipped,
+    /// so the first entry and the second value are the same for every `K`
+    /// (and every `limit` above the second value).
+    fn best<const K: usize>(
         &self,
         i: usize,
         idle: &[(f64, u32)],
         stack: &mut Vec<(f64, u32, u32)>,
-    ) -> [(usize, f64); 2] {
+        limit: f64,
+    ) -> [(usize, f64); K] {
         let u = self.starts[i];
-        let mut top: [(usize, f64); 2] = [(FREE, f64::INFINITY); 2];
-        let offer = |top: &mut [(usize, f64); 2], object: usize, value: f64| {
-            if object == top[0].0 || object == top[1].0 {
+        let mut top: [(usize, f64); K] = [(FREE, limit); K];
+        let offer = |top: &mut [(usize, f64); K], object: usize, value: f64| {
+            if top.iter().any(|t| t.0 == object) {
                 return; // a merged position met again on its other line
             }
-            if value < top[0].1 {
-                top[1] = top[0];
-                top[0] = (object, value);
-            } else if value < top[1].1 {
-                top[1] = (object, value);
+            // After every entry of at most this value: the first met wins.
+            let at = top.iter().position(|t| value < t.1).unwrap_or(K);
+            if at < K {
+                top.copy_within(at..K - 1, at + 1);
+                top[at] = (object, value);
             }
         };
         for &(p, o) in idle {
@@ -383,12 +414,12 @@ impl Market<'_> {
                 stack.push((line.bound(1, s, h), l as u32, 1));
             }
         }
-        // Depth first, the nearer child first, pruned by the second
-        // cstackest found so far.
+        // Depth first, the nearer child first, pruned by the K-th cheapest
+        // found so far.
         stack.sort_by(|a, b| b.0.total_cmp(&a.0));
         let mut values = [0.0f64; BUCKET];
         while let Some((key, line, node)) = stack.pop() {
-            if key >= top[1].1 {
+            if key >= top[K - 1].1 {
                 continue;
             }
             let l = &self.lines[line as usize];
@@ -410,7 +441,7 @@ impl Market<'_> {
                     *v = cost(u, Point::new(x, y)) + price;
                 }
                 for (j, &value) in values.iter().enumerate() {
-                    if value < top[1].1 {
+                    if value < top[K - 1].1 {
                         offer(&mut top, l.position[range.start + j], value);
                     }
                 }
@@ -423,34 +454,115 @@ impl Market<'_> {
                     ((b1, 2 * node + 1), (b0, 2 * node))
                 };
                 for (b, child) in [far, near] {
-                    if b < top[1].1 {
+                    if b < top[K - 1].1 {
                         stack.push((b, line, child as u32));
                     }
                 }
             }
         }
-        if top[1].0 == FREE {
-            top[1].1 = top[0].1;
-        }
         top
+    }
+
+    /// The current value (cost + price) of `object` for UAV `i`, computed
+    /// as the walk of [`Market::best`] computes it.
+    fn value(&self, i: usize, object: usize) -> f64 {
+        if object < self.n() {
+            cost(self.starts[i], self.points[object]) + self.price[object]
+        } else {
+            self.price[object]
+        }
+    }
+
+    /// UAV `i`'s cheapest object with its value and the second cheapest
+    /// value, as [`Market::best`] finds them: from the UAV's [`Recall`] when
+    /// that proves the answer, else by a walk that refills it, of the
+    /// [`RECALL`] cheapest while the recall pays ([`Recall::on`]), else of
+    /// the two cheapest.
+    fn bid_for(
+        &mut self,
+        i: usize,
+        recall: &mut Recall,
+        stack: &mut Vec<(f64, u32, u32)>,
+    ) -> (usize, f64, f64) {
+        let values = recall.values(i, |o| self.value(i, o));
+        let answer = if recall.on || recall.check || i.is_multiple_of(SAMPLE) {
+            recall.tries += 1;
+            match recall.answer(i, &values) {
+                Some(answer) => {
+                    recall.hits += 1;
+                    answer
+                }
+                None => self.walk::<RECALL>(i, recall, stack, &values),
+            }
+        } else {
+            self.walk::<2>(i, recall, stack, &values)
+        };
+        if recall.check {
+            // The answer of a plain walk over everything, as before recalls.
+            let idle = self.cheapest_idle::<2>();
+            let [(best, w1), (second, w2)] = self.best::<2>(i, &idle, stack, f64::INFINITY);
+            let w2 = if second == FREE { w1 } else { w2 };
+            assert_eq!(answer, (best, w1, w2), "UAV {i}");
+        }
+        answer
+    }
+
+    /// A walk for the `K` cheapest objects of UAV `i`, that stores them in its
+    /// recall; `values` are the recalled objects' values today, cheapest
+    /// first. Returns as [`Market::bid_for`].
+    ///
+    /// The walk seeks only values below the `K`-th recalled one, `limit`:
+    /// real objects of at most `limit` exist, `K` of them. Found two or more,
+    /// they are the walk's answer. Found one, the second value is `limit`
+    /// (the recalled objects other than it are all of value `limit`). Found
+    /// none, the cheapest value ties, and the walk is made again without the
+    /// limit, since only the walk's order tells which comes first.
+    fn walk<const K: usize>(
+        &mut self,
+        i: usize,
+        recall: &mut Recall,
+        stack: &mut Vec<(f64, u32, u32)>,
+        values: &[(f64, usize); RECALL],
+    ) -> (usize, f64, f64) {
+        let idle = self.cheapest_idle::<K>();
+        let mut limit = values[K - 1].0;
+        let mut top = self.best::<K>(i, &idle, stack, limit);
+        if top[0].0 == FREE && limit.is_finite() {
+            limit = f64::INFINITY;
+            top = self.best::<K>(i, &idle, stack, limit);
+        }
+        // Every object left out of `top` is of value at least its last
+        // entry's (`limit` where it is not full), and every idle object
+        // left out of `idle` of at least its last price.
+        let mut floor = top[K - 1].1;
+        if idle.len() == K {
+            floor = floor.min(idle[K - 1].0);
+        }
+        recall.store(i, &top, floor);
+        let (best, w1) = top[0];
+        let w2 = match top[1] {
+            (FREE, _) if limit.is_finite() => limit,
+            (FREE, _) => w1, // the only object
+            (_, w2) => w2,
+        };
+        (best, w1, w2)
     }
 
     /// Bids until every UAV holds an object (Gauss–Seidel, one bid at a
     /// time, last evicted first; Jacobi rounds in parallel were tried and
     /// need several times the bids here).
-    fn phase(&mut self, epsilon: f64) {
+    fn phase(&mut self, epsilon: f64, recall: &mut Recall) {
         let k = self.starts.len();
         self.owner.iter_mut().for_each(|o| *o = FREE);
         self.held.iter_mut().for_each(|h| *h = FREE);
         let mut free: Vec<usize> = (0..k).rev().collect();
-        let mut heap = Vec::new();
+        let mut stack = Vec::new();
         while let Some(i) = free.pop() {
             if self.held[i] != FREE {
                 continue;
             }
             self.bids += 1;
-            let idle = self.cheapest_idle();
-            let [(best, w1), (_, w2)] = self.best_two(i, &idle, &mut heap);
+            let (best, w1, w2) = self.bid_for(i, recall, &mut stack);
             let raise = (w2 - w1).max(0.0) + epsilon;
             self.set_price(best, self.price[best] + raise);
             let evicted = std::mem::replace(&mut self.owner[best], i);
@@ -460,6 +572,94 @@ impl Market<'_> {
                 free.push(evicted);
             }
         }
+    }
+}
+
+/// Objects a UAV's walk keeps in its [`Recall`].
+const RECALL: usize = 16;
+/// One UAV in this many tries its recall in every phase, to tell whether
+/// the recall pays.
+const SAMPLE: usize = 8;
+
+/// Per UAV, the (at most [`RECALL`]) cheapest objects its last walk found
+/// and a floor below which no other object's value was then.
+///
+/// Prices only rise, so that floor stays below every other object's value
+/// for good. When the two cheapest of the recalled objects, at today's
+/// prices, are both below the floor and differ, they are the two cheapest of
+/// all, and the cheapest is the one the walk would return: no object ties
+/// with it. Otherwise the UAV walks again, seeking only values below its
+/// recalled ones ([`Market::walk`]).
+///
+/// A walk for [`RECALL`] objects costs more than one for two, and pays only
+/// once prices settle (in the last phases, most bids are answered from the
+/// recall; in the first, almost none): walks keep [`RECALL`] objects in a
+/// phase after one in which at least a sixth of the tries (all bids, or
+/// those of the sampled UAVs) were answered.
+struct Recall {
+    objects: Vec<[u32; RECALL]>,
+    floor: Vec<f64>,
+    /// Tries and answers in this phase.
+    tries: usize,
+    hits: usize,
+    /// Whether walks keep [`RECALL`] objects in this phase.
+    on: bool,
+    /// Tries the recall at every bid and checks every answer against a
+    /// plain walk (for tests).
+    check: bool,
+}
+
+impl Recall {
+    fn new(k: usize, check: bool) -> Recall {
+        Recall {
+            objects: vec![[u32::MAX; RECALL]; k],
+            floor: vec![f64::NEG_INFINITY; k],
+            tries: 0,
+            hits: 0,
+            on: false,
+            check,
+        }
+    }
+
+    /// The values today (`value`) of UAV `i`'s recalled objects, with the
+    /// objects, cheapest first (a stable sort: the walk's order among equal
+    /// values); `(∞, FREE)` past the last.
+    fn values(&self, i: usize, value: impl Fn(usize) -> f64) -> [(f64, usize); RECALL] {
+        let mut values = [(f64::INFINITY, FREE); RECALL];
+        for (v, &o) in values.iter_mut().zip(&self.objects[i]) {
+            if o == u32::MAX {
+                break;
+            }
+            *v = (value(o as usize), o as usize);
+        }
+        values.sort_by(|a, b| a.0.total_cmp(&b.0));
+        values
+    }
+
+    /// The cheapest object, its value and the second cheapest value for UAV
+    /// `i`, if its recalled objects' `values` today prove them.
+    fn answer(&self, i: usize, values: &[(f64, usize); RECALL]) -> Option<(usize, f64, f64)> {
+        let [(w1, best), (w2, _), ..] = *values;
+        (w1 < w2 && w2 < self.floor[i]).then_some((best, w1, w2))
+    }
+
+    /// Decides whether walks keep [`RECALL`] objects in the next phase and
+    /// starts its count.
+    fn close_phase(&mut self) {
+        self.on = self.hits * 6 >= self.tries;
+        (self.tries, self.hits) = (0, 0);
+    }
+
+    /// Keeps the objects of a walk's `top` (as many as fit) and its floor.
+    fn store<const K: usize>(&mut self, i: usize, top: &[(usize, f64); K], floor: f64) {
+        let slots = &mut self.objects[i];
+        slots.fill(u32::MAX);
+        for (slot, &(o, _)) in slots.iter_mut().zip(top) {
+            if o != FREE {
+                *slot = o as u32;
+            }
+        }
+        self.floor[i] = floor;
     }
 }
 
@@ -516,6 +716,16 @@ pub(crate) fn line_auction_within(
     instance: &Instance<'_>,
     within: Option<&[Vec<(u32, u32)>]>,
 ) -> Result<AuctionResult, LapError> {
+    auction(instance, within, false)
+}
+
+/// [`line_auction_within`], checking every bid's answer against a plain
+/// walk when `check` is set.
+fn auction(
+    instance: &Instance<'_>,
+    within: Option<&[Vec<(u32, u32)>]>,
+    check: bool,
+) -> Result<AuctionResult, LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {
         return Err(LapError::TooFewColumns {
@@ -549,7 +759,9 @@ pub(crate) fn line_auction_within(
         // summed in UAV order.)
         let nearest: Vec<f64> = (0..k)
             .into_par_iter()
-            .map_init(Vec::new, |stack, i| market.best_two(i, &[], stack)[0].1)
+            .map_init(Vec::new, |stack, i| {
+                market.best::<1>(i, &[], stack, f64::INFINITY)[0].1
+            })
             .collect();
         let (sum, count) = nearest
             .into_iter()
@@ -559,8 +771,10 @@ pub(crate) fn line_auction_within(
     };
     let final_epsilon = TARGET_GAP * scale / 2.0;
     let mut epsilon = scale * 2.0;
+    let mut recall = Recall::new(k, check);
     loop {
-        market.phase(epsilon);
+        market.phase(epsilon, &mut recall);
+        recall.close_phase();
         if epsilon <= final_epsilon {
             break;
         }
@@ -568,10 +782,12 @@ pub(crate) fn line_auction_within(
     }
     // Duals. Objects: u = −price; UAVs: v = exact least cost + price. Shift
     // so that the cheapest idle object (or, with none, nothing) sits at 0.
-    let idle = market.cheapest_idle();
+    let idle = market.cheapest_idle::<1>();
     let minima: Vec<f64> = (0..k)
         .into_par_iter()
-        .map_init(Vec::new, |heap, i| market.best_two(i, &idle, heap)[0].1)
+        .map_init(Vec::new, |heap, i| {
+            market.best::<1>(i, &idle, heap, f64::INFINITY)[0].1
+        })
         .collect();
     let floor = market.price[n..]
         .iter()
@@ -619,6 +835,47 @@ mod tests {
             position: (0..count).collect(),
             arcs,
         })
+    }
+
+    /// Every bid's answer, from a recall or from a walk seeking values below
+    /// the recalled ones, is the plain walk's (the check in
+    /// [`Market::bid_for`]): with idle objects, with UAVs at one place (whose
+    /// values tie exactly) and mirrored across a diagonal, and the recall
+    /// tried at every bid.
+    #[test]
+    fn recalled_answers_are_the_walks() {
+        use crate::plan::generate::{GenerateParams, generate};
+        for (seed, extra) in [(1, 0), (2, 40), (3, 400)] {
+            let s = generate(&GenerateParams {
+                width: 1000.0,
+                height: 1000.0,
+                sensing_range: 5.0,
+                seed,
+                safety_distance: 2.0,
+                speed: 10.0,
+                ..Default::default()
+            })
+            .unwrap();
+            let positions = s.positions();
+            let mut starts = s.starts();
+            let n = starts.len();
+            for j in 0..extra {
+                let p = starts[j % n];
+                starts.push(if j % 2 == 0 { p } else { Point::new(p.y, p.x) });
+            }
+            for j in (0..n).step_by(5) {
+                starts[j] = starts[(j + 1) % n];
+            }
+            let field = s.field();
+            let instance = Instance {
+                field: &field,
+                starts: &starts,
+                positions: &positions,
+            };
+            let checked = auction(&instance, None, true).unwrap();
+            assert_eq!(checked, line_auction(&instance).unwrap(), "seed {seed}");
+            assert!(checked.gap <= 1e-9 * checked.solution.total);
+        }
     }
 
     /// `set` stops early (a raised price that was no bucket minimum; a node

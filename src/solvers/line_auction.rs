@@ -165,6 +165,9 @@ struct Line {
     prices: Vec<f64>,
     /// Leaves (buckets) in the tree.
     size: usize,
+    /// The magnitude of the line's coordinates and arcs, for the rounding
+    /// slack of [`Line::bound`].
+    extent: f64,
     /// Per node: least price, least price + arc, least price − arc, and the
     /// arcs of its first and last positions (empty nodes: infinite minima).
     nodes: Vec<Node>,
@@ -182,6 +185,9 @@ impl Line {
         let buckets = track.arcs.len().div_ceil(BUCKET).max(1);
         let size = buckets.next_power_of_two();
         let count = track.arcs.len();
+        let extent = track.start.x.abs()
+            + track.start.y.abs()
+            + track.arcs.iter().fold(0.0f64, |m, a| m.max(a.abs()));
         let mut line = Line {
             start: track.start,
             dir: track.dir,
@@ -191,6 +197,7 @@ impl Line {
             ys: track.points.iter().map(|p| p.y).collect(),
             prices: vec![0.0; count],
             size,
+            extent,
             nodes: vec![
                 Node {
                     min: [f64::INFINITY; 3],
@@ -271,7 +278,9 @@ impl Line {
         (lo, (lo + width - 1).min(self.arcs.len().saturating_sub(1)))
     }
 
-    /// A lower bound on cost + price over a node, for a UAV at (arc, height).
+    /// An estimate of the least cost + price over a node, for a UAV at
+    /// (arc, height), and a lower bound: the estimate less a slack for
+    /// rounding.
     ///
     /// On a node wholly to one side of the UAV's foot, the cost is convex in
     /// the arc, so it lies above its tangent at the node's nearer end, whose
@@ -280,17 +289,25 @@ impl Line {
     /// On a node spanning the foot, cost ≥ height. An empty node (no
     /// position: an infinite least price; a position's price is finite)
     /// bounds nothing.
+    ///
+    /// In floating point the estimate errs by a few units in the last place
+    /// of the magnitudes involved (the coordinates, the UAV's arc and
+    /// height, the minima): where the UAV sits on a position, the height is
+    /// rounding (about 10⁻¹³ m) and the estimate can exceed that position's
+    /// value. The lower bound takes off 10⁻¹² of their sum, some 10⁴ times
+    /// those errors, so that no node holding a value below the walk's limit
+    /// is skipped; the estimate orders the walk.
     #[inline]
-    fn bound(&self, node: usize, s: f64, h: f64) -> f64 {
+    fn bound(&self, node: usize, s: f64, h: f64) -> (f64, f64) {
         let Node {
             min: [m0, m_plus, m_minus],
             ends: (a, b),
         } = self.nodes[node];
         if m0 == f64::INFINITY {
-            return f64::INFINITY;
+            return (f64::INFINITY, f64::INFINITY);
         }
         let margin = |c: f64| c * (1.0 - 1e-12);
-        if a >= s {
+        let estimate = if a >= s {
             let c = (h * h + (a - s) * (a - s)).sqrt();
             let t = if c > 0.0 { (a - s) / c } else { 0.0 };
             margin(c) - t * a + t * m_plus + (1.0 - t) * m0
@@ -300,7 +317,9 @@ impl Line {
             margin(c) + t * b + t * m_minus + (1.0 - t) * m0
         } else {
             margin(h) + m0
-        }
+        };
+        let slack = 1e-12 * (self.extent + s.abs() + h + m0.abs() + m_plus.abs() + m_minus.abs());
+        (estimate, estimate - slack)
     }
 }
 
@@ -407,16 +426,21 @@ impl Market<'_> {
             Some(w) => (w[i][l].0 as usize, w[i][l].1 as usize),
             None => (0, self.lines[l].arcs.len()),
         };
+        // Depth first, the line and the child of lower estimate first,
+        // pruned by lower bounds against the K-th cheapest found so far.
         for (l, line) in self.lines.iter().enumerate() {
             let (s, h) = frame(line);
             let (lo, hi) = range(l);
             if lo < hi {
-                stack.push((line.bound(1, s, h), l as u32, 1));
+                stack.push((line.bound(1, s, h).0, l as u32, 1));
             }
         }
-        // Depth first, the nearer child first, pruned by the K-th cheapest
-        // found so far.
         stack.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for root in stack.iter_mut() {
+            let line = &self.lines[root.1 as usize];
+            let (s, h) = frame(line);
+            root.0 = line.bound(1, s, h).1;
+        }
         let mut values = [0.0f64; BUCKET];
         while let Some((key, line, node)) = stack.pop() {
             if key >= top[K - 1].1 {
@@ -448,10 +472,10 @@ impl Market<'_> {
             } else {
                 let (s, h) = frame(l);
                 let (b0, b1) = (l.bound(2 * node, s, h), l.bound(2 * node + 1, s, h));
-                let (near, far) = if b0 <= b1 {
-                    ((b0, 2 * node), (b1, 2 * node + 1))
+                let (near, far) = if b0.0 <= b1.0 {
+                    ((b0.1, 2 * node), (b1.1, 2 * node + 1))
                 } else {
-                    ((b1, 2 * node + 1), (b0, 2 * node))
+                    ((b1.1, 2 * node + 1), (b0.1, 2 * node))
                 };
                 for (b, child) in [far, near] {
                     if b < top[K - 1].1 {
@@ -485,11 +509,12 @@ impl Market<'_> {
         stack: &mut Vec<(f64, u32, u32)>,
     ) -> (usize, f64, f64) {
         let values = recall.values(i, |o| self.value(i, o));
-        let answer = if recall.on || recall.check || i.is_multiple_of(SAMPLE) {
+        let answer = if recall.on || i.is_multiple_of(SAMPLE) {
             recall.tries += 1;
             match recall.answer(i, &values) {
                 Some(answer) => {
                     recall.hits += 1;
+                    recall.answered += 1;
                     answer
                 }
                 None => self.walk::<RECALL>(i, recall, stack, &values),
@@ -528,6 +553,7 @@ impl Market<'_> {
         let mut limit = values[K - 1].0;
         let mut top = self.best::<K>(i, &idle, stack, limit);
         if top[0].0 == FREE && limit.is_finite() {
+            recall.redone += 1;
             limit = f64::INFINITY;
             top = self.best::<K>(i, &idle, stack, limit);
         }
@@ -541,7 +567,10 @@ impl Market<'_> {
         recall.store(i, &top, floor);
         let (best, w1) = top[0];
         let w2 = match top[1] {
-            (FREE, _) if limit.is_finite() => limit,
+            (FREE, _) if limit.is_finite() => {
+                recall.at_limit += 1;
+                limit
+            }
             (FREE, _) => w1, // the only object
             (_, w2) => w2,
         };
@@ -604,9 +633,13 @@ struct Recall {
     hits: usize,
     /// Whether walks keep [`RECALL`] objects in this phase.
     on: bool,
-    /// Tries the recall at every bid and checks every answer against a
-    /// plain walk (for tests).
+    /// Checks every answer against a plain walk (for tests).
     check: bool,
+    /// Over the auction: bids answered by the recall, walks made again
+    /// without the limit, and walks whose second value was the limit.
+    answered: usize,
+    redone: usize,
+    at_limit: usize,
 }
 
 impl Recall {
@@ -618,6 +651,9 @@ impl Recall {
             hits: 0,
             on: false,
             check,
+            answered: 0,
+            redone: 0,
+            at_limit: 0,
         }
     }
 
@@ -716,16 +752,18 @@ pub(crate) fn line_auction_within(
     instance: &Instance<'_>,
     within: Option<&[Vec<(u32, u32)>]>,
 ) -> Result<AuctionResult, LapError> {
-    auction(instance, within, false)
+    auction(instance, within, false).map(|(result, _)| result)
 }
 
 /// [`line_auction_within`], checking every bid's answer against a plain
-/// walk when `check` is set.
+/// walk when `check` is set; with the counts of bids answered by recalls,
+/// walks made again without their limit, and walks whose second value was
+/// the limit.
 fn auction(
     instance: &Instance<'_>,
     within: Option<&[Vec<(u32, u32)>]>,
     check: bool,
-) -> Result<AuctionResult, LapError> {
+) -> Result<(AuctionResult, [usize; 3]), LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {
         return Err(LapError::TooFewColumns {
@@ -807,7 +845,7 @@ fn auction(
         .sum();
     // Square dual: Σ minima − Σ prices (idle objects cost 0).
     let dual = minima.iter().sum::<f64>() - market.price.iter().sum::<f64>();
-    Ok(AuctionResult {
+    let result = AuctionResult {
         solution: LapSolution {
             column_of_row,
             u,
@@ -816,7 +854,8 @@ fn auction(
         },
         gap: (total - dual).max(0.0),
         bids: market.bids,
-    })
+    };
+    Ok((result, [recall.answered, recall.redone, recall.at_limit]))
 }
 
 #[cfg(test)]
@@ -837,14 +876,17 @@ mod tests {
         })
     }
 
-    /// Every bid's answer, from a recall or from a walk seeking values below
-    /// the recalled ones, is the plain walk's (the check in
-    /// [`Market::bid_for`]): with idle objects, with UAVs at one place (whose
-    /// values tie exactly) and mirrored across a diagonal, and the recall
-    /// tried at every bid.
+    /// Every bid's answer, from a recall, from a walk seeking values below
+    /// the recalled ones, or from one made again without that limit, is the
+    /// plain walk's (the check in [`Market::bid_for`]): with idle objects
+    /// (all of price 0 at first: ties), UAVs at one place and mirrored
+    /// across a diagonal, and UAVs exactly on positions (whose height from
+    /// the line is rounding, where bounds need their slack). Each way of
+    /// answering occurs.
     #[test]
     fn recalled_answers_are_the_walks() {
         use crate::plan::generate::{GenerateParams, generate};
+        let mut counts = [0; 3];
         for (seed, extra) in [(1, 0), (2, 40), (3, 400)] {
             let s = generate(&GenerateParams {
                 width: 1000.0,
@@ -866,15 +908,83 @@ mod tests {
             for j in (0..n).step_by(5) {
                 starts[j] = starts[(j + 1) % n];
             }
+            for j in (2..n).step_by(7) {
+                starts[j] = positions[(j * 13) % positions.len()].point;
+            }
             let field = s.field();
             let instance = Instance {
                 field: &field,
                 starts: &starts,
                 positions: &positions,
             };
-            let checked = auction(&instance, None, true).unwrap();
+            let (checked, seen) = auction(&instance, None, true).unwrap();
             assert_eq!(checked, line_auction(&instance).unwrap(), "seed {seed}");
             assert!(checked.gap <= 1e-9 * checked.solution.total);
+            for (c, s) in counts.iter_mut().zip(seen) {
+                *c += s;
+            }
+        }
+        let [answered, redone, at_limit] = counts;
+        assert!(answered > 1000 && redone > 0 && at_limit > 0, "{counts:?}");
+    }
+
+    /// A node's lower bound is below every position's value under it, as
+    /// [`Market::best`] computes values, on a diagonal line (whose points
+    /// are off the line by rounding) and for UAVs exactly on positions
+    /// (whose height is rounding) as well as elsewhere.
+    #[test]
+    fn bounds_are_below_every_value() {
+        let mut state = 11;
+        let dir = (0.6, 0.8);
+        let start = Point::new(3500.25, -1200.5);
+        let count = 700;
+        let mut arcs: Vec<f64> = (0..count).map(|_| splitmix(&mut state) * 3000.0).collect();
+        arcs.sort_by(f64::total_cmp);
+        let points: Vec<Point> = arcs
+            .iter()
+            .map(|&a| Point::new(start.x + a * dir.0, start.y + a * dir.1))
+            .collect();
+        let track = Track {
+            start,
+            dir,
+            position: (0..count).collect(),
+            points: points.clone(),
+            arcs: Vec::new(),
+        };
+        // Arcs as `tracks` measures them.
+        let arcs = points.iter().map(|&p| track.frame(p).0).collect();
+        let mut line = Line::new(Track { arcs, ..track });
+        for leaf in 0..count {
+            line.set(leaf, splitmix(&mut state) * 0.5);
+        }
+        let mut uavs: Vec<Point> = points.iter().step_by(3).copied().collect();
+        uavs.extend((0..200).map(|_| {
+            let (a, off) = (
+                splitmix(&mut state) * 3000.0,
+                splitmix(&mut state) * 40.0 - 20.0,
+            );
+            Point::new(
+                start.x + a * dir.0 - off * dir.1,
+                start.y + a * dir.1 + off * dir.0,
+            )
+        }));
+        for u in uavs {
+            let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
+            let (s, h) = (
+                ox * line.dir.0 + oy * line.dir.1,
+                (ox * line.dir.1 - oy * line.dir.0).abs(),
+            );
+            for node in 1..2 * line.size {
+                let (lo, hi) = line.span(node);
+                if lo >= count {
+                    continue;
+                }
+                let least = (lo..=hi)
+                    .map(|j| cost(u, Point::new(line.xs[j], line.ys[j])) + line.prices[j])
+                    .fold(f64::INFINITY, f64::min);
+                let (_, lower) = line.bound(node, s, h);
+                assert!(lower <= least, "UAV {u:?}, node {node}: {lower} > {least}");
+            }
         }
     }
 

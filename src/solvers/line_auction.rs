@@ -514,7 +514,6 @@ impl Market<'_> {
             match recall.answer(i, &values) {
                 Some(answer) => {
                     recall.hits += 1;
-                    recall.answered += 1;
                     answer
                 }
                 None => self.walk::<RECALL>(i, recall, stack, &values),
@@ -635,8 +634,9 @@ struct Recall {
     on: bool,
     /// Checks every answer against a plain walk (for tests).
     check: bool,
-    /// Over the auction: bids answered by the recall, walks made again
-    /// without the limit, and walks whose second value was the limit.
+    /// Over the auction: bids answered by the recall (summed at each
+    /// phase's close), walks made again without the limit, and walks whose
+    /// second value was the limit.
     answered: usize,
     redone: usize,
     at_limit: usize,
@@ -683,6 +683,7 @@ impl Recall {
     /// starts its count.
     fn close_phase(&mut self) {
         self.on = self.hits * 6 >= self.tries;
+        self.answered += self.hits;
         (self.tries, self.hits) = (0, 0);
     }
 

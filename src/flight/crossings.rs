@@ -58,23 +58,37 @@ pub fn count_intersections(segments: &[Segment]) -> IntersectionCounts {
         (x0, y0, x1, y1) = (0.0, 0.0, 1.0, 1.0);
     }
     let mut grid = SegmentGrid::new(x0, y0, x1, y1, distinct.len());
-    let mut counts = IntersectionCounts::default();
-    for &(s, m) in &distinct {
-        counts.touching = counts.touching.saturating_add(m * (m - 1) / 2);
-        grid.any_candidate(&s, |j, t| {
-            let pairs = m * distinct[j].1;
-            match segment_relation(&s, t) {
-                SegmentRelation::Disjoint => {}
-                SegmentRelation::ProperCrossing => {
-                    counts.crossings = counts.crossings.saturating_add(pairs)
-                }
-                SegmentRelation::Touching | SegmentRelation::CollinearOverlap => {
-                    counts.touching = counts.touching.saturating_add(pairs)
-                }
-            }
-            false
-        });
+    for &(s, _) in &distinct {
         grid.insert(s);
     }
-    counts
+    let add = |a: IntersectionCounts, b: IntersectionCounts| IntersectionCounts {
+        crossings: a.crossings.saturating_add(b.crossings),
+        touching: a.touching.saturating_add(b.touching),
+    };
+    let each = grid.map_earlier(|i, earlier| {
+        let (s, m) = distinct[i];
+        let mut counts = IntersectionCounts {
+            crossings: 0,
+            touching: m * (m - 1) / 2,
+        };
+        for &j in earlier {
+            let pairs = m * distinct[j].1;
+            let met = match segment_relation(&s, &distinct[j].0) {
+                SegmentRelation::Disjoint => continue,
+                SegmentRelation::ProperCrossing => IntersectionCounts {
+                    crossings: pairs,
+                    touching: 0,
+                },
+                SegmentRelation::Touching | SegmentRelation::CollinearOverlap => {
+                    IntersectionCounts {
+                        crossings: 0,
+                        touching: pairs,
+                    }
+                }
+            };
+            counts = add(counts, met);
+        }
+        counts
+    });
+    each.into_iter().fold(IntersectionCounts::default(), add)
 }

@@ -179,16 +179,21 @@ pub fn near_pairs(trajectories: &[Trajectory], reach: f64, skip_still: bool) -> 
     }
     let still = |t: &Trajectory| t.from == t.to;
     let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, n, reach.max(0.0));
-    for (i, t) in trajectories.iter().enumerate() {
-        let path = Segment::new(t.from, t.to);
-        grid.any_candidate(&path, |j, _| {
-            if !(skip_still && still(t) && still(&trajectories[j])) {
-                near[i].push(j as u32);
-                near[j].push(i as u32);
-            }
-            false
-        });
-        grid.insert(path);
+    for t in trajectories {
+        grid.insert(Segment::new(t.from, t.to));
+    }
+    let earlier = grid.map_earlier(|i, earlier| {
+        let t = &trajectories[i];
+        let kept = earlier.iter().copied();
+        kept.filter(|&j| !(skip_still && still(t) && still(&trajectories[j])))
+            .map(|j| j as u32)
+            .collect::<Vec<u32>>()
+    });
+    for (i, list) in earlier.into_iter().enumerate() {
+        for j in list {
+            near[i].push(j);
+            near[j as usize].push(i as u32);
+        }
     }
     for list in &mut near {
         list.sort_unstable();
@@ -269,12 +274,19 @@ fn group_conflicts(
     loop {
         let mut best: Option<Encounter> = None;
         let mut grid = SegmentGrid::with_reach(lo.x, lo.y, hi.x, hi.y, reps.len(), radius);
-        for (i, t) in reps.iter().enumerate() {
-            let path = Segment::new(t.from, t.to);
-            grid.any_candidate(&path, |j, _| {
-                let c = closest_approach(t, &reps[j]);
+        for t in &reps {
+            grid.insert(Segment::new(t.from, t.to));
+        }
+        // Each representative against the earlier ones, in parallel: the
+        // closest of its pairs, and (first pass) its conflicts, visited
+        // below in the order of one pass.
+        let met = grid.map_earlier(|i, earlier| {
+            let mut mine: Option<Encounter> = None;
+            let mut conflicts = Vec::new();
+            for &j in earlier {
+                let c = closest_approach(&reps[i], &reps[j]);
                 if first_pass && c.distance < safety {
-                    visit(&groups[j], &groups[i], c);
+                    conflicts.push((j, c));
                 }
                 let (x, y) = (groups[j][0], groups[i][0]);
                 offer(
@@ -284,11 +296,18 @@ fn group_conflicts(
                         distance: c.distance,
                         time: c.time,
                     },
-                    &mut best,
+                    &mut mine,
                 );
-                false
-            });
-            grid.insert(path);
+            }
+            (mine, conflicts)
+        });
+        for (i, (mine, conflicts)) in met.into_iter().enumerate() {
+            for (j, c) in conflicts {
+                visit(&groups[j], &groups[i], c);
+            }
+            if let Some(e) = mine {
+                offer(e, &mut best);
+            }
         }
         // Conflicts are all found on the first pass (its reach is twice the
         // safety distance); later passes only look farther for the closest.

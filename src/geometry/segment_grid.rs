@@ -7,6 +7,7 @@
 //! exact answer always comes from [`crate::geometry::segment_relation`].
 
 use crate::geometry::Segment;
+use rayon::prelude::*;
 
 /// Where the cells are.
 #[derive(Clone, Copy, Debug)]
@@ -163,6 +164,59 @@ impl SegmentGrid {
             })
         })
     }
+
+    /// Maps every stored segment `i`, in parallel, to `f(i, earlier)`:
+    /// `earlier` lists the segments stored before it that may meet it (a
+    /// superset of those that do), in the order
+    /// [`SegmentGrid::any_candidate`] would have proposed them just before
+    /// `i` was stored. So a pass that queries each segment and then stores
+    /// it, run as `map_earlier` and replayed in order, gives the same result
+    /// on every core. Returns the results in storage order.
+    ///
+    /// Complexity: that of querying every segment, spread over rayon's
+    /// threads, each with its own scratch of one `u32` per segment.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::{Point, Segment};
+    /// use cofre::geometry::segment_grid::SegmentGrid;
+    /// let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 3);
+    /// for (a, b) in [((0.0, 0.0), (10.0, 10.0)), ((0.0, 10.0), (10.0, 0.0)), ((0.0, 5.0), (1.0, 5.0))] {
+    ///     grid.insert(Segment::new(Point::new(a.0, a.1), Point::new(b.0, b.1)));
+    /// }
+    /// let earlier = grid.map_earlier(|_, earlier| earlier.to_vec());
+    /// assert!(earlier[0].is_empty());
+    /// assert_eq!(earlier[1], [0]);
+    /// ```
+    pub fn map_earlier<T: Send>(&self, f: impl Fn(usize, &[usize]) -> T + Sync) -> Vec<T> {
+        let n = self.segments.len();
+        (0..n)
+            .into_par_iter()
+            .with_min_len(256)
+            .map_init(
+                || (vec![0u32; n], 0u32, Vec::new()),
+                |(seen, epoch, earlier), i| {
+                    *epoch = epoch.wrapping_add(1);
+                    if *epoch == 0 {
+                        seen.iter_mut().for_each(|x| *x = 0);
+                        *epoch = 1;
+                    }
+                    earlier.clear();
+                    self.layout.for_cells(&self.segments[i], |c| {
+                        // Each cell lists its segments in storage order.
+                        for &id in self.cells[c].iter().take_while(|&&id| (id as usize) < i) {
+                            if seen[id as usize] != *epoch {
+                                seen[id as usize] = *epoch;
+                                earlier.push(id as usize);
+                            }
+                        }
+                        false
+                    });
+                    f(i, earlier)
+                },
+            )
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -208,6 +262,43 @@ mod tests {
         }
         assert!(brute > 100, "the fixture should have many intersections");
         assert_eq!(found, brute);
+    }
+
+    /// `map_earlier` proposes, for each segment, exactly the candidates and
+    /// in the order a pass of `any_candidate` then `insert` proposes them,
+    /// with a reach and without, on segments far outside the bounds too.
+    #[test]
+    fn earlier_candidates_are_those_of_one_pass() {
+        let mut state = 19;
+        let mut r = || splitmix(&mut state);
+        let segs: Vec<Segment> = (0..3000)
+            .map(|i| {
+                let a = Point::new(r() * 1000.0, r() * 1000.0);
+                let b = match i % 4 {
+                    0 => a,
+                    1 => Point::new(a.x + r() * 30.0, a.y - r() * 30.0),
+                    2 => Point::new(r() * 3000.0 - 1000.0, r() * 1000.0),
+                    _ => Point::new(r() * 1000.0, r() * 1000.0),
+                };
+                Segment::new(a, b)
+            })
+            .collect();
+        for reach in [0.0, 25.0] {
+            let mut grid = SegmentGrid::with_reach(0.0, 0.0, 1000.0, 1000.0, segs.len(), reach);
+            let mut pass = Vec::new();
+            for s in &segs {
+                let mut met = Vec::new();
+                grid.any_candidate(s, |j, _| {
+                    met.push(j);
+                    false
+                });
+                pass.push(met);
+                grid.insert(*s);
+            }
+            let earlier = grid.map_earlier(|_, earlier| earlier.to_vec());
+            assert!(pass.iter().map(Vec::len).sum::<usize>() > 10_000);
+            assert_eq!(earlier, pass, "reach {reach}");
+        }
     }
 
     /// Distance between two segments (floating point).

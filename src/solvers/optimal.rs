@@ -111,21 +111,28 @@ pub fn uncross(instance: &Instance<'_>, assignment: &mut Assignment) {
         hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
     }
     for _round in 0..4 * served.len() + 16 {
+        // Every pair once, the later move of the served order against the
+        // earlier ones, in that order (in parallel, listed as one pass in
+        // order would list them).
+        let segments: Vec<Segment> = served
+            .iter()
+            .map(|&u| Segment::new(starts[u], target(assignment, u)))
+            .collect();
         let mut grid = SegmentGrid::new(lo.x, lo.y, hi.x, hi.y, served.len());
-        let mut owner = Vec::with_capacity(served.len());
-        let mut swaps: Vec<(usize, usize)> = Vec::new();
-        for &u in &served {
-            let s = Segment::new(starts[u], target(assignment, u));
-            grid.any_candidate(&s, |id, t| {
-                let w = owner[id];
-                if should_swap(starts[u], s.b, starts[w], t.b, segment_relation(&s, t)) {
-                    swaps.push((u, w));
-                }
-                false
-            });
+        for &s in &segments {
             grid.insert(s);
-            owner.push(u);
         }
+        let found = grid.map_earlier(|later, earlier| {
+            let (u, s) = (served[later], &segments[later]);
+            let swaps = earlier.iter().map(|&e| (served[e], &segments[e]));
+            swaps
+                .filter(|&(w, t)| {
+                    should_swap(starts[u], s.b, starts[w], t.b, segment_relation(s, t))
+                })
+                .map(|(w, _)| (u, w))
+                .collect::<Vec<_>>()
+        });
+        let swaps: Vec<(usize, usize)> = found.into_iter().flatten().collect();
         if swaps.is_empty() {
             return;
         }

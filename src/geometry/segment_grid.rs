@@ -5,6 +5,11 @@
 //! crosses, column by column; any common point of two segments therefore lies
 //! in a cell both are registered in. The grid only proposes candidates: the
 //! exact answer always comes from [`crate::geometry::segment_relation`].
+//!
+//! A pass that queries each segment against those stored before it, then
+//! stores it, lists every pair once; [`SegmentGrid::map_earlier`] runs all
+//! of its queries at once, in parallel, and returns them in the pass's
+//! order, so that what is built from them does not depend on the threads.
 
 use crate::geometry::Segment;
 use rayon::prelude::*;

@@ -327,10 +327,175 @@ fn merge(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
     [x[0].min(y[0]), x[1].min(y[1]), x[2].min(y[2])]
 }
 
+/// Lines at or above this count are looked up through a [`LineIndex`]
+/// (below it, a walk tries every line's root).
+const INDEX_MIN: usize = 16;
+
+/// A tree over the lines (in the order of their boxes' centres along a
+/// Z-curve) keeping, per node, the box around its lines' positions and the
+/// least price on them: a UAV at distance `d` from a node's box pays at
+/// least `d` + that price for any position under it. A walk skips the lines
+/// under every node where that bound is no less than the `K`-th value it
+/// has found (after the idle objects): no value there could enter its
+/// answer, so skipping them changes nothing, ties included (the other
+/// lines keep their order). Bounds carry a slack of 10⁻⁹ of the magnitudes
+/// involved, far above the rounding of the distances.
+struct LineIndex {
+    /// Leaves in the tree (a power of two); 0 when lines are few.
+    size: usize,
+    /// Per node: box (x0, y0, x1, y1) and least price (empty: infinite).
+    nodes: Vec<([f64; 4], f64)>,
+    /// Per tree leaf, its line (`u32::MAX`: none); without a tree, every
+    /// line.
+    line_at: Vec<u32>,
+    /// Per line, its tree leaf.
+    leaf_of: Vec<usize>,
+}
+
+impl LineIndex {
+    /// No tree: every one of `count` lines is tried.
+    fn every(count: usize) -> LineIndex {
+        LineIndex {
+            size: 0,
+            nodes: Vec::new(),
+            line_at: (0..count as u32).collect(),
+            leaf_of: Vec::new(),
+        }
+    }
+
+    fn new(lines: &[Line]) -> LineIndex {
+        if lines.len() < INDEX_MIN {
+            return LineIndex::every(lines.len());
+        }
+        let boxes: Vec<[f64; 4]> = lines
+            .iter()
+            .map(|l| {
+                let (xs, ys) = (l.xs.iter().copied(), l.ys.iter().copied());
+                [
+                    xs.clone().fold(f64::INFINITY, f64::min),
+                    ys.clone().fold(f64::INFINITY, f64::min),
+                    xs.fold(f64::NEG_INFINITY, f64::max),
+                    ys.fold(f64::NEG_INFINITY, f64::max),
+                ]
+            })
+            .collect();
+        let (mut lo, mut hi) = (
+            (f64::INFINITY, f64::INFINITY),
+            (f64::NEG_INFINITY, f64::NEG_INFINITY),
+        );
+        for b in boxes.iter().filter(|b| b[0] <= b[2]) {
+            lo = (lo.0.min(b[0]), lo.1.min(b[1]));
+            hi = (hi.0.max(b[2]), hi.1.max(b[3]));
+        }
+        // Z-order of the centres, on a 2¹⁶ grid (empty lines last).
+        let cell = |v: f64, a: f64, b: f64| {
+            let t = if b > a { (v - a) / (b - a) } else { 0.0 };
+            (t.clamp(0.0, 1.0) * 65535.0) as u32
+        };
+        let z = |b: &[f64; 4]| {
+            if b[0] > b[2] {
+                return u64::MAX;
+            }
+            let x = cell((b[0] + b[2]) / 2.0, lo.0, hi.0);
+            let y = cell((b[1] + b[3]) / 2.0, lo.1, hi.1);
+            (0..16).fold(0u64, |z, bit| {
+                z | (u64::from((x >> bit) & 1) << (2 * bit))
+                    | (u64::from((y >> bit) & 1) << (2 * bit + 1))
+            })
+        };
+        let mut order: Vec<usize> = (0..lines.len()).collect();
+        order.sort_by_key(|&l| (z(&boxes[l]), l));
+        let size = lines.len().next_power_of_two();
+        let none = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        let mut index = LineIndex {
+            size,
+            nodes: vec![(none, f64::INFINITY); 2 * size],
+            line_at: vec![u32::MAX; size],
+            leaf_of: vec![0; lines.len()],
+        };
+        for (leaf, &l) in order.iter().enumerate() {
+            index.line_at[leaf] = l as u32;
+            index.leaf_of[l] = leaf;
+            index.nodes[size + leaf] = (boxes[l], lines[l].nodes[1].min[0]);
+        }
+        for i in (1..size).rev() {
+            let ((a, p), (b, q)) = (index.nodes[2 * i], index.nodes[2 * i + 1]);
+            let both = [
+                a[0].min(b[0]),
+                a[1].min(b[1]),
+                a[2].max(b[2]),
+                a[3].max(b[3]),
+            ];
+            index.nodes[i] = (both, p.min(q));
+        }
+        index
+    }
+
+    /// Line `line`'s least price is now `least`.
+    fn set(&mut self, line: usize, least: f64) {
+        if self.size == 0 {
+            return;
+        }
+        let mut i = self.size + self.leaf_of[line];
+        self.nodes[i].1 = least;
+        while i > 1 {
+            i /= 2;
+            let m = self.nodes[2 * i].1.min(self.nodes[2 * i + 1].1);
+            if self.nodes[i].1 == m {
+                break;
+            }
+            self.nodes[i].1 = m;
+        }
+    }
+
+    /// Calls `f` with every line that may hold a value below `limit` for a
+    /// UAV at `u` (every line, without a tree).
+    fn near(&self, u: Point, limit: f64, mut f: impl FnMut(usize)) {
+        if self.size == 0 {
+            (0..self.line_at.len()).for_each(f);
+            return;
+        }
+        // Depth first; a tree over at most 2³² lines is at most 33 deep.
+        let mut todo = [0usize; 64];
+        let (mut count, mut node) = (0, 1);
+        loop {
+            let ([x0, y0, x1, y1], least) = self.nodes[node];
+            let dx = (x0 - u.x).max(u.x - x1).max(0.0);
+            let dy = (y0 - u.y).max(u.y - y1).max(0.0);
+            let d = (dx * dx + dy * dy).sqrt();
+            let magnitude = u.x.abs() + u.y.abs() + x0.abs() + y0.abs() + x1.abs() + y1.abs();
+            let slack = 1e-9 * (d + least.abs() + magnitude);
+            // (An empty node: an infinite price, never below the limit.)
+            if d + least - slack < limit {
+                if node >= self.size {
+                    f(self.line_at[node - self.size] as usize);
+                } else {
+                    todo[count] = 2 * node + 1;
+                    count += 1;
+                    node *= 2;
+                    continue;
+                }
+            }
+            if count == 0 {
+                return;
+            }
+            count -= 1;
+            node = todo[count];
+        }
+    }
+}
+
 struct Market<'a> {
     starts: &'a [Point],
     points: Vec<Point>,
     lines: Vec<Line>,
+    /// Where the lines are, to skip those far from a UAV (many regions).
+    index: LineIndex,
     /// (line, leaf) of each position, one or two (merged at the centre).
     leaves: Vec<Vec<(usize, usize)>>,
     price: Vec<f64>,
@@ -353,7 +518,12 @@ impl Market<'_> {
         self.price[object] = p;
         if object < self.n() {
             for &(line, leaf) in &self.leaves[object] {
-                self.lines[line].set(leaf, p);
+                let l = &mut self.lines[line];
+                let least = l.nodes[1].min[0];
+                l.set(leaf, p);
+                if l.nodes[1].min[0] != least {
+                    self.index.set(line, l.nodes[1].min[0]);
+                }
             }
         } else {
             self.idle.push(Reverse((Total(p), object as u32)));
@@ -397,6 +567,18 @@ impl Market<'_> {
         stack: &mut Vec<(f64, u32, u32)>,
         limit: f64,
     ) -> [(usize, f64); K] {
+        self.best_in(&self.index, i, idle, stack, limit)
+    }
+
+    /// [`Market::best`], with the lines looked up in `index`.
+    fn best_in<const K: usize>(
+        &self,
+        index: &LineIndex,
+        i: usize,
+        idle: &[(f64, u32)],
+        stack: &mut Vec<(f64, u32, u32)>,
+        limit: f64,
+    ) -> [(usize, f64); K] {
         let u = self.starts[i];
         let mut top: [(usize, f64); K] = [(FREE, limit); K];
         let offer = |top: &mut [(usize, f64); K], object: usize, value: f64| {
@@ -428,14 +610,18 @@ impl Market<'_> {
         };
         // Depth first, the line and the child of lower estimate first,
         // pruned by lower bounds against the K-th cheapest found so far.
-        for (l, line) in self.lines.iter().enumerate() {
+        // (Lines that hold no value below the K-th found so far, after the
+        // idle objects, cannot change the answer: the index skips them.)
+        index.near(u, top[K - 1].1, |l| {
+            let line = &self.lines[l];
             let (s, h) = frame(line);
             let (lo, hi) = range(l);
             if lo < hi {
                 stack.push((line.bound(1, s, h).0, l as u32, 1));
             }
-        }
-        stack.sort_by(|a, b| b.0.total_cmp(&a.0));
+        });
+        // By estimate, the lowest last; equal ones the highest line last.
+        stack.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
         for root in stack.iter_mut() {
             let line = &self.lines[root.1 as usize];
             let (s, h) = frame(line);
@@ -522,9 +708,12 @@ impl Market<'_> {
             self.walk::<2>(i, recall, stack, &values)
         };
         if recall.check {
-            // The answer of a plain walk over everything, as before recalls.
+            // The answer of a plain walk over everything, as before recalls
+            // and the line index.
             let idle = self.cheapest_idle::<2>();
-            let [(best, w1), (second, w2)] = self.best::<2>(i, &idle, stack, f64::INFINITY);
+            let every = LineIndex::every(self.lines.len());
+            let [(best, w1), (second, w2)] =
+                self.best_in::<2>(&every, i, &idle, stack, f64::INFINITY);
             let w2 = if second == FREE { w1 } else { w2 };
             assert_eq!(answer, (best, w1, w2), "UAV {i}");
         }
@@ -777,10 +966,12 @@ fn auction(
     }
     let (tracks, leaves) = tracks(instance);
     let lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
+    let index = LineIndex::new(&lines);
     let mut market = Market {
         starts: instance.starts,
         points: instance.positions.iter().map(|p| p.point).collect(),
         lines,
+        index,
         leaves,
         price: vec![0.0; k],
         owner: vec![FREE; k],
@@ -877,6 +1068,97 @@ mod tests {
         })
     }
 
+    /// A scenario of `count` squares of side 20 m, 50 m apart, r = 5 m, and
+    /// one UAV every 7 m over the box around them.
+    fn many_regions(count: usize) -> crate::plan::scenario::Scenario {
+        let regions: Vec<String> = (0..count)
+            .map(|i| {
+                let (x, y) = ((i % 8) as f64 * 50.0, (i / 8) as f64 * 50.0);
+                format!(
+                    r#"{{"id": "r{i}", "polygon": [[{x}, {y}], [{}, {y}], [{}, {}], [{x}, {}]]}}"#,
+                    x + 20.0,
+                    x + 20.0,
+                    y + 20.0,
+                    y + 20.0
+                )
+            })
+            .collect();
+        let (w, h) = (400.0, (count.div_ceil(8) as f64) * 50.0);
+        let mut uavs = Vec::new();
+        for gx in 0..(w / 7.0) as usize {
+            for gy in 0..(h / 7.0) as usize {
+                let id = uavs.len();
+                uavs.push(format!(
+                    r#"{{"id": "u{id}", "x": {}, "y": {}}}"#,
+                    gx as f64 * 7.0 + 0.5,
+                    gy as f64 * 7.0 + 1.5
+                ));
+            }
+        }
+        let text = format!(
+            r#"{{"regions": [{}], "area": {{"width": {w}, "height": {h}}}, "sensing_range": 5.0, "safety_distance": 3.0, "speed": 10.0, "uavs": [{}]}}"#,
+            regions.join(", "),
+            uavs.join(", ")
+        );
+        crate::plan::scenario::Scenario::from_json(&text).unwrap()
+    }
+
+    /// The line index reports every line holding a value below the limit
+    /// (checked position by position) and skips most of the others, for
+    /// UAVs on positions, inside regions and between them, as prices rise.
+    #[test]
+    fn line_index_keeps_every_line_that_could_answer() {
+        let s = many_regions(40);
+        let (positions, starts) = (s.positions(), s.starts());
+        let field = s.field();
+        let instance = Instance {
+            field: &field,
+            starts: &starts,
+            positions: &positions,
+        };
+        let (tracks, _) = tracks(&instance);
+        let mut lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
+        assert!(lines.len() >= INDEX_MIN, "{} lines", lines.len());
+        let mut index = LineIndex::new(&lines);
+        let mut state = 5;
+        let (mut kept, mut tried) = (0, 0);
+        for round in 0..6 {
+            for (l, line) in lines.iter_mut().enumerate() {
+                for leaf in 0..line.arcs.len() {
+                    if splitmix(&mut state) < 0.3 {
+                        let p = line.prices[leaf] + splitmix(&mut state) * 4.0 * round as f64;
+                        line.set(leaf, p);
+                    }
+                }
+                index.set(l, line.nodes[1].min[0]);
+            }
+            let uavs = starts
+                .iter()
+                .copied()
+                .chain(positions.iter().map(|p| p.point));
+            for u in uavs.step_by(3) {
+                let least = |line: &Line| {
+                    (0..line.arcs.len())
+                        .map(|j| cost(u, Point::new(line.xs[j], line.ys[j])) + line.prices[j])
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let cheapest = lines.iter().map(least).fold(f64::INFINITY, f64::min);
+                let limit = cheapest + splitmix(&mut state) * 20.0;
+                let mut near = vec![false; lines.len()];
+                index.near(u, limit, |l| near[l] = true);
+                for (l, line) in lines.iter().enumerate() {
+                    assert!(
+                        near[l] || least(line) >= limit,
+                        "line {l} skipped for {u:?}"
+                    );
+                }
+                kept += near.iter().filter(|&&n| n).count();
+                tried += lines.len();
+            }
+        }
+        assert!(kept * 4 < tried, "the index kept {kept} of {tried}");
+    }
+
     /// Every bid's answer, from a recall, from a walk seeking values below
     /// the recalled ones, or from one made again without that limit, is the
     /// plain walk's (the check in [`Market::bid_for`]): with idle objects
@@ -927,6 +1209,35 @@ mod tests {
         }
         let [answered, redone, at_limit] = counts;
         assert!(answered > 1000 && redone > 0 && at_limit > 0, "{counts:?}");
+    }
+
+    /// With many regions, the walks that skip far lines through the index
+    /// answer every bid as a walk over every line does (the check in
+    /// [`Market::bid_for`]), with idle UAVs, UAVs at one place and UAVs
+    /// exactly on positions.
+    #[test]
+    fn indexed_walks_are_the_walks_over_every_line() {
+        let s = many_regions(24);
+        let positions = s.positions();
+        let mut starts = s.starts();
+        let n = starts.len();
+        for j in (0..n).step_by(9) {
+            starts[j] = starts[(j + 1) % n];
+        }
+        for j in (4..n).step_by(11) {
+            starts[j] = positions[(j * 7) % positions.len()].point;
+        }
+        let field = s.field();
+        let instance = Instance {
+            field: &field,
+            starts: &starts,
+            positions: &positions,
+        };
+        assert!(tracks(&instance).0.len() >= INDEX_MIN);
+        assert!(starts.len() > positions.len());
+        let (checked, _) = auction(&instance, None, true).unwrap();
+        assert_eq!(checked, line_auction(&instance).unwrap());
+        assert!(checked.gap <= 1e-9 * checked.solution.total);
     }
 
     /// A node's lower bound is below every position's value under it, as

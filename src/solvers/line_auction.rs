@@ -18,6 +18,17 @@
 //! auction at 40,000 UAVs). Prices
 //! of nearby positions are close at equilibrium, so walks stay short.
 //!
+//! # Many lines
+//! With many regions (or layouts of many edges), trying every line's root
+//! would cost each bid as much as the lines are many: 2,000 lines for
+//! 1,000 square regions. A [`LineIndex`] over the lines keeps each
+//! subtree's box and least price, and a walk takes only the lines whose
+//! bound (distance to the box + least price) is below the `K`-th value it
+//! has after the idle objects. A skipped line holds no value that could
+//! enter the answer, and the lines walked keep their order, so answers are
+//! unchanged, ties included (a test checks every bid of an auction over 48
+//! lines against a walk over every line).
+//!
 //! # Recall: answers without a walk
 //! Prices only rise, so an object's cost + price for a UAV never falls. A
 //! walk for the `K` cheapest objects (`K` = [`RECALL`]) therefore leaves a

@@ -21,7 +21,7 @@
 //! # Many lines
 //! With many regions (or layouts of many edges), trying every line's root
 //! would cost each bid as much as the lines are many: 2,000 lines for
-//! 1,000 square regions. A [`LineIndex`] over the lines keeps each
+//! 1,000 square regions. A `LineIndex` over the lines keeps each
 //! subtree's box and least price, and a walk takes only the lines whose
 //! bound (distance to the box + least price) is below the `K`-th value it
 //! has after the idle objects. A skipped line holds no value that could

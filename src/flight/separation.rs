@@ -9,7 +9,7 @@
 //! found within it, so the reported minimum is the global one.
 
 use crate::flight::motion::{Trajectory, closest_approach};
-use crate::geometry::segment_grid::SegmentGrid;
+use crate::geometry::segment_grid::{Marks, SegmentGrid};
 use crate::geometry::{Point, Segment};
 
 /// Two UAVs at their closest.
@@ -278,16 +278,15 @@ fn group_conflicts(
             grid.insert(Segment::new(t.from, t.to));
         }
         // Each representative against the earlier ones, in parallel: the
-        // closest of its pairs, and (first pass) its conflicts, visited
-        // below in the order of one pass.
+        // closest of its pairs, and (first pass) whether it has conflicts;
+        // those are visited below, in the order of one pass, by going over
+        // its pairs again (so that memory stays O(n) however many there are).
         let met = grid.map_earlier(|i, earlier| {
             let mut mine: Option<Encounter> = None;
-            let mut conflicts = Vec::new();
+            let mut conflicts = false;
             for &j in earlier {
                 let c = closest_approach(&reps[i], &reps[j]);
-                if first_pass && c.distance < safety {
-                    conflicts.push((j, c));
-                }
+                conflicts |= first_pass && c.distance < safety;
                 let (x, y) = (groups[j][0], groups[i][0]);
                 offer(
                     Encounter {
@@ -301,9 +300,15 @@ fn group_conflicts(
             }
             (mine, conflicts)
         });
+        let mut marks = Marks::new(reps.len());
         for (i, (mine, conflicts)) in met.into_iter().enumerate() {
-            for (j, c) in conflicts {
-                visit(&groups[j], &groups[i], c);
+            if conflicts {
+                grid.each_earlier(i, &mut marks, |j| {
+                    let c = closest_approach(&reps[i], &reps[j]);
+                    if c.distance < safety {
+                        visit(&groups[j], &groups[i], c);
+                    }
+                });
             }
             if let Some(e) = mine {
                 offer(e, &mut best);

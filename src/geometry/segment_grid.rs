@@ -199,28 +199,84 @@ impl SegmentGrid {
             .into_par_iter()
             .with_min_len(256)
             .map_init(
-                || (vec![0u32; n], 0u32, Vec::new()),
-                |(seen, epoch, earlier), i| {
-                    *epoch = epoch.wrapping_add(1);
-                    if *epoch == 0 {
-                        seen.iter_mut().for_each(|x| *x = 0);
-                        *epoch = 1;
-                    }
+                || (Marks::new(n), Vec::new()),
+                |(marks, earlier), i| {
                     earlier.clear();
-                    self.layout.for_cells(&self.segments[i], |c| {
-                        // Each cell lists its segments in storage order.
-                        for &id in self.cells[c].iter().take_while(|&&id| (id as usize) < i) {
-                            if seen[id as usize] != *epoch {
-                                seen[id as usize] = *epoch;
-                                earlier.push(id as usize);
-                            }
-                        }
-                        false
-                    });
+                    self.each_earlier(i, marks, |j| earlier.push(j));
                     f(i, earlier)
                 },
             )
             .collect()
+    }
+
+    /// Calls `f` with each segment stored before segment `i` that may meet
+    /// it, in the order of [`SegmentGrid::map_earlier`]'s lists, using
+    /// `marks` as scratch: for going over one segment's list again without
+    /// keeping it.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::{Point, Segment};
+    /// use cofre::geometry::segment_grid::{Marks, SegmentGrid};
+    /// let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 2);
+    /// grid.insert(Segment::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)));
+    /// grid.insert(Segment::new(Point::new(0.0, 10.0), Point::new(10.0, 0.0)));
+    /// let mut marks = Marks::new(2);
+    /// let mut met = Vec::new();
+    /// grid.each_earlier(1, &mut marks, |j| met.push(j));
+    /// assert_eq!(met, [0]);
+    /// ```
+    pub fn each_earlier(&self, i: usize, marks: &mut Marks, mut f: impl FnMut(usize)) {
+        let epoch = marks.next(self.segments.len());
+        let seen = &mut marks.seen;
+        self.layout.for_cells(&self.segments[i], |c| {
+            // Each cell lists its segments in storage order.
+            for &id in self.cells[c].iter().take_while(|&&id| (id as usize) < i) {
+                if seen[id as usize] != epoch {
+                    seen[id as usize] = epoch;
+                    f(id as usize);
+                }
+            }
+            false
+        });
+    }
+}
+
+/// Scratch for [`SegmentGrid::each_earlier`]: which segments a query has
+/// proposed already (one `u32` per segment).
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::segment_grid::Marks;
+/// let marks = Marks::new(100);
+/// # let _ = marks;
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct Marks {
+    seen: Vec<u32>,
+    epoch: u32,
+}
+
+impl Marks {
+    /// Marks for a grid of up to `segments` segments (they grow as needed).
+    pub fn new(segments: usize) -> Marks {
+        Marks {
+            seen: vec![0; segments],
+            epoch: 0,
+        }
+    }
+
+    /// Starts a query over `segments` segments: its epoch.
+    fn next(&mut self, segments: usize) -> u32 {
+        if self.seen.len() < segments {
+            self.seen.resize(segments, 0);
+        }
+        self.epoch = self.epoch.wrapping_add(1);
+        if self.epoch == 0 {
+            self.seen.iter_mut().for_each(|x| *x = 0);
+            self.epoch = 1;
+        }
+        self.epoch
     }
 }
 

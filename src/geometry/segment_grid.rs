@@ -83,8 +83,8 @@ pub struct SegmentGrid {
     layout: Layout,
     cells: Vec<Vec<u32>>,
     segments: Vec<Segment>,
-    seen: Vec<u32>,
-    epoch: u32,
+    /// Scratch of [`SegmentGrid::any_candidate`].
+    marks: Marks,
 }
 
 impl SegmentGrid {
@@ -117,8 +117,7 @@ impl SegmentGrid {
             },
             cells: vec![Vec::new(); nx * ny],
             segments: Vec::new(),
-            seen: Vec::new(),
-            epoch: 0,
+            marks: Marks::default(),
         }
     }
 
@@ -139,7 +138,6 @@ impl SegmentGrid {
             self.cells[c].push(id as u32);
         }
         self.segments.push(s);
-        self.seen.push(0);
         id
     }
 
@@ -151,14 +149,9 @@ impl SegmentGrid {
         s: &Segment,
         mut f: impl FnMut(usize, &Segment) -> bool,
     ) -> bool {
-        self.epoch = self.epoch.wrapping_add(1);
-        if self.epoch == 0 {
-            self.seen.iter_mut().for_each(|x| *x = 0);
-            self.epoch = 1;
-        }
+        let epoch = self.marks.next(self.segments.len());
         let layout = self.layout;
-        let (cells, seen, segments, epoch) =
-            (&self.cells, &mut self.seen, &self.segments, self.epoch);
+        let (cells, seen, segments) = (&self.cells, &mut self.marks.seen, &self.segments);
         layout.for_cells(s, |c| {
             cells[c].iter().any(|&id| {
                 let id = id as usize;
@@ -242,8 +235,9 @@ impl SegmentGrid {
     }
 }
 
-/// Scratch for [`SegmentGrid::each_earlier`]: which segments a query has
-/// proposed already (one `u32` per segment).
+/// Scratch for [`SegmentGrid::each_earlier`] (and the grid's own for
+/// [`SegmentGrid::any_candidate`]): which segments a query has proposed
+/// already (one `u32` per segment).
 ///
 /// # Examples
 /// ```

@@ -354,10 +354,11 @@ const INDEX_MIN: usize = 16;
 struct LineIndex {
     /// Leaves in the tree (a power of two); 0 when lines are few.
     size: usize,
+    /// The lines.
+    lines: usize,
     /// Per node: box (x0, y0, x1, y1) and least price (empty: infinite).
     nodes: Vec<([f64; 4], f64)>,
-    /// Per tree leaf, its line (`u32::MAX`: none); without a tree, every
-    /// line.
+    /// Per tree leaf, its line (`u32::MAX`: none).
     line_at: Vec<u32>,
     /// Per line, its tree leaf.
     leaf_of: Vec<usize>,
@@ -368,8 +369,9 @@ impl LineIndex {
     fn every(count: usize) -> LineIndex {
         LineIndex {
             size: 0,
+            lines: count,
             nodes: Vec::new(),
-            line_at: (0..count as u32).collect(),
+            line_at: Vec::new(),
             leaf_of: Vec::new(),
         }
     }
@@ -425,6 +427,7 @@ impl LineIndex {
         ];
         let mut index = LineIndex {
             size,
+            lines: lines.len(),
             nodes: vec![(none, f64::INFINITY); 2 * size],
             line_at: vec![u32::MAX; size],
             leaf_of: vec![0; lines.len()],
@@ -468,7 +471,7 @@ impl LineIndex {
     /// UAV at `u` (every line, without a tree).
     fn near(&self, u: Point, limit: f64, mut f: impl FnMut(usize)) {
         if self.size == 0 {
-            (0..self.line_at.len()).for_each(f);
+            (0..self.lines).for_each(f);
             return;
         }
         // Depth first; a tree over at most 2³² lines is at most 33 deep.

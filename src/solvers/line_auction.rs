@@ -157,6 +157,8 @@ pub(crate) fn tracks(instance: &Instance<'_>) -> (Vec<Track>, Vec<Vec<(usize, us
 
 /// Positions per leaf bucket of a line's tree: a bucket is scanned exactly.
 const BUCKET: usize = 64;
+// A bucket's candidates are one bit each of a `u64` ([`may_beat`]).
+const _: () = assert!(BUCKET <= 64);
 
 /// One barrier line's positions, by arc, with a segment tree over buckets of
 /// [`BUCKET`] consecutive positions holding price minima.
@@ -334,8 +336,80 @@ impl Line {
     }
 }
 
+/// A mask of the positions `j` of a bucket (coordinates `xs[j]`, `ys[j]`,
+/// non-negative price `prices[j]`) whose value for a UAV at `u`, computed
+/// as `cost(u, p) + price`, may be below `limit`: bit `j` is set for every
+/// such position, and for few others. No square root is taken.
+///
+/// Bit `j` is clear only where `d² > r²`, with `d²` the squared distance
+/// and `r = max(limit′ − price, 0)`, `limit′ = limit + 10⁻¹²·|limit| +
+/// 10⁻¹⁵⁰`. A value below `limit` has `price < limit` (roots are never
+/// negative, and rounding a sum is monotone), so `0 ≤ price < limit`, and
+/// its root `d` is below `limit − price` up to a few units in the last
+/// place of `limit`; `limit′` exceeds `limit` by some 10⁴ of those, which
+/// covers the rounding of `d²`, of `r` and of `r²` too (relative to `r`,
+/// itself at least `10⁻¹²·limit`), and the `10⁻¹⁵⁰` keeps `r²` clear of
+/// underflow. An infinite `limit` sets every bit.
+///
+/// # Panics
+/// In debug builds, with more than 64 positions.
+#[inline]
+fn may_beat(u: Point, xs: &[f64], ys: &[f64], prices: &[f64], limit: f64) -> u64 {
+    debug_assert!(xs.len() <= 64 && ys.len() == xs.len() && prices.len() == xs.len());
+    let reach = limit + (1e-12 * limit.abs() + 1e-150);
+    // One byte per position (a loop the compiler vectorises), then the
+    // bytes' low bits gathered eight at a time by a multiplication: byte
+    // `i` of a chunk lands on bit 56 + i, and no two partial products
+    // below meet (so none carries into the top byte).
+    let mut keep = [0u8; 64];
+    for (((k, &x), &y), &price) in keep.iter_mut().zip(xs).zip(ys).zip(prices) {
+        let d2 = Point::new(x, y).distance_squared(u);
+        let r = (reach - price).max(0.0);
+        *k = u8::from(d2 <= r * r);
+    }
+    let mut may = 0u64;
+    for (c, chunk) in keep.chunks_exact(8).enumerate() {
+        let bytes = u64::from_le_bytes(chunk.try_into().expect("eight bytes"));
+        may |= (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * c);
+    }
+    may
+}
+
 fn merge(x: [f64; 3], y: [f64; 3]) -> [f64; 3] {
     [x[0].min(y[0]), x[1].min(y[1]), x[2].min(y[2])]
+}
+
+/// The place of `p` along a Z-curve over the box from `lo` to `hi`, on a
+/// grid of 2¹⁶ by 2¹⁶ cells (points outside count as on its border).
+fn z_order(p: Point, lo: (f64, f64), hi: (f64, f64)) -> u64 {
+    let cell = |v: f64, a: f64, b: f64| {
+        let t = if b > a { (v - a) / (b - a) } else { 0.0 };
+        (t.clamp(0.0, 1.0) * 65535.0) as u32
+    };
+    let (x, y) = (cell(p.x, lo.0, hi.0), cell(p.y, lo.1, hi.1));
+    (0..16).fold(0u64, |z, bit| {
+        z | (u64::from((x >> bit) & 1) << (2 * bit)) | (u64::from((y >> bit) & 1) << (2 * bit + 1))
+    })
+}
+
+/// The UAVs in Z-order of their starts (ties by index): the market's order
+/// of UAVs, so that UAVs near each other, which outbid each other, sit near
+/// each other in memory. Nothing in the auction depends on how it numbers
+/// UAVs but where their data sits: each phase lets them bid first in the
+/// instance's order, and the sample of [`SAMPLE`] is taken by the
+/// instance's index.
+fn uav_order(starts: &[Point]) -> Vec<u32> {
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for p in starts {
+        lo = (lo.0.min(p.x), lo.1.min(p.y));
+        hi = (hi.0.max(p.x), hi.1.max(p.y));
+    }
+    let mut order: Vec<u32> = (0..starts.len() as u32).collect();
+    order.sort_by_key(|&i| (z_order(starts[i as usize], lo, hi), i));
+    order
 }
 
 /// Lines at or above this count are looked up through a [`LineIndex`]
@@ -400,21 +474,12 @@ impl LineIndex {
             lo = (lo.0.min(b[0]), lo.1.min(b[1]));
             hi = (hi.0.max(b[2]), hi.1.max(b[3]));
         }
-        // Z-order of the centres, on a 2¹⁶ grid (empty lines last).
-        let cell = |v: f64, a: f64, b: f64| {
-            let t = if b > a { (v - a) / (b - a) } else { 0.0 };
-            (t.clamp(0.0, 1.0) * 65535.0) as u32
-        };
+        // Z-order of the centres (empty lines last).
         let z = |b: &[f64; 4]| {
             if b[0] > b[2] {
                 return u64::MAX;
             }
-            let x = cell((b[0] + b[2]) / 2.0, lo.0, hi.0);
-            let y = cell((b[1] + b[3]) / 2.0, lo.1, hi.1);
-            (0..16).fold(0u64, |z, bit| {
-                z | (u64::from((x >> bit) & 1) << (2 * bit))
-                    | (u64::from((y >> bit) & 1) << (2 * bit + 1))
-            })
+            z_order(Point::new((b[0] + b[2]) / 2.0, (b[1] + b[3]) / 2.0), lo, hi)
         };
         let mut order: Vec<usize> = (0..lines.len()).collect();
         order.sort_by_key(|&l| (z(&boxes[l]), l));
@@ -505,13 +570,23 @@ impl LineIndex {
 }
 
 struct Market<'a> {
-    starts: &'a [Point],
+    /// The UAVs' starts, in the market's order of UAVs (see [`uav_order`]).
+    starts: Vec<Point>,
+    /// Per UAV of the market, its index in the instance.
+    original: Vec<u32>,
+    /// The UAVs in the instance's order, as the market numbers them: the
+    /// order in which each phase lets them bid first.
+    first_bids: Vec<usize>,
     points: Vec<Point>,
     lines: Vec<Line>,
     /// Where the lines are, to skip those far from a UAV (many regions).
     index: LineIndex,
-    /// (line, leaf) of each position, one or two (merged at the centre).
-    leaves: Vec<Vec<(usize, usize)>>,
+    /// (line, leaf) of each position, one or more (where edges meet):
+    /// those of position `p` are `places[place_start[p]..place_start[p +
+    /// 1]]` (one array, read in position order, rather than a list apart
+    /// per position: a bid's raise reads them).
+    place_start: Vec<u32>,
+    places: Vec<(u32, u32)>,
     price: Vec<f64>,
     owner: Vec<usize>,
     held: Vec<usize>,
@@ -529,9 +604,13 @@ impl Market<'_> {
     }
 
     fn set_price(&mut self, object: usize, p: f64) {
+        // Prices start at 0 and only rise ([`may_beat`] relies on it).
+        debug_assert!(p >= self.price[object]);
         self.price[object] = p;
         if object < self.n() {
-            for &(line, leaf) in &self.leaves[object] {
+            let (from, to) = (self.place_start[object], self.place_start[object + 1]);
+            for &(line, leaf) in &self.places[from as usize..to as usize] {
+                let (line, leaf) = (line as usize, leaf as usize);
                 let l = &mut self.lines[line];
                 let least = l.nodes[1].min[0];
                 l.set(leaf, p);
@@ -619,7 +698,10 @@ impl Market<'_> {
             )
         };
         let range = |l: usize| match self.within {
-            Some(w) => (w[i][l].0 as usize, w[i][l].1 as usize),
+            Some(w) => {
+                let w = &w[self.original[i] as usize];
+                (w[l].0 as usize, w[l].1 as usize)
+            }
             None => (0, self.lines[l].arcs.len()),
         };
         // Depth first, the line and the child of lower estimate first,
@@ -641,7 +723,6 @@ impl Market<'_> {
             let (s, h) = frame(line);
             root.0 = line.bound(1, s, h).1;
         }
-        let mut values = [0.0f64; BUCKET];
         while let Some((key, line, node)) = stack.pop() {
             if key >= top[K - 1].1 {
                 continue;
@@ -656,15 +737,16 @@ impl Market<'_> {
             if node >= l.size {
                 let range = l.bucket_range(node - l.size);
                 let range = range.start.max(lo)..range.end.min(hi);
-                // Cost + price of the whole bucket first (no branch: the
-                // square roots are taken two at a time), then the offers.
-                let values = &mut values[..range.len()];
+                // Which positions may be below the limit, without a square
+                // root (no branch), then the exact values of those, offered
+                // in order.
                 let (xs, ys) = (&l.xs[range.clone()], &l.ys[range.clone()]);
                 let prices = &l.prices[range.clone()];
-                for (((v, &x), &y), &price) in values.iter_mut().zip(xs).zip(ys).zip(prices) {
-                    *v = cost(u, Point::new(x, y)) + price;
-                }
-                for (j, &value) in values.iter().enumerate() {
+                let mut may = may_beat(u, xs, ys, prices, top[K - 1].1);
+                while may != 0 {
+                    let j = may.trailing_zeros() as usize;
+                    may &= may - 1;
+                    let value = cost(u, Point::new(xs[j], ys[j])) + prices[j];
                     if value < top[K - 1].1 {
                         offer(&mut top, l.position[range.start + j], value);
                     }
@@ -709,7 +791,7 @@ impl Market<'_> {
         stack: &mut Vec<(f64, u32, u32)>,
     ) -> (usize, f64, f64) {
         let values = recall.values(i, |o| self.value(i, o));
-        let answer = if recall.on || i.is_multiple_of(SAMPLE) {
+        let answer = if recall.on || self.original[i].is_multiple_of(SAMPLE as u32) {
             recall.tries += 1;
             match recall.answer(i, &values) {
                 Some(answer) => {
@@ -783,10 +865,9 @@ impl Market<'_> {
     /// time, last evicted first; Jacobi rounds in parallel were tried and
     /// need several times the bids here).
     fn phase(&mut self, epsilon: f64, recall: &mut Recall) {
-        let k = self.starts.len();
         self.owner.iter_mut().for_each(|o| *o = FREE);
         self.held.iter_mut().for_each(|h| *h = FREE);
-        let mut free: Vec<usize> = (0..k).rev().collect();
+        let mut free: Vec<usize> = self.first_bids.iter().rev().copied().collect();
         let mut stack = Vec::new();
         while let Some(i) = free.pop() {
             if self.held[i] != FREE {
@@ -981,18 +1062,44 @@ fn auction(
     let (tracks, leaves) = tracks(instance);
     let lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
     let index = LineIndex::new(&lines);
+    let mut place_start = Vec::with_capacity(n + 1);
+    let mut places = Vec::with_capacity(n);
+    place_start.push(0u32);
+    for at in &leaves {
+        places.extend(at.iter().map(|&(l, leaf)| (l as u32, leaf as u32)));
+        place_start.push(u32::try_from(places.len()).expect("fewer than 2³² places"));
+    }
+    let original = uav_order(instance.starts);
+    let mut first_bids = vec![0; k];
+    for (i, &o) in original.iter().enumerate() {
+        first_bids[o as usize] = i;
+    }
     let mut market = Market {
-        starts: instance.starts,
+        starts: original
+            .iter()
+            .map(|&o| instance.starts[o as usize])
+            .collect(),
+        original,
+        first_bids,
         points: instance.positions.iter().map(|p| p.point).collect(),
         lines,
         index,
-        leaves,
+        place_start,
+        places,
         price: vec![0.0; k],
         owner: vec![FREE; k],
         held: vec![FREE; k],
         idle: (n..k).map(|o| Reverse((Total(0.0), o as u32))).collect(),
         bids: 0,
         within,
+    };
+    // Per UAV of the instance, in its order, a value per UAV of the market.
+    let by_instance = |values: Vec<f64>, market: &Market<'_>| {
+        let mut out = vec![0.0; k];
+        for (i, value) in values.into_iter().enumerate() {
+            out[market.original[i] as usize] = value;
+        }
+        out
     };
     // Scale: the mean distance of a UAV to its nearest position.
     let scale = if k == 0 || n == 0 {
@@ -1007,7 +1114,7 @@ fn auction(
                 market.best::<1>(i, &[], stack, f64::INFINITY)[0].1
             })
             .collect();
-        let (sum, count) = nearest
+        let (sum, count) = by_instance(nearest, &market)
             .into_iter()
             .filter(|m| m.is_finite())
             .fold((0.0, 0usize), |(s, c), m| (s + m, c + 1));
@@ -1033,6 +1140,7 @@ fn auction(
             market.best::<1>(i, &idle, heap, f64::INFINITY)[0].1
         })
         .collect();
+    let minima = by_instance(minima, &market);
     let floor = market.price[n..]
         .iter()
         .copied()
@@ -1040,7 +1148,7 @@ fn auction(
     let shift = if floor.is_finite() { floor } else { 0.0 };
     let mut column_of_row = vec![FREE; n];
     for (p, c) in column_of_row.iter_mut().enumerate() {
-        *c = market.owner[p];
+        *c = market.original[market.owner[p]] as usize;
     }
     let u: Vec<f64> = market.price[..n].iter().map(|p| shift - p).collect();
     let v: Vec<f64> = minima.iter().map(|m| m - shift).collect();
@@ -1312,6 +1420,66 @@ mod tests {
                 assert!(lower <= least, "UAV {u:?}, node {node}: {lower} > {least}");
             }
         }
+    }
+
+    /// [`may_beat`] keeps every position whose value is below the limit,
+    /// at limits just above a value (the next float up), at every scale
+    /// from 10⁻¹⁶⁰ m to 10¹⁵⁰ m, with UAVs on positions and prices of 0, and
+    /// with an infinite limit; and it drops most of those clearly above.
+    #[test]
+    fn may_beat_keeps_every_value_below_the_limit() {
+        let mut state = 3;
+        let (mut dropped, mut above) = (0, 0);
+        for round in 0..4000 {
+            let scale = 10f64.powi((round % 31) * 10 - 160);
+            let count = 1 + round as usize % 64;
+            let mut coordinate = || (splitmix(&mut state) - 0.5) * scale;
+            let u = Point::new(coordinate(), coordinate());
+            let xs: Vec<f64> = (0..count).map(|_| coordinate()).collect();
+            let mut ys: Vec<f64> = (0..count).map(|_| coordinate()).collect();
+            if round % 3 == 0 {
+                ys[0] = u.y;
+            }
+            let mut prices: Vec<f64> = (0..count)
+                .map(|j| {
+                    if j % 4 == 0 {
+                        0.0
+                    } else {
+                        splitmix(&mut state) * scale
+                    }
+                })
+                .collect();
+            let mut xs = xs;
+            if round % 5 == 0 {
+                (xs[0], ys[0], prices[0]) = (u.x, u.y, 0.0);
+            }
+            let values: Vec<f64> = (0..count)
+                .map(|j| cost(u, Point::new(xs[j], ys[j])) + prices[j])
+                .collect();
+            let pick = values[round as usize % count];
+            for limit in [
+                pick.next_up(),
+                pick,
+                pick * 1.5 + scale * 1e-3,
+                f64::INFINITY,
+            ] {
+                let may = may_beat(u, &xs, &ys, &prices, limit);
+                for (j, &v) in values.iter().enumerate() {
+                    let kept = may >> j & 1 == 1;
+                    assert!(kept || v >= limit, "round {round}: {v} < {limit} dropped");
+                    if v >= limit * (1.0 + 1e-6) {
+                        above += 1;
+                        dropped += usize::from(!kept);
+                    }
+                }
+                assert_eq!(
+                    may.checked_shr(count as u32).unwrap_or(0),
+                    0,
+                    "bits past the bucket"
+                );
+            }
+        }
+        assert!(dropped * 10 > above * 9, "dropped {dropped} of {above}");
     }
 
     /// `set` stops early (a raised price that was no bucket minimum; a node

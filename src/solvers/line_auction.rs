@@ -351,26 +351,76 @@ impl Line {
 /// itself at least `10⁻¹²·limit`), and the `10⁻¹⁵⁰` keeps `r²` clear of
 /// underflow. An infinite `limit` sets every bit.
 ///
+/// On x86-64 processors with AVX, four positions are screened at a time,
+/// with the same operations in the same order, hence the same mask (a test
+/// checks it).
+///
 /// # Panics
 /// In debug builds, with more than 64 positions.
 #[inline]
 fn may_beat(u: Point, xs: &[f64], ys: &[f64], prices: &[f64], limit: f64) -> u64 {
     debug_assert!(xs.len() <= 64 && ys.len() == xs.len() && prices.len() == xs.len());
     let reach = limit + (1e-12 * limit.abs() + 1e-150);
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the processor has AVX, checked just above; nothing else
+        // is asked of the caller.
+        return unsafe { may_beat_avx(u, xs, ys, prices, reach) };
+    }
+    may_beat_portable(u, xs, ys, prices, reach)
+}
+
+/// Position `j`'s test in [`may_beat`], for `reach` = `limit′`.
+#[inline]
+fn may_beat_one(u: Point, x: f64, y: f64, price: f64, reach: f64) -> bool {
+    let d2 = Point::new(x, y).distance_squared(u);
+    let r = (reach - price).max(0.0);
+    d2 <= r * r
+}
+
+/// [`may_beat`] in portable code, for `reach` = `limit′`.
+fn may_beat_portable(u: Point, xs: &[f64], ys: &[f64], prices: &[f64], reach: f64) -> u64 {
     // One byte per position (a loop the compiler vectorises), then the
     // bytes' low bits gathered eight at a time by a multiplication: byte
     // `i` of a chunk lands on bit 56 + i, and no two partial products
     // below meet (so none carries into the top byte).
     let mut keep = [0u8; 64];
     for (((k, &x), &y), &price) in keep.iter_mut().zip(xs).zip(ys).zip(prices) {
-        let d2 = Point::new(x, y).distance_squared(u);
-        let r = (reach - price).max(0.0);
-        *k = u8::from(d2 <= r * r);
+        *k = u8::from(may_beat_one(u, x, y, price, reach));
     }
     let mut may = 0u64;
     for (c, chunk) in keep.chunks_exact(8).enumerate() {
         let bytes = u64::from_le_bytes(chunk.try_into().expect("eight bytes"));
         may |= (bytes.wrapping_mul(0x0102_0408_1020_4080) >> 56) << (8 * c);
+    }
+    may
+}
+
+/// [`may_beat`] four positions at a time with AVX, for `reach` = `limit′`:
+/// per lane the operations of [`may_beat_one`], in its order.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+fn may_beat_avx(u: Point, xs: &[f64], ys: &[f64], prices: &[f64], reach: f64) -> u64 {
+    use std::arch::x86_64::*;
+    let (ux, uy) = (_mm256_set1_pd(u.x), _mm256_set1_pd(u.y));
+    let (vr, zero) = (_mm256_set1_pd(reach), _mm256_setzero_pd());
+    let mut may = 0u64;
+    let quads = xs
+        .chunks_exact(4)
+        .zip(ys.chunks_exact(4))
+        .zip(prices.chunks_exact(4));
+    for (c, ((x, y), p)) in quads.enumerate() {
+        let x = _mm256_set_pd(x[3], x[2], x[1], x[0]);
+        let y = _mm256_set_pd(y[3], y[2], y[1], y[0]);
+        let p = _mm256_set_pd(p[3], p[2], p[1], p[0]);
+        let (dx, dy) = (_mm256_sub_pd(x, ux), _mm256_sub_pd(y, uy));
+        let d2 = _mm256_add_pd(_mm256_mul_pd(dx, dx), _mm256_mul_pd(dy, dy));
+        let r = _mm256_max_pd(_mm256_sub_pd(vr, p), zero);
+        let kept = _mm256_cmp_pd::<_CMP_LE_OQ>(d2, _mm256_mul_pd(r, r));
+        may |= u64::from(_mm256_movemask_pd(kept) as u32) << (4 * c);
+    }
+    for j in xs.len() / 4 * 4..xs.len() {
+        may |= u64::from(may_beat_one(u, xs[j], ys[j], prices[j], reach)) << j;
     }
     may
 }
@@ -1480,6 +1530,37 @@ mod tests {
             }
         }
         assert!(dropped * 10 > above * 9, "dropped {dropped} of {above}");
+    }
+
+    /// The AVX screen gives the portable one's mask, bit for bit (where
+    /// the processor has AVX), on every bucket length and on positions at,
+    /// just inside and just outside the reach.
+    #[test]
+    #[cfg(target_arch = "x86_64")]
+    fn may_beat_with_avx_is_the_portable_mask() {
+        if !std::arch::is_x86_feature_detected!("avx") {
+            return;
+        }
+        let mut state = 9;
+        for round in 0..3000 {
+            let count = 1 + round % 64;
+            let u = Point::new(splitmix(&mut state) * 100.0, splitmix(&mut state) * 100.0);
+            let xs: Vec<f64> = (0..count).map(|_| splitmix(&mut state) * 100.0).collect();
+            let ys: Vec<f64> = (0..count).map(|_| splitmix(&mut state) * 100.0).collect();
+            let mut prices: Vec<f64> = (0..count).map(|_| splitmix(&mut state) * 50.0).collect();
+            // A reach some positions meet exactly, or miss by one float.
+            let j = round % count;
+            let reach = Point::new(xs[j], ys[j]).distance_squared(u).sqrt() + prices[j];
+            if round % 3 == 1 {
+                prices[j] = prices[j].next_up();
+            }
+            for reach in [reach, reach.next_down(), reach * 0.5, f64::INFINITY] {
+                // SAFETY: AVX is present (checked above).
+                let avx = unsafe { may_beat_avx(u, &xs, &ys, &prices, reach) };
+                let portable = may_beat_portable(u, &xs, &ys, &prices, reach);
+                assert_eq!(avx, portable, "round {round}, reach {reach}");
+            }
+        }
     }
 
     /// `set` stops early (a raised price that was no bucket minimum; a node

@@ -725,15 +725,17 @@ impl Market<'_> {
         let u = self.starts[i];
         let mut top: [(usize, f64); K] = [(FREE, limit); K];
         let offer = |top: &mut [(usize, f64); K], object: usize, value: f64| {
-            if top.iter().any(|t| t.0 == object) {
-                return; // a merged position met again on its other line
+            // (A merged position may be met again on its other line.)
+            if value >= top[K - 1].1 || top.iter().any(|t| t.0 == object) {
+                return;
             }
             // After every entry of at most this value: the first met wins.
-            let at = top.iter().position(|t| value < t.1).unwrap_or(K);
-            if at < K {
-                top.copy_within(at..K - 1, at + 1);
-                top[at] = (object, value);
+            let mut at = K - 1;
+            while at > 0 && value < top[at - 1].1 {
+                top[at] = top[at - 1];
+                at -= 1;
             }
+            top[at] = (object, value);
         };
         for &(p, o) in idle {
             offer(&mut top, o as usize, p);

@@ -457,7 +457,8 @@ fn uav_order(starts: &[Point]) -> Vec<u32> {
         lo = (lo.0.min(p.x), lo.1.min(p.y));
         hi = (hi.0.max(p.x), hi.1.max(p.y));
     }
-    let mut order: Vec<u32> = (0..starts.len() as u32).collect();
+    let count = u32::try_from(starts.len()).expect("fewer than 2³² UAVs");
+    let mut order: Vec<u32> = (0..count).collect();
     order.sort_by_key(|&i| (z_order(starts[i as usize], lo, hi), i));
     order
 }

@@ -29,6 +29,19 @@
 //! unchanged, ties included (a test checks every bid of an auction over 48
 //! lines against a walk over every line).
 //!
+//! # A leaf, and where data sits
+//! A walk that reaches a leaf first screens its `BUCKET` (64) positions
+//! without square roots: `d² ≤ r²` with `r` the room left below the walk's
+//! limit after the price, widened by `10⁻¹²` of the limit so that rounding
+//! never drops a position whose value is below the limit (`may_beat`
+//! carries the proof; four positions at a time with AVX, the same mask).
+//! Only those screened in are priced exactly and offered, in arc order as
+//! before, so answers are unchanged. Inside the auction, UAVs are numbered
+//! along a Z-curve of their starts, so that UAVs that outbid each other
+//! sit near each other in memory; each phase still lets them bid first in
+//! the instance's order, and every result is given in it (a test checks
+//! that the market's order changes nothing).
+//!
 //! # Recall: answers without a walk
 //! Prices only rise, so an object's cost + price for a UAV never falls. A
 //! walk for the `K` cheapest objects (`K` = [`RECALL`]) therefore leaves a
@@ -164,7 +177,8 @@ const _: () = assert!(BUCKET <= 64);
 /// [`BUCKET`] consecutive positions holding price minima.
 ///
 /// The leaf scan reads the coordinates as two arrays (`xs`, `ys`) so that
-/// the square roots of a bucket are taken two at a time, and each tree node
+/// a bucket is screened without square roots in one branch-free pass
+/// ([`may_beat`]), and each tree node
 /// keeps the arcs of its ends beside its minima, so that a bound reads one
 /// cache line.
 struct Line {
@@ -349,7 +363,8 @@ impl Line {
 /// place of `limit`; `limit′` exceeds `limit` by some 10⁴ of those, which
 /// covers the rounding of `d²`, of `r` and of `r²` too (relative to `r`,
 /// itself at least `10⁻¹²·limit`), and the `10⁻¹⁵⁰` keeps `r²` clear of
-/// underflow. An infinite `limit` sets every bit.
+/// underflow. An infinite `limit` sets every bit. (All this for finite
+/// coordinates and prices, as the auction's are.)
 ///
 /// On x86-64 processors with AVX, four positions are screened at a time,
 /// with the same operations in the same order, hence the same mask (a test
@@ -644,8 +659,9 @@ struct Market<'a> {
     /// Idle objects by price (lazy).
     idle: BinaryHeap<Reverse<(Total, u32)>>,
     bids: usize,
-    /// Per UAV and line, the index range `[lo, hi)` of the positions it may
-    /// take (all, without a restriction).
+    /// Per UAV (by its index in the instance) and line, the index range
+    /// `[lo, hi)` of the positions it may take (all, without a
+    /// restriction).
     within: Option<&'a [Vec<(u32, u32)>]>,
 }
 
@@ -864,7 +880,7 @@ impl Market<'_> {
             let [(best, w1), (second, w2)] =
                 self.best_in::<2>(&every, i, &idle, stack, f64::INFINITY);
             let w2 = if second == FREE { w1 } else { w2 };
-            assert_eq!(answer, (best, w1, w2), "UAV {i}");
+            assert_eq!(answer, (best, w1, w2), "UAV {}", self.original[i]);
         }
         answer
     }
@@ -1102,6 +1118,17 @@ fn auction(
     within: Option<&[Vec<(u32, u32)>]>,
     check: bool,
 ) -> Result<(AuctionResult, [usize; 3]), LapError> {
+    auction_in_order(instance, within, check, uav_order(instance.starts))
+}
+
+/// [`auction`] with the market's UAVs in `order` (instance indices; any
+/// order gives the same result, only the memory layout differs).
+fn auction_in_order(
+    instance: &Instance<'_>,
+    within: Option<&[Vec<(u32, u32)>]>,
+    check: bool,
+    order: Vec<u32>,
+) -> Result<(AuctionResult, [usize; 3]), LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {
         return Err(LapError::TooFewColumns {
@@ -1122,7 +1149,7 @@ fn auction(
         places.extend(at.iter().map(|&(l, leaf)| (l as u32, leaf as u32)));
         place_start.push(u32::try_from(places.len()).expect("fewer than 2³² places"));
     }
-    let original = uav_order(instance.starts);
+    let original = order;
     let mut first_bids = vec![0; k];
     for (i, &o) in original.iter().enumerate() {
         first_bids[o as usize] = i;
@@ -1377,6 +1404,13 @@ mod tests {
             };
             let (checked, seen) = auction(&instance, None, true).unwrap();
             assert_eq!(checked, line_auction(&instance).unwrap(), "seed {seed}");
+            // The market's order of UAVs changes nothing: in the instance's
+            // order, or reversed, the same result and the same counts.
+            let k = starts.len() as u32;
+            for order in [(0..k).collect::<Vec<u32>>(), (0..k).rev().collect()] {
+                let other = auction_in_order(&instance, None, false, order).unwrap();
+                assert_eq!(other, (checked.clone(), seen), "seed {seed}");
+            }
             assert!(checked.gap <= 1e-9 * checked.solution.total);
             for (c, s) in counts.iter_mut().zip(seen) {
                 *c += s;
@@ -1477,7 +1511,7 @@ mod tests {
 
     /// [`may_beat`] keeps every position whose value is below the limit,
     /// at limits just above a value (the next float up), at every scale
-    /// from 10⁻¹⁶⁰ m to 10¹⁵⁰ m, with UAVs on positions and prices of 0, and
+    /// from 10⁻¹⁶⁰ m to 10¹⁴⁰ m, with UAVs on positions and prices of 0, and
     /// with an infinite limit; and it drops most of those clearly above.
     #[test]
     fn may_beat_keeps_every_value_below_the_limit() {

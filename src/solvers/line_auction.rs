@@ -78,8 +78,7 @@ use super::lap::{LapSolution, cost};
 use super::{Instance, lap::LapError};
 use crate::geometry::{Point, Total};
 use rayon::prelude::*;
-use std::cmp::Reverse;
-use std::collections::BinaryHeap;
+use std::collections::BTreeSet;
 
 /// The relative optimality gap the auction aims to prove.
 pub const TARGET_GAP: f64 = 1e-10;
@@ -656,8 +655,8 @@ struct Market<'a> {
     price: Vec<f64>,
     owner: Vec<usize>,
     held: Vec<usize>,
-    /// Idle objects by price (lazy).
-    idle: BinaryHeap<Reverse<(Total, u32)>>,
+    /// Idle objects by (price, index): each once, at its price.
+    idle: BTreeSet<(Total, u32)>,
     bids: usize,
     /// Per UAV (by its index in the instance) and line, the index range
     /// `[lo, hi)` of the positions it may take (all, without a
@@ -673,7 +672,7 @@ impl Market<'_> {
     fn set_price(&mut self, object: usize, p: f64) {
         // Prices start at 0 and only rise ([`may_beat`] relies on it).
         debug_assert!(p >= self.price[object]);
-        self.price[object] = p;
+        let old = std::mem::replace(&mut self.price[object], p);
         if object < self.n() {
             let (from, to) = (self.place_start[object], self.place_start[object + 1]);
             for &(line, leaf) in &self.places[from as usize..to as usize] {
@@ -686,26 +685,20 @@ impl Market<'_> {
                 }
             }
         } else {
-            self.idle.push(Reverse((Total(p), object as u32)));
+            let removed = self.idle.remove(&(Total(old), object as u32));
+            debug_assert!(removed, "idle object {object} at its price");
+            self.idle.insert((Total(p), object as u32));
         }
     }
 
-    /// The `K` cheapest idle objects by price, fewer if fewer exist
-    /// (cleaning stale heap entries).
-    fn cheapest_idle<const K: usize>(&mut self) -> Vec<(f64, u32)> {
-        let mut taken = Vec::with_capacity(K);
-        while taken.len() < K {
-            let Some(Reverse((Total(p), o))) = self.idle.pop() else {
-                break;
-            };
-            if self.price[o as usize] == p && !taken.contains(&(p, o)) {
-                taken.push((p, o));
-            }
-        }
-        for &(p, o) in &taken {
-            self.idle.push(Reverse((Total(p), o)));
-        }
-        taken
+    /// The `K` cheapest idle objects by (price, index), fewer if fewer
+    /// exist.
+    fn cheapest_idle<const K: usize>(&self) -> Vec<(f64, u32)> {
+        self.idle
+            .iter()
+            .take(K)
+            .map(|&(Total(p), o)| (p, o))
+            .collect()
     }
 
     /// The `K` cheapest objects (cost + price) for UAV `i`, cheapest first,
@@ -874,8 +867,19 @@ impl Market<'_> {
         };
         if recall.check {
             // The answer of a plain walk over everything, as before recalls
-            // and the line index.
+            // and the line index; at one bid in eight, the idle objects as
+            // a scan of every price finds them.
             let idle = self.cheapest_idle::<2>();
+            if self.bids.is_multiple_of(8) {
+                let mut scan: Vec<(f64, u32)> = Vec::with_capacity(3);
+                for o in self.n()..self.price.len() {
+                    let entry = (self.price[o], o as u32);
+                    let at = scan.iter().position(|&(p, _)| entry.0 < p);
+                    scan.insert(at.unwrap_or(scan.len()), entry);
+                    scan.truncate(2);
+                }
+                assert_eq!(idle, scan, "idle objects");
+            }
             let every = LineIndex::every(self.lines.len());
             let [(best, w1), (second, w2)] =
                 self.best_in::<2>(&every, i, &idle, stack, f64::INFINITY);
@@ -1169,7 +1173,7 @@ fn auction_in_order(
         price: vec![0.0; k],
         owner: vec![FREE; k],
         held: vec![FREE; k],
-        idle: (n..k).map(|o| Reverse((Total(0.0), o as u32))).collect(),
+        idle: (n..k).map(|o| (Total(0.0), o as u32)).collect(),
         bids: 0,
         within,
     };

@@ -1125,13 +1125,14 @@ fn auction(
     auction_in_order(instance, within, check, uav_order(instance.starts))
 }
 
-/// [`auction`] with the market's UAVs in `order` (instance indices; any
-/// order gives the same result, only the memory layout differs).
+/// [`auction`] with the market's UAVs in the order `original` (instance
+/// indices; any order gives the same result, only the memory layout
+/// differs).
 fn auction_in_order(
     instance: &Instance<'_>,
     within: Option<&[Vec<(u32, u32)>]>,
     check: bool,
-    order: Vec<u32>,
+    original: Vec<u32>,
 ) -> Result<(AuctionResult, [usize; 3]), LapError> {
     let (n, k) = (instance.positions.len(), instance.starts.len());
     if k < n {
@@ -1153,7 +1154,6 @@ fn auction_in_order(
         places.extend(at.iter().map(|&(l, leaf)| (l as u32, leaf as u32)));
         place_start.push(u32::try_from(places.len()).expect("fewer than 2³² places"));
     }
-    let original = order;
     let mut first_bids = vec![0; k];
     for (i, &o) in original.iter().enumerate() {
         first_bids[o as usize] = i;
@@ -1526,7 +1526,7 @@ mod tests {
             let count = 1 + round as usize % 64;
             let mut coordinate = || (splitmix(&mut state) - 0.5) * scale;
             let u = Point::new(coordinate(), coordinate());
-            let xs: Vec<f64> = (0..count).map(|_| coordinate()).collect();
+            let mut xs: Vec<f64> = (0..count).map(|_| coordinate()).collect();
             let mut ys: Vec<f64> = (0..count).map(|_| coordinate()).collect();
             if round % 3 == 0 {
                 ys[0] = u.y;
@@ -1540,7 +1540,6 @@ mod tests {
                     }
                 })
                 .collect();
-            let mut xs = xs;
             if round % 5 == 0 {
                 (xs[0], ys[0], prices[0]) = (u.x, u.y, 0.0);
             }

@@ -5,8 +5,7 @@
 //! through `map_3d` (not through cofre's inverse) to within 1 mm, and
 //! within 1e-7° of cofre's own conversion; times within 1 ms.
 
-mod common;
-
+use crate::common::{FIELD, Sandbox, plan_in};
 use cofre::geometry::Point;
 use cofre::geometry::frame::GeoFrame;
 use cofre::output::export::{ExportOptions, Format, export};
@@ -14,11 +13,9 @@ use cofre::plan::Plan;
 use cofre::plan::geojson::scenario_from_geojson;
 use cofre::plan::scenario::Scenario;
 use cofre::{Solver, Timing, plan_barrier};
-use common::Sandbox;
+use serde_json::{Value, json};
 use std::collections::HashMap;
 use std::io::Read;
-
-const FIELD: &str = include_str!("../data/field.geojson");
 
 /// The shipped field, planned.
 fn field_plan() -> (Scenario, Plan) {
@@ -545,4 +542,140 @@ fn bad_geojson_is_refused_naming_the_feature() {
     );
     let run = sb.cofre(&["positions", "ok.geojson"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
+}
+
+#[test]
+fn synchronized_missions_keep_each_uav_s_own_speed() {
+    let sb = Sandbox::new();
+    let run = sb.cofre(&[
+        "generate",
+        "--width",
+        "1000",
+        "--height",
+        "600",
+        "--range",
+        "60",
+        "--safety-distance",
+        "15",
+        "--seed",
+        "1",
+        "--geojson",
+        "-o",
+        "t.geojson",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan = plan_in(&sb, "t.geojson", &["--solver", "capt"]);
+    let run = sb.cofre(&[
+        "export",
+        "t.geojson",
+        "plan.json",
+        "--format",
+        "qgc",
+        "--out",
+        "m",
+        "--altitude",
+        "30",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let mut slower = 0;
+    for m in plan["moves"].as_array().unwrap() {
+        let (d, t) = (
+            m["distance"].as_f64().unwrap(),
+            m["arrive"].as_f64().unwrap() - m["depart"].as_f64().unwrap(),
+        );
+        if d == 0.0 {
+            continue;
+        }
+        let file: Value =
+            serde_json::from_str(&sb.read(&format!("m/{}.plan", m["uav"].as_str().unwrap())))
+                .unwrap();
+        let speed = file["mission"]["items"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|i| i["command"] == 178)
+            .unwrap()["params"][1]
+            .as_f64()
+            .unwrap();
+        assert!(
+            (speed - d / t).abs() < 1e-9 * (d / t),
+            "{} flies {speed}, the plan {}",
+            m["uav"],
+            d / t
+        );
+        assert_eq!(file["mission"]["cruiseSpeed"].as_f64(), Some(speed));
+        slower += (speed < 10.0 * (1.0 - 1e-6)) as usize;
+    }
+    assert!(
+        slower > 0,
+        "a synchronized plan has UAVs slower than the scenario's speed"
+    );
+}
+
+#[test]
+fn export_takes_the_layout_the_plan_was_made_with() {
+    let sb = Sandbox::new();
+    let run = sb.cofre(&[
+        "generate", "--width", "800", "--height", "600", "--range", "90", "--seed", "3", "-o",
+        "g.json",
+    ]);
+    assert_eq!(run.code, 0);
+    plan_in(&sb, "g.json", &["--layout", "steiner"]);
+    let run = sb.cofre(&[
+        "export",
+        "g.json",
+        "plan.json",
+        "--format",
+        "skybrush",
+        "--out",
+        "sk",
+    ]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let run = sb.cofre(&[
+        "export",
+        "g.json",
+        "plan.json",
+        "--format",
+        "skybrush",
+        "--out",
+        "sk",
+        "--layout",
+        "steiner",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+}
+
+#[test]
+fn regions_across_the_antimeridian_are_not_written_as_plain_longitudes() {
+    let sb = Sandbox::new();
+    // A 2 km × 1 km field straddling 180° E, and a grid of UAVs in it.
+    let mut features = vec![json!({"type": "Feature", "properties": {"role": "region"},
+        "geometry": {"type": "Polygon", "coordinates": [[[179.99, -16.5], [-179.99, -16.5], [-179.99, -16.49], [179.99, -16.49], [179.99, -16.5]]]}})];
+    for i in 0..8 {
+        for j in 0..4 {
+            let lon = 179.9915 + i as f64 * 0.0025;
+            let lon = if lon > 180.0 { lon - 360.0 } else { lon };
+            features.push(
+                json!({"type": "Feature", "properties": {"role": "uav", "id": format!("u{i}-{j}")},
+                "geometry": {"type": "Point", "coordinates": [lon, -16.4985 + j as f64 * 0.0025]}}),
+            );
+        }
+    }
+    sb.write(
+        "am.geojson",
+        &json!({"type": "FeatureCollection", "cofre": {"sensing_range": 300, "altitude": 30}, "features": features})
+            .to_string(),
+    );
+    let run = sb.cofre(&["plan", "am.geojson", "-o", "plan.json"]);
+    assert!(run.code <= 1, "{}", run.stderr);
+    for format in ["qgc", "geojson"] {
+        sb.cofre(&["export", "plan.json", "--format", format, "--out", format])
+            .assert_bad_input(&["antimeridian"]);
+    }
+    // Skybrush is in metres: fine.
+    assert_eq!(
+        sb.cofre(&["export", "plan.json", "--format", "skybrush", "-o", "s.zip"])
+            .code,
+        0
+    );
 }

@@ -3,13 +3,11 @@
 //! layout; `cofre layout` and `cofre positions` report them; the optimum
 //! over several regions equals the dense solver's; bad polygons are named.
 
-mod common;
-
+use crate::common::Sandbox;
 use cofre::barrier::layout::LayoutKind;
 use cofre::plan::generate::{GenerateParams, Shape, generate};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Instance, Solver, Timing};
-use common::Sandbox;
 use serde_json::{Value, json};
 
 fn generated(shape: Shape, layout: LayoutKind, range: f64, extra: usize, seed: u64) -> Scenario {
@@ -350,4 +348,45 @@ fn greedy_on_the_paper_rectangle_is_unchanged() {
         .collect();
     assert_eq!(served, expect);
     assert_eq!(plan["unassigned"], json!(["d", "e"]));
+}
+
+#[test]
+fn a_tiny_region_inside_a_huge_one_overlaps() {
+    let sb = Sandbox::new();
+    let regions = json!([
+        {"id": "big", "polygon": [[-1e7, -1e7], [1e7, -1e7], [1e7, 1e7], [-1e7, 1e7]]},
+        {"id": "tiny", "polygon": [[0, 0], [0.005, 0], [0.005, 0.005], [0, 0.005]]}
+    ]);
+    sb.write(
+        "o.json",
+        &json!({"regions": regions, "sensing_range": 1e6, "uavs": [{"id": "a", "x": 5, "y": 5}]})
+            .to_string(),
+    );
+    sb.cofre(&["positions", "o.json"])
+        .assert_bad_input(&["overlap", "big", "tiny"]);
+    // Touching squares are fine.
+    let regions = json!([
+        {"id": "w", "polygon": [[0, 0], [10, 0], [10, 10], [0, 10]]},
+        {"id": "e", "polygon": [[10, 0], [20, 0], [20, 10], [10, 10]]}
+    ]);
+    let uavs: Vec<Value> = [
+        (2, 2),
+        (8, 8),
+        (2, 8),
+        (8, 2),
+        (12, 2),
+        (18, 8),
+        (12, 8),
+        (18, 2),
+    ]
+    .iter()
+    .enumerate()
+    .map(|(k, &(x, y))| json!({"id": format!("u{k}"), "x": x, "y": y}))
+    .collect();
+    sb.write(
+        "t.json",
+        &json!({"regions": regions, "sensing_range": 30, "uavs": uavs}).to_string(),
+    );
+    let run = sb.cofre(&["layout", "t.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
 }

@@ -3,8 +3,7 @@
 //! program, plans certified with each UAV's own range, and a verifier that
 //! derives the ranges from the scenario.
 
-mod common;
-
+use crate::common::{Rng, Sandbox};
 use cofre::barrier::certificate::is_certified;
 use cofre::barrier::potential_positions::ARC_TOLERANCE;
 use cofre::barrier::{Field, layout::LayoutKind, region::Region};
@@ -19,7 +18,6 @@ use cofre::solvers::mixed_ranges::{
     Criterion, Placement, candidate_positions, ilp_mixed, place_by_class, refine_by_edge,
 };
 use cofre::solvers::{Fate, Solver, Timing};
-use common::{Rng, Sandbox};
 
 /// True when `chosen` (UAV, candidate) pairs keep the spacing rule, the
 /// safety distance between positions and the paper's no-meeting rule —
@@ -487,7 +485,7 @@ fn geojson_uavs_carry_their_own_range() {
 
 /// Findings of a hostile review, each failing on the binary before its fix.
 mod review {
-    use super::common::{Sandbox, fixture};
+    use crate::common::{Sandbox, fixture};
 
     fn json(sb: &Sandbox, name: &str) -> serde_json::Value {
         serde_json::from_str(&sb.read(name)).unwrap()

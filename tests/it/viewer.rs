@@ -6,14 +6,14 @@
 //! in `target/tmp/viewer.png`.
 //!
 //! Chromium is `$CHROME`, else `chromium` or `chromium-browser` on the
-//! path. Without one the test says it was skipped and why, unless
-//! `COFRE_REQUIRE_BROWSER` is set (as `.ci/run` sets it): then it fails.
+//! path. The test is ignored by a plain `cargo test`; `cargo test --
+//! --ignored` runs it, and then a missing Chromium fails it when
+//! `COFRE_REQUIRE_BROWSER` is set (as `.ci/run` sets it) and otherwise
+//! says it was skipped and why.
 
-mod common;
-
+use crate::common::Sandbox;
 use cofre::plan::scenario::{Scenario, Uav};
 use cofre::{Solver, Timing, plan_barrier};
-use common::Sandbox;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -82,6 +82,7 @@ fn load(
 }
 
 #[test]
+#[ignore = "needs chromium: run with `cargo test -- --ignored` (.ci/run does)"]
 fn the_viewer_draws_the_plan_in_a_real_browser() {
     let Some(browser) = chromium() else {
         assert!(

@@ -2,6 +2,12 @@
 
 #![allow(dead_code)]
 
+pub mod mutate;
+// The library's own SplitMix64, one implementation for both test kinds.
+#[path = "../../../src/test_rng.rs"]
+mod test_rng;
+
+use serde_json::Value;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -109,10 +115,45 @@ pub struct Rng(pub u64);
 impl Rng {
     /// The next value in `[0, 1)`.
     pub fn unit(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+        test_rng::splitmix(&mut self.0)
     }
+}
+
+/// The demo scenario.
+pub const DEMO: &str = include_str!("../../../data/demo-scenario.json");
+
+/// The shipped field (GeoJSON).
+pub const FIELD: &str = include_str!("../../../data/field.geojson");
+
+/// Plans `scenario` in `sb` into `plan.json` (with `extra` flags) and
+/// reads the plan back.
+pub fn plan_in(sb: &Sandbox, scenario: &str, extra: &[&str]) -> Value {
+    let mut args = vec!["plan", scenario, "-o", "plan.json"];
+    args.extend_from_slice(extra);
+    let run = sb.cofre(&args);
+    assert!(run.code <= 1, "{}", run.stderr);
+    serde_json::from_str(&sb.read("plan.json")).unwrap()
+}
+
+/// A sandbox with the demo (`d/scenario.json`, `d/plan-optimal.json`).
+pub fn demo_sandbox() -> Sandbox {
+    let sb = Sandbox::new();
+    assert_eq!(sb.cofre(&["demo", "--out", "d"]).code, 0);
+    sb
+}
+
+/// Reads a JSON file of the sandbox.
+pub fn read_json(sb: &Sandbox, name: &str) -> Value {
+    serde_json::from_str(&sb.read(name)).unwrap()
+}
+
+/// Asserts a run ended with 0, 1 or 2 and did not panic.
+pub fn assert_no_panic(run: &Run) {
+    assert!(!run.stderr.contains("panicked"), "{}", run.stderr);
+    assert!(
+        (0..=2).contains(&run.code),
+        "exit {}: {}",
+        run.code,
+        run.stderr
+    );
 }

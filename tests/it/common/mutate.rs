@@ -1,12 +1,8 @@
-//! Mutated files through the real binary: scenario and plan files with a
-//! field deleted, a number perturbed, an element duplicated or a type
-//! changed. Whatever the mutation, cofre exits 0, 1 or 2 and never panics;
-//! and `verify` never passes a plan whose mutation changed a move, a time
-//! or a position. Seeded, so every run tries the same mutations.
+//! Mutations of JSON files for the property tests: a field deleted, a
+//! number perturbed, an element duplicated or a type changed, at any path;
+//! seeded, so every run tries the same mutations.
 
-mod common;
-
-use common::Sandbox;
+use crate::common::Sandbox;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use serde_json::Value;
@@ -14,7 +10,7 @@ use std::sync::OnceLock;
 
 /// Every path into a JSON value (object keys and array indices), the root
 /// excluded.
-fn paths(v: &Value, prefix: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
+pub fn paths(v: &Value, prefix: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
     match v {
         Value::Object(map) => {
             for (k, child) in map {
@@ -37,13 +33,13 @@ fn paths(v: &Value, prefix: &mut Vec<Step>, out: &mut Vec<Vec<Step>>) {
 }
 
 #[derive(Clone, Debug)]
-enum Step {
+pub enum Step {
     Key(String),
     Index(usize),
 }
 
 #[derive(Clone, Copy, Debug)]
-enum Mutation {
+pub enum Mutation {
     Delete,
     /// Relative perturbation (well above verify's 1e-9 tolerance).
     Scale(f64),
@@ -56,7 +52,7 @@ enum Mutation {
     Retype(u8),
 }
 
-fn mutation() -> impl Strategy<Value = Mutation> {
+pub fn mutation() -> impl Strategy<Value = Mutation> {
     prop_oneof![
         Just(Mutation::Delete),
         (-0.5f64..0.5)
@@ -72,7 +68,7 @@ fn mutation() -> impl Strategy<Value = Mutation> {
 }
 
 /// Applies `m` at `path`; false when it does not apply there.
-fn apply(root: &mut Value, path: &[Step], m: Mutation) -> bool {
+pub fn apply(root: &mut Value, path: &[Step], m: Mutation) -> bool {
     let (last, parent_path) = path.split_last().expect("non-empty path");
     let mut parent = root;
     for step in parent_path {
@@ -149,7 +145,7 @@ fn apply(root: &mut Value, path: &[Step], m: Mutation) -> bool {
 }
 
 /// The demo's scenario and optimal plan, made once.
-fn fixture() -> &'static (String, String) {
+pub fn demo_files() -> &'static (String, String) {
     static FIXTURE: OnceLock<(String, String)> = OnceLock::new();
     FIXTURE.get_or_init(|| {
         let sb = Sandbox::new();
@@ -161,7 +157,7 @@ fn fixture() -> &'static (String, String) {
 /// What a plan says about motion and positions, after parsing: the names,
 /// and the numbers (compared with verify's relative tolerance: a change of
 /// 10⁻³⁰⁰ s in a departure is no change).
-fn motion(text: &str) -> Option<(String, Vec<f64>)> {
+pub fn motion(text: &str) -> Option<(String, Vec<f64>)> {
     let plan = cofre::plan::Plan::from_text("plan", text).ok()?;
     let mut names = format!("{:?} {:?} {:?}", plan.idle, plan.unassigned, plan.repair);
     let mut numbers = Vec::new();
@@ -179,7 +175,7 @@ fn motion(text: &str) -> Option<(String, Vec<f64>)> {
 }
 
 /// True when the two readings differ beyond verify's tolerance.
-fn differ(a: &Option<(String, Vec<f64>)>, b: &Option<(String, Vec<f64>)>) -> bool {
+pub fn differ(a: &Option<(String, Vec<f64>)>, b: &Option<(String, Vec<f64>)>) -> bool {
     match (a, b) {
         (Some((na, xa)), Some((nb, xb))) => {
             na != nb
@@ -194,67 +190,11 @@ fn differ(a: &Option<(String, Vec<f64>)>, b: &Option<(String, Vec<f64>)>) -> boo
     }
 }
 
-fn seeded(cases: u32) -> Config {
+pub fn seeded(cases: u32) -> Config {
     Config {
         cases,
         rng_seed: RngSeed::Fixed(20261214),
         failure_persistence: None,
         ..Config::default()
-    }
-}
-
-proptest! {
-    #![proptest_config(seeded(128))]
-
-    #[test]
-    fn mutated_plans_never_fool_verify(pick in any::<prop::sample::Index>(), m in mutation()) {
-        let (scenario, plan) = fixture();
-        let mut value: Value = serde_json::from_str(plan).unwrap();
-        let mut all = Vec::new();
-        paths(&value, &mut Vec::new(), &mut all);
-        let path = pick.get(&all).clone();
-        if !apply(&mut value, &path, m) {
-            apply(&mut value, &path, Mutation::Retype(0));
-        }
-        let text = value.to_string();
-        let sb = Sandbox::new();
-        sb.write("s.json", scenario);
-        sb.write("p.json", &text);
-        let run = sb.cofre(&["verify", "s.json", "p.json"]);
-        prop_assert!(!run.stderr.contains("panicked"), "{path:?} {m:?}: {}", run.stderr);
-        prop_assert!((0..=2).contains(&run.code), "{path:?} {m:?}: exit {}", run.code);
-        let changed = differ(&motion(&text), &motion(plan));
-        if changed {
-            prop_assert_ne!(run.code, 0, "{:?} {:?} changed the plan and verified:\n{}", path, m, run.stdout);
-        }
-    }
-
-    #[test]
-    fn mutated_scenarios_exit_cleanly(pick in any::<prop::sample::Index>(), m in mutation()) {
-        let (scenario, plan) = fixture();
-        let mut value: Value = serde_json::from_str(scenario).unwrap();
-        let mut all = Vec::new();
-        paths(&value, &mut Vec::new(), &mut all);
-        let path = pick.get(&all).clone();
-        if !apply(&mut value, &path, m) {
-            apply(&mut value, &path, Mutation::Retype(1));
-        }
-        let sb = Sandbox::new();
-        sb.write("s.json", &value.to_string());
-        sb.write("p.json", plan);
-        for args in [
-            &["plan", "s.json", "-o", "out.json", "--svg", "out.svg"][..],
-            &["verify", "s.json", "p.json"][..],
-            &["certify", "s.json", "p.json"][..],
-        ] {
-            let run = sb.cofre(args);
-            prop_assert!(!run.stderr.contains("panicked"), "{path:?} {m:?} {args:?}: {}", run.stderr);
-            prop_assert!((0..=2).contains(&run.code), "{path:?} {m:?} {args:?}: exit {}", run.code);
-            if run.code == 2 {
-                prop_assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
-                prop_assert!(run.stderr.starts_with("error: "), "{}", run.stderr);
-                prop_assert!(!sb.path("out.json").exists() && !sb.path("out.svg").exists());
-            }
-        }
     }
 }

@@ -3,19 +3,17 @@
 //! verified in 3-D (against dense sampling too) and refused when forged;
 //! layered moves exported with their climbs.
 
-mod common;
-
+use crate::common::Sandbox;
 use cofre::flight::motion::Trajectory;
 use cofre::plan::Plan;
 use cofre::plan::geojson::scenario_from_geojson;
 use cofre::plan::pipeline::{DeconflictOptions, Deconfliction, plan_with};
 use cofre::{Solver, Timing};
-use common::Sandbox;
 use serde_json::{Value, json};
 
 /// 120 UAVs packed 12 m apart in a yard south of a field, 92 positions:
 /// the optimal flights pass over idle and waiting UAVs.
-const YARD: &str = include_str!("fixtures/dense-yard.geojson");
+const YARD: &str = include_str!("../fixtures/dense-yard.geojson");
 
 fn plan(mode: Deconfliction, max_layers: usize) -> (cofre::Scenario, Plan) {
     let scenario = scenario_from_geojson(YARD).unwrap().scenario;

@@ -1,8 +1,6 @@
 //! The command line through the real binary: formats, exit codes, bad input.
 
-mod common;
-
-use common::{Sandbox, fixture};
+use crate::common::{Sandbox, fixture};
 use serde_json::Value;
 
 /// Every bad-input rule of the scenario file: exit 2, one line naming the

@@ -1,8 +1,7 @@
 //! Collision safety in time: verification catches broken plans, repair
 //! delays departures until the plan verifies, CAPT's condition holds.
 
-mod common;
-
+use crate::common::Sandbox;
 use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
 use cofre::plan::pipeline::deconflict;
@@ -11,7 +10,6 @@ use cofre::plan::scenario::Scenario;
 use cofre::plan::verify::verify;
 use cofre::solvers::Timing;
 use cofre::solvers::{Instance, Solver};
-use common::Sandbox;
 use proptest::prelude::*;
 use serde_json::Value;
 

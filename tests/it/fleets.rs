@@ -2,8 +2,7 @@
 //! (`--objective makespan`), against brute force, the distance objective and
 //! the verifier.
 
-mod common;
-
+use crate::common::{Rng, Sandbox};
 use cofre::barrier::potential_positions::potential_positions;
 use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 use cofre::geometry::Point;
@@ -12,7 +11,6 @@ use cofre::plan::pipeline::{DeconflictOptions, plan_with};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Assignment, Fate, Instance, Solver, Timing, bottleneck, optimal};
 use cofre::validation::Validation;
-use common::{Rng, Sandbox};
 
 /// (time of the last arrival, total distance) of an assignment.
 fn score(a: &Assignment, starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64) {

@@ -2,8 +2,6 @@
 //! assignment, the paper's ILP, and each other; and the degenerate layouts
 //! where ties and shared lines decide what "collision-free" can mean.
 
-mod common;
-
 use cofre::barrier::potential_positions::{PotentialPosition, potential_positions};
 use cofre::barrier::{Field, layout::LayoutKind, region};
 
@@ -29,9 +27,9 @@ impl Region {
         self.width.hypot(self.height)
     }
 }
+use crate::common::Rng;
 use cofre::geometry::{Point, Segment, SegmentRelation, point_on_segment, segment_relation};
 use cofre::solvers::{Assignment, Fate, Instance, bottleneck, greedy_point_movement, ilp, optimal};
-use common::Rng;
 
 /// `k` starts uniform over `region`.
 trait Starts {

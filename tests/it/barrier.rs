@@ -1,8 +1,7 @@
 //! Barrier guarantees end to end: certificates of optimal plans, critical
 //! UAVs and their holes, intruders, repair — library and real binary.
 
-mod common;
-
+use crate::common::Sandbox;
 use cofre::barrier::certificate::{SENSING_TOLERANCE, certify, is_certified};
 use cofre::geometry::Point;
 use cofre::plan::Plan;
@@ -10,8 +9,7 @@ use cofre::plan::generate::{GenerateParams, generate};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::Solver;
 use cofre::solvers::Timing;
-use common::Sandbox;
-use serde_json::Value;
+use serde_json::{Value, json};
 
 fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
     generate(&GenerateParams {
@@ -366,5 +364,28 @@ fn merges_leave_no_edge_uncovered() {
         "{} of {checked} edges: {:?}",
         gaps.len(),
         &gaps[..gaps.len().min(5)]
+    );
+}
+
+#[test]
+fn a_u_shaped_region_that_leaks_has_a_witness() {
+    let sb = Sandbox::new();
+    sb.write(
+        "u.json",
+        &json!({"region": {"polygon": [[0,0],[120,0],[120,90],[90,90],[90,30],[30,30],[30,90],[0,90]]},
+                "layout": "perimeter", "sensing_range": 15, "safety_distance": 0.0,
+                "uavs": (0..36).map(|k| json!({"id": format!("u{k}"), "x": 0, "y": 0})).collect::<Vec<_>>()})
+        .to_string(),
+    );
+    sb.write("pts.json", "[[79.8,34.9],[99.5,17.5],[119.2,-0.6]]");
+    let run = sb.cofre(&["certify", "u.json", "pts.json", "--json"]);
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    let c: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(c["certified"], json!(false));
+    assert!(
+        c["witness"]["path"]
+            .as_array()
+            .is_some_and(|p| p.len() >= 2),
+        "{c}"
     );
 }

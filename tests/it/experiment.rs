@@ -1,14 +1,12 @@
 //! `cofre experiment` through the real binary: the CSV's shape and numbers
 //! against `cofre plan`, reproducibility, the plots, and bad sweeps.
 
-mod common;
-
-use common::Sandbox;
+use crate::common::Sandbox;
 use std::collections::HashMap;
 
 /// A tiny sweep: one range, k = n and k = 1.5n, two seeds, every solver,
 /// both timing models. Runs through a config file plus a flag override.
-fn tiny(sb: &Sandbox, out: &str) -> common::Run {
+fn tiny(sb: &Sandbox, out: &str) -> crate::common::Run {
     sb.write(
         "sweep.toml",
         "aspect_ratios = [1.0]\nsensing_ranges = [250.0]\nfleet_factors = [1.0, 1.5]\nseeds = 2\nfirst_seed = 7\n",

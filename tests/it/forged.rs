@@ -1,0 +1,330 @@
+//! Forged plans and claims never verify: a plan's copies of scenario
+//! facts, its starting state, its repair block, its verdicts and its
+//! summary are claims, checked against what the scenario gives; exports
+//! trust no plan field; and no mutation of a plan that changes a move, a
+//! time or a position verifies. Each test failed before the fix it pins
+//! (run them against an older binary with `COFRE_BIN=…`).
+
+use crate::common::mutate::*;
+use crate::common::*;
+use proptest::prelude::*;
+use serde_json::{Value, json};
+
+/// The review's forgery: a plan with its own `repair` block (`failed: []`,
+/// every UAV already at its target, zero-length moves) passed `verify`,
+/// because the verifier took the starting formation from the plan.
+#[test]
+fn a_plan_carrying_its_own_starting_state_never_verifies() {
+    let sb = demo_sandbox();
+    let mut p = read_json(&sb, "d/plan-optimal.json");
+    let moves = p["moves"].as_array().unwrap().clone();
+    p["repair"] = json!({
+        "failed": [],
+        "formation": moves.iter().map(|m| json!({"uav": m["uav"], "at": m["to"]})).collect::<Vec<_>>(),
+    });
+    for m in p["moves"].as_array_mut().unwrap() {
+        m["from"] = m["to"].clone();
+        m["distance"] = 0.0.into();
+        m["depart"] = 0.0.into();
+        m["arrive"] = 0.0.into();
+    }
+    sb.write("forged.json", &p.to_string());
+    let run = sb.cofre(&["verify", "d/scenario.json", "forged.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL repair") && run.stdout.contains("--base"));
+    // With the real plan as its base: `failed` is empty and the recorded
+    // places are not where the base left the UAVs.
+    let run = sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "forged.json",
+        "--base",
+        "d/plan-optimal.json",
+    ]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout.contains("`repair.failed` is empty"),
+        "{}",
+        run.stdout
+    );
+}
+
+/// The same trick placed a UAV 5 km outside the region, or left one out.
+#[test]
+fn a_repair_formation_must_be_where_the_base_left_it() {
+    let sb = demo_sandbox();
+    let base = read_json(&sb, "d/plan-optimal.json");
+    let lost = base["moves"][0]["uav"].as_str().unwrap().to_string();
+    let run = sb.cofre(&[
+        "repair",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failed",
+        &lost,
+        "-o",
+        "r.json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let honest = read_json(&sb, "r.json");
+    let verify = |plan: &Value| {
+        sb.write("edited.json", &plan.to_string());
+        sb.cofre(&[
+            "verify",
+            "d/scenario.json",
+            "edited.json",
+            "--base",
+            "d/plan-optimal.json",
+        ])
+    };
+    assert_eq!(verify(&honest).code, 0);
+    let mut far = honest.clone();
+    far["repair"]["formation"][1]["at"] = json!([6000.0, 500.0]);
+    let run = verify(&far);
+    assert_eq!(run.code, 1);
+    assert!(run.stdout.contains("FAIL repair"), "{}", run.stdout);
+    let mut short = honest.clone();
+    short["repair"]["formation"]
+        .as_array_mut()
+        .unwrap()
+        .remove(2);
+    let run = verify(&short);
+    assert_eq!(run.code, 1);
+    assert!(
+        run.stdout.contains("missing from `repair.formation`"),
+        "{}",
+        run.stdout
+    );
+    let mut none = honest.clone();
+    none["repair"]["failed"] = json!([]);
+    assert_eq!(verify(&none).code, 1);
+    // An ordinary plan given a base is refused too.
+    let run = sb.cofre(&[
+        "verify",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--base",
+        "d/plan-optimal.json",
+    ]);
+    assert_eq!(run.code, 1);
+    assert!(run.stdout.contains("no `repair` block"), "{}", run.stdout);
+}
+
+/// The plan's copies of scenario facts, its delays and its summary are
+/// claims: each disagreement fails.
+#[test]
+fn the_plans_copies_of_scenario_facts_are_checked() {
+    let sb = demo_sandbox();
+    let plan = read_json(&sb, "d/plan-optimal.json");
+    type Edit = Box<dyn Fn(&mut Value)>;
+    let cases: Vec<(&str, Edit)> = vec![
+        (
+            "scenario",
+            Box::new(|p| p["region"]["width"] = 2000.0.into()),
+        ),
+        ("scenario", Box::new(|p| p["sensing_range"] = 5000.0.into())),
+        ("scenario", Box::new(|p| p["safety_distance"] = 0.5.into())),
+        ("scenario", Box::new(|p| p["speed"] = 99.0.into())),
+        ("scenario", Box::new(|p| p["timing"] = "teleport".into())),
+        (
+            "scenario",
+            Box::new(|p| p["moves"][3]["delay"] = 7.0.into()),
+        ),
+        (
+            "summary",
+            Box::new(|p| p["summary"]["total_distance"] = 10.0.into()),
+        ),
+        (
+            "summary",
+            Box::new(|p| p["summary"]["crossings"] = 3.into()),
+        ),
+        ("filled", Box::new(|p| p["unfilled"] = json!(["p3"]))),
+        (
+            "uavs",
+            Box::new(|p| {
+                p["idle"] = json!(["u1"]);
+            }),
+        ),
+    ];
+    for (check, edit) in cases {
+        let mut p = plan.clone();
+        edit(&mut p);
+        sb.write("edited.json", &p.to_string());
+        let run = sb.cofre(&["verify", "d/scenario.json", "edited.json"]);
+        assert_eq!(run.code, 1, "{check}: {}", run.stdout);
+        assert!(
+            run.stdout.contains(&format!("FAIL {check}")),
+            "{check}: {}",
+            run.stdout
+        );
+    }
+    // Same-speed timing is the model, not just a speed limit: flying slower
+    // than the model says is a different plan.
+    let mut slow = plan.clone();
+    let a = slow["moves"][0]["arrive"].as_f64().unwrap();
+    slow["moves"][0]["arrive"] = (a * 2.0 + 1.0).into();
+    sb.write("slow.json", &slow.to_string());
+    let run = sb.cofre(&["verify", "d/scenario.json", "slow.json"]);
+    assert!(run.stdout.contains("FAIL timing"), "{}", run.stdout);
+}
+
+/// `intrude` and `certify` take the region and range from the scenario: a
+/// plan claiming a huge sensing range no longer hides a hole.
+#[test]
+fn intrude_and_certify_use_the_scenarios_range() {
+    let sb = demo_sandbox();
+    let mut p = read_json(&sb, "d/plan-optimal.json");
+    // Drop the move onto p9 (r from S2): a hole opens by the corner.
+    p["moves"]
+        .as_array_mut()
+        .unwrap()
+        .retain(|m| m["position"] != "p9");
+    p["sensing_range"] = 5000.0.into();
+    sb.write("holed.json", &p.to_string());
+    let run = sb.cofre(&["intrude", "d/scenario.json", "holed.json", "--paths", "300"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    let run = sb.cofre(&["certify", "d/scenario.json", "holed.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+}
+
+/// `repair` turned a plan that does not verify into one that does.
+#[test]
+fn repair_refuses_a_base_that_does_not_verify() {
+    let sb = demo_sandbox();
+    let mut p = read_json(&sb, "d/plan-optimal.json");
+    p["moves"][0]["from"] = json!([1.0, 1.0]);
+    let uav = p["moves"][1]["uav"].as_str().unwrap().to_string();
+    sb.write("bad-base.json", &p.to_string());
+    let run = sb.cofre(&[
+        "repair",
+        "d/scenario.json",
+        "bad-base.json",
+        "--failed",
+        &uav,
+        "-o",
+        "r.json",
+    ]);
+    run.assert_bad_input(&["bad-base.json", "does not verify", "starts"]);
+    assert!(!sb.path("r.json").exists());
+}
+
+#[test]
+fn false_region_and_capt_verdicts_fail_verification() {
+    let sb = Sandbox::new();
+    sb.write("s.json", DEMO);
+    let plan = plan_in(&sb, "s.json", &[]);
+    let mut lie = plan.clone();
+    lie["summary"]["regions"] =
+        json!([{"id": "ghost", "positions": 16, "filled": 16, "certified": true}]);
+    sb.write("lie.json", &lie.to_string());
+    let run = sb.cofre(&["verify", "s.json", "lie.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout.contains("FAIL summary") && run.stdout.contains("ghost"),
+        "{}",
+        run.stdout
+    );
+    // CAPT's guarantee claimed where two starts are 3.5 m apart (< √2 × 3).
+    let mut s: Value = serde_json::from_str(DEMO).unwrap();
+    s["uavs"][1]["x"] = json!(s["uavs"][0]["x"].as_f64().unwrap() + 3.5);
+    s["uavs"][1]["y"] = s["uavs"][0]["y"].clone();
+    sb.write("close.json", &s.to_string());
+    let mut capt = plan_in(&sb, "close.json", &["--solver", "capt"]);
+    assert_eq!(capt["summary"]["capt_guarantee"], json!(false));
+    capt["summary"]["capt_guarantee"] = json!(true);
+    sb.write("capt-lie.json", &capt.to_string());
+    let run = sb.cofre(&["verify", "close.json", "capt-lie.json"]);
+    assert_eq!(run.code, 1);
+    assert!(run.stdout.contains("capt_guarantee"), "{}", run.stdout);
+}
+
+#[test]
+fn export_owns_only_what_its_index_lists_and_trusts_no_plan_field() {
+    let sb = Sandbox::new();
+    sb.write("field.geojson", FIELD);
+    plan_in(&sb, "field.geojson", &[]);
+    std::fs::create_dir(sb.path("u")).unwrap();
+    sb.write("u/mine.plan", "precious");
+    sb.cofre(&["export", "plan.json", "--format", "wpl", "--out", "u"])
+        .assert_bad_input(&["--out u", "mine.plan"]);
+    assert_eq!(sb.read("u/mine.plan"), "precious");
+    // An export's own folder is replaced, files it no longer writes included.
+    assert_eq!(
+        sb.cofre(&["export", "plan.json", "--format", "wpl", "--out", "w"])
+            .code,
+        0
+    );
+    assert_eq!(
+        sb.cofre(&["export", "plan.json", "--format", "geojson", "--out", "w"])
+            .code,
+        0
+    );
+    let mut names: Vec<String> = std::fs::read_dir(sb.path("w"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    assert_eq!(names, ["index.json", "plan.geojson"]);
+    let plan: Value = serde_json::from_str(&sb.read("plan.json")).unwrap();
+    let forged = |edit: &dyn Fn(&mut Value)| {
+        let mut p = plan.clone();
+        edit(&mut p);
+        p.to_string()
+    };
+    for (name, text, needles) in [
+        (
+            "lat.json",
+            forged(&|p| p["frame"]["latitude"] = json!(91.0)),
+            vec!["frame", "latitude 91"],
+        ),
+        (
+            "pos.json",
+            forged(&|p| p["positions"][0]["x"] = json!(1e300)),
+            vec!["positions[0]"],
+        ),
+        (
+            "speed.json",
+            forged(&|p| p["speed"] = json!(0.0)),
+            vec!["speed"],
+        ),
+        (
+            "dup.json",
+            forged(&|p| {
+                let first = p["moves"][0].clone();
+                p["moves"].as_array_mut().unwrap().push(first);
+            }),
+            vec!["another move"],
+        ),
+    ] {
+        sb.write(name, &text);
+        sb.cofre(&["export", name, "--format", "geojson", "-o", "out.geojson"])
+            .assert_bad_input(&needles);
+        assert!(!sb.path("out.geojson").exists());
+    }
+}
+
+proptest! {
+    #![proptest_config(seeded(128))]
+
+    #[test]
+    fn mutated_plans_never_fool_verify(pick in any::<prop::sample::Index>(), m in mutation()) {
+        let (scenario, plan) = demo_files();
+        let mut value: Value = serde_json::from_str(plan).unwrap();
+        let mut all = Vec::new();
+        paths(&value, &mut Vec::new(), &mut all);
+        let path = pick.get(&all).clone();
+        if !apply(&mut value, &path, m) {
+            apply(&mut value, &path, Mutation::Retype(0));
+        }
+        let text = value.to_string();
+        let sb = Sandbox::new();
+        sb.write("s.json", scenario);
+        sb.write("p.json", &text);
+        let run = sb.cofre(&["verify", "s.json", "p.json"]);
+        prop_assert!(!run.stderr.contains("panicked"), "{path:?} {m:?}: {}", run.stderr);
+        prop_assert!((0..=2).contains(&run.code), "{path:?} {m:?}: exit {}", run.code);
+        let changed = differ(&motion(&text), &motion(plan));
+        if changed {
+            prop_assert_ne!(run.code, 0, "{:?} {:?} changed the plan and verified:\n{}", path, m, run.stdout);
+        }
+    }
+}

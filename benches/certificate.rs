@@ -10,7 +10,7 @@
 
 mod common;
 
-use cofre::barrier::certificate::{SENSING_TOLERANCE, certify};
+use cofre::barrier::certificate::certify;
 use cofre::barrier::region::Region;
 use cofre::geometry::Point;
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
@@ -19,7 +19,7 @@ use std::time::Duration;
 
 fn formation(n: usize) -> (Vec<Point>, f64) {
     let sq = common::square(n, 1);
-    let r = sq.scenario.sensing_range * (1.0 + SENSING_TOLERANCE);
+    let r = sq.scenario.sensing_radius();
     (sq.positions.iter().map(|p| p.point).collect(), r)
 }
 

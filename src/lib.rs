@@ -38,8 +38,8 @@
 //! | [`solvers::mixed_ranges`] | mixed sensing ranges: positions and assignment chosen together, by range class, and exactly (ILP) on small instances | §VI |
 //! | [`barrier::sensor`] | a downward sensor cone: its ground footprint and best altitude | §VI |
 //! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
-//! | [`plan::scenario`] | the input file, its defaults, bounds and validation | §IV-A |
-//! | [`plan::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |
+//! | [`plan::scenario`] | the input file ([`plan::scenario::ScenarioFile`]), its defaults, bounds and validation, and the validated [`Scenario`] that owns its regions and layouts | §IV-A |
+//! | [`plan::scenario::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |
 //! | [`plan`] | the plan file `cofre-plan/1`; [`plan::report`] the verification report | — |
 //! | [`plan::verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
 //! | [`plan::pipeline`] | solve → build → verify → deconflict → record (`cofre plan`) | — |
@@ -61,7 +61,7 @@
 //!     .iter().enumerate()
 //!     .map(|(i, &(x, y))| Uav::new(format!("u{}", i + 1), x, y))
 //!     .collect();
-//! let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs);
+//! let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap();
 //! let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
 //! assert!(plan.summary.complete && plan.summary.safe && plan.summary.certified);
 //! assert_eq!(plan.summary.crossings, 0);

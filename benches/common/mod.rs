@@ -39,7 +39,7 @@ pub fn square(n: usize, seed: u64) -> Square {
     Square {
         positions: scenario.positions(),
         starts: scenario.starts(),
-        field: scenario.field(),
+        field: scenario.field().clone(),
         scenario,
     }
 }

@@ -11,7 +11,10 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let scenario = cofre::plan::scenario::Scenario::from_json(SCENARIO).unwrap();
+    let scenario = cofre::plan::scenario::Scenario::new(
+        cofre::plan::scenario::ScenarioFile::from_json(SCENARIO).unwrap(),
+    )
+    .unwrap();
     let Ok(plan) = cofre::plan::Plan::from_text("fuzz", text) else {
         return;
     };

@@ -9,11 +9,14 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(scenario) = cofre::plan::scenario::Scenario::from_json(text) else {
+    let Ok(file) = cofre::plan::scenario::ScenarioFile::from_json(text) else {
         return;
     };
-    let _ = scenario.invalidities();
-    if scenario.check().is_ok() && scenario.uavs.len() <= 2000 {
+    let _ = file.invalidities();
+    if file.uavs.len() > 2000 {
+        return;
+    }
+    if let Ok(scenario) = cofre::plan::scenario::Scenario::new(file) {
         let positions = scenario.positions();
         assert!(positions.len() <= cofre::plan::scenario::MAX_POSITIONS);
         assert!(positions.iter().all(|p| p.point.x.is_finite() && p.point.y.is_finite()));

@@ -1,9 +1,10 @@
 //! Regions of interest: simple polygons, the paper's rectangle among them.
 //!
-//! A region is written in files as an *outline*: `{"width": W, "height":
-//! H}` (the rectangle `(0, 0)–(W, H)`, the paper's case) or `{"polygon":
-//! [[x, y], …]}` (a simple polygon, either orientation), with an optional
-//! `"id"` and `"layout"`. In code it is a validated [`Polygon`] with
+//! A region is written in files as an *outline*
+//! ([`crate::plan::scenario::Outline`]): `{"width": W, "height": H}` (the
+//! rectangle `(0, 0)–(W, H)`, the paper's case) or `{"polygon": [[x, y],
+//! …]}` (a simple polygon, either orientation), with an optional `"id"` and
+//! `"layout"`. In code it is a validated [`Polygon`] with
 //! counter-clockwise corners; a rectangle's corners are `(0, 0)`, `(W, 0)`,
 //! `(W, H)`, `(0, H)`, named as in the paper's Fig. 2(c): `S2`, `T1`, `T2`,
 //! `S1`.
@@ -12,80 +13,12 @@
 //! rectangle's sides are `bottom`, `right`, `top` and `left`, a polygon's
 //! `s1`, `s2`, …
 
-use crate::barrier::layout::LayoutKind;
 use crate::geometry::exact::Exact;
 use crate::geometry::polygon::{Polygon, PolygonError};
 use crate::geometry::{Point, Segment};
-use serde::{Deserialize, Serialize};
 
 /// The least width or height of a rectangle region, metres.
 pub const MIN_SIDE: f64 = 1e-3;
-
-/// A region's outline as files write it (see the module docs).
-#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Outline {
-    /// The region's name (several regions: required and unique).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub id: Option<String>,
-    /// Rectangle width, metres.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub width: Option<f64>,
-    /// Rectangle height, metres.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub height: Option<f64>,
-    /// Polygon corners `[x, y]`, either orientation.
-    #[serde(
-        default,
-        skip_serializing_if = "Option::is_none",
-        deserialize_with = "crate::geometry::xy::optional_pairs"
-    )]
-    pub polygon: Option<Vec<[f64; 2]>>,
-    /// This region's layout (else the scenario's, else `diagonals`).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub layout: Option<LayoutKind>,
-}
-
-impl Outline {
-    /// The rectangle `(0, 0)–(w, h)`.
-    pub fn rectangle(width: f64, height: f64) -> Outline {
-        Outline {
-            width: Some(width),
-            height: Some(height),
-            ..Outline::default()
-        }
-    }
-
-    /// A polygon.
-    pub fn polygon(corners: &[Point]) -> Outline {
-        Outline {
-            polygon: Some(corners.iter().map(|p| [p.x, p.y]).collect()),
-            ..Outline::default()
-        }
-    }
-}
-
-/// Why an outline is not a region.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-pub enum RegionError {
-    /// Neither a rectangle nor a polygon, or both.
-    #[error("give either `width` and `height` or `polygon`")]
-    Shape,
-    /// A rectangle side is not a positive finite number.
-    #[error(
-        "`{field}`: must be a finite number of at least {MIN_SIDE} m (a millimetre), got {}",
-        crate::geometry::Num(*.value)
-    )]
-    Side {
-        /// `width` or `height`.
-        field: &'static str,
-        /// The value.
-        value: f64,
-    },
-    /// The polygon is not simple.
-    #[error("`polygon`: {0}")]
-    Polygon(#[from] PolygonError),
-}
 
 /// What a region is made from.
 #[derive(Clone, Debug, PartialEq)]
@@ -149,38 +82,6 @@ impl Region {
             polygon: Polygon::new(corners.clone())?,
             shape: Shape::Polygon(corners),
         })
-    }
-
-    /// The region an outline describes, named `id` unless it names itself.
-    ///
-    /// # Errors
-    /// [`RegionError`] for a missing or doubled shape, a bad side, or a
-    /// polygon that is not simple.
-    pub fn from_outline(outline: &Outline, id: &str) -> Result<Region, RegionError> {
-        let id = outline.id.as_deref().unwrap_or(id);
-        match (outline.width, outline.height, &outline.polygon) {
-            (Some(w), Some(h), None) => {
-                for (field, value) in [("width", w), ("height", h)] {
-                    if !(value.is_finite() && value >= MIN_SIDE) {
-                        return Err(RegionError::Side { field, value });
-                    }
-                }
-                Ok(Region::rectangle(id, w, h))
-            }
-            (None, None, Some(corners)) => Ok(Region::from_corners(
-                id,
-                corners.iter().map(|c| Point::new(c[0], c[1])).collect(),
-            )?),
-            _ => Err(RegionError::Shape),
-        }
-    }
-
-    /// The outline files write for this region (as it was given).
-    pub fn outline(&self) -> Outline {
-        match &self.shape {
-            Shape::Rectangle { width, height } => Outline::rectangle(*width, *height),
-            Shape::Polygon(corners) => Outline::polygon(corners),
-        }
     }
 
     /// The polygon, corners counter-clockwise.

@@ -580,17 +580,17 @@ impl Sweep {
                                     shape,
                                     layout,
                                 };
-                                let empty = match crate::plan::generate::empty(&params) {
-                                    Ok(s) => s,
-                                    Err(Invalidity::Layout { .. }) => continue,
-                                    Err(problem) => {
-                                        return Err(cell(
-                                            self.fleet_factors[0],
-                                            problem.to_string(),
-                                        ));
-                                    }
-                                };
-                                let positions = empty.positions().len();
+                                let positions =
+                                    match crate::plan::generate::positions_needed(&params) {
+                                        Ok(n) => n,
+                                        Err(Invalidity::Layout { .. }) => continue,
+                                        Err(problem) => {
+                                            return Err(cell(
+                                                self.fleet_factors[0],
+                                                problem.to_string(),
+                                            ));
+                                        }
+                                    };
                                 for &factor in &self.fleet_factors {
                                     let uavs = (factor * positions as f64).round();
                                     if uavs > MAX_UAVS as f64 {

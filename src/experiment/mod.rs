@@ -27,7 +27,7 @@ pub use config::{ConfigError, Sweep};
 
 use crate::barrier::layout::LayoutKind;
 use crate::plan::Plan;
-use crate::plan::generate::{GenerateParams, Shape, generate};
+use crate::plan::generate::{GenerateParams, Shape};
 use crate::plan::pipeline::{DeconflictOptions, Deconfliction, PlanError, plan_with};
 use crate::solvers::Timing;
 use crate::solvers::{SolveError, Solver};
@@ -78,11 +78,11 @@ impl Job {
     /// `long_factor` times farther.
     ///
     /// # Errors
-    /// As [`generate`].
+    /// As [`crate::plan::generate::generate`].
     pub fn scenario(
         &self,
     ) -> Result<crate::plan::scenario::Scenario, crate::plan::generate::GenerateError> {
-        let mut s = generate(&self.params())?;
+        let mut s = crate::plan::generate::generate_file(&self.params())?;
         let fast = (self.fast_fraction * s.uavs.len() as f64).round() as usize;
         for u in s.uavs.iter_mut().take(fast) {
             u.speed = Some(self.speed * self.fast_factor);
@@ -91,7 +91,8 @@ impl Job {
         for u in s.uavs.iter_mut().rev().take(long) {
             u.sensing_range = Some(self.sensing_range * self.long_factor);
         }
-        Ok(s)
+        crate::plan::scenario::Scenario::new(s)
+            .map_err(crate::plan::generate::GenerateError::Invalid)
     }
 
     /// The generator parameters that make this instance.
@@ -209,7 +210,7 @@ impl Measures {
 /// assignment: no delay, no layer.
 fn undelayed_makespan(plan: &Plan, scenario: &crate::plan::scenario::Scenario) -> f64 {
     let speed: std::collections::HashMap<&str, f64> = scenario
-        .uavs
+        .uavs()
         .iter()
         .map(|u| (u.id.as_str(), scenario.speed_of(u)))
         .collect();
@@ -250,10 +251,10 @@ pub fn cells(sweep: &Sweep) -> Vec<Cell> {
                                 shape,
                                 layout,
                             };
-                            let Ok(empty) = crate::plan::generate::empty(&params) else {
+                            let Ok(positions) = crate::plan::generate::positions_needed(&params)
+                            else {
                                 continue;
                             };
-                            let positions = empty.positions().len();
                             for &fleet_factor in &sweep.fleet_factors {
                                 let uavs = ((fleet_factor * positions as f64).round() as usize)
                                     .max(positions);

@@ -12,7 +12,7 @@ use crate::barrier::layout::LayoutKind;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use crate::plan::Plan;
-use crate::plan::scenario::Scenario;
+use crate::plan::scenario::{Scenario, Uav};
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
 
@@ -132,9 +132,15 @@ fn outlines(out: &mut String, f: &Frame, regions: &[&Region]) {
 /// assert!(render(&s, &p).starts_with("<svg"));
 /// ```
 pub fn render(scenario: &Scenario, plan: &Plan) -> String {
+    render_fleet(scenario, scenario.uavs(), plan)
+}
+
+/// [`render`], with the UAVs of `fleet` where they stand instead of the
+/// scenario's (a repair plan's survivors).
+pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
     let field = scenario.field();
     let (mut lo, mut hi) = field.bounds();
-    for u in &scenario.uavs {
+    for u in fleet {
         lo = Point::new(lo.x.min(u.x), lo.y.min(u.y));
         hi = Point::new(hi.x.max(u.x), hi.y.max(u.y));
     }
@@ -143,7 +149,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     let total_w = MARGIN * 2.0 + w + PANEL;
     let total_h = (MARGIN * 2.0 + h).max(560.0);
     let labels = plan.positions.len() <= 60;
-    let crowd = plan.moves.len().max(scenario.uavs.len());
+    let crowd = plan.moves.len().max(fleet.len());
     // Marker sizes and line widths thin out for large fleets.
     let dot = match crowd {
         0..=100 => 4.0,
@@ -162,8 +168,8 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     header(&mut out, total_w, total_h);
 
     // Where UAVs may start, when that is not just the regions.
-    area(&mut out, &f, &field);
-    zones(&mut out, &f, &field, labels);
+    area(&mut out, &f, field);
+    zones(&mut out, &f, field, labels);
 
     // Sensing disks at filled positions, clipped to the regions.
     // Each disk with its UAV's own range (a mixed fleet's moves carry it).
@@ -197,7 +203,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     }
     out.push_str("</g>\n");
     outlines(&mut out, &f, &regions);
-    layout_edges(&mut out, &f, &field);
+    layout_edges(&mut out, &f, field);
 
     // Trajectories.
     for m in &plan.moves {
@@ -253,12 +259,8 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
     // UAV starts: served ones blue, unassigned red rings, idle grey.
     let unassigned: HashSet<&str> = plan.unassigned.iter().map(String::as_str).collect();
     let idle: HashSet<&str> = plan.idle.iter().map(String::as_str).collect();
-    let starts: HashMap<&str, Point> = scenario
-        .uavs
-        .iter()
-        .map(|u| (u.id.as_str(), u.start()))
-        .collect();
-    for uav in &scenario.uavs {
+    let starts: HashMap<&str, Point> = fleet.iter().map(|u| (u.id.as_str(), u.start())).collect();
+    for uav in fleet {
         let (x, y) = f.p(starts[uav.id.as_str()]);
         let id = uav.id.as_str();
         if unassigned.contains(id) {
@@ -371,7 +373,7 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
         (
             format!(
                 "UAVs: {}   positions: {}",
-                scenario.uavs.len(),
+                fleet.len(),
                 plan.positions.len()
             ),
             false,

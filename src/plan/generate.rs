@@ -17,10 +17,11 @@
 //! in.
 
 use crate::barrier::layout::LayoutKind;
-use crate::barrier::region::Outline;
+use crate::barrier::potential_positions::potential_positions;
 use crate::geometry::Point;
 use crate::geometry::point_grid::PointGrid;
-use crate::plan::scenario::{Invalidity, MAX_UAVS, Scenario, Uav};
+use crate::plan::scenario::Outline;
+use crate::plan::scenario::{Invalidity, MAX_UAVS, Scenario, ScenarioFile, Uav};
 use crate::validation::Validation;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
@@ -188,14 +189,14 @@ fn outlines(
 ///
 /// # Errors
 /// The first [`Invalidity`] of the box or the shaped scenario.
-pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
+pub fn empty(params: &GenerateParams) -> Result<ScenarioFile, Invalidity> {
     let (region, regions, area) = outlines(params.shape, params.width, params.height, params.seed);
-    let scenario = Scenario {
+    let scenario = ScenarioFile {
         region,
         regions,
         area,
         layout: (params.layout != LayoutKind::Diagonals).then_some(params.layout),
-        sensing_range: params.sensing_range,
+        sensing_range: Some(params.sensing_range),
         safety_distance: params.safety_distance,
         speed: params.speed,
         uavs: Vec::new(),
@@ -206,7 +207,7 @@ pub fn empty(params: &GenerateParams) -> Result<Scenario, Invalidity> {
         sensor: None,
     };
     // The box itself must be a valid rectangle before shapes are cut in it.
-    let boxed = Scenario {
+    let boxed = ScenarioFile {
         region: Some(Outline::rectangle(params.width, params.height)),
         regions: None,
         area: None,
@@ -308,13 +309,32 @@ pub fn packing_bound(w: f64, h: f64, d: f64) -> f64 {
 /// let params = GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 180.0,
 ///     uavs: None, seed: 7, safety_distance: 3.0, speed: 10.0, ..Default::default() };
 /// let a = generate(&params).unwrap();
-/// assert_eq!(a.uavs.len(), 16);
+/// assert_eq!(a.uavs().len(), 16);
 /// assert_eq!(a, generate(&params).unwrap()); // same seed, same scenario
 /// ```
 pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
+    Scenario::new(generate_file(params)?).map_err(GenerateError::Invalid)
+}
+
+/// The positions a scenario of `params` needs filled: how many UAVs it
+/// takes (the default `uavs`).
+///
+/// # Errors
+/// As [`empty`].
+pub fn positions_needed(params: &GenerateParams) -> Result<usize, Invalidity> {
+    let field = empty(params)?.build_field()?;
+    Ok(potential_positions(&field, params.sensing_range, params.safety_distance).len())
+}
+
+/// [`generate`], before validation: the file, for a caller that edits it
+/// (the sweeps' mixed fleets) and validates it after.
+///
+/// # Errors
+/// As [`generate`], but for the final validation.
+pub fn generate_file(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> {
     let mut scenario = empty(params).map_err(GenerateError::Invalid)?;
-    let field = scenario.field();
-    let need = scenario.positions().len();
+    let field = scenario.build_field().map_err(GenerateError::Invalid)?;
+    let need = potential_positions(&field, params.sensing_range, params.safety_distance).len();
     let count = params.uavs.unwrap_or(need);
     if count < need {
         return Err(GenerateError::Invalid(Invalidity::TooFewUavs {
@@ -391,8 +411,8 @@ mod tests {
     #[test]
     fn output_is_valid_and_seeded() {
         let a = generate(&params(1)).unwrap();
-        assert_eq!(a.check(), Ok(()));
-        assert_eq!(a.uavs.len(), 40);
+        assert_eq!(a.file().check(), Ok(()));
+        assert_eq!(a.uavs().len(), 40);
         assert_ne!(a, generate(&params(2)).unwrap());
     }
 
@@ -401,7 +421,7 @@ mod tests {
     #[test]
     fn stream_is_frozen() {
         let a = generate(&params(42)).unwrap();
-        let first: Vec<(f64, f64)> = a.uavs[..2].iter().map(|u| (u.x, u.y)).collect();
+        let first: Vec<(f64, f64)> = a.uavs()[..2].iter().map(|u| (u.x, u.y)).collect();
         assert_eq!(first, FROZEN_SEED_42);
     }
     const FROZEN_SEED_42: [(f64, f64); 2] = [(348.254, 171.419), (493.472, 220.735)];

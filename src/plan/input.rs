@@ -94,29 +94,44 @@ pub fn read_text(path: &Path) -> Result<String, InputError> {
 
 pub use crate::geometry::Num;
 
+/// JSON that does not read as what was asked for.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{}{message}", field.as_ref().map(|f| format!("field `{f}`: ")).unwrap_or_default())]
+pub struct JsonError {
+    /// The field path the problem lies in (`region.width`, `[1][1]`),
+    /// when it lies inside one.
+    pub field: Option<String>,
+    /// serde's description, with the line and column.
+    pub message: String,
+}
+
 /// Parses JSON into `T`, naming the field path in the error (`field
 /// `region.width`: …`) whenever the problem lies inside one.
 ///
 /// # Errors
-/// serde's message with the line and column, prefixed by the field path.
+/// [`JsonError`]: serde's message with the line and column, and the field
+/// path.
 ///
 /// # Examples
 /// ```
 /// use cofre::plan::input::parse_json;
 /// let e = parse_json::<Vec<[f64; 2]>>("[[1, 2], [3, \"x\"]]").unwrap_err();
-/// assert!(e.starts_with("field `[1][1]`"), "{e}");
+/// assert_eq!(e.field.as_deref(), Some("[1][1]"));
+/// assert!(e.to_string().starts_with("field `[1][1]`"), "{e}");
 /// ```
-pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, String> {
+pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, JsonError> {
     let mut de = serde_json::Deserializer::from_str(text);
     let value: T = serde_path_to_error::deserialize(&mut de).map_err(|e| {
         let path = e.path().to_string();
-        if path == "." || path == "?" || path.is_empty() {
-            e.inner().to_string()
-        } else {
-            format!("field `{path}`: {}", e.inner())
+        JsonError {
+            field: (!(path == "." || path == "?" || path.is_empty())).then_some(path),
+            message: e.inner().to_string(),
         }
     })?;
-    de.end().map_err(|e| e.to_string())?;
+    de.end().map_err(|e| JsonError {
+        field: None,
+        message: e.to_string(),
+    })?;
     Ok(value)
 }
 

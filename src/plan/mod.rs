@@ -21,7 +21,6 @@
 //! later versions can extend the format without breaking older readers.
 
 pub mod generate;
-pub mod geojson;
 pub mod input;
 pub mod pipeline;
 pub mod repair;
@@ -31,11 +30,11 @@ pub mod verify;
 
 use crate::barrier::Field;
 use crate::barrier::potential_positions::{PotentialPosition, position_id};
-use crate::barrier::region::Outline;
 use crate::flight::crossings::count_intersections;
 use crate::geometry::frame::GeoFrame;
 use crate::geometry::{Point, Segment};
 use crate::plan::report::{CheckName, Verification};
+use crate::plan::scenario::Outline;
 use crate::plan::scenario::Scenario;
 use crate::solvers::{Assignment, Fate, Timing};
 use serde::{Deserialize, Serialize};
@@ -50,12 +49,12 @@ pub enum PlanFileError {
     #[error(transparent)]
     Input(#[from] input::InputError),
     /// The file is not a plan (syntax, missing field, wrong type).
-    #[error("{path}: {message}")]
+    #[error("{path}: {error}")]
     Parse {
         /// The file.
         path: String,
         /// What is wrong, naming the field.
-        message: String,
+        error: input::JsonError,
     },
     /// The file is a plan of another format.
     #[error("{path}: field `format`: expected \"{PLAN_FORMAT}\", got \"{found}\"")]
@@ -436,12 +435,13 @@ impl RangeUse {
     /// # Examples
     /// ```
     /// use cofre::plan::{RangeUse, scenario::{Scenario, Uav}};
-    /// let mut long = Uav::new("b", 5.0, 5.0);
-    /// long.sensing_range = Some(250.0);
-    /// let s = Scenario::rectangle(100.0, 100.0, 80.0, vec![Uav::new("a", 1.0, 1.0), long]);
-    /// let t = RangeUse::tally(&s, s.uavs.iter().map(|u| (u, u.id == "b")));
-    /// assert_eq!((t[0].range, t[0].uavs, t[0].serving), (250.0, 1, 1));
-    /// assert_eq!((t[1].range, t[1].uavs, t[1].serving), (80.0, 1, 0));
+    /// let mut uavs: Vec<Uav> =
+    ///     (0..4).map(|i| Uav::new(format!("u{i}"), 10.0 + 20.0 * i as f64, 5.0)).collect();
+    /// uavs[3].sensing_range = Some(95.0);
+    /// let s = Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap();
+    /// let t = RangeUse::tally(&s, s.uavs().iter().map(|u| (u, u.id != "u0")));
+    /// assert_eq!((t[0].range, t[0].uavs, t[0].serving), (95.0, 1, 1));
+    /// assert_eq!((t[1].range, t[1].uavs, t[1].serving), (80.0, 3, 2));
     /// ```
     pub fn tally<'a>(
         scenario: &Scenario,
@@ -550,7 +550,7 @@ impl Plan {
     ) -> Plan {
         assert_eq!(
             assignment.fates.len(),
-            scenario.uavs.len(),
+            scenario.uavs().len(),
             "one fate per UAV"
         );
         // Synchronized: everyone arrives when the slowest needed UAV can
@@ -558,7 +558,7 @@ impl Plan {
         let latest = assignment
             .fates
             .iter()
-            .zip(&scenario.uavs)
+            .zip(scenario.uavs())
             .filter_map(|(f, u)| match f {
                 Fate::Serves(p) => {
                     Some(u.start().distance(positions[*p].point) / scenario.speed_of(u))
@@ -569,7 +569,7 @@ impl Plan {
         let mut moves = Vec::new();
         let mut unassigned = Vec::new();
         let mut idle = Vec::new();
-        for (uav, fate) in scenario.uavs.iter().zip(&assignment.fates) {
+        for (uav, fate) in scenario.uavs().iter().zip(&assignment.fates) {
             match *fate {
                 Fate::Serves(p) => {
                     let to = positions[p].point;
@@ -618,14 +618,14 @@ impl Plan {
             delayed: 0,
             certified: false,
             capt_guarantee: None,
-            regions: region_summaries(&field, positions, assignment),
+            regions: region_summaries(field, positions, assignment),
             layers: 0,
             deconflicted: None,
             ranges: if mixed {
                 RangeUse::tally(
                     scenario,
                     scenario
-                        .uavs
+                        .uavs()
                         .iter()
                         .zip(&assignment.fates)
                         .map(|(u, f)| (u, matches!(f, Fate::Serves(_)))),
@@ -640,14 +640,14 @@ impl Plan {
             timing: timing.name().to_string(),
             region,
             regions,
-            sensing_range: scenario.sensing_range,
-            spacing: mixed.then_some(scenario.sensing_range),
+            sensing_range: scenario.sensing_range(),
+            spacing: mixed.then_some(scenario.sensing_range()),
             edge_spacings: Vec::new(),
-            safety_distance: scenario.safety_distance,
-            speed: scenario.speed,
-            frame: scenario.frame,
-            altitude: scenario.altitude,
-            positions: PlanPosition::list(&field, positions),
+            safety_distance: scenario.safety_distance(),
+            speed: scenario.speed(),
+            frame: scenario.frame(),
+            altitude: scenario.altitude(),
+            positions: PlanPosition::list(field, positions),
             moves,
             unassigned,
             idle,
@@ -694,12 +694,12 @@ impl Plan {
     /// # Errors
     /// The first problem with the claimed regions or layouts.
     pub fn claimed_field(&self) -> Result<Field, crate::plan::scenario::Invalidity> {
-        Scenario {
+        crate::plan::scenario::ScenarioFile {
             region: self.region.clone(),
             regions: self.regions.clone(),
             area: None,
             layout: None,
-            sensing_range: self.sensing_range,
+            sensing_range: Some(self.sensing_range),
             safety_distance: self.safety_distance,
             speed: self.speed,
             uavs: Vec::new(),
@@ -709,7 +709,7 @@ impl Plan {
             vertical_speed: None,
             sensor: None,
         }
-        .try_field()
+        .build_field()
     }
 
     /// The formation: where each UAV that serves a position ends, in move
@@ -759,9 +759,9 @@ impl Plan {
         #[serde(transparent)]
         struct File(#[serde(deserialize_with = "input::object")] Plan);
         let plan = input::parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text))
-            .map_err(|message| PlanFileError::Parse {
+            .map_err(|error| PlanFileError::Parse {
                 path: shown.to_string(),
-                message,
+                error,
             })?
             .0;
         if plan.format != PLAN_FORMAT {

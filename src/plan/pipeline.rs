@@ -46,9 +46,6 @@ pub enum PlanError {
     /// The solver refused the instance.
     #[error(transparent)]
     Solve(#[from] SolveError),
-    /// The scenario is not valid (validate it first for the file's name).
-    #[error("the scenario: {0}")]
-    Invalid(#[from] crate::plan::scenario::Invalidity),
 }
 
 /// Plans `scenario` with `solver`, flown with `timing`: solves, builds the
@@ -59,10 +56,8 @@ pub enum PlanError {
 /// incomplete or unsafe: its summary and verification say so).
 ///
 /// # Errors
-/// [`PlanError::Invalid`] for a scenario that does not validate (its
-/// first problem); [`PlanError::Timing`] when `solver` flies another
-/// timing model; [`PlanError::Solve`] when the solver refuses the
-/// instance.
+/// [`PlanError::Timing`] when `solver` flies another timing model;
+/// [`PlanError::Solve`] when the solver refuses the instance.
 ///
 /// # Examples
 /// ```
@@ -73,11 +68,6 @@ pub enum PlanError {
 /// let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap();
 /// assert!(planned.plan.summary.complete && planned.plan.summary.certified);
 /// assert!(plan(&s, Solver::Capt, Timing::SameSpeed).is_err());
-/// // An invalid scenario is an error, not a panic.
-/// let mut bad = s.clone();
-/// bad.sensing_range = f64::NAN;
-/// assert!(matches!(plan(&bad, Solver::Optimal, Timing::SameSpeed),
-///     Err(cofre::plan::pipeline::PlanError::Invalid(_))));
 /// ```
 pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Planned, PlanError> {
     plan_with(scenario, solver, timing, DeconflictOptions::default())
@@ -102,31 +92,38 @@ pub fn plan_with(
             fixed: fixed.name(),
         });
     }
-    crate::validation::Validation::check(scenario)?;
     let field = scenario.field();
     let starts = scenario.starts();
-    let speeds: Vec<f64> = scenario.uavs.iter().map(|u| scenario.speed_of(u)).collect();
+    let speeds: Vec<f64> = scenario
+        .uavs()
+        .iter()
+        .map(|u| scenario.speed_of(u))
+        .collect();
     let started = std::time::Instant::now();
     let (spacing, positions, assignment) = if scenario.mixed_ranges() {
         // Positions and assignment chosen together, by range class.
-        let ranges: Vec<f64> = scenario.uavs.iter().map(|u| scenario.range_of(u)).collect();
+        let ranges: Vec<f64> = scenario
+            .uavs()
+            .iter()
+            .map(|u| scenario.range_of(u))
+            .collect();
         let criterion = if solver == Solver::Bottleneck {
             Criterion::Makespan
         } else {
             Criterion::Distance
         };
         let placed = place_by_class(
-            &field,
+            field,
             &starts,
             &ranges,
             &speeds,
-            scenario.safety_distance,
+            scenario.safety_distance(),
             criterion,
             |instance, speeds| solver.solve_fleet(instance, speeds),
         )?;
         // `optimal` answers MUCofRE: it may also mix spacings edge by edge.
         let placed = if solver == Solver::Optimal {
-            refine_by_edge(&field, &starts, &ranges, scenario.safety_distance, placed)
+            refine_by_edge(field, &starts, &ranges, scenario.safety_distance(), placed)
         } else {
             placed
         };
@@ -135,13 +132,13 @@ pub fn plan_with(
     } else {
         let positions = scenario.positions();
         let instance = Instance {
-            field: &field,
+            field,
             starts: &starts,
             positions: &positions,
         };
         let assignment = solver.solve_fleet(&instance, &speeds)?;
         (
-            Spacing::uniform(scenario.sensing_range),
+            Spacing::uniform(scenario.sensing_range()),
             positions,
             assignment,
         )
@@ -155,14 +152,14 @@ pub fn plan_with(
         &assignment,
         timing,
     );
-    deconflict_with(&mut plan, scenario, &scenario.uavs, &[], options);
+    deconflict_with(&mut plan, scenario, scenario.uavs(), &[], options);
     if solver == Solver::Capt {
         let flying: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
         let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
         plan.summary.capt_guarantee = Some(crate::solvers::capt::capt_condition(
             &flying,
             &goals,
-            scenario.safety_distance,
+            scenario.safety_distance(),
         ));
     }
     Ok(Planned {
@@ -265,7 +262,7 @@ fn layered(
         spacing: scenario.layer_spacing(),
         vertical_speed: scenario.vertical_speed(),
         max_layers,
-        safety: scenario.safety_distance,
+        safety: scenario.safety_distance(),
     };
     let layering = assign_layers(movers, lift, &params);
     let lifted: Vec<Trajectory> = movers
@@ -276,7 +273,7 @@ fn layered(
     let schedule = delay_departures(
         &lifted,
         stationary,
-        scenario.safety_distance,
+        scenario.safety_distance(),
         scenario.fastest(),
     );
     if !schedule.unresolved.is_empty() || !layering.unplaced.is_empty() {
@@ -343,8 +340,8 @@ pub fn deconflict_with(
     let mut v = verify(scenario, plan, bases);
     if v.conflict_count > 0 {
         let (movers, stationary) = fleet_of(plan, fleet);
-        let altitude = scenario.altitude.unwrap_or(0.0);
-        let safety = scenario.safety_distance;
+        let altitude = scenario.altitude().unwrap_or(0.0);
+        let safety = scenario.safety_distance();
         let delays = || delay_departures(&movers, &stationary, safety, scenario.fastest());
         // Every mover in a conflict of the timing model's flights.
         let conflicting = || {
@@ -486,7 +483,7 @@ fn reassign(
     // for the spares below); who goes where changes. Rows: the filled
     // positions; columns: the UAVs that fly.
     let uav_index: std::collections::HashMap<&str, usize> = scenario
-        .uavs
+        .uavs()
         .iter()
         .enumerate()
         .map(|(i, u)| (u.id.as_str(), i))
@@ -509,7 +506,7 @@ fn reassign(
     // turn: passes repeat until none changes. Each swap gives one more row
     // a UAV within the safety distance of its position, and no swap takes
     // that away, so there are at most as many as rows.
-    let safety = scenario.safety_distance;
+    let safety = scenario.safety_distance();
     if safety > 0.0 {
         let grid = crate::geometry::point_grid::PointGrid::from_points(&all_starts, safety);
         let mut flying = vec![false; all_starts.len()];
@@ -531,7 +528,7 @@ fn reassign(
                             && all_starts[u].distance(goal) < safety
                             // A mixed fleet's spare must see as far as the
                             // position needs.
-                            && scenario.range_of(&scenario.uavs[u]) >= spacing.need(&positions[p])
+                            && scenario.range_of(&scenario.uavs()[u]) >= spacing.need(&positions[p])
                     })
                     .min_by(|&a, &b| {
                         all_starts[a]
@@ -558,14 +555,14 @@ fn reassign(
     }
     let timing: Timing = plan.timing.parse().unwrap_or(Timing::SameSpeed);
     let optimum = plan.summary.total_distance;
-    let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance);
+    let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance());
     let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
     // A mixed fleet: no UAV on a position it cannot hold.
     if scenario.mixed_ranges() {
         for (row, &p) in filled.iter().enumerate() {
             let need = spacing.need(&positions[p]);
             for (col, &u) in flyers.iter().enumerate() {
-                if scenario.range_of(&scenario.uavs[u]) < need {
+                if scenario.range_of(&scenario.uavs()[u]) < need {
                     penalty.insert((row, col), f64::INFINITY);
                 }
             }
@@ -590,7 +587,7 @@ fn reassign(
         let s = delay_departures(
             &movers,
             &stationary,
-            scenario.safety_distance,
+            scenario.safety_distance(),
             scenario.fastest(),
         );
         let flown: Option<Vec<Trajectory>> = if s.unresolved.is_empty() {
@@ -607,7 +604,7 @@ fn reassign(
                 &mut candidate,
                 &movers,
                 &flown,
-                scenario.altitude.unwrap_or(0.0),
+                scenario.altitude().unwrap_or(0.0),
             );
             candidate.summary.capt_guarantee = plan.summary.capt_guarantee;
             candidate.summary.deconflicted = Some(crate::plan::Deconflicted {

@@ -84,7 +84,7 @@ pub struct Repaired {
 /// (oldest first; none for an ordinary plan): every UAV still in the fleet,
 /// at its final place.
 pub fn standing_fleet(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Vec<Uav> {
-    let mut fleet = scenario.uavs.clone();
+    let mut fleet = scenario.uavs().to_vec();
     for p in bases.iter().chain(std::iter::once(plan)) {
         fleet = final_fleet(scenario, p, &fleet);
     }
@@ -136,34 +136,37 @@ pub fn repair(
         }
     }
     let gone: HashSet<&str> = failed.iter().map(String::as_str).collect();
-    let survivors = Scenario {
-        uavs: fleet
+    let survivors = scenario.with_fleet(
+        fleet
             .into_iter()
             .filter(|u| !gone.contains(u.id.as_str()))
             .collect(),
-        ..scenario.clone()
-    };
+    );
     let timing: Timing = base.timing.parse().unwrap_or(Timing::SameSpeed);
     // The base's barrier: a mixed fleet keeps its spacing, and only UAVs
     // seeing as far as a position needs may stand on it.
     let spacing = scenario.spacing_of(base);
     let positions = survivors.positions_spaced(&spacing);
-    let able =
-        |i: usize, p: usize| survivors.range_of(&survivors.uavs[i]) >= spacing.need(&positions[p]);
+    let able = |i: usize, p: usize| {
+        survivors.range_of(&survivors.uavs()[i]) >= spacing.need(&positions[p])
+    };
     let spares = if spacing.is_uniform() {
-        let members: Vec<usize> = (0..survivors.uavs.len())
-            .filter(|&i| survivors.range_of(&survivors.uavs[i]) >= spacing.base)
+        let members: Vec<usize> = (0..survivors.uavs().len())
+            .filter(|&i| survivors.range_of(&survivors.uavs()[i]) >= spacing.base)
             .collect();
         if members.len() >= positions.len() {
             let field = survivors.field();
-            let starts: Vec<Point> = members.iter().map(|&i| survivors.uavs[i].start()).collect();
+            let starts: Vec<Point> = members
+                .iter()
+                .map(|&i| survivors.uavs()[i].start())
+                .collect();
             let instance = Instance {
-                field: &field,
+                field,
                 starts: &starts,
                 positions: &positions,
             };
             let sub = Solver::Optimal.solve(&instance)?;
-            let mut fates = vec![Fate::Idle; survivors.uavs.len()];
+            let mut fates = vec![Fate::Idle; survivors.uavs().len()];
             for (k, &i) in members.iter().enumerate() {
                 fates[i] = sub.fates[k];
             }
@@ -174,15 +177,15 @@ pub fn repair(
     } else {
         // Mixed spacings (small instances): the least total under each
         // position's need, when one exists.
-        crate::solvers::lap::assign_costs(positions.len(), survivors.uavs.len(), |p, i| {
+        crate::solvers::lap::assign_costs(positions.len(), survivors.uavs().len(), |p, i| {
             if able(i, p) {
-                survivors.uavs[i].start().distance(positions[p].point)
+                survivors.uavs()[i].start().distance(positions[p].point)
             } else {
                 f64::INFINITY
             }
         })
         .ok()
-        .map(|column_of_row| Assignment::from_hosts(&column_of_row, survivors.uavs.len()))
+        .map(|column_of_row| Assignment::from_hosts(&column_of_row, survivors.uavs().len()))
     };
     let (assignment, strategy) = match spares {
         Some(a) => (a, Strategy::Spares),
@@ -199,7 +202,7 @@ pub fn repair(
     plan.repair = Some(RepairOrigin {
         failed: failed.to_vec(),
         formation: survivors
-            .uavs
+            .uavs()
             .iter()
             .map(|u| Station {
                 uav: u.id.clone(),
@@ -208,7 +211,7 @@ pub fn repair(
             .collect(),
     });
     let chain: Vec<Plan> = bases.iter().chain(std::iter::once(base)).cloned().collect();
-    deconflict(&mut plan, scenario, &survivors.uavs, &chain);
+    deconflict(&mut plan, scenario, survivors.uavs(), &chain);
     Ok(Repaired { plan, strategy })
 }
 
@@ -226,7 +229,7 @@ fn shift(
         .filter_map(|m| index.get(&m.position).map(|&p| (m.uav.as_str(), p)))
         .collect();
     let fates: Vec<Fate> = survivors
-        .uavs
+        .uavs()
         .iter()
         .map(|u| match serving.get(u.id.as_str()) {
             Some(&p) => Fate::Serves(p),
@@ -272,7 +275,7 @@ fn shift(
             .map(|(from, to)| to - from)
             .sum()
     };
-    let safety = survivors.safety_distance;
+    let safety = survivors.safety_distance();
     let mut fates = fates;
     let mut moved: HashSet<usize> = HashSet::new();
     while !certified(&fates) {
@@ -285,7 +288,7 @@ fn shift(
             .collect();
         let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
         for e in (0..positions.len()).filter(|p| !filled.contains(p)) {
-            for (d, u) in survivors.uavs.iter().enumerate() {
+            for (d, u) in survivors.uavs().iter().enumerate() {
                 if !moved.contains(&d) && survivors.range_of(u) >= spacing.need(&positions[e]) {
                     candidates.push((u.start().distance(positions[e].point), d, e));
                 }
@@ -294,8 +297,8 @@ fn shift(
         candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then((a.1, a.2).cmp(&(b.1, b.2))));
         let now = uncovered(&fates);
         let step = candidates.into_iter().find_map(|(_, d, e)| {
-            let (from, to) = (survivors.uavs[d].start(), positions[e].point);
-            let keeps_clear = survivors.uavs.iter().enumerate().all(|(k, u)| {
+            let (from, to) = (survivors.uavs()[d].start(), positions[e].point);
+            let keeps_clear = survivors.uavs().iter().enumerate().all(|(k, u)| {
                 k == d
                     || crate::barrier::certificate::distance_to_segment(u.start(), from, to)
                         >= safety
@@ -311,7 +314,7 @@ fn shift(
             }
             None => {
                 return Err(RepairError::Unrepairable {
-                    survivors: survivors.uavs.len(),
+                    survivors: survivors.uavs().len(),
                 });
             }
         }

@@ -30,11 +30,11 @@
 //! safety distance by any amount fails.
 
 use crate::barrier::potential_positions::{PotentialPosition, Spacing};
-use crate::barrier::region::Outline;
 use crate::flight::motion::Trajectory;
 use crate::flight::separation::separation;
 use crate::geometry::{Point, Segment};
 use crate::plan::report::{Check, CheckName, ClosestPair, Gap, Status, Verification};
+use crate::plan::scenario::Outline;
 use crate::plan::scenario::{Scenario, Uav, ranges_text};
 use crate::plan::{Move, Plan};
 use crate::solvers::Timing;
@@ -111,7 +111,7 @@ fn check(name: CheckName, failures: Vec<String>, pass: String) -> Check {
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
 /// ```
 pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
-    let mut fleet = scenario.uavs.clone();
+    let mut fleet = scenario.uavs().to_vec();
     for (k, base) in bases.iter().enumerate() {
         let v = verify_from(scenario, base, &fleet, k > 0);
         if !v.passed {
@@ -384,19 +384,23 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
         ));
     }
     for (field, claimed, truth) in [
-        ("sensing_range", plan.sensing_range, scenario.sensing_range),
+        (
+            "sensing_range",
+            plan.sensing_range,
+            scenario.sensing_range(),
+        ),
         (
             "safety_distance",
             plan.safety_distance,
-            scenario.safety_distance,
+            scenario.safety_distance(),
         ),
-        ("speed", plan.speed, scenario.speed),
+        ("speed", plan.speed, scenario.speed()),
     ] {
         if !close(claimed, truth) {
             wrong.push(format!("{field} {claimed} but the scenario's is {truth}"));
         }
     }
-    let frames_agree = match (&plan.frame, &scenario.frame) {
+    let frames_agree = match (&plan.frame, &scenario.frame()) {
         (None, None) => true,
         // Derived from the same regions by the same arithmetic: equal to
         // within a micrometre (1e-11°), not the relative tolerance, which
@@ -415,12 +419,12 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
         wrong.push(format!(
             "frame {} but the scenario's is {}",
             shown(&plan.frame),
-            shown(&scenario.frame)
+            shown(&scenario.frame())
         ));
     }
     let (claimed, truth) = (
         plan.altitude.unwrap_or(0.0),
-        scenario.altitude.unwrap_or(0.0),
+        scenario.altitude().unwrap_or(0.0),
     );
     if !close(claimed, truth) {
         wrong.push(format!("altitude {claimed} but the scenario's is {truth}"));
@@ -442,7 +446,7 @@ fn scenario_check(scenario: &Scenario, plan: &Plan) -> Check {
         Some(s) if !mixed => wrong.push(format!(
             "spacing {} but the fleet has one range, {} (a one-range plan records none)",
             crate::geometry::Num(s),
-            scenario.sensing_range
+            scenario.sensing_range()
         )),
         _ => {}
     }
@@ -559,7 +563,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         speed_of
             .get(m.uav.as_str())
             .copied()
-            .unwrap_or(scenario.speed)
+            .unwrap_or(scenario.speed())
     };
 
     // Filled exactly once, and `unfilled` lists the rest.
@@ -747,7 +751,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     let mut fastest = 0.0f64;
     let mut fastest_vertical = 0.0f64;
     let mut heights: Vec<f64> = Vec::new();
-    let altitude = scenario.altitude.unwrap_or(0.0);
+    let altitude = scenario.altitude().unwrap_or(0.0);
     let model: Option<Timing> = plan.timing.parse().ok();
     let longest = plan
         .moves
@@ -956,7 +960,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             t.arrive = t.depart;
         }
     }
-    let report = separation(&flights, scenario.safety_distance);
+    let report = separation(&flights, scenario.safety_distance());
     let pair = |e: &crate::flight::separation::Encounter| ClosestPair {
         first: ids[e.first].clone(),
         second: ids[e.second].clone(),
@@ -972,7 +976,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             detail: format!(
                 "{} pair(s) closer than {} m; closest {} and {} at {:.4} m, t = {:.3} s",
                 report.conflict_count,
-                scenario.safety_distance,
+                scenario.safety_distance(),
                 c.first,
                 c.second,
                 c.distance,
@@ -984,7 +988,11 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             status: Status::Pass,
             detail: format!(
                 "closest {} and {} at {:.4} m (t = {:.3} s), safety {} m",
-                c.first, c.second, c.distance, c.time, scenario.safety_distance
+                c.first,
+                c.second,
+                c.distance,
+                c.time,
+                scenario.safety_distance()
             ),
         },
         None => Check {
@@ -1007,7 +1015,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         range_of_id
             .get(id)
             .copied()
-            .unwrap_or(scenario.sensing_range)
+            .unwrap_or(scenario.sensing_range())
     };
     let final_ranges: Vec<f64> = ids.iter().map(|id| own_range(id)).collect();
     // A mixed fleet's ranges, and range claims a one-range plan must not make.
@@ -1055,7 +1063,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
             ranges_text(&scenario.range_classes())
         )
     } else {
-        format!("r = {} m", scenario.sensing_range)
+        format!("r = {} m", scenario.sensing_range())
     };
     checks.push(check(
         CheckName::Barrier,
@@ -1081,7 +1089,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         .iter()
         .map(|m| own_range(&m.uav) * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE))
         .collect();
-    let certificates = certificate_check(&field, &formation, &radii, &mut checks);
+    let certificates = certificate_check(field, &formation, &radii, &mut checks);
 
     let mut v = Verification {
         passed: true,
@@ -1102,7 +1110,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
         longest,
         regions: &region_truth,
         goals: &goals,
-        safety: scenario.safety_distance,
+        safety: scenario.safety_distance(),
     };
     let summary = summary_check(plan, &v, &claims);
     v.checks.push(summary);

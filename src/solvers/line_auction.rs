@@ -1306,7 +1306,10 @@ mod tests {
             regions.join(", "),
             uavs.join(", ")
         );
-        crate::plan::scenario::Scenario::from_json(&text).unwrap()
+        crate::plan::scenario::Scenario::new(
+            crate::plan::scenario::ScenarioFile::from_json(&text).unwrap(),
+        )
+        .unwrap()
     }
 
     /// The line index reports every line holding a value below the limit
@@ -1318,7 +1321,7 @@ mod tests {
         let (positions, starts) = (s.positions(), s.starts());
         let field = s.field();
         let instance = Instance {
-            field: &field,
+            field,
             starts: &starts,
             positions: &positions,
         };
@@ -1402,7 +1405,7 @@ mod tests {
             }
             let field = s.field();
             let instance = Instance {
-                field: &field,
+                field,
                 starts: &starts,
                 positions: &positions,
             };
@@ -1442,7 +1445,7 @@ mod tests {
         }
         let field = s.field();
         let instance = Instance {
-            field: &field,
+            field,
             starts: &starts,
             positions: &positions,
         };

@@ -32,7 +32,7 @@ fn optimal(s: &Scenario) -> Plan {
 }
 
 fn radius(s: &Scenario) -> f64 {
-    s.sensing_range * (1.0 + SENSING_TOLERANCE)
+    s.sensing_range() * (1.0 + SENSING_TOLERANCE)
 }
 
 /// Every optimal plan over a spread of regions, ranges and seeds certifies;
@@ -84,7 +84,7 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                         gone,
                         Point::new(seg[0][0], seg[0][1]),
                         Point::new(seg[1][0], seg[1][1]),
-                    ) <= s.sensing_range
+                    ) <= s.sensing_range()
                 });
                 assert!(through, "witness {:?} misses the hole at {gone:?}", w.path);
             }
@@ -167,7 +167,7 @@ fn an_empty_corner_position_lets_intruders_through_it() {
                 hole,
                 Point::new(seg[0][0], seg[0][1]),
                 Point::new(seg[1][0], seg[1][1]),
-            ) <= s.sensing_range
+            ) <= s.sensing_range()
         });
         assert!(near, "{path:?} got through elsewhere than the hole");
     }

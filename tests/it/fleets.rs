@@ -6,11 +6,10 @@ use crate::common::{Rng, Sandbox};
 use cofre::barrier::potential_positions::potential_positions;
 use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 use cofre::geometry::Point;
-use cofre::plan::generate::{GenerateParams, generate};
+use cofre::plan::generate::{GenerateParams, generate, generate_file};
 use cofre::plan::pipeline::{DeconflictOptions, plan_with};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Assignment, Fate, Instance, Solver, Timing, bottleneck, optimal};
-use cofre::validation::Validation;
 
 /// (time of the last arrival, total distance) of an assignment.
 fn score(a: &Assignment, starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64) {
@@ -137,7 +136,7 @@ fn one_speed_for_all_is_the_bottleneck_exactly() {
 /// A generated scenario whose UAVs get speeds: every third flies at 25 m/s,
 /// every third at 4 m/s, the rest at the scenario's 10 m/s.
 fn mixed(seed: u64, range: f64) -> Scenario {
-    let mut s = generate(&GenerateParams {
+    let mut s = generate_file(&GenerateParams {
         width: 1000.0,
         height: 1000.0,
         sensing_range: range,
@@ -163,14 +162,13 @@ fn mixed(seed: u64, range: f64) -> Scenario {
             _ => None,
         };
     }
-    s
+    Scenario::new(s).unwrap()
 }
 
 #[test]
 fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
     for seed in 0..4 {
         let s = mixed(seed, 120.0);
-        s.check().unwrap();
         let fast = plan_with(
             &s,
             Solver::Bottleneck,
@@ -192,7 +190,7 @@ fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
             assert!(v.passed, "seed {seed}: {:?}", v.checks);
             // Each move at its own UAV's speed (before any delay).
             for m in &p.moves {
-                let u = s.uavs.iter().find(|u| u.id == m.uav).unwrap();
+                let u = s.uavs().iter().find(|u| u.id == m.uav).unwrap();
                 let flight = m.arrive - m.depart;
                 if m.waypoints.is_none() && m.distance > 0.0 {
                     let v = m.distance / flight;
@@ -209,7 +207,7 @@ fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
             p.moves
                 .iter()
                 .map(|m| {
-                    let u = s.uavs.iter().find(|u| u.id == m.uav).unwrap();
+                    let u = s.uavs().iter().find(|u| u.id == m.uav).unwrap();
                     m.distance / s.speed_of(u)
                 })
                 .fold(0.0, f64::max)
@@ -229,7 +227,7 @@ fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
             .plan;
         p.moves
             .iter()
-            .map(|m| m.distance / s.speed_of(s.uavs.iter().find(|u| u.id == m.uav).unwrap()))
+            .map(|m| m.distance / s.speed_of(s.uavs().iter().find(|u| u.id == m.uav).unwrap()))
             .fold(0.0, f64::max)
     };
     assert!(t(Solver::Bottleneck) < 0.9 * t(Solver::Optimal));
@@ -249,7 +247,7 @@ fn synchronized_flights_arrive_when_the_slowest_needed_uav_can() {
     let latest = p
         .moves
         .iter()
-        .map(|m| m.distance / s.speed_of(s.uavs.iter().find(|u| u.id == m.uav).unwrap()))
+        .map(|m| m.distance / s.speed_of(s.uavs().iter().find(|u| u.id == m.uav).unwrap()))
         .fold(0.0, f64::max);
     for m in &p.moves {
         if m.waypoints.is_none() {
@@ -287,7 +285,7 @@ fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
         .as_str()
         .unwrap()
         .to_string();
-    let mut slow = s.clone();
+    let mut slow = s.file().clone();
     slow.uavs.iter_mut().find(|u| u.id == mover).unwrap().speed = Some(1.0);
     sb.write("slow.json", &serde_json::to_string(&slow).unwrap());
     let run = sb.cofre(&["verify", "slow.json", "plan.json"]);
@@ -298,7 +296,7 @@ fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
         run.stdout
     );
     // A bad speed names its UAV.
-    let mut bad = s.clone();
+    let mut bad = s.file().clone();
     bad.uavs[4].speed = Some(-2.0);
     sb.write("bad.json", &serde_json::to_string(&bad).unwrap());
     sb.cofre(&["plan", "bad.json", "-o", "x.json"])
@@ -380,8 +378,8 @@ fn a_sensor_cone_plans_as_its_footprint_at_the_best_altitude() {
     let r = plan["sensing_range"].as_f64().unwrap();
     assert!((r - 100.0).abs() < 1e-9, "{r}");
     // The disk scenario with that range and altitude: the same moves.
-    let mut same = disk.clone();
-    same.sensing_range = r;
+    let mut same = disk.file().clone();
+    same.sensing_range = Some(r);
     same.altitude = Some(h);
     sb.write("disk.json", &serde_json::to_string(&same).unwrap());
     let run = sb.cofre(&["plan", "disk.json", "-o", "disk-plan.json"]);
@@ -488,7 +486,7 @@ fn the_line_makespan_agrees_with_the_dense_one() {
             })
             .collect();
         let instance = Instance {
-            field: &field,
+            field,
             starts: &starts,
             positions: &positions,
         };
@@ -548,8 +546,9 @@ fn exported_missions_keep_each_uavs_own_speed() {
     let mut fast_checked = 0;
     for m in plan["moves"].as_array().unwrap() {
         let id = m["uav"].as_str().unwrap();
-        let own = s.speed_of(s.uavs.iter().find(|u| u.id == id).unwrap());
-        if m["distance"].as_f64().unwrap() < 1.0 || m.get("waypoints").is_some() || own <= s.speed {
+        let own = s.speed_of(s.uavs().iter().find(|u| u.id == id).unwrap());
+        if m["distance"].as_f64().unwrap() < 1.0 || m.get("waypoints").is_some() || own <= s.speed()
+        {
             continue;
         }
         let qgc: serde_json::Value =

@@ -10,8 +10,8 @@ use cofre::geometry::Point;
 use cofre::geometry::frame::GeoFrame;
 use cofre::output::export::{ExportOptions, Format, export};
 use cofre::plan::Plan;
-use cofre::plan::geojson::scenario_from_geojson;
 use cofre::plan::scenario::Scenario;
+use cofre::plan::scenario::geojson::scenario_from_geojson;
 use cofre::{Solver, Timing, plan_barrier};
 use serde_json::{Value, json};
 use std::collections::HashMap;
@@ -19,7 +19,7 @@ use std::io::Read;
 
 /// The shipped field, planned.
 fn field_plan() -> (Scenario, Plan) {
-    let scenario = scenario_from_geojson(FIELD).unwrap().scenario;
+    let scenario = Scenario::new(scenario_from_geojson(FIELD).unwrap().scenario).unwrap();
     let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed)
         .unwrap()
         .plan;
@@ -59,7 +59,7 @@ fn moves_by_uav(plan: &Plan) -> HashMap<&str, &cofre::plan::Move> {
 #[test]
 fn the_shipped_field_plans_verifies_and_certifies() {
     let (scenario, plan) = field_plan();
-    let frame = scenario.frame.expect("a GeoJSON scenario has a frame");
+    let frame = scenario.frame().expect("a GeoJSON scenario has a frame");
     assert_eq!(plan.frame, Some(frame));
     assert_eq!(plan.altitude, Some(40.0));
     assert!(plan.verified(), "{:?}", plan.verification);
@@ -81,8 +81,8 @@ fn the_shipped_field_plans_verifies_and_certifies() {
         .iter()
         .filter(|f| f["properties"]["role"] == "uav")
         .collect();
-    assert_eq!(uav_features.len(), scenario.uavs.len());
-    for (f, u) in uav_features.iter().zip(&scenario.uavs) {
+    assert_eq!(uav_features.len(), scenario.uavs().len());
+    for (f, u) in uav_features.iter().zip(scenario.uavs()) {
         let c = &f["geometry"]["coordinates"];
         let p = forward(&frame, c[0].as_f64().unwrap(), c[1].as_f64().unwrap());
         assert!(p.distance(u.start()) < 1e-6, "{}", u.id);
@@ -91,7 +91,7 @@ fn the_shipped_field_plans_verifies_and_certifies() {
 
 #[test]
 fn a_scenario_round_trips_through_geojson() {
-    use cofre::plan::generate::{GenerateParams, Shape, generate};
+    use cofre::plan::generate::{GenerateParams, Shape};
     // A rectangle comes back a polygon whose corners are right angles only
     // to rounding, so its layout is the general polygon's: the totals are
     // compared on the shapes that are not rectangles to begin with (the
@@ -102,7 +102,7 @@ fn a_scenario_round_trips_through_geojson() {
         Shape::Concave,
         Shape::Regions,
     ] {
-        let mut s = generate(&GenerateParams {
+        let mut s = cofre::plan::generate::generate_file(&GenerateParams {
             width: 3000.0,
             height: 2000.0,
             sensing_range: 150.0,
@@ -120,7 +120,7 @@ fn a_scenario_round_trips_through_geojson() {
         .unwrap();
         s.translate(Point::new(-1500.0, -1000.0));
         s.frame = Some(GeoFrame::new(-73.6, 45.5, 30.0).unwrap());
-        let text = cofre::plan::geojson::scenario_to_geojson(&s).unwrap();
+        let text = cofre::plan::scenario::geojson::scenario_to_geojson(&s).unwrap();
         text.parse::<geojson::GeoJson>().expect("valid GeoJSON");
         let back = scenario_from_geojson(&text).unwrap().scenario;
         assert_eq!(back.frame, s.frame);
@@ -137,6 +137,7 @@ fn a_scenario_round_trips_through_geojson() {
             continue;
         }
         // Planning both gives the same totals (to the round trip).
+        let (s, back) = (Scenario::new(s).unwrap(), Scenario::new(back).unwrap());
         let p1 = plan_barrier(&s, Solver::Optimal, Timing::SameSpeed)
             .unwrap()
             .plan;
@@ -154,7 +155,7 @@ fn a_scenario_round_trips_through_geojson() {
 #[test]
 fn geojson_export_parses_and_matches_the_plan() {
     let (scenario, plan) = field_plan();
-    let frame = scenario.frame.unwrap();
+    let frame = scenario.frame().unwrap();
     let files = export(&plan, Format::Geojson, &ExportOptions::of(&plan)).unwrap();
     let text = std::str::from_utf8(&files[0].bytes).unwrap();
     let collection: geojson::FeatureCollection = text.parse().expect("the geojson crate reads it");
@@ -220,7 +221,7 @@ fn qgc_items(text: &str) -> Vec<serde_json::Value> {
 #[test]
 fn qgc_and_wpl_missions_fly_every_move() {
     let (scenario, mut plan) = field_plan();
-    let frame = scenario.frame.unwrap();
+    let frame = scenario.frame().unwrap();
     // Delay one UAV so that the hold at the start is exercised.
     plan.moves[3].depart = 12.5;
     plan.moves[3].arrive += 12.5;
@@ -677,5 +678,40 @@ fn regions_across_the_antimeridian_are_not_written_as_plain_longitudes() {
         sb.cofre(&["export", "plan.json", "--format", "skybrush", "-o", "s.zip"])
             .code,
         0
+    );
+}
+
+/// The GeoJSON writer writes every parameter the reader reads: a scenario
+/// with a layout, an altitude, transit-layer spacing, a climb speed and a
+/// sensor cone reads back with the same parameters (the writer used to
+/// drop `layer_spacing`, `vertical_speed` and `sensor`).
+#[test]
+fn geojson_round_trips_every_parameter() {
+    use cofre::plan::scenario::ScenarioFile;
+    use cofre::plan::scenario::geojson::scenario_to_geojson;
+    let mut s = ScenarioFile::from_json(
+        r#"{"region": {"width": 600, "height": 400}, "layout": "steiner",
+            "safety_distance": 2.5, "speed": 7.5, "layer_spacing": 4.0, "vertical_speed": 1.5,
+            "sensor": {"half_angle_deg": 35, "max_range": 150}, "altitude": 90,
+            "uavs": [{"id": "u1", "x": 10, "y": 20, "speed": 9, "sensing_range": 70, "altitude": 3}]}"#,
+    )
+    .unwrap();
+    s.frame = Some(GeoFrame::new(8.5, 47.3, 400.0).unwrap());
+    let back = scenario_from_geojson(&scenario_to_geojson(&s).unwrap())
+        .unwrap()
+        .scenario;
+    assert_eq!(back.layout, s.layout);
+    assert_eq!(back.safety_distance, s.safety_distance);
+    assert_eq!(back.speed, s.speed);
+    assert_eq!(back.layer_spacing, s.layer_spacing);
+    assert_eq!(back.vertical_speed, s.vertical_speed);
+    assert_eq!(back.sensor, s.sensor);
+    assert_eq!(back.altitude, s.altitude);
+    assert_eq!(back.sensing_range, s.sensing_range);
+    assert_eq!(back.frame, s.frame);
+    let (a, b) = (&s.uavs[0], &back.uavs[0]);
+    assert_eq!(
+        (a.speed, a.sensing_range, a.altitude),
+        (b.speed, b.sensing_range, b.altitude)
     );
 }

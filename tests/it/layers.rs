@@ -6,8 +6,8 @@
 use crate::common::Sandbox;
 use cofre::flight::motion::Trajectory;
 use cofre::plan::Plan;
-use cofre::plan::geojson::scenario_from_geojson;
 use cofre::plan::pipeline::{DeconflictOptions, Deconfliction, plan_with};
+use cofre::plan::scenario::geojson::scenario_from_geojson;
 use cofre::{Solver, Timing};
 use serde_json::{Value, json};
 
@@ -16,7 +16,7 @@ use serde_json::{Value, json};
 const YARD: &str = include_str!("../fixtures/dense-yard.geojson");
 
 fn plan(mode: Deconfliction, max_layers: usize) -> (cofre::Scenario, Plan) {
-    let scenario = scenario_from_geojson(YARD).unwrap().scenario;
+    let scenario = cofre::Scenario::new(scenario_from_geojson(YARD).unwrap().scenario).unwrap();
     let plan = plan_with(
         &scenario,
         Solver::Optimal,
@@ -96,7 +96,7 @@ fn a_conflict_delays_cannot_fix_is_fixed_by_a_layer() {
         .map(|m| m.trajectory())
         .chain(
             scenario
-                .uavs
+                .uavs()
                 .iter()
                 .filter(|u| !layered.moves.iter().any(|m| m.uav == u.id))
                 .map(|u| Trajectory::stationary(u.start())),
@@ -108,7 +108,7 @@ fn a_conflict_delays_cannot_fix_is_fixed_by_a_layer() {
         exact <= sampled + 1e-9 && sampled - exact < 0.05,
         "{exact} vs {sampled}"
     );
-    assert!(exact >= scenario.safety_distance);
+    assert!(exact >= scenario.safety_distance());
 }
 
 #[test]

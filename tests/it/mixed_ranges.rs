@@ -12,7 +12,7 @@ use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
 use cofre::plan::pipeline::plan;
 use cofre::plan::report::{CheckName, Status};
-use cofre::plan::scenario::{Scenario, Uav};
+use cofre::plan::scenario::{Scenario, ScenarioFile, Uav};
 use cofre::plan::verify::verify;
 use cofre::solvers::mixed_ranges::{
     Criterion, Placement, candidate_positions, ilp_mixed, place_by_class, refine_by_edge,
@@ -270,8 +270,8 @@ fn the_heuristic_is_never_below_the_program() {
     );
 }
 
-fn scenario(range: f64, uavs: Vec<Uav>) -> Scenario {
-    let mut s = Scenario::rectangle(1000.0, 1000.0, range, uavs);
+fn scenario(range: f64, uavs: Vec<Uav>) -> ScenarioFile {
+    let mut s = ScenarioFile::rectangle(1000.0, 1000.0, range, uavs);
     s.safety_distance = 3.0;
     s
 }
@@ -298,7 +298,7 @@ fn long_and_short() -> Scenario {
             10.0 + 20.0 * rng.unit(),
         ));
     }
-    scenario(120.0, uavs)
+    Scenario::new(scenario(120.0, uavs)).unwrap()
 }
 
 #[test]
@@ -314,10 +314,11 @@ fn one_range_given_per_uav_plans_exactly_as_before() {
         ..Default::default()
     })
     .unwrap();
-    let mut same = s.clone();
+    let mut same = s.file().clone();
     for u in &mut same.uavs {
-        u.sensing_range = Some(s.sensing_range);
+        u.sensing_range = Some(s.sensing_range());
     }
+    let same = Scenario::new(same).unwrap();
     assert!(!same.mixed_ranges());
     for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck] {
         let (a, b) = (
@@ -369,7 +370,8 @@ fn a_distant_long_range_class_is_passed_over_for_less_flying() {
         uavs.push(Uav::new(format!("s{}", i + 1), t + 10.0, t + 2.0));
     }
     let mut s = scenario(120.0, uavs);
-    s.area = Some(cofre::barrier::region::Outline::rectangle(2000.0, 2000.0));
+    s.area = Some(cofre::plan::scenario::Outline::rectangle(2000.0, 2000.0));
+    let s = Scenario::new(s).unwrap();
     let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
     assert_eq!(p.spacing, Some(120.0));
     assert!(p.verified(), "{:?}", p.verification);
@@ -408,13 +410,14 @@ fn the_verifier_takes_ranges_from_the_scenario() {
     assert_eq!(check_status(&bad, &s, CheckName::Ranges), Status::Fail);
     // The plan against a scenario in which one serving UAV sees less: it
     // cannot keep positions 250 m apart.
-    let mut weaker = s.clone();
+    let mut weaker = s.file().clone();
     let who = good.moves[0].uav.clone();
     for u in &mut weaker.uavs {
         if u.id == who {
             u.sensing_range = Some(120.0);
         }
     }
+    let weaker = Scenario::new(weaker).unwrap();
     let v = verify(&weaker, &good, &[]);
     assert!(!v.passed);
     let failed: Vec<CheckName> = v
@@ -444,7 +447,7 @@ fn the_command_line_plans_reads_and_refuses_mixed_ranges() {
     assert!(svg.contains("sensing disks (r = 250 m)"), "legend");
     assert!(svg.contains("12 of 14 UAVs of range 250 m"));
     // A range below the safety distance, named by field.
-    let mut bad = s.clone();
+    let mut bad = s.file().clone();
     bad.uavs[1].sensing_range = Some(2.0);
     sb.write("bad.json", &bad.to_json());
     sb.cofre(&["plan", "bad.json", "-o", "q.json"])
@@ -474,12 +477,15 @@ fn geojson_uavs_carry_their_own_range() {
         {"type": "Feature", "properties": {"role": "uav", "id": "b"},
          "geometry": {"type": "Point", "coordinates": [11.004, 45.005]}}
       ]}"#;
-    let s = cofre::plan::geojson::scenario_from_geojson(text)
+    let s = cofre::plan::scenario::geojson::scenario_from_geojson(text)
         .unwrap()
         .scenario;
     assert_eq!(s.uavs[0].sensing_range, Some(150.0));
-    assert_eq!(s.range_of(&s.uavs[1]), 90.0);
-    let back = cofre::plan::geojson::scenario_to_geojson(&s).unwrap();
+    assert_eq!(
+        (s.uavs[1].sensing_range, s.sensing_range),
+        (None, Some(90.0))
+    );
+    let back = cofre::plan::scenario::geojson::scenario_to_geojson(&s).unwrap();
     assert!(back.contains("\"sensing_range\":150"), "{back}");
 }
 
@@ -772,7 +778,7 @@ fn spacings_mixed_edge_by_edge_verify_and_repair() {
         let t = 60.0 + 90.0 * i as f64;
         uavs.push(Uav::new(format!("s{i}"), t + 20.0, t));
     }
-    let s = scenario(180.0, uavs);
+    let s = Scenario::new(scenario(180.0, uavs)).unwrap();
     let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
     assert_eq!(p.spacing, Some(180.0));
     assert_eq!(p.edge_spacings.len(), 1, "{:?}", p.edge_spacings);

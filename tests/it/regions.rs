@@ -22,7 +22,7 @@ fn generated(shape: Shape, layout: LayoutKind, range: f64, extra: usize, seed: u
         shape,
         layout,
     };
-    let need = generate(&base).unwrap().uavs.len();
+    let need = generate(&base).unwrap().uavs().len();
     generate(&GenerateParams {
         uavs: Some(need + extra),
         ..base
@@ -116,10 +116,7 @@ fn steiner_needs_fewer_uavs_than_the_diagonals() {
             shape: Shape::Rectangle,
             layout,
         };
-        cofre::plan::generate::empty(&params)
-            .unwrap()
-            .positions()
-            .len()
+        cofre::plan::generate::positions_needed(&params).unwrap()
     };
     let (d, s) = (count(LayoutKind::Diagonals), count(LayoutKind::Steiner));
     let saving = 1.0 - s as f64 / d as f64;
@@ -136,7 +133,7 @@ fn the_optimum_over_several_regions_equals_the_dense_solver() {
     assert!(positions.len() > cofre::solvers::optimal::DENSE_LIMIT);
     let (starts, field) = (s.starts(), s.field());
     let instance = Instance {
-        field: &field,
+        field,
         starts: &starts,
         positions: &positions,
     };
@@ -389,4 +386,41 @@ fn a_tiny_region_inside_a_huge_one_overlaps() {
     );
     let run = sb.cofre(&["layout", "t.json"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
+}
+
+/// `--layout` replaces every region's layout before the scenario is
+/// validated: an L-shaped field that names no layout, where the default
+/// `diagonals` cannot be built, plans, verifies and shows its layout with
+/// `--layout mst` (it was refused with "layout `diagonals` … leaves the
+/// polygon", a layout the user never asked for).
+#[test]
+fn layout_flag_applies_before_validation() {
+    let sb = Sandbox::new();
+    let uavs: Vec<Value> = (0..40)
+        .map(|i| json!({"id": format!("u{i}"), "x": 10.0 + 9.0 * (i % 20) as f64, "y": 10.0 + 9.0 * (i / 20) as f64}))
+        .collect();
+    let scenario = json!({
+        "region": {"polygon": [[0, 0], [400, 0], [400, 150], [150, 150], [150, 400], [0, 400]]},
+        "sensing_range": 60, "uavs": uavs});
+    sb.write("l.json", &scenario.to_string());
+    // Without the flag the default layout cannot be built.
+    sb.cofre(&["layout", "l.json"])
+        .assert_bad_input(&["l.json", "layout", "diagonals"]);
+    let run = sb.cofre(&["layout", "l.json", "--layout", "mst", "--json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let shown: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(shown["regions"][0]["layout"], "mst");
+    let run = sb.cofre(&["plan", "l.json", "--layout", "mst", "-o", "p.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let run = sb.cofre(&["verify", "l.json", "p.json", "--layout", "mst"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    let run = sb.cofre(&["positions", "l.json", "--layout", "steiner"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    // A layout flag that breaks a valid file says it was the flag.
+    let square = json!({"region": {"width": 400, "height": 400}, "sensing_range": 60,
+        "uavs": (0..22).map(|i| json!({"id": format!("u{i}"), "x": 10.0 + 9.0 * i as f64, "y": 5.0})).collect::<Vec<_>>()});
+    sb.write("sq.json", &square.to_string());
+    assert_eq!(sb.cofre(&["layout", "sq.json"]).code, 0);
+    sb.cofre(&["plan", "sq.json", "--layout", "perimeter", "-o", "q.json"])
+        .assert_bad_input(&["sq.json", "with --layout perimeter"]);
 }

@@ -31,7 +31,7 @@ fn planned(s: &Scenario, solver: Solver, timing: Timing) -> Plan {
     let (positions, starts) = (s.positions(), s.starts());
     let field = s.field();
     let instance = Instance {
-        field: &field,
+        field,
         starts: &starts,
         positions: &positions,
     };
@@ -52,7 +52,7 @@ fn a_crowded_plan_needs_delays_and_the_repaired_plan_verifies() {
     let mut plan = planned(&s, Solver::Optimal, Timing::SameSpeed);
     let before = verify(&s, &plan, &[]);
     assert_eq!(before.status(CheckName::Separation), Some(Status::Fail));
-    let after = deconflict(&mut plan, &s, &s.uavs, &[]);
+    let after = deconflict(&mut plan, &s, s.uavs(), &[]);
     assert!(after.passed, "{}", after.report());
     assert!(plan.summary.safe && plan.summary.delayed > 0);
     assert!(plan.summary.min_separation.unwrap() >= 12.0);
@@ -185,9 +185,9 @@ fn verify_refuses_bad_input() {
 fn synchronized_flights_arrive_together() {
     let s = scenario(800.0, 150.0, 9, 3.0);
     let mut plan = planned(&s, Solver::Optimal, Timing::Synchronized);
-    let v = deconflict(&mut plan, &s, &s.uavs, &[]);
+    let v = deconflict(&mut plan, &s, s.uavs(), &[]);
     assert_eq!(v.status(CheckName::Timing), Some(Status::Pass));
-    let t = plan.summary.max_distance / s.speed;
+    let t = plan.summary.max_distance / s.speed();
     assert!(
         plan.moves
             .iter()
@@ -202,8 +202,9 @@ fn capt_instances_meeting_its_condition_never_need_a_delay() {
     for seed in 0..8 {
         // Starts drawn at least 4.5 m apart, positions 60 m apart; with a
         // 3 m safety distance both exceed √2 · 3 ≈ 4.24 m.
-        let mut s = scenario(600.0, 60.0, seed, 4.5);
+        let mut s = scenario(600.0, 60.0, seed, 4.5).file().clone();
         s.safety_distance = 3.0;
+        let s = Scenario::new(s).unwrap();
         let mut plan = planned(&s, Solver::Capt, Timing::Synchronized);
         let before = verify(&s, &plan, &[]);
         assert!(
@@ -211,12 +212,12 @@ fn capt_instances_meeting_its_condition_never_need_a_delay() {
             "seed {seed}: {}",
             before.report()
         );
-        deconflict(&mut plan, &s, &s.uavs, &[]);
+        deconflict(&mut plan, &s, s.uavs(), &[]);
         assert_eq!(plan.summary.delayed, 0);
         assert!(plan.summary.safe);
     }
     let sandbox = Sandbox::new();
-    let mut s = scenario(600.0, 60.0, 1, 4.5);
+    let mut s = scenario(600.0, 60.0, 1, 4.5).file().clone();
     s.safety_distance = 3.0;
     sandbox.write("s.json", &s.to_json());
     let run = sandbox.cofre(&["plan", "s.json", "--solver", "capt", "-o", "plan.json"]);
@@ -241,19 +242,23 @@ proptest! {
     /// Every plan that comes out safe and complete passes verification.
     #[test]
     fn safe_complete_plans_verify(seed in 0u64..10_000, safety in 2.0f64..15.0, extra in 0usize..4) {
-        let mut s = generate(&GenerateParams {
+        let s = generate(&GenerateParams {
             width: 400.0, height: 300.0, sensing_range: 40.0, uavs: None,
             seed, safety_distance: safety, speed: 10.0, ..Default::default()
         }).unwrap();
         let more = generate(&GenerateParams {
             width: 400.0, height: 300.0, sensing_range: 40.0,
-            uavs: Some(s.uavs.len() + extra), seed, safety_distance: safety, speed: 10.0, ..Default::default()
+            uavs: Some(s.uavs().len() + extra), seed, safety_distance: safety, speed: 10.0, ..Default::default()
         }).unwrap();
-        s.uavs = more.uavs;
+        let s = Scenario::new(cofre::plan::scenario::ScenarioFile {
+            uavs: more.uavs().to_vec(),
+            ..s.file().clone()
+        })
+        .unwrap();
         for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck, Solver::Capt] {
             let timing = solver.timing().unwrap_or(Timing::SameSpeed);
             let mut plan = planned(&s, solver, timing);
-            deconflict(&mut plan, &s, &s.uavs, &[]);
+            deconflict(&mut plan, &s, s.uavs(), &[]);
             if plan.summary.safe && plan.summary.complete {
                 let v = verify(&s, &plan, &[]);
                 prop_assert!(v.passed, "{}: {}", solver.name(), v.report());
@@ -309,11 +314,11 @@ fn a_spare_standing_on_a_position_takes_it_under_auto() {
     let spare_near = |p: &Plan| {
         let moved: std::collections::HashSet<&str> =
             p.moves.iter().map(|m| m.uav.as_str()).collect();
-        s.uavs.iter().any(|u| {
+        s.uavs().iter().any(|u| {
             !moved.contains(u.id.as_str())
                 && p.moves
                     .iter()
-                    .any(|m| u.start().distance(m.to) < s.safety_distance)
+                    .any(|m| u.start().distance(m.to) < s.safety_distance())
         })
     };
     assert!(spare_near(&layered));

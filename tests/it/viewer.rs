@@ -12,7 +12,7 @@
 //! says it was skipped and why.
 
 use crate::common::Sandbox;
-use cofre::plan::scenario::{Scenario, Uav};
+use cofre::plan::scenario::{Scenario, ScenarioFile, Uav};
 use cofre::{Solver, Timing, plan_barrier};
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -120,7 +120,7 @@ fn the_viewer_draws_the_plan_in_a_real_browser() {
             Uav::new(id, x, y)
         })
         .collect();
-    let scenario = Scenario::rectangle(100.0, 100.0, 40.0, uavs);
+    let scenario = Scenario::new(ScenarioFile::rectangle(100.0, 100.0, 40.0, uavs)).unwrap();
     let planned = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap();
     let plan = planned.plan;
     let v = cofre::verify(&scenario, &plan, &[]);
@@ -165,13 +165,13 @@ fn the_viewer_draws_the_plan_in_a_real_browser() {
         );
         // Every UAV where its trajectory puts it.
         let drawn = state["uavs"].as_array().unwrap();
-        assert_eq!(drawn.len(), scenario.uavs.len());
+        assert_eq!(drawn.len(), scenario.uavs().len());
         for d in drawn {
             let id = d[0].as_str().unwrap();
             let (x, y) = (d[1].as_f64().unwrap(), d[2].as_f64().unwrap());
             let want = match plan.moves.iter().find(|m| m.uav == id) {
                 Some(m) => m.trajectory().at(shown_t),
-                None => scenario.uavs.iter().find(|u| u.id == id).unwrap().start(),
+                None => scenario.uavs().iter().find(|u| u.id == id).unwrap().start(),
             };
             assert!(
                 (x - want.x).hypot(y - want.y) < 0.5,

@@ -72,6 +72,20 @@ pub use witness::distance_to_segment;
 /// by [`crate::plan::verify`]): disks of radius `r · (1 + SENSING_TOLERANCE)`.
 pub const SENSING_TOLERANCE: f64 = 1e-9;
 
+/// The radius a barrier check gives a sensing range `range`:
+/// `range · (1 + SENSING_TOLERANCE)`, so that positions computed in
+/// floating point exactly `range` apart (or `range` from a corner) still
+/// touch. Every check of a formation enlarges its ranges here, once.
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::certificate::{SENSING_TOLERANCE, sensing_radius};
+/// assert_eq!(sensing_radius(100.0), 100.0 * (1.0 + SENSING_TOLERANCE));
+/// ```
+pub fn sensing_radius(range: f64) -> f64 {
+    range * (1.0 + SENSING_TOLERANCE)
+}
+
 /// A side of a region: its index (from corner `index` to the next,
 /// counter-clockwise) and its name (`bottom`, `right`, `top`, `left` on a
 /// rectangle; `s1`, `s2`, … on a polygon). Written as its name.

@@ -15,7 +15,9 @@ use cofre::output::svg::{Caption, PathStyle};
 use cofre::plan::input::{parse_json, read_text};
 use cofre::plan::pipeline;
 use cofre::plan::report::{Check, CheckName, Status};
-use cofre::plan::scenario::{MAX_POSITIONS, Scenario, Uav};
+use cofre::plan::scenario::{
+    Altitude, AltitudeError, Loaded, MAX_POSITIONS, Scenario, ScenarioFile, Uav,
+};
 use cofre::plan::{Plan, PlanPosition};
 use cofre::solvers::{Solver, Timing};
 use cofre::validation::Validation;
@@ -241,7 +243,7 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
         Config::Positions { scenario, layout } => {
             let scenario = load_scenario(&scenario, layout)?;
             let field = scenario.field();
-            let positions = PlanPosition::list(&field, &scenario.positions());
+            let positions = PlanPosition::list(field, &scenario.positions());
             console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
             Ok(Outcome::Success)
         }
@@ -258,7 +260,7 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
         } => {
             let mut outputs = Outputs::new(&[]);
             let id = reserve(&mut outputs, output.as_deref())?;
-            let mut scenario = cofre::plan::generate::generate(&params)
+            let scenario = cofre::plan::generate::generate(&params)
                 .map_err(|e| anyhow!(with_flags(&e.to_string())))?;
             let text = match geojson {
                 None => scenario.to_json() + "\n",
@@ -280,9 +282,10 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
                     }
                     let frame = cofre::geometry::frame::GeoFrame::new(centre.0, centre.1, 0.0)?;
                     let shift = frame.to_local(corner.longitude, corner.latitude);
-                    scenario.translate(shift);
-                    scenario.frame = Some(frame);
-                    cofre::plan::geojson::scenario_to_geojson(&scenario)
+                    let mut file = scenario.file().clone();
+                    file.translate(shift);
+                    file.frame = Some(frame);
+                    cofre::plan::scenario::geojson::scenario_to_geojson(&file)
                         .expect("the scenario has a frame")
                 }
             };
@@ -315,38 +318,44 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
 }
 
 /// Reads and validates a scenario; with `--layout`, every region takes that
-/// layout (and the result is validated again: a star may not fit).
+/// layout (before validation: a file valid only with it is judged with it).
 fn load_scenario(path: &Path, layout: Option<LayoutKind>) -> Result<Scenario> {
     load_scenario_at(path, (layout, None))
 }
 
-/// [`load_scenario`], then with `--altitude` the formation at that
-/// altitude ([`Scenario::with_altitude`]), validated again.
+/// [`load_scenario`], with `--altitude` the formation at that altitude
+/// ([`ScenarioFile::with_altitude`]): the file is edited, then validated.
 fn load_scenario_at(
     path: &Path,
-    (layout, altitude): (Option<LayoutKind>, Option<cofre::plan::scenario::Altitude>),
+    (layout, altitude): (Option<LayoutKind>, Option<Altitude>),
 ) -> Result<Scenario> {
-    let Some(h) = altitude else {
-        let scenario = Scenario::load(path)?;
-        return Ok(match layout {
-            None => scenario,
-            Some(kind) => {
-                let s = scenario.with_layout(kind);
-                s.check()
-                    .map_err(|e| anyhow!("{}: with --layout {kind}: {e}", path.display()))?;
-                s
-            }
-        });
+    let mut loaded = Loaded::read(path)?;
+    if layout.is_none() && altitude.is_none() {
+        return Ok(loaded.validate()?);
+    }
+    let original = loaded.clone();
+    if let Some(kind) = layout {
+        loaded.file = loaded.file.with_layout(kind);
+    }
+    if let Some(h) = altitude {
+        loaded.file = loaded.file.with_altitude(h).map_err(|e| match e {
+            AltitudeError::AutoWithoutSensor => anyhow!("{}: --altitude auto: {e}", path.display()),
+            AltitudeError::Sensor(e) => anyhow!("{}: with --altitude: {e}", path.display()),
+        })?;
+    }
+    let edited = match loaded.validate() {
+        Ok(s) => return Ok(s),
+        Err(e) => e,
     };
-    // The altitude (and layout) asked for, then the validation: a file
-    // that holds only at another altitude is judged at this one.
-    Ok(Scenario::load_with(path, |s| {
-        let s = match layout {
-            Some(kind) => s.with_layout(kind),
-            None => s,
-        };
-        s.with_altitude(h)
-    })?)
+    // Only `--layout`, and the file is valid without it: the flag is the
+    // problem, and the message says so.
+    if let (Some(kind), None, cofre::plan::scenario::ScenarioError::Invalid { invalidity, .. }) =
+        (layout, altitude, &edited)
+        && original.validate().is_ok()
+    {
+        bail!("{}: with --layout {kind}: {invalidity}", path.display());
+    }
+    Err(edited.into())
 }
 
 /// `cofre layout`: per region its layout, edges, length and positions.
@@ -394,7 +403,7 @@ fn show_layout(
     if let Some(id) = svg_out {
         outputs.set(
             id,
-            cofre::output::svg::render_layout(&field, &positions).into_bytes(),
+            cofre::output::svg::render_layout(field, &positions).into_bytes(),
         );
     }
     if json {
@@ -502,7 +511,7 @@ fn verify(
     if let Some(k) = failures {
         let (formation, radii) = named_formation(&scenario, &plan);
         let report = cofre::barrier::failures::field_tolerance_mixed(
-            &scenario.field(),
+            scenario.field(),
             &formation,
             &radii,
             k,
@@ -563,7 +572,7 @@ fn failures_detail(r: &cofre::barrier::failures::FailureReport) -> String {
 fn formation_from(path: &Path, scenario: &Scenario) -> Result<(Vec<Point>, Vec<f64>)> {
     Ok(match points_from(path)? {
         Disks::Points(p) => {
-            let ranges = vec![scenario.sensing_range; p.len()];
+            let ranges = vec![scenario.sensing_range(); p.len()];
             (p, ranges)
         }
         Disks::Plan(plan) => (plan.formation(), scenario.move_ranges(&plan)),
@@ -741,8 +750,8 @@ fn intrude(
             (
                 field
                     .sites
-                    .into_iter()
-                    .map(|s| s.region)
+                    .iter()
+                    .map(|s| s.region.clone())
                     .collect::<Vec<_>>(),
                 ranges,
             )
@@ -752,31 +761,31 @@ fn intrude(
                 "note: no scenario given; using the regions and sensing range that {} claims (give SCENARIO PLAN to use the scenario's)",
                 path.display()
             ))?;
-            let claimed = Scenario {
+            // The plan's regions and range, checked as a scenario's are
+            // (with no fleet to check).
+            let claimed = ScenarioFile {
                 region: plan.region.clone(),
                 regions: plan.regions.clone(),
                 area: None,
                 layout: None,
-                sensing_range: plan.sensing_range,
+                sensing_range: Some(plan.sensing_range),
                 safety_distance: 0.0,
                 speed: 1.0,
-                uavs: vec![cofre::plan::scenario::Uav::new("probe", f64::NAN, f64::NAN)],
+                uavs: Vec::new(),
                 frame: None,
                 altitude: None,
                 layer_spacing: None,
                 vertical_speed: None,
                 sensor: None,
             };
-            if let Some(problem) = claimed.invalidities().into_iter().find(|e| {
-                !matches!(
-                    e,
-                    cofre::plan::scenario::Invalidity::NonFiniteCoordinate { .. }
-                        | cofre::plan::scenario::Invalidity::TooFewUavs { .. }
-                )
-            }) {
+            if let Some(problem) = claimed
+                .invalidities()
+                .into_iter()
+                .find(|e| !matches!(e, cofre::plan::scenario::Invalidity::NoUavs))
+            {
                 bail!("{}: {problem}", path.display());
             }
-            let field = claimed.field();
+            let field = claimed.build_field()?;
             // The plan's own claims: each move's range, else the plan's.
             let ranges: Vec<f64> = plan
                 .moves
@@ -972,16 +981,16 @@ fn repair(
     };
     let plan = &repaired.plan;
     if let Some(id) = svg_out {
-        let standing = Scenario {
-            uavs: plan
-                .repair
-                .iter()
-                .flat_map(|r| &r.formation)
-                .map(|s| Uav::new(s.uav.clone(), s.at[0], s.at[1]))
-                .collect(),
-            ..scenario.clone()
-        };
-        outputs.set(id, cofre::output::svg::render(&standing, plan).into_bytes());
+        let standing: Vec<Uav> = plan
+            .repair
+            .iter()
+            .flat_map(|r| &r.formation)
+            .map(|s| Uav::new(s.uav.clone(), s.at[0], s.at[1]))
+            .collect();
+        outputs.set(
+            id,
+            cofre::output::svg::render_fleet(&scenario, &standing, plan).into_bytes(),
+        );
     }
     deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
     let how = match repaired.strategy {
@@ -1448,8 +1457,8 @@ fn merge_experiments(console: &Console, parts: &[PathBuf], out: &Path) -> Result
 }
 
 fn demo(console: &Console, out: &Path) -> Result<Outcome> {
-    let scenario = Scenario::from_json(DEMO_SCENARIO).map_err(anyhow::Error::msg)?;
-    scenario.check().context("embedded demo scenario")?;
+    let scenario =
+        Scenario::new(ScenarioFile::from_json(DEMO_SCENARIO)?).context("embedded demo scenario")?;
     // The folders this run creates, deepest first, to take away again if
     // it fails (only while empty: nothing of anyone else's is removed).
     let created: Vec<PathBuf> = out
@@ -1486,15 +1495,16 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
     put(&mut outputs, "scenario.json", scenario.to_json() + "\n")?;
     let positions = scenario.positions();
     let (w, h) = scenario
+        .file()
         .region
         .as_ref()
         .and_then(|o| o.width.zip(o.height))
         .unwrap_or_default();
     let mut table = format!(
         "cofre demo: {w} × {h} m region, r = {} m, {} potential positions, {} UAVs\n\n",
-        scenario.sensing_range,
+        scenario.sensing_range(),
         positions.len(),
-        scenario.uavs.len()
+        scenario.uavs().len()
     );
     table.push_str(&format!(
         "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9}\n",

@@ -124,5 +124,6 @@ pub(super) fn write(plan: &Plan, field: &Field, place: Place) -> Vec<u8> {
             );
         }
     }
-    crate::plan::geojson::collection_text(&JsonValue::Object(member), &features).into_bytes()
+    crate::plan::scenario::geojson::collection_text(&JsonValue::Object(member), &features)
+        .into_bytes()
 }

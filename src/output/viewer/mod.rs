@@ -148,7 +148,7 @@ fn html_escape(s: &str) -> String {
 /// use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
 /// let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
 ///     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0), Uav::new("spare", 5.0, 5.0)];
-/// let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs);
+/// let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap();
 /// let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
 /// let v = cofre::verify(&scenario, &plan, &[]);
 /// let page = cofre::output::viewer::render(&scenario, &plan, &v);
@@ -206,7 +206,7 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         range: Vec::new(),
     };
     let range_of: HashMap<&str, f64> = scenario
-        .uavs
+        .uavs()
         .iter()
         .map(|u| (u.id.as_str(), scenario.range_of(u)))
         .collect();
@@ -232,14 +232,14 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
             range_of
                 .get(m.uav.as_str())
                 .copied()
-                .unwrap_or(scenario.sensing_range),
+                .unwrap_or(scenario.sensing_range()),
         );
         trajectories.push(t);
     }
     let moved: std::collections::HashSet<&str> =
         plan.moves.iter().map(|m| m.uav.as_str()).collect();
     for u in scenario
-        .uavs
+        .uavs()
         .iter()
         .filter(|u| !moved.contains(u.id.as_str()))
     {
@@ -264,9 +264,9 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         title: format!("cofre — {} plan, {} UAVs", plan.solver, fleet.ids.len()),
         solver: &plan.solver,
         timing: &plan.timing,
-        sensing_range: scenario.sensing_range,
-        safety_distance: scenario.safety_distance,
-        speed: scenario.speed,
+        sensing_range: scenario.sensing_range(),
+        safety_distance: scenario.safety_distance(),
+        speed: scenario.speed(),
         end,
         regions,
         area: field

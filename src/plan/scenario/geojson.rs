@@ -1,5 +1,5 @@
 //! Scenarios drawn on a map: a GeoJSON FeatureCollection (RFC 7946) in,
-//! a metre [`Scenario`] with its [`GeoFrame`] out, and back.
+//! a metre [`ScenarioFile`] with its [`GeoFrame`] out, and back.
 //!
 //! ```json
 //! {"type": "FeatureCollection",
@@ -46,11 +46,11 @@
 //! `area`, `uavs`).
 
 use crate::barrier::layout::LayoutKind;
-use crate::barrier::region::Outline;
 use crate::geometry::Point;
 use crate::geometry::frame::{FrameError, GeoFrame, MAX_RADIUS, check_lon_lat};
 use crate::plan::input::parse_json;
-use crate::plan::scenario::{Scenario, Uav};
+use crate::plan::scenario::Outline;
+use crate::plan::scenario::{ScenarioFile, Uav};
 use geojson::{Feature, FeatureCollection, GeometryValue, JsonObject, JsonValue};
 
 /// Why a GeoJSON document is not a scenario.
@@ -173,7 +173,7 @@ pub enum FeatureProblem {
 ///
 /// # Examples
 /// ```
-/// use cofre::plan::geojson::is_geojson;
+/// use cofre::plan::scenario::geojson::is_geojson;
 /// assert!(is_geojson(r#"{"features": [], "type": "FeatureCollection"}"#));
 /// assert!(!is_geojson(r#"{"region": {"width": 1, "height": 1}}"#));
 /// ```
@@ -390,8 +390,8 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
 /// its area and its UAVs came from.
 #[derive(Clone, Debug)]
 pub struct Drawn {
-    /// The scenario in the metres of its frame.
-    pub scenario: Scenario,
+    /// The scenario in the metres of its frame (not yet validated).
+    pub scenario: ScenarioFile,
     /// Feature names (`features[3] (uav "u7")`) of the regions, in order.
     pub region_features: Vec<String>,
     /// Feature name of the area.
@@ -406,9 +406,9 @@ impl Drawn {
     ///
     /// # Examples
     /// ```
-    /// # use cofre::plan::geojson::Drawn;
-    /// # use cofre::plan::scenario::Scenario;
-    /// let d = Drawn { scenario: Scenario::rectangle(1.0, 1.0, 1.0, vec![]),
+    /// # use cofre::plan::scenario::geojson::Drawn;
+    /// # use cofre::plan::scenario::ScenarioFile;
+    /// let d = Drawn { scenario: ScenarioFile::rectangle(1.0, 1.0, 1.0, vec![]),
     ///     region_features: vec!["features[0] (region)".into()], area_feature: None,
     ///     uav_features: vec!["features[1] (uav \"a\")".into()] };
     /// assert_eq!(d.feature_of("uavs[0].x").as_deref(), Some("features[1] (uav \"a\")"));
@@ -443,7 +443,7 @@ impl Drawn {
 ///
 /// # Examples
 /// ```
-/// use cofre::plan::geojson::scenario_from_geojson;
+/// use cofre::plan::scenario::geojson::scenario_from_geojson;
 /// let text = r#"{"type": "FeatureCollection", "cofre": {"sensing_range": 100},
 ///   "features": [
 ///     {"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon",
@@ -456,7 +456,8 @@ impl Drawn {
 /// assert!(s.frame.is_some());
 /// ```
 pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
-    let collection: FeatureCollection = parse_json(text).map_err(GeoJsonError::Syntax)?;
+    let collection: FeatureCollection =
+        parse_json(text).map_err(|e| GeoJsonError::Syntax(e.to_string()))?;
     let mut parameters: JsonObject = match collection
         .foreign_members
         .as_ref()
@@ -593,8 +594,8 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             serde_json::to_value(&area).expect("plain data"),
         );
     }
-    let mut scenario: Scenario = serde_path_to_error::deserialize(JsonValue::Object(parameters))
-        .map_err(|e| {
+    let mut scenario: ScenarioFile =
+        serde_path_to_error::deserialize(JsonValue::Object(parameters)).map_err(|e| {
             let path = e.path().to_string();
             GeoJsonError::Parameters(if path == "." || path.is_empty() {
                 e.inner().to_string()
@@ -605,7 +606,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     scenario.frame = Some(frame);
     scenario
         .resolve_sensor()
-        .map_err(GeoJsonError::Parameters)?;
+        .map_err(|e| GeoJsonError::Parameters(e.to_string()))?;
     let names = |role: Role| -> Vec<String> {
         read.iter()
             .filter(|r| r.role == role)
@@ -623,7 +624,8 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
 /// The scenario as a GeoJSON FeatureCollection in longitude and latitude
 /// (what `cofre generate --geojson` writes): one Polygon feature per region
 /// and for the area, one Point per UAV, the parameters and the frame in
-/// the `cofre` member. `None` when the scenario has no frame.
+/// the `cofre` member (every parameter the file has: what the reader
+/// reads, the writer writes). `None` when the scenario has no frame.
 ///
 /// Reading the result back with [`scenario_from_geojson`] gives the same
 /// scenario to within the frame's round trip (well under a millimetre),
@@ -632,14 +634,14 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
 /// # Examples
 /// ```
 /// use cofre::geometry::frame::GeoFrame;
-/// use cofre::plan::geojson::{scenario_from_geojson, scenario_to_geojson};
-/// use cofre::plan::scenario::{Scenario, Uav};
-/// let mut s = Scenario::rectangle(500.0, 300.0, 60.0, vec![Uav::new("u1", 10.0, 20.0)]);
+/// use cofre::plan::scenario::geojson::{scenario_from_geojson, scenario_to_geojson};
+/// use cofre::plan::scenario::{ScenarioFile, Uav};
+/// let mut s = ScenarioFile::rectangle(500.0, 300.0, 60.0, vec![Uav::new("u1", 10.0, 20.0)]);
 /// s.frame = Some(GeoFrame::new(2.35, 48.85, 0.0).unwrap());
 /// let back = scenario_from_geojson(&scenario_to_geojson(&s).unwrap()).unwrap().scenario;
 /// assert!((back.uavs[0].x - 10.0).abs() < 1e-6 && (back.uavs[0].y - 20.0).abs() < 1e-6);
 /// ```
-pub fn scenario_to_geojson(scenario: &Scenario) -> Option<String> {
+pub fn scenario_to_geojson(scenario: &ScenarioFile) -> Option<String> {
     let frame = scenario.frame?;
     let lon_lat = |p: Point| -> Vec<f64> {
         let (lon, lat) = frame.to_geodetic(p);
@@ -720,20 +722,15 @@ pub fn scenario_to_geojson(scenario: &Scenario) -> Option<String> {
             properties,
         ));
     }
-    let mut parameters = JsonObject::new();
-    parameters.insert("sensing_range".into(), scenario.sensing_range.into());
-    parameters.insert("safety_distance".into(), scenario.safety_distance.into());
-    parameters.insert("speed".into(), scenario.speed.into());
-    if let Some(layout) = scenario.layout {
-        parameters.insert("layout".into(), layout.name().into());
+    // Every parameter as the JSON scenario writes it, but for what the
+    // features carry.
+    let mut parameters = match serde_json::to_value(scenario).expect("plain data") {
+        JsonValue::Object(map) => map,
+        _ => unreachable!("a scenario serializes as an object"),
+    };
+    for key in ["region", "regions", "area", "uavs"] {
+        parameters.remove(key);
     }
-    if let Some(a) = scenario.altitude {
-        parameters.insert("altitude".into(), a.into());
-    }
-    parameters.insert(
-        "frame".into(),
-        serde_json::to_value(frame).expect("plain data"),
-    );
     Some(collection_text(&JsonValue::Object(parameters), &features))
 }
 

@@ -1,0 +1,669 @@
+//! The rules a scenario file must keep ([`Validation`] for
+//! [`ScenarioFile`]): bounds, regions that do not overlap, layouts that
+//! can be built, a fleet that starts apart and can fill the barrier.
+
+use super::file::{Outline, ScenarioFile};
+use super::invalid::{Invalidity, id_problem};
+use super::{
+    MAX_ALTITUDE, MAX_EXTENT, MAX_POSITIONS, MAX_REGIONS, MAX_SPEED, MAX_UAVS, MIN_RANGE,
+    MIN_SPEED, SensorError,
+};
+use crate::barrier::Field;
+use crate::barrier::potential_positions::{position_count, potential_positions};
+use crate::geometry::point_grid::close_pairs;
+use crate::validation::Validation;
+use std::collections::HashMap;
+use std::ops::ControlFlow;
+
+impl ScenarioFile {
+    /// Validates the regions, area and layouts; returns the field when they
+    /// are sound.
+    fn visit_field(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) -> Option<Field> {
+        macro_rules! report {
+            ($e:expr) => {
+                if visit($e).is_break() {
+                    return None;
+                }
+            };
+        }
+        match (&self.region, &self.regions) {
+            (None, None) => {
+                report!(Invalidity::RegionCount("neither"));
+                return None;
+            }
+            (Some(_), Some(_)) => {
+                report!(Invalidity::RegionCount("both"));
+                return None;
+            }
+            (None, Some(list)) if list.is_empty() => {
+                report!(Invalidity::RegionCount("an empty `regions`"));
+                return None;
+            }
+            (None, Some(list)) if list.len() > MAX_REGIONS => {
+                report!(Invalidity::TooManyRegions {
+                    count: list.len(),
+                    limit: MAX_REGIONS
+                });
+                return None;
+            }
+            _ => {}
+        }
+        let mut ok = true;
+        let mut bounded =
+            |field: &str, o: &Outline, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>| {
+                let mut values: Vec<(String, f64, f64)> = Vec::new();
+                if let Some(w) = o.width {
+                    values.push((format!("{field}.width"), w, 0.0));
+                }
+                if let Some(h) = o.height {
+                    values.push((format!("{field}.height"), h, 0.0));
+                }
+                for (k, c) in o.polygon.iter().flatten().enumerate() {
+                    values.push((format!("{field}.polygon[{k}][0]"), c[0], -MAX_EXTENT));
+                    values.push((format!("{field}.polygon[{k}][1]"), c[1], -MAX_EXTENT));
+                }
+                for (name, value, min) in values {
+                    if min == 0.0 && !(value.is_finite() && value > 0.0) {
+                        ok = false;
+                        if visit(Invalidity::NotPositive { field: name, value }).is_break() {
+                            return false;
+                        }
+                    } else if !(value >= min && value <= MAX_EXTENT) {
+                        ok = false;
+                        if visit(Invalidity::OutOfBounds {
+                            field: name,
+                            value,
+                            min,
+                            max: MAX_EXTENT,
+                        })
+                        .is_break()
+                        {
+                            return false;
+                        }
+                    }
+                }
+                true
+            };
+        let outlines = self.outlines();
+        for (field, o, _) in &outlines {
+            if !bounded(field, o, visit) {
+                return None;
+            }
+        }
+        if let Some(a) = &self.area
+            && !bounded("area", a, visit)
+        {
+            return None;
+        }
+        if !ok {
+            return None;
+        }
+        // Region ids.
+        if self.regions.is_some() {
+            let mut seen: HashMap<&str, usize> = HashMap::new();
+            for (i, (field, o, _)) in outlines.iter().enumerate() {
+                let problem = match o.id.as_deref() {
+                    None => Some("missing: each of several regions needs an id".to_string()),
+                    Some(id) => id_problem(id).map(|p| format!("{p}: {id:?}")).or_else(|| {
+                        seen.get(id)
+                            .map(|j| format!("\"{id}\" also names regions[{j}]"))
+                    }),
+                };
+                if let Some(problem) = problem {
+                    report!(Invalidity::RegionId {
+                        field: field.clone(),
+                        problem
+                    });
+                    return None;
+                }
+                seen.insert(o.id.as_deref().unwrap_or_default(), i);
+            }
+        } else if let Some(id) = self.region.as_ref().and_then(|o| o.id.as_deref())
+            && let Some(p) = id_problem(id)
+        {
+            report!(Invalidity::RegionId {
+                field: "region".into(),
+                problem: format!("{p}: {id:?}")
+            });
+            return None;
+        }
+        let field = match self.build_field() {
+            Ok(f) => f,
+            Err(e) => {
+                report!(e);
+                return None;
+            }
+        };
+        // Regions must not overlap: decided exactly
+        // ([`crate::geometry::polygon::interiors_meet`]); the area in common
+        // (floating point, by `geo`) is only reported.
+        for i in 0..field.sites.len() {
+            for j in i + 1..field.sites.len() {
+                let (a, b) = (&field.sites[i].region, &field.sites[j].region);
+                if crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
+                    let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
+                    report!(Invalidity::Overlap {
+                        first: a.id.clone(),
+                        second: b.id.clone(),
+                        area: common
+                    });
+                }
+            }
+        }
+        Some(field)
+    }
+
+    /// Where starts must be, for messages.
+    fn start_place(&self, field: &Field) -> String {
+        if self.area.is_some() {
+            return "the area".into();
+        }
+        match field.sites.as_slice() {
+            [one] => match one.region.extent() {
+                Some((w, h)) => format!("the region [0, {w}] × [0, {h}]"),
+                None => "the region's polygon".into(),
+            },
+            _ => "every region".into(),
+        }
+    }
+}
+
+fn positive(field: &str, value: f64) -> Option<Invalidity> {
+    (!(value.is_finite() && value > 0.0)).then(|| Invalidity::NotPositive {
+        field: field.to_string(),
+        value,
+    })
+}
+
+impl Validation for ScenarioFile {
+    type Invalidity = Invalidity;
+
+    fn visit_invalidities(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) {
+        macro_rules! report {
+            ($e:expr) => {
+                if visit($e).is_break() {
+                    return;
+                }
+            };
+        }
+        let mut stopped = false;
+        let field = self.visit_field(&mut |e| {
+            let flow = visit(e);
+            stopped |= flow.is_break();
+            flow
+        });
+        if stopped {
+            return;
+        }
+        let mut range_ok = true;
+        // Unresolved (a file built in code with neither a range nor a
+        // sensor): refused, and nothing that needs a range is checked.
+        let range = match self.sensing_range {
+            Some(r) => r,
+            None => {
+                range_ok = false;
+                report!(Invalidity::Sensor(SensorError::MissingRange));
+                0.0
+            }
+        };
+        let given: &[(&str, f64, f64, f64)] = if self.sensing_range.is_some() {
+            &[
+                ("sensing_range", range, MIN_RANGE, MAX_EXTENT),
+                ("speed", self.speed, MIN_SPEED, MAX_SPEED),
+            ]
+        } else {
+            &[("speed", self.speed, MIN_SPEED, MAX_SPEED)]
+        };
+        for &(name, value, min, max) in given {
+            let problem = positive(name, value).or_else(|| {
+                (value < min || value > max).then(|| Invalidity::OutOfBounds {
+                    field: name.to_string(),
+                    value,
+                    min,
+                    max,
+                })
+            });
+            if let Some(e) = problem {
+                range_ok &= name == "speed";
+                report!(e);
+            }
+        }
+        let safety = self.safety_distance;
+        let safety_ok = (0.0..=MAX_EXTENT).contains(&safety);
+        if !(safety.is_finite() && safety >= 0.0) {
+            report!(Invalidity::BadSafetyDistance(safety));
+        } else if !safety_ok {
+            report!(Invalidity::OutOfBounds {
+                field: "safety_distance".into(),
+                value: safety,
+                min: 0.0,
+                max: MAX_EXTENT
+            });
+        }
+        if let Some(frame) = &self.frame
+            && let Err(problem) = frame.check()
+        {
+            report!(Invalidity::Frame(problem));
+        }
+        let altitude = self.altitude.unwrap_or(0.0);
+        if !(-MAX_ALTITUDE..=MAX_ALTITUDE).contains(&altitude) {
+            report!(Invalidity::OutOfBounds {
+                field: "altitude".into(),
+                value: altitude,
+                min: -MAX_ALTITUDE,
+                max: MAX_ALTITUDE
+            });
+        }
+        if let Some(v) = self.vertical_speed
+            && let Some(e) = positive("vertical_speed", v).or_else(|| {
+                (!(MIN_SPEED..=MAX_SPEED).contains(&v)).then(|| Invalidity::OutOfBounds {
+                    field: "vertical_speed".into(),
+                    value: v,
+                    min: MIN_SPEED,
+                    max: MAX_SPEED,
+                })
+            })
+        {
+            report!(e);
+        }
+        if let Some(h) = self.layer_spacing
+            && !(h.is_finite() && h >= self.safety_distance.max(MIN_RANGE) && h <= MAX_ALTITUDE)
+        {
+            report!(Invalidity::OutOfBounds {
+                field: "layer_spacing".into(),
+                value: h,
+                min: self.safety_distance.max(MIN_RANGE),
+                max: MAX_ALTITUDE
+            });
+        }
+        if field.is_some() && range_ok && safety_ok && range < safety {
+            report!(Invalidity::RangeBelowSafety { range, safety });
+        }
+        let mut positions_needed = None;
+        if let Some(field) = &field
+            && range_ok
+        {
+            let count = position_count(field, range);
+            if count > MAX_POSITIONS {
+                report!(Invalidity::TooManyPositions {
+                    range,
+                    count,
+                    limit: MAX_POSITIONS
+                });
+            } else if safety_ok && self.uavs.len() < count && !self.mixed_ranges(range) {
+                // Merging only removes positions: with at least `count`
+                // UAVs there are enough, and nothing need be built here.
+                positions_needed =
+                    Some(potential_positions(field, range, self.safety_distance).len());
+            }
+        }
+        if self.uavs.is_empty() {
+            report!(Invalidity::NoUavs);
+        }
+        if self.uavs.len() > MAX_UAVS {
+            report!(Invalidity::TooManyUavs {
+                count: self.uavs.len(),
+                limit: MAX_UAVS
+            });
+            return;
+        }
+        let mut ids: HashMap<&str, usize> = HashMap::new();
+        let mut coordinates_ok = true;
+        let place = field.as_ref().map(|f| self.start_place(f));
+        for (index, uav) in self.uavs.iter().enumerate() {
+            if let Some(problem) = id_problem(&uav.id) {
+                report!(Invalidity::BadId {
+                    index,
+                    id: uav.id.chars().take(64).collect(),
+                    problem
+                });
+            }
+            if let Some(&first) = ids.get(uav.id.as_str()) {
+                report!(Invalidity::DuplicateId {
+                    id: uav.id.clone(),
+                    first,
+                    second: index
+                });
+            } else {
+                ids.insert(&uav.id, index);
+            }
+            if let Some(a) = uav.altitude
+                && !(-MAX_ALTITUDE..=MAX_ALTITUDE).contains(&a)
+            {
+                report!(Invalidity::OutOfBounds {
+                    field: format!("uavs[{index}].altitude"),
+                    value: a,
+                    min: -MAX_ALTITUDE,
+                    max: MAX_ALTITUDE
+                });
+            }
+            if let Some(v) = uav.speed {
+                let name = format!("uavs[{index}].speed");
+                if let Some(e) = positive(&name, v).or_else(|| {
+                    (!(MIN_SPEED..=MAX_SPEED).contains(&v)).then(|| Invalidity::OutOfBounds {
+                        field: name.clone(),
+                        value: v,
+                        min: MIN_SPEED,
+                        max: MAX_SPEED,
+                    })
+                }) {
+                    report!(e);
+                }
+            }
+            if let Some(r) = uav.sensing_range {
+                let name = format!("uavs[{index}].sensing_range");
+                let least = MIN_RANGE.max(if safety_ok { safety } else { 0.0 });
+                if let Some(e) = positive(&name, r).or_else(|| {
+                    (!(least..=MAX_EXTENT).contains(&r)).then(|| Invalidity::OutOfBounds {
+                        field: name.clone(),
+                        value: r,
+                        min: least,
+                        max: MAX_EXTENT,
+                    })
+                }) {
+                    report!(e);
+                } else if let Some(field) = &field {
+                    let count = position_count(field, r);
+                    if count > MAX_POSITIONS {
+                        report!(Invalidity::UavTooManyPositions {
+                            index,
+                            range: r,
+                            count,
+                            limit: MAX_POSITIONS
+                        });
+                    }
+                }
+            }
+            let mut bounded = true;
+            for (axis, value) in [("x", uav.x), ("y", uav.y)] {
+                if !value.is_finite() {
+                    coordinates_ok = false;
+                    bounded = false;
+                    report!(Invalidity::NonFiniteCoordinate {
+                        index,
+                        id: uav.id.clone(),
+                        axis,
+                        value
+                    });
+                } else if value.abs() > MAX_EXTENT {
+                    bounded = false;
+                    report!(Invalidity::OutOfBounds {
+                        field: format!("uavs[{index}].{axis}"),
+                        value,
+                        min: -MAX_EXTENT,
+                        max: MAX_EXTENT
+                    });
+                }
+            }
+            if let (Some(field), Some(place)) = (&field, &place)
+                && bounded
+                && !field.may_start_at(uav.start())
+            {
+                report!(Invalidity::OutsideRegion {
+                    index,
+                    id: uav.id.clone(),
+                    x: uav.x,
+                    y: uav.y,
+                    place: place.clone()
+                });
+            }
+        }
+        if coordinates_ok && safety_ok {
+            let mut stop = false;
+            close_pairs(
+                &self.uavs.iter().map(super::Uav::start).collect::<Vec<_>>(),
+                safety,
+                &mut |i, j, distance| {
+                    let e = Invalidity::TooClose {
+                        first: self.uavs[i].id.clone(),
+                        second: self.uavs[j].id.clone(),
+                        distance,
+                        safety,
+                    };
+                    stop = visit(e).is_break();
+                    if stop {
+                        ControlFlow::Break(())
+                    } else {
+                        ControlFlow::Continue(())
+                    }
+                },
+            );
+            if stop {
+                return;
+            }
+        }
+        if let Some(need) = positions_needed
+            && !self.uavs.is_empty()
+            && self.uavs.len() < need
+            && !self.mixed_ranges(range)
+        {
+            report!(Invalidity::TooFewUavs {
+                have: self.uavs.len(),
+                need
+            });
+        }
+        // A mixed fleet: its range classes' positions together within the
+        // limit, and one class whose UAVs (those with at least that range)
+        // can fill the positions spaced that far apart.
+        if let Some(field) = &field
+            && range_ok
+            && safety_ok
+            && self.mixed_ranges(range)
+            && self.uavs.iter().all(|u| {
+                u.sensing_range
+                    .is_none_or(|r| r >= safety && (MIN_RANGE..=MAX_EXTENT).contains(&r))
+            })
+        {
+            let classes = self.range_classes(range);
+            let count = classes
+                .iter()
+                .fold(0usize, |n, &r| n.saturating_add(position_count(field, r)));
+            if count > MAX_POSITIONS {
+                report!(Invalidity::ClassPositions {
+                    classes: classes.len(),
+                    count,
+                    limit: MAX_POSITIONS
+                });
+            } else {
+                let counts = self.class_counts(field, range);
+                if counts.iter().all(|&(_, have, need)| have < need) {
+                    let (range, have, need) = *counts
+                        .iter()
+                        .max_by(|a, b| {
+                            (a.1 as f64 / a.2 as f64).total_cmp(&(b.1 as f64 / b.2 as f64))
+                        })
+                        .expect("a class");
+                    report!(Invalidity::NoRangeClass { range, have, need });
+                }
+            }
+        }
+    }
+}
+
+impl ScenarioFile {
+    /// Per range class (longest first): the range, how many UAVs have at
+    /// least that range, and how many positions spaced that far apart
+    /// there are.
+    fn class_counts(&self, field: &Field, range: f64) -> Vec<(f64, usize, usize)> {
+        let ranges: Vec<f64> = self
+            .uavs
+            .iter()
+            .map(|u| u.sensing_range.unwrap_or(range))
+            .collect();
+        crate::solvers::mixed_ranges::range_classes(field, &ranges, self.safety_distance)
+            .into_iter()
+            .map(|c| (c.range, c.uavs, c.positions.len()))
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED, Uav};
+
+    fn scenario(uavs: &[(f64, f64)]) -> ScenarioFile {
+        ScenarioFile::rectangle(
+            100.0,
+            100.0,
+            80.0,
+            uavs.iter()
+                .enumerate()
+                .map(|(i, &(x, y))| Uav::new(format!("u{}", i + 1), x, y))
+                .collect(),
+        )
+    }
+
+    #[test]
+    fn defaults_apply() {
+        let s = ScenarioFile::from_json(
+            r#"{"region":{"width":10,"height":10},"sensing_range":5,"uavs":[]}"#,
+        )
+        .unwrap();
+        assert_eq!(s.safety_distance, DEFAULT_SAFETY_DISTANCE);
+        assert_eq!(s.speed, DEFAULT_SPEED);
+    }
+
+    #[test]
+    fn valid_scenario_passes() {
+        // 100 × 100, r = 80: D = 141.4, points at 80 and T on each line: 4.
+        let s = scenario(&[(10.0, 10.0), (20.0, 10.0), (30.0, 10.0), (40.0, 10.0)]);
+        assert_eq!(s.check(), Ok(()));
+    }
+
+    #[test]
+    fn first_or_all_problems() {
+        let mut s = scenario(&[(10.0, 10.0), (11.0, 10.0), (200.0, 5.0)]);
+        s.uavs[2].id = "u1".into();
+        let all = s.invalidities();
+        assert!(matches!(all[0], Invalidity::DuplicateId { .. }), "{all:?}");
+        assert!(
+            all.iter()
+                .any(|e| matches!(e, Invalidity::OutsideRegion { index: 2, .. }))
+        );
+        assert!(all.iter().any(|e| matches!(e, Invalidity::TooClose { .. })));
+        assert!(
+            all.iter()
+                .any(|e| matches!(e, Invalidity::TooFewUavs { have: 3, need: 4 }))
+        );
+        assert_eq!(s.check(), Err(all[0].clone()));
+    }
+
+    /// Files hold the exact doubles: writing and reading back changes no
+    /// bit (serde_json's `float_roundtrip`; without it the parser may land
+    /// one ulp off, and a re-read instance is not the same instance).
+    #[test]
+    fn json_round_trips_every_coordinate_exactly() {
+        let mut state = 3;
+        let uavs: Vec<(f64, f64)> = (0..500)
+            .map(|_| {
+                let x = crate::test_rng::splitmix(&mut state) * 1000.0;
+                let y = crate::test_rng::splitmix(&mut state) * 1000.0;
+                ((x * 1000.0).round() / 1000.0, y)
+            })
+            .collect();
+        let s = scenario(&uavs);
+        let back = ScenarioFile::from_json(&s.to_json()).unwrap();
+        for (a, b) in s.uavs.iter().zip(&back.uavs) {
+            assert_eq!(
+                (a.x.to_bits(), a.y.to_bits()),
+                (b.x.to_bits(), b.y.to_bits())
+            );
+        }
+        assert_eq!(back, s);
+    }
+
+    #[test]
+    fn close_pairs_name_both_in_order() {
+        let s = scenario(&[(10.0, 10.0), (50.0, 50.0), (12.0, 10.0), (90.0, 90.0)]);
+        match s.check() {
+            Err(Invalidity::TooClose {
+                first,
+                second,
+                distance,
+                ..
+            }) => {
+                assert_eq!(
+                    (first.as_str(), second.as_str(), distance),
+                    ("u1", "u3", 2.0)
+                );
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    fn parse(text: &str) -> Result<(), String> {
+        let s = ScenarioFile::from_json(text).map_err(|e| e.to_string())?;
+        s.check().map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn polygon_and_region_rules_are_named() {
+        let uav = r#""uavs": [{"id": "a", "x": 1, "y": 1}]"#;
+        let cases = [
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,10],[10,0],[0,10]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "field `region`: `polygon`: side 0",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,0]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "2 corners",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"width": 10, "height": 10, "polygon": [[0,0],[1,0],[0,1]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "either `width` and `height` or `polygon`",
+            ),
+            (
+                format!(r#"{{"sensing_range": 50, {uav}}}"#),
+                "give `region`",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"id": "a", "width": 10, "height": 10}}, {{"id": "b", "polygon": [[5,5],[20,5],[20,20]]}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "\"a\" and \"b\" overlap",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"id": "a", "width": 10, "height": 10}}, {{"id": "a", "polygon": [[20,0],[30,0],[30,10]]}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "`regions[1].id`: \"a\" also names regions[0]",
+            ),
+            (
+                format!(
+                    r#"{{"regions": [{{"width": 10, "height": 10}}], "sensing_range": 50, {uav}}}"#
+                ),
+                "`regions[0].id`: missing",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[1e9,0],[0,1]]}}, "sensing_range": 50, {uav}}}"#
+                ),
+                "`region.polygon[1][0]`",
+            ),
+            (
+                format!(
+                    r#"{{"region": {{"polygon": [[0,0],[10,0],[10,10],[5,2],[0,10]]}}, "layout": "diagonals", "sensing_range": 50, {uav}}}"#
+                ),
+                "spoke",
+            ),
+        ];
+        for (text, needle) in cases {
+            let e = parse(&text).unwrap_err();
+            assert!(e.contains(needle), "{needle}: {e}");
+        }
+        // Touching regions (a shared side) do not overlap; a start outside
+        // both is named.
+        let ok = String::from(
+            r#"{"regions": [{"id": "a", "width": 10, "height": 10}, {"id": "b", "polygon": [[10,0],[20,0],[20,10],[10,10]]}], "sensing_range": 50, "uavs": [{"id": "u", "x": 30, "y": 1}]}"#,
+        );
+        let e = parse(&ok).unwrap_err();
+        assert!(e.contains("outside every region"), "{e}");
+    }
+}

@@ -118,6 +118,93 @@ pub struct Check {
     pub status: Status,
     /// The numbers, and the first offenders when it fails.
     pub detail: String,
+    /// Every offender a failing check found, with what it concerns (the
+    /// text's first few are in `detail`), so that a library user need not
+    /// parse the text. Not written to files: the detail is the record.
+    #[serde(skip)]
+    pub problems: Vec<Problem>,
+}
+
+impl Check {
+    /// A check with no structured problems.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::report::{Check, CheckName, Status};
+    /// let c = Check::new(CheckName::Crossings, Status::Info, "0 proper crossings");
+    /// assert!(c.problems.is_empty());
+    /// ```
+    pub fn new(name: CheckName, status: Status, detail: impl Into<String>) -> Check {
+        Check {
+            name,
+            status,
+            detail: detail.into(),
+            problems: Vec::new(),
+        }
+    }
+}
+
+/// One thing a failing check found: its text, and the UAV, position and
+/// time it concerns when it concerns one.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::report::Problem;
+/// let p = Problem::uav("u7", "u7: 12 m/s above the limit 10");
+/// assert_eq!((p.uav.as_deref(), p.position), (Some("u7"), None));
+/// ```
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Problem {
+    /// What is wrong, as the report words it.
+    pub text: String,
+    /// The UAV it concerns.
+    pub uav: Option<String>,
+    /// The position it concerns (`p12`).
+    pub position: Option<String>,
+    /// When, seconds, for a problem in time.
+    pub time: Option<f64>,
+}
+
+impl Problem {
+    /// A problem of no one UAV or position.
+    pub fn new(text: impl Into<String>) -> Problem {
+        Problem {
+            text: text.into(),
+            ..Problem::default()
+        }
+    }
+
+    /// A problem of UAV `uav`.
+    pub fn uav(uav: &str, text: impl Into<String>) -> Problem {
+        Problem {
+            uav: Some(uav.to_string()),
+            ..Problem::new(text)
+        }
+    }
+
+    /// A problem of position `position`.
+    pub fn position(position: &str, text: impl Into<String>) -> Problem {
+        Problem {
+            position: Some(position.to_string()),
+            ..Problem::new(text)
+        }
+    }
+
+    /// This problem, also of position `position`.
+    pub fn at_position(self, position: &str) -> Problem {
+        Problem {
+            position: Some(position.to_string()),
+            ..self
+        }
+    }
+
+    /// This problem, at time `t`.
+    pub fn at_time(self, t: f64) -> Problem {
+        Problem {
+            time: Some(t),
+            ..self
+        }
+    }
 }
 
 /// The closest pair over the whole flight.
@@ -187,8 +274,7 @@ impl Verification {
     /// # Examples
     /// ```
     /// use cofre::plan::report::{Check, CheckName, Status, Verification};
-    /// let v = Verification::from_checks(vec![Check {
-    ///     name: CheckName::Timing, status: Status::Pass, detail: String::new() }]);
+    /// let v = Verification::from_checks(vec![Check::new(CheckName::Timing, Status::Pass, "")]);
     /// assert_eq!(v.status(CheckName::Timing), Some(Status::Pass));
     /// assert_eq!(v.status(CheckName::Separation), None);
     /// assert!(v.passed);

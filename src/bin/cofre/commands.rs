@@ -516,11 +516,11 @@ fn verify(
             &radii,
             k,
         )?;
-        v.push(Check {
-            name: CheckName::Failures,
-            status: Status::Info,
-            detail: failures_detail(&report),
-        });
+        v.push(Check::new(
+            CheckName::Failures,
+            Status::Info,
+            failures_detail(&report),
+        ));
         v.failures = Some(report);
     }
     if json {

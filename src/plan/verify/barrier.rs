@@ -1,0 +1,72 @@
+//! The `barrier` check: the sensing disks at every UAV's final place (each
+//! its own range, from the scenario) cover every layout edge of every
+//! region ([`crate::barrier::coverage`]).
+
+use super::context::Context;
+use super::separation::Flights;
+use super::verdict;
+use crate::barrier::coverage::edge_gaps_mixed;
+use crate::barrier::layout::LayoutKind;
+use crate::geometry::Point;
+use crate::plan::report::{Check, CheckName, Gap, Problem};
+use crate::plan::scenario::ranges_text;
+
+/// The barrier check, and the uncovered stretches.
+pub(super) fn check(ctx: &Context<'_>, flights: &Flights) -> (Check, Vec<Gap>) {
+    let (scenario, field) = (ctx.scenario, ctx.field);
+    let finals: Vec<Point> = flights.trajectories.iter().map(|t| t.to).collect();
+    let final_ranges: Vec<f64> = flights.ids.iter().map(|id| ctx.own_range(id)).collect();
+    let paper = field.sites.len() == 1
+        && field.sites[0].layout.kind == LayoutKind::Diagonals
+        && field.sites[0].region.is_rectangle();
+    let mut gaps = Vec::new();
+    for site in &field.sites {
+        for (k, edge) in site.layout.edges.iter().enumerate() {
+            for (from, to) in edge_gaps_mixed(edge, &finals, &final_ranges) {
+                gaps.push(Gap {
+                    region: site.region.id.clone(),
+                    barrier: k + 1,
+                    from,
+                    to,
+                });
+            }
+        }
+    }
+    let problems: Vec<Problem> = gaps
+        .iter()
+        .map(|g| {
+            Problem::new(if paper {
+                format!(
+                    "L{} uncovered from {:.3} to {:.3} m",
+                    g.barrier, g.from, g.to
+                )
+            } else {
+                format!(
+                    "region {} edge {} uncovered from {:.3} to {:.3} m",
+                    g.region, g.barrier, g.from, g.to
+                )
+            })
+        })
+        .collect();
+    let radius_text = if scenario.mixed_ranges() {
+        format!(
+            "each its UAV's range: {} m",
+            ranges_text(&scenario.range_classes())
+        )
+    } else {
+        format!("r = {} m", scenario.sensing_range())
+    };
+    let pass = if paper {
+        format!(
+            "both diagonals covered by the {} sensing disks ({radius_text})",
+            finals.len(),
+        )
+    } else {
+        format!(
+            "every layout edge of {} region(s) covered by the {} sensing disks ({radius_text})",
+            field.sites.len(),
+            finals.len(),
+        )
+    };
+    (verdict(CheckName::Barrier, problems, pass), gaps)
+}

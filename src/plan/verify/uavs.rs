@@ -1,0 +1,53 @@
+//! The `uavs` check: every UAV of the fleet appears exactly once, in a
+//! move, `idle` or `unassigned`, and no unknown UAV does.
+
+use super::context::Context;
+use super::{some, verdict};
+use crate::plan::report::{Check, CheckName, Problem};
+use std::collections::HashMap;
+
+/// Every UAV of the fleet exactly once, none unknown.
+pub(super) fn check(ctx: &Context<'_>) -> Check {
+    let plan = ctx.plan;
+    let mut seen: HashMap<&str, usize> = HashMap::new();
+    for id in plan
+        .moves
+        .iter()
+        .map(|m| m.uav.as_str())
+        .chain(plan.idle.iter().map(String::as_str))
+        .chain(plan.unassigned.iter().map(String::as_str))
+    {
+        *seen.entry(id).or_default() += 1;
+    }
+    let mut uavs = Vec::new();
+    for (id, count) in &seen {
+        if !ctx.start_of.contains_key(id) {
+            uavs.push(Problem::uav(id, format!("unknown UAV {id}")));
+        } else if *count > 1 {
+            uavs.push(Problem::uav(id, format!("{id} listed {count} times")));
+        }
+    }
+    uavs.sort_by(|a, b| a.text.cmp(&b.text));
+    let absent: Vec<String> = ctx
+        .fleet
+        .iter()
+        .filter(|u| !seen.contains_key(u.id.as_str()))
+        .map(|u| u.id.clone())
+        .collect();
+    if !absent.is_empty() {
+        uavs.push(Problem::new(format!(
+            "{} UAV(s) of the fleet in no move, `idle` or `unassigned`: {}",
+            absent.len(),
+            some(&absent)
+        )));
+    }
+    verdict(
+        CheckName::Uavs,
+        uavs,
+        format!(
+            "{} moves; each of the {} UAVs listed exactly once",
+            plan.moves.len(),
+            ctx.fleet.len()
+        ),
+    )
+}

@@ -78,6 +78,7 @@ pub mod plan;
 pub mod solvers;
 #[cfg(test)]
 mod test_rng;
+mod union_find;
 pub mod validation;
 
 pub use barrier::layout::{Layout, LayoutKind};

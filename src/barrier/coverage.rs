@@ -5,49 +5,46 @@
 //! point); gaps shorter than [`GAP_TOLERANCE`] times the edge's length are
 //! ignored, so that disks placed `r` apart by Algorithm 1 meet.
 
-use crate::barrier::layout::Edge;
+use crate::barrier::disks::Radii;
+use crate::barrier::edge::Edge;
 use crate::geometry::Point;
 
 /// Relative length below which a gap is ignored (see the module docs).
 pub const GAP_TOLERANCE: f64 = 1e-9;
 
 /// The uncovered stretches of one edge, as `(from, to)` arc lengths from
-/// its `from` end, given disk centres and radius `r`.
+/// its `from` end, given disk centres and their radii (one for all, or one
+/// each: [`Radii`]).
+///
+/// # Panics
+/// Unless there are as many radii as centres, when there is one each.
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{coverage::edge_gaps, layout::Edge};
+/// use cofre::barrier::{coverage::edge_gaps, edge::Edge};
 /// use cofre::geometry::Point;
 /// let edge = Edge { from: Point::new(0.0, 0.0), to: Point::new(300.0, 400.0) }; // length 500
 /// // One disk of radius 100 at the middle leaves both ends open.
 /// let gaps = edge_gaps(&edge, &[Point::new(150.0, 200.0)], 100.0);
 /// assert_eq!(gaps.len(), 2);
 /// assert!((gaps[0].1 - 150.0).abs() < 1e-9 && (gaps[1].0 - 350.0).abs() < 1e-9);
-/// ```
-pub fn edge_gaps(edge: &Edge, centres: &[Point], r: f64) -> Vec<(f64, f64)> {
-    gaps_with(edge, centres, |_| r)
-}
-
-/// [`edge_gaps`] with a radius per disk: disk `i` has centre `centres[i]`
-/// and radius `radii[i]` (a mixed fleet).
-///
-/// # Panics
-/// Unless there are as many radii as centres.
-///
-/// # Examples
-/// ```
-/// use cofre::barrier::{coverage::edge_gaps_mixed, layout::Edge};
-/// use cofre::geometry::Point;
+/// // Radii of their own: 30 + 40 reach x = 70 from both sides …
 /// let edge = Edge { from: Point::new(0.0, 0.0), to: Point::new(100.0, 0.0) };
 /// let centres = [Point::new(30.0, 0.0), Point::new(100.0, 0.0)];
-/// // 30 + 40 reach x = 70 from both sides: covered …
-/// assert!(edge_gaps_mixed(&edge, &centres, &[30.0, 40.0]).is_empty());
+/// assert!(edge_gaps(&edge, &centres, &[30.0, 40.0]).is_empty());
 /// // … but not with the second range 30.
-/// assert_eq!(edge_gaps_mixed(&edge, &centres, &[30.0, 30.0]).len(), 1);
+/// assert_eq!(edge_gaps(&edge, &centres, &[30.0, 30.0]).len(), 1);
 /// ```
-pub fn edge_gaps_mixed(edge: &Edge, centres: &[Point], radii: &[f64]) -> Vec<(f64, f64)> {
-    assert_eq!(centres.len(), radii.len(), "one radius per centre");
-    gaps_with(edge, centres, |i| radii[i])
+pub fn edge_gaps<'a>(
+    edge: &Edge,
+    centres: &[Point],
+    radii: impl Into<Radii<'a>>,
+) -> Vec<(f64, f64)> {
+    let radii = radii.into();
+    if let Radii::Each(list) = radii {
+        assert_eq!(centres.len(), list.len(), "one radius per centre");
+    }
+    gaps_with(edge, centres, |i| radii.of(i))
 }
 
 fn gaps_with(edge: &Edge, centres: &[Point], radius: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {

@@ -16,7 +16,8 @@
 //! touches a side or is an articulation point once the first is gone). A
 //! test checks this pruning against certifying every set.
 
-use crate::barrier::certificate::{CertificateError, is_certified_mixed, overlap_graph_mixed};
+use crate::barrier::certificate::{CertificateError, is_certified, overlap_graph};
+use crate::barrier::disks::Radii;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use rayon::prelude::*;
@@ -55,14 +56,17 @@ pub enum FailureError {
     Certificate(#[from] CertificateError),
 }
 
-/// Tests the barrier of disks of radius `r` at the formation's places
-/// against every loss of up to `k` UAVs (see the module docs).
+/// Tests the barrier of the disks at the formation's places (member `i`
+/// with radius `radii.of(i)`: one for all, or one each, [`Radii`]) against
+/// every loss of up to `k` UAVs (see the module docs); disks are decided as
+/// [`crate::barrier::certificate::certify`] decides them.
 ///
 /// Complexity: `n` (and for `k = 2`, up to `n²/2`) certificates of
 /// `O(n log n)` each, in parallel.
 ///
 /// # Errors
-/// [`FailureError`] for `k` outside `1..=2` or bad input.
+/// [`FailureError`] for `k` outside `1..=2` or bad input, and unless there
+/// is one radius per member when there is one each.
 ///
 /// # Examples
 /// ```
@@ -74,44 +78,25 @@ pub enum FailureError {
 /// let report = failure_tolerance(&region, &f, 8.0, 2).unwrap();
 /// assert!(report.intact && report.critical.is_empty());
 /// assert_eq!(report.critical_pairs, vec![["a".to_string(), "b".to_string()]]);
-/// ```
-pub fn failure_tolerance(
-    region: &Region,
-    formation: &[(String, Point)],
-    r: f64,
-    k: usize,
-) -> Result<FailureReport, FailureError> {
-    failure_tolerance_mixed(region, formation, &vec![r; formation.len()], k)
-}
-
-/// [`failure_tolerance`] for a fleet of mixed ranges: member `i` of the
-/// formation senses `radii[i]` (disks decided as
-/// [`crate::barrier::certificate::certify_mixed`] decides them).
-///
-/// # Errors
-/// As [`failure_tolerance`], and unless there is one radius per member.
-///
-/// # Examples
-/// ```
-/// use cofre::{barrier::failures::failure_tolerance_mixed, geometry::Point, barrier::region::Region};
 /// // A wall of a big disk and a small one: the big one alone is not enough.
 /// let region = Region::new(100.0, 20.0);
 /// let f = vec![("big".to_string(), Point::new(30.0, 10.0)), ("small".to_string(), Point::new(85.0, 10.0))];
-/// let report = failure_tolerance_mixed(&region, &f, &[40.0, 20.0], 1).unwrap();
+/// let report = failure_tolerance(&region, &f, &[40.0, 20.0], 1).unwrap();
 /// assert!(report.intact);
 /// assert_eq!(report.critical, vec!["big".to_string(), "small".to_string()]);
 /// ```
-pub fn failure_tolerance_mixed(
+pub fn failure_tolerance<'a>(
     region: &Region,
     formation: &[(String, Point)],
-    radii: &[f64],
+    radii: impl Into<Radii<'a>>,
     k: usize,
 ) -> Result<FailureReport, FailureError> {
+    let radii = &radii.into().to_vec(formation.len())[..];
     if !(1..=MAX_FAILURES).contains(&k) {
         return Err(FailureError::Unsupported(k));
     }
     let all: Vec<Point> = formation.iter().map(|f| f.1).collect();
-    let intact = is_certified_mixed(region, &all, radii)?;
+    let intact = is_certified(region, &all, radii)?;
     let mut report = FailureReport {
         k,
         intact,
@@ -131,9 +116,9 @@ pub fn failure_tolerance_mixed(
             .filter(|(i, _)| !lost.contains(i))
             .map(|(_, (p, r))| (*p, *r))
             .unzip();
-        is_certified_mixed(region, &rest, &rest_radii)
+        is_certified(region, &rest, &rest_radii)
     };
-    let graph = overlap_graph_mixed(region, &all, radii)?;
+    let graph = overlap_graph(region, &all, radii)?;
     let vertices = graph.touches_boundary.len();
     let mut adjacency = vec![Vec::new(); vertices];
     for &(a, b) in &graph.edges {
@@ -194,28 +179,16 @@ pub fn failure_tolerance_mixed(
 ///
 /// # Errors
 /// As [`failure_tolerance`].
-pub fn field_tolerance(
+pub fn field_tolerance<'a>(
     field: &crate::barrier::Field,
     formation: &[(String, Point)],
-    r: f64,
+    radii: impl Into<Radii<'a>>,
     k: usize,
 ) -> Result<FailureReport, FailureError> {
-    field_tolerance_mixed(field, formation, &vec![r; formation.len()], k)
-}
-
-/// [`field_tolerance`] with a radius per member ([`failure_tolerance_mixed`]).
-///
-/// # Errors
-/// As [`failure_tolerance_mixed`].
-pub fn field_tolerance_mixed(
-    field: &crate::barrier::Field,
-    formation: &[(String, Point)],
-    radii: &[f64],
-    k: usize,
-) -> Result<FailureReport, FailureError> {
+    let radii = radii.into();
     let mut merged: Option<FailureReport> = None;
     for site in &field.sites {
-        let report = failure_tolerance_mixed(&site.region, formation, radii, k)?;
+        let report = failure_tolerance(&site.region, formation, radii, k)?;
         merged = Some(match merged {
             None => report,
             Some(mut m) => {

@@ -17,6 +17,7 @@
 //! Paths come from ChaCha8 keyed by the seed: same seed, same paths.
 
 use crate::barrier::certificate::DiskIndex;
+use crate::barrier::disks::Radii;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use crate::geometry::random::unit;
@@ -289,10 +290,13 @@ fn rectangle_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Poin
     }
 }
 
-/// Flies `paths` random intruders of each type past disks of radius `r`
-/// at `formation`.
+/// Flies `paths` random intruders of each type past the disks at
+/// `formation` with `radii` (one for all, or one each: [`Radii`]).
 ///
 /// Complexity: `O(paths · s)` with `s` the grid cells a segment spans.
+///
+/// # Panics
+/// Unless there is one radius per UAV, when there is one each.
 ///
 /// # Examples
 /// ```
@@ -304,37 +308,18 @@ fn rectangle_path(region: &Region, kind: Kind, rng: &mut ChaCha8Rng) -> Vec<Poin
 /// // Nothing detects nothing.
 /// let report = simulate(&region, &[], 10.0, 50, 7);
 /// assert_eq!(report.kinds[0].detected, 0);
-/// ```
-pub fn simulate(
-    region: &Region,
-    formation: &[Point],
-    r: f64,
-    paths: usize,
-    seed: u64,
-) -> IntrusionReport {
-    simulate_mixed(region, formation, &vec![r; formation.len()], paths, seed)
-}
-
-/// [`simulate`] for a fleet of mixed ranges: UAV `i` senses `radii[i]`.
-/// The same seed draws the same paths as [`simulate`].
-///
-/// # Panics
-/// Unless there is one radius per UAV.
-///
-/// # Examples
-/// ```
-/// use cofre::{barrier::intruders::simulate_mixed, geometry::Point, barrier::region::Region};
-/// let region = Region::new(100.0, 100.0);
-/// let report = simulate_mixed(&region, &[Point::new(50.0, 50.0), Point::new(0.0, 0.0)], &[71.0, 5.0], 100, 7);
+/// // UAVs of their own ranges (the same seed draws the same paths).
+/// let report = simulate(&region, &[Point::new(50.0, 50.0), Point::new(0.0, 0.0)], &[71.0, 5.0], 100, 7);
 /// assert!(report.all_detected);
 /// ```
-pub fn simulate_mixed(
+pub fn simulate<'a>(
     region: &Region,
     formation: &[Point],
-    radii: &[f64],
+    radii: impl Into<Radii<'a>>,
     paths: usize,
     seed: u64,
 ) -> IntrusionReport {
+    let radii = &radii.into().to_vec(formation.len())[..];
     assert_eq!(formation.len(), radii.len(), "one radius per UAV");
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let (lo, hi) = region.bounds();
@@ -450,7 +435,7 @@ mod tests {
                     (0..6).any(|k| {
                         crate::geometry::point_on_segment(p, &l.side(k)) || {
                             let s = l.side(k);
-                            crate::barrier::certificate::distance_to_segment(p, s.a, s.b) < 1e-9
+                            crate::geometry::Segment::new(s.a, s.b).distance_to(p) < 1e-9
                         }
                     })
                 };

@@ -4,6 +4,8 @@
 
 pub mod certificate;
 pub mod coverage;
+pub mod disks;
+pub mod edge;
 pub mod failures;
 pub mod intruders;
 pub mod layout;

@@ -30,18 +30,15 @@
 //!
 //! # Tolerances
 //! Arc-length tests are made on `L/r` and on the arcs of an edge's nodes
-//! with a relative tolerance of [`ARC_TOLERANCE`], so that an edge that is
+//! with a relative tolerance of [`ARC_TOLERANCE`](crate::barrier::edge::ARC_TOLERANCE), so that an edge that is
 //! an exact multiple of `r` in decimal (`D = 500`, `r = 100`) is treated as
 //! one even when `hypot` rounds.
 
 use crate::barrier::Field;
 use crate::barrier::coverage::edge_gaps;
-use crate::barrier::layout::Edge;
+use crate::barrier::edge::{ARC_TOLERANCE, Edge};
 use crate::geometry::Point;
 use crate::geometry::point_grid::PointGrid;
-
-/// Relative tolerance on arc lengths (see the module docs).
-pub const ARC_TOLERANCE: f64 = 1e-9;
 
 /// Relative tolerance of the merge: positions closer than
 /// `safety_distance · (1 − MERGE_TOLERANCE)` are merged, so that positions

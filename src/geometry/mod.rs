@@ -180,6 +180,28 @@ impl Segment {
     pub fn is_degenerate(&self) -> bool {
         self.a == self.b
     }
+
+    /// Euclidean distance from `c` to the nearest point of the segment
+    /// (floating point, `hypot` of the offset from the clamped projection).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::{Point, Segment};
+    /// let s = Segment::new(Point::new(0.0, 0.0), Point::new(2.0, 0.0));
+    /// assert_eq!(s.distance_to(Point::new(1.0, 1.0)), 1.0);
+    /// assert_eq!(s.distance_to(Point::new(5.0, 4.0)), 5.0);
+    /// ```
+    pub fn distance_to(&self, c: Point) -> f64 {
+        let (a, b) = (self.a, self.b);
+        let (dx, dy) = (b.x - a.x, b.y - a.y);
+        let len2 = dx * dx + dy * dy;
+        let t = if len2 > 0.0 {
+            (((c.x - a.x) * dx + (c.y - a.y) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (c.x - (a.x + t * dx)).hypot(c.y - (a.y + t * dy))
+    }
 }
 
 /// Which way three points turn.

@@ -454,8 +454,21 @@ pub fn common_area(a: &Polygon, b: &Polygon) -> f64 {
     to_geo(a).intersection(&to_geo(b)).unsigned_area()
 }
 
-/// The signed area (positive counter-clockwise), floating point.
-fn signed_area(c: &[Point]) -> f64 {
+/// The signed area of a ring of corners (positive counter-clockwise),
+/// floating point, summed relative to the first corner to keep
+/// cancellation small; 0 for fewer than three corners.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::{Point, polygon::signed_area};
+/// let ccw = [Point::new(0.0, 0.0), Point::new(2.0, 0.0), Point::new(0.0, 2.0)];
+/// assert_eq!(signed_area(&ccw), 2.0);
+/// assert_eq!(signed_area(&[ccw[0], ccw[2], ccw[1]]), -2.0);
+/// ```
+pub fn signed_area(c: &[Point]) -> f64 {
+    if c.len() < 3 {
+        return 0.0;
+    }
     let n = c.len();
     // Relative to the first corner, to keep cancellation small.
     let o = c[0];

@@ -239,9 +239,7 @@ fn shift(
     // Every UAV on a position sees at least what the position needs: disks
     // of that radius certifying means the real ones do (for one range, the
     // range itself).
-    let radius = |p: usize| {
-        spacing.need(&positions[p]) * (1.0 + crate::barrier::certificate::SENSING_TOLERANCE)
-    };
+    let radius = |p: usize| crate::barrier::disks::sensing_radius(spacing.need(&positions[p]));
     let formation = |fates: &[Fate]| -> (Vec<Point>, Vec<f64>) {
         fates
             .iter()
@@ -255,8 +253,7 @@ fn shift(
     let certified = |fates: &[Fate]| {
         let (disks, radii) = formation(fates);
         field.sites.iter().all(|s| {
-            crate::barrier::certificate::is_certified_mixed(&s.region, &disks, &radii)
-                .unwrap_or(false)
+            crate::barrier::certificate::is_certified(&s.region, &disks, &radii).unwrap_or(false)
         })
     };
     if certified(&fates) {
@@ -271,7 +268,7 @@ fn shift(
             .sites
             .iter()
             .flat_map(|s| &s.layout.edges)
-            .flat_map(|e| crate::barrier::coverage::edge_gaps_mixed(e, &disks, &radii))
+            .flat_map(|e| crate::barrier::coverage::edge_gaps(e, &disks, &radii))
             .map(|(from, to)| to - from)
             .sum()
     };
@@ -299,9 +296,7 @@ fn shift(
         let step = candidates.into_iter().find_map(|(_, d, e)| {
             let (from, to) = (survivors.uavs()[d].start(), positions[e].point);
             let keeps_clear = survivors.uavs().iter().enumerate().all(|(k, u)| {
-                k == d
-                    || crate::barrier::certificate::distance_to_segment(u.start(), from, to)
-                        >= safety
+                k == d || crate::geometry::Segment::new(from, to).distance_to(u.start()) >= safety
             });
             let mut trial = fates.clone();
             trial[d] = Fate::Serves(e);

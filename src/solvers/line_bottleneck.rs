@@ -32,6 +32,7 @@
 use super::lap::{LapError, cost};
 use super::line_auction::{Track, line_auction_within, tracks};
 use super::{Assignment, Fate, Instance};
+use crate::union_find::UnionFind;
 
 const FREE: usize = usize::MAX;
 
@@ -85,9 +86,10 @@ impl Lines<'_> {
     }
 }
 
-/// "Next unvisited index at or after `i`" per track, with path halving.
+/// "Next unvisited index at or after `i`" per track: a union-find per
+/// track whose visited elements hang under their successor.
 struct Unvisited {
-    next: Vec<Vec<u32>>,
+    next: Vec<UnionFind<u32>>,
 }
 
 impl Unvisited {
@@ -95,32 +97,24 @@ impl Unvisited {
         Unvisited {
             next: tracks
                 .iter()
-                .map(|t| (0..=t.arcs.len() as u32).collect())
+                .map(|t| UnionFind::new(t.arcs.len() + 1))
                 .collect(),
         }
     }
 
     fn reset(&mut self) {
         for track in &mut self.next {
-            for (i, v) in track.iter_mut().enumerate() {
-                *v = i as u32;
-            }
+            track.reset();
         }
     }
 
-    fn find(&mut self, l: usize, mut i: usize) -> usize {
-        let next = &mut self.next[l];
-        while next[i] as usize != i {
-            let up = next[next[i] as usize];
-            next[i] = up;
-            i = up as usize;
-        }
-        i
+    fn find(&mut self, l: usize, i: usize) -> usize {
+        self.next[l].find(i)
     }
 
     fn visit(&mut self, leaves: &[(usize, usize)]) {
         for &(l, i) in leaves {
-            self.next[l][i] = (i + 1) as u32;
+            self.next[l].link(i, i + 1);
         }
     }
 }

@@ -66,7 +66,7 @@
 //! class's grid could be shorter still.
 //!
 //! # Tolerances
-//! Windows are widened by [`crate::barrier::potential_positions::ARC_TOLERANCE`]
+//! Windows are widened by [`crate::barrier::edge::ARC_TOLERANCE`]
 //! relative to the range, as Algorithm 1's own arc tests are.
 
 use super::{Assignment, Fate, Instance, SolveError};
@@ -641,7 +641,8 @@ fn solve_ilp(
     safety: f64,
     cands: &[PotentialPosition],
 ) -> Result<Vec<(usize, usize)>, SolveError> {
-    use crate::barrier::potential_positions::{ARC_TOLERANCE, MERGE_TOLERANCE};
+    use crate::barrier::edge::ARC_TOLERANCE;
+    use crate::barrier::potential_positions::MERGE_TOLERANCE;
     use crate::geometry::{Segment, segment_relation};
     use good_lp::{
         Expression, ProblemVariables, Solution, SolverModel, Variable, constraint, microlp,

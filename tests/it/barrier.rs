@@ -2,7 +2,8 @@
 //! UAVs and their holes, intruders, repair — library and real binary.
 
 use crate::common::Sandbox;
-use cofre::barrier::certificate::{SENSING_TOLERANCE, certify, is_certified};
+use cofre::barrier::certificate::{certify, is_certified};
+use cofre::barrier::disks::SENSING_TOLERANCE;
 use cofre::geometry::Point;
 use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
@@ -80,11 +81,12 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                 let w = c.witness.expect("a witness path");
                 // Through the hole: with the lost disk back, the witness is seen.
                 let through = w.path.windows(2).any(|seg| {
-                    cofre::barrier::certificate::distance_to_segment(
-                        gone,
+                    cofre::geometry::Segment::new(
                         Point::new(seg[0][0], seg[0][1]),
                         Point::new(seg[1][0], seg[1][1]),
-                    ) <= s.sensing_range()
+                    )
+                    .distance_to(gone)
+                        <= s.sensing_range()
                 });
                 assert!(through, "witness {:?} misses the hole at {gone:?}", w.path);
             }
@@ -163,11 +165,12 @@ fn an_empty_corner_position_lets_intruders_through_it() {
     assert!(!missed.is_empty());
     for path in missed {
         let near = path.windows(2).any(|seg| {
-            cofre::barrier::certificate::distance_to_segment(
-                hole,
+            cofre::geometry::Segment::new(
                 Point::new(seg[0][0], seg[0][1]),
                 Point::new(seg[1][0], seg[1][1]),
-            ) <= s.sensing_range()
+            )
+            .distance_to(hole)
+                <= s.sensing_range()
         });
         assert!(near, "{path:?} got through elsewhere than the hole");
     }

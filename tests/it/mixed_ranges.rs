@@ -5,7 +5,7 @@
 
 use crate::common::{Rng, Sandbox};
 use cofre::barrier::certificate::is_certified;
-use cofre::barrier::potential_positions::ARC_TOLERANCE;
+use cofre::barrier::edge::ARC_TOLERANCE;
 use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 use cofre::geometry::{Point, Segment, segment_relation};
 use cofre::plan::Plan;

@@ -2,10 +2,12 @@
 //! groups, and the groups glued across the pieces' shared diagonals.
 
 use super::{CertificateError, Side};
+use crate::barrier::disks::Radii;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
 use crate::geometry::exact::{Exact, RootNumber, compare_distance, compare_distance_sum};
 use crate::geometry::point_grid::PointGrid;
+use crate::union_find::UnionFind;
 use std::cmp::Ordering;
 use std::collections::HashMap;
 
@@ -52,27 +54,6 @@ enum Item {
     Free(Vec<Span>),
 }
 
-struct UnionFind(Vec<usize>);
-
-impl UnionFind {
-    fn new(n: usize) -> UnionFind {
-        UnionFind((0..n).collect())
-    }
-    fn find(&mut self, mut i: usize) -> usize {
-        while self.0[i] != i {
-            self.0[i] = self.0[self.0[i]];
-            i = self.0[i];
-        }
-        i
-    }
-    fn union(&mut self, a: usize, b: usize) {
-        let (a, b) = (self.find(a), self.find(b));
-        if a != b {
-            self.0[a.max(b)] = a.min(b);
-        }
-    }
-}
-
 /// One convex piece's boundary word.
 struct Word {
     /// Global disk index of each local disk.
@@ -108,24 +89,6 @@ pub(super) struct Analysis {
     pub groups: Vec<Vec<(usize, usize)>>,
     /// Components touching the boundary (counted per piece).
     pub components: usize,
-}
-
-/// The disks' radii: one for all, or one each.
-#[derive(Clone, Copy, Debug)]
-pub(super) enum Radii<'a> {
-    /// Every disk has this radius.
-    One(f64),
-    /// Disk `i` has radius `[i]`.
-    Each(&'a [f64]),
-}
-
-impl Radii<'_> {
-    fn of(&self, i: usize) -> f64 {
-        match self {
-            Radii::One(r) => *r,
-            Radii::Each(list) => list[i],
-        }
-    }
 }
 
 pub(super) fn validate(centres: &[Point], radii: Radii<'_>) -> Result<(), CertificateError> {
@@ -649,7 +612,7 @@ impl Analysis {
                 }
             }
         }
-        let mut uf = UnionFind::new(total);
+        let mut uf: UnionFind = UnionFind::new(total);
         let mut diagonals: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
         for (p, w) in words.iter().enumerate() {
             for (k, ed) in w.edges.iter().enumerate() {

@@ -44,7 +44,7 @@
 //! contact ends along an edge (each `p ± √x` with `p`, `x` exact in the
 //! input doubles), a lens midpoint inside a piece — is made in exact
 //! arithmetic ([`crate::geometry::exact`]); nothing is sampled. The
-//! certificate is exact for the radius it is given; [`SENSING_TOLERANCE`]
+//! certificate is exact for the radius it is given; [`crate::barrier::disks::SENSING_TOLERANCE`]
 //! is what the CLI adds to the sensing range so that positions computed in
 //! floating point (Algorithm 1's first position lies *exactly* `r` from its
 //! corner) count as touching.
@@ -60,31 +60,13 @@
 mod decision;
 mod witness;
 
+use crate::barrier::disks::Radii;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
-use decision::{Analysis, Radii};
+use decision::Analysis;
 use serde::{Deserialize, Serialize};
 
 pub(crate) use witness::DiskIndex;
-pub use witness::distance_to_segment;
-
-/// Relative enlargement of the sensing range used by the command line (and
-/// by [`crate::plan::verify`]): disks of radius `r · (1 + SENSING_TOLERANCE)`.
-pub const SENSING_TOLERANCE: f64 = 1e-9;
-
-/// The radius a barrier check gives a sensing range `range`:
-/// `range · (1 + SENSING_TOLERANCE)`, so that positions computed in
-/// floating point exactly `range` apart (or `range` from a corner) still
-/// touch. Every check of a formation enlarges its ranges here, once.
-///
-/// # Examples
-/// ```
-/// use cofre::barrier::certificate::{SENSING_TOLERANCE, sensing_radius};
-/// assert_eq!(sensing_radius(100.0), 100.0 * (1.0 + SENSING_TOLERANCE));
-/// ```
-pub fn sensing_radius(range: f64) -> f64 {
-    range * (1.0 + SENSING_TOLERANCE)
-}
 
 /// A side of a region: its index (from corner `index` to the next,
 /// counter-clockwise) and its name (`bottom`, `right`, `top`, `left` on a
@@ -201,9 +183,15 @@ pub enum CertificateError {
     },
 }
 
-/// Decides whether disks of radius `r` at `centres` block every path from
-/// one side of `region` to another (see the module docs), and when not,
-/// finds a witness path.
+/// Decides whether disks at `centres` with `radii` (one for all, or one
+/// each: [`Radii`]) block every path from one side of `region` to another
+/// (see the module docs), and when not, finds a witness path.
+///
+/// With radii of their own (a mixed fleet, each UAV with its own sensing
+/// range) every predicate stays exact: two disks meet when `|pq|² ≤ (rp +
+/// rq)²` with the sum taken exactly, and their lens is tested at its
+/// chord's midpoint, a rational point (see the private `lens_inside`).
+/// Equal radii given one each decide to the bit as one radius for all.
 ///
 /// Complexity: `O(n log n)` expected for the decision with `n` disks per
 /// convex piece (a hash grid proposes overlapping pairs; exact arithmetic
@@ -212,7 +200,8 @@ pub enum CertificateError {
 /// nodes, at most about 10⁶.
 ///
 /// # Errors
-/// [`CertificateError`] for non-finite centres or radius.
+/// [`CertificateError`] for non-finite centres or radii, and
+/// [`CertificateError::Radii`] unless there is one radius per centre.
 ///
 /// # Examples
 /// ```
@@ -225,42 +214,19 @@ pub enum CertificateError {
 /// // … one big enough to cover the square blocks everything.
 /// let c = certify(&region, &[Point::new(50.0, 50.0)], 71.0).unwrap();
 /// assert!(c.certified && c.free_arcs.is_empty());
-/// ```
-pub fn certify(
-    region: &Region,
-    centres: &[Point],
-    r: f64,
-) -> Result<Certificate, CertificateError> {
-    certify_with(region, centres, Radii::One(r))
-}
-
-/// [`certify`] for disks of different radii: disk `i` has centre
-/// `centres[i]` and radius `radii[i]` (a mixed fleet, each UAV with its
-/// own sensing range). Every predicate stays exact: two disks meet when
-/// `|pq|² ≤ (rp + rq)²` with the sum taken exactly, and their lens is
-/// tested at its chord's midpoint, a rational point (see the private
-/// `lens_inside`). With equal radii it is [`certify`] to the bit.
-///
-/// # Errors
-/// As [`certify`], and [`CertificateError::Radii`] unless there is one
-/// radius per centre.
-///
-/// # Examples
-/// ```
-/// use cofre::{barrier::certificate::certify_mixed, geometry::Point, barrier::region::Region};
-/// let region = Region::new(100.0, 20.0);
-/// // A wall across the strip: radii 30 and 25 meet at x = 55 …
+/// // A wall across a strip: radii 30 and 25 meet at x = 55 …
+/// let strip = Region::new(100.0, 20.0);
 /// let wall = [Point::new(25.0, 10.0), Point::new(80.0, 10.0)];
-/// assert!(certify_mixed(&region, &wall, &[30.0, 25.0]).unwrap().certified);
+/// assert!(certify(&strip, &wall, &[30.0, 25.0]).unwrap().certified);
 /// // … and 30 and 24.9 leave a passage from bottom to top.
-/// assert!(!certify_mixed(&region, &wall, &[30.0, 24.9]).unwrap().certified);
+/// assert!(!certify(&strip, &wall, &[30.0, 24.9]).unwrap().certified);
 /// ```
-pub fn certify_mixed(
+pub fn certify<'a>(
     region: &Region,
     centres: &[Point],
-    radii: &[f64],
+    radii: impl Into<Radii<'a>>,
 ) -> Result<Certificate, CertificateError> {
-    certify_with(region, centres, Radii::Each(radii))
+    certify_with(region, centres, radii.into())
 }
 
 fn certify_with(
@@ -320,22 +286,12 @@ pub fn describe(c: &Certificate, disks: usize) -> String {
 ///
 /// # Errors
 /// As [`certify`].
-pub fn is_certified(region: &Region, centres: &[Point], r: f64) -> Result<bool, CertificateError> {
-    Ok(Analysis::new(region, centres, Radii::One(r))?
-        .first_penetration(region)
-        .is_none())
-}
-
-/// [`certify_mixed`]'s decision alone.
-///
-/// # Errors
-/// As [`certify_mixed`].
-pub fn is_certified_mixed(
+pub fn is_certified<'a>(
     region: &Region,
     centres: &[Point],
-    radii: &[f64],
+    radii: impl Into<Radii<'a>>,
 ) -> Result<bool, CertificateError> {
-    Ok(Analysis::new(region, centres, Radii::Each(radii))?
+    Ok(Analysis::new(region, centres, radii.into())?
         .first_penetration(region)
         .is_none())
 }
@@ -354,29 +310,17 @@ pub struct OverlapGraph {
     pub edges: Vec<(usize, usize)>,
 }
 
-/// The overlap graph of disks of radius `r` at `centres` within `region`,
-/// with the same exact predicates as [`certify`].
+/// The overlap graph of the disks at `centres` with `radii` within
+/// `region`, with the same exact predicates as [`certify`].
 ///
 /// # Errors
 /// As [`certify`].
-pub fn overlap_graph(
+pub fn overlap_graph<'a>(
     region: &Region,
     centres: &[Point],
-    r: f64,
+    radii: impl Into<Radii<'a>>,
 ) -> Result<OverlapGraph, CertificateError> {
-    graph_with(region, centres, Radii::One(r))
-}
-
-/// [`overlap_graph`] for disks of different radii (as [`certify_mixed`]).
-///
-/// # Errors
-/// As [`certify_mixed`].
-pub fn overlap_graph_mixed(
-    region: &Region,
-    centres: &[Point],
-    radii: &[f64],
-) -> Result<OverlapGraph, CertificateError> {
-    graph_with(region, centres, Radii::Each(radii))
+    graph_with(region, centres, radii.into())
 }
 
 fn graph_with(
@@ -396,6 +340,7 @@ fn graph_with(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::barrier::disks::sensing_radius;
     use crate::test_rng::splitmix;
 
     fn pts(list: &[(f64, f64)]) -> Vec<Point> {
@@ -449,7 +394,7 @@ mod tests {
                 .min_by(|&a, &b| {
                     let d = |k: usize| {
                         let s = region.side(k);
-                        distance_to_segment(p, s.a, s.b)
+                        crate::geometry::Segment::new(s.a, s.b).distance_to(p)
                     };
                     d(a).total_cmp(&d(b))
                 })
@@ -507,7 +452,7 @@ mod tests {
     fn check_witness_mixed(region: &Region, centres: &[Point], radii: &[f64], w: &Witness) {
         let on = |s: &Side, p: [f64; 2]| {
             let side = region.side(s.index);
-            distance_to_segment(Point::new(p[0], p[1]), side.a, side.b)
+            crate::geometry::Segment::new(side.a, side.b).distance_to(Point::new(p[0], p[1]))
                 < 1e-9 * (1.0 + side.length())
         };
         assert!(
@@ -525,7 +470,7 @@ mod tests {
             );
             for (c, &r) in centres.iter().zip(radii) {
                 assert!(
-                    distance_to_segment(*c, a, b) > r,
+                    crate::geometry::Segment::new(a, b).distance_to(*c) > r,
                     "segment {a:?}–{b:?} enters {c:?}"
                 );
             }
@@ -604,7 +549,7 @@ mod tests {
                     .any(|(d, &rd)| (c.distance(*d) - r - rd).abs() < margin)
                     || (0..region.side_count()).any(|k| {
                         let s = region.side(k);
-                        (distance_to_segment(*c, s.a, s.b) - r).abs() < margin
+                        (crate::geometry::Segment::new(s.a, s.b).distance_to(*c) - r).abs() < margin
                     })
                     || region
                         .corners()
@@ -616,7 +561,7 @@ mod tests {
                         rim_crossings(*c, r, *d, rd).into_iter().any(|x| {
                             (0..region.side_count()).any(|k| {
                                 let s = region.side(k);
-                                distance_to_segment(x, s.a, s.b) < margin
+                                crate::geometry::Segment::new(s.a, s.b).distance_to(x) < margin
                             })
                         })
                     })
@@ -625,7 +570,7 @@ mod tests {
                 continue;
             }
             compared += 1;
-            let cert = certify_mixed(region, &centres, &radii).unwrap();
+            let cert = certify(region, &centres, &radii).unwrap();
             if !mixed {
                 assert_eq!(cert, certify(region, &centres, r).unwrap());
             }
@@ -636,7 +581,7 @@ mod tests {
             );
             assert_eq!(cert.certified, cert.penetrations.is_empty());
             assert_eq!(
-                is_certified_mixed(region, &centres, &radii).unwrap(),
+                is_certified(region, &centres, &radii).unwrap(),
                 cert.certified
             );
             match &cert.witness {
@@ -697,22 +642,18 @@ mod tests {
         // doubles 0.1 and 0.2 sum exactly to more than the double 0.3.
         let tiny = Region::new(1.0, 0.05);
         let wall = [Point::new(0.0, 0.025), Point::new(0.3, 0.025)];
-        let exact = certify_mixed(&tiny, &wall, &[0.1, 0.2]).unwrap();
+        let exact = certify(&tiny, &wall, &[0.1, 0.2]).unwrap();
         // They meet (0.1 + 0.2 ≥ 0.3 exactly), yet the strip runs past x = 0.5.
         assert!(!exact.certified);
-        let graph = overlap_graph_mixed(&tiny, &wall, &[0.1, 0.2]).unwrap();
+        let graph = overlap_graph(&tiny, &wall, &[0.1, 0.2]).unwrap();
         assert_eq!(graph.edges, vec![(0, 1)]);
         // A disk nested in another joins it.
         let nested = [Point::new(50.0, 10.0), Point::new(52.0, 10.0)];
-        let g = overlap_graph_mixed(&region, &nested, &[60.0, 3.0]).unwrap();
+        let g = overlap_graph(&region, &nested, &[60.0, 3.0]).unwrap();
         assert_eq!(g.edges, vec![(0, 1)]);
-        assert!(
-            certify_mixed(&region, &nested, &[60.0, 3.0])
-                .unwrap()
-                .certified
-        );
+        assert!(certify(&region, &nested, &[60.0, 3.0]).unwrap().certified);
         assert!(matches!(
-            certify_mixed(&region, &nested, &[1.0]),
+            certify(&region, &nested, &[1.0]),
             Err(CertificateError::Radii { .. })
         ));
     }
@@ -724,14 +665,14 @@ mod tests {
     #[test]
     fn tangent_mixed_disks_meet_in_either_order() {
         let region = Region::new(10.0, 10.0);
-        let enlarge = |r: f64| r * (1.0 + SENSING_TOLERANCE);
+        let enlarge = sensing_radius;
         let (a, b) = (
             Point::new(2.1971392356581285, 5.0),
             Point::new(15.995086429648245, 5.0),
         );
         let (ra, rb) = (enlarge(5.800403973365589), enlarge(7.997543206826578));
-        let ab = certify_mixed(&region, &[a, b], &[ra, rb]).unwrap();
-        let ba = certify_mixed(&region, &[b, a], &[rb, ra]).unwrap();
+        let ab = certify(&region, &[a, b], &[ra, rb]).unwrap();
+        let ba = certify(&region, &[b, a], &[rb, ra]).unwrap();
         assert_eq!(ab.certified, ba.certified);
         assert!(ab.certified);
     }
@@ -827,7 +768,7 @@ mod tests {
                     .iter()
                     .map(|p| p.point)
                     .collect();
-                let radius = r * (1.0 + SENSING_TOLERANCE);
+                let radius = sensing_radius(r);
                 let c = certify(&region, &disks, radius).unwrap();
                 assert!(c.certified, "{} {kind}: {:?}", region.id, c.penetrations);
                 assert!(

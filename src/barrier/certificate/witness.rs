@@ -35,33 +35,13 @@ impl<'a> DiskIndex<'a> {
     pub(crate) fn clearance(&self, a: Point, b: Point) -> f64 {
         self.grid
             .near_segment(a, b, self.r)
-            .map(|i| distance_to_segment(self.disks[i], a, b) - self.radii[i])
+            .map(|i| crate::geometry::Segment::new(a, b).distance_to(self.disks[i]) - self.radii[i])
             .fold(f64::INFINITY, f64::min)
     }
 
     fn clear(&self, a: Point, b: Point) -> bool {
         self.clearance(a, b) > 1e-12 * self.r
     }
-}
-
-/// Euclidean distance from `c` to the segment `ab`.
-///
-/// # Examples
-/// ```
-/// use cofre::barrier::certificate::distance_to_segment;
-/// use cofre::geometry::Point;
-/// let d = distance_to_segment(Point::new(1.0, 1.0), Point::new(0.0, 0.0), Point::new(2.0, 0.0));
-/// assert_eq!(d, 1.0);
-/// ```
-pub fn distance_to_segment(c: Point, a: Point, b: Point) -> f64 {
-    let (dx, dy) = (b.x - a.x, b.y - a.y);
-    let len2 = dx * dx + dy * dy;
-    let t = if len2 > 0.0 {
-        (((c.x - a.x) * dx + (c.y - a.y) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (c.x - (a.x + t * dx)).hypot(c.y - (a.y + t * dy))
 }
 
 /// The region's boundary, for fast "does this short segment stay inside"

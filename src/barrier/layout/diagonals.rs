@@ -1,7 +1,8 @@
 //! The `diagonals` layout: the paper's two diagonals on a rectangle, a
 //! star from the corners' centroid on other polygons.
 
-use super::{Edge, LayoutError};
+use super::LayoutError;
+use crate::barrier::edge::Edge;
 use crate::barrier::region::Region;
 
 /// The edges of the `diagonals` layout of `region`.

@@ -45,6 +45,7 @@ pub mod diagonals;
 pub mod mst;
 pub mod steiner;
 
+use crate::barrier::edge::Edge;
 use crate::barrier::region::Region;
 use crate::geometry::polygon::ring_contains;
 use crate::geometry::{Point, Segment};
@@ -105,46 +106,6 @@ impl FromStr for LayoutKind {
             .ok_or_else(|| {
                 format!("unknown layout \"{s}\" (expected diagonals, mst, steiner or perimeter)")
             })
-    }
-}
-
-/// One straight edge of a layout, walked from `from` to `to`.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Edge {
-    /// Where the walk starts (never a position of this edge).
-    pub from: Point,
-    /// Where it ends (always a position).
-    pub to: Point,
-}
-
-impl Edge {
-    /// Its length (`hypot`, as the paper's diagonal length is computed).
-    pub fn length(&self) -> f64 {
-        (self.to.x - self.from.x).hypot(self.to.y - self.from.y)
-    }
-
-    /// The edge as a segment.
-    pub fn segment(&self) -> Segment {
-        Segment::new(self.from, self.to)
-    }
-
-    /// The point at arc length `arc` from `from` (`to` on an edge of no
-    /// length).
-    ///
-    /// # Examples
-    /// ```
-    /// use cofre::barrier::layout::Edge;
-    /// use cofre::geometry::Point;
-    /// let e = Edge { from: Point::new(0.0, 0.0), to: Point::new(300.0, 400.0) };
-    /// assert_eq!(e.point_at(250.0), Point::new(150.0, 200.0));
-    /// ```
-    pub fn point_at(&self, arc: f64) -> Point {
-        let length = self.length();
-        if length > 0.0 {
-            self.from.lerp(self.to, arc / length)
-        } else {
-            self.to
-        }
     }
 }
 
@@ -298,10 +259,10 @@ impl Layout {
 
     /// The zones a point at arc `arc` of edge `edge` is related to: every
     /// face with a piece of that edge holding `arc` (within
-    /// [`crate::barrier::potential_positions::ARC_TOLERANCE`] of the edge's
+    /// [`crate::barrier::edge::ARC_TOLERANCE`] of the edge's
     /// length), in zone order.
     pub fn zones_at(&self, edge: usize, arc: f64) -> Vec<usize> {
-        let tol = crate::barrier::potential_positions::ARC_TOLERANCE * self.edges[edge].length();
+        let tol = crate::barrier::edge::ARC_TOLERANCE * self.edges[edge].length();
         self.faces
             .iter()
             .filter(|f| {

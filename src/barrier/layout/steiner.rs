@@ -29,6 +29,7 @@
 
 use crate::barrier::region::Region;
 use crate::geometry::Point;
+use crate::union_find::UnionFind;
 
 /// The most corners for which the Steiner tree of a convex polygon is
 /// proven minimal by enumeration.
@@ -309,28 +310,18 @@ fn complete_mst_length(p: &[Point]) -> f64 {
 fn contract(terminals: &[Point], t: &Topology, scale: f64) -> Vec<(Point, Point)> {
     let n = terminals.len();
     let total = n + t.steiner.len();
-    let mut parent: Vec<usize> = (0..total).collect();
-    fn find(parent: &mut [usize], mut i: usize) -> usize {
-        while parent[i] != i {
-            parent[i] = parent[parent[i]];
-            i = parent[i];
-        }
-        i
-    }
+    let mut sets: UnionFind = UnionFind::new(total);
     let at = |i: usize| point_of(terminals, t, i);
     for &(a, b) in &t.edges {
         if at(a).distance(at(b)) < 1e-9 * scale {
-            let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-            if ra != rb {
-                // Terminals win: the merged node sits on the corner.
-                let (keep, drop) = if ra < rb { (ra, rb) } else { (rb, ra) };
-                parent[drop] = keep;
-            }
+            // Terminals (the lower indices) win: the merged node sits on
+            // the corner.
+            sets.union(a, b);
         }
     }
     let mut out = Vec::new();
     for &(a, b) in &t.edges {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        let (ra, rb) = (sets.find(a), sets.find(b));
         if ra != rb {
             out.push((at(ra), at(rb)));
         }

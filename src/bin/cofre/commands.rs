@@ -8,6 +8,7 @@
 
 use crate::args::{Config, ExportFlags, ExportTarget};
 use anyhow::{Context, Result, anyhow, bail};
+use cofre::barrier::disks::sensing_radius;
 use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::Point;
 use cofre::output::io::{OutputId, Outputs, StagedDir};
@@ -474,12 +475,8 @@ fn named_formation(scenario: &Scenario, plan: &Plan) -> (Vec<(String, Point)>, V
         .iter()
         .zip(scenario.move_ranges(plan))
         .filter_map(|(m, r)| {
-            at.get(&m.position).map(|p| {
-                (
-                    (m.uav.clone(), *p),
-                    r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE),
-                )
-            })
+            at.get(&m.position)
+                .map(|p| ((m.uav.clone(), *p), sensing_radius(r)))
         })
         .unzip()
 }
@@ -510,12 +507,8 @@ fn verify(
     let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
     if let Some(k) = failures {
         let (formation, radii) = named_formation(&scenario, &plan);
-        let report = cofre::barrier::failures::field_tolerance_mixed(
-            scenario.field(),
-            &formation,
-            &radii,
-            k,
-        )?;
+        let report =
+            cofre::barrier::failures::field_tolerance(scenario.field(), &formation, &radii, k)?;
         v.push(Check::new(
             CheckName::Failures,
             Status::Info,
@@ -630,16 +623,13 @@ fn certify(
     let scenario = load_scenario_at(scenario, (None, altitude))?;
     let field = scenario.field();
     let (disks, ranges) = formation_from(input, &scenario)?;
-    let radii: Vec<f64> = ranges
-        .iter()
-        .map(|r| r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE))
-        .collect();
+    let radii: Vec<f64> = ranges.iter().copied().map(sensing_radius).collect();
     let shown = input.display();
     let certificates = field
         .sites
         .iter()
         .map(|site| {
-            cofre::barrier::certificate::certify_mixed(&site.region, &disks, &radii)
+            cofre::barrier::certificate::certify(&site.region, &disks, &radii)
                 .map_err(|e| anyhow!("{shown}: {e}"))
         })
         .collect::<Result<Vec<_>>>()?;
@@ -822,15 +812,10 @@ fn intrude(
             path.display()
         );
     }
-    let radii: Vec<f64> = ranges
-        .iter()
-        .map(|r| r * (1.0 + cofre::barrier::certificate::SENSING_TOLERANCE))
-        .collect();
+    let radii: Vec<f64> = ranges.iter().copied().map(sensing_radius).collect();
     let reports: Vec<_> = regions
         .iter()
-        .map(|region| {
-            cofre::barrier::intruders::simulate_mixed(region, &formation, &radii, paths, seed)
-        })
+        .map(|region| cofre::barrier::intruders::simulate(region, &formation, &radii, paths, seed))
         .collect();
     let all_detected = reports.iter().all(|r| r.all_detected);
     if let Some(id) = svg_out {

@@ -650,14 +650,8 @@ pub fn scenario_to_geojson(scenario: &ScenarioFile) -> Option<String> {
     // Exterior rings counter-clockwise, as RFC 7946 asks (east and north
     // keep the plane's orientation).
     let ring = |corners: &[Point]| -> Vec<Vec<geojson::Position>> {
-        let twice_area: f64 = (0..corners.len())
-            .map(|i| {
-                let (a, b) = (corners[i], corners[(i + 1) % corners.len()]);
-                a.x * b.y - b.x * a.y
-            })
-            .sum();
         let mut ring: Vec<geojson::Position> = corners.iter().map(|&p| lon_lat(p).into()).collect();
-        if twice_area < 0.0 {
+        if crate::geometry::polygon::signed_area(corners) < 0.0 {
             ring.reverse();
         }
         ring.push(ring[0].clone());

@@ -408,11 +408,11 @@ impl Scenario {
     }
 
     /// The radius every barrier check uses: the sensing range enlarged by
-    /// [`crate::barrier::certificate::SENSING_TOLERANCE`], so that
+    /// [`crate::barrier::disks::SENSING_TOLERANCE`], so that
     /// positions computed in floating point exactly `r` apart (or `r` from a
     /// corner) still touch.
     pub fn sensing_radius(&self) -> f64 {
-        crate::barrier::certificate::sensing_radius(self.sensing_range)
+        crate::barrier::disks::sensing_radius(self.sensing_range)
     }
 
     /// The scenario as pretty JSON (its file, the sensor resolved).

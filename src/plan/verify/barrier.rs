@@ -5,7 +5,7 @@
 use super::context::Context;
 use super::separation::Flights;
 use super::verdict;
-use crate::barrier::coverage::edge_gaps_mixed;
+use crate::barrier::coverage::edge_gaps;
 use crate::barrier::layout::LayoutKind;
 use crate::geometry::Point;
 use crate::plan::report::{Check, CheckName, Gap, Problem};
@@ -22,7 +22,7 @@ pub(super) fn check(ctx: &Context<'_>, flights: &Flights) -> (Check, Vec<Gap>) {
     let mut gaps = Vec::new();
     for site in &field.sites {
         for (k, edge) in site.layout.edges.iter().enumerate() {
-            for (from, to) in edge_gaps_mixed(edge, &finals, &final_ranges) {
+            for (from, to) in edge_gaps(edge, &finals, &final_ranges) {
                 gaps.push(Gap {
                     region: site.region.id.clone(),
                     barrier: k + 1,

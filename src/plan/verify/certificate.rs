@@ -4,7 +4,8 @@
 
 use super::context::Context;
 use super::verdict;
-use crate::barrier::certificate::{Certificate, certify_mixed, describe, sensing_radius};
+use crate::barrier::certificate::{Certificate, certify, describe};
+use crate::barrier::disks::sensing_radius;
 use crate::geometry::Point;
 use crate::plan::report::{Check, CheckName, Problem, Status};
 
@@ -21,7 +22,7 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<Certificate>) {
     let mut certificates = Vec::new();
     let mut problems = Vec::new();
     for site in &ctx.field.sites {
-        match certify_mixed(&site.region, &formation, &radii) {
+        match certify(&site.region, &formation, &radii) {
             Ok(c) => certificates.push(c),
             Err(e) => problems.push(Problem::new(format!("region {}: {e}", site.region.id))),
         }

@@ -30,7 +30,7 @@
 //!
 //! # Tolerances
 //! Arc-length tests are made on `L/r` and on the arcs of an edge's nodes
-//! with a relative tolerance of [`ARC_TOLERANCE`](crate::barrier::edge::ARC_TOLERANCE), so that an edge that is
+//! with a relative tolerance of [`ARC_TOLERANCE`], so that an edge that is
 //! an exact multiple of `r` in decimal (`D = 500`, `r = 100`) is treated as
 //! one even when `hypot` rounds.
 

@@ -23,7 +23,7 @@
 //! fails, saying the base is needed.
 //!
 //! # How it is built
-//! [`Context`] derives the facts once (the positions, each UAV's start,
+//! A context derives the facts once (the positions, each UAV's start,
 //! speed and range, each move as the scenario says it must be and as the
 //! plan describes it); each check is then one function over the context,
 //! in a module of its own, in report order ([`CheckName`]). A check returns

@@ -449,6 +449,7 @@ mod tests {
     use super::*;
     use crate::barrier::layout::LayoutKind;
     use crate::barrier::region::Region;
+    use strum::VariantArray;
 
     fn field(w: f64, h: f64) -> Field {
         Field::single(Region::new(w, h), LayoutKind::Diagonals).unwrap()
@@ -606,7 +607,7 @@ mod tests {
             ],
         )
         .unwrap();
-        for kind in LayoutKind::ALL {
+        for kind in LayoutKind::VARIANTS.iter().copied() {
             let field = Field::single(region.clone(), kind).unwrap();
             let r = 97.0;
             let p = potential_positions(&field, r, 0.0);

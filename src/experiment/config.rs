@@ -26,6 +26,7 @@ use crate::plan::pipeline::Deconfliction;
 use crate::solvers::Solver;
 use crate::solvers::Timing;
 use serde::Deserialize;
+use strum::VariantArray;
 
 /// The most seeds per cell.
 pub const MAX_SEEDS: u64 = 100_000;
@@ -110,20 +111,20 @@ pub struct Overrides {
     pub safety_distances: Option<Vec<f64>>,
     /// `speed`.
     pub speed: Option<f64>,
-    /// `solvers`, by name.
-    pub solvers: Option<Vec<String>>,
-    /// `timings`, by name.
-    pub timings: Option<Vec<String>>,
+    /// `solvers`.
+    pub solvers: Option<Vec<Solver>>,
+    /// `timings`.
+    pub timings: Option<Vec<Timing>>,
     /// `seeds`.
     pub seeds: Option<u64>,
     /// `first_seed`.
     pub first_seed: Option<u64>,
-    /// `shapes`, by name.
-    pub shapes: Option<Vec<String>>,
-    /// `layouts`, by name.
-    pub layouts: Option<Vec<String>>,
-    /// `deconflicts`, by name.
-    pub deconflicts: Option<Vec<String>>,
+    /// `shapes`.
+    pub shapes: Option<Vec<Shape>>,
+    /// `layouts`.
+    pub layouts: Option<Vec<LayoutKind>>,
+    /// `deconflicts`.
+    pub deconflicts: Option<Vec<Deconfliction>>,
     /// `fast_fractions`.
     pub fast_fractions: Option<Vec<f64>>,
     /// `fast_factor`.
@@ -205,8 +206,8 @@ impl Sweep {
             fleet_factors: vec![1.0, 1.5],
             safety_distances: vec![3.0],
             speed: 10.0,
-            solvers: Solver::ALL.to_vec(),
-            timings: Timing::ALL.to_vec(),
+            solvers: Solver::VARIANTS.to_vec(),
+            timings: Timing::VARIANTS.to_vec(),
             seeds: 20,
             first_seed: 0,
             shapes: vec![Shape::Rectangle],
@@ -262,7 +263,6 @@ impl Sweep {
     /// assert_eq!(Sweep::default_sweep().with(&s.overrides()).unwrap(), s);
     /// ```
     pub fn overrides(&self) -> Overrides {
-        let names = |v: Vec<&str>| Some(v.into_iter().map(String::from).collect());
         Overrides {
             sides: Some(self.sides.clone()),
             aspect_ratios: Some(self.aspect_ratios.clone()),
@@ -270,13 +270,13 @@ impl Sweep {
             fleet_factors: Some(self.fleet_factors.clone()),
             safety_distances: Some(self.safety_distances.clone()),
             speed: Some(self.speed),
-            solvers: names(self.solvers.iter().map(|s| s.name()).collect()),
-            timings: names(self.timings.iter().map(|t| t.name()).collect()),
+            solvers: Some(self.solvers.clone()),
+            timings: Some(self.timings.clone()),
             seeds: Some(self.seeds),
             first_seed: Some(self.first_seed),
-            shapes: names(self.shapes.iter().map(|s| s.name()).collect()),
-            layouts: names(self.layouts.iter().map(|l| l.name()).collect()),
-            deconflicts: names(self.deconflicts.iter().map(|d| d.name()).collect()),
+            shapes: Some(self.shapes.clone()),
+            layouts: Some(self.layouts.clone()),
+            deconflicts: Some(self.deconflicts.clone()),
             fast_fractions: Some(self.fast_fractions.clone()),
             fast_factor: Some(self.fast_factor),
             long_fractions: Some(self.long_fractions.clone()),
@@ -316,93 +316,18 @@ impl Sweep {
     /// ```
     pub fn with(&self, o: &Overrides) -> Result<Sweep, ConfigError> {
         let pick = |v: &Option<Vec<f64>>, d: &Vec<f64>| v.clone().unwrap_or_else(|| d.clone());
-        let solvers = match &o.solvers {
-            Some(names) => names
-                .iter()
-                .map(|n| {
-                    n.parse::<Solver>().map_err(|_| ConfigError::Value {
-                        field: "solvers",
-                        value: format!("\"{n}\""),
-                        rule: "is not a solver (optimal, greedy, bottleneck, ilp, capt)",
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => self.solvers.clone(),
-        };
-        let timings = match &o.timings {
-            Some(names) => names
-                .iter()
-                .map(|n| {
-                    n.parse::<Timing>().map_err(|_| ConfigError::Value {
-                        field: "timings",
-                        value: format!("\"{n}\""),
-                        rule: "is not a timing model (same-speed, synchronized)",
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => self.timings.clone(),
-        };
-        let names = |field: &'static str, list: &Option<Vec<String>>, rule: &'static str| {
-            list.as_ref()
-                .map(|names| {
-                    names
-                        .iter()
-                        .map(|n| {
-                            Ok::<String, ConfigError>(n.clone()).and_then(|n| {
-                                if n.is_empty() {
-                                    Err(ConfigError::Value {
-                                        field,
-                                        value: "\"\"".into(),
-                                        rule,
-                                    })
-                                } else {
-                                    Ok(n)
-                                }
-                            })
-                        })
-                        .collect::<Result<Vec<_>, _>>()
-                })
-                .transpose()
-        };
-        let shapes = match names("shapes", &o.shapes, "is not a shape")? {
-            Some(list) => list
-                .iter()
-                .map(|n| {
-                    n.parse::<Shape>().map_err(|_| ConfigError::Value {
-                        field: "shapes",
-                        value: format!("\"{n}\""),
-                        rule: "is not a shape (rectangle, convex, concave, regions)",
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => self.shapes.clone(),
-        };
-        let layouts = match names("layouts", &o.layouts, "is not a layout")? {
-            Some(list) => list
-                .iter()
-                .map(|n| {
-                    n.parse::<LayoutKind>().map_err(|_| ConfigError::Value {
-                        field: "layouts",
-                        value: format!("\"{n}\""),
-                        rule: "is not a layout (diagonals, mst, steiner, perimeter)",
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => self.layouts.clone(),
-        };
-        let deconflicts = match names("deconflicts", &o.deconflicts, "is not a mode")? {
-            Some(list) => list
-                .iter()
-                .map(|n| {
-                    n.parse::<Deconfliction>().map_err(|_| ConfigError::Value {
-                        field: "deconflicts",
-                        value: format!("\"{n}\""),
-                        rule: "is not a deconfliction mode (delays, layers, reassign, auto)",
-                    })
-                })
-                .collect::<Result<Vec<_>, _>>()?,
-            None => self.deconflicts.clone(),
-        };
+        fn list<T: Clone>(v: &Option<Vec<T>>, d: &[T]) -> Vec<T> {
+            v.clone().unwrap_or_else(|| d.to_vec())
+        }
+        let (solvers, timings) = (
+            list(&o.solvers, &self.solvers),
+            list(&o.timings, &self.timings),
+        );
+        let (shapes, layouts) = (
+            list(&o.shapes, &self.shapes),
+            list(&o.layouts, &self.layouts),
+        );
+        let deconflicts = list(&o.deconflicts, &self.deconflicts);
         let sweep = Sweep {
             shapes,
             layouts,
@@ -643,7 +568,10 @@ mod tests {
             ("sensing_ranges = []", "`sensing_ranges`: the list is empty"),
             ("sides = [-1.0]", "`sides`: -1"),
             ("fleet_factors = [0.5]", "`fleet_factors`: 0.5"),
-            ("solvers = [\"fast\"]", "`solvers`: \"fast\""),
+            (
+                "solvers = [\"fast\"]",
+                "key `solvers`: unknown variant `fast`",
+            ),
             ("seeds = 0", "`seeds`: 0"),
             ("sensing_ranges = [2.0]", "2 is below the safety distance 3"),
         ];

@@ -298,7 +298,7 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
         out,
         r#"<text x="{px:.1}" y="{:.1}" font-size="16" font-weight="bold">cofre — {}</text>"#,
         y,
-        escape(&plan.solver)
+        escape(plan.solver.name())
     );
     y += 28.0;
     let legend = [

@@ -28,9 +28,23 @@ use rand_chacha::rand_core::SeedableRng;
 
 /// The shape of a generated scenario's regions (see the module docs).
 #[derive(
-    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize,
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
 )]
 #[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Shape {
     /// The `width × height` rectangle.
     #[default]
@@ -44,35 +58,9 @@ pub enum Shape {
 }
 
 impl Shape {
-    /// Every shape, in `--shapes` order.
-    pub const ALL: [Shape; 4] = [
-        Shape::Rectangle,
-        Shape::Convex,
-        Shape::Concave,
-        Shape::Regions,
-    ];
-
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            Shape::Rectangle => "rectangle",
-            Shape::Convex => "convex",
-            Shape::Concave => "concave",
-            Shape::Regions => "regions",
-        }
-    }
-}
-
-impl std::str::FromStr for Shape {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Shape::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                format!("unknown shape \"{s}\" (expected rectangle, convex, concave or regions)")
-            })
+        self.into()
     }
 }
 

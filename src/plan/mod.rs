@@ -66,6 +66,86 @@ pub enum PlanFileError {
     },
 }
 
+/// What made a plan: a solver, or `cofre repair` (a plan's `solver`
+/// field: the solver's name, or `repair`).
+///
+/// # Examples
+/// ```
+/// use cofre::plan::MadeBy;
+/// use cofre::solvers::Solver;
+/// assert_eq!(MadeBy::from(Solver::Greedy).to_string(), "greedy");
+/// assert_eq!("repair".parse::<MadeBy>(), Ok(MadeBy::Repair));
+/// assert_eq!(serde_json::to_string(&MadeBy::Solver(Solver::Capt)).unwrap(), "\"capt\"");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum MadeBy {
+    /// One of the solvers.
+    Solver(crate::solvers::Solver),
+    /// A repair of a standing formation ([`repair`]).
+    Repair,
+}
+
+impl MadeBy {
+    /// The name a plan file gives it.
+    pub fn name(self) -> &'static str {
+        match self {
+            MadeBy::Solver(s) => s.name(),
+            MadeBy::Repair => "repair",
+        }
+    }
+
+    /// The solver, when a solver made the plan.
+    pub fn solver(self) -> Option<crate::solvers::Solver> {
+        match self {
+            MadeBy::Solver(s) => Some(s),
+            MadeBy::Repair => None,
+        }
+    }
+}
+
+impl From<crate::solvers::Solver> for MadeBy {
+    fn from(s: crate::solvers::Solver) -> Self {
+        MadeBy::Solver(s)
+    }
+}
+
+impl std::fmt::Display for MadeBy {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A name that is no solver's and not `repair`.
+#[derive(Clone, Debug, PartialEq, Eq, thiserror::Error)]
+#[error("unknown solver {0:?} (expected a solver's name or repair)")]
+pub struct UnknownMaker(pub String);
+
+impl std::str::FromStr for MadeBy {
+    type Err = UnknownMaker;
+    fn from_str(s: &str) -> Result<MadeBy, UnknownMaker> {
+        match s {
+            "repair" => Ok(MadeBy::Repair),
+            _ => s
+                .parse()
+                .map(MadeBy::Solver)
+                .map_err(|_| UnknownMaker(s.chars().take(40).collect())),
+        }
+    }
+}
+
+impl Serialize for MadeBy {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for MadeBy {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<MadeBy, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
+    }
+}
+
 /// A potential position as written in a plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanPosition {
@@ -337,8 +417,8 @@ pub struct Summary {
 /// How a plan's conflicts were resolved.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Deconflicted {
-    /// `delays`, `layers` or `reassign`.
-    pub by: String,
+    /// `layers` or `reassign` (delays alone show in `delayed`).
+    pub by: crate::plan::pipeline::Deconfliction,
     /// Transit layers used.
     #[serde(default)]
     pub layers: usize,
@@ -360,10 +440,10 @@ fn is_zero(n: &usize) -> bool {
 pub struct Plan {
     /// Always [`PLAN_FORMAT`].
     pub format: String,
-    /// The solver's name.
-    pub solver: String,
-    /// The timing model's name.
-    pub timing: String,
+    /// What made it: a solver, or `repair`.
+    pub solver: MadeBy,
+    /// The timing model.
+    pub timing: Timing,
     /// The region (one-region scenarios), as the scenario gives it, with
     /// its layout when that is not the paper's.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -525,7 +605,7 @@ impl Plan {
     pub fn new(
         scenario: &Scenario,
         positions: &[PotentialPosition],
-        solver: &str,
+        solver: MadeBy,
         assignment: &Assignment,
         timing: Timing,
     ) -> Plan {
@@ -543,7 +623,7 @@ impl Plan {
     fn build(
         scenario: &Scenario,
         positions: &[PotentialPosition],
-        solver: &str,
+        solver: MadeBy,
         assignment: &Assignment,
         timing: Timing,
         mixed: bool,
@@ -636,8 +716,8 @@ impl Plan {
         };
         Plan {
             format: PLAN_FORMAT.to_string(),
-            solver: solver.to_string(),
-            timing: timing.name().to_string(),
+            solver,
+            timing,
             region,
             regions,
             sensing_range: scenario.sensing_range(),
@@ -667,7 +747,7 @@ impl Plan {
         scenario: &Scenario,
         positions: &[PotentialPosition],
         (spacing, mixed): (&crate::barrier::potential_positions::Spacing, bool),
-        solver: &str,
+        solver: MadeBy,
         assignment: &Assignment,
         timing: Timing,
     ) -> Plan {
@@ -783,7 +863,7 @@ impl Plan {
         let s = &self.summary;
         format!(
             "{}: {} moves, total {:.1} m, max {:.1} m, makespan {:.1} s, {} crossings, {} touching, {} unfilled, {} unassigned, {} idle, {} delayed{}, min separation {}{}{}{}",
-            crate::plan::report::printable(&self.solver),
+            self.solver,
             self.moves.len(),
             s.total_distance,
             s.max_distance,

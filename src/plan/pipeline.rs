@@ -148,7 +148,7 @@ pub fn plan_with(
         scenario,
         &positions,
         (&spacing, scenario.mixed_ranges()),
-        solver.name(),
+        solver.into(),
         &assignment,
         timing,
     );
@@ -168,8 +168,25 @@ pub fn plan_with(
     })
 }
 
-/// How conflicts the timing model leaves are resolved (`--deconflict`).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// How conflicts the timing model leaves are resolved (`--deconflict`),
+/// named in lower case.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Deconfliction {
     /// Departure delays only ([`crate::flight::schedule`]).
     Delays,
@@ -186,32 +203,9 @@ pub enum Deconfliction {
 }
 
 impl Deconfliction {
-    /// Every mode, by name.
-    pub const ALL: [Deconfliction; 4] = [
-        Deconfliction::Delays,
-        Deconfliction::Layers,
-        Deconfliction::Reassign,
-        Deconfliction::Auto,
-    ];
-
     /// Its name on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            Deconfliction::Delays => "delays",
-            Deconfliction::Layers => "layers",
-            Deconfliction::Reassign => "reassign",
-            Deconfliction::Auto => "auto",
-        }
-    }
-}
-
-impl std::str::FromStr for Deconfliction {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Deconfliction, String> {
-        Deconfliction::ALL
-            .into_iter()
-            .find(|d| d.name() == s)
-            .ok_or_else(|| format!("unknown mode {s:?}: expected delays, layers, reassign or auto"))
+        self.into()
     }
 }
 
@@ -442,7 +436,7 @@ pub fn deconflict_with(
             apply(plan, &movers, &flown, altitude);
             // Delays alone show in `delayed`; layers are recorded.
             plan.summary.deconflicted = layering.map(|l| crate::plan::Deconflicted {
-                by: "layers".into(),
+                by: Deconfliction::Layers,
                 layers: l.used,
                 layer_lower_bound: l.lower_bound,
                 extra_distance: 0.0,
@@ -553,7 +547,7 @@ fn reassign(
             base_fates[u] = crate::solvers::Fate::Unassigned;
         }
     }
-    let timing: Timing = plan.timing.parse().unwrap_or(Timing::SameSpeed);
+    let timing = plan.timing;
     let optimum = plan.summary.total_distance;
     let scale = (optimum / plan.moves.len().max(1) as f64).max(scenario.safety_distance());
     let mut penalty: std::collections::HashMap<(usize, usize), f64> = Default::default();
@@ -579,7 +573,7 @@ fn reassign(
             scenario,
             &positions,
             (&spacing, scenario.mixed_ranges()),
-            &plan.solver,
+            plan.solver,
             &assignment,
             timing,
         );
@@ -608,7 +602,7 @@ fn reassign(
             );
             candidate.summary.capt_guarantee = plan.summary.capt_guarantee;
             candidate.summary.deconflicted = Some(crate::plan::Deconflicted {
-                by: "reassign".into(),
+                by: Deconfliction::Reassign,
                 layers: candidate.summary.layers,
                 layer_lower_bound: 0,
                 extra_distance: candidate.summary.total_distance - optimum,

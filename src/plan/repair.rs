@@ -32,7 +32,7 @@ use crate::plan::pipeline::deconflict;
 use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::verify::{final_fleet, verify};
 use crate::plan::{Plan, RepairOrigin, Station};
-use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver, Timing};
+use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver};
 use std::collections::{HashMap, HashSet};
 
 /// Why a repair cannot be made.
@@ -142,7 +142,7 @@ pub fn repair(
             .filter(|u| !gone.contains(u.id.as_str()))
             .collect(),
     );
-    let timing: Timing = base.timing.parse().unwrap_or(Timing::SameSpeed);
+    let timing = base.timing;
     // The base's barrier: a mixed fleet keeps its spacing, and only UAVs
     // seeing as far as a position needs may stand on it.
     let spacing = scenario.spacing_of(base);
@@ -195,7 +195,7 @@ pub fn repair(
         &survivors,
         &positions,
         (&spacing, scenario.mixed_ranges()),
-        "repair",
+        crate::plan::MadeBy::Repair,
         &assignment,
         timing,
     );
@@ -334,9 +334,10 @@ mod tests {
             ..Default::default()
         })
         .unwrap();
-        let plan = crate::plan::pipeline::plan(&s, Solver::Optimal, Timing::SameSpeed)
-            .unwrap()
-            .plan;
+        let plan =
+            crate::plan::pipeline::plan(&s, Solver::Optimal, crate::solvers::Timing::SameSpeed)
+                .unwrap()
+                .plan;
         (s, plan)
     }
 

@@ -17,8 +17,6 @@ pub mod reassign;
 use crate::barrier::Field;
 use crate::barrier::potential_positions::PotentialPosition;
 use crate::geometry::Point;
-use std::fmt;
-use std::str::FromStr;
 
 pub use bottleneck::bottleneck;
 pub use capt::capt;
@@ -26,8 +24,31 @@ pub use greedy_point_movement::greedy_point_movement;
 pub use ilp::ilp;
 pub use optimal::optimal;
 
-/// How departures and speeds are chosen.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// How departures and speeds are chosen; named `same-speed` and
+/// `synchronized` in files and on the command line.
+///
+/// # Examples
+/// ```
+/// use cofre::solvers::Timing;
+/// assert_eq!("synchronized".parse::<Timing>(), Ok(Timing::Synchronized));
+/// assert_eq!(Timing::SameSpeed.name(), "same-speed");
+/// ```
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(rename_all = "kebab-case")]
+#[strum(serialize_all = "kebab-case")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Timing {
     /// The paper's model: all depart at 0 and fly at the scenario's speed.
     SameSpeed,
@@ -37,27 +58,39 @@ pub enum Timing {
 }
 
 impl Timing {
-    /// Both models, `--timing` order.
-    pub const ALL: [Timing; 2] = [Timing::SameSpeed, Timing::Synchronized];
-
     /// The name used in plan files and on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            Timing::SameSpeed => "same-speed",
-            Timing::Synchronized => "synchronized",
-        }
+        self.into()
     }
 }
 
-impl FromStr for Timing {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Timing::ALL
-            .into_iter()
-            .find(|t| t.name() == s)
-            .ok_or_else(|| format!("unknown timing \"{s}\" (expected same-speed or synchronized)"))
-    }
+/// What a plan minimises (`--objective`), named in lower case: the total
+/// distance flown (the paper's MUCofRE; every solver but `bottleneck`), or
+/// the makespan, the time until the last UAV arrives at its own speed, then
+/// the total (`bottleneck`, exactly).
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
+pub enum Objective {
+    /// Least total distance.
+    #[default]
+    Distance,
+    /// Least time to form, then least total distance.
+    Makespan,
 }
 
 /// What a solver works on: the field, where the UAVs start and where the
@@ -123,8 +156,34 @@ impl Assignment {
     }
 }
 
-/// A solver's name, as `--solver` and the plan's `solver` field spell it.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+/// A solver, named in lower case as `--solver` and the plan's `solver`
+/// field spell it; [`strum::VariantArray::VARIANTS`] lists every solver
+/// built, in the order the demo runs them.
+///
+/// # Examples
+/// ```
+/// use cofre::solvers::Solver;
+/// use strum::VariantArray;
+/// assert_eq!("capt".parse::<Solver>(), Ok(Solver::Capt));
+/// assert_eq!(Solver::VARIANTS[0], Solver::Optimal);
+/// ```
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    serde::Serialize,
+    serde::Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Solver {
     /// The exact MUCofRE optimum: least total distance, never crossing.
     Optimal,
@@ -139,27 +198,12 @@ pub enum Solver {
 }
 
 impl Solver {
-    /// Every solver built, in the order the demo runs them.
-    pub const ALL: [Solver; 5] = [
-        Solver::Optimal,
-        Solver::Greedy,
-        Solver::Bottleneck,
-        Solver::Ilp,
-        Solver::Capt,
-    ];
-
     /// The default for `cofre plan`.
     pub const DEFAULT: Solver = Solver::Optimal;
 
     /// The name used on the command line and in plan files.
     pub fn name(self) -> &'static str {
-        match self {
-            Solver::Optimal => "optimal",
-            Solver::Greedy => "greedy",
-            Solver::Bottleneck => "bottleneck",
-            Solver::Ilp => "ilp",
-            Solver::Capt => "capt",
-        }
+        self.into()
     }
 
     /// The timing model the solver's plans are flown with, when it fixes one
@@ -215,29 +259,6 @@ impl Solver {
             Solver::Bottleneck => Ok(line_bottleneck::line_makespan(instance, speeds)?),
             other => other.solve(instance),
         }
-    }
-}
-
-impl fmt::Display for Solver {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for Solver {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        Solver::ALL
-            .into_iter()
-            .find(|solver| solver.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Solver::ALL.iter().map(|s| s.name()).collect();
-                format!(
-                    "unknown solver \"{s}\" (expected one of: {})",
-                    names.join(", ")
-                )
-            })
     }
 }
 

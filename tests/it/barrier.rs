@@ -11,6 +11,7 @@ use cofre::plan::scenario::Scenario;
 use cofre::solvers::Solver;
 use cofre::solvers::Timing;
 use serde_json::{Value, json};
+use strum::VariantArray;
 
 fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
     generate(&GenerateParams {
@@ -342,7 +343,7 @@ fn merges_leave_no_edge_uncovered() {
         let Ok(region) = Region::from_corners("h", corners) else {
             continue;
         };
-        for kind in LayoutKind::ALL {
+        for kind in LayoutKind::VARIANTS.iter().copied() {
             let Ok(field) = Field::single(region.clone(), kind) else {
                 continue;
             };

@@ -2,6 +2,7 @@
 
 use crate::common::{Sandbox, fixture};
 use serde_json::Value;
+use strum::VariantArray;
 
 /// Every bad-input rule of the scenario file: exit 2, one line naming the
 /// file, the field and the value, and no output file left behind.
@@ -259,7 +260,7 @@ fn demo_runs_every_solver_and_writes_its_files() {
         "{}",
         run.stdout
     );
-    for solver in cofre::solvers::Solver::ALL.map(|s| s.name()) {
+    for solver in cofre::solvers::Solver::VARIANTS.iter().map(|s| s.name()) {
         assert!(
             run.stdout.lines().any(|l| l.starts_with(solver)),
             "{solver} row"

@@ -203,7 +203,10 @@ fn bad_sweeps_are_refused_and_nothing_is_written() {
         ),
         ("sides = [-100.0]", &["bad.toml", "`sides`", "-100"]),
         ("seeds = \"many\"", &["bad.toml", "invalid type"]),
-        ("solvers = [\"fastest\"]", &["bad.toml", "\"fastest\""]),
+        (
+            "solvers = [\"fastest\"]",
+            &["bad.toml", "`solvers`", "fastest"],
+        ),
     ];
     for (text, needles) in cases {
         let sb = Sandbox::new();

@@ -313,7 +313,7 @@ fn the_verifier_holds_each_uav_to_its_own_speed_and_the_cli_checks_it() {
     ])
     .assert_bad_input(&["--objective makespan", "bottleneck"]);
     sb.cofre(&["plan", "mixed.json", "--objective", "speed"])
-        .assert_bad_input(&["--objective", "distance or makespan"]);
+        .assert_bad_input(&["--objective", "distance, makespan"]);
     sb.cofre(&[
         "plan",
         "mixed.json",

@@ -124,7 +124,6 @@ fn the_plans_copies_of_scenario_facts_are_checked() {
         ("scenario", Box::new(|p| p["sensing_range"] = 5000.0.into())),
         ("scenario", Box::new(|p| p["safety_distance"] = 0.5.into())),
         ("scenario", Box::new(|p| p["speed"] = 99.0.into())),
-        ("scenario", Box::new(|p| p["timing"] = "teleport".into())),
         (
             "scenario",
             Box::new(|p| p["moves"][3]["delay"] = 7.0.into()),
@@ -157,6 +156,12 @@ fn the_plans_copies_of_scenario_facts_are_checked() {
             run.stdout
         );
     }
+    // A timing model that is none of the two does not read as a plan.
+    let mut p = plan.clone();
+    p["timing"] = "teleport".into();
+    sb.write("edited.json", &p.to_string());
+    sb.cofre(&["verify", "d/scenario.json", "edited.json"])
+        .assert_bad_input(&["edited.json", "field `timing`", "teleport"]);
     // Same-speed timing is the model, not just a speed limit: flying slower
     // than the model says is a different plan.
     let mut slow = plan.clone();

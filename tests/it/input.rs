@@ -179,7 +179,19 @@ fn plan_strings_cannot_drive_the_terminal() {
     sb.write("s.json", DEMO);
     let mut plan = plan_in(&sb, "s.json", &[]);
     plan["moves"][0]["uav"] = json!("u1\u{1b}[2J\u{7}\r\nPASS forged: every check passed");
-    plan["timing"] = json!("same-speed\u{1b}]0;owned\u{7}");
+    plan["solver"] = json!("optimal\u{1b}]0;owned\u{7}");
+    sb.write("evil.json", &plan.to_string());
+    // A label that is no solver's does not read as a plan; its one error
+    // line is printable.
+    let run = sb.cofre(&["verify", "s.json", "evil.json"]);
+    assert_eq!(run.code, 2);
+    assert!(
+        !run.stderr.contains('\u{1b}') && !run.stderr.contains('\u{7}'),
+        "{:?}",
+        run.stderr
+    );
+    assert_eq!(run.stderr.lines().count(), 1);
+    plan["solver"] = json!("optimal");
     sb.write("evil.json", &plan.to_string());
     let run = sb.cofre(&["verify", "s.json", "evil.json"]);
     assert_eq!(run.code, 1);

@@ -65,7 +65,7 @@ fn a_conflict_delays_cannot_fix_is_fixed_by_a_layer() {
     );
     assert!(layered.summary.safe && layered.summary.layers >= 1);
     let d = layered.summary.deconflicted.as_ref().unwrap();
-    assert_eq!(d.by, "layers");
+    assert_eq!(d.by.name(), "layers");
     assert!(d.layers >= d.layer_lower_bound && d.layer_lower_bound >= 1);
     // Only what the delays could not fix leaves the plane; the distances
     // and the assignment are the optimum's.
@@ -118,7 +118,7 @@ fn with_no_layer_allowed_auto_reassigns() {
     assert!(reassigned.verified() && reassigned.summary.safe);
     assert_eq!(reassigned.summary.layers, 0);
     let d = reassigned.summary.deconflicted.as_ref().unwrap();
-    assert_eq!(d.by, "reassign");
+    assert_eq!(d.by.name(), "reassign");
     let extra = reassigned.summary.total_distance - optimal.summary.total_distance;
     assert!(
         (d.extra_distance - extra).abs() < 1e-6 && extra >= -1e-6,

@@ -9,6 +9,7 @@ use cofre::plan::generate::{GenerateParams, Shape, generate};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Instance, Solver, Timing};
 use serde_json::{Value, json};
+use strum::VariantArray;
 
 fn generated(shape: Shape, layout: LayoutKind, range: f64, extra: usize, seed: u64) -> Scenario {
     let base = GenerateParams {
@@ -35,8 +36,8 @@ fn generated(shape: Shape, layout: LayoutKind, range: f64, extra: usize, seed: u
 /// layout) and certifies every region; the greedy certifies when complete.
 #[test]
 fn every_shape_and_layout_plans_verifies_and_certifies() {
-    for shape in Shape::ALL {
-        for layout in LayoutKind::ALL {
+    for shape in Shape::VARIANTS.iter().copied() {
+        for layout in LayoutKind::VARIANTS.iter().copied() {
             let params = GenerateParams {
                 width: 1000.0,
                 height: 800.0,

@@ -38,7 +38,7 @@ fn planned(s: &Scenario, solver: Solver, timing: Timing) -> Plan {
     Plan::new(
         s,
         &positions,
-        solver.name(),
+        solver.into(),
         &solver.solve(&instance).unwrap(),
         timing,
     )
@@ -194,7 +194,7 @@ fn synchronized_flights_arrive_together() {
             .filter(|m| m.delay == 0.0)
             .all(|m| (m.arrive - t).abs() < 1e-9)
     );
-    assert_eq!(plan.timing, "synchronized");
+    assert_eq!(plan.timing, Timing::Synchronized);
 }
 
 #[test]
@@ -337,7 +337,7 @@ fn a_spare_standing_on_a_position_takes_it_under_auto() {
     );
     assert!(!spare_near(&auto));
     assert_eq!(
-        auto.summary.deconflicted.as_ref().map(|d| d.by.as_str()),
+        auto.summary.deconflicted.as_ref().map(|d| d.by.name()),
         Some("reassign")
     );
     // The same positions are filled, and the fleet flies less.

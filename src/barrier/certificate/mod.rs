@@ -342,6 +342,7 @@ mod tests {
     use super::*;
     use crate::barrier::disks::sensing_radius;
     use crate::test_rng::splitmix;
+    use strum::VariantArray;
 
     fn pts(list: &[(f64, f64)]) -> Vec<Point> {
         list.iter().map(|&(x, y)| Point::new(x, y)).collect()
@@ -759,7 +760,7 @@ mod tests {
             .unwrap(),
         ];
         for region in shapes {
-            for kind in LayoutKind::ALL {
+            for kind in LayoutKind::VARIANTS.iter().copied() {
                 let Ok(field) = crate::barrier::Field::single(region.clone(), kind) else {
                     continue; // diagonals on the L: refused, and rightly
                 };

@@ -51,12 +51,36 @@ use crate::geometry::polygon::ring_contains;
 use crate::geometry::{Point, Segment};
 use serde::{Deserialize, Serialize};
 use std::collections::VecDeque;
-use std::fmt;
-use std::str::FromStr;
 
-/// Which layout.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// Which layout: its name in files and on the command line is its
+/// variant's, in lower case (`diagonals`, `mst`, `steiner`, `perimeter`).
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::layout::LayoutKind;
+/// use strum::VariantArray;
+/// assert_eq!("steiner".parse::<LayoutKind>(), Ok(LayoutKind::Steiner));
+/// assert_eq!(LayoutKind::Mst.name(), "mst");
+/// assert_eq!(LayoutKind::VARIANTS.len(), 4);
+/// ```
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    Default,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
 #[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum LayoutKind {
     /// The paper's two diagonals (a star from the centroid on other convex
     /// polygons).
@@ -71,41 +95,9 @@ pub enum LayoutKind {
 }
 
 impl LayoutKind {
-    /// All layouts, in `--layout` order.
-    pub const ALL: [LayoutKind; 4] = [
-        LayoutKind::Diagonals,
-        LayoutKind::Mst,
-        LayoutKind::Steiner,
-        LayoutKind::Perimeter,
-    ];
-
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            LayoutKind::Diagonals => "diagonals",
-            LayoutKind::Mst => "mst",
-            LayoutKind::Steiner => "steiner",
-            LayoutKind::Perimeter => "perimeter",
-        }
-    }
-}
-
-impl fmt::Display for LayoutKind {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.name())
-    }
-}
-
-impl FromStr for LayoutKind {
-    type Err = String;
-
-    fn from_str(s: &str) -> Result<Self, Self::Err> {
-        LayoutKind::ALL
-            .into_iter()
-            .find(|k| k.name() == s)
-            .ok_or_else(|| {
-                format!("unknown layout \"{s}\" (expected diagonals, mst, steiner or perimeter)")
-            })
+        self.into()
     }
 }
 
@@ -487,6 +479,7 @@ fn faces(region: &Region, kind: LayoutKind, graph: &NodeGraph) -> Vec<Face> {
 mod tests {
     use super::*;
     use crate::barrier::region::Region;
+    use strum::VariantArray;
 
     #[test]
     fn the_paper_diagonals_give_the_paper_zones() {
@@ -514,7 +507,7 @@ mod tests {
     #[test]
     fn every_layout_of_a_rectangle_reaches_every_corner() {
         let region = Region::new(800.0, 500.0);
-        for kind in LayoutKind::ALL {
+        for kind in LayoutKind::VARIANTS.iter().copied() {
             let layout = Layout::build(&region, kind).unwrap();
             let ends: Vec<Point> = layout.edges.iter().flat_map(|e| [e.from, e.to]).collect();
             for c in region.corners() {

@@ -5,10 +5,10 @@ use clap::{Parser, Subcommand};
 use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::frame::GeoFrame;
 use cofre::output::export::Format;
-use cofre::plan::generate::GenerateParams;
-use cofre::plan::scenario::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
-use cofre::solvers::Solver;
-use cofre::solvers::Timing;
+use cofre::plan::generate::{GenerateParams, Shape};
+use cofre::plan::pipeline::Deconfliction;
+use cofre::plan::scenario::{Altitude, DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
+use cofre::solvers::{Objective, Solver, Timing};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
@@ -31,11 +31,11 @@ enum Command {
         /// Scenario file (JSON).
         scenario: PathBuf,
         /// Solver to run (default: optimal; with --objective makespan, bottleneck).
-        #[arg(long)]
-        solver: Option<String>,
+        #[arg(long, value_enum)]
+        solver: Option<Solver>,
         /// Timing model: same-speed (default) or synchronized (`capt` always flies synchronized).
-        #[arg(long)]
-        timing: Option<String>,
+        #[arg(long, value_enum)]
+        timing: Option<Timing>,
         /// Write the plan here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -43,20 +43,20 @@ enum Command {
         #[arg(long)]
         svg: Option<PathBuf>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// How conflicts are resolved: delays, layers (transit layers above the formation), reassign (a safety-aware assignment) or auto (delays, then layers for what they cannot fix).
-        #[arg(long, default_value = "auto")]
-        deconflict: String,
+        #[arg(long, value_enum, default_value_t = Deconfliction::Auto)]
+        deconflict: Deconfliction,
         /// The most transit layers (0: none; auto then reassigns instead).
         #[arg(long = "max-layers", default_value_t = cofre::plan::pipeline::DEFAULT_MAX_LAYERS)]
         max_layers: usize,
         /// What to minimise: distance (total flying, MUCofRE; the default) or makespan (the time until the last UAV arrives, at each UAV's own speed, then the total; solved exactly by bottleneck).
-        #[arg(long)]
-        objective: Option<String>,
+        #[arg(long, value_enum)]
+        objective: Option<Objective>,
         /// Formation altitude in metres, or auto: with a sensor cone, the altitude of its largest footprint (the fewest positions); replaces the scenario's (give verify the same).
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
@@ -75,11 +75,11 @@ enum Command {
         #[arg(long = "base", value_name = "BASE_PLAN")]
         bases: Vec<PathBuf>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
@@ -95,7 +95,7 @@ enum Command {
         svg: Option<PathBuf>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Fly random intruders of the paper's penetration types past a plan's formation.
     Intrude {
@@ -117,7 +117,7 @@ enum Command {
         json: bool,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Bring the barrier back after UAVs of a standing formation fail.
     Repair {
@@ -133,8 +133,8 @@ enum Command {
         #[arg(long = "base", value_name = "BASE_PLAN")]
         bases: Vec<PathBuf>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Write the repair plan here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
@@ -143,7 +143,7 @@ enum Command {
         svg: Option<PathBuf>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Sweep solvers over generated instances: results.csv, summary.md, SVG plots.
     Experiment {
@@ -191,11 +191,11 @@ enum Command {
         #[arg(long, allow_negative_numbers = true)]
         speed: Option<f64>,
         /// Solvers, comma-separated.
-        #[arg(long, value_delimiter = ',')]
-        solvers: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        solvers: Option<Vec<Solver>>,
         /// Timing models, comma-separated.
-        #[arg(long, value_delimiter = ',')]
-        timings: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        timings: Option<Vec<Timing>>,
         /// Seeds per cell.
         #[arg(long)]
         seeds: Option<u64>,
@@ -206,14 +206,14 @@ enum Command {
         #[arg(long)]
         threads: Option<usize>,
         /// Region shapes: rectangle, convex, concave, regions.
-        #[arg(long, value_delimiter = ',')]
-        shapes: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        shapes: Option<Vec<Shape>>,
         /// Layouts: diagonals, mst, steiner, perimeter.
-        #[arg(long, value_delimiter = ',')]
-        layouts: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        layouts: Option<Vec<LayoutKind>>,
         /// Deconfliction modes: delays, layers, reassign, auto (the first feeds the main tables).
-        #[arg(long, value_delimiter = ',')]
-        deconflicts: Option<Vec<String>>,
+        #[arg(long, value_enum, value_delimiter = ',')]
+        deconflicts: Option<Vec<Deconfliction>>,
         /// Fleet mixes: fractions of the fleet that fly --fast-factor times faster (0: one speed).
         #[arg(
             long = "fast-fractions",
@@ -250,16 +250,16 @@ enum Command {
         /// Scenario file (JSON).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
     },
     /// Show each region's layout: its edges, length and positions.
     Layout {
         /// Scenario file (JSON).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Print JSON.
         #[arg(long)]
         json: bool,
@@ -292,11 +292,11 @@ enum Command {
         #[arg(long, default_value_t = DEFAULT_SPEED)]
         speed: f64,
         /// Region shape in the box: rectangle (default), convex, concave, regions.
-        #[arg(long)]
-        shape: Option<String>,
+        #[arg(long, value_enum)]
+        shape: Option<Shape>,
         /// Layout of every region (written into the scenario).
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Write GeoJSON in longitude and latitude (the box's corner (0, 0) at --origin) instead of cofre's JSON in metres.
         #[arg(long)]
         geojson: bool,
@@ -321,8 +321,8 @@ enum Command {
         #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
         files: Vec<PathBuf>,
         /// geojson, qgc, skybrush or wpl.
-        #[arg(long)]
-        format: String,
+        #[arg(long, value_enum)]
+        format: Format,
         /// Folder for the files (replaced as a whole; one file per UAV for qgc and wpl).
         #[arg(long, conflicts_with = "output")]
         out: Option<PathBuf>,
@@ -333,8 +333,8 @@ enum Command {
         #[arg(long, value_name = "LON,LAT", allow_hyphen_values = true)]
         origin: Option<String>,
         /// Layout of every region, as the plan was made with (verification against SCENARIO).
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Formation altitude, metres above home (default: the plan's).
         #[arg(long)]
         altitude: Option<f64>,
@@ -361,11 +361,11 @@ enum Command {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
-        #[arg(long)]
-        layout: Option<String>,
+        #[arg(long, value_enum)]
+        layout: Option<LayoutKind>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
-        altitude: Option<String>,
+        altitude: Option<Altitude>,
     },
     /// Run every solver on an embedded scenario like the paper's Fig. 4.
     Demo {
@@ -423,7 +423,7 @@ pub enum Config {
         /// `--layout`.
         layout: Option<LayoutKind>,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
         /// `--deconflict` and `--max-layers`.
         deconflict: cofre::plan::pipeline::DeconflictOptions,
     },
@@ -442,7 +442,7 @@ pub enum Config {
         /// `--layout`.
         layout: Option<LayoutKind>,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
     },
     /// `cofre certify`.
     Certify {
@@ -455,7 +455,7 @@ pub enum Config {
         /// SVG output.
         svg: Option<PathBuf>,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
     },
     /// `cofre intrude`.
     Intrude {
@@ -472,7 +472,7 @@ pub enum Config {
         /// JSON output.
         json: bool,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
     },
     /// `cofre repair`.
     Repair {
@@ -491,7 +491,7 @@ pub enum Config {
         /// SVG output.
         svg: Option<PathBuf>,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
     },
     /// `cofre experiment`.
     Experiment {
@@ -562,7 +562,7 @@ pub enum Config {
         /// `--layout`.
         layout: Option<LayoutKind>,
         /// `--altitude`.
-        altitude: Option<cofre::plan::scenario::Altitude>,
+        altitude: Option<Altitude>,
     },
     /// `cofre demo`.
     Demo {
@@ -618,7 +618,6 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
     })
 }
 
-/// `--layout NAME`, parsed.
 /// `cofre export`'s options beyond the files.
 #[derive(Debug)]
 pub struct ExportFlags {
@@ -638,16 +637,6 @@ pub struct ExportFlags {
     pub layout: Option<LayoutKind>,
 }
 
-fn layout_flag(name: Option<String>) -> Result<Option<LayoutKind>, String> {
-    name.map(|n| n.parse().map_err(|e| format!("--layout: {e}")))
-        .transpose()
-}
-
-fn altitude_flag(text: Option<String>) -> Result<Option<cofre::plan::scenario::Altitude>, String> {
-    text.map(|t| t.parse().map_err(|e| format!("--altitude: {e}")))
-        .transpose()
-}
-
 fn validate(command: Command) -> Result<Config, String> {
     Ok(match command {
         Command::Plan {
@@ -662,33 +651,27 @@ fn validate(command: Command) -> Result<Config, String> {
             objective,
             altitude,
         } => {
-            let solver = match (objective.as_deref(), solver.as_deref()) {
-                (None, s) => s.unwrap_or(Solver::DEFAULT.name()).to_string(),
-                (Some("distance"), Some("bottleneck")) => {
+            let solver = match (objective, solver) {
+                (None | Some(Objective::Distance), None) => Solver::DEFAULT,
+                (Some(Objective::Distance), Some(Solver::Bottleneck)) => {
                     return Err("--objective distance: --solver bottleneck minimises the time to form; use optimal, greedy, ilp or capt".into());
                 }
-                (Some("distance"), s) => s.unwrap_or(Solver::DEFAULT.name()).to_string(),
-                (Some("makespan"), None | Some("bottleneck")) => "bottleneck".into(),
-                (Some("makespan"), Some(s)) => {
+                (None | Some(Objective::Distance), Some(s)) => s,
+                (Some(Objective::Makespan), None | Some(Solver::Bottleneck)) => Solver::Bottleneck,
+                (Some(Objective::Makespan), Some(s)) => {
                     return Err(format!(
                         "--objective makespan: solved by bottleneck; --solver {s} minimises distance"
                     ));
                 }
-                (Some(other), _) => {
-                    return Err(format!("--objective {other:?}: use distance or makespan"));
-                }
             };
-            let mode: cofre::plan::pipeline::Deconfliction = deconflict
-                .parse()
-                .map_err(|e| format!("--deconflict: {e}"))?;
             if max_layers > 1000 {
                 return Err(format!("--max-layers {max_layers}: at most 1000"));
             }
-            let deconflict = cofre::plan::pipeline::DeconflictOptions { mode, max_layers };
-            let solver: Solver = solver.parse().map_err(|e| format!("--solver: {e}"))?;
-            let asked: Option<Timing> = timing
-                .map(|t| t.parse().map_err(|e| format!("--timing: {e}")))
-                .transpose()?;
+            let deconflict = cofre::plan::pipeline::DeconflictOptions {
+                mode: deconflict,
+                max_layers,
+            };
+            let asked = timing;
             let timing = match (solver.timing(), asked) {
                 (Some(fixed), Some(t)) if fixed != t => {
                     return Err(format!(
@@ -706,8 +689,8 @@ fn validate(command: Command) -> Result<Config, String> {
                 timing,
                 output,
                 svg,
-                layout: layout_flag(layout)?,
-                altitude: altitude_flag(altitude)?,
+                layout,
+                altitude,
                 deconflict,
             }
         }
@@ -731,8 +714,8 @@ fn validate(command: Command) -> Result<Config, String> {
                 json,
                 failures,
                 bases,
-                layout: layout_flag(layout)?,
-                altitude: altitude_flag(altitude)?,
+                layout,
+                altitude,
             }
         }
         Command::Certify {
@@ -746,7 +729,7 @@ fn validate(command: Command) -> Result<Config, String> {
             input,
             json,
             svg,
-            altitude: altitude_flag(altitude)?,
+            altitude,
         },
         Command::Intrude {
             mut files,
@@ -774,7 +757,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 seed,
                 svg,
                 json,
-                altitude: altitude_flag(altitude)?,
+                altitude,
             }
         }
         Command::Repair {
@@ -804,14 +787,11 @@ fn validate(command: Command) -> Result<Config, String> {
                 bases,
                 output,
                 svg,
-                layout: layout_flag(layout)?,
-                altitude: altitude_flag(altitude)?,
+                layout,
+                altitude,
             }
         }
-        Command::Positions { scenario, layout } => Config::Positions {
-            scenario,
-            layout: layout_flag(layout)?,
-        },
+        Command::Positions { scenario, layout } => Config::Positions { scenario, layout },
         Command::Layout {
             scenario,
             layout,
@@ -819,7 +799,7 @@ fn validate(command: Command) -> Result<Config, String> {
             svg,
         } => Config::Layout {
             scenario,
-            layout: layout_flag(layout)?,
+            layout,
             json,
             svg,
         },
@@ -913,11 +893,8 @@ fn validate(command: Command) -> Result<Config, String> {
                 seed,
                 safety_distance,
                 speed,
-                shape: shape
-                    .map(|s| s.parse().map_err(|e| format!("--shape: {e}")))
-                    .transpose()?
-                    .unwrap_or_default(),
-                layout: layout_flag(layout)?.unwrap_or_default(),
+                shape: shape.unwrap_or_default(),
+                layout: layout.unwrap_or_default(),
             },
             output,
         },
@@ -934,7 +911,6 @@ fn validate(command: Command) -> Result<Config, String> {
             unverified,
             layout,
         } => {
-            let format: Format = format.parse().map_err(|e| format!("--format: {e}"))?;
             let target = match (out, output) {
                 (Some(dir), None) => ExportTarget::Folder(dir),
                 (None, Some(file)) if format.single_file() => ExportTarget::File(file),
@@ -959,7 +935,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     rate,
                     fence_margin,
                     unverified,
-                    layout: layout_flag(layout)?,
+                    layout,
                 },
             }
         }
@@ -973,8 +949,8 @@ fn validate(command: Command) -> Result<Config, String> {
             scenario,
             plan,
             output,
-            layout: layout_flag(layout)?,
-            altitude: altitude_flag(altitude)?,
+            layout,
+            altitude,
         },
         Command::Demo { out } => Config::Demo { out },
     })

@@ -27,6 +27,7 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
+use strum::VariantArray;
 
 /// The embedded demo scenario (a 1000 m square, r = 180 m, 16 UAVs).
 const DEMO_SCENARIO: &str = include_str!("../../../data/demo-scenario.json");
@@ -1506,7 +1507,7 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
         "certified",
         "time ms"
     ));
-    for solver in Solver::ALL {
+    for solver in Solver::VARIANTS.iter().copied() {
         let started = Instant::now();
         let timing = solver.timing().unwrap_or(Timing::SameSpeed);
         let plan = match pipeline::plan(scenario, solver, timing) {

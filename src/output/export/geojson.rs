@@ -106,7 +106,7 @@ pub(super) fn write(plan: &Plan, field: &Field, place: Place) -> Vec<u8> {
         ));
     }
     let mut member = JsonObject::new();
-    member.insert("solver".into(), plan.solver.clone().into());
+    member.insert("solver".into(), plan.solver.name().into());
     member.insert("sensing_range".into(), plan.sensing_range.into());
     member.insert("safety_distance".into(), plan.safety_distance.into());
     member.insert("speed".into(), plan.speed.into());

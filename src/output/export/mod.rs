@@ -32,7 +32,6 @@ use crate::geometry::frame::{GeoFrame, MAX_RADIUS};
 use crate::plan::Plan;
 use crate::plan::scenario::MAX_EXTENT;
 use std::collections::HashSet;
-use std::str::FromStr;
 
 /// The latest time a plan may name, seconds (about 11.6 days).
 pub const MAX_TIME: f64 = 1e6;
@@ -41,8 +40,20 @@ pub const MAX_SAMPLES: usize = 20_000_000;
 /// The longest file stem, bytes.
 pub const MAX_STEM_BYTES: usize = 100;
 
-/// An export format.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// An export format, named in lower case on the command line.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    strum::Display,
+    strum::EnumString,
+    strum::IntoStaticStr,
+    strum::VariantArray,
+)]
+#[strum(serialize_all = "lowercase")]
+#[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Format {
     /// GeoJSON (RFC 7946).
     Geojson,
@@ -55,17 +66,9 @@ pub enum Format {
 }
 
 impl Format {
-    /// Every format.
-    pub const ALL: [Format; 4] = [Format::Geojson, Format::Qgc, Format::Skybrush, Format::Wpl];
-
     /// Its name on the command line.
     pub fn name(self) -> &'static str {
-        match self {
-            Format::Geojson => "geojson",
-            Format::Qgc => "qgc",
-            Format::Skybrush => "skybrush",
-            Format::Wpl => "wpl",
-        }
+        self.into()
     }
 
     /// True when the export is one file (`-o FILE` works).
@@ -87,16 +90,6 @@ impl Format {
             Format::Skybrush => "zip",
             Format::Wpl => "waypoints",
         }
-    }
-}
-
-impl FromStr for Format {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Format, String> {
-        Format::ALL
-            .into_iter()
-            .find(|f| f.name() == s)
-            .ok_or_else(|| format!("unknown format {s:?}: expected geojson, qgc, skybrush or wpl"))
     }
 }
 

@@ -262,8 +262,8 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
 
     let data = ViewData {
         title: format!("cofre — {} plan, {} UAVs", plan.solver, fleet.ids.len()),
-        solver: &plan.solver,
-        timing: &plan.timing,
+        solver: plan.solver.name(),
+        timing: plan.timing.name(),
         sensing_range: scenario.sensing_range(),
         safety_distance: scenario.safety_distance(),
         speed: scenario.speed(),

@@ -8,7 +8,6 @@ use crate::geometry::Num;
 use crate::geometry::frame::GeoFrame;
 use crate::plan::report::{Check, CheckName, Problem};
 use crate::plan::scenario::{Outline, ranges_text};
-use crate::solvers::Timing;
 use std::collections::{HashMap, HashSet};
 
 /// The plan's copies of scenario facts, and its delays against its times.
@@ -72,12 +71,6 @@ pub(super) fn check(ctx: &Context<'_>) -> Check {
         )));
     }
     wrong.extend(spacing_problems(ctx));
-    if plan.timing.parse::<Timing>().is_err() {
-        wrong.push(Problem::new(format!(
-            "timing \"{}\" is not same-speed or synchronized",
-            plan.timing
-        )));
-    }
     for m in &plan.moves {
         if !(m.delay.is_finite() && m.delay >= 0.0 && close(m.depart, m.delay)) {
             wrong.push(Problem::uav(

@@ -17,7 +17,6 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<f64>) {
     let mut fastest = 0.0f64;
     let mut fastest_vertical = 0.0f64;
     let mut heights: Vec<f64> = Vec::new();
-    let model: Option<Timing> = plan.timing.parse().ok();
     let latest = plan
         .moves
         .iter()
@@ -63,14 +62,11 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<f64>) {
             }
         }
         let flight = flight - climbs;
-        let expected = match model {
-            Some(Timing::SameSpeed) => Some(length / ctx.own_speed(m)),
-            Some(Timing::Synchronized) => Some(latest),
-            None => None,
+        let e = match plan.timing {
+            Timing::SameSpeed => length / ctx.own_speed(m),
+            Timing::Synchronized => latest,
         };
-        if let Some(e) = expected
-            && !close(flight, e)
-        {
+        if !close(flight, e) {
             timing.push(problem(format!(
                 "{}: flies {flight} s, but {} timing gives {e} s",
                 m.uav, plan.timing

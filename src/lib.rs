@@ -55,16 +55,15 @@
 //! validated configuration and calls these modules.
 //!
 //! ## Example
+//! Load a scenario, plan it, verify the plan and certify its formation:
 //! ```
-//! use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
-//! let uavs = [(50.0, 90.0), (10.0, 50.0), (50.0, 10.0), (90.0, 50.0)]
-//!     .iter().enumerate()
-//!     .map(|(i, &(x, y))| Uav::new(format!("u{}", i + 1), x, y))
-//!     .collect();
-//! let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap();
-//! let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
-//! assert!(plan.summary.complete && plan.summary.safe && plan.summary.certified);
-//! assert_eq!(plan.summary.crossings, 0);
+//! use cofre::{Planner, Scenario, barrier::certificate::certify_all, verify};
+//! let scenario = Scenario::load("data/demo-scenario.json".as_ref())?;
+//! let plan = Planner::new(&scenario).plan()?.plan;
+//! assert!(verify(&scenario, &plan, &[]).passed);
+//! let (_, disks) = scenario.formation(&plan);
+//! assert!(certify_all(scenario.field(), &disks.centres, disks.radii())?.iter().all(|c| c.certified));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 #![deny(missing_docs)]
@@ -84,7 +83,7 @@ pub mod validation;
 pub use barrier::layout::{Layout, LayoutKind};
 pub use barrier::region::Region;
 pub use barrier::{Field, Site};
-pub use plan::pipeline::{Planned, plan as plan_barrier};
+pub use plan::pipeline::{Planned, Planner};
 pub use plan::scenario::{Scenario, Uav};
 pub use plan::verify::verify;
 pub use plan::{Plan, PlanFileError};

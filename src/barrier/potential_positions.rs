@@ -148,26 +148,16 @@ fn count_spaced(field: &Field, spacing: &Spacing) -> usize {
     })
 }
 
-/// Algorithm 1 with merging over every layout edge of `field`: the kept
-/// potential positions, in numbering order (see the module docs).
-///
-/// Runs in `O(n)` expected time for `n` generated points (a hash grid finds
-/// merge partners).
-///
-/// # Panics
-/// When `r` is not finite and positive; the scenario validation rejects
-/// such input first (and counts the positions against the limit).
-///
-/// # Examples
-/// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
-/// use cofre::barrier::potential_positions::potential_positions;
-/// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
-/// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
-/// ```
-pub fn potential_positions(field: &Field, r: f64, safety_distance: f64) -> Vec<PotentialPosition> {
-    potential_positions_spaced(field, &Spacing::uniform(r), safety_distance)
+impl From<f64> for Spacing {
+    fn from(r: f64) -> Spacing {
+        Spacing::uniform(r)
+    }
+}
+
+impl From<&Spacing> for Spacing {
+    fn from(s: &Spacing) -> Spacing {
+        s.clone()
+    }
 }
 
 /// How far apart Algorithm 1 places positions, edge by edge: one spacing
@@ -231,27 +221,35 @@ impl Spacing {
     }
 }
 
-/// [`potential_positions`] with each edge spaced as `spacing` says
-/// (Algorithm 1 per edge with its own `r`; merging as before). With a
-/// uniform spacing `r` it is [`potential_positions`] with `r`.
+/// Algorithm 1 with merging over every layout edge of `field`: the kept
+/// potential positions, in numbering order (see the module docs), spaced
+/// as `spacing` says: one spacing `r` for every edge (an `f64`: the
+/// paper's), or edge by edge ([`Spacing`]).
+///
+/// Runs in `O(n)` expected time for `n` generated points (a hash grid finds
+/// merge partners).
 ///
 /// # Panics
-/// When a spacing is not finite and positive.
+/// When a spacing is not finite and positive; the scenario validation
+/// rejects such input first (and counts the positions against the limit).
 ///
 /// # Examples
 /// ```
 /// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
-/// use cofre::barrier::potential_positions::{Spacing, potential_positions_spaced};
+/// use cofre::barrier::potential_positions::{Spacing, potential_positions};
+/// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
 /// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
 /// // L1 every 180 m (8 positions), L2 every 250 m (6).
-/// let p = potential_positions_spaced(&field, &Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
+/// let p = potential_positions(&field, Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
 /// assert_eq!(p.len(), 14);
 /// ```
-pub fn potential_positions_spaced(
+pub fn potential_positions(
     field: &Field,
-    spacing: &Spacing,
+    spacing: impl Into<Spacing>,
     safety_distance: f64,
 ) -> Vec<PotentialPosition> {
+    let spacing = &spacing.into();
     let ok = |r: f64| r.is_finite() && r > 0.0;
     assert!(
         ok(spacing.base) && spacing.edges.iter().all(|e| ok(e.2)),

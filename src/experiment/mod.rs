@@ -28,7 +28,7 @@ pub use config::{ConfigError, Sweep};
 use crate::barrier::layout::LayoutKind;
 use crate::plan::Plan;
 use crate::plan::generate::{GenerateParams, Shape};
-use crate::plan::pipeline::{DeconflictOptions, Deconfliction, PlanError, plan_with};
+use crate::plan::pipeline::{DeconflictOptions, Deconfliction, PlanError, Planner};
 use crate::solvers::Timing;
 use crate::solvers::{SolveError, Solver};
 use rayon::prelude::*;
@@ -389,7 +389,12 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) ->
                 mode,
                 ..DeconflictOptions::default()
             };
-            let outcome = match plan_with(&scenario, solver, timing, options) {
+            let outcome = match Planner::new(&scenario)
+                .solver(solver)
+                .timing(timing)
+                .deconflict(options)
+                .plan()
+            {
                 Ok(p) => Outcome::Solved(Measures::of(&p.plan, &scenario, p.solve_seconds)),
                 Err(PlanError::Solve(SolveError::TooLarge { .. })) => Outcome::TooLarge,
                 Err(PlanError::Solve(SolveError::Infeasible { .. })) => Outcome::Infeasible,

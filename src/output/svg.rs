@@ -125,10 +125,10 @@ fn outlines(out: &mut String, f: &Frame, regions: &[&Region]) {
 ///
 /// # Examples
 /// ```
-/// # use cofre::{plan::pipeline::plan, solvers::{Solver, Timing}, plan::generate::*, output::svg::render};
+/// # use cofre::{plan::pipeline::Planner, solvers::{Solver, Timing}, plan::generate::*, output::svg::render};
 /// let s = generate(&GenerateParams { width: 500.0, height: 500.0, sensing_range: 120.0,
 ///     uavs: None, seed: 1, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
-/// let p = plan(&s, Solver::Greedy, Timing::SameSpeed).unwrap().plan;
+/// let p = Planner::new(&s).solver(Solver::Greedy).timing(Timing::SameSpeed).plan().unwrap().plan;
 /// assert!(render(&s, &p).starts_with("<svg"));
 /// ```
 pub fn render(scenario: &Scenario, plan: &Plan) -> String {

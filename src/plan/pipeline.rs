@@ -34,64 +34,113 @@ pub struct Planned {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum PlanError {
     /// The solver flies one timing model only.
-    #[error("--timing {asked}: solver `{solver}` flies {fixed} only")]
+    #[error("timing {asked}: solver `{solver}` flies {fixed} only")]
     Timing {
         /// The solver.
-        solver: &'static str,
+        solver: Solver,
         /// The model asked for.
-        asked: &'static str,
+        asked: Timing,
         /// The model it flies.
-        fixed: &'static str,
+        fixed: Timing,
     },
     /// The solver refused the instance.
     #[error(transparent)]
     Solve(#[from] SolveError),
 }
 
-/// Plans `scenario` with `solver`, flown with `timing`: solves, builds the
-/// plan, verifies it and deconflicts its timing ([`deconflict`]), and for
-/// `capt` records whether CAPT's guarantee applies.
+/// Plans a scenario: solves it, builds the plan, verifies it and resolves
+/// its conflicts ([`deconflict`]), and for `capt` records whether CAPT's
+/// guarantee applies — what `cofre plan` runs. Set the solver, the timing
+/// model and the deconfliction, then call [`Planner::plan`].
 ///
-/// Returns the plan with its verification recorded (the plan may be
-/// incomplete or unsafe: its summary and verification say so).
-///
-/// # Errors
-/// [`PlanError::Timing`] when `solver` flies another timing model;
-/// [`PlanError::Solve`] when the solver refuses the instance.
+/// Defaults: [`Solver::Optimal`], the solver's own timing model (`capt`
+/// flies synchronized) or else [`Timing::SameSpeed`], and
+/// [`DeconflictOptions::default`].
 ///
 /// # Examples
 /// ```
-/// use cofre::plan::{pipeline::plan, generate::{generate, GenerateParams}};
+/// use cofre::plan::{pipeline::Planner, generate::{generate, GenerateParams}};
 /// use cofre::solvers::{Solver, Timing};
 /// let s = generate(&GenerateParams { width: 600.0, height: 600.0, sensing_range: 120.0,
 ///     uavs: None, seed: 5, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
-/// let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap();
+/// let planned = Planner::new(&s).plan().unwrap();
 /// assert!(planned.plan.summary.complete && planned.plan.summary.certified);
-/// assert!(plan(&s, Solver::Capt, Timing::SameSpeed).is_err());
+/// // CAPT flies synchronized; asking it for another model is an error.
+/// assert!(Planner::new(&s).solver(Solver::Capt).plan().is_ok());
+/// assert!(Planner::new(&s).solver(Solver::Capt).timing(Timing::SameSpeed).plan().is_err());
 /// ```
-pub fn plan(scenario: &Scenario, solver: Solver, timing: Timing) -> Result<Planned, PlanError> {
-    plan_with(scenario, solver, timing, DeconflictOptions::default())
+#[derive(Clone, Copy, Debug)]
+pub struct Planner<'a> {
+    scenario: &'a Scenario,
+    solver: Solver,
+    timing: Option<Timing>,
+    deconflict: DeconflictOptions,
 }
 
-/// [`plan`], deconflicting as `options` say ([`deconflict_with`]).
-///
-/// # Errors
-/// As [`plan`].
-pub fn plan_with(
+impl<'a> Planner<'a> {
+    /// A planner for `scenario` with the defaults.
+    pub fn new(scenario: &'a Scenario) -> Planner<'a> {
+        Planner {
+            scenario,
+            solver: Solver::DEFAULT,
+            timing: None,
+            deconflict: DeconflictOptions::default(),
+        }
+    }
+
+    /// Which solver assigns UAVs to positions.
+    pub fn solver(self, solver: Solver) -> Planner<'a> {
+        Planner { solver, ..self }
+    }
+
+    /// The timing model the plan is flown with.
+    pub fn timing(self, timing: Timing) -> Planner<'a> {
+        Planner {
+            timing: Some(timing),
+            ..self
+        }
+    }
+
+    /// How conflicts the timing model leaves are resolved.
+    pub fn deconflict(self, options: DeconflictOptions) -> Planner<'a> {
+        Planner {
+            deconflict: options,
+            ..self
+        }
+    }
+
+    /// Plans: the plan with its verification recorded (it may be
+    /// incomplete or unsafe: its summary and verification say so), and
+    /// the solver's time.
+    ///
+    /// # Errors
+    /// [`PlanError::Timing`] when the solver flies another timing model
+    /// than the one set; [`PlanError::Solve`] when the solver refuses the
+    /// instance.
+    pub fn plan(&self) -> Result<Planned, PlanError> {
+        let (scenario, solver) = (self.scenario, self.solver);
+        let fixed = solver.timing();
+        let timing = self.timing.or(fixed).unwrap_or(Timing::SameSpeed);
+        if let Some(fixed) = fixed
+            && fixed != timing
+        {
+            return Err(PlanError::Timing {
+                solver,
+                asked: timing,
+                fixed,
+            });
+        }
+        plan(scenario, solver, timing, self.deconflict)
+    }
+}
+
+/// The pipeline itself (see [`Planner`]).
+fn plan(
     scenario: &Scenario,
     solver: Solver,
     timing: Timing,
     options: DeconflictOptions,
 ) -> Result<Planned, PlanError> {
-    if let Some(fixed) = solver.timing()
-        && fixed != timing
-    {
-        return Err(PlanError::Timing {
-            solver: solver.name(),
-            asked: timing.name(),
-            fixed: fixed.name(),
-        });
-    }
     let field = scenario.field();
     let starts = scenario.starts();
     let speeds: Vec<f64> = scenario
@@ -152,7 +201,7 @@ pub fn plan_with(
         &assignment,
         timing,
     );
-    deconflict_with(&mut plan, scenario, scenario.uavs(), &[], options);
+    deconflict(&mut plan, scenario, scenario.uavs(), &[], options);
     if solver == Solver::Capt {
         let flying: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
         let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
@@ -304,19 +353,9 @@ fn apply(plan: &mut Plan, planned: &[Trajectory], flown: &[Trajectory], altitude
 }
 
 /// Verifies `plan` (whose moves start from `fleet`, the state its `bases`
-/// leave; the scenario's own fleet and no bases for an ordinary plan) and
-/// resolves its conflicts with the default options ([`deconflict_with`]).
-pub fn deconflict(
-    plan: &mut Plan,
-    scenario: &Scenario,
-    fleet: &[Uav],
-    bases: &[Plan],
-) -> Verification {
-    deconflict_with(plan, scenario, fleet, bases, DeconflictOptions::default())
-}
-
-/// Verifies `plan` and, when UAVs come too close, resolves what it can as
-/// `options` say ([`Deconfliction`]); keeps a repair only if it resolves
+/// leave; the scenario's own fleet and no bases for an ordinary plan) and,
+/// when UAVs come too close, resolves what it can as `options` say
+/// ([`Deconfliction`]); keeps a repair only if it resolves
 /// every conflict (otherwise the plan keeps its timing model's flights and
 /// is reported unsafe), verifies again, and records the verdicts in the
 /// plan ([`Plan::record_verification`]).
@@ -324,7 +363,7 @@ pub fn deconflict(
 /// Delays and layers never change the assignment or the distances;
 /// reassignment changes the assignment (never the positions). Returns the
 /// final report.
-pub fn deconflict_with(
+pub fn deconflict(
     plan: &mut Plan,
     scenario: &Scenario,
     fleet: &[Uav],
@@ -465,7 +504,7 @@ fn reassign(
         return None;
     }
     let spacing = scenario.spacing_of(plan);
-    let positions = scenario.positions_spaced(&spacing);
+    let positions = scenario.positions_at(&spacing);
     let index_of = |id: &str| -> Option<usize> {
         id.strip_prefix('p')?
             .parse::<usize>()

@@ -28,7 +28,7 @@
 
 use crate::barrier::potential_positions::position_id;
 use crate::geometry::Point;
-use crate::plan::pipeline::deconflict;
+use crate::plan::pipeline::{DeconflictOptions, deconflict};
 use crate::plan::scenario::{Scenario, Uav};
 use crate::plan::verify::{final_fleet, verify};
 use crate::plan::{Plan, RepairOrigin, Station};
@@ -105,12 +105,12 @@ pub fn standing_fleet(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Vec<U
 ///
 /// # Examples
 /// ```
-/// use cofre::plan::{pipeline::plan, repair::{repair, Strategy}};
+/// use cofre::plan::{pipeline::Planner, repair::{repair, Strategy}};
 /// use cofre::solvers::{Solver, Timing};
 /// # use cofre::plan::generate::*;
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: Some(24), seed: 2, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
-/// let base = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+/// let base = Planner::new(&s).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
 /// let lost = base.moves[0].uav.clone();
 /// let fixed = repair(&s, &base, &[], &[lost]).unwrap();
 /// assert_eq!(fixed.strategy, Strategy::Spares);
@@ -146,7 +146,7 @@ pub fn repair(
     // The base's barrier: a mixed fleet keeps its spacing, and only UAVs
     // seeing as far as a position needs may stand on it.
     let spacing = scenario.spacing_of(base);
-    let positions = survivors.positions_spaced(&spacing);
+    let positions = survivors.positions_at(&spacing);
     let able = |i: usize, p: usize| {
         survivors.range_of(&survivors.uavs()[i]) >= spacing.need(&positions[p])
     };
@@ -211,7 +211,13 @@ pub fn repair(
             .collect(),
     });
     let chain: Vec<Plan> = bases.iter().chain(std::iter::once(base)).cloned().collect();
-    deconflict(&mut plan, scenario, survivors.uavs(), &chain);
+    deconflict(
+        &mut plan,
+        scenario,
+        survivors.uavs(),
+        &chain,
+        DeconflictOptions::default(),
+    );
     Ok(Repaired { plan, strategy })
 }
 
@@ -334,10 +340,12 @@ mod tests {
             ..Default::default()
         })
         .unwrap();
-        let plan =
-            crate::plan::pipeline::plan(&s, Solver::Optimal, crate::solvers::Timing::SameSpeed)
-                .unwrap()
-                .plan;
+        let plan = crate::plan::pipeline::Planner::new(&s)
+            .solver(Solver::Optimal)
+            .timing(crate::solvers::Timing::SameSpeed)
+            .plan()
+            .unwrap()
+            .plan;
         (s, plan)
     }
 

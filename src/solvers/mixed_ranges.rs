@@ -466,7 +466,7 @@ fn assign_under_needs(
     spacing: &Spacing,
 ) -> Option<Placement> {
     let positions =
-        crate::barrier::potential_positions::potential_positions_spaced(field, spacing, safety);
+        crate::barrier::potential_positions::potential_positions(field, spacing, safety);
     if positions.len().saturating_mul(starts.len()) > REFINE_MAX_PAIRS
         || blocked(&positions, spacing, starts, ranges, safety) > 0
     {

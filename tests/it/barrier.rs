@@ -28,7 +28,10 @@ fn scenario(side: f64, range: f64, uavs: Option<usize>, seed: u64) -> Scenario {
 }
 
 fn optimal(s: &Scenario) -> Plan {
-    cofre::plan::pipeline::plan(s, Solver::Optimal, Timing::SameSpeed)
+    cofre::Planner::new(s)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
         .unwrap()
         .plan
 }

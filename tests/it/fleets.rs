@@ -7,7 +7,7 @@ use cofre::barrier::potential_positions::potential_positions;
 use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 use cofre::geometry::Point;
 use cofre::plan::generate::{GenerateParams, generate, generate_file};
-use cofre::plan::pipeline::{DeconflictOptions, plan_with};
+use cofre::plan::pipeline::{DeconflictOptions, Planner};
 use cofre::plan::scenario::Scenario;
 use cofre::solvers::{Assignment, Fate, Instance, Solver, Timing, bottleneck, optimal};
 
@@ -169,22 +169,20 @@ fn mixed(seed: u64, range: f64) -> Scenario {
 fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
     for seed in 0..4 {
         let s = mixed(seed, 120.0);
-        let fast = plan_with(
-            &s,
-            Solver::Bottleneck,
-            Timing::SameSpeed,
-            DeconflictOptions::default(),
-        )
-        .unwrap()
-        .plan;
-        let short = plan_with(
-            &s,
-            Solver::Optimal,
-            Timing::SameSpeed,
-            DeconflictOptions::default(),
-        )
-        .unwrap()
-        .plan;
+        let fast = Planner::new(&s)
+            .solver(Solver::Bottleneck)
+            .timing(Timing::SameSpeed)
+            .deconflict(DeconflictOptions::default())
+            .plan()
+            .unwrap()
+            .plan;
+        let short = Planner::new(&s)
+            .solver(Solver::Optimal)
+            .timing(Timing::SameSpeed)
+            .deconflict(DeconflictOptions::default())
+            .plan()
+            .unwrap()
+            .plan;
         for p in [&fast, &short] {
             let v = cofre::plan::verify::verify(&s, p, &[]);
             assert!(v.passed, "seed {seed}: {:?}", v.checks);
@@ -222,7 +220,11 @@ fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
     // strictly sooner.
     let s = mixed(1, 120.0);
     let t = |solver| {
-        let p = plan_with(&s, solver, Timing::SameSpeed, DeconflictOptions::default())
+        let p = Planner::new(&s)
+            .solver(solver)
+            .timing(Timing::SameSpeed)
+            .deconflict(DeconflictOptions::default())
+            .plan()
             .unwrap()
             .plan;
         p.moves
@@ -236,14 +238,13 @@ fn mixed_fleets_plan_verify_and_form_sooner_with_the_makespan_objective() {
 #[test]
 fn synchronized_flights_arrive_when_the_slowest_needed_uav_can() {
     let s = mixed(2, 180.0);
-    let p = plan_with(
-        &s,
-        Solver::Optimal,
-        Timing::Synchronized,
-        DeconflictOptions::default(),
-    )
-    .unwrap()
-    .plan;
+    let p = Planner::new(&s)
+        .solver(Solver::Optimal)
+        .timing(Timing::Synchronized)
+        .deconflict(DeconflictOptions::default())
+        .plan()
+        .unwrap()
+        .plan;
     let latest = p
         .moves
         .iter()

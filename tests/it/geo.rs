@@ -12,7 +12,7 @@ use cofre::output::export::{ExportOptions, Format, export};
 use cofre::plan::Plan;
 use cofre::plan::scenario::Scenario;
 use cofre::plan::scenario::geojson::scenario_from_geojson;
-use cofre::{Solver, Timing, plan_barrier};
+use cofre::{Planner, Solver, Timing};
 use serde_json::{Value, json};
 use std::collections::HashMap;
 use std::io::Read;
@@ -20,7 +20,10 @@ use std::io::Read;
 /// The shipped field, planned.
 fn field_plan() -> (Scenario, Plan) {
     let scenario = Scenario::new(scenario_from_geojson(FIELD).unwrap().scenario).unwrap();
-    let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed)
+    let plan = Planner::new(&scenario)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
         .unwrap()
         .plan;
     (scenario, plan)
@@ -138,10 +141,16 @@ fn a_scenario_round_trips_through_geojson() {
         }
         // Planning both gives the same totals (to the round trip).
         let (s, back) = (Scenario::new(s).unwrap(), Scenario::new(back).unwrap());
-        let p1 = plan_barrier(&s, Solver::Optimal, Timing::SameSpeed)
+        let p1 = Planner::new(&s)
+            .solver(Solver::Optimal)
+            .timing(Timing::SameSpeed)
+            .plan()
             .unwrap()
             .plan;
-        let p2 = plan_barrier(&back, Solver::Optimal, Timing::SameSpeed)
+        let p2 = Planner::new(&back)
+            .solver(Solver::Optimal)
+            .timing(Timing::SameSpeed)
+            .plan()
             .unwrap()
             .plan;
         let (t1, t2) = (p1.summary.total_distance, p2.summary.total_distance);

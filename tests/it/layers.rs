@@ -6,7 +6,7 @@
 use crate::common::Sandbox;
 use cofre::flight::motion::Trajectory;
 use cofre::plan::Plan;
-use cofre::plan::pipeline::{DeconflictOptions, Deconfliction, plan_with};
+use cofre::plan::pipeline::{DeconflictOptions, Deconfliction, Planner};
 use cofre::plan::scenario::geojson::scenario_from_geojson;
 use cofre::{Solver, Timing};
 use serde_json::{Value, json};
@@ -17,14 +17,13 @@ const YARD: &str = include_str!("../fixtures/dense-yard.geojson");
 
 fn plan(mode: Deconfliction, max_layers: usize) -> (cofre::Scenario, Plan) {
     let scenario = cofre::Scenario::new(scenario_from_geojson(YARD).unwrap().scenario).unwrap();
-    let plan = plan_with(
-        &scenario,
-        Solver::Optimal,
-        Timing::SameSpeed,
-        DeconflictOptions { mode, max_layers },
-    )
-    .unwrap()
-    .plan;
+    let plan = Planner::new(&scenario)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .deconflict(DeconflictOptions { mode, max_layers })
+        .plan()
+        .unwrap()
+        .plan;
     (scenario, plan)
 }
 

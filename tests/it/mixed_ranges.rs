@@ -10,7 +10,7 @@ use cofre::barrier::{Field, layout::LayoutKind, region::Region};
 use cofre::geometry::{Point, Segment, segment_relation};
 use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
-use cofre::plan::pipeline::plan;
+use cofre::plan::pipeline::Planner;
 use cofre::plan::report::{CheckName, Status};
 use cofre::plan::scenario::{Scenario, ScenarioFile, Uav};
 use cofre::plan::verify::verify;
@@ -322,8 +322,18 @@ fn one_range_given_per_uav_plans_exactly_as_before() {
     assert!(!same.mixed_ranges());
     for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck] {
         let (a, b) = (
-            plan(&s, solver, Timing::SameSpeed).unwrap().plan,
-            plan(&same, solver, Timing::SameSpeed).unwrap().plan,
+            Planner::new(&s)
+                .solver(solver)
+                .timing(Timing::SameSpeed)
+                .plan()
+                .unwrap()
+                .plan,
+            Planner::new(&same)
+                .solver(solver)
+                .timing(Timing::SameSpeed)
+                .plan()
+                .unwrap()
+                .plan,
         );
         assert_eq!(a, b, "{solver}");
         assert!(a.spacing.is_none() && a.summary.ranges.is_empty());
@@ -333,7 +343,12 @@ fn one_range_given_per_uav_plans_exactly_as_before() {
 #[test]
 fn long_range_uavs_alone_hold_the_barrier_and_the_rest_stay_idle() {
     let s = long_and_short();
-    let planned = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    let planned = Planner::new(&s)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
+        .unwrap()
+        .plan;
     assert_eq!(planned.spacing, Some(250.0));
     assert_eq!(planned.positions.len(), 12);
     let ranges = &planned.summary.ranges;
@@ -372,7 +387,12 @@ fn a_distant_long_range_class_is_passed_over_for_less_flying() {
     let mut s = scenario(120.0, uavs);
     s.area = Some(cofre::plan::scenario::Outline::rectangle(2000.0, 2000.0));
     let s = Scenario::new(s).unwrap();
-    let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    let p = Planner::new(&s)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
+        .unwrap()
+        .plan;
     assert_eq!(p.spacing, Some(120.0));
     assert!(p.verified(), "{:?}", p.verification);
 }
@@ -389,7 +409,12 @@ fn check_status(plan: &Plan, s: &Scenario, name: CheckName) -> Status {
 #[test]
 fn the_verifier_takes_ranges_from_the_scenario() {
     let s = long_and_short();
-    let good = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    let good = Planner::new(&s)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
+        .unwrap()
+        .plan;
     assert!(verify(&s, &good, &[]).passed);
 
     // A spacing that is no range of the fleet.
@@ -779,7 +804,12 @@ fn spacings_mixed_edge_by_edge_verify_and_repair() {
         uavs.push(Uav::new(format!("s{i}"), t + 20.0, t));
     }
     let s = Scenario::new(scenario(180.0, uavs)).unwrap();
-    let p = plan(&s, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    let p = Planner::new(&s)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
+        .unwrap()
+        .plan;
     assert_eq!(p.spacing, Some(180.0));
     assert_eq!(p.edge_spacings.len(), 1, "{:?}", p.edge_spacings);
     assert_eq!(

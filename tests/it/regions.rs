@@ -56,7 +56,10 @@ fn every_shape_and_layout_plans_verifies_and_certifies() {
                 continue;
             }
             let s = generated(shape, layout, 110.0, 3, 3);
-            let plan = cofre::plan_barrier(&s, Solver::Optimal, Timing::SameSpeed)
+            let plan = cofre::Planner::new(&s)
+                .solver(Solver::Optimal)
+                .timing(Timing::SameSpeed)
+                .plan()
                 .unwrap()
                 .plan;
             let v = cofre::verify(&s, &plan, &[]);
@@ -90,7 +93,10 @@ fn every_shape_and_layout_plans_verifies_and_certifies() {
                 "{what}: {}",
                 v.report()
             );
-            let greedy = cofre::plan_barrier(&s, Solver::Greedy, Timing::SameSpeed)
+            let greedy = cofre::Planner::new(&s)
+                .solver(Solver::Greedy)
+                .timing(Timing::SameSpeed)
+                .plan()
                 .unwrap()
                 .plan;
             if greedy.summary.complete {

@@ -4,7 +4,7 @@
 use crate::common::Sandbox;
 use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
-use cofre::plan::pipeline::deconflict;
+use cofre::plan::pipeline::{DeconflictOptions, deconflict};
 use cofre::plan::report::{CheckName, Status};
 use cofre::plan::scenario::Scenario;
 use cofre::plan::verify::verify;
@@ -52,7 +52,7 @@ fn a_crowded_plan_needs_delays_and_the_repaired_plan_verifies() {
     let mut plan = planned(&s, Solver::Optimal, Timing::SameSpeed);
     let before = verify(&s, &plan, &[]);
     assert_eq!(before.status(CheckName::Separation), Some(Status::Fail));
-    let after = deconflict(&mut plan, &s, s.uavs(), &[]);
+    let after = deconflict(&mut plan, &s, s.uavs(), &[], DeconflictOptions::default());
     assert!(after.passed, "{}", after.report());
     assert!(plan.summary.safe && plan.summary.delayed > 0);
     assert!(plan.summary.min_separation.unwrap() >= 12.0);
@@ -185,7 +185,7 @@ fn verify_refuses_bad_input() {
 fn synchronized_flights_arrive_together() {
     let s = scenario(800.0, 150.0, 9, 3.0);
     let mut plan = planned(&s, Solver::Optimal, Timing::Synchronized);
-    let v = deconflict(&mut plan, &s, s.uavs(), &[]);
+    let v = deconflict(&mut plan, &s, s.uavs(), &[], DeconflictOptions::default());
     assert_eq!(v.status(CheckName::Timing), Some(Status::Pass));
     let t = plan.summary.max_distance / s.speed();
     assert!(
@@ -212,7 +212,7 @@ fn capt_instances_meeting_its_condition_never_need_a_delay() {
             "seed {seed}: {}",
             before.report()
         );
-        deconflict(&mut plan, &s, s.uavs(), &[]);
+        deconflict(&mut plan, &s, s.uavs(), &[], DeconflictOptions::default());
         assert_eq!(plan.summary.delayed, 0);
         assert!(plan.summary.safe);
     }
@@ -258,7 +258,7 @@ proptest! {
         for solver in [Solver::Optimal, Solver::Greedy, Solver::Bottleneck, Solver::Capt] {
             let timing = solver.timing().unwrap_or(Timing::SameSpeed);
             let mut plan = planned(&s, solver, timing);
-            deconflict(&mut plan, &s, s.uavs(), &[]);
+            deconflict(&mut plan, &s, s.uavs(), &[], DeconflictOptions::default());
             if plan.summary.safe && plan.summary.complete {
                 let v = verify(&s, &plan, &[]);
                 prop_assert!(v.passed, "{}: {}", solver.name(), v.report());
@@ -300,16 +300,15 @@ fn a_spare_standing_on_a_position_takes_it_under_auto() {
         mode,
         ..Default::default()
     };
-    use cofre::plan::pipeline::{Deconfliction, plan_with};
+    use cofre::plan::pipeline::{Deconfliction, Planner};
     // With layers alone it stays unsafe: a spare is too close to a position.
-    let layered = plan_with(
-        &s,
-        Solver::Greedy,
-        Timing::SameSpeed,
-        options(Deconfliction::Layers),
-    )
-    .unwrap()
-    .plan;
+    let layered = Planner::new(&s)
+        .solver(Solver::Greedy)
+        .timing(Timing::SameSpeed)
+        .deconflict(options(Deconfliction::Layers))
+        .plan()
+        .unwrap()
+        .plan;
     assert!(!layered.summary.safe);
     let spare_near = |p: &Plan| {
         let moved: std::collections::HashSet<&str> =
@@ -322,14 +321,13 @@ fn a_spare_standing_on_a_position_takes_it_under_auto() {
         })
     };
     assert!(spare_near(&layered));
-    let auto = plan_with(
-        &s,
-        Solver::Greedy,
-        Timing::SameSpeed,
-        options(Deconfliction::Auto),
-    )
-    .unwrap()
-    .plan;
+    let auto = Planner::new(&s)
+        .solver(Solver::Greedy)
+        .timing(Timing::SameSpeed)
+        .deconflict(options(Deconfliction::Auto))
+        .plan()
+        .unwrap()
+        .plan;
     assert!(
         auto.summary.safe,
         "min separation {:?}",
@@ -374,15 +372,14 @@ fn spares_displaced_in_a_chain_are_all_placed() {
         ..Default::default()
     })
     .unwrap();
-    use cofre::plan::pipeline::{DeconflictOptions, plan_with};
-    let plan = plan_with(
-        &s,
-        Solver::Greedy,
-        Timing::SameSpeed,
-        DeconflictOptions::default(),
-    )
-    .unwrap()
-    .plan;
+    use cofre::plan::pipeline::{DeconflictOptions, Planner};
+    let plan = Planner::new(&s)
+        .solver(Solver::Greedy)
+        .timing(Timing::SameSpeed)
+        .deconflict(DeconflictOptions::default())
+        .plan()
+        .unwrap()
+        .plan;
     assert!(
         plan.summary.safe,
         "min separation {:?}",

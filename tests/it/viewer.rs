@@ -13,7 +13,7 @@
 
 use crate::common::Sandbox;
 use cofre::plan::scenario::{Scenario, ScenarioFile, Uav};
-use cofre::{Solver, Timing, plan_barrier};
+use cofre::{Planner, Solver, Timing};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -121,7 +121,11 @@ fn the_viewer_draws_the_plan_in_a_real_browser() {
         })
         .collect();
     let scenario = Scenario::new(ScenarioFile::rectangle(100.0, 100.0, 40.0, uavs)).unwrap();
-    let planned = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap();
+    let planned = Planner::new(&scenario)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
+        .unwrap();
     let plan = planned.plan;
     let v = cofre::verify(&scenario, &plan, &[]);
     let closest = v.closest.clone().expect("two UAVs or more");

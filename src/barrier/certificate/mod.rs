@@ -229,6 +229,33 @@ pub fn certify<'a>(
     certify_with(region, centres, radii.into())
 }
 
+/// [`certify`] over every region of `field`, in order: the formation
+/// blocks the field when every certificate is certified.
+///
+/// # Errors
+/// As [`certify`].
+///
+/// # Examples
+/// ```
+/// use cofre::barrier::{Field, certificate::certify_all, layout::LayoutKind, region::Region};
+/// use cofre::geometry::Point;
+/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let c = certify_all(&field, &[Point::new(50.0, 50.0)], 71.0).unwrap();
+/// assert!(c.len() == 1 && c[0].certified);
+/// ```
+pub fn certify_all<'a>(
+    field: &crate::barrier::Field,
+    centres: &[Point],
+    radii: impl Into<Radii<'a>>,
+) -> Result<Vec<Certificate>, CertificateError> {
+    let radii = radii.into();
+    field
+        .sites
+        .iter()
+        .map(|site| certify_with(&site.region, centres, radii))
+        .collect()
+}
+
 fn certify_with(
     region: &Region,
     centres: &[Point],

@@ -14,7 +14,7 @@ use cofre::geometry::Point;
 use cofre::output::io::{OutputId, Outputs, StagedDir};
 use cofre::output::svg::{Caption, PathStyle};
 use cofre::plan::input::{parse_json, read_text};
-use cofre::plan::pipeline;
+use cofre::plan::pipeline::{self, Planner};
 use cofre::plan::report::{Check, CheckName, Status};
 use cofre::plan::scenario::{
     Altitude, AltitudeError, Loaded, MAX_POSITIONS, Scenario, ScenarioFile, Uav,
@@ -459,29 +459,6 @@ fn with_flags(message: &str) -> String {
     )
 }
 
-/// The formation with UAV ids, on the scenario's positions (moves naming
-/// an unknown position are left out; verification reports them).
-///
-/// With each member's sensing radius (its own range from the scenario,
-/// enlarged by the certificate's tolerance; the scenario's for an unknown
-/// id).
-fn named_formation(scenario: &Scenario, plan: &Plan) -> (Vec<(String, Point)>, Vec<f64>) {
-    let positions = scenario.positions_spaced(&scenario.spacing_of(plan));
-    let at: std::collections::HashMap<String, Point> = positions
-        .iter()
-        .enumerate()
-        .map(|(i, p)| (cofre::barrier::potential_positions::position_id(i), p.point))
-        .collect();
-    plan.moves
-        .iter()
-        .zip(scenario.move_ranges(plan))
-        .filter_map(|(m, r)| {
-            at.get(&m.position)
-                .map(|p| ((m.uav.clone(), *p), sensing_radius(r)))
-        })
-        .unzip()
-}
-
 /// Loads the base plans of a repair, oldest first.
 fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
     bases.iter().map(|b| Ok(Plan::load(b)?)).collect()
@@ -507,7 +484,9 @@ fn verify(
     let bases = load_bases(bases)?;
     let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
     if let Some(k) = failures {
-        let (formation, radii) = named_formation(&scenario, &plan);
+        let (ids, disks) = scenario.formation(&plan);
+        let formation: Vec<(String, Point)> = ids.into_iter().zip(disks.centres).collect();
+        let radii = disks.radii;
         let report =
             cofre::barrier::failures::field_tolerance(scenario.field(), &formation, &radii, k)?;
         v.push(Check::new(
@@ -626,14 +605,8 @@ fn certify(
     let (disks, ranges) = formation_from(input, &scenario)?;
     let radii: Vec<f64> = ranges.iter().copied().map(sensing_radius).collect();
     let shown = input.display();
-    let certificates = field
-        .sites
-        .iter()
-        .map(|site| {
-            cofre::barrier::certificate::certify(&site.region, &disks, &radii)
-                .map_err(|e| anyhow!("{shown}: {e}"))
-        })
-        .collect::<Result<Vec<_>>>()?;
+    let certificates = cofre::barrier::certificate::certify_all(field, &disks, &radii)
+        .map_err(|e| anyhow!("{shown}: {e}"))?;
     let certified = certificates.iter().all(|c| c.certified);
     if let Some(id) = svg_out {
         let paths: Vec<(Vec<[f64; 2]>, PathStyle)> = certificates
@@ -1004,7 +977,11 @@ fn plan(
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = load_scenario_at(path, edits)?;
     let started = Instant::now();
-    let planned = pipeline::plan_with(&scenario, solver, timing, deconflict)
+    let planned = pipeline::Planner::new(&scenario)
+        .solver(solver)
+        .timing(timing)
+        .deconflict(deconflict)
+        .plan()
         .map_err(|e| anyhow!("{}: {e}", path.display()))?;
     let seconds = started.elapsed().as_secs_f64();
     let plan = &planned.plan;
@@ -1510,7 +1487,7 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
     for solver in Solver::VARIANTS.iter().copied() {
         let started = Instant::now();
         let timing = solver.timing().unwrap_or(Timing::SameSpeed);
-        let plan = match pipeline::plan(scenario, solver, timing) {
+        let plan = match Planner::new(scenario).solver(solver).timing(timing).plan() {
             Ok(p) => p.plan,
             Err(e) => {
                 table.push_str(&format!("{:<10} (not run: {e})\n", solver.name()));

@@ -117,10 +117,10 @@ impl ExportOptions {
     /// # Examples
     /// ```
     /// # use cofre::output::export::ExportOptions;
-    /// # use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+    /// # use cofre::{Scenario, Solver, Timing, Uav, Planner};
     /// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
     /// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
-    /// # let plan = plan_barrier(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap(), Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+    /// # let plan = Planner::new(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap()).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
     /// let o = ExportOptions::of(&plan);
     /// assert_eq!((o.altitude, o.rate), (0.0, 4.0));
     /// ```
@@ -429,10 +429,10 @@ impl Place {
 /// # Examples
 /// ```
 /// use cofre::output::export::{export, ExportOptions, Format};
-/// # use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+/// # use cofre::{Scenario, Solver, Timing, Uav, Planner};
 /// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
 /// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
-/// # let plan = plan_barrier(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap(), Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+/// # let plan = Planner::new(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap()).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
 /// let files = export(&plan, Format::Skybrush, &ExportOptions::of(&plan)).unwrap();
 /// assert_eq!((files[0].name.as_str(), files[1].name.as_str()), ("skybrush.zip", "index.json"));
 /// // A metre plan has no longitude and latitude for a QGroundControl mission.

@@ -145,11 +145,11 @@ fn html_escape(s: &str) -> String {
 ///
 /// # Examples
 /// ```
-/// use cofre::{Scenario, Solver, Timing, Uav, plan_barrier};
+/// use cofre::{Scenario, Solver, Timing, Uav, Planner};
 /// let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
 ///     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0), Uav::new("spare", 5.0, 5.0)];
 /// let scenario = Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap();
-/// let plan = plan_barrier(&scenario, Solver::Optimal, Timing::SameSpeed).unwrap().plan;
+/// let plan = Planner::new(&scenario).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
 /// let v = cofre::verify(&scenario, &plan, &[]);
 /// let page = cofre::output::viewer::render(&scenario, &plan, &v);
 /// assert!(page.starts_with("<!DOCTYPE html>") && page.contains("\"spare\""));

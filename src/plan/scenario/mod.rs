@@ -54,9 +54,10 @@ pub use invalid::{Invalidity, ScenarioError, ranges_text};
 pub use sensor::{Altitude, AltitudeError, SensorError};
 
 use crate::barrier::Field;
+use crate::barrier::disks::Disks;
 use crate::barrier::layout::LayoutKind;
 use crate::barrier::potential_positions::{
-    PotentialPosition, Spacing, potential_positions, potential_positions_spaced,
+    PotentialPosition, Spacing, position_id, potential_positions,
 };
 use crate::geometry::Point;
 use crate::geometry::frame::GeoFrame;
@@ -347,22 +348,47 @@ impl Scenario {
         self.positions_at(self.sensing_range)
     }
 
-    /// The potential positions spaced `spacing` apart (Algorithm 1 with
-    /// range `spacing`): a mixed fleet's barrier, served by the UAVs whose
-    /// range is at least `spacing`.
-    ///
-    /// # Panics
-    /// When `spacing` is not positive.
-    pub fn positions_at(&self, spacing: f64) -> Vec<PotentialPosition> {
-        potential_positions(&self.field, spacing, self.safety_distance())
-    }
-
-    /// The positions spaced as `spacing` says, edge by edge.
+    /// The potential positions spaced as `spacing` says: `r` apart
+    /// everywhere (an `f64`: Algorithm 1 with range `r`, a mixed fleet's
+    /// barrier served by the UAVs whose range is at least `r`), or edge by
+    /// edge ([`Spacing`]).
     ///
     /// # Panics
     /// When a spacing is not positive.
-    pub fn positions_spaced(&self, spacing: &Spacing) -> Vec<PotentialPosition> {
-        potential_positions_spaced(&self.field, spacing, self.safety_distance())
+    pub fn positions_at(&self, spacing: impl Into<Spacing>) -> Vec<PotentialPosition> {
+        potential_positions(&self.field, spacing, self.safety_distance())
+    }
+
+    /// The formation `plan` leaves, as the scenario says it stands: each
+    /// serving UAV's id, and its sensing disk — on the scenario's position
+    /// (never the plan's claim of where that is), with the UAV's own range
+    /// from the scenario, enlarged by the sensing tolerance
+    /// ([`crate::barrier::disks::Disks::sensing`]). Moves naming an unknown
+    /// position are left out (verification reports them).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::{Planner, Scenario};
+    /// let s = Scenario::load("data/demo-scenario.json".as_ref()).unwrap();
+    /// let plan = Planner::new(&s).plan().unwrap().plan;
+    /// let (ids, disks) = s.formation(&plan);
+    /// assert_eq!((ids.len(), disks.len()), (16, 16));
+    /// assert_eq!(disks.radii[0], s.sensing_radius());
+    /// ```
+    pub fn formation(&self, plan: &crate::plan::Plan) -> (Vec<String>, Disks) {
+        let positions = self.positions_at(self.spacing_of(plan));
+        let at: HashMap<String, Point> = positions
+            .iter()
+            .enumerate()
+            .map(|(i, p)| (position_id(i), p.point))
+            .collect();
+        let (members, (centres, ranges)): (Vec<String>, (Vec<Point>, Vec<f64>)) = plan
+            .moves
+            .iter()
+            .zip(self.move_ranges(plan))
+            .filter_map(|(m, r)| at.get(&m.position).map(|p| (m.uav.clone(), (*p, r))))
+            .unzip();
+        (members, Disks::sensing(centres, ranges))
     }
 
     /// How far apart `plan`'s positions are: its `spacing` when it is one

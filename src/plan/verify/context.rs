@@ -40,7 +40,7 @@ impl<'a> Context<'a> {
     /// Derives the facts for `plan`, whose moves start from `fleet`.
     pub fn new(scenario: &'a Scenario, plan: &'a Plan, fleet: &'a [Uav]) -> Context<'a> {
         let spacing = scenario.spacing_of(plan);
-        let positions = scenario.positions_spaced(&spacing);
+        let positions = scenario.positions_at(&spacing);
         let position_at = positions
             .iter()
             .enumerate()

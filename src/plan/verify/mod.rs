@@ -123,7 +123,7 @@ fn verdict(name: CheckName, problems: Vec<Problem>, pass: String) -> Check {
 ///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
 /// let instance = Instance { field: s.field(), starts: &starts, positions: &positions };
-/// let plan = Plan::new(&s, &positions, "optimal", &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
+/// let plan = Plan::new(&s, &positions, Solver::Optimal.into(), &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
 /// let v = verify(&s, &plan, &[]);
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
 /// ```
@@ -155,7 +155,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification 
 ///
 /// The plan is assumed verified; unknown ids are skipped.
 pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> {
-    let positions = scenario.positions_spaced(&scenario.spacing_of(plan));
+    let positions = scenario.positions_at(scenario.spacing_of(plan));
     let index: HashMap<String, usize> = (0..positions.len())
         .map(|i| (crate::barrier::potential_positions::position_id(i), i))
         .collect();

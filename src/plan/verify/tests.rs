@@ -12,7 +12,10 @@ use crate::solvers::{Solver, Timing};
 fn demo() -> (Scenario, Plan) {
     let file = ScenarioFile::from_json(include_str!("../../../data/demo-scenario.json")).unwrap();
     let scenario = Scenario::new(file).unwrap();
-    let plan = crate::plan::pipeline::plan(&scenario, Solver::Optimal, Timing::SameSpeed)
+    let plan = crate::plan::pipeline::Planner::new(&scenario)
+        .solver(Solver::Optimal)
+        .timing(Timing::SameSpeed)
+        .plan()
         .unwrap()
         .plan;
     (scenario, plan)

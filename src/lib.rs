@@ -46,13 +46,18 @@
 //! | [`plan::repair`] | bringing the barrier back after failures, from a verified base plan | — |
 //! | [`plan::generate`] | seeded random scenarios, reproducible forever | — |
 //! | [`plan::input`] | reading untrusted files | — |
-//! | [`output`] | pictures ([`output::svg`], in the style of Fig. 4(c)) and all-or-nothing file writes ([`output::io`]) | Fig. 4(c) |
+//! | [`output`] | pictures ([`output::svg`], in the style of Fig. 4(c)) | Fig. 4(c) |
 //! | [`output::export`] | flight files: GeoJSON, QGroundControl `.plan`, `QGC WPL 110`, Skybrush zipped CSV | — |
 //! | [`output::viewer`] | the interactive page that plays a plan in time (`cofre view`) | — |
 //! | [`experiment`] | `cofre experiment`: sweeps, `results.csv`, `summary.md`, the charts | — |
 //!
 //! The command-line program (`src/bin/cofre`) parses arguments into a
-//! validated configuration and calls these modules.
+//! typed configuration (`args.rs`), runs one module per command over these
+//! modules (`commands/`), writes its files all or nothing (`io.rs`: staged
+//! files, the interrupt clean-up), and maps the outcome to an exit code.
+//! With `default-features = false` the library leaves the command line's
+//! dependencies out (clap, ctrlc, indicatif, anyhow, tempfile, rustix,
+//! toml, good_lp, zip).
 //!
 //! ## Example
 //! Load a scenario, plan it, verify the plan and certify its formation:

@@ -1,6 +1,5 @@
-//! What cofre writes: pictures, flight files and the files themselves.
+//! What cofre writes: pictures and flight files.
 
 pub mod export;
-pub mod io;
 pub mod svg;
 pub mod viewer;

@@ -405,170 +405,218 @@ fn origin_flag(text: &str) -> Result<GeoFrame, String> {
 /// The most intruder paths per type.
 pub const MAX_PATHS: usize = 10_000_000;
 
-/// A validated command.
+/// A validated command: one typed configuration per command.
 #[derive(Debug)]
 pub enum Config {
     /// `cofre plan`.
-    Plan {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Solver.
-        solver: Solver,
-        /// Timing model.
-        timing: Timing,
-        /// Plan output (standard output when `None`).
-        output: Option<PathBuf>,
-        /// SVG output.
-        svg: Option<PathBuf>,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-        /// `--deconflict` and `--max-layers`.
-        deconflict: cofre::plan::pipeline::DeconflictOptions,
-    },
+    Plan(PlanConfig),
     /// `cofre verify`.
-    Verify {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Plan file.
-        plan: PathBuf,
-        /// JSON report.
-        json: bool,
-        /// Failure sets to test (`--failures K`).
-        failures: Option<usize>,
-        /// Base plans, oldest first.
-        bases: Vec<PathBuf>,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-    },
+    Verify(VerifyConfig),
     /// `cofre certify`.
-    Certify {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Plan or points file.
-        input: PathBuf,
-        /// JSON output.
-        json: bool,
-        /// SVG output.
-        svg: Option<PathBuf>,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-    },
+    Certify(CertifyConfig),
     /// `cofre intrude`.
-    Intrude {
-        /// Scenario file (the region and range to use), when given.
-        scenario: Option<PathBuf>,
-        /// Plan file.
-        plan: PathBuf,
-        /// Paths per type (at least 1).
-        paths: usize,
-        /// Seed.
-        seed: u64,
-        /// SVG output.
-        svg: Option<PathBuf>,
-        /// JSON output.
-        json: bool,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-    },
+    Intrude(IntrudeConfig),
     /// `cofre repair`.
-    Repair {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Standing plan.
-        plan: PathBuf,
-        /// Failed UAV ids (at least one, none empty).
-        failed: Vec<String>,
-        /// Base plans of the standing plan, oldest first.
-        bases: Vec<PathBuf>,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-        /// Plan output (standard output when `None`).
-        output: Option<PathBuf>,
-        /// SVG output.
-        svg: Option<PathBuf>,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-    },
+    Repair(RepairConfig),
     /// `cofre experiment`.
-    Experiment {
-        /// Sweep file.
-        config: Option<PathBuf>,
-        /// Command-line values, applied after the file.
-        overrides: Box<cofre::experiment::config::Overrides>,
-        /// Start from the quick sweep.
-        quick: bool,
-        /// Output folder.
-        out: PathBuf,
-        /// Worker threads (at least 1).
-        threads: Option<usize>,
-        /// The slice of the sweep to run.
-        shard: cofre::experiment::Shard,
-        /// Experiment folders to merge instead of running (empty: run).
-        merge: Vec<PathBuf>,
-    },
+    Experiment(ExperimentConfig),
     /// `cofre positions`.
-    Positions {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-    },
+    Positions(PositionsConfig),
     /// `cofre layout`.
-    Layout {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-        /// JSON output.
-        json: bool,
-        /// SVG output.
-        svg: Option<PathBuf>,
-    },
+    Layout(LayoutConfig),
     /// `cofre generate`.
-    Generate {
-        /// Generator parameters.
-        params: GenerateParams,
-        /// `--geojson`: write GeoJSON with this frame (origin at the box's
-        /// corner).
-        geojson: Option<GeoFrame>,
-        /// Output (standard output when `None`).
-        output: Option<PathBuf>,
-    },
+    Generate(GenerateConfig),
     /// `cofre export`.
-    Export {
-        /// Scenario file, when given.
-        scenario: Option<PathBuf>,
-        /// Plan file.
-        plan: PathBuf,
-        /// Format.
-        format: Format,
-        /// Where to write.
-        target: ExportTarget,
-        /// The options beyond the files.
-        flags: ExportFlags,
-    },
+    Export(ExportConfig),
     /// `cofre view`.
-    View {
-        /// Scenario file.
-        scenario: PathBuf,
-        /// Plan file.
-        plan: PathBuf,
-        /// Page output (standard output when `None`).
-        output: Option<PathBuf>,
-        /// `--layout`.
-        layout: Option<LayoutKind>,
-        /// `--altitude`.
-        altitude: Option<Altitude>,
-    },
+    View(ViewConfig),
     /// `cofre demo`.
-    Demo {
-        /// Output folder.
-        out: PathBuf,
-    },
+    Demo(DemoConfig),
+}
+
+/// `cofre plan`.
+#[derive(Debug)]
+pub struct PlanConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Solver.
+    pub solver: Solver,
+    /// Timing model.
+    pub timing: Timing,
+    /// Plan output (standard output when `None`).
+    pub output: Option<PathBuf>,
+    /// SVG output.
+    pub svg: Option<PathBuf>,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+    /// `--deconflict` and `--max-layers`.
+    pub deconflict: cofre::plan::pipeline::DeconflictOptions,
+}
+
+/// `cofre verify`.
+#[derive(Debug)]
+pub struct VerifyConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Plan file.
+    pub plan: PathBuf,
+    /// JSON report.
+    pub json: bool,
+    /// Failure sets to test (`--failures K`).
+    pub failures: Option<usize>,
+    /// Base plans, oldest first.
+    pub bases: Vec<PathBuf>,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+}
+
+/// `cofre certify`.
+#[derive(Debug)]
+pub struct CertifyConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Plan or points file.
+    pub input: PathBuf,
+    /// JSON output.
+    pub json: bool,
+    /// SVG output.
+    pub svg: Option<PathBuf>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+}
+
+/// `cofre intrude`.
+#[derive(Debug)]
+pub struct IntrudeConfig {
+    /// Scenario file (the region and range to use), when given.
+    pub scenario: Option<PathBuf>,
+    /// Plan file.
+    pub plan: PathBuf,
+    /// Paths per type (at least 1).
+    pub paths: usize,
+    /// Seed.
+    pub seed: u64,
+    /// SVG output.
+    pub svg: Option<PathBuf>,
+    /// JSON output.
+    pub json: bool,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+}
+
+/// `cofre repair`.
+#[derive(Debug)]
+pub struct RepairConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Standing plan.
+    pub plan: PathBuf,
+    /// Failed UAV ids (at least one, none empty).
+    pub failed: Vec<String>,
+    /// Base plans of the standing plan, oldest first.
+    pub bases: Vec<PathBuf>,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// Plan output (standard output when `None`).
+    pub output: Option<PathBuf>,
+    /// SVG output.
+    pub svg: Option<PathBuf>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+}
+
+/// `cofre experiment`.
+#[derive(Debug)]
+pub struct ExperimentConfig {
+    /// Sweep file.
+    pub config: Option<PathBuf>,
+    /// Command-line values, applied after the file.
+    pub overrides: Box<cofre::experiment::config::Overrides>,
+    /// Start from the quick sweep.
+    pub quick: bool,
+    /// Output folder.
+    pub out: PathBuf,
+    /// Worker threads (at least 1).
+    pub threads: Option<usize>,
+    /// The slice of the sweep to run.
+    pub shard: cofre::experiment::Shard,
+    /// Experiment folders to merge instead of running (empty: run).
+    pub merge: Vec<PathBuf>,
+}
+
+/// `cofre positions`.
+#[derive(Debug)]
+pub struct PositionsConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+}
+
+/// `cofre layout`.
+#[derive(Debug)]
+pub struct LayoutConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// JSON output.
+    pub json: bool,
+    /// SVG output.
+    pub svg: Option<PathBuf>,
+}
+
+/// `cofre generate`.
+#[derive(Debug)]
+pub struct GenerateConfig {
+    /// Generator parameters.
+    pub params: GenerateParams,
+    /// `--geojson`: write GeoJSON with this frame (origin at the box's
+    /// corner).
+    pub geojson: Option<GeoFrame>,
+    /// Output (standard output when `None`).
+    pub output: Option<PathBuf>,
+}
+
+/// `cofre export`.
+#[derive(Debug)]
+pub struct ExportConfig {
+    /// Scenario file, when given.
+    pub scenario: Option<PathBuf>,
+    /// Plan file.
+    pub plan: PathBuf,
+    /// Format.
+    pub format: Format,
+    /// Where to write.
+    pub target: ExportTarget,
+    /// The options beyond the files.
+    pub flags: ExportFlags,
+}
+
+/// `cofre view`.
+#[derive(Debug)]
+pub struct ViewConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// Plan file.
+    pub plan: PathBuf,
+    /// Page output (standard output when `None`).
+    pub output: Option<PathBuf>,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+}
+
+/// `cofre demo`.
+#[derive(Debug)]
+pub struct DemoConfig {
+    /// Output folder.
+    pub out: PathBuf,
 }
 
 /// Parses the command line. On `--help` or `--version` prints and returns
@@ -683,7 +731,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 (Some(fixed), _) => fixed,
                 (None, t) => t.unwrap_or(Timing::SameSpeed),
             };
-            Config::Plan {
+            Config::Plan(PlanConfig {
                 scenario,
                 solver,
                 timing,
@@ -692,7 +740,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 layout,
                 altitude,
                 deconflict,
-            }
+            })
         }
         Command::Verify {
             scenario,
@@ -708,7 +756,7 @@ fn validate(command: Command) -> Result<Config, String> {
             {
                 return Err(cofre::barrier::failures::FailureError::Unsupported(k).to_string());
             }
-            Config::Verify {
+            Config::Verify(VerifyConfig {
                 scenario,
                 plan,
                 json,
@@ -716,7 +764,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 bases,
                 layout,
                 altitude,
-            }
+            })
         }
         Command::Certify {
             scenario,
@@ -724,13 +772,13 @@ fn validate(command: Command) -> Result<Config, String> {
             json,
             svg,
             altitude,
-        } => Config::Certify {
+        } => Config::Certify(CertifyConfig {
             scenario,
             input,
             json,
             svg,
             altitude,
-        },
+        }),
         Command::Intrude {
             mut files,
             paths,
@@ -750,7 +798,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     "--altitude: give SCENARIO PLAN (a plan alone has no sensor to fly)".into(),
                 );
             }
-            Config::Intrude {
+            Config::Intrude(IntrudeConfig {
                 scenario: files.pop(),
                 plan,
                 paths,
@@ -758,7 +806,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 svg,
                 json,
                 altitude,
-            }
+            })
         }
         Command::Repair {
             scenario,
@@ -780,7 +828,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     failed.join(",")
                 ));
             }
-            Config::Repair {
+            Config::Repair(RepairConfig {
                 scenario,
                 plan,
                 failed: failed.iter().map(|f| f.trim().to_string()).collect(),
@@ -789,20 +837,22 @@ fn validate(command: Command) -> Result<Config, String> {
                 svg,
                 layout,
                 altitude,
-            }
+            })
         }
-        Command::Positions { scenario, layout } => Config::Positions { scenario, layout },
+        Command::Positions { scenario, layout } => {
+            Config::Positions(PositionsConfig { scenario, layout })
+        }
         Command::Layout {
             scenario,
             layout,
             json,
             svg,
-        } => Config::Layout {
+        } => Config::Layout(LayoutConfig {
             scenario,
             layout,
             json,
             svg,
-        },
+        }),
         Command::Experiment {
             config,
             out,
@@ -840,7 +890,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     cofre::experiment::config::MAX_THREADS
                 ));
             }
-            Config::Experiment {
+            Config::Experiment(ExperimentConfig {
                 config,
                 overrides: Box::new(cofre::experiment::config::Overrides {
                     sides,
@@ -866,7 +916,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 threads,
                 shard,
                 merge,
-            }
+            })
         }
         Command::Generate {
             width,
@@ -881,7 +931,7 @@ fn validate(command: Command) -> Result<Config, String> {
             geojson,
             origin,
             output,
-        } => Config::Generate {
+        } => Config::Generate(GenerateConfig {
             geojson: geojson
                 .then(|| origin_flag(origin.as_deref().unwrap_or(DEFAULT_ORIGIN)))
                 .transpose()?,
@@ -897,7 +947,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 layout: layout.unwrap_or_default(),
             },
             output,
-        },
+        }),
         Command::Export {
             mut files,
             format,
@@ -923,7 +973,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 _ => return Err("give --out DIR (or -o FILE for geojson and skybrush)".into()),
             };
             let plan = files.pop().expect("clap requires a plan");
-            Config::Export {
+            Config::Export(ExportConfig {
                 scenario: files.pop(),
                 plan,
                 format,
@@ -937,7 +987,7 @@ fn validate(command: Command) -> Result<Config, String> {
                     unverified,
                     layout,
                 },
-            }
+            })
         }
         Command::View {
             scenario,
@@ -945,13 +995,13 @@ fn validate(command: Command) -> Result<Config, String> {
             output,
             layout,
             altitude,
-        } => Config::View {
+        } => Config::View(ViewConfig {
             scenario,
             plan,
             output,
             layout,
             altitude,
-        },
-        Command::Demo { out } => Config::Demo { out },
+        }),
+        Command::Demo { out } => Config::Demo(DemoConfig { out }),
     })
 }

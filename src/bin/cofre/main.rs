@@ -6,6 +6,8 @@
 
 mod args;
 mod commands;
+mod console;
+mod io;
 
 use std::process::ExitCode;
 
@@ -14,14 +16,14 @@ fn main() -> ExitCode {
     // staged folders are removed, after any commit under way, and the exit
     // code is the shell's for an interrupt.
     let _ = ctrlc::set_handler(|| {
-        let _hold = cofre::output::io::remove_staged();
+        let _hold = io::remove_staged();
         std::process::exit(130);
     });
     let config = match args::parse(std::env::args_os()) {
         Ok(config) => config,
         Err(exit) => return exit,
     };
-    let console = commands::Console::default();
+    let console = console::Console::default();
     match commands::run(config, &console) {
         Ok(outcome) => outcome.exit_code(),
         Err(e) => {

@@ -157,6 +157,9 @@ pub enum ExportError {
         "the formation altitude is {0} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly"
     )]
     Grounded(f64),
+    /// A format this build leaves out (built without its feature).
+    #[error("`{0}` exports need cofre built with the `{1}` feature")]
+    Unavailable(&'static str, &'static str),
     /// An option out of range.
     #[error("--{name} {value}: {rule}")]
     Option {

@@ -25,7 +25,6 @@
 
 use super::{ExportError, ExportOptions, MAX_SAMPLES, file_stems};
 use crate::plan::Plan;
-use std::io::Write;
 
 /// The times a move is sampled at, seconds: 0, the departure, every
 /// `1/rate` while it flies, the arrival and `end` (a layered move's
@@ -75,11 +74,7 @@ pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportErro
     let end = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
     let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let stems = file_stems(&ids);
-    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let entry = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Stored)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
+    let mut files = Vec::with_capacity(stems.len());
     let z = options.altitude;
     for (m, stem) in plan.moves.iter().zip(&stems) {
         let trajectory = m.trajectory();
@@ -96,9 +91,30 @@ pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportErro
             let h = z + trajectory.height(t);
             csv.push_str(&format!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y));
         }
-        zip.start_file(format!("{stem}.csv"), entry)
-            .and_then(|()| zip.write_all(csv.as_bytes()).map_err(Into::into))
+        files.push((format!("{stem}.csv"), csv));
+    }
+    pack(&files)
+}
+
+/// The files, stored uncompressed with a fixed date in one zip archive.
+#[cfg(feature = "zip")]
+fn pack(files: &[(String, String)]) -> Result<Vec<u8>, ExportError> {
+    use std::io::Write;
+    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
+    let entry = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644);
+    for (name, text) in files {
+        zip.start_file(name.as_str(), entry)
+            .and_then(|()| zip.write_all(text.as_bytes()).map_err(Into::into))
             .expect("writing to memory");
     }
     Ok(zip.finish().expect("writing to memory").into_inner())
+}
+
+/// Without the `zip` feature there is no archive to write.
+#[cfg(not(feature = "zip"))]
+fn pack(_files: &[(String, String)]) -> Result<Vec<u8>, ExportError> {
+    Err(ExportError::Unavailable("skybrush", "zip"))
 }

@@ -76,17 +76,8 @@ pub fn record_created_folder(path: &Path) {
 /// committed: hold it until the process exits. Paths already gone are
 /// skipped.
 ///
-/// # Examples
-/// ```
-/// use cofre::output::io::{Outputs, remove_staged};
-/// let dir = tempfile::tempdir().unwrap();
-/// let mut outputs = Outputs::new(&[]);
-/// let id = outputs.reserve(&dir.path().join("plan.json")).unwrap();
-/// outputs.set(id, b"{}".to_vec());
-/// let _hold = remove_staged(); // as a signal handler would, mid-run
-/// assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
-/// # drop(_hold);
-/// ```
+/// The integration tests interrupt real runs (`tests/it/outputs.rs`): a
+/// unit test cannot call it beside others that stage files.
 pub fn remove_staged() -> MutexGuard<'static, ()> {
     let hold = lock(&MOVING);
     let made = std::mem::take(&mut *lock(&STAGING));
@@ -236,22 +227,9 @@ struct Staged {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct OutputId(usize);
 
-/// The output files of one run, written together by [`Outputs::commit`].
-///
-/// # Examples
-/// ```
-/// use cofre::output::io::Outputs;
-/// let dir = tempfile::tempdir().unwrap();
-/// let input = dir.path().join("scenario.json");
-/// std::fs::write(&input, "{}").unwrap();
-/// let mut outputs = Outputs::new(&[input.as_path()]);
-/// // The input itself cannot be an output.
-/// assert!(outputs.reserve(&input).is_err());
-/// let plan = outputs.reserve(&dir.path().join("plan.json")).unwrap();
-/// outputs.set(plan, b"{}".to_vec());
-/// outputs.commit().unwrap();
-/// assert_eq!(std::fs::read(dir.path().join("plan.json")).unwrap(), b"{}");
-/// ```
+/// The output files of one run, written together by [`Outputs::commit`]
+/// (an input cannot be one of them: see the unit test
+/// `an_input_is_no_output`).
 pub struct Outputs {
     inputs: Vec<(PathBuf, (u64, u64))>,
     staged: Vec<Staged>,
@@ -449,10 +427,11 @@ fn set_aside(path: &Path) -> std::io::Result<tempfile::TempPath> {
     Ok(aside)
 }
 
-/// Writes `bytes` to `path` as a one-file [`Outputs`] set.
+/// Writes `bytes` to `path` as a one-file [`Outputs`] set (for tests).
 ///
 /// # Errors
 /// As [`Outputs::reserve`] and [`Outputs::commit`].
+#[cfg(test)]
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), OutputError> {
     let mut outputs = Outputs::new(&[]);
     let id = outputs.reserve(path)?;
@@ -500,11 +479,6 @@ impl StagedDir {
             temp,
             target: target.to_path_buf(),
         })
-    }
-
-    /// The folder to write into.
-    pub fn path(&self) -> &Path {
-        self.temp.path()
     }
 
     /// Writes one file into the staged folder.
@@ -575,6 +549,19 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    #[test]
+    fn an_input_is_no_output() {
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("scenario.json");
+        std::fs::write(&input, "{}").unwrap();
+        let mut outputs = Outputs::new(&[input.as_path()]);
+        assert!(outputs.reserve(&input).is_err());
+        let plan = outputs.reserve(&dir.path().join("plan.json")).unwrap();
+        outputs.set(plan, b"{}".to_vec());
+        outputs.commit().unwrap();
+        assert_eq!(std::fs::read(dir.path().join("plan.json")).unwrap(), b"{}");
     }
 
     #[test]

@@ -1,0 +1,108 @@
+//! `cofre export`: a plan as flight files (GeoJSON, QGroundControl, Skybrush, WPL).
+
+use super::*;
+
+/// Runs the command.
+pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
+    let (scenario, plan_path, format, target, flags) = (
+        c.scenario.as_deref(),
+        c.plan.as_path(),
+        c.format,
+        &c.target,
+        &c.flags,
+    );
+    use cofre::output::export::{ExportError, ExportOptions, export};
+    let inputs: Vec<&Path> = scenario.into_iter().chain([plan_path]).collect();
+    let mut outputs = Outputs::new(&inputs);
+    let (file, staged) = match target {
+        ExportTarget::File(path) => (Some(outputs.reserve(path)?), None),
+        ExportTarget::Folder(dir) => {
+            // Only the files an earlier export listed in its index are its
+            // own: a hand-made `.plan` or a `backup.zip` is not.
+            let owned = cofre::output::export::owned_files(dir).unwrap_or_default();
+            check_owned_folder(dir, "export", &|name| owned.contains(name), &inputs)?;
+            (
+                None,
+                Some(StagedDir::beside(dir).map_err(|e| anyhow!("--out {e}"))?),
+            )
+        }
+    };
+    let plan = Plan::load(plan_path)?;
+    let frame = match (plan.frame, flags.origin) {
+        (Some(_), Some(_)) => bail!(
+            "--origin: {} has its own geographic frame; --origin is for plans in metres without one",
+            plan_path.display()
+        ),
+        (frame, origin) => frame.or(origin),
+    };
+    let options = ExportOptions {
+        frame,
+        altitude: flags.altitude.unwrap_or(plan.altitude.unwrap_or(0.0)),
+        hold: flags.hold,
+        rate: flags.rate,
+        fence_margin: flags.fence_margin,
+    };
+    let files = export(&plan, format, &options).map_err(|e| match e {
+        ExportError::Option { .. } => anyhow!("{e}"),
+        _ => anyhow!("{}: {e}", plan_path.display()),
+    })?;
+    match scenario {
+        Some(path) => {
+            let scenario = load_scenario(path, flags.layout)?;
+            let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
+            if !v.passed {
+                let failed: Vec<String> = v
+                    .checks
+                    .iter()
+                    .filter(|c| c.status == Status::Fail)
+                    .map(|c| c.name.to_string())
+                    .collect();
+                let what = format!(
+                    "{}: does not verify against {} (failed: {})",
+                    plan_path.display(),
+                    path.display(),
+                    failed.join(", ")
+                );
+                if !flags.unverified {
+                    console.note(&format!(
+                        "export: {what}; nothing written (--unverified exports it anyway)"
+                    ))?;
+                    return Ok(Outcome::Failed);
+                }
+                console.note(&format!("warning: {what}; exporting it as asked"))?;
+            }
+        }
+        None => console.note(&format!(
+            "note: {} is not verified against a scenario (give SCENARIO PLAN to verify it first)",
+            plan_path.display()
+        ))?,
+    }
+    let count = files.len();
+    match (file, staged) {
+        (Some(id), _) => {
+            // -o FILE: the one file, without the folder's index.
+            let one = files.into_iter().next().expect("one file");
+            outputs.set(id, one.bytes);
+            outputs.commit()?;
+        }
+        (None, Some(staged)) => {
+            for f in &files {
+                staged
+                    .write(&f.name, &f.bytes)
+                    .map_err(|e| anyhow!("--out {e}"))?;
+            }
+            staged.replace().map_err(|e| anyhow!("--out {e}"))?;
+        }
+        (None, None) => unreachable!("a file or a folder"),
+    }
+    let place = match target {
+        ExportTarget::File(p) | ExportTarget::Folder(p) => p.display(),
+    };
+    console.note(&format!(
+        "export: {} {} file(s) for {} UAV(s) in {place}",
+        count,
+        format.name(),
+        plan.moves.len()
+    ))?;
+    Ok(Outcome::Success)
+}

@@ -1,0 +1,83 @@
+//! `cofre layout` and `cofre positions`: a scenario's layouts and positions, before anyone flies.
+
+use super::*;
+
+/// Runs the command.
+pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
+    let (path, layout, json, svg) = (c.scenario.as_path(), c.layout, c.json, c.svg.as_deref());
+    #[derive(serde::Serialize)]
+    struct Shown {
+        id: String,
+        layout: LayoutKind,
+        edges: Vec<[[f64; 2]; 2]>,
+        length: f64,
+        mst_length: f64,
+        exact: bool,
+        positions: usize,
+    }
+    let mut outputs = Outputs::new(&[path]);
+    let svg_out = reserve(&mut outputs, svg)?;
+    let scenario = load_scenario(path, layout)?;
+    let field = scenario.field();
+    let positions = scenario.positions();
+    let regions: Vec<Shown> = field
+        .sites
+        .iter()
+        .enumerate()
+        .map(|(k, site)| Shown {
+            id: site.region.id.clone(),
+            layout: site.layout.kind,
+            edges: site
+                .layout
+                .edges
+                .iter()
+                .map(|e| [[e.from.x, e.from.y], [e.to.x, e.to.y]])
+                .collect(),
+            length: site.layout.quality.length,
+            mst_length: site.layout.mst_length(&site.region),
+            exact: site.layout.quality.exact,
+            positions: positions.iter().filter(|p| p.region() == k).count(),
+        })
+        .collect();
+    if let Some(id) = svg_out {
+        outputs.set(
+            id,
+            cofre::output::svg::render_layout(field, &positions).into_bytes(),
+        );
+    }
+    if json {
+        console.out(
+            &(serde_json::to_string_pretty(&serde_json::json!({ "regions": regions }))? + "\n"),
+        )?;
+    } else {
+        let mut text = String::new();
+        for r in &regions {
+            text.push_str(&format!(
+                "{}: {} layout, {} edges, {:.2} m ({:.1}% of the MST's {:.2} m{}), {} positions\n",
+                r.id,
+                r.layout,
+                r.edges.len(),
+                r.length,
+                100.0 * r.length / r.mst_length,
+                r.mst_length,
+                if r.exact {
+                    ", proven shortest of its kind"
+                } else {
+                    ""
+                },
+                r.positions
+            ));
+        }
+        console.out(&text)?;
+    }
+    outputs.commit()?;
+    Ok(Outcome::Success)
+}
+
+/// `cofre positions`.
+pub(super) fn positions(console: &Console, c: &PositionsConfig) -> Result<Outcome> {
+    let scenario = load_scenario(&c.scenario, c.layout)?;
+    let positions = PlanPosition::list(scenario.field(), &scenario.positions());
+    console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
+    Ok(Outcome::Success)
+}

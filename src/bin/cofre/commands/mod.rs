@@ -1,0 +1,202 @@
+//! What each command does, over the library: one module a command.
+//!
+//! Every command follows one order: reserve its output files (so that an
+//! unwritable or clobbering target fails before any work), read its inputs,
+//! compute, print to standard output and error, and only then commit the
+//! files ([`Outputs::commit`]), all together. An error at any step exits 2
+//! with no file of the run written.
+
+mod certify;
+mod demo;
+mod experiment;
+mod export;
+mod generate;
+mod intrude;
+mod layout;
+mod plan;
+mod repair;
+mod verify;
+mod view;
+
+pub(crate) use crate::args::*;
+pub(crate) use crate::console::{Console, Outcome};
+pub(crate) use crate::io::{OutputId, Outputs, StagedDir};
+use anyhow::{Context, Result, anyhow, bail};
+use cofre::barrier::disks::sensing_radius;
+use cofre::barrier::layout::LayoutKind;
+use cofre::geometry::Point;
+use cofre::output::svg::{Caption, PathStyle};
+use cofre::plan::input::{parse_json, read_text};
+use cofre::plan::pipeline::{self, Planner};
+use cofre::plan::report::{Check, CheckName, Status};
+use cofre::plan::scenario::{
+    Altitude, AltitudeError, Loaded, MAX_POSITIONS, Scenario, ScenarioFile, Uav,
+};
+use cofre::plan::{Plan, PlanPosition};
+use cofre::solvers::{Solver, Timing};
+use cofre::validation::Validation;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+use strum::VariantArray;
+
+/// Runs a validated command.
+pub fn run(config: Config, console: &Console) -> Result<Outcome> {
+    match &config {
+        Config::Plan(c) => plan::run(console, c),
+        Config::Verify(c) => verify::run(console, c),
+        Config::Certify(c) => certify::run(console, c),
+        Config::Intrude(c) => intrude::run(console, c),
+        Config::Repair(c) => repair::run(console, c),
+        Config::Experiment(c) => experiment::run(console, c),
+        Config::Positions(c) => layout::positions(console, c),
+        Config::Layout(c) => layout::run(console, c),
+        Config::Generate(c) => generate::run(console, c),
+        Config::Export(c) => export::run(console, c),
+        Config::View(c) => view::run(console, c),
+        Config::Demo(c) => demo::run(console, c),
+    }
+}
+
+/// Reserves an optional output.
+fn reserve(outputs: &mut Outputs, path: Option<&Path>) -> Result<Option<OutputId>> {
+    Ok(match path {
+        Some(p) => Some(outputs.reserve(p)?),
+        None => None,
+    })
+}
+
+/// Puts `text` into the reserved output, or prints it when there is none.
+fn deliver(
+    console: &Console,
+    outputs: &mut Outputs,
+    id: Option<OutputId>,
+    text: String,
+) -> Result<()> {
+    match id {
+        Some(id) => {
+            outputs.set(id, text.into_bytes());
+            Ok(())
+        }
+        None => console.out(&text),
+    }
+}
+
+/// Reads and validates a scenario; with `--layout`, every region takes that
+/// layout (before validation: a file valid only with it is judged with it).
+fn load_scenario(path: &Path, layout: Option<LayoutKind>) -> Result<Scenario> {
+    load_scenario_at(path, layout, None)
+}
+
+/// [`load_scenario`], with `--altitude` the formation at that altitude
+/// ([`ScenarioFile::with_altitude`]): the file is edited, then validated.
+fn load_scenario_at(
+    path: &Path,
+    layout: Option<LayoutKind>,
+    altitude: Option<Altitude>,
+) -> Result<Scenario> {
+    let mut loaded = Loaded::read(path)?;
+    if layout.is_none() && altitude.is_none() {
+        return Ok(loaded.validate()?);
+    }
+    let original = loaded.clone();
+    if let Some(kind) = layout {
+        loaded.file = loaded.file.with_layout(kind);
+    }
+    if let Some(h) = altitude {
+        loaded.file = loaded.file.with_altitude(h).map_err(|e| match e {
+            AltitudeError::AutoWithoutSensor => anyhow!("{}: --altitude auto: {e}", path.display()),
+            AltitudeError::Sensor(e) => anyhow!("{}: with --altitude: {e}", path.display()),
+        })?;
+    }
+    let edited = match loaded.validate() {
+        Ok(s) => return Ok(s),
+        Err(e) => e,
+    };
+    // Only `--layout`, and the file is valid without it: the flag is the
+    // problem, and the message says so.
+    if let (Some(kind), None, cofre::plan::scenario::ScenarioError::Invalid { invalidity, .. }) =
+        (layout, altitude, &edited)
+        && original.validate().is_ok()
+    {
+        bail!("{}: with --layout {kind}: {invalidity}", path.display());
+    }
+    Err(edited.into())
+}
+
+/// `message` with each `(from, to)` replacement made, in order.
+fn replace_all(message: &str, pairs: &[(&str, &str)]) -> String {
+    pairs
+        .iter()
+        .fold(message.to_string(), |m, (from, to)| m.replace(from, to))
+}
+
+/// Loads the base plans of a repair, oldest first.
+fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
+    bases.iter().map(|b| Ok(Plan::load(b)?)).collect()
+}
+
+fn inputs<'a>(first: &'a Path, rest: &'a [PathBuf]) -> Vec<&'a Path> {
+    std::iter::once(first)
+        .chain(rest.iter().map(PathBuf::as_path))
+        .collect()
+}
+
+/// Refuses an `--out` folder that holds anything `command` did not write
+/// (`ours` says what it writes): replacing the folder as a unit would
+/// delete it.
+///
+/// Also refused: a folder holding one of `inputs` (replacing it would
+/// delete the input), and one that cannot be swapped out whole (`.`, `..`,
+/// `/`, or the working folder or one of its parents).
+fn check_owned_folder(
+    out: &Path,
+    command: &str,
+    ours: &dyn Fn(&str) -> bool,
+    inputs: &[&Path],
+) -> Result<()> {
+    let shown = out.display();
+    let name_ok = out
+        .file_name()
+        .is_some_and(|n| n != std::ffi::OsStr::new("."));
+    let canonical = out.canonicalize().ok();
+    let holds_cwd = canonical.as_ref().is_some_and(|c| {
+        std::env::current_dir()
+            .and_then(|d| d.canonicalize())
+            .is_ok_and(|d| d.starts_with(c))
+    });
+    if !name_ok || holds_cwd {
+        bail!(
+            "--out {shown}: the folder is replaced as a whole, so it must be a named folder other than the working folder and its parents"
+        );
+    }
+    if let Some(c) = &canonical {
+        for input in inputs {
+            if input.canonicalize().is_ok_and(|i| i.starts_with(c)) {
+                bail!(
+                    "--out {shown}: holds the input {}; the folder is replaced as a whole",
+                    input.display()
+                );
+            }
+        }
+    }
+    match std::fs::symlink_metadata(out) {
+        Err(_) => Ok(()),
+        Ok(m) if !m.is_dir() => bail!("--out {shown}: exists and is not a folder"),
+        Ok(_) => {
+            let entries =
+                std::fs::read_dir(out).with_context(|| format!("--out {shown}: cannot list"))?;
+            for entry in entries {
+                let entry = entry.with_context(|| format!("--out {shown}: cannot list"))?;
+                let name = entry.file_name().to_string_lossy().into_owned();
+                let plain = entry.file_type().is_ok_and(|t| t.is_file());
+                if !(plain && ours(&name)) {
+                    bail!(
+                        "--out {shown}: holds {name:?}, which cofre {command} does not write; the folder is replaced as a whole, so give an empty, new or earlier {command} folder"
+                    );
+                }
+            }
+            Ok(())
+        }
+    }
+}

@@ -1,0 +1,34 @@
+//! `cofre plan`: a scenario planned, verified, deconflicted and written.
+
+use super::*;
+
+/// Runs the command.
+pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
+    let (path, output, svg) = (c.scenario.as_path(), c.output.as_deref(), c.svg.as_deref());
+    let (solver, timing, deconflict) = (c.solver, c.timing, c.deconflict);
+    let mut outputs = Outputs::new(&[path]);
+    let plan_out = reserve(&mut outputs, output)?;
+    let svg_out = reserve(&mut outputs, svg)?;
+    let scenario = load_scenario_at(path, c.layout, c.altitude)?;
+    let started = Instant::now();
+    let planned = pipeline::Planner::new(&scenario)
+        .solver(solver)
+        .timing(timing)
+        .deconflict(deconflict)
+        .plan()
+        .map_err(|e| anyhow!("{}: {e}", path.display()))?;
+    let seconds = started.elapsed().as_secs_f64();
+    let plan = &planned.plan;
+    if let Some(id) = svg_out {
+        outputs.set(id, cofre::output::svg::render(&scenario, plan).into_bytes());
+    }
+    deliver(console, &mut outputs, plan_out, plan.to_json() + "\n")?;
+    // The files first: a summary is only printed for a run that wrote them.
+    outputs.commit()?;
+    console.note(&format!(
+        "{} (solved in {:.3} s, planned in {seconds:.3} s)",
+        plan.summary_line(),
+        planned.solve_seconds
+    ))?;
+    Ok(Outcome::from_ok(plan.summary.complete && plan.summary.safe))
+}

@@ -49,7 +49,7 @@ pub struct FailureReport {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum FailureError {
     /// `K` outside `1..=MAX_FAILURES`.
-    #[error("--failures {0}: only 1 or 2 simultaneous failures are supported")]
+    #[error("{0} simultaneous failures: only 1 or 2 are supported")]
     Unsupported(usize),
     /// The certificate could not be computed.
     #[error(transparent)]

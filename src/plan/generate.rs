@@ -222,7 +222,7 @@ pub enum GenerateError {
     Invalid(Invalidity),
     /// No packing fits that many UAVs that far apart in the region.
     #[error(
-        "--uavs {uavs}: at most {most} UAVs fit {safety_distance} m apart in {width} × {height} m (hexagonal packing bound)"
+        "at most {most} UAVs fit {safety_distance} m apart in {width} × {height} m (hexagonal packing bound), not {uavs}"
     )]
     CannotFit {
         /// Fleet size asked for.

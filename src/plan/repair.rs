@@ -39,10 +39,10 @@ use std::collections::{HashMap, HashSet};
 #[derive(Debug, thiserror::Error)]
 pub enum RepairError {
     /// A failed UAV is not in the formation.
-    #[error("--failed: UAV \"{0}\" is not in the formation")]
+    #[error("UAV \"{0}\" is not in the formation")]
     UnknownUav(String),
     /// No UAV failed.
-    #[error("--failed: name at least one UAV")]
+    #[error("name at least one failed UAV")]
     NothingFailed,
     /// The base plan does not verify.
     #[error("the plan to repair does not verify (failed checks: {0}); run `cofre verify` on it")]

@@ -1,6 +1,7 @@
 //! Argument parsing in two stages: what was typed ([`Cli`], by clap), then a
 //! validated [`Config`] that the commands run from.
 
+pub use crate::config::*;
 use clap::{Parser, Subcommand};
 use cofre::barrier::layout::LayoutKind;
 use cofre::geometry::frame::GeoFrame;
@@ -375,19 +376,6 @@ enum Command {
     },
 }
 
-/// Where `cofre export` writes.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ExportTarget {
-    /// `--out DIR`.
-    Folder(PathBuf),
-    /// `-o FILE`.
-    File(PathBuf),
-}
-
-/// Where `generate --geojson` puts the box's corner by default: farmland
-/// in the Beauce, France (longitude, latitude).
-pub const DEFAULT_ORIGIN: &str = "1.6,48.3";
-
 /// Reads `--origin LON,LAT`.
 fn origin_flag(text: &str) -> Result<GeoFrame, String> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
@@ -400,223 +388,6 @@ fn origin_flag(text: &str) -> Result<GeoFrame, String> {
             "--origin {text:?}: expected LON,LAT in degrees, such as {DEFAULT_ORIGIN}"
         )),
     }
-}
-
-/// The most intruder paths per type.
-pub const MAX_PATHS: usize = 10_000_000;
-
-/// A validated command: one typed configuration per command.
-#[derive(Debug)]
-pub enum Config {
-    /// `cofre plan`.
-    Plan(PlanConfig),
-    /// `cofre verify`.
-    Verify(VerifyConfig),
-    /// `cofre certify`.
-    Certify(CertifyConfig),
-    /// `cofre intrude`.
-    Intrude(IntrudeConfig),
-    /// `cofre repair`.
-    Repair(RepairConfig),
-    /// `cofre experiment`.
-    Experiment(ExperimentConfig),
-    /// `cofre positions`.
-    Positions(PositionsConfig),
-    /// `cofre layout`.
-    Layout(LayoutConfig),
-    /// `cofre generate`.
-    Generate(GenerateConfig),
-    /// `cofre export`.
-    Export(ExportConfig),
-    /// `cofre view`.
-    View(ViewConfig),
-    /// `cofre demo`.
-    Demo(DemoConfig),
-}
-
-/// `cofre plan`.
-#[derive(Debug)]
-pub struct PlanConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// Solver.
-    pub solver: Solver,
-    /// Timing model.
-    pub timing: Timing,
-    /// Plan output (standard output when `None`).
-    pub output: Option<PathBuf>,
-    /// SVG output.
-    pub svg: Option<PathBuf>,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-    /// `--deconflict` and `--max-layers`.
-    pub deconflict: cofre::plan::pipeline::DeconflictOptions,
-}
-
-/// `cofre verify`.
-#[derive(Debug)]
-pub struct VerifyConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// Plan file.
-    pub plan: PathBuf,
-    /// JSON report.
-    pub json: bool,
-    /// Failure sets to test (`--failures K`).
-    pub failures: Option<usize>,
-    /// Base plans, oldest first.
-    pub bases: Vec<PathBuf>,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-}
-
-/// `cofre certify`.
-#[derive(Debug)]
-pub struct CertifyConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// Plan or points file.
-    pub input: PathBuf,
-    /// JSON output.
-    pub json: bool,
-    /// SVG output.
-    pub svg: Option<PathBuf>,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-}
-
-/// `cofre intrude`.
-#[derive(Debug)]
-pub struct IntrudeConfig {
-    /// Scenario file (the region and range to use), when given.
-    pub scenario: Option<PathBuf>,
-    /// Plan file.
-    pub plan: PathBuf,
-    /// Paths per type (at least 1).
-    pub paths: usize,
-    /// Seed.
-    pub seed: u64,
-    /// SVG output.
-    pub svg: Option<PathBuf>,
-    /// JSON output.
-    pub json: bool,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-}
-
-/// `cofre repair`.
-#[derive(Debug)]
-pub struct RepairConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// Standing plan.
-    pub plan: PathBuf,
-    /// Failed UAV ids (at least one, none empty).
-    pub failed: Vec<String>,
-    /// Base plans of the standing plan, oldest first.
-    pub bases: Vec<PathBuf>,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-    /// Plan output (standard output when `None`).
-    pub output: Option<PathBuf>,
-    /// SVG output.
-    pub svg: Option<PathBuf>,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-}
-
-/// `cofre experiment`.
-#[derive(Debug)]
-pub struct ExperimentConfig {
-    /// Sweep file.
-    pub config: Option<PathBuf>,
-    /// Command-line values, applied after the file.
-    pub overrides: Box<cofre::experiment::config::Overrides>,
-    /// Start from the quick sweep.
-    pub quick: bool,
-    /// Output folder.
-    pub out: PathBuf,
-    /// Worker threads (at least 1).
-    pub threads: Option<usize>,
-    /// The slice of the sweep to run.
-    pub shard: cofre::experiment::Shard,
-    /// Experiment folders to merge instead of running (empty: run).
-    pub merge: Vec<PathBuf>,
-}
-
-/// `cofre positions`.
-#[derive(Debug)]
-pub struct PositionsConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-}
-
-/// `cofre layout`.
-#[derive(Debug)]
-pub struct LayoutConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-    /// JSON output.
-    pub json: bool,
-    /// SVG output.
-    pub svg: Option<PathBuf>,
-}
-
-/// `cofre generate`.
-#[derive(Debug)]
-pub struct GenerateConfig {
-    /// Generator parameters.
-    pub params: GenerateParams,
-    /// `--geojson`: write GeoJSON with this frame (origin at the box's
-    /// corner).
-    pub geojson: Option<GeoFrame>,
-    /// Output (standard output when `None`).
-    pub output: Option<PathBuf>,
-}
-
-/// `cofre export`.
-#[derive(Debug)]
-pub struct ExportConfig {
-    /// Scenario file, when given.
-    pub scenario: Option<PathBuf>,
-    /// Plan file.
-    pub plan: PathBuf,
-    /// Format.
-    pub format: Format,
-    /// Where to write.
-    pub target: ExportTarget,
-    /// The options beyond the files.
-    pub flags: ExportFlags,
-}
-
-/// `cofre view`.
-#[derive(Debug)]
-pub struct ViewConfig {
-    /// Scenario file.
-    pub scenario: PathBuf,
-    /// Plan file.
-    pub plan: PathBuf,
-    /// Page output (standard output when `None`).
-    pub output: Option<PathBuf>,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
-    /// `--altitude`.
-    pub altitude: Option<Altitude>,
-}
-
-/// `cofre demo`.
-#[derive(Debug)]
-pub struct DemoConfig {
-    /// Output folder.
-    pub out: PathBuf,
 }
 
 /// Parses the command line. On `--help` or `--version` prints and returns
@@ -664,25 +435,6 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
         let _ = writeln!(std::io::stderr(), "error: {message}");
         ExitCode::from(2)
     })
-}
-
-/// `cofre export`'s options beyond the files.
-#[derive(Debug)]
-pub struct ExportFlags {
-    /// `--origin`, for plans without a frame.
-    pub origin: Option<GeoFrame>,
-    /// `--altitude`.
-    pub altitude: Option<f64>,
-    /// `--hold`.
-    pub hold: f64,
-    /// `--rate`.
-    pub rate: f64,
-    /// `--fence-margin`.
-    pub fence_margin: f64,
-    /// `--unverified`.
-    pub unverified: bool,
-    /// `--layout`.
-    pub layout: Option<LayoutKind>,
 }
 
 fn validate(command: Command) -> Result<Config, String> {
@@ -754,7 +506,10 @@ fn validate(command: Command) -> Result<Config, String> {
             if let Some(k) = failures
                 && !(1..=cofre::barrier::failures::MAX_FAILURES).contains(&k)
             {
-                return Err(cofre::barrier::failures::FailureError::Unsupported(k).to_string());
+                return Err(format!(
+                    "--failures {k}: only 1 or {} simultaneous failures are supported",
+                    cofre::barrier::failures::MAX_FAILURES
+                ));
             }
             Config::Verify(VerifyConfig {
                 scenario,

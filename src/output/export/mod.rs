@@ -149,21 +149,21 @@ pub struct ExportFile {
 pub enum ExportError {
     /// Longitude and latitude are needed, and the plan has no frame.
     #[error(
-        "the plan has no geographic frame (its scenario was in metres); `{0}` files need longitude and latitude: give --origin LON,LAT for the plan's (0, 0)"
+        "the plan has no geographic frame (its scenario was in metres); `{0}` files need longitude and latitude: give an origin for the plan's (0, 0)"
     )]
     NoFrame(&'static str),
     /// A mission at or below the ground.
     #[error(
-        "the formation altitude is {0} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly"
+        "the formation altitude is {0} m, at or below the frame's height: give an altitude above it (or `altitude` in the scenario) for missions that fly"
     )]
     Grounded(f64),
     /// A format this build leaves out (built without its feature).
     #[error("`{0}` exports need cofre built with the `{1}` feature")]
     Unavailable(&'static str, &'static str),
     /// An option out of range.
-    #[error("--{name} {value}: {rule}")]
+    #[error("`{name}` {value}: {rule}")]
     Option {
-        /// The flag.
+        /// The option ([`ExportOptions`]' field).
         name: &'static str,
         /// Its value.
         value: f64,
@@ -213,7 +213,7 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
             "must be within [0.01, 1000] samples a second",
         ),
         (
-            "fence-margin",
+            "fence_margin",
             options.fence_margin,
             (0.0..=10_000.0).contains(&options.fence_margin),
             "must be within [0, 10000] metres",

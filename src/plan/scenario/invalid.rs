@@ -296,6 +296,13 @@ impl Invalidity {
             | OutsideRegion { index, .. } => Some(format!("uavs[{index}]")),
             DuplicateId { second, .. } => Some(format!("uavs[{second}]")),
             UavTooManyPositions { index, .. } => Some(format!("uavs[{index}].sensing_range")),
+            BadSafetyDistance(_) => Some("safety_distance".into()),
+            RangeBelowSafety { .. } | TooManyPositions { .. } => Some("sensing_range".into()),
+            NoUavs | TooManyUavs { .. } | TooClose { .. } | TooFewUavs { .. } => {
+                Some("uavs".into())
+            }
+            ClassPositions { .. } | NoRangeClass { .. } => Some("uavs".into()),
+            Frame(_) => Some("frame".into()),
             _ => None,
         }
     }

@@ -20,9 +20,7 @@ pub(super) fn run(console: &Console, c: &ExperimentConfig) -> Result<Outcome> {
     if let Some(file) = config {
         sweep = read_sweep(file, &sweep)?;
     }
-    sweep = sweep
-        .with(overrides)
-        .map_err(|e| anyhow!("{}", with_sweep_flags(&e.to_string())))?;
+    sweep = sweep.with(overrides).map_err(|e| anyhow!(explain(&e)))?;
     check_experiment_folder(out, &config.into_iter().collect::<Vec<_>>())?;
     let staged = StagedDir::beside(out).map_err(|e| anyhow!("--out {e}"))?;
 
@@ -99,26 +97,22 @@ pub(super) fn run(console: &Console, c: &ExperimentConfig) -> Result<Outcome> {
     Ok(Outcome::from_ok(errors == 0))
 }
 
-/// Names the command-line flag for a sweep key in a message.
-fn with_sweep_flags(message: &str) -> String {
-    replace_all(
-        message,
-        &[
-            ("`sides`", "--sides"),
-            ("`aspect_ratios`", "--aspect-ratios"),
-            ("`sensing_ranges`", "--sensing-ranges"),
-            ("`fleet_factors`", "--fleet-factors"),
-            ("`safety_distances`", "--safety-distances"),
-            ("`speed`", "--speed"),
-            ("`solvers`", "--solvers"),
-            ("`timings`", "--timings"),
-            ("`seeds`", "--seeds"),
-            ("`first_seed`", "--first-seed"),
-            ("`deconflicts`", "--deconflicts"),
-            ("`fast_fractions`", "--fast-fractions"),
-            ("`fast_factor`", "--fast-factor"),
-        ],
-    )
+/// A sweep error about a value given on the command line, naming its
+/// flag.
+fn explain(e: &cofre::experiment::config::ConfigError) -> String {
+    use cofre::experiment::config::ConfigError;
+    let flag = |key: &str| format!("--{}", key.replace('_', "-"));
+    match e {
+        ConfigError::Value { field, value, rule } => format!("{}: {value} {rule}", flag(field)),
+        ConfigError::Empty(field) => format!("{}: the list is empty", flag(field)),
+        ConfigError::RangeBelowSafety { range, safety } => format!(
+            "--sensing-ranges: {range} is below the safety distance {safety} (from --safety-distances)"
+        ),
+        ConfigError::TooManyInstances { count, limit } => {
+            format!("{count} instances (cells × --seeds), more than the limit of {limit}")
+        }
+        other => other.to_string(),
+    }
 }
 
 /// True when `name` is a file `cofre experiment` writes.

@@ -43,7 +43,17 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         fence_margin: flags.fence_margin,
     };
     let files = export(&plan, format, &options).map_err(|e| match e {
-        ExportError::Option { .. } => anyhow!("{e}"),
+        ExportError::Option { name, value, rule } => {
+            anyhow!("--{} {value}: {rule}", name.replace('_', "-"))
+        }
+        ExportError::NoFrame(format) => anyhow!(
+            "{}: the plan has no geographic frame (its scenario was in metres); `{format}` files need longitude and latitude: give --origin LON,LAT for the plan's (0, 0)",
+            plan_path.display()
+        ),
+        ExportError::Grounded(altitude) => anyhow!(
+            "{}: the formation altitude is {altitude} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly",
+            plan_path.display()
+        ),
         _ => anyhow!("{}: {e}", plan_path.display()),
     })?;
     match scenario {

@@ -7,8 +7,7 @@ pub(super) fn run(console: &Console, c: &GenerateConfig) -> Result<Outcome> {
     let (params, geojson, output) = (&c.params, c.geojson, c.output.as_deref());
     let mut outputs = Outputs::new(&[]);
     let id = reserve(&mut outputs, output)?;
-    let scenario =
-        cofre::plan::generate::generate(params).map_err(|e| anyhow!(with_flags(&e.to_string())))?;
+    let scenario = cofre::plan::generate::generate(params).map_err(|e| anyhow!(explain(&e)))?;
     let text = match geojson {
         None => scenario.to_json() + "\n",
         Some(corner) => {
@@ -41,17 +40,24 @@ pub(super) fn run(console: &Console, c: &GenerateConfig) -> Result<Outcome> {
     Ok(Outcome::Success)
 }
 
-/// Names the command-line flag beside each scenario field in a message.
-fn with_flags(message: &str) -> String {
-    replace_all(
-        message,
-        &[
-            ("`region.width`", "`region.width` (--width)"),
-            ("`region.height`", "`region.height` (--height)"),
-            ("`sensing_range`", "`sensing_range` (--range)"),
-            ("`safety_distance`", "`safety_distance` (--safety-distance)"),
-            ("`speed`", "`speed` (--speed)"),
-            ("`uavs`", "`uavs` (--uavs)"),
-        ],
-    )
+/// A generation error with the flag that sets what it is about.
+fn explain(e: &cofre::plan::generate::GenerateError) -> String {
+    use cofre::plan::generate::GenerateError;
+    let flag = |field: &str| match field {
+        "region.width" => Some("--width"),
+        "region.height" => Some("--height"),
+        "sensing_range" => Some("--range"),
+        "safety_distance" => Some("--safety-distance"),
+        "speed" => Some("--speed"),
+        "uavs" => Some("--uavs"),
+        _ => None,
+    };
+    match e {
+        GenerateError::Invalid(invalidity) => match invalidity.field().as_deref().and_then(flag) {
+            Some(flag) => format!("{flag}: {invalidity}"),
+            None => invalidity.to_string(),
+        },
+        GenerateError::CannotFit { uavs, .. } => format!("--uavs {uavs}: {e}"),
+        _ => e.to_string(),
+    }
 }

@@ -124,13 +124,6 @@ fn load_scenario_at(
     Err(edited.into())
 }
 
-/// `message` with each `(from, to)` replacement made, in order.
-fn replace_all(message: &str, pairs: &[(&str, &str)]) -> String {
-    pairs
-        .iter()
-        .fold(message.to_string(), |m, (from, to)| m.replace(from, to))
-}
-
 /// Loads the base plans of a repair, oldest first.
 fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
     bases.iter().map(|b| Ok(Plan::load(b)?)).collect()

@@ -27,6 +27,10 @@ pub(super) fn run(console: &Console, c: &RepairConfig) -> Result<Outcome> {
             console.note(&format!("cannot repair: {e}"))?;
             return Ok(Outcome::Failed);
         }
+        Err(
+            e @ (cofre::plan::repair::RepairError::UnknownUav(_)
+            | cofre::plan::repair::RepairError::NothingFailed),
+        ) => bail!("{shown}: --failed: {e}"),
         Err(e) => bail!("{shown}: {e}"),
     };
     let plan = &repaired.plan;

@@ -1,6 +1,14 @@
-//! `results.csv`: one row per instance, solver and timing model.
+//! `results.csv`: one row per instance, solver and timing model, written and
+//! read by the `csv` crate through one serde record ([`Record`]), so that a
+//! field holding a comma, a quote or a line break (an error's text) reads
+//! back as it was written.
 
-use super::{Outcome, Row};
+use super::{Job, Measures, Outcome, Row};
+use crate::barrier::layout::LayoutKind;
+use crate::plan::generate::Shape;
+use crate::plan::pipeline::Deconfliction;
+use crate::solvers::{Solver, Timing};
+use serde::{Deserialize, Serialize};
 
 /// The columns, in order. The first twenty are the contract of issue 6;
 /// `fleet_factor`, `safe`, `complete` and `status` (`ok`, `too-large`,
@@ -52,17 +60,207 @@ pub const COLUMNS: [&str; 36] = [
 /// How many columns a file had before the range mix.
 const BEFORE_RANGE_MIX: usize = 32;
 
-/// Quotes a field when it holds a comma, quote or line break.
-fn field(text: String) -> String {
-    if text.contains([',', '"', '\n']) {
-        format!("\"{}\"", text.replace('"', "\"\""))
-    } else {
-        text
+/// A field written with its type's `Display` (for numbers, Rust's
+/// shortest round-trip form: `1000`, `0.1`, `inf`, so that a reader gets
+/// the exact double back; enums by name) and read with its `FromStr`.
+mod text {
+    use serde::{Deserialize, Deserializer, Serializer};
+    use std::fmt::Display;
+    use std::str::FromStr;
+
+    pub fn serialize<T: Display, S: Serializer>(v: &T, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(v)
+    }
+
+    pub fn deserialize<'de, T: FromStr, D: Deserializer<'de>>(d: D) -> Result<T, D::Error> {
+        let text = String::deserialize(d)?;
+        text.parse()
+            .map_err(|_| serde::de::Error::custom("does not read"))
+    }
+
+    /// An optional field: an empty field is `None`.
+    pub mod optional {
+        use super::*;
+
+        pub fn serialize<T: Display, S: Serializer>(
+            v: &Option<T>,
+            s: S,
+        ) -> Result<S::Ok, S::Error> {
+            match v {
+                Some(v) => s.collect_str(v),
+                None => s.serialize_str(""),
+            }
+        }
+
+        pub fn deserialize<'de, T: FromStr, D: Deserializer<'de>>(
+            d: D,
+        ) -> Result<Option<T>, D::Error> {
+            let text = String::deserialize(d)?;
+            if text.is_empty() {
+                return Ok(None);
+            }
+            text.parse()
+                .map(Some)
+                .map_err(|_| serde::de::Error::custom("does not read"))
+        }
+    }
+}
+
+/// An optional solve time, written to the microsecond.
+mod micros {
+    use serde::{Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+        match v {
+            Some(v) => s.collect_str(&format_args!("{v:.6}")),
+            None => s.serialize_str(""),
+        }
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(d: D) -> Result<Option<f64>, D::Error> {
+        super::text::optional::deserialize(d)
+    }
+}
+
+/// One line of `results.csv`, field by field in [`COLUMNS`] order; the
+/// measures are empty unless the run was solved.
+#[derive(Serialize, Deserialize)]
+struct Record {
+    #[serde(with = "text")]
+    seed: u64,
+    #[serde(with = "text")]
+    width: f64,
+    #[serde(with = "text")]
+    height: f64,
+    #[serde(with = "text")]
+    sensing_range: f64,
+    #[serde(with = "text")]
+    uavs: usize,
+    #[serde(with = "text")]
+    positions: usize,
+    #[serde(with = "text")]
+    safety_distance: f64,
+    #[serde(with = "text")]
+    speed: f64,
+    #[serde(with = "text")]
+    timing: Timing,
+    #[serde(with = "text")]
+    solver: Solver,
+    #[serde(with = "text::optional")]
+    total_distance: Option<f64>,
+    #[serde(with = "text::optional")]
+    max_distance: Option<f64>,
+    #[serde(with = "text::optional")]
+    makespan: Option<f64>,
+    #[serde(with = "text::optional")]
+    crossings: Option<usize>,
+    #[serde(with = "text::optional")]
+    unassigned: Option<usize>,
+    #[serde(with = "text::optional")]
+    unfilled: Option<usize>,
+    #[serde(with = "text::optional")]
+    min_separation: Option<f64>,
+    #[serde(with = "text::optional")]
+    delayed: Option<usize>,
+    #[serde(with = "text::optional")]
+    certified: Option<bool>,
+    #[serde(with = "micros")]
+    solve_seconds: Option<f64>,
+    #[serde(with = "text")]
+    fleet_factor: f64,
+    #[serde(with = "text::optional")]
+    safe: Option<bool>,
+    #[serde(with = "text::optional")]
+    complete: Option<bool>,
+    #[serde(with = "text")]
+    status: String,
+    #[serde(with = "text")]
+    shape: Shape,
+    #[serde(with = "text")]
+    layout: LayoutKind,
+    #[serde(with = "text")]
+    deconflict: Deconfliction,
+    #[serde(with = "text::optional")]
+    layers: Option<usize>,
+    #[serde(with = "text::optional")]
+    extra_distance: Option<f64>,
+    #[serde(with = "text::optional")]
+    extra_makespan: Option<f64>,
+    #[serde(with = "text")]
+    fast_fraction: f64,
+    #[serde(with = "text")]
+    fast_factor: f64,
+    // The range mix: absent in files from before it (one range for all).
+    #[serde(with = "text", default)]
+    long_fraction: f64,
+    #[serde(with = "text", default = "default_long_factor")]
+    long_factor: f64,
+    #[serde(with = "text::optional", default)]
+    spacing: Option<f64>,
+    #[serde(with = "text::optional", default)]
+    serving: Option<usize>,
+}
+
+fn default_long_factor() -> f64 {
+    1.5
+}
+
+impl Record {
+    fn of(row: &Row) -> Record {
+        let j = &row.job;
+        let m = match &row.outcome {
+            Outcome::Solved(m) => Some(m),
+            _ => None,
+        };
+        Record {
+            seed: j.seed,
+            width: j.width,
+            height: j.height,
+            sensing_range: j.sensing_range,
+            uavs: j.uavs,
+            positions: j.positions,
+            safety_distance: j.safety_distance,
+            speed: j.speed,
+            timing: row.timing,
+            solver: row.solver,
+            total_distance: m.map(|m| m.total_distance),
+            max_distance: m.map(|m| m.max_distance),
+            makespan: m.map(|m| m.makespan),
+            crossings: m.map(|m| m.crossings),
+            unassigned: m.map(|m| m.unassigned),
+            unfilled: m.map(|m| m.unfilled),
+            min_separation: m.map(|m| m.min_separation),
+            delayed: m.map(|m| m.delayed),
+            certified: m.map(|m| m.certified),
+            solve_seconds: m.map(|m| m.solve_seconds),
+            fleet_factor: j.fleet_factor,
+            safe: m.map(|m| m.safe),
+            complete: m.map(|m| m.complete),
+            status: match &row.outcome {
+                Outcome::Solved(_) => "ok".to_string(),
+                Outcome::TooLarge => "too-large".to_string(),
+                Outcome::Infeasible => "infeasible".to_string(),
+                Outcome::Error(e) => format!("error: {e}"),
+            },
+            shape: j.shape,
+            layout: j.layout,
+            deconflict: row.deconflict,
+            layers: m.map(|m| m.layers),
+            extra_distance: m.map(|m| m.extra_distance),
+            extra_makespan: m.map(|m| m.extra_makespan),
+            fast_fraction: j.fast_fraction,
+            fast_factor: j.fast_factor,
+            long_fraction: j.long_fraction,
+            long_factor: j.long_factor,
+            spacing: m.map(|m| m.spacing),
+            serving: m.map(|m| m.serving),
+        }
     }
 }
 
 /// The whole file: header, then one line per row. Numbers use Rust's
-/// shortest round-trip form, so a reader gets the exact doubles back.
+/// shortest round-trip form, so a reader gets the exact doubles back;
+/// fields holding a comma, a quote or a line break are quoted.
 ///
 /// # Examples
 /// ```
@@ -72,78 +270,18 @@ fn field(text: String) -> String {
 /// assert!(text.starts_with(&COLUMNS.join(",")));
 /// ```
 pub fn to_csv(rows: &[Row]) -> String {
-    let mut out = COLUMNS.join(",");
-    out.push('\n');
-    for row in rows {
-        let j = &row.job;
-        let mut cells: Vec<String> = vec![
-            j.seed.to_string(),
-            j.width.to_string(),
-            j.height.to_string(),
-            j.sensing_range.to_string(),
-            j.uavs.to_string(),
-            j.positions.to_string(),
-            j.safety_distance.to_string(),
-            j.speed.to_string(),
-            row.timing.name().to_string(),
-            row.solver.name().to_string(),
-        ];
-        let status = match &row.outcome {
-            Outcome::Solved(m) => {
-                cells.extend([
-                    m.total_distance.to_string(),
-                    m.max_distance.to_string(),
-                    m.makespan.to_string(),
-                    m.crossings.to_string(),
-                    m.unassigned.to_string(),
-                    m.unfilled.to_string(),
-                    m.min_separation.to_string(),
-                    m.delayed.to_string(),
-                    m.certified.to_string(),
-                    format!("{:.6}", m.solve_seconds),
-                ]);
-                "ok".to_string()
-            }
-            other => {
-                cells.extend(std::iter::repeat_n(String::new(), 10));
-                match other {
-                    Outcome::TooLarge => "too-large".to_string(),
-                    Outcome::Infeasible => "infeasible".to_string(),
-                    Outcome::Error(e) => format!("error: {e}"),
-                    Outcome::Solved(_) => unreachable!(),
-                }
-            }
-        };
-        cells.push(j.fleet_factor.to_string());
-        match &row.outcome {
-            Outcome::Solved(m) => cells.extend([m.safe.to_string(), m.complete.to_string()]),
-            _ => cells.extend([String::new(), String::new()]),
-        }
-        cells.push(status);
-        cells.push(j.shape.name().to_string());
-        cells.push(j.layout.name().to_string());
-        cells.push(row.deconflict.name().to_string());
-        match &row.outcome {
-            Outcome::Solved(m) => cells.extend([
-                m.layers.to_string(),
-                m.extra_distance.to_string(),
-                m.extra_makespan.to_string(),
-            ]),
-            _ => cells.extend(std::iter::repeat_n(String::new(), 3)),
-        }
-        cells.push(j.fast_fraction.to_string());
-        cells.push(j.fast_factor.to_string());
-        cells.push(j.long_fraction.to_string());
-        cells.push(j.long_factor.to_string());
-        match &row.outcome {
-            Outcome::Solved(m) => cells.extend([m.spacing.to_string(), m.serving.to_string()]),
-            _ => cells.extend([String::new(), String::new()]),
-        }
-        let line: Vec<String> = cells.into_iter().map(field).collect();
-        out.push_str(&line.join(","));
-        out.push('\n');
+    let mut writer = csv::WriterBuilder::new()
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_writer(Vec::new());
+    if rows.is_empty() {
+        writer.write_record(COLUMNS).expect("writing to memory");
     }
-    out
+    for row in rows {
+        writer
+            .serialize(Record::of(row))
+            .expect("a record always serializes");
+    }
+    String::from_utf8(writer.into_inner().expect("writing to memory")).expect("the fields are text")
 }
 
 /// Why a `results.csv` does not read back.
@@ -174,25 +312,36 @@ pub enum CsvError {
     },
 }
 
-/// Splits one line into fields, undoing [`to_csv`]'s quoting (`None` on an
-/// unterminated quote).
-fn split(line: &str) -> Option<Vec<String>> {
-    let mut fields = vec![String::new()];
-    let mut chars = line.chars().peekable();
-    let mut quoted = false;
-    while let Some(c) = chars.next() {
-        match (quoted, c) {
-            (false, ',') => fields.push(String::new()),
-            (false, '"') if fields.last().is_some_and(String::is_empty) => quoted = true,
-            (true, '"') if chars.peek() == Some(&'"') => {
-                chars.next();
-                fields.last_mut()?.push('"');
-            }
-            (true, '"') => quoted = false,
-            (_, c) => fields.last_mut()?.push(c),
-        }
+/// What each column must read as, for messages.
+fn rule_of(column: &str) -> &'static str {
+    match column {
+        "shape" => "is not a shape",
+        "layout" => "is not a layout",
+        "seed" => "is not a seed",
+        "solver" => "is not a solver",
+        "timing" => "is not a timing model",
+        "deconflict" => "is not a deconfliction mode",
+        "certified" | "safe" | "complete" => "is not true or false",
+        "uavs" | "positions" | "crossings" | "unassigned" | "unfilled" | "delayed" | "layers"
+        | "serving" => "is not a count",
+        _ => "is not a number",
     }
-    (!quoted).then_some(fields)
+}
+
+/// A bad field of `record` (at most 80 characters of a hostile field in a
+/// message).
+fn bad(record: &csv::StringRecord, line: usize, c: usize, rule: &'static str) -> CsvError {
+    let field = record.get(c).unwrap_or_default();
+    let mut value: String = field.chars().take(80).collect();
+    if value.len() < field.len() {
+        value.push('…');
+    }
+    CsvError::Value {
+        line,
+        column: COLUMNS[c],
+        value,
+        rule,
+    }
 }
 
 /// Reads a `results.csv` written by [`to_csv`] back into rows (numbers come
@@ -211,150 +360,177 @@ fn split(line: &str) -> Option<Vec<String>> {
 /// assert_eq!(to_csv(&from_csv(&text).unwrap()), text);
 /// ```
 pub fn from_csv(text: &str) -> Result<Vec<Row>, CsvError> {
-    use super::{Job, Measures};
-    let mut lines = text.lines();
-    let header = lines.next();
-    let width = if header == Some(COLUMNS.join(",").as_str()) {
-        COLUMNS.len()
-    } else if header == Some(COLUMNS[..BEFORE_RANGE_MIX].join(",").as_str()) {
-        BEFORE_RANGE_MIX
-    } else {
+    let mut reader = csv::ReaderBuilder::new()
+        .flexible(true)
+        .from_reader(text.as_bytes());
+    let header = reader.headers().map_err(|_| CsvError::Header)?.clone();
+    let width = header.len();
+    let names: Vec<&str> = header.iter().collect();
+    if !(width == COLUMNS.len() || width == BEFORE_RANGE_MIX) || names != COLUMNS[..width] {
         return Err(CsvError::Header);
-    };
+    }
     let mut rows = Vec::new();
-    for (n, line) in lines.enumerate() {
-        let line_no = n + 2;
-        let mut f = split(line).ok_or(CsvError::Fields {
-            line: line_no,
-            found: 0,
-        })?;
-        if f.len() != width {
+    let mut record = csv::StringRecord::new();
+    loop {
+        let line = reader.position().line() as usize;
+        match reader.read_record(&mut record) {
+            Ok(false) => break,
+            Ok(true) => {}
+            Err(_) => return Err(CsvError::Fields { line, found: 0 }),
+        }
+        if record.len() != width {
             return Err(CsvError::Fields {
-                line: line_no,
-                found: f.len(),
+                line,
+                found: record.len(),
             });
         }
-        let range_mix = width == COLUMNS.len();
-        if !range_mix {
-            // One range for all: the columns the range mix added.
-            f.extend(["0", "1.5", "", "0"].map(String::from));
-        }
-        fn get<T: std::str::FromStr>(
-            f: &[String],
-            line: usize,
-            c: usize,
-            rule: &'static str,
-        ) -> Result<T, CsvError> {
-            f[c].parse().map_err(|_| bad(f, line, c, rule))
-        }
-        fn bad(f: &[String], line: usize, c: usize, rule: &'static str) -> CsvError {
-            // At most 80 characters of a hostile field in a message.
-            let mut value: String = f[c].chars().take(80).collect();
-            if value.len() < f[c].len() {
-                value.push('…');
-            }
-            CsvError::Value {
-                line,
-                column: COLUMNS[c],
-                value,
-                rule,
-            }
-        }
-        let at = |name: &str| COLUMNS.iter().position(|c| *c == name).expect("a column");
-        let num = |name: &str| get::<f64>(&f, line_no, at(name), "is not a number");
-        // A measure: a finite number, at least 0 unless `signed` (+∞ only
-        // for a least separation: a plan with one UAV has no pair).
-        let measure = |name: &str, signed: bool| -> Result<f64, CsvError> {
-            let v = num(name)?;
-            let ok = if name == "min_separation" {
-                v >= 0.0
-            } else {
-                v.is_finite() && (signed || v >= 0.0)
-            };
-            if ok {
-                Ok(v)
-            } else {
-                Err(bad(
-                    &f,
-                    line_no,
-                    at(name),
-                    if signed {
-                        "is not a finite number"
-                    } else {
-                        "is not a finite number of at least 0"
-                    },
-                ))
-            }
-        };
-        let count = |name: &str| get::<usize>(&f, line_no, at(name), "is not a count");
-        let flag = |name: &str| get::<bool>(&f, line_no, at(name), "is not true or false");
-        let job = Job {
-            shape: get(&f, line_no, at("shape"), "is not a shape")?,
-            layout: get(&f, line_no, at("layout"), "is not a layout")?,
-            width: num("width")?,
-            height: num("height")?,
-            sensing_range: num("sensing_range")?,
-            fleet_factor: num("fleet_factor")?,
-            safety_distance: num("safety_distance")?,
-            speed: num("speed")?,
-            positions: count("positions")?,
-            uavs: count("uavs")?,
-            seed: get(&f, line_no, at("seed"), "is not a seed")?,
-            fast_fraction: num("fast_fraction")?,
-            fast_factor: num("fast_factor")?,
-            long_fraction: num("long_fraction")?,
-            long_factor: num("long_factor")?,
-        };
-        let status = &f[at("status")];
-        let outcome = match status.as_str() {
-            "ok" => Outcome::Solved(Measures {
-                total_distance: measure("total_distance", false)?,
-                max_distance: measure("max_distance", false)?,
-                makespan: measure("makespan", false)?,
-                crossings: count("crossings")?,
-                unassigned: count("unassigned")?,
-                unfilled: count("unfilled")?,
-                min_separation: measure("min_separation", false)?,
-                delayed: count("delayed")?,
-                certified: flag("certified")?,
-                safe: flag("safe")?,
-                complete: flag("complete")?,
-                solve_seconds: measure("solve_seconds", false)?,
-                layers: count("layers")?,
-                extra_distance: measure("extra_distance", true)?,
-                extra_makespan: measure("extra_makespan", false)?,
-                spacing: if range_mix {
-                    measure("spacing", false)?
-                } else {
-                    num("sensing_range")?
-                },
-                serving: if range_mix {
-                    count("serving")?
-                } else {
-                    count("positions")?.saturating_sub(count("unfilled")?)
-                },
-            }),
-            "too-large" => Outcome::TooLarge,
-            "infeasible" => Outcome::Infeasible,
-            other => match other.strip_prefix("error: ") {
-                Some(e) => Outcome::Error(e.to_string()),
-                None => {
-                    return Err(bad(
-                        &f,
-                        line_no,
-                        at("status"),
-                        "is not ok, too-large, infeasible or error: …",
-                    ));
-                }
-            },
-        };
-        rows.push(Row {
-            job,
-            solver: get(&f, line_no, at("solver"), "is not a solver")?,
-            timing: get(&f, line_no, at("timing"), "is not a timing model")?,
-            deconflict: get(&f, line_no, at("deconflict"), "is not a deconfliction mode")?,
-            outcome,
-        });
+        let fields = names.iter().copied().zip(record.iter());
+        let map = serde::de::value::MapDeserializer::<_, serde::de::value::Error>::new(fields);
+        let r: Record = serde_path_to_error::deserialize(map).map_err(|e| {
+            let c = COLUMNS
+                .iter()
+                .position(|c| *c == e.path().to_string())
+                .unwrap_or(0);
+            bad(&record, line, c, rule_of(COLUMNS[c]))
+        })?;
+        rows.push(row_of(r, &record, line, width == COLUMNS.len())?);
     }
     Ok(rows)
+}
+
+/// The row a record holds, its measures checked (finite, at least 0 unless
+/// signed; +∞ only for a least separation: a plan with one UAV has no
+/// pair). `range_mix`: the file has the range mix's columns.
+fn row_of(
+    r: Record,
+    record: &csv::StringRecord,
+    line: usize,
+    range_mix: bool,
+) -> Result<Row, CsvError> {
+    let at = |name: &str| COLUMNS.iter().position(|c| *c == name).expect("a column");
+    let missing = |name: &str, rule| bad(record, line, at(name), rule);
+    let measure = |name: &str, v: Option<f64>, signed: bool| -> Result<f64, CsvError> {
+        let rule = if signed {
+            "is not a finite number"
+        } else {
+            "is not a finite number of at least 0"
+        };
+        let v = v.ok_or_else(|| missing(name, "is not a number"))?;
+        let ok = if name == "min_separation" {
+            v >= 0.0
+        } else {
+            v.is_finite() && (signed || v >= 0.0)
+        };
+        if ok { Ok(v) } else { Err(missing(name, rule)) }
+    };
+    let count = |name: &str, v: Option<usize>| v.ok_or_else(|| missing(name, "is not a count"));
+    let flag = |name: &str, v: Option<bool>| v.ok_or_else(|| missing(name, "is not true or false"));
+    let job = Job {
+        shape: r.shape,
+        layout: r.layout,
+        width: r.width,
+        height: r.height,
+        sensing_range: r.sensing_range,
+        fleet_factor: r.fleet_factor,
+        safety_distance: r.safety_distance,
+        speed: r.speed,
+        positions: r.positions,
+        uavs: r.uavs,
+        seed: r.seed,
+        fast_fraction: r.fast_fraction,
+        fast_factor: r.fast_factor,
+        long_fraction: r.long_fraction,
+        long_factor: r.long_factor,
+    };
+    let outcome = match r.status.as_str() {
+        "ok" => Outcome::Solved(Measures {
+            total_distance: measure("total_distance", r.total_distance, false)?,
+            max_distance: measure("max_distance", r.max_distance, false)?,
+            makespan: measure("makespan", r.makespan, false)?,
+            crossings: count("crossings", r.crossings)?,
+            unassigned: count("unassigned", r.unassigned)?,
+            unfilled: count("unfilled", r.unfilled)?,
+            min_separation: measure("min_separation", r.min_separation, false)?,
+            delayed: count("delayed", r.delayed)?,
+            certified: flag("certified", r.certified)?,
+            safe: flag("safe", r.safe)?,
+            complete: flag("complete", r.complete)?,
+            solve_seconds: measure("solve_seconds", r.solve_seconds, false)?,
+            layers: count("layers", r.layers)?,
+            extra_distance: measure("extra_distance", r.extra_distance, true)?,
+            extra_makespan: measure("extra_makespan", r.extra_makespan, false)?,
+            spacing: if range_mix {
+                measure("spacing", r.spacing, false)?
+            } else {
+                r.sensing_range
+            },
+            serving: if range_mix {
+                count("serving", r.serving)?
+            } else {
+                r.positions.saturating_sub(count("unfilled", r.unfilled)?)
+            },
+        }),
+        "too-large" => Outcome::TooLarge,
+        "infeasible" => Outcome::Infeasible,
+        other => match other.strip_prefix("error: ") {
+            Some(e) => Outcome::Error(e.to_string()),
+            None => {
+                return Err(missing(
+                    "status",
+                    "is not ok, too-large, infeasible or error: …",
+                ));
+            }
+        },
+    };
+    Ok(Row {
+        job,
+        solver: r.solver,
+        timing: r.timing,
+        deconflict: r.deconflict,
+        outcome,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An error's text with a comma, quotes and a line break reads back as
+    /// it was (the old reader split lines first and lost it).
+    #[test]
+    fn a_field_with_a_line_break_reads_back() {
+        let sweep = crate::experiment::Sweep {
+            seeds: 1,
+            sensing_ranges: vec![300.0],
+            solvers: vec![Solver::Greedy],
+            ..crate::experiment::Sweep::quick()
+        };
+        let mut rows = crate::experiment::run(&sweep, &|_, _| {});
+        rows[0].outcome = Outcome::Error("two, \"quoted\"\nlines".into());
+        let text = to_csv(&rows);
+        let back = from_csv(&text).unwrap();
+        assert_eq!(back[0].outcome, rows[0].outcome);
+        assert_eq!(to_csv(&back), text);
+    }
+
+    #[test]
+    fn bad_fields_are_named_by_line_and_column() {
+        let sweep = crate::experiment::Sweep {
+            seeds: 1,
+            sensing_ranges: vec![300.0],
+            solvers: vec![Solver::Greedy],
+            ..crate::experiment::Sweep::quick()
+        };
+        let text = to_csv(&crate::experiment::run(&sweep, &|_, _| {}));
+        let bad = text.replacen(",greedy,", ",fastest,", 1);
+        let e = from_csv(&bad).unwrap_err().to_string();
+        assert!(e.contains("line 2, column `solver`: \"fastest\""), "{e}");
+        let e = from_csv("a,b\n1,2\n").unwrap_err();
+        assert_eq!(e, CsvError::Header);
+        let short = text.replacen(",ok,", ",ok", 1);
+        assert!(matches!(
+            from_csv(&short),
+            Err(CsvError::Fields { line: 2, .. })
+        ));
+    }
 }

@@ -73,8 +73,9 @@ pub(crate) use witness::DiskIndex;
 /// rectangle; `s1`, `s2`, … on a polygon). Written as its name.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Side {
-    /// The side's index.
-    pub index: usize,
+    /// The side's index; `None` for a side read back from a report, which
+    /// holds only its name.
+    pub index: Option<usize>,
     name: String,
 }
 
@@ -82,7 +83,7 @@ impl Side {
     /// Side `index` of `region`.
     pub fn of(region: &Region, index: usize) -> Side {
         Side {
-            index,
+            index: Some(index),
             name: region.side_name(index),
         }
     }
@@ -103,10 +104,7 @@ impl<'de> Deserialize<'de> for Side {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Side, D::Error> {
         // A report read back: the name is all a file holds.
         let name = String::deserialize(d)?;
-        Ok(Side {
-            index: usize::MAX,
-            name,
-        })
+        Ok(Side { index: None, name })
     }
 }
 
@@ -379,7 +377,7 @@ mod tests {
     fn pairs(c: &Certificate) -> Vec<[usize; 2]> {
         c.penetrations
             .iter()
-            .map(|[a, b]| [a.index, b.index])
+            .map(|[a, b]| [a.index.unwrap(), b.index.unwrap()])
             .collect()
     }
 
@@ -479,7 +477,7 @@ mod tests {
     /// [`check_witness`] with a radius per disk.
     fn check_witness_mixed(region: &Region, centres: &[Point], radii: &[f64], w: &Witness) {
         let on = |s: &Side, p: [f64; 2]| {
-            let side = region.side(s.index);
+            let side = region.side(s.index.expect("a side of this region"));
             crate::geometry::Segment::new(side.a, side.b).distance_to(Point::new(p[0], p[1]))
                 < 1e-9 * (1.0 + side.length())
         };

@@ -15,13 +15,13 @@
 //!
 //! | module | what it holds | paper |
 //! |---|---|---|
-//! | [`geometry`] | points, segments, exact predicates ([`geometry::exact`]), polygons ([`geometry::polygon`]), point and segment grids, the closest pair, the seeded draw | — |
+//! | [`geometry`] | points, segments, exact predicates ([`geometry::exact`]), polygons ([`geometry::polygon`]); inside the crate, point and segment grids, the closest pair, the seeded draw | — |
 //! | [`geometry::frame`] | longitude/latitude ↔ metres: a WGS 84 east-north-up frame, with its error bound | — |
 //! | [`validation`] | the first-error-or-all-errors `Validation` trait | — |
 //! | [`barrier::region`] | regions: simple polygons, the paper's rectangle with corners `S1 T1 S2 T2` | §III, Fig. 2(c) |
 //! | [`barrier::layout`] | layouts: the paper's diagonals, MST, Steiner tree, perimeter; their faces (the zones); why a tree reaching every corner is a reinforced barrier | §V-B, Fig. 4(b); §VI |
 //! | [`barrier::potential_positions`] | Algorithm 1 along every layout edge, with merging of too-close positions | §V-A, Alg. 1 |
-//! | [`barrier::zones`] | the paper's zone rule, the reference the faces are checked against | §V-B, Fig. 4(b) |
+//! | `barrier::zones` | the paper's zone rule, the reference the faces are checked against (tests only) | §V-B, Fig. 4(b) |
 //! | [`barrier::coverage`] | which stretches of a layout the disks leave open | — |
 //! | [`barrier::certificate`] | the exact penetration certificate over any simple polygon, with a witness path | §III, Fig. 2 |
 //! | [`barrier::failures`] | which UAVs (and pairs) the barrier cannot lose | — |

@@ -12,7 +12,8 @@ pub mod layout;
 pub mod potential_positions;
 pub mod region;
 pub mod sensor;
-pub mod zones;
+#[cfg(test)]
+mod zones;
 
 use crate::geometry::Point;
 use crate::geometry::polygon::Polygon;

@@ -1,5 +1,6 @@
 //! The paper's four zones (Fig. 4(b)) by its own rule, kept as the
-//! reference the layout's faces are checked against.
+//! reference the layout's faces are checked against (a test oracle: built
+//! for tests only).
 //!
 //! Greedy-Point-Movement uses the faces of each region's layout as zones
 //! ([`crate::barrier::layout`], [`crate::barrier::Field::zone_of`]). On a
@@ -17,17 +18,7 @@ use crate::geometry::{Orientation, Point, orient};
 /// `[S2, T1, T2, S1]`, by half-planes of the two diagonals (points outside
 /// the rectangle are classified by the same half-planes).
 ///
-/// # Examples
-/// ```
-/// use cofre::barrier::{region::Region, zones::paper_zone};
-/// use cofre::geometry::Point;
-/// let c = Region::new(1000.0, 1000.0).rectangle_corners().unwrap();
-/// assert_eq!(paper_zone(c, Point::new(500.0, 900.0)), 1);
-/// assert_eq!(paper_zone(c, Point::new(100.0, 500.0)), 2);
-/// // On L1 between zones 1 and 2, and at the centre: the lower number wins.
-/// assert_eq!(paper_zone(c, Point::new(250.0, 750.0)), 1);
-/// assert_eq!(paper_zone(c, Point::new(500.0, 500.0)), 1);
-/// ```
+/// (The unit test `paper_zones_by_half_planes` shows it.)
 pub fn paper_zone(corners: [Point; 4], p: Point) -> usize {
     let [s2, t1, t2, s1] = corners;
     // Above L1 (towards T2) is to the left of S1 → T1; above L2 (towards S1)
@@ -50,6 +41,19 @@ pub fn paper_zone(corners: [Point; 4], p: Point) -> usize {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn paper_zones_by_half_planes() {
+        let c = crate::barrier::region::Region::new(1000.0, 1000.0)
+            .rectangle_corners()
+            .unwrap();
+        assert_eq!(paper_zone(c, Point::new(500.0, 900.0)), 1);
+        assert_eq!(paper_zone(c, Point::new(100.0, 500.0)), 2);
+        // On L1 between zones 1 and 2, and at the centre: the lower number
+        // wins.
+        assert_eq!(paper_zone(c, Point::new(250.0, 750.0)), 1);
+        assert_eq!(paper_zone(c, Point::new(500.0, 500.0)), 1);
+    }
     use crate::barrier::layout::{Layout, LayoutKind};
     use crate::barrier::region::Region;
     use crate::test_rng::splitmix;

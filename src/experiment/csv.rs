@@ -1,5 +1,5 @@
 //! `results.csv`: one row per instance, solver and timing model, written and
-//! read by the `csv` crate through one serde record ([`Record`]), so that a
+//! read by the `csv` crate through one serde record (`Record`), so that a
 //! field holding a comma, a quote or a line break (an error's text) reads
 //! back as it was written.
 

@@ -16,7 +16,7 @@ pub struct IntersectionCounts {
 ///
 /// Returns the counts of proper crossings and of touching or overlapping
 /// pairs. Expected near-linear time for short segments, through a
-/// [`SegmentGrid`]; every candidate pair is decided exactly.
+/// segment grid; every candidate pair is decided exactly.
 ///
 /// # Examples
 /// ```

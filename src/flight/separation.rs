@@ -4,7 +4,7 @@
 //! Pairs are decided exactly by [`closest_approach`]. A UAV is always on its
 //! straight path (waiting at its start, flying, or hovering at its end), so
 //! two UAVs whose paths never come within a radius `R` never do either; a
-//! [`SegmentGrid`] with reach `R` proposes only the pairs whose paths do.
+//! segment grid with reach `R` proposes only the pairs whose paths do.
 //! `R` starts at twice the safety distance and doubles until some pair is
 //! found within it, so the reported minimum is the global one.
 

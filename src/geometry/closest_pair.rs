@@ -18,14 +18,7 @@ use std::collections::BTreeSet;
 ///
 /// Complexity `O(n log n)` time, `O(n)` space.
 ///
-/// # Examples
-/// ```
-/// use cofre::geometry::{Point, closest_pair::closest_pair};
-/// let pts = [Point::new(0.0, 0.0), Point::new(5.0, 5.0), Point::new(9.0, 1.0), Point::new(5.5, 4.0)];
-/// let (i, j, d) = closest_pair(&pts).unwrap();
-/// assert_eq!((i, j), (1, 3));
-/// assert!((d - 1.25f64.sqrt()).abs() < 1e-12);
-/// ```
+/// (The unit test `example_closest_pair` shows it at work.)
 pub fn closest_pair(points: &[Point]) -> Option<(usize, usize, f64)> {
     if points.len() < 2 || points.iter().any(|p| !(p.x.is_finite() && p.y.is_finite())) {
         return None;
@@ -114,5 +107,25 @@ mod tests {
         assert_eq!(closest_pair(&dup).unwrap(), (0, 2, 0.0));
         assert!(closest_pair(&[Point::new(0.0, 0.0)]).is_none());
         assert!(closest_pair(&[Point::new(0.0, 0.0), Point::new(f64::NAN, 0.0)]).is_none());
+    }
+}
+
+#[cfg(test)]
+mod examples {
+    #[allow(unused_imports)]
+    use super::*;
+
+    #[test]
+    fn example_closest_pair() {
+        use crate::geometry::{Point, closest_pair::closest_pair};
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(5.0, 5.0),
+            Point::new(9.0, 1.0),
+            Point::new(5.5, 4.0),
+        ];
+        let (i, j, d) = closest_pair(&pts).unwrap();
+        assert_eq!((i, j), (1, 3));
+        assert!((d - 1.25f64.sqrt()).abs() < 1e-12);
     }
 }

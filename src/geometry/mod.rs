@@ -4,13 +4,13 @@
 //! [`robust`] crate), so [`orient`] and [`segment_relation`] give the exact
 //! answer for the floating-point inputs as written: no epsilon is involved.
 
-pub mod closest_pair;
+pub(crate) mod closest_pair;
 pub mod exact;
 pub mod frame;
-pub mod point_grid;
+pub(crate) mod point_grid;
 pub mod polygon;
-pub mod random;
-pub mod segment_grid;
+pub(crate) mod random;
+pub(crate) mod segment_grid;
 
 use serde::{Deserialize, Serialize};
 

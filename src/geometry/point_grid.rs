@@ -39,11 +39,6 @@ impl PointGrid {
         grid
     }
 
-    /// The side of a cell.
-    pub fn cell(&self) -> f64 {
-        self.cell
-    }
-
     fn key(&self, v: f64) -> i64 {
         // Saturating: coordinates are bounded by validation, and a huge one
         // only lands in an edge cell.
@@ -61,15 +56,7 @@ impl PointGrid {
     /// The indices of stored points that may lie within `reach` of `p` (a
     /// superset of those that do), in no particular order.
     ///
-    /// # Examples
-    /// ```
-    /// use cofre::geometry::{Point, point_grid::PointGrid};
-    /// let pts = [Point::new(0.0, 0.0), Point::new(2.5, 0.0), Point::new(40.0, 40.0)];
-    /// let grid = PointGrid::from_points(&pts, 3.0);
-    /// let mut near: Vec<usize> = grid.near(Point::new(1.0, 0.0), 3.0).collect();
-    /// near.sort();
-    /// assert_eq!(near, [0, 1]);
-    /// ```
+    /// (The unit test `example_near` shows it at work.)
     pub fn near(&self, p: Point, reach: f64) -> Near<'_> {
         self.in_box(
             (self.key(p.x - reach), self.key(p.x + reach)),
@@ -176,15 +163,7 @@ impl Iterator for Near<'_> {
 /// `min_distance` to it (earlier index first, ascending), with their
 /// distance; stops when `visit` breaks. Expected linear time.
 ///
-/// # Examples
-/// ```
-/// use cofre::geometry::{Point, point_grid::close_pairs};
-/// use std::ops::ControlFlow;
-/// let pts = [Point::new(0.0, 0.0), Point::new(9.0, 0.0), Point::new(1.0, 0.0)];
-/// let mut pairs = vec![];
-/// close_pairs(&pts, 3.0, &mut |i, j, d| { pairs.push((i, j, d)); ControlFlow::Continue(()) });
-/// assert_eq!(pairs, [(0, 2, 1.0)]);
-/// ```
+/// (The unit test `example_close_pairs` shows it at work.)
 pub fn close_pairs(
     points: &[Point],
     min_distance: f64,
@@ -246,5 +225,42 @@ mod tests {
                 );
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod examples {
+    #[allow(unused_imports)]
+    use super::*;
+
+    #[test]
+    fn example_near() {
+        use crate::geometry::{Point, point_grid::PointGrid};
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(2.5, 0.0),
+            Point::new(40.0, 40.0),
+        ];
+        let grid = PointGrid::from_points(&pts, 3.0);
+        let mut near: Vec<usize> = grid.near(Point::new(1.0, 0.0), 3.0).collect();
+        near.sort();
+        assert_eq!(near, [0, 1]);
+    }
+
+    #[test]
+    fn example_close_pairs() {
+        use crate::geometry::{Point, point_grid::close_pairs};
+        use std::ops::ControlFlow;
+        let pts = [
+            Point::new(0.0, 0.0),
+            Point::new(9.0, 0.0),
+            Point::new(1.0, 0.0),
+        ];
+        let mut pairs = vec![];
+        close_pairs(&pts, 3.0, &mut |i, j, d| {
+            pairs.push((i, j, d));
+            ControlFlow::Continue(())
+        });
+        assert_eq!(pairs, [(0, 2, 1.0)]);
     }
 }

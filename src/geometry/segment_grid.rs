@@ -121,11 +121,6 @@ impl SegmentGrid {
         }
     }
 
-    /// The segments stored so far, indexed by insertion order.
-    pub fn segments(&self) -> &[Segment] {
-        &self.segments
-    }
-
     /// Stores a segment; returns its index.
     pub fn insert(&mut self, s: Segment) -> usize {
         let id = self.segments.len();
@@ -174,18 +169,7 @@ impl SegmentGrid {
     /// Complexity: that of querying every segment, spread over rayon's
     /// threads, each with its own scratch of one `u32` per segment.
     ///
-    /// # Examples
-    /// ```
-    /// use cofre::geometry::{Point, Segment};
-    /// use cofre::geometry::segment_grid::SegmentGrid;
-    /// let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 3);
-    /// for (a, b) in [((0.0, 0.0), (10.0, 10.0)), ((0.0, 10.0), (10.0, 0.0)), ((0.0, 5.0), (1.0, 5.0))] {
-    ///     grid.insert(Segment::new(Point::new(a.0, a.1), Point::new(b.0, b.1)));
-    /// }
-    /// let earlier = grid.map_earlier(|_, earlier| earlier.to_vec());
-    /// assert!(earlier[0].is_empty());
-    /// assert_eq!(earlier[1], [0]);
-    /// ```
+    /// (The unit test `example_map_earlier` shows it at work.)
     pub fn map_earlier<T: Send>(&self, f: impl Fn(usize, &[usize]) -> T + Sync) -> Vec<T> {
         let n = self.segments.len();
         (0..n)
@@ -207,18 +191,7 @@ impl SegmentGrid {
     /// `marks` as scratch: for going over one segment's list again without
     /// keeping it.
     ///
-    /// # Examples
-    /// ```
-    /// use cofre::geometry::{Point, Segment};
-    /// use cofre::geometry::segment_grid::{Marks, SegmentGrid};
-    /// let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 2);
-    /// grid.insert(Segment::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)));
-    /// grid.insert(Segment::new(Point::new(0.0, 10.0), Point::new(10.0, 0.0)));
-    /// let mut marks = Marks::new(2);
-    /// let mut met = Vec::new();
-    /// grid.each_earlier(1, &mut marks, |j| met.push(j));
-    /// assert_eq!(met, [0]);
-    /// ```
+    /// (The unit test `example_each_earlier` shows it at work.)
     pub fn each_earlier(&self, i: usize, marks: &mut Marks, mut f: impl FnMut(usize)) {
         let epoch = marks.next(self.segments.len());
         let seen = &mut marks.seen;
@@ -239,12 +212,7 @@ impl SegmentGrid {
 /// [`SegmentGrid::any_candidate`]): which segments a query has proposed
 /// already (one `u32` per segment).
 ///
-/// # Examples
-/// ```
-/// use cofre::geometry::segment_grid::Marks;
-/// let marks = Marks::new(100);
-/// # let _ = marks;
-/// ```
+/// (The unit test `example_marks` shows it at work.)
 #[derive(Clone, Debug, Default)]
 pub struct Marks {
     seen: Vec<u32>,
@@ -425,5 +393,48 @@ mod tests {
             }
             assert!(within > 50, "{within}");
         }
+    }
+}
+
+#[cfg(test)]
+mod examples {
+    #[allow(unused_imports)]
+    use super::*;
+
+    #[test]
+    fn example_map_earlier() {
+        use crate::geometry::segment_grid::SegmentGrid;
+        use crate::geometry::{Point, Segment};
+        let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 3);
+        for (a, b) in [
+            ((0.0, 0.0), (10.0, 10.0)),
+            ((0.0, 10.0), (10.0, 0.0)),
+            ((0.0, 5.0), (1.0, 5.0)),
+        ] {
+            grid.insert(Segment::new(Point::new(a.0, a.1), Point::new(b.0, b.1)));
+        }
+        let earlier = grid.map_earlier(|_, earlier| earlier.to_vec());
+        assert!(earlier[0].is_empty());
+        assert_eq!(earlier[1], [0]);
+    }
+
+    #[test]
+    fn example_each_earlier() {
+        use crate::geometry::segment_grid::{Marks, SegmentGrid};
+        use crate::geometry::{Point, Segment};
+        let mut grid = SegmentGrid::new(0.0, 0.0, 10.0, 10.0, 2);
+        grid.insert(Segment::new(Point::new(0.0, 0.0), Point::new(10.0, 10.0)));
+        grid.insert(Segment::new(Point::new(0.0, 10.0), Point::new(10.0, 0.0)));
+        let mut marks = Marks::new(2);
+        let mut met = Vec::new();
+        grid.each_earlier(1, &mut marks, |j| met.push(j));
+        assert_eq!(met, [0]);
+    }
+
+    #[test]
+    fn example_marks() {
+        use crate::geometry::segment_grid::Marks;
+        let marks = Marks::new(100);
+        let _ = marks;
     }
 }

@@ -739,7 +739,7 @@ impl Plan {
     }
 
     /// [`Plan::new`] for positions spaced as `spacing` says (a mixed
-    /// fleet's barrier, [`Scenario::positions_spaced`]); the spacing and
+    /// fleet's barrier, [`Scenario::positions_at`]); the spacing and
     /// the ranges are recorded when `mixed` (the fleet the plan was made
     /// for has mixed ranges: for a repair, the scenario's whole fleet,
     /// whatever its survivors).

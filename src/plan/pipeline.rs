@@ -243,7 +243,7 @@ pub enum Deconfliction {
     /// ([`crate::flight::layers`]).
     Layers,
     /// A safety-aware assignment in the plane, then delays
-    /// ([`crate::solvers::reassign`]).
+    /// (the penalised re-assignment of `solvers::reassign`).
     Reassign,
     /// Delays; layers for what delays cannot fix; reassignment where no
     /// layer is allowed (`max_layers` 0). The default.

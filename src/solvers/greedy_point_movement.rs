@@ -54,7 +54,7 @@ impl PartialOrd for Candidate {
 ///
 /// Complexity: `O(k·n log n)` in the worst case for `k` UAVs and `n`
 /// positions, `O(k·n)` when the first candidates are accepted (the usual
-/// case); trajectory conflicts are found through a [`SegmentGrid`].
+/// case); trajectory conflicts are found through a segment grid.
 ///
 /// # Examples
 /// ```

@@ -12,7 +12,7 @@ pub mod line_auction;
 pub mod line_bottleneck;
 pub mod mixed_ranges;
 pub mod optimal;
-pub mod reassign;
+pub(crate) mod reassign;
 
 use crate::barrier::Field;
 use crate::barrier::potential_positions::PotentialPosition;

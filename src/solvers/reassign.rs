@@ -23,18 +23,7 @@ pub const MAX_PAIRS: usize = 1_000_000;
 /// # Errors
 /// As [`assign_costs`]: fewer UAVs than targets.
 ///
-/// # Examples
-/// ```
-/// use std::collections::HashMap;
-/// use cofre::geometry::Point;
-/// use cofre::solvers::reassign::penalised;
-/// let targets = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];
-/// let starts = [Point::new(1.0, 0.0), Point::new(9.0, 0.0)];
-/// assert_eq!(penalised(&targets, &starts, &HashMap::new()).unwrap(), vec![0, 1]);
-/// // A heavy penalty on (target 0, UAV 0) swaps them.
-/// let p = HashMap::from([((0, 0), 100.0)]);
-/// assert_eq!(penalised(&targets, &starts, &p).unwrap(), vec![1, 0]);
-/// ```
+/// (The unit test `example_penalised` shows it at work.)
 pub fn penalised(
     targets: &[Point],
     starts: &[Point],
@@ -43,4 +32,26 @@ pub fn penalised(
     assign_costs(targets.len(), starts.len(), |t, u| {
         targets[t].distance(starts[u]) + penalty.get(&(t, u)).copied().unwrap_or(0.0)
     })
+}
+
+#[cfg(test)]
+mod examples {
+    #[allow(unused_imports)]
+    use super::*;
+
+    #[test]
+    fn example_penalised() {
+        use crate::geometry::Point;
+        use crate::solvers::reassign::penalised;
+        use std::collections::HashMap;
+        let targets = [Point::new(0.0, 0.0), Point::new(10.0, 0.0)];
+        let starts = [Point::new(1.0, 0.0), Point::new(9.0, 0.0)];
+        assert_eq!(
+            penalised(&targets, &starts, &HashMap::new()).unwrap(),
+            vec![0, 1]
+        );
+        // A heavy penalty on (target 0, UAV 0) swaps them.
+        let p = HashMap::from([((0, 0), 100.0)]);
+        assert_eq!(penalised(&targets, &starts, &p).unwrap(), vec![1, 0]);
+    }
 }

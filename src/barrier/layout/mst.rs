@@ -61,7 +61,7 @@ pub fn tree(region: &Region) -> Vec<(Point, Point)> {
 /// Which corners of a simple polygon see each other: whether the segment
 /// between two corners lies in the closed polygon, exactly.
 ///
-/// The sides sit in a [`SegmentGrid`], so a test visits only the sides near
+/// The sides sit in a segment grid, so a test visits only the sides near
 /// the segment. The segment is inside iff no side crosses it properly and,
 /// cutting it at the corners it passes through, each piece is inside; a
 /// piece from corner `p` to the next cut `q` has no boundary point in its

@@ -30,7 +30,7 @@
 //! The least separation is sampled at evenly spaced instants (800, or 400
 //! above 5,000 UAVs) plus the instants of the verified closest approach
 //! and conflicts, each sample exact for its instant
-//! ([`crate::geometry::closest_pair`]); the chart draws straight lines
+//! (a closest-pair search); the chart draws straight lines
 //! between samples, so it can miss a brief dip between two of them: the
 //! verified closest approach is always among the samples. The page
 //! recomputes the closest pair at the current instant itself.

@@ -67,7 +67,7 @@
 //! let plan = Planner::new(&scenario).plan()?.plan;
 //! assert!(verify(&scenario, &plan, &[]).passed);
 //! let (_, disks) = scenario.formation(&plan);
-//! assert!(certify_all(scenario.field(), &disks.centres, disks.radii())?.iter().all(|c| c.certified));
+//! assert!(certify_all(scenario.terrain(), &disks.centres, disks.radii())?.iter().all(|c| c.certified));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
@@ -87,7 +87,7 @@ pub mod validation;
 
 pub use barrier::layout::{Layout, LayoutKind};
 pub use barrier::region::Region;
-pub use barrier::{Field, Site};
+pub use barrier::{Site, Terrain};
 pub use plan::pipeline::{Planned, Planner};
 pub use plan::scenario::{Scenario, Uav};
 pub use plan::verify::verify;

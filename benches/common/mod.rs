@@ -18,13 +18,13 @@ pub fn square(n: usize, seed: u64) -> Square {
     let diagonal = side.hypot(side);
     let range = diagonal / (n / 2) as f64;
     // k = n exactly: one UAV per position (the centre merge may drop one).
-    let field = cofre::barrier::Field::single(
+    let terrain = cofre::barrier::Terrain::single(
         cofre::barrier::region::Region::new(side, side),
         cofre::barrier::layout::LayoutKind::Diagonals,
     )
     .expect("a square");
     let positions =
-        cofre::barrier::potential_positions::potential_positions(&field, range, 0.05).len();
+        cofre::barrier::potential_positions::potential_positions(&terrain, range, 0.05).len();
     let params = GenerateParams {
         width: side,
         height: side,
@@ -39,7 +39,7 @@ pub fn square(n: usize, seed: u64) -> Square {
     Square {
         positions: scenario.positions(),
         starts: scenario.starts(),
-        field: scenario.field().clone(),
+        field: scenario.terrain().clone(),
         scenario,
     }
 }
@@ -53,14 +53,14 @@ pub struct Square {
     /// Its UAV starts.
     pub starts: Vec<Point>,
     /// Its regions and layouts.
-    pub field: cofre::barrier::Field,
+    pub field: cofre::barrier::Terrain,
 }
 
 impl Square {
     /// The solver input.
     pub fn instance(&self) -> Instance<'_> {
         Instance {
-            field: &self.field,
+            terrain: &self.field,
             starts: &self.starts,
             positions: &self.positions,
         }

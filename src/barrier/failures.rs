@@ -180,14 +180,14 @@ pub fn failure_tolerance<'a>(
 /// # Errors
 /// As [`failure_tolerance`].
 pub fn field_tolerance<'a>(
-    field: &crate::barrier::Field,
+    terrain: &crate::barrier::Terrain,
     formation: &[(String, Point)],
     radii: impl Into<Radii<'a>>,
     k: usize,
 ) -> Result<FailureReport, FailureError> {
     let radii = radii.into();
     let mut merged: Option<FailureReport> = None;
-    for site in &field.sites {
+    for site in &terrain.sites {
         let report = failure_tolerance(&site.region, formation, radii, k)?;
         merged = Some(match merged {
             None => report,
@@ -275,12 +275,12 @@ mod tests {
 
     fn paper_formation(r: f64) -> (Region, Vec<(String, Point)>) {
         let region = Region::new(1000.0, 1000.0);
-        let field = crate::barrier::Field::single(
+        let terrain = crate::barrier::Terrain::single(
             region.clone(),
             crate::barrier::layout::LayoutKind::Diagonals,
         )
         .unwrap();
-        let f = potential_positions(&field, r, 3.0)
+        let f = potential_positions(&terrain, r, 3.0)
             .iter()
             .enumerate()
             .map(|(i, p)| (format!("u{}", i + 1), p.point))

@@ -34,14 +34,14 @@ pub struct Site {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// assert_eq!(field.zone_of(Point::new(500.0, 900.0)), Some(0)); // the paper's zone 1
 /// assert!(field.may_start_at(Point::new(0.0, 0.0)));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
-pub struct Field {
+pub struct Terrain {
     /// The regions, in file order.
     pub sites: Vec<Site>,
     /// Where UAVs may start; `None`: in any region.
@@ -50,16 +50,16 @@ pub struct Field {
     zone_offsets: Vec<usize>,
 }
 
-impl Field {
+impl Terrain {
     /// A field of `sites` and an optional start `area`.
-    pub fn new(sites: Vec<Site>, area: Option<Polygon>) -> Field {
+    pub fn new(sites: Vec<Site>, area: Option<Polygon>) -> Terrain {
         let mut zone_offsets = Vec::with_capacity(sites.len());
         let mut next = 0;
         for s in &sites {
             zone_offsets.push(next);
             next += s.layout.faces.len();
         }
-        Field {
+        Terrain {
             sites,
             area,
             zone_offsets,
@@ -70,9 +70,12 @@ impl Field {
     ///
     /// # Errors
     /// As [`Layout::build`].
-    pub fn single(region: Region, kind: layout::LayoutKind) -> Result<Field, layout::LayoutError> {
+    pub fn single(
+        region: Region,
+        kind: layout::LayoutKind,
+    ) -> Result<Terrain, layout::LayoutError> {
         let layout = Layout::build(&region, kind)?;
-        Ok(Field::new(vec![Site { region, layout }], None))
+        Ok(Terrain::new(vec![Site { region, layout }], None))
     }
 
     /// The global index of zone number `zone` (1-based) of site `site`.

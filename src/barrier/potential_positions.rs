@@ -34,7 +34,7 @@
 //! an exact multiple of `r` in decimal (`D = 500`, `r = 100`) is treated as
 //! one even when `hypot` rounds.
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::coverage::edge_gaps;
 use crate::barrier::edge::{ARC_TOLERANCE, Edge};
 use crate::geometry::Point;
@@ -66,7 +66,7 @@ pub struct PotentialPosition {
     pub point: Point,
     /// The generated points merged here, the kept one first.
     pub origins: Vec<Origin>,
-    /// The global zones (see [`Field::zone_index`]) this position is
+    /// The global zones (see [`Terrain::zone_index`]) this position is
     /// related to, ascending.
     pub zones: Vec<usize>,
 }
@@ -135,13 +135,13 @@ pub fn points_per_line(diagonal: f64, r: f64) -> usize {
 
 /// How many positions Algorithm 1 places on a field with range `r`
 /// before any merge (saturating).
-pub fn position_count(field: &Field, r: f64) -> usize {
-    count_spaced(field, &Spacing::uniform(r))
+pub fn position_count(terrain: &Terrain, r: f64) -> usize {
+    count_spaced(terrain, &Spacing::uniform(r))
 }
 
 /// [`position_count`] with each edge spaced as `spacing` says.
-fn count_spaced(field: &Field, spacing: &Spacing) -> usize {
-    field.sites.iter().enumerate().fold(0usize, |n, (k, s)| {
+fn count_spaced(terrain: &Terrain, spacing: &Spacing) -> usize {
+    terrain.sites.iter().enumerate().fold(0usize, |n, (k, s)| {
         s.layout.edges.iter().enumerate().fold(n, |n, (e, edge)| {
             n.saturating_add(points_per_line(edge.length(), spacing.of(k, e)))
         })
@@ -235,17 +235,17 @@ impl Spacing {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::barrier::potential_positions::{Spacing, potential_positions};
 /// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
 /// // L1 every 180 m (8 positions), L2 every 250 m (6).
 /// let p = potential_positions(&field, Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
 /// assert_eq!(p.len(), 14);
 /// ```
 pub fn potential_positions(
-    field: &Field,
+    terrain: &Terrain,
     spacing: impl Into<Spacing>,
     safety_distance: f64,
 ) -> Vec<PotentialPosition> {
@@ -255,7 +255,7 @@ pub fn potential_positions(
         ok(spacing.base) && spacing.edges.iter().all(|e| ok(e.2)),
         "sensing range must be finite and positive"
     );
-    let count = count_spaced(field, spacing);
+    let count = count_spaced(terrain, spacing);
     let mut kept: Vec<PotentialPosition> = Vec::with_capacity(count.min(1 << 20));
     let least = spacing
         .edges
@@ -271,7 +271,7 @@ pub fn potential_positions(
     let merge_below = safety_distance * (1.0 - MERGE_TOLERANCE);
     // (region, edge, kept position) of every generated point, in order.
     let mut chains: Vec<(usize, usize, usize)> = Vec::with_capacity(count.min(1 << 20));
-    for (region, site) in field.sites.iter().enumerate() {
+    for (region, site) in terrain.sites.iter().enumerate() {
         for (edge, e) in site.layout.edges.iter().enumerate() {
             let length = e.length();
             let r = spacing.of(region, edge);
@@ -288,7 +288,7 @@ pub fn potential_positions(
                     edge,
                     arc_length,
                 };
-                let zones = zones_at(field, region, edge, arc_length);
+                let zones = zones_at(terrain, region, edge, arc_length);
                 let partner = grid
                     .near(point, cell)
                     .filter(|&i| {
@@ -319,7 +319,7 @@ pub fn potential_positions(
         }
     }
     fill_gaps(
-        field,
+        terrain,
         spacing,
         merge_below,
         &mut grid,
@@ -341,7 +341,7 @@ pub fn potential_positions(
 /// (`verify` reports it), and the next is tried. Edges without a merge are
 /// skipped: Algorithm 1 leaves no gap.
 fn fill_gaps(
-    field: &Field,
+    terrain: &Terrain,
     spacing: &Spacing,
     merge_below: f64,
     grid: &mut PointGrid,
@@ -365,7 +365,7 @@ fn fill_gaps(
         if !merged {
             continue;
         }
-        let site = &field.sites[region];
+        let site = &terrain.sites[region];
         let e = &site.layout.edges[edge];
         let (length, r) = (e.length(), spacing.of(region, edge));
         let mut centres: Vec<Point> = chain.iter().map(|&i| kept[i].point).collect();
@@ -399,7 +399,7 @@ fn fill_gaps(
                     edge,
                     arc_length: arc,
                 }],
-                zones: zones_at(field, region, edge, arc),
+                zones: zones_at(terrain, region, edge, arc),
             });
         }
     }
@@ -407,12 +407,12 @@ fn fill_gaps(
 
 /// The field's zones (numbered across regions) of the point at `arc` on an
 /// edge of region `region`.
-fn zones_at(field: &Field, region: usize, edge: usize, arc: f64) -> Vec<usize> {
-    field.sites[region]
+fn zones_at(terrain: &Terrain, region: usize, edge: usize, arc: f64) -> Vec<usize> {
+    terrain.sites[region]
         .layout
         .zones_at(edge, arc)
         .into_iter()
-        .map(|z| field.zone_index(region, z))
+        .map(|z| terrain.zone_index(region, z))
         .collect()
 }
 
@@ -449,12 +449,12 @@ mod tests {
     use crate::barrier::region::Region;
     use strum::VariantArray;
 
-    fn field(w: f64, h: f64) -> Field {
-        Field::single(Region::new(w, h), LayoutKind::Diagonals).unwrap()
+    fn terrain(w: f64, h: f64) -> Terrain {
+        Terrain::single(Region::new(w, h), LayoutKind::Diagonals).unwrap()
     }
 
     fn paper(w: f64, h: f64, r: f64, d: f64) -> Vec<PotentialPosition> {
-        potential_positions(&field(w, h), r, d)
+        potential_positions(&terrain(w, h), r, d)
     }
 
     /// Zones 0..4 are the paper's zones 1..4 (top, left, bottom, right).
@@ -577,7 +577,7 @@ mod tests {
     #[test]
     fn absurd_counts_saturate() {
         assert_eq!(points_per_line(1414.2, 1e-17), usize::MAX);
-        assert_eq!(position_count(&field(1000.0, 1000.0), 1e-300), usize::MAX);
+        assert_eq!(position_count(&terrain(1000.0, 1000.0), 1e-300), usize::MAX);
     }
 
     #[test]
@@ -606,16 +606,16 @@ mod tests {
         )
         .unwrap();
         for kind in LayoutKind::VARIANTS.iter().copied() {
-            let field = Field::single(region.clone(), kind).unwrap();
+            let terrain = Terrain::single(region.clone(), kind).unwrap();
             let r = 97.0;
-            let p = potential_positions(&field, r, 0.0);
+            let p = potential_positions(&terrain, r, 0.0);
             for c in region.corners() {
                 assert!(
                     p.iter().any(|q| q.point.distance(*c) <= r * (1.0 + 1e-9)),
                     "{kind}: corner {c:?}"
                 );
             }
-            for (e, edge) in field.sites[0].layout.edges.iter().enumerate() {
+            for (e, edge) in terrain.sites[0].layout.edges.iter().enumerate() {
                 let mut arcs: Vec<f64> = p
                     .iter()
                     .flat_map(|q| &q.origins)

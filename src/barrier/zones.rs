@@ -3,7 +3,7 @@
 //! for tests only).
 //!
 //! Greedy-Point-Movement uses the faces of each region's layout as zones
-//! ([`crate::barrier::layout`], [`crate::barrier::Field::zone_of`]). On a
+//! ([`crate::barrier::layout`], [`crate::barrier::Terrain::zone_of`]). On a
 //! rectangle with the paper's diagonals the faces are the four closed
 //! triangles around the centre `C`: zone 1 at the top (`S1`, `T2`, `C`),
 //! zone 2 on the left (`S1`, `S2`, `C`), zone 3 at the bottom (`S2`, `T1`,

@@ -7,7 +7,7 @@
 //! and lines thin out as the fleet grows, and the side panel carries the
 //! numbers.
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::layout::LayoutKind;
 use crate::barrier::region::Region;
 use crate::geometry::Point;
@@ -138,8 +138,8 @@ pub fn render(scenario: &Scenario, plan: &Plan) -> String {
 /// [`render`], with the UAVs of `fleet` where they stand instead of the
 /// scenario's (a repair plan's survivors).
 pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
-    let field = scenario.field();
-    let (mut lo, mut hi) = field.bounds();
+    let terrain = scenario.terrain();
+    let (mut lo, mut hi) = terrain.bounds();
     for u in fleet {
         lo = Point::new(lo.x.min(u.x), lo.y.min(u.y));
         hi = Point::new(hi.x.max(u.x), hi.y.max(u.y));
@@ -163,13 +163,13 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
         _ => 0.3,
     };
     let line_opacity = if crowd > 1000 { 0.4 } else { 1.0 };
-    let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
+    let regions: Vec<&Region> = terrain.sites.iter().map(|s| &s.region).collect();
     let mut out = String::new();
     header(&mut out, total_w, total_h);
 
     // Where UAVs may start, when that is not just the regions.
-    area(&mut out, &f, field);
-    zones(&mut out, &f, field, labels);
+    area(&mut out, &f, terrain);
+    zones(&mut out, &f, terrain, labels);
 
     // Sensing disks at filled positions, clipped to the regions.
     // Each disk with its UAV's own range (a mixed fleet's moves carry it).
@@ -203,7 +203,7 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
     }
     out.push_str("</g>\n");
     outlines(&mut out, &f, &regions);
-    layout_edges(&mut out, &f, field);
+    layout_edges(&mut out, &f, terrain);
 
     // Trajectories.
     for m in &plan.moves {
@@ -361,9 +361,9 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
     }
     y += 16.0;
     let s = &plan.summary;
-    let paper = field.sites.len() == 1
-        && field.sites[0].layout.kind == LayoutKind::Diagonals
-        && field.sites[0].region.is_rectangle();
+    let paper = terrain.sites.len() == 1
+        && terrain.sites[0].layout.kind == LayoutKind::Diagonals
+        && terrain.sites[0].region.is_rectangle();
     let covered_word = if paper {
         "diagonals covered"
     } else {
@@ -466,7 +466,7 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
         }
     }
     if !paper {
-        for site in &field.sites {
+        for site in &terrain.sites {
             rows.push((
                 format!(
                     "region {}: {} layout, {:.0} m",
@@ -495,28 +495,28 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::barrier::potential_positions::potential_positions;
-/// let field = Field::single(Region::new(800.0, 400.0), LayoutKind::Steiner).unwrap();
+/// let field = Terrain::single(Region::new(800.0, 400.0), LayoutKind::Steiner).unwrap();
 /// let svg = cofre::output::svg::render_layout(&field, &potential_positions(&field, 50.0, 3.0));
 /// assert!(svg.contains("steiner"));
 /// ```
 pub fn render_layout(
-    field: &Field,
+    terrain: &Terrain,
     positions: &[crate::barrier::potential_positions::PotentialPosition],
 ) -> String {
-    let (lo, hi) = field.bounds();
+    let (lo, hi) = terrain.bounds();
     let f = Frame::new(lo, hi);
     let (w, h) = ((hi.x - lo.x) * f.scale, (hi.y - lo.y) * f.scale);
     let total_w = MARGIN * 2.0 + w + PANEL;
     let total_h = (MARGIN * 2.0 + h).max(400.0);
-    let regions: Vec<&Region> = field.sites.iter().map(|s| &s.region).collect();
+    let regions: Vec<&Region> = terrain.sites.iter().map(|s| &s.region).collect();
     let mut out = String::new();
     header(&mut out, total_w, total_h);
-    area(&mut out, &f, field);
-    zones(&mut out, &f, field, positions.len() <= 60);
+    area(&mut out, &f, terrain);
+    zones(&mut out, &f, terrain, positions.len() <= 60);
     outlines(&mut out, &f, &regions);
-    layout_edges(&mut out, &f, field);
+    layout_edges(&mut out, &f, terrain);
     let dot = match positions.len() {
         0..=200 => 3.5,
         201..=2000 => 1.5,
@@ -537,7 +537,7 @@ pub fn render_layout(
         r#"<text x="{px:.1}" y="{y:.1}" font-size="16" font-weight="bold">cofre layout</text>"#
     );
     y += 28.0;
-    for (k, site) in field.sites.iter().enumerate() {
+    for (k, site) in terrain.sites.iter().enumerate() {
         let q = &site.layout.quality;
         let count = positions.iter().filter(|p| p.region() == k).count();
         for line in [
@@ -564,8 +564,8 @@ pub fn render_layout(
 
 /// Where UAVs may start, when that is not just the regions: light grey,
 /// dashed.
-fn area(out: &mut String, f: &Frame, field: &Field) {
-    if let Some(area) = &field.area {
+fn area(out: &mut String, f: &Frame, terrain: &Terrain) {
+    if let Some(area) = &terrain.area {
         let _ = writeln!(
             out,
             r##"<polygon points="{}" fill="#f6f6f6" stroke="#aaaaaa" stroke-width="1" stroke-dasharray="4 3"/>"##,
@@ -575,8 +575,8 @@ fn area(out: &mut String, f: &Frame, field: &Field) {
 }
 
 /// Each layout's faces, tinted, numbered when there is room.
-fn zones(out: &mut String, f: &Frame, field: &Field, labels: bool) {
-    for site in &field.sites {
+fn zones(out: &mut String, f: &Frame, terrain: &Terrain, labels: bool) {
+    for site in &terrain.sites {
         for face in &site.layout.faces {
             let fill = ZONE_FILLS[(face.zone - 1) % ZONE_FILLS.len()];
             let _ = writeln!(
@@ -603,8 +603,8 @@ fn zones(out: &mut String, f: &Frame, field: &Field, labels: bool) {
 
 /// The layout edges, dashed; on the paper's layout labelled `L1`, `L2`
 /// with the corners `S1 T1 S2 T2`.
-fn layout_edges(out: &mut String, f: &Frame, field: &Field) {
-    for site in &field.sites {
+fn layout_edges(out: &mut String, f: &Frame, terrain: &Terrain) {
+    for site in &terrain.sites {
         let paper = site.layout.kind == LayoutKind::Diagonals && site.region.is_rectangle();
         for (k, e) in site.layout.edges.iter().enumerate() {
             let (pa, pb) = (f.p(e.from), f.p(e.to));
@@ -642,7 +642,7 @@ fn layout_edges(out: &mut String, f: &Frame, field: &Field) {
                     q.1 + dy
                 );
             }
-        } else if field.sites.len() > 1 {
+        } else if terrain.sites.len() > 1 {
             let (lo, hi) = site.region.bounds();
             let q = f.p(Point::new((lo.x + hi.x) / 2.0, hi.y));
             let _ = writeln!(

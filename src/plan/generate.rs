@@ -310,8 +310,8 @@ pub fn generate(params: &GenerateParams) -> Result<Scenario, GenerateError> {
 /// # Errors
 /// As [`empty`].
 pub fn positions_needed(params: &GenerateParams) -> Result<usize, Invalidity> {
-    let field = empty(params)?.build_field()?;
-    Ok(potential_positions(&field, params.sensing_range, params.safety_distance).len())
+    let terrain = empty(params)?.build_terrain()?;
+    Ok(potential_positions(&terrain, params.sensing_range, params.safety_distance).len())
 }
 
 /// [`generate`], before validation: the file, for a caller that edits it
@@ -321,8 +321,8 @@ pub fn positions_needed(params: &GenerateParams) -> Result<usize, Invalidity> {
 /// As [`generate`], but for the final validation.
 pub fn generate_file(params: &GenerateParams) -> Result<ScenarioFile, GenerateError> {
     let mut scenario = empty(params).map_err(GenerateError::Invalid)?;
-    let field = scenario.build_field().map_err(GenerateError::Invalid)?;
-    let need = potential_positions(&field, params.sensing_range, params.safety_distance).len();
+    let terrain = scenario.build_terrain().map_err(GenerateError::Invalid)?;
+    let need = potential_positions(&terrain, params.sensing_range, params.safety_distance).len();
     let count = params.uavs.unwrap_or(need);
     if count < need {
         return Err(GenerateError::Invalid(Invalidity::TooFewUavs {
@@ -369,7 +369,7 @@ pub fn generate_file(params: &GenerateParams) -> Result<ScenarioFile, GenerateEr
         let y = millimetres(unit(&mut rng) * params.height, params.height);
         let p = Point::new(x, y);
         let crowded = grid.near(p, d).any(|i| placed[i].distance(p) < d);
-        if !crowded && (params.shape == Shape::Rectangle || field.may_start_at(p)) {
+        if !crowded && (params.shape == Shape::Rectangle || terrain.may_start_at(p)) {
             grid.insert(placed.len(), p);
             placed.push(p);
             let id = format!("u{}", scenario.uavs.len() + 1);

@@ -28,7 +28,7 @@ pub mod report;
 pub mod scenario;
 pub mod verify;
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::potential_positions::{PotentialPosition, position_id};
 use crate::flight::crossings::count_intersections;
 use crate::geometry::frame::GeoFrame;
@@ -170,7 +170,7 @@ pub struct PlanPosition {
 impl PlanPosition {
     /// The potential positions of `field` as plans (and `cofre positions`)
     /// list them.
-    pub fn list(field: &Field, positions: &[PotentialPosition]) -> Vec<PlanPosition> {
+    pub fn list(terrain: &Terrain, positions: &[PotentialPosition]) -> Vec<PlanPosition> {
         positions
             .iter()
             .enumerate()
@@ -179,7 +179,7 @@ impl PlanPosition {
                 x: p.point.x,
                 y: p.point.y,
                 barriers: p.barriers(),
-                region: Some(field.sites[p.region()].region.id.clone()),
+                region: Some(terrain.sites[p.region()].region.id.clone()),
                 edge: Some(p.origins[0].edge + 1),
             })
             .collect()
@@ -552,12 +552,12 @@ impl RangeUse {
 
 /// Per region: its positions and how many the assignment fills.
 fn region_summaries(
-    field: &Field,
+    terrain: &Terrain,
     positions: &[PotentialPosition],
     assignment: &Assignment,
 ) -> Vec<RegionSummary> {
     let hosts = assignment.hosts(positions.len());
-    field
+    terrain
         .sites
         .iter()
         .enumerate()
@@ -681,7 +681,7 @@ impl Plan {
             .filter(|(_, h)| h.is_none())
             .map(|(p, _)| position_id(p))
             .collect();
-        let field = scenario.field();
+        let terrain = scenario.terrain();
         let (region, regions) = scenario.resolved_outlines();
         let segments: Vec<Segment> = moves.iter().map(Move::segment).collect();
         let counts = count_intersections(&segments);
@@ -698,7 +698,7 @@ impl Plan {
             delayed: 0,
             certified: false,
             capt_guarantee: None,
-            regions: region_summaries(field, positions, assignment),
+            regions: region_summaries(terrain, positions, assignment),
             layers: 0,
             deconflicted: None,
             ranges: if mixed {
@@ -727,7 +727,7 @@ impl Plan {
             speed: scenario.speed(),
             frame: scenario.frame(),
             altitude: scenario.altitude(),
-            positions: PlanPosition::list(field, positions),
+            positions: PlanPosition::list(terrain, positions),
             moves,
             unassigned,
             idle,
@@ -754,12 +754,12 @@ impl Plan {
         let mut plan = Plan::build(scenario, positions, solver, assignment, timing, mixed);
         if plan.spacing.is_some() {
             plan.spacing = Some(spacing.base);
-            let field = scenario.field();
+            let terrain = scenario.terrain();
             plan.edge_spacings = spacing
                 .edges
                 .iter()
                 .map(|&(k, e, r)| EdgeSpacing {
-                    region: field.sites[k].region.id.clone(),
+                    region: terrain.sites[k].region.id.clone(),
                     edge: e + 1,
                     spacing: r,
                 })
@@ -773,7 +773,7 @@ impl Plan {
     ///
     /// # Errors
     /// The first problem with the claimed regions or layouts.
-    pub fn claimed_field(&self) -> Result<Field, crate::plan::scenario::Invalidity> {
+    pub fn claimed_field(&self) -> Result<Terrain, crate::plan::scenario::Invalidity> {
         crate::plan::scenario::ScenarioFile {
             region: self.region.clone(),
             regions: self.regions.clone(),
@@ -789,7 +789,7 @@ impl Plan {
             vertical_speed: None,
             sensor: None,
         }
-        .build_field()
+        .build_terrain()
     }
 
     /// The formation: where each UAV that serves a position ends, in move

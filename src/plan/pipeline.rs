@@ -141,7 +141,7 @@ fn plan(
     timing: Timing,
     options: DeconflictOptions,
 ) -> Result<Planned, PlanError> {
-    let field = scenario.field();
+    let terrain = scenario.terrain();
     let starts = scenario.starts();
     let speeds: Vec<f64> = scenario
         .uavs()
@@ -162,7 +162,7 @@ fn plan(
             Criterion::Distance
         };
         let placed = place_by_class(
-            field,
+            terrain,
             &starts,
             &ranges,
             &speeds,
@@ -172,7 +172,13 @@ fn plan(
         )?;
         // `optimal` answers MUCofRE: it may also mix spacings edge by edge.
         let placed = if solver == Solver::Optimal {
-            refine_by_edge(field, &starts, &ranges, scenario.safety_distance(), placed)
+            refine_by_edge(
+                terrain,
+                &starts,
+                &ranges,
+                scenario.safety_distance(),
+                placed,
+            )
         } else {
             placed
         };
@@ -181,7 +187,7 @@ fn plan(
     } else {
         let positions = scenario.positions();
         let instance = Instance {
-            field,
+            terrain,
             starts: &starts,
             positions: &positions,
         };

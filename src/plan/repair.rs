@@ -155,13 +155,13 @@ pub fn repair(
             .filter(|&i| survivors.range_of(&survivors.uavs()[i]) >= spacing.base)
             .collect();
         if members.len() >= positions.len() {
-            let field = survivors.field();
+            let terrain = survivors.terrain();
             let starts: Vec<Point> = members
                 .iter()
                 .map(|&i| survivors.uavs()[i].start())
                 .collect();
             let instance = Instance {
-                field,
+                terrain,
                 starts: &starts,
                 positions: &positions,
             };
@@ -255,10 +255,10 @@ fn shift(
             })
             .unzip()
     };
-    let field = survivors.field();
+    let terrain = survivors.terrain();
     let certified = |fates: &[Fate]| {
         let (disks, radii) = formation(fates);
-        field.sites.iter().all(|s| {
+        terrain.sites.iter().all(|s| {
             crate::barrier::certificate::is_certified(&s.region, &disks, &radii).unwrap_or(false)
         })
     };
@@ -270,7 +270,7 @@ fn shift(
     // keeps clear of the others, until the barrier certifies.
     let uncovered = |fates: &[Fate]| -> f64 {
         let (disks, radii) = formation(fates);
-        field
+        terrain
             .sites
             .iter()
             .flat_map(|s| &s.layout.edges)
@@ -386,7 +386,7 @@ mod tests {
         let (s, plan) = standing(None);
         let lost = on(&plan, "p1");
         let before = crate::barrier::certificate::is_certified(
-            &s.field().sites[0].region,
+            &s.terrain().sites[0].region,
             &plan
                 .moves
                 .iter()

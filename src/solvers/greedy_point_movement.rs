@@ -3,7 +3,7 @@
 //!
 //! UAVs are taken in input order. Each one's candidates are the free
 //! positions related to its zone — the face of its region's layout that
-//! holds it ([`crate::barrier::Field::zone_of`]; on the paper's rectangle
+//! holds it ([`crate::barrier::Terrain::zone_of`]; on the paper's rectangle
 //! the four triangles of Fig. 4(b)), the positions on that face's edges —
 //! in order of distance, then position number; a UAV outside every region
 //! takes every free position as a candidate; it takes the first whose straight
@@ -60,24 +60,24 @@ impl PartialOrd for Candidate {
 /// ```
 /// use cofre::geometry::Point;
 /// use cofre::barrier::potential_positions::potential_positions;
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{greedy_point_movement, Fate, Instance};
-/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// let positions = potential_positions(&field, 80.0, 3.0); // 4 positions
 /// let starts = [
 ///     Point::new(50.0, 90.0), Point::new(10.0, 50.0),
 ///     Point::new(50.0, 10.0), Point::new(90.0, 50.0),
 /// ];
-/// let a = greedy_point_movement(&Instance { field: &field, starts: &starts, positions: &positions });
+/// let a = greedy_point_movement(&Instance { terrain: &field, starts: &starts, positions: &positions });
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {
     let positions = instance.positions;
-    let field = instance.field;
+    let terrain = instance.terrain;
     let mut free = vec![true; positions.len()];
     let mut free_count = positions.len();
     let mut fates = vec![Fate::Idle; instance.starts.len()];
-    let (mut lo, mut hi) = field.bounds();
+    let (mut lo, mut hi) = terrain.bounds();
     for p in instance.starts {
         lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
         hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
@@ -94,7 +94,7 @@ pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {
             break;
         }
         // Outside every region, every position is a candidate.
-        let zone = field.zone_of(start);
+        let zone = terrain.zone_of(start);
         let mut related = Vec::new();
         let mut others = Vec::new();
         for (p, position) in positions.iter().enumerate() {
@@ -141,17 +141,17 @@ mod tests {
     use super::*;
     use crate::barrier::potential_positions::potential_positions;
     use crate::barrier::region::Region;
-    use crate::barrier::{Field, layout::LayoutKind};
+    use crate::barrier::{Terrain, layout::LayoutKind};
 
-    fn field(region: Region) -> Field {
-        Field::single(region, LayoutKind::Diagonals).unwrap()
+    fn terrain(region: Region) -> Terrain {
+        Terrain::single(region, LayoutKind::Diagonals).unwrap()
     }
 
     fn run(region: Region, r: f64, starts: &[Point]) -> Vec<Fate> {
-        let field = field(region);
-        let positions = potential_positions(&field, r, 3.0);
+        let terrain = terrain(region);
+        let positions = potential_positions(&terrain, r, 3.0);
         greedy_point_movement(&Instance {
-            field: &field,
+            terrain: &terrain,
             starts,
             positions: &positions,
         })
@@ -205,7 +205,7 @@ mod tests {
     #[test]
     fn skips_a_crossing_candidate() {
         let region = Region::new(100.0, 100.0);
-        let positions = potential_positions(&field(region.clone()), 80.0, 3.0);
+        let positions = potential_positions(&terrain(region.clone()), 80.0, 3.0);
         let starts = [Point::new(95.0, 40.0), Point::new(75.0, 30.0)];
         let first = Segment::new(starts[0], positions[0].point);
         let nearest = Segment::new(starts[1], positions[2].point);

@@ -7,7 +7,7 @@
 //! distance. The solver keeps dual prices `u` (rows) and `v` (columns) with
 //! reduced costs `c(r, c) − u[r] − v[c] ≥ 0` on every pair, tight on the
 //! matching, and `v ≤ 0` with `v = 0` on unmatched columns: exactly the
-//! optimality certificate of the rectangular problem, which [`certify`]
+//! optimality certificate of the rectangular problem, which [`duality_check`]
 //! re-checks over every pair independently.
 //!
 //! A row reduction starts it (each row priced at its nearest column, and
@@ -294,7 +294,7 @@ fn shortest_augmenting_paths(
 
 /// What checking a solution against every pair found.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Certificate {
+pub struct DualityCheck {
     /// The most negative reduced cost over all pairs, as a non-negative number.
     pub worst_reduced_cost: f64,
     /// How far an unmatched column's price lies below the largest price
@@ -308,7 +308,7 @@ pub struct Certificate {
     pub total: f64,
 }
 
-impl Certificate {
+impl DualityCheck {
     /// True when every violation is within `tolerance` times the largest cost
     /// scale, so that the total is optimal to that relative precision.
     pub fn proves_optimal(&self, tolerance: f64) -> bool {
@@ -327,7 +327,7 @@ impl Certificate {
 ///
 /// # Panics
 /// When `solution` does not match every row to a distinct column.
-pub fn certify(rows: &[Point], columns: &[Point], solution: &LapSolution) -> Certificate {
+pub fn duality_check(rows: &[Point], columns: &[Point], solution: &LapSolution) -> DualityCheck {
     let mut row_of_column = vec![usize::MAX; columns.len()];
     for (r, &c) in solution.column_of_row.iter().enumerate() {
         assert_eq!(row_of_column[c], usize::MAX, "column {c} used twice");
@@ -368,7 +368,7 @@ pub fn certify(rows: &[Point], columns: &[Point], solution: &LapSolution) -> Cer
         .enumerate()
         .map(|(r, &c)| cost(rows[r], columns[c]))
         .sum();
-    Certificate {
+    DualityCheck {
         worst_reduced_cost,
         worst_price,
         worst_slack,
@@ -437,7 +437,7 @@ mod tests {
             let rows = points(&mut state, n);
             let cols = points(&mut state, m);
             let s = assign(&rows, &cols, f64::INFINITY).unwrap();
-            let cert = certify(&rows, &cols, &s);
+            let cert = duality_check(&rows, &cols, &s);
             assert!(cert.proves_optimal(1e-9), "{n}×{m}: {cert:?}");
         }
     }
@@ -449,7 +449,7 @@ mod tests {
         let cols = points(&mut state, 20);
         let mut s = assign(&rows, &cols, f64::INFINITY).unwrap();
         s.column_of_row.swap(0, 1);
-        assert!(!certify(&rows, &cols, &s).proves_optimal(1e-9));
+        assert!(!duality_check(&rows, &cols, &s).proves_optimal(1e-9));
     }
 
     #[test]

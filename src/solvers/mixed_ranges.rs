@@ -70,7 +70,7 @@
 //! relative to the range, as Algorithm 1's own arc tests are.
 
 use super::{Assignment, Fate, Instance, SolveError};
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::potential_positions::{PotentialPosition, Spacing, potential_positions};
 use crate::geometry::Point;
 
@@ -151,9 +151,9 @@ fn classes(ranges: &[f64]) -> Vec<f64> {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::candidate_classes;
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// // 16 positions at 180 m, 12 at 250 m: twelve long-range UAVs hold the barrier.
 /// let mut ranges = vec![250.0; 12];
 /// ranges.extend([180.0; 10]);
@@ -161,8 +161,8 @@ fn classes(ranges: &[f64]) -> Vec<f64> {
 /// // Eleven cannot: only 180 m is left.
 /// assert_eq!(candidate_classes(&field, &ranges[1..], 3.0), vec![180.0]);
 /// ```
-pub fn candidate_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<f64> {
-    class_table(field, ranges, safety)
+pub fn candidate_classes(terrain: &Terrain, ranges: &[f64], safety: f64) -> Vec<f64> {
+    class_table(terrain, ranges, safety)
         .into_iter()
         .map(|(c, _)| c)
         .collect()
@@ -185,14 +185,14 @@ pub struct RangeClass {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::range_classes;
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// let c = range_classes(&field, &[180.0, 250.0, 180.0], 3.0);
 /// assert_eq!((c[0].range, c[0].uavs, c[0].positions.len()), (250.0, 1, 12));
 /// assert_eq!((c[1].range, c[1].uavs, c[1].positions.len()), (180.0, 3, 16));
 /// ```
-pub fn range_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<RangeClass> {
+pub fn range_classes(terrain: &Terrain, ranges: &[f64], safety: f64) -> Vec<RangeClass> {
     let mut sorted = ranges.to_vec();
     sorted.sort_by(|a, b| b.total_cmp(a));
     classes(ranges)
@@ -200,14 +200,18 @@ pub fn range_classes(field: &Field, ranges: &[f64], safety: f64) -> Vec<RangeCla
         .map(|range| RangeClass {
             range,
             uavs: sorted.partition_point(|&r| r >= range),
-            positions: potential_positions(field, range, safety),
+            positions: potential_positions(terrain, range, safety),
         })
         .collect()
 }
 
 /// [`candidate_classes`] with each class's positions (built once).
-fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<PotentialPosition>)> {
-    let all: Vec<(f64, usize, Vec<PotentialPosition>)> = range_classes(field, ranges, safety)
+fn class_table(
+    terrain: &Terrain,
+    ranges: &[f64],
+    safety: f64,
+) -> Vec<(f64, Vec<PotentialPosition>)> {
+    let all: Vec<(f64, usize, Vec<PotentialPosition>)> = range_classes(terrain, ranges, safety)
         .into_iter()
         .map(|c| (c.range, c.uavs, c.positions))
         .collect();
@@ -249,10 +253,10 @@ fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<Pote
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class}};
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// let starts: Vec<Point> = (0..30).map(|i| Point::new(30.0 * i as f64 + 10.0, 500.0)).collect();
 /// // Every third UAV sees 250 m, the rest 180 m.
 /// let ranges: Vec<f64> = (0..30).map(|i| if i % 3 == 0 { 250.0 } else { 180.0 }).collect();
@@ -263,7 +267,7 @@ fn class_table(field: &Field, ranges: &[f64], safety: f64) -> Vec<(f64, Vec<Pote
 /// assert_eq!(p.serving(), p.positions.len());
 /// ```
 pub fn place_by_class<F>(
-    field: &Field,
+    terrain: &Terrain,
     starts: &[Point],
     ranges: &[f64],
     speeds: &[f64],
@@ -279,10 +283,11 @@ where
     let mut refused: Option<SolveError> = None;
     // Longest first; once the first few are all blocked, the shortest (on
     // which every UAV may stand, so none blocks) before the ones between.
-    let mut table: Vec<Option<(f64, Vec<PotentialPosition>)>> = class_table(field, ranges, safety)
-        .into_iter()
-        .map(Some)
-        .collect();
+    let mut table: Vec<Option<(f64, Vec<PotentialPosition>)>> =
+        class_table(terrain, ranges, safety)
+            .into_iter()
+            .map(Some)
+            .collect();
     let n = table.len();
     let mut order: Vec<usize> = (0..n.min(MAX_CLASSES)).collect();
     if n > MAX_CLASSES {
@@ -302,7 +307,7 @@ where
         let sub_starts: Vec<Point> = members.iter().map(|&i| starts[i]).collect();
         let sub_speeds: Vec<f64> = members.iter().map(|&i| speeds[i]).collect();
         let instance = Instance {
-            field,
+            terrain,
             starts: &sub_starts,
             positions: &positions,
         };
@@ -376,10 +381,10 @@ pub const REFINE_MAX_TRIALS: usize = 64;
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class, refine_by_edge}};
-/// let field = Field::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// // Six long-range UAVs near L1 (S1 (0, 1000) → T1 (1000, 0)), ten short-range ones near L2.
 /// let mut starts = Vec::new();
 /// let mut ranges = Vec::new();
@@ -401,7 +406,7 @@ pub const REFINE_MAX_TRIALS: usize = 64;
 /// assert!(!mixed.spacing.unwrap().is_uniform());
 /// ```
 pub fn refine_by_edge(
-    field: &Field,
+    terrain: &Terrain,
     starts: &[Point],
     ranges: &[f64],
     safety: f64,
@@ -417,7 +422,7 @@ pub fn refine_by_edge(
     {
         return start;
     }
-    let edges: Vec<(usize, usize)> = field
+    let edges: Vec<(usize, usize)> = terrain
         .sites
         .iter()
         .enumerate()
@@ -438,7 +443,7 @@ pub fn refine_by_edge(
                 }
                 trials += 1;
                 let spacing = current.clone().with_edge(k, e, c);
-                let Some(trial) = assign_under_needs(field, starts, ranges, safety, &spacing)
+                let Some(trial) = assign_under_needs(terrain, starts, ranges, safety, &spacing)
                 else {
                     continue;
                 };
@@ -459,14 +464,14 @@ pub fn refine_by_edge(
 /// each position held by a UAV seeing what it needs; `None` when there is
 /// none, too many pairs, or a position is blocked.
 fn assign_under_needs(
-    field: &Field,
+    terrain: &Terrain,
     starts: &[Point],
     ranges: &[f64],
     safety: f64,
     spacing: &Spacing,
 ) -> Option<Placement> {
     let positions =
-        crate::barrier::potential_positions::potential_positions(field, spacing, safety);
+        crate::barrier::potential_positions::potential_positions(terrain, spacing, safety);
     if positions.len().saturating_mul(starts.len()) > REFINE_MAX_PAIRS
         || blocked(&positions, spacing, starts, ranges, safety) > 0
     {
@@ -517,17 +522,21 @@ fn blocked(
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::candidate_positions;
-/// let field = Field::single(Region::new(300.0, 400.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(300.0, 400.0), LayoutKind::Diagonals).unwrap();
 /// // Diagonals of 500 m: 250 m apart (the centre, shared, and both ends)
 /// // and 100 m apart (5 a line, the same ends): 3 + 8 points.
 /// assert_eq!(candidate_positions(&field, &[100.0, 250.0], 3.0).len(), 11);
 /// ```
-pub fn candidate_positions(field: &Field, ranges: &[f64], safety: f64) -> Vec<PotentialPosition> {
+pub fn candidate_positions(
+    terrain: &Terrain,
+    ranges: &[f64],
+    safety: f64,
+) -> Vec<PotentialPosition> {
     let mut all: Vec<PotentialPosition> = Vec::new();
     for c in classes(ranges) {
-        for p in potential_positions(field, c, safety) {
+        for p in potential_positions(terrain, c, safety) {
             match all.iter_mut().find(|q| q.point == p.point) {
                 Some(q) => {
                     q.origins.extend(p.origins);
@@ -573,22 +582,22 @@ fn spans(c: &PotentialPosition) -> Vec<(usize, usize, f64, f64)> {
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::mixed_ranges::ilp_mixed;
-/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// let starts = [Point::new(10.0, 50.0), Point::new(90.0, 50.0), Point::new(50.0, 10.0),
 ///     Point::new(50.0, 90.0), Point::new(20.0, 20.0)];
 /// let p = ilp_mixed(&field, &starts, &[80.0, 80.0, 80.0, 80.0, 40.0], 3.0).unwrap();
 /// assert_eq!(p.serving(), p.positions.len());
 /// ```
 pub fn ilp_mixed(
-    field: &Field,
+    terrain: &Terrain,
     starts: &[Point],
     ranges: &[f64],
     safety: f64,
 ) -> Result<Placement, SolveError> {
-    let cands = candidate_positions(field, ranges, safety);
+    let cands = candidate_positions(terrain, ranges, safety);
     let size = starts.len().saturating_mul(cands.len());
     if size > MAX_PAIRS {
         return Err(SolveError::TooLarge {
@@ -598,7 +607,7 @@ pub fn ilp_mixed(
             limit: MAX_PAIRS,
         });
     }
-    let chosen = solve_ilp(field, starts, ranges, safety, &cands)?;
+    let chosen = solve_ilp(terrain, starts, ranges, safety, &cands)?;
     let mut positions = Vec::new();
     let mut index = vec![usize::MAX; cands.len()];
     for (c, cand) in cands.iter().enumerate() {
@@ -620,7 +629,7 @@ pub fn ilp_mixed(
 
 #[cfg(not(feature = "ilp"))]
 fn solve_ilp(
-    _: &Field,
+    _: &Terrain,
     _: &[Point],
     _: &[f64],
     _: f64,
@@ -635,7 +644,7 @@ fn solve_ilp(
 /// The program of the module docs; `(UAV, candidate)` pairs chosen.
 #[cfg(feature = "ilp")]
 fn solve_ilp(
-    field: &Field,
+    terrain: &Terrain,
     starts: &[Point],
     ranges: &[f64],
     safety: f64,
@@ -660,7 +669,7 @@ fn solve_ilp(
         .sum();
     let mut model = vars.minimise(objective).using(microlp);
     let spans: Vec<Vec<(usize, usize, f64, f64)>> = cands.iter().map(spans).collect();
-    let length = |region: usize, edge: usize| field.sites[region].layout.edges[edge].length();
+    let length = |region: usize, edge: usize| terrain.sites[region].layout.edges[edge].length();
     for c in 0..m {
         let hosted: Expression = x.iter().map(|row| row[c]).sum();
         model = model.with(constraint!(hosted == y[c]));

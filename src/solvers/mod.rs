@@ -14,7 +14,7 @@ pub mod mixed_ranges;
 pub mod optimal;
 pub(crate) mod reassign;
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::potential_positions::PotentialPosition;
 use crate::geometry::Point;
 
@@ -99,7 +99,7 @@ pub enum Objective {
 pub struct Instance<'a> {
     /// The regions and their layouts (for zones and the lines the auction
     /// searches along).
-    pub field: &'a Field,
+    pub terrain: &'a Terrain,
     /// UAV starts, in input order.
     pub starts: &'a [Point],
     /// Potential positions, in numbering order.

@@ -59,12 +59,12 @@ pub const DENSE_LIMIT: usize = 300;
 /// ```
 /// use cofre::geometry::Point;
 /// use cofre::barrier::potential_positions::potential_positions;
-/// use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{optimal, Fate, Instance};
-/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// let positions = potential_positions(&field, 80.0, 3.0);
 /// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
-/// let a = optimal(&Instance { field: &field, starts: &starts, positions: &positions }).unwrap();
+/// let a = optimal(&Instance { terrain: &field, starts: &starts, positions: &positions }).unwrap();
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {
@@ -189,14 +189,14 @@ mod tests {
     use super::*;
     use crate::barrier::potential_positions::potential_positions;
     use crate::barrier::region::Region;
-    use crate::barrier::{Field, layout::LayoutKind};
+    use crate::barrier::{Terrain, layout::LayoutKind};
 
     fn two_by_two(starts: &[Point], fates: [Fate; 2]) -> (Vec<Fate>, f64, f64) {
-        let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+        let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
         // r > D: the positions are T1 = (100, 0) and T2 = (100, 100).
-        let positions = potential_positions(&field, 200.0, 0.0);
+        let positions = potential_positions(&terrain, 200.0, 0.0);
         let instance = Instance {
-            field: &field,
+            terrain: &terrain,
             starts,
             positions: &positions,
         };
@@ -233,12 +233,12 @@ mod tests {
         // Two UAVs on the right side, u0 at (100, 30) behind u1 at (100, 60),
         // and two targets above both, (100, 80) and T2: equal totals either
         // way; the one in front must take the farther, T2.
-        let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-        let mut positions = potential_positions(&field, 200.0, 0.0);
+        let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+        let mut positions = potential_positions(&terrain, 200.0, 0.0);
         positions[0].point = Point::new(100.0, 80.0);
         let starts = [Point::new(100.0, 30.0), Point::new(100.0, 60.0)];
         let instance = Instance {
-            field: &field,
+            terrain: &terrain,
             starts: &starts,
             positions: &positions,
         };

@@ -60,7 +60,7 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
             let formation: Vec<(String, Point)> =
                 plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
             let report = cofre::barrier::failures::failure_tolerance(
-                &s.field().sites[0].region,
+                &s.terrain().sites[0].region,
                 &formation,
                 radius(&s),
                 1,
@@ -80,7 +80,7 @@ fn optimal_plans_certify_and_their_critical_uavs_open_holes() {
                     .filter(|f| &f.0 != lost)
                     .map(|f| f.1)
                     .collect();
-                let c = certify(&s.field().sites[0].region, &rest, radius(&s)).unwrap();
+                let c = certify(&s.terrain().sites[0].region, &rest, radius(&s)).unwrap();
                 assert!(!c.certified);
                 let w = c.witness.expect("a witness path");
                 // Through the hole: with the lost disk back, the witness is seen.
@@ -109,7 +109,7 @@ fn repair_restores_a_broken_barrier_and_verifies() {
         let formation: Vec<(String, Point)> =
             plan.moves.iter().map(|m| (m.uav.clone(), m.to)).collect();
         let critical = cofre::barrier::failures::failure_tolerance(
-            &s.field().sites[0].region,
+            &s.terrain().sites[0].region,
             &formation,
             radius(&s),
             1,
@@ -122,7 +122,7 @@ fn repair_restores_a_broken_barrier_and_verifies() {
         assert!(v.passed, "{}", v.report());
         assert!(
             is_certified(
-                &s.field().sites[0].region,
+                &s.terrain().sites[0].region,
                 &fixed.plan.formation(),
                 radius(&s)
             )
@@ -139,7 +139,7 @@ fn certified_formations_detect_every_intruder() {
         let plan = optimal(&s);
         assert!(plan.summary.certified);
         let report = cofre::barrier::intruders::simulate(
-            &s.field().sites[0].region,
+            &s.terrain().sites[0].region,
             &plan.formation(),
             radius(&s),
             1500,
@@ -163,8 +163,13 @@ fn an_empty_corner_position_lets_intruders_through_it() {
         .filter(|m| m.position != "p1")
         .map(|m| m.to)
         .collect();
-    let report =
-        cofre::barrier::intruders::simulate(&s.field().sites[0].region, &rest, radius(&s), 2000, 1);
+    let report = cofre::barrier::intruders::simulate(
+        &s.terrain().sites[0].region,
+        &rest,
+        radius(&s),
+        2000,
+        1,
+    );
     let missed: Vec<&Vec<[f64; 2]>> = report.kinds.iter().flat_map(|k| &k.undetected).collect();
     assert!(!missed.is_empty());
     for path in missed {
@@ -323,7 +328,7 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
 #[test]
 fn merges_leave_no_edge_uncovered() {
     use cofre::barrier::{
-        Field, coverage::edge_gaps, layout::LayoutKind, potential_positions::potential_positions,
+        Terrain, coverage::edge_gaps, layout::LayoutKind, potential_positions::potential_positions,
         region::Region,
     };
     let mut state = 1u64;
@@ -347,7 +352,7 @@ fn merges_leave_no_edge_uncovered() {
             continue;
         };
         for kind in LayoutKind::VARIANTS.iter().copied() {
-            let Ok(field) = Field::single(region.clone(), kind) else {
+            let Ok(field) = Terrain::single(region.clone(), kind) else {
                 continue;
             };
             for d in [3.0, 100.0, 300.0] {

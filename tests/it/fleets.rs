@@ -4,7 +4,7 @@
 
 use crate::common::{Rng, Sandbox};
 use cofre::barrier::potential_positions::potential_positions;
-use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 use cofre::geometry::Point;
 use cofre::plan::generate::{GenerateParams, generate, generate_file};
 use cofre::plan::pipeline::{DeconflictOptions, Planner};
@@ -70,12 +70,12 @@ fn brute_force(starts: &[Point], targets: &[Point], speeds: &[f64]) -> (f64, f64
 #[test]
 fn makespan_is_the_brute_force_optimum_on_small_mixed_fleets() {
     let mut rng = Rng(41);
-    let field = Field::single(Region::new(100.0, 60.0), LayoutKind::Diagonals).unwrap();
+    let terrain = Terrain::single(Region::new(100.0, 60.0), LayoutKind::Diagonals).unwrap();
     let mut checked = 0;
     for case in 0..60 {
         // 3 to 5 positions, one or two spare UAVs, speeds 1 to 20 m/s.
         let r = [120.0, 70.0][case % 2];
-        let positions = potential_positions(&field, r, 0.0);
+        let positions = potential_positions(&terrain, r, 0.0);
         let n = positions.len();
         if n > 5 {
             continue;
@@ -87,7 +87,7 @@ fn makespan_is_the_brute_force_optimum_on_small_mixed_fleets() {
         let speeds: Vec<f64> = (0..k).map(|_| 1.0 + 19.0 * rng.unit()).collect();
         let targets: Vec<Point> = positions.iter().map(|p| p.point).collect();
         let instance = Instance {
-            field: &field,
+            terrain: &terrain,
             starts: &starts,
             positions: &positions,
         };
@@ -119,13 +119,13 @@ fn makespan_is_the_brute_force_optimum_on_small_mixed_fleets() {
 #[test]
 fn one_speed_for_all_is_the_bottleneck_exactly() {
     let mut rng = Rng(5);
-    let field = Field::single(Region::new(300.0, 300.0), LayoutKind::Diagonals).unwrap();
-    let positions = potential_positions(&field, 25.0, 0.0);
+    let terrain = Terrain::single(Region::new(300.0, 300.0), LayoutKind::Diagonals).unwrap();
+    let positions = potential_positions(&terrain, 25.0, 0.0);
     let starts: Vec<Point> = (0..positions.len() + 6)
         .map(|_| Point::new(rng.unit() * 300.0, rng.unit() * 300.0))
         .collect();
     let instance = Instance {
-        field: &field,
+        terrain: &terrain,
         starts: &starts,
         positions: &positions,
     };
@@ -471,7 +471,7 @@ fn the_line_makespan_agrees_with_the_dense_one() {
         })
         .unwrap();
         let positions = s.positions();
-        let field = s.field();
+        let terrain = s.terrain();
         let mut rng = Rng(seed);
         let mut starts = s.starts();
         for _ in 0..spare {
@@ -487,7 +487,7 @@ fn the_line_makespan_agrees_with_the_dense_one() {
             })
             .collect();
         let instance = Instance {
-            field,
+            terrain,
             starts: &starts,
             positions: &positions,
         };
@@ -579,15 +579,15 @@ fn exported_missions_keep_each_uavs_own_speed() {
 #[test]
 fn the_line_makespan_of_a_fleet_already_in_place_is_zero() {
     use cofre::solvers::line_bottleneck::line_makespan;
-    let field = Field::single(Region::new(600.0, 400.0), LayoutKind::Diagonals).unwrap();
-    let positions = potential_positions(&field, 6.0, 3.0);
+    let terrain = Terrain::single(Region::new(600.0, 400.0), LayoutKind::Diagonals).unwrap();
+    let positions = potential_positions(&terrain, 6.0, 3.0);
     let mut starts: Vec<Point> = positions.iter().map(|p| p.point).collect();
     let mut rng = Rng(8);
     for _ in 0..40 {
         starts.push(Point::new(rng.unit() * 600.0, rng.unit() * 400.0));
     }
     let instance = Instance {
-        field: &field,
+        terrain: &terrain,
         starts: &starts,
         positions: &positions,
     };

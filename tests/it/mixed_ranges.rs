@@ -6,7 +6,7 @@
 use crate::common::{Rng, Sandbox};
 use cofre::barrier::certificate::is_certified;
 use cofre::barrier::edge::ARC_TOLERANCE;
-use cofre::barrier::{Field, layout::LayoutKind, region::Region};
+use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 use cofre::geometry::{Point, Segment, segment_relation};
 use cofre::plan::Plan;
 use cofre::plan::generate::{GenerateParams, generate};
@@ -24,7 +24,7 @@ use cofre::solvers::{Fate, Solver, Timing};
 /// checked by sorting each edge's chosen arcs, not by the program's
 /// windows.
 fn keeps_the_rule(
-    field: &Field,
+    terrain: &Terrain,
     cands: &[cofre::barrier::potential_positions::PotentialPosition],
     starts: &[Point],
     ranges: &[f64],
@@ -32,7 +32,7 @@ fn keeps_the_rule(
     chosen: &[(usize, usize)],
 ) -> bool {
     let slack = |r: f64| r * (1.0 + ARC_TOLERANCE);
-    for (k, site) in field.sites.iter().enumerate() {
+    for (k, site) in terrain.sites.iter().enumerate() {
         for (e, edge) in site.layout.edges.iter().enumerate() {
             let mut arcs: Vec<(f64, f64)> = chosen
                 .iter()
@@ -79,15 +79,15 @@ fn keeps_the_rule(
 
 /// The least total of every injective map of UAVs to candidates (or none)
 /// that keeps the rule.
-fn brute_force(field: &Field, starts: &[Point], ranges: &[f64], safety: f64) -> Option<f64> {
-    let cands = candidate_positions(field, ranges, safety);
+fn brute_force(terrain: &Terrain, starts: &[Point], ranges: &[f64], safety: f64) -> Option<f64> {
+    let cands = candidate_positions(terrain, ranges, safety);
     let mut best: Option<f64> = None;
     let mut pick: Vec<Option<usize>> = vec![None; starts.len()];
     fn go(
         i: usize,
         pick: &mut Vec<Option<usize>>,
         ctx: &(
-            &Field,
+            &Terrain,
             &[cofre::barrier::potential_positions::PotentialPosition],
             &[Point],
             &[f64],
@@ -95,14 +95,14 @@ fn brute_force(field: &Field, starts: &[Point], ranges: &[f64], safety: f64) -> 
         ),
         best: &mut Option<f64>,
     ) {
-        let (field, cands, starts, ranges, safety) = *ctx;
+        let (terrain, cands, starts, ranges, safety) = *ctx;
         if i == starts.len() {
             let chosen: Vec<(usize, usize)> = pick
                 .iter()
                 .enumerate()
                 .filter_map(|(u, c)| c.map(|c| (u, c)))
                 .collect();
-            if keeps_the_rule(field, cands, starts, ranges, safety, &chosen) {
+            if keeps_the_rule(terrain, cands, starts, ranges, safety, &chosen) {
                 let total: f64 = chosen
                     .iter()
                     .map(|&(u, c)| starts[u].distance(cands[c].point))
@@ -122,18 +122,18 @@ fn brute_force(field: &Field, starts: &[Point], ranges: &[f64], safety: f64) -> 
         }
         pick[i] = None;
     }
-    let ctx = (field, cands.as_slice(), starts, ranges, safety);
+    let ctx = (terrain, cands.as_slice(), starts, ranges, safety);
     go(0, &mut pick, &ctx, &mut best);
     best
 }
 
 fn random_instance(
     rng: &mut Rng,
-    field: &Field,
+    terrain: &Terrain,
     k: usize,
     classes: &[f64],
 ) -> (Vec<Point>, Vec<f64>) {
-    let (lo, hi) = field.bounds();
+    let (lo, hi) = terrain.bounds();
     let starts = (0..k)
         .map(|_| {
             Point::new(
@@ -148,9 +148,14 @@ fn random_instance(
     (starts, ranges)
 }
 
-fn chosen_pairs(p: &Placement, field: &Field, ranges: &[f64], safety: f64) -> Vec<(usize, usize)> {
+fn chosen_pairs(
+    p: &Placement,
+    terrain: &Terrain,
+    ranges: &[f64],
+    safety: f64,
+) -> Vec<(usize, usize)> {
     // Map the placement's positions back to candidate indices.
-    let cands = candidate_positions(field, ranges, safety);
+    let cands = candidate_positions(terrain, ranges, safety);
     p.assignment
         .fates
         .iter()
@@ -174,8 +179,8 @@ fn chosen_pairs(p: &Placement, field: &Field, ranges: &[f64], safety: f64) -> Ve
 fn the_program_is_exact_against_brute_force() {
     let mut rng = Rng(41);
     let fields = [
-        Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap(),
-        Field::single(Region::new(120.0, 60.0), LayoutKind::Steiner).unwrap(),
+        Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap(),
+        Terrain::single(Region::new(120.0, 60.0), LayoutKind::Steiner).unwrap(),
     ];
     let mut compared = 0;
     for trial in 0..36 {
@@ -210,14 +215,14 @@ fn the_program_is_exact_against_brute_force() {
 #[test]
 fn the_heuristic_is_never_below_the_program() {
     let mut rng = Rng(7);
-    let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+    let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
     let mut gaps = Vec::new();
     let (mut gaps_uniform, mut refined) = (Vec::new(), 0);
     for trial in 0..30 {
-        let (starts, ranges) = random_instance(&mut rng, &field, 7, &[50.0, 75.0]);
+        let (starts, ranges) = random_instance(&mut rng, &terrain, 7, &[50.0, 75.0]);
         // No class able to fill its positions: the solver refuses.
         let Ok(uniform) = place_by_class(
-            &field,
+            &terrain,
             &starts,
             &ranges,
             &[10.0; 7],
@@ -232,19 +237,19 @@ fn the_heuristic_is_never_below_the_program() {
         }
         // What `cofre plan` does: then spacings mixed edge by edge.
         let one_spacing = uniform.total(&starts);
-        let heuristic = refine_by_edge(&field, &starts, &ranges, 3.0, uniform);
+        let heuristic = refine_by_edge(&terrain, &starts, &ranges, 3.0, uniform);
         assert!(heuristic.total(&starts) <= one_spacing);
         if heuristic.total(&starts) < one_spacing {
             refined += 1;
         }
         gaps_uniform.push(one_spacing);
-        let pairs = chosen_pairs(&heuristic, &field, &ranges, 3.0);
-        let cands = candidate_positions(&field, &ranges, 3.0);
+        let pairs = chosen_pairs(&heuristic, &terrain, &ranges, 3.0);
+        let cands = candidate_positions(&terrain, &ranges, 3.0);
         assert!(
-            keeps_the_rule(&field, &cands, &starts, &ranges, 3.0, &pairs),
+            keeps_the_rule(&terrain, &cands, &starts, &ranges, 3.0, &pairs),
             "trial {trial}: the heuristic breaks the rule"
         );
-        let exact = ilp_mixed(&field, &starts, &ranges, 3.0).unwrap();
+        let exact = ilp_mixed(&terrain, &starts, &ranges, 3.0).unwrap();
         let (h, e) = (heuristic.total(&starts), exact.total(&starts));
         assert!(e <= h * (1.0 + 1e-9), "trial {trial}: exact {e} above {h}");
         gaps.push(h / e - 1.0);

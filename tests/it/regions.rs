@@ -138,9 +138,9 @@ fn the_optimum_over_several_regions_equals_the_dense_solver() {
     let s = generated(Shape::Regions, LayoutKind::Steiner, 5.0, 40, 5);
     let positions = s.positions();
     assert!(positions.len() > cofre::solvers::optimal::DENSE_LIMIT);
-    let (starts, field) = (s.starts(), s.field());
+    let (starts, field) = (s.starts(), s.terrain());
     let instance = Instance {
-        field,
+        terrain: field,
         starts: &starts,
         positions: &positions,
     };

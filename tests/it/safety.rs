@@ -29,9 +29,9 @@ fn scenario(width: f64, r: f64, seed: u64, safety: f64) -> Scenario {
 
 fn planned(s: &Scenario, solver: Solver, timing: Timing) -> Plan {
     let (positions, starts) = (s.positions(), s.starts());
-    let field = s.field();
+    let terrain = s.terrain();
     let instance = Instance {
-        field,
+        terrain,
         starts: &starts,
         positions: &positions,
     };

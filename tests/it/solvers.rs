@@ -3,7 +3,7 @@
 //! where ties and shared lines decide what "collision-free" can mean.
 
 use cofre::barrier::potential_positions::{PotentialPosition, potential_positions};
-use cofre::barrier::{Field, layout::LayoutKind, region};
+use cofre::barrier::{Terrain, layout::LayoutKind, region};
 
 /// A `w × h` rectangle with the paper's layout, as these tests use it.
 #[derive(Clone, Copy, Debug)]
@@ -16,8 +16,8 @@ impl Region {
     fn new(width: f64, height: f64) -> Region {
         Region { width, height }
     }
-    fn field(self) -> Field {
-        Field::single(
+    fn terrain(self) -> Terrain {
+        Terrain::single(
             region::Region::new(self.width, self.height),
             LayoutKind::Diagonals,
         )
@@ -44,23 +44,23 @@ impl Starts for Rng {
 }
 
 struct Case {
-    field: Field,
+    terrain: Terrain,
     positions: Vec<PotentialPosition>,
     starts: Vec<Point>,
 }
 
 impl Case {
     fn new(region: Region, r: f64, starts: Vec<Point>) -> Case {
-        let field = region.field();
+        let terrain = region.terrain();
         Case {
-            positions: potential_positions(&field, r, 0.0),
-            field,
+            positions: potential_positions(&terrain, r, 0.0),
+            terrain,
             starts,
         }
     }
     fn instance(&self) -> Instance<'_> {
         Instance {
-            field: &self.field,
+            terrain: &self.terrain,
             starts: &self.starts,
             positions: &self.positions,
         }
@@ -183,7 +183,7 @@ fn small_cases() -> Vec<Case> {
         (40.0, 1),
     ] {
         for _ in 0..6 {
-            let n = potential_positions(&region.field(), r, 0.0).len();
+            let n = potential_positions(&region.terrain(), r, 0.0).len();
             cases.push(Case::new(region, r, rng.starts(region, n + extra)));
         }
     }
@@ -234,7 +234,7 @@ fn optimal_equals_the_papers_ilp() {
     let mut rng = Rng(99);
     for (r, extra) in [(80.0, 0), (80.0, 2), (50.0, 0), (50.0, 2), (40.0, 0)] {
         for trial in 0..4 {
-            let n = potential_positions(&region.field(), r, 0.0).len();
+            let n = potential_positions(&region.terrain(), r, 0.0).len();
             let case = Case::new(region, r, rng.starts(region, n + extra));
             let o = optimal(&case.instance()).unwrap();
             let x = ilp(&case.instance()).unwrap();
@@ -255,7 +255,7 @@ fn optimal_is_never_worse_than_a_complete_greedy() {
     let mut rng = Rng(5);
     let mut compared = 0;
     for _ in 0..40 {
-        let positions = potential_positions(&region.field(), 180.0, 3.0);
+        let positions = potential_positions(&region.terrain(), 180.0, 3.0);
         let case = Case::new(region, 180.0, rng.starts(region, positions.len() + 2));
         let g = greedy_point_movement(&case.instance());
         let o = optimal(&case.instance()).unwrap();
@@ -377,7 +377,7 @@ fn uavs_in_a_row() {
 #[test]
 fn uavs_already_on_positions() {
     let region = Region::new(100.0, 100.0);
-    let positions = potential_positions(&region.field(), 50.0, 0.0);
+    let positions = potential_positions(&region.terrain(), 50.0, 0.0);
     // Every UAV on a position, in a shuffled order: nobody moves.
     let mut starts: Vec<Point> = positions.iter().map(|p| p.point).collect();
     starts.reverse();
@@ -430,7 +430,7 @@ fn symmetric_layouts_with_ties() {
 fn fleet(side: f64, positions_wanted: usize, extra: f64, seed: u64, on_lines: bool) -> Case {
     let region = Region::new(side, side * 0.8);
     let r = region.diagonal_length() / (positions_wanted / 2) as f64;
-    let n = potential_positions(&region.field(), r, 0.0).len();
+    let n = potential_positions(&region.terrain(), r, 0.0).len();
     let k = n + (n as f64 * extra) as usize;
     let mut rng = Rng(seed);
     let mut starts = rng.starts(region, k);
@@ -450,7 +450,7 @@ fn fleet(side: f64, positions_wanted: usize, extra: f64, seed: u64, on_lines: bo
 
 #[test]
 fn line_auction_matches_the_dense_solver_and_proves_its_gap() {
-    use cofre::solvers::lap::{assign, certify};
+    use cofre::solvers::lap::{assign, duality_check};
     use cofre::solvers::line_auction::line_auction;
     for (i, (extra, on_lines)) in [(0.0, false), (0.25, false), (0.0, true), (0.1, true)]
         .into_iter()
@@ -472,10 +472,10 @@ fn line_auction_matches_the_dense_solver_and_proves_its_gap() {
             "case {i}: gap {}",
             auction.gap
         );
-        let cert = certify(&targets, &case.starts, a);
+        let cert = duality_check(&targets, &case.starts, a);
         assert!(cert.proves_optimal(1e-9), "case {i}: {cert:?}");
         assert!(
-            certify(&targets, &case.starts, &dense).proves_optimal(1e-9),
+            duality_check(&targets, &case.starts, &dense).proves_optimal(1e-9),
             "case {i}"
         );
     }

@@ -235,19 +235,19 @@ pub fn certify<'a>(
 ///
 /// # Examples
 /// ```
-/// use cofre::barrier::{Field, certificate::certify_all, layout::LayoutKind, region::Region};
+/// use cofre::barrier::{Terrain, certificate::certify_all, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
-/// let field = Field::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// let c = certify_all(&field, &[Point::new(50.0, 50.0)], 71.0).unwrap();
 /// assert!(c.len() == 1 && c[0].certified);
 /// ```
 pub fn certify_all<'a>(
-    field: &crate::barrier::Field,
+    terrain: &crate::barrier::Terrain,
     centres: &[Point],
     radii: impl Into<Radii<'a>>,
 ) -> Result<Vec<Certificate>, CertificateError> {
     let radii = radii.into();
-    field
+    terrain
         .sites
         .iter()
         .map(|site| certify_with(&site.region, centres, radii))
@@ -786,11 +786,11 @@ mod tests {
         ];
         for region in shapes {
             for kind in LayoutKind::VARIANTS.iter().copied() {
-                let Ok(field) = crate::barrier::Field::single(region.clone(), kind) else {
+                let Ok(terrain) = crate::barrier::Terrain::single(region.clone(), kind) else {
                     continue; // diagonals on the L: refused, and rightly
                 };
                 let r = 120.0;
-                let disks: Vec<Point> = potential_positions(&field, r, 3.0)
+                let disks: Vec<Point> = potential_positions(&terrain, r, 3.0)
                     .iter()
                     .map(|p| p.point)
                     .collect();

@@ -15,7 +15,7 @@
 //! RFC 7946 GeoJSON, and the `cofre` member says so in `crs_note`.
 
 use super::Place;
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::geometry::Point;
 use crate::plan::Plan;
 use geojson::{Feature, GeometryValue, JsonObject, JsonValue};
@@ -34,10 +34,10 @@ fn properties(pairs: Vec<(&str, JsonValue)>) -> JsonObject {
 }
 
 /// The collection's bytes.
-pub(super) fn write(plan: &Plan, field: &Field, place: Place) -> Vec<u8> {
+pub(super) fn write(plan: &Plan, terrain: &Terrain, place: Place) -> Vec<u8> {
     let at = |p: Point| -> geojson::Position { place.of(p).to_vec().into() };
     let mut features = Vec::new();
-    for site in &field.sites {
+    for site in &terrain.sites {
         let mut ring: Vec<geojson::Position> = site
             .region
             .polygon()

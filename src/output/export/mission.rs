@@ -33,7 +33,7 @@
 //! position on the region's boundary, would breach that fence at once.
 
 use super::{ExportError, ExportOptions};
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::geometry::Point;
 use crate::geometry::frame::GeoFrame;
 use crate::plan::{Move, Plan};
@@ -141,7 +141,7 @@ impl Mission {
     pub fn of(
         plan: &Plan,
         m: &Move,
-        field: &Field,
+        terrain: &Terrain,
         frame: GeoFrame,
         options: &ExportOptions,
     ) -> Result<Mission, ExportError> {
@@ -236,7 +236,7 @@ impl Mission {
             .iter()
             .find(|p| p.id == m.position)
             .and_then(|p| p.region.as_deref());
-        let sites: Vec<_> = field
+        let sites: Vec<_> = terrain
             .sites
             .iter()
             .filter(|s| region.is_none_or(|id| s.region.id == id))

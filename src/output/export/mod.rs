@@ -26,7 +26,7 @@ pub mod qgc;
 pub mod skybrush;
 pub mod wpl;
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::geometry::Point;
 use crate::geometry::frame::{GeoFrame, MAX_RADIUS};
 use crate::plan::Plan;
@@ -322,9 +322,13 @@ fn place_limit(options: &ExportOptions) -> f64 {
 /// Checks the regions the plan claims against the same limit as its moves,
 /// and, for the formats in longitude and latitude (`lon_lat`), that each
 /// can be written so ([`crate::geometry::frame::ring_is_plain`]).
-fn check_field(field: &Field, options: &ExportOptions, lon_lat: bool) -> Result<(), ExportError> {
+fn check_field(
+    terrain: &Terrain,
+    options: &ExportOptions,
+    lon_lat: bool,
+) -> Result<(), ExportError> {
     let limit = place_limit(options);
-    for site in &field.sites {
+    for site in &terrain.sites {
         if let Some(frame) = options.frame.filter(|_| lon_lat) {
             let ring: Vec<[f64; 2]> = site
                 .region
@@ -397,7 +401,7 @@ pub fn file_stems(ids: &[&str]) -> Vec<String> {
 
 /// The regions and layouts a plan claims (for drawing, never for a
 /// verdict).
-fn claimed_field(plan: &Plan) -> Result<Field, ExportError> {
+fn claimed_field(plan: &Plan) -> Result<Terrain, ExportError> {
     plan.claimed_field()
         .map_err(|e| ExportError::Plan(format!("the plan's regions: {e}")))
 }

@@ -156,8 +156,8 @@ fn html_escape(s: &str) -> String {
 /// assert!(!page.contains("http://") && !page.contains("https://"));
 /// ```
 pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> String {
-    let field = scenario.field();
-    let regions = field
+    let terrain = scenario.terrain();
+    let regions = terrain
         .sites
         .iter()
         .map(|s| RegionView {
@@ -269,7 +269,7 @@ pub fn render(scenario: &Scenario, plan: &Plan, verification: &Verification) -> 
         speed: scenario.speed(),
         end,
         regions,
-        area: field
+        area: terrain
             .area
             .as_ref()
             .map(|a| a.corners().iter().map(|&p| xy(p)).collect()),

@@ -5,7 +5,7 @@ use super::invalid::Invalidity;
 use super::{DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use crate::barrier::layout::{Layout, LayoutKind};
 use crate::barrier::region::{MIN_SIDE, Region};
-use crate::barrier::{Field, Site};
+use crate::barrier::{Site, Terrain};
 use crate::geometry::Point;
 use crate::geometry::frame::GeoFrame;
 use crate::geometry::polygon::PolygonError;
@@ -269,7 +269,7 @@ impl ScenarioFile {
     /// ```
     /// use cofre::plan::scenario::{ScenarioFile, Uav};
     /// let s = ScenarioFile::rectangle(100.0, 100.0, 80.0, vec![Uav::new("a", 10.0, 10.0)]);
-    /// assert_eq!(s.build_field().unwrap().sites.len(), 1);
+    /// assert_eq!(s.build_terrain().unwrap().sites.len(), 1);
     /// ```
     pub fn rectangle(width: f64, height: f64, sensing_range: f64, uavs: Vec<Uav>) -> ScenarioFile {
         ScenarioFile {
@@ -439,7 +439,7 @@ impl ScenarioFile {
     ///
     /// # Errors
     /// The first [`Invalidity`] of the regions, the area or the layouts.
-    pub fn build_field(&self) -> Result<Field, Invalidity> {
+    pub fn build_terrain(&self) -> Result<Terrain, Invalidity> {
         let mut sites = Vec::new();
         for (field, outline, id) in self.outlines() {
             let region = outline.region(&id).map_err(|problem| Invalidity::Region {
@@ -470,6 +470,6 @@ impl ScenarioFile {
             ),
             None => None,
         };
-        Ok(Field::new(sites, area))
+        Ok(Terrain::new(sites, area))
     }
 }

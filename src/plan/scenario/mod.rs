@@ -29,7 +29,7 @@
 //! ([`ScenarioFile::visit_invalidities`](crate::validation::Validation)),
 //! and can only be made so ([`Scenario::new`], [`Scenario::load`]); it owns
 //! what validation derives — the regions with their layouts
-//! ([`Scenario::field`], Steiner trees included, built once) and the
+//! ([`Scenario::terrain`], Steiner trees included, built once) and the
 //! sensing range its sensor gives — so that nothing downstream rebuilds or
 //! re-checks them, and nothing can hold an unvalidated scenario.
 //!
@@ -53,7 +53,7 @@ pub use file::{Outline, ParseError, RegionError, ScenarioFile, Uav};
 pub use invalid::{Invalidity, ScenarioError, ranges_text};
 pub use sensor::{Altitude, AltitudeError, SensorError};
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::disks::Disks;
 use crate::barrier::layout::LayoutKind;
 use crate::barrier::potential_positions::{
@@ -103,7 +103,7 @@ pub const MAX_ID_BYTES: usize = 256;
 ///     Uav::new("a", 10.0, 10.0), Uav::new("b", 20.0, 10.0),
 ///     Uav::new("c", 30.0, 10.0), Uav::new("d", 40.0, 10.0)]);
 /// let s = Scenario::new(file).unwrap();
-/// assert_eq!((s.field().sites.len(), s.positions().len()), (1, 4));
+/// assert_eq!((s.terrain().sites.len(), s.positions().len()), (1, 4));
 /// // An invalid file is an error, not a scenario.
 /// assert!(Scenario::new(ScenarioFile::rectangle(100.0, 100.0, 80.0, vec![])).is_err());
 /// ```
@@ -114,7 +114,7 @@ pub struct Scenario {
     /// The resolved sensing range.
     sensing_range: f64,
     /// The regions with their layouts, and where UAVs may start.
-    field: Field,
+    terrain: Terrain,
 }
 
 impl Scenario {
@@ -127,14 +127,14 @@ impl Scenario {
     pub fn new(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
         file.check()?;
-        let field = file.build_field()?;
+        let terrain = file.build_terrain()?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");
         Ok(Scenario {
             file,
             sensing_range,
-            field,
+            terrain,
         })
     }
 
@@ -193,8 +193,8 @@ impl Scenario {
     }
 
     /// The regions with their layouts and where UAVs may start.
-    pub fn field(&self) -> &Field {
-        &self.field
+    pub fn terrain(&self) -> &Terrain {
+        &self.terrain
     }
 
     /// The fleet, in input order.
@@ -356,7 +356,7 @@ impl Scenario {
     /// # Panics
     /// When a spacing is not positive.
     pub fn positions_at(&self, spacing: impl Into<Spacing>) -> Vec<PotentialPosition> {
-        potential_positions(&self.field, spacing, self.safety_distance())
+        potential_positions(&self.terrain, spacing, self.safety_distance())
     }
 
     /// The formation `plan` leaves, as the scenario says it stands: each
@@ -408,8 +408,8 @@ impl Scenario {
         if !self.mixed_ranges() {
             return spacing;
         }
-        let field = &self.field;
-        let site: HashMap<&str, usize> = field
+        let terrain = &self.terrain;
+        let site: HashMap<&str, usize> = terrain
             .sites
             .iter()
             .enumerate()
@@ -419,7 +419,7 @@ impl Scenario {
         let mut edges: std::collections::BTreeMap<(usize, usize), f64> = Default::default();
         for claim in &plan.edge_spacings {
             if let Some(&k) = site.get(claim.region.as_str())
-                && (1..=field.sites[k].layout.edges.len()).contains(&claim.edge)
+                && (1..=terrain.sites[k].layout.edges.len()).contains(&claim.edge)
                 && is_class(claim.spacing)
             {
                 edges.insert((k, claim.edge - 1), claim.spacing);
@@ -452,7 +452,7 @@ impl fmt::Display for Scenario {
         write!(
             f,
             "{} region(s), r = {} m, {} UAVs",
-            self.field.sites.len(),
+            self.terrain.sites.len(),
             self.sensing_range,
             self.uavs().len()
         )

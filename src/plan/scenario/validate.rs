@@ -8,7 +8,7 @@ use super::{
     MAX_ALTITUDE, MAX_EXTENT, MAX_POSITIONS, MAX_REGIONS, MAX_SPEED, MAX_UAVS, MIN_RANGE,
     MIN_SPEED, SensorError,
 };
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::potential_positions::{position_count, potential_positions};
 use crate::geometry::point_grid::close_pairs;
 use crate::validation::Validation;
@@ -18,7 +18,10 @@ use std::ops::ControlFlow;
 impl ScenarioFile {
     /// Validates the regions, area and layouts; returns the field when they
     /// are sound.
-    fn visit_field(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) -> Option<Field> {
+    fn visit_terrain(
+        &self,
+        visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>,
+    ) -> Option<Terrain> {
         macro_rules! report {
             ($e:expr) => {
                 if visit($e).is_break() {
@@ -127,7 +130,7 @@ impl ScenarioFile {
             });
             return None;
         }
-        let field = match self.build_field() {
+        let terrain = match self.build_terrain() {
             Ok(f) => f,
             Err(e) => {
                 report!(e);
@@ -137,9 +140,9 @@ impl ScenarioFile {
         // Regions must not overlap: decided exactly
         // ([`crate::geometry::polygon::interiors_meet`]); the area in common
         // (floating point, by `geo`) is only reported.
-        for i in 0..field.sites.len() {
-            for j in i + 1..field.sites.len() {
-                let (a, b) = (&field.sites[i].region, &field.sites[j].region);
+        for i in 0..terrain.sites.len() {
+            for j in i + 1..terrain.sites.len() {
+                let (a, b) = (&terrain.sites[i].region, &terrain.sites[j].region);
                 if crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
                     let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
                     report!(Invalidity::Overlap {
@@ -150,15 +153,15 @@ impl ScenarioFile {
                 }
             }
         }
-        Some(field)
+        Some(terrain)
     }
 
     /// Where starts must be, for messages.
-    fn start_place(&self, field: &Field) -> String {
+    fn start_place(&self, terrain: &Terrain) -> String {
         if self.area.is_some() {
             return "the area".into();
         }
-        match field.sites.as_slice() {
+        match terrain.sites.as_slice() {
             [one] => match one.region.extent() {
                 Some((w, h)) => format!("the region [0, {w}] × [0, {h}]"),
                 None => "the region's polygon".into(),
@@ -187,7 +190,7 @@ impl Validation for ScenarioFile {
             };
         }
         let mut stopped = false;
-        let field = self.visit_field(&mut |e| {
+        let terrain = self.visit_terrain(&mut |e| {
             let flow = visit(e);
             stopped |= flow.is_break();
             flow
@@ -276,14 +279,14 @@ impl Validation for ScenarioFile {
                 max: MAX_ALTITUDE
             });
         }
-        if field.is_some() && range_ok && safety_ok && range < safety {
+        if terrain.is_some() && range_ok && safety_ok && range < safety {
             report!(Invalidity::RangeBelowSafety { range, safety });
         }
         let mut positions_needed = None;
-        if let Some(field) = &field
+        if let Some(terrain) = &terrain
             && range_ok
         {
-            let count = position_count(field, range);
+            let count = position_count(terrain, range);
             if count > MAX_POSITIONS {
                 report!(Invalidity::TooManyPositions {
                     range,
@@ -294,7 +297,7 @@ impl Validation for ScenarioFile {
                 // Merging only removes positions: with at least `count`
                 // UAVs there are enough, and nothing need be built here.
                 positions_needed =
-                    Some(potential_positions(field, range, self.safety_distance).len());
+                    Some(potential_positions(terrain, range, self.safety_distance).len());
             }
         }
         if self.uavs.is_empty() {
@@ -309,7 +312,7 @@ impl Validation for ScenarioFile {
         }
         let mut ids: HashMap<&str, usize> = HashMap::new();
         let mut coordinates_ok = true;
-        let place = field.as_ref().map(|f| self.start_place(f));
+        let place = terrain.as_ref().map(|f| self.start_place(f));
         for (index, uav) in self.uavs.iter().enumerate() {
             if let Some(problem) = id_problem(&uav.id) {
                 report!(Invalidity::BadId {
@@ -362,8 +365,8 @@ impl Validation for ScenarioFile {
                     })
                 }) {
                     report!(e);
-                } else if let Some(field) = &field {
-                    let count = position_count(field, r);
+                } else if let Some(terrain) = &terrain {
+                    let count = position_count(terrain, r);
                     if count > MAX_POSITIONS {
                         report!(Invalidity::UavTooManyPositions {
                             index,
@@ -395,9 +398,9 @@ impl Validation for ScenarioFile {
                     });
                 }
             }
-            if let (Some(field), Some(place)) = (&field, &place)
+            if let (Some(terrain), Some(place)) = (&terrain, &place)
                 && bounded
-                && !field.may_start_at(uav.start())
+                && !terrain.may_start_at(uav.start())
             {
                 report!(Invalidity::OutsideRegion {
                     index,
@@ -445,7 +448,7 @@ impl Validation for ScenarioFile {
         // A mixed fleet: its range classes' positions together within the
         // limit, and one class whose UAVs (those with at least that range)
         // can fill the positions spaced that far apart.
-        if let Some(field) = &field
+        if let Some(terrain) = &terrain
             && range_ok
             && safety_ok
             && self.mixed_ranges(range)
@@ -457,7 +460,7 @@ impl Validation for ScenarioFile {
             let classes = self.range_classes(range);
             let count = classes
                 .iter()
-                .fold(0usize, |n, &r| n.saturating_add(position_count(field, r)));
+                .fold(0usize, |n, &r| n.saturating_add(position_count(terrain, r)));
             if count > MAX_POSITIONS {
                 report!(Invalidity::ClassPositions {
                     classes: classes.len(),
@@ -465,7 +468,7 @@ impl Validation for ScenarioFile {
                     limit: MAX_POSITIONS
                 });
             } else {
-                let counts = self.class_counts(field, range);
+                let counts = self.class_counts(terrain, range);
                 if counts.iter().all(|&(_, have, need)| have < need) {
                     let (range, have, need) = *counts
                         .iter()
@@ -484,13 +487,13 @@ impl ScenarioFile {
     /// Per range class (longest first): the range, how many UAVs have at
     /// least that range, and how many positions spaced that far apart
     /// there are.
-    fn class_counts(&self, field: &Field, range: f64) -> Vec<(f64, usize, usize)> {
+    fn class_counts(&self, terrain: &Terrain, range: f64) -> Vec<(f64, usize, usize)> {
         let ranges: Vec<f64> = self
             .uavs
             .iter()
             .map(|u| u.sensing_range.unwrap_or(range))
             .collect();
-        crate::solvers::mixed_ranges::range_classes(field, &ranges, self.safety_distance)
+        crate::solvers::mixed_ranges::range_classes(terrain, &ranges, self.safety_distance)
             .into_iter()
             .map(|c| (c.range, c.uavs, c.positions.len()))
             .collect()

@@ -13,7 +13,7 @@ use crate::plan::scenario::ranges_text;
 
 /// The barrier check, and the uncovered stretches.
 pub(super) fn check(ctx: &Context<'_>, flights: &Flights) -> (Check, Vec<Gap>) {
-    let (scenario, field) = (ctx.scenario, ctx.field);
+    let (scenario, field) = (ctx.scenario, ctx.terrain);
     let finals: Vec<Point> = flights.trajectories.iter().map(|t| t.to).collect();
     let final_ranges: Vec<f64> = flights.ids.iter().map(|id| ctx.own_range(id)).collect();
     let paper = field.sites.len() == 1

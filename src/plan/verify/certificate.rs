@@ -21,7 +21,7 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<Certificate>) {
         .collect();
     let mut certificates = Vec::new();
     let mut problems = Vec::new();
-    for site in &ctx.field.sites {
+    for site in &ctx.terrain.sites {
         match certify(&site.region, &formation, &radii) {
             Ok(c) => certificates.push(c),
             Err(e) => problems.push(Problem::new(format!("region {}: {e}", site.region.id))),

@@ -1,7 +1,7 @@
 //! What every check compares with, derived once from the scenario and the
 //! fleet the plan starts from (never from the plan under test).
 
-use crate::barrier::Field;
+use crate::barrier::Terrain;
 use crate::barrier::potential_positions::{PotentialPosition, Spacing, position_id};
 use crate::geometry::Point;
 use crate::plan::scenario::{MAX_EXTENT, Scenario, Uav};
@@ -18,7 +18,7 @@ pub(super) struct Context<'a> {
     /// base plans left it, less the failed UAVs.
     pub fleet: &'a [Uav],
     /// The regions and layouts.
-    pub field: &'a Field,
+    pub terrain: &'a Terrain,
     /// How far apart the positions are (the plan's claim where it names
     /// one of the fleet's ranges; checked in `scenario`).
     pub spacing: Spacing,
@@ -50,7 +50,7 @@ impl<'a> Context<'a> {
             scenario,
             plan,
             fleet,
-            field: scenario.field(),
+            terrain: scenario.terrain(),
             spacing,
             positions,
             position_at,

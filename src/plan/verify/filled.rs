@@ -42,7 +42,7 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Filling) {
     }
     // Per region: its positions and how many host a UAV, for the summary.
     let regions: Vec<(String, usize, usize)> = ctx
-        .field
+        .terrain
         .sites
         .iter()
         .enumerate()

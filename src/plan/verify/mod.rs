@@ -122,7 +122,7 @@ fn verdict(name: CheckName, problems: Vec<Problem>, pass: String) -> Check {
 /// let s = generate(&GenerateParams { width: 800.0, height: 800.0, sensing_range: 150.0,
 ///     uavs: None, seed: 2, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
-/// let instance = Instance { field: s.field(), starts: &starts, positions: &positions };
+/// let instance = Instance { terrain: s.terrain(), starts: &starts, positions: &positions };
 /// let plan = Plan::new(&s, &positions, Solver::Optimal.into(), &Solver::Optimal.solve(&instance).unwrap(), Timing::SameSpeed);
 /// let v = verify(&s, &plan, &[]);
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));

@@ -19,7 +19,7 @@ pub(super) fn check(ctx: &Context<'_>) -> Check {
         )));
     }
     for (i, (listed, p)) in plan.positions.iter().zip(positions).enumerate() {
-        let region = &ctx.field.sites[p.region()].region.id;
+        let region = &ctx.terrain.sites[p.region()].region.id;
         if listed.id != position_id(i)
             || !close_point(Point::new(listed.x, listed.y), p.point)
             || listed.barriers != p.barriers()

@@ -110,7 +110,7 @@ pub(super) fn check(ctx: &Context<'_>) -> Check {
                         .iter()
                         .map(|&(k, e, r)| format!(
                             "region {} edge {} at {} m",
-                            ctx.field.sites[k].region.id,
+                            ctx.terrain.sites[k].region.id,
                             e + 1,
                             Num(r)
                         ))

@@ -117,7 +117,7 @@ fn spacing_problems(ctx: &Context<'_>) -> Vec<Problem> {
         _ => {}
     }
     let edges_of: HashMap<&str, usize> = ctx
-        .field
+        .terrain
         .sites
         .iter()
         .map(|s| (s.region.id.as_str(), s.layout.edges.len()))

@@ -62,9 +62,9 @@ fn many_regions(count: usize) -> crate::plan::scenario::Scenario {
 fn line_index_keeps_every_line_that_could_answer() {
     let s = many_regions(40);
     let (positions, starts) = (s.positions(), s.starts());
-    let field = s.field();
+    let terrain = s.terrain();
     let instance = Instance {
-        field,
+        terrain,
         starts: &starts,
         positions: &positions,
     };
@@ -146,9 +146,9 @@ fn recalled_answers_are_the_walks() {
         for j in (2..n).step_by(7) {
             starts[j] = positions[(j * 13) % positions.len()].point;
         }
-        let field = s.field();
+        let terrain = s.terrain();
         let instance = Instance {
-            field,
+            terrain,
             starts: &starts,
             positions: &positions,
         };
@@ -186,9 +186,9 @@ fn indexed_walks_are_the_walks_over_every_line() {
     for j in (4..n).step_by(11) {
         starts[j] = positions[(j * 7) % positions.len()].point;
     }
-    let field = s.field();
+    let terrain = s.terrain();
     let instance = Instance {
-        field,
+        terrain,
         starts: &starts,
         positions: &positions,
     };

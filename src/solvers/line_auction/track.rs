@@ -44,7 +44,7 @@ pub(crate) fn tracks(instance: &Instance<'_>) -> (Vec<Track>, Vec<Vec<(usize, us
         }
     }
     let mut tracks: Vec<Track> = Vec::new();
-    for (region, site) in instance.field.sites.iter().enumerate() {
+    for (region, site) in instance.terrain.sites.iter().enumerate() {
         for (edge, e) in site.layout.edges.iter().enumerate() {
             let Some(members) = on_edge.get(&(region, edge)) else {
                 continue;

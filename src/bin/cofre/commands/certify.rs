@@ -13,11 +13,11 @@ pub(super) fn run(console: &Console, c: &CertifyConfig) -> Result<Outcome> {
     let mut outputs = Outputs::new(&[scenario, input]);
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = load_scenario_at(scenario, None, c.altitude)?;
-    let field = scenario.field();
+    let terrain = scenario.terrain();
     let (disks, ranges) = formation_from(input, &scenario)?;
     let radii: Vec<f64> = ranges.iter().copied().map(sensing_radius).collect();
     let shown = input.display();
-    let certificates = cofre::barrier::certificate::certify_all(field, &disks, &radii)
+    let certificates = cofre::barrier::certificate::certify_all(terrain, &disks, &radii)
         .map_err(|e| anyhow!("{shown}: {e}"))?;
     let certified = certificates.iter().all(|c| c.certified);
     if let Some(id) = svg_out {
@@ -54,7 +54,7 @@ pub(super) fn run(console: &Console, c: &CertifyConfig) -> Result<Outcome> {
                 )));
             }
         }
-        let regions: Vec<_> = field.sites.iter().map(|s| s.region.clone()).collect();
+        let regions: Vec<_> = terrain.sites.iter().map(|s| s.region.clone()).collect();
         outputs.set(
             id,
             cofre::output::svg::render_barrier(

@@ -21,11 +21,11 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
     let (regions, ranges) = match scenario {
         Some(s) => {
             let s = load_scenario_at(s, None, c.altitude)?;
-            let field = s.field();
+            let terrain = s.terrain();
             // Each UAV's own range, from the scenario.
             let ranges = s.move_ranges(&plan);
             (
-                field
+                terrain
                     .sites
                     .iter()
                     .map(|s| s.region.clone())
@@ -62,7 +62,7 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
             {
                 bail!("{}: {problem}", path.display());
             }
-            let field = claimed.build_field()?;
+            let terrain = claimed.build_terrain()?;
             // The plan's own claims: each move's range, else the plan's.
             let ranges: Vec<f64> = plan
                 .moves
@@ -73,13 +73,16 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
                 !(r.is_finite() && **r > 0.0 && **r <= cofre::plan::scenario::MAX_EXTENT)
             }) {
                 bail!(
-                    "{}: field `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
+                    "{}: terrain `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
                     path.display(),
                     cofre::plan::input::Num(*r),
                     cofre::plan::scenario::MAX_EXTENT
                 );
             }
-            (field.sites.into_iter().map(|s| s.region).collect(), ranges)
+            (
+                terrain.sites.into_iter().map(|s| s.region).collect(),
+                ranges,
+            )
         }
     };
     let formation = plan.formation();
@@ -95,7 +98,7 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
         .position(|p| !(p.x.is_finite() && p.y.is_finite()))
     {
         bail!(
-            "{}: field `moves[{i}].to`: not a finite point",
+            "{}: terrain `moves[{i}].to`: not a finite point",
             path.display()
         );
     }

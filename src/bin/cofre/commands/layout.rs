@@ -18,9 +18,9 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
     let mut outputs = Outputs::new(&[path]);
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = load_scenario(path, layout)?;
-    let field = scenario.field();
+    let terrain = scenario.terrain();
     let positions = scenario.positions();
-    let regions: Vec<Shown> = field
+    let regions: Vec<Shown> = terrain
         .sites
         .iter()
         .enumerate()
@@ -42,7 +42,7 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
     if let Some(id) = svg_out {
         outputs.set(
             id,
-            cofre::output::svg::render_layout(field, &positions).into_bytes(),
+            cofre::output::svg::render_layout(terrain, &positions).into_bytes(),
         );
     }
     if json {
@@ -77,7 +77,7 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
 /// `cofre positions`.
 pub(super) fn positions(console: &Console, c: &PositionsConfig) -> Result<Outcome> {
     let scenario = load_scenario(&c.scenario, c.layout)?;
-    let positions = PlanPosition::list(scenario.field(), &scenario.positions());
+    let positions = PlanPosition::list(scenario.terrain(), &scenario.positions());
     console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
     Ok(Outcome::Success)
 }

@@ -333,3 +333,75 @@ proptest! {
         }
     }
 }
+
+/// A layered move's waypoints negated (layers at −2.5 m and −5 m, under
+/// the ground) or at half a layer spacing passed `verify`, and `export`
+/// then wrote them: layers are `k × layer_spacing` above the formation,
+/// k ≥ 1.
+#[test]
+fn layers_under_the_ground_or_between_spacings_fail() {
+    let sb = Sandbox::new();
+    std::fs::copy(
+        crate::common::fixture("dense-yard.geojson"),
+        sb.path("yard.geojson"),
+    )
+    .unwrap();
+    let plan = plan_in(&sb, "yard.geojson", &[]);
+    let layered = plan["moves"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .position(|m| m.get("waypoints").is_some())
+        .expect("the yard's plan flies a layer");
+    let base = plan["moves"][layered]["waypoints"][0][2].as_f64().unwrap();
+    for (what, lift) in [("underground", -1.0), ("half a spacing", 0.5)] {
+        let mut p = plan.clone();
+        for w in p["moves"][layered]["waypoints"].as_array_mut().unwrap() {
+            let z = w[2].as_f64().unwrap();
+            w[2] = (base + (z - base) * lift).into();
+        }
+        sb.write("forged.json", &p.to_string());
+        let run = sb.cofre(&["verify", "yard.geojson", "forged.json"]);
+        assert_eq!(run.code, 1, "{what}: {}", run.stdout);
+        assert!(
+            run.stdout.contains("transit layer"),
+            "{what}: {}",
+            run.stdout
+        );
+        let run = sb.cofre(&[
+            "export",
+            "yard.geojson",
+            "forged.json",
+            "--format",
+            "skybrush",
+            "-o",
+            "show.zip",
+        ]);
+        assert_eq!(run.code, 1, "{what}: {}", run.stderr);
+        assert!(!sb.path("show.zip").exists());
+    }
+}
+
+/// Far from the origin, the old relative tolerance let a plan move two
+/// starts by almost a centimetre and pass a safety distance it does not
+/// keep: the plan's copies must equal the scenario's exactly, and what is
+/// checked is flown from the scenario's own starts.
+#[test]
+fn copies_a_centimetre_off_never_verify() {
+    let sb = Sandbox::new();
+    let x0 = 9.999e6;
+    let uavs: Vec<Value> = (0..6)
+        .map(|i| json!({"id": format!("u{i}"), "x": x0 + 10.0 + 20.0 * i as f64, "y": 5.0}))
+        .collect();
+    let scenario = json!({"region": {"polygon": [[x0, 0], [x0 + 200.0, 0], [x0 + 200.0, 200], [x0, 200]]},
+        "sensing_range": 100, "uavs": uavs});
+    sb.write("far.json", &scenario.to_string());
+    let mut plan = plan_in(&sb, "far.json", &[]);
+    assert_eq!(sb.cofre(&["verify", "far.json", "plan.json"]).code, 0);
+    let x = plan["moves"][0]["from"][0].as_f64().unwrap();
+    plan["moves"][0]["from"][0] = (x + 0.0098).into();
+    sb.write("shifted.json", &plan.to_string());
+    let run = sb.cofre(&["verify", "far.json", "shifted.json"]);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL starts"), "{}", run.stdout);
+}

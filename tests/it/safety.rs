@@ -142,26 +142,16 @@ fn hand_broken_plans_fail_with_the_right_reason() {
         "timing",
     );
     broken(|p| p["moves"][2]["distance"] = 1.0.into(), "distances");
-    // Two UAVs too close at some time: send the second straight through the
-    // first one's start while the first still waits there.
+    // Two UAVs too close at some time: the second claims the first's
+    // position and times, so both arrive there together (what is flown is
+    // the scenario's position of the claimed id, never a claimed point).
     broken(
         |p| {
-            let first_start = p["moves"][0]["from"].clone();
-            p["moves"][0]["depart"] = 1000.0.into();
-            let a = p["moves"][0]["arrive"].as_f64().unwrap();
-            p["moves"][0]["arrive"] = (a + 1000.0).into();
-            p["moves"][0]["delay"] = 1000.0.into();
+            let first = p["moves"][0].clone();
             let m = &mut p["moves"][1];
-            // The second moves to the first's start and back: make it end there.
-            m["to"] = first_start;
-            let (fx, fy) = (
-                m["from"][0].as_f64().unwrap(),
-                m["from"][1].as_f64().unwrap(),
-            );
-            let (tx, ty) = (m["to"][0].as_f64().unwrap(), m["to"][1].as_f64().unwrap());
-            let d = (fx - tx).hypot(fy - ty);
-            m["distance"] = d.into();
-            m["arrive"] = (d / 10.0).into();
+            for key in ["position", "to", "depart", "arrive", "delay"] {
+                m[key] = first[key].clone();
+            }
         },
         "separation",
     );

@@ -12,7 +12,7 @@ use crate::plan::report::{Check, CheckName, Problem, Status};
 /// The certificate check, and the certificates, in region order.
 pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<Certificate>) {
     // The formation is where the moves end.
-    let formation: Vec<Point> = ctx.plan.moves.iter().map(|m| ctx.motion(m).1).collect();
+    let formation: Vec<Point> = ctx.plan.moves.iter().map(|m| ctx.derived(m).1).collect();
     let radii: Vec<f64> = ctx
         .plan
         .moves

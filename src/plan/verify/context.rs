@@ -86,29 +86,31 @@ impl<'a> Context<'a> {
     }
 
     /// Move `m` as the scenario says it must be: from its UAV's start to
-    /// its position (the plan's claims where an id is unknown; those fail).
+    /// its position. Every check of what is flown (separation, coverage,
+    /// the certificate) takes these, never the plan's copies, which the
+    /// `starts` and `targets` checks compare exactly. Only for an id the
+    /// scenario does not know (which fails its own check) is the plan's
+    /// claim taken, and a claim beyond any valid coordinate (4 ×
+    /// [`MAX_EXTENT`]) then stands at the origin.
     pub fn derived(&self, m: &Move) -> (Point, Point) {
-        let from = self.start_of.get(m.uav.as_str()).copied().unwrap_or(m.from);
-        let to = self
-            .position_at
-            .get(m.position.as_str())
-            .copied()
-            .unwrap_or(m.to);
-        (from, to)
-    }
-
-    /// Move `m` as the plan describes it, but for coordinates beyond any
-    /// valid one (see the module docs): what would be flown.
-    pub fn motion(&self, m: &Move) -> (Point, Point) {
-        let sane = |claimed: Point, truth: Point| {
+        let sane = |claimed: Point| {
             let bound = 4.0 * MAX_EXTENT;
             if claimed.x.abs() <= bound && claimed.y.abs() <= bound {
                 claimed
             } else {
-                truth
+                Point::new(0.0, 0.0)
             }
         };
-        let (from, to) = self.derived(m);
-        (sane(m.from, from), sane(m.to, to))
+        let from = self
+            .start_of
+            .get(m.uav.as_str())
+            .copied()
+            .unwrap_or_else(|| sane(m.from));
+        let to = self
+            .position_at
+            .get(m.position.as_str())
+            .copied()
+            .unwrap_or_else(|| sane(m.to));
+        (from, to)
     }
 }

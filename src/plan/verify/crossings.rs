@@ -13,7 +13,7 @@ pub(super) fn segments(ctx: &Context<'_>) -> Vec<Segment> {
         .moves
         .iter()
         .map(|m| {
-            let (a, b) = ctx.motion(m);
+            let (a, b) = ctx.derived(m);
             Segment::new(a, b)
         })
         .collect()

@@ -7,11 +7,12 @@
 //! range, the safety distance and the speed. The plan's own copies of those
 //! facts, its moves, times, delays and summary are *claims*, each compared
 //! with what was derived. The separation, the barrier and the certificate
-//! are computed for the motion the plan describes (what would be flown if
-//! it were loaded), against the scenario's safety distance, region and
-//! range, with idle UAVs at their derived starts; a coordinate beyond any
-//! valid one (4 × [`crate::plan::scenario::MAX_EXTENT`]) is replaced by the
-//! derived value there, and fails its own check.
+//! are computed from the scenario's own numbers — each move from its UAV's
+//! start to its position as the scenario gives them, at the plan's times —
+//! against the scenario's safety distance, region and range, with idle
+//! UAVs at their starts; the plan's copies of those coordinates must equal
+//! them exactly (plans are written with every bit), so that what is
+//! verified is what an export flies.
 //!
 //! A repair plan ([`crate::plan::repair`]) starts from where an earlier plan
 //! left the fleet. That starting state is never read from the repair plan
@@ -32,9 +33,12 @@
 //! positions).
 //!
 //! # Tolerances
-//! Coordinates, distances and times are compared with a relative tolerance
-//! of [`TOLERANCE`] (plans are written with full `f64` precision, so an
-//! honest plan matches to rounding). Barrier gaps shorter than
+//! The plan's copies of starts, positions and a repair's formation are
+//! compared exactly. Distances, times, ranges and other derived numbers are
+//! compared with a relative tolerance of [`TOLERANCE`] (plans are written
+//! with full `f64` precision, so an honest plan matches to rounding).
+//! A transit layer's height must be `k × layer_spacing` (`k ≥ 1`, to the
+//! tolerance) above the formation altitude. Barrier gaps shorter than
 //! `TOLERANCE · D` are ignored. Separation is exact: a pair closer than the
 //! safety distance by any amount fails.
 
@@ -65,10 +69,6 @@ pub const TOLERANCE: f64 = 1e-9;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TOLERANCE * (1.0 + a.abs().max(b.abs()))
-}
-
-fn close_point(a: Point, b: Point) -> bool {
-    close(a.x, b.x) && close(a.y, b.y)
 }
 
 /// Lists at most a few items, then how many more.

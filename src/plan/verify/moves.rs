@@ -2,7 +2,7 @@
 //! its UAV is, ends on its position, and claims its true length.
 
 use super::context::Context;
-use super::{close, close_point, verdict};
+use super::{close, verdict};
 use crate::plan::report::{Check, CheckName, Problem};
 
 /// Every move starts where its UAV is.
@@ -10,7 +10,7 @@ pub(super) fn starts(ctx: &Context<'_>) -> Check {
     let mut wrong = Vec::new();
     for m in &ctx.plan.moves {
         if let Some(&s) = ctx.start_of.get(m.uav.as_str())
-            && !close_point(m.from, s)
+            && m.from != s
         {
             wrong.push(Problem::uav(
                 &m.uav,
@@ -33,7 +33,7 @@ pub(super) fn targets(ctx: &Context<'_>) -> Check {
     let mut wrong = Vec::new();
     for m in &ctx.plan.moves {
         if let Some(&p) = ctx.position_at.get(m.position.as_str())
-            && !close_point(m.to, p)
+            && m.to != p
         {
             wrong.push(
                 Problem::uav(

@@ -2,7 +2,7 @@
 //! scenario gives, in order, with their places, edges and regions.
 
 use super::context::Context;
-use super::{close_point, verdict};
+use super::verdict;
 use crate::barrier::potential_positions::position_id;
 use crate::geometry::Point;
 use crate::plan::report::{Check, CheckName, Problem};
@@ -21,7 +21,7 @@ pub(super) fn check(ctx: &Context<'_>) -> Check {
     for (i, (listed, p)) in plan.positions.iter().zip(positions).enumerate() {
         let region = &ctx.terrain.sites[p.region()].region.id;
         if listed.id != position_id(i)
-            || !close_point(Point::new(listed.x, listed.y), p.point)
+            || Point::new(listed.x, listed.y) != p.point
             || listed.barriers != p.barriers()
             || listed.region.as_ref().is_some_and(|r| r != region)
             || listed.edge.is_some_and(|e| e != p.origins[0].edge + 1)

@@ -1,7 +1,7 @@
 //! The `repair` check: a repair plan starts where its base plans left the
 //! fleet, less the UAVs it names as failed.
 
-use super::{close_point, some, verdict};
+use super::{some, verdict};
 use crate::geometry::Point;
 use crate::plan::Plan;
 use crate::plan::report::{Check, CheckName, Problem, Status};
@@ -64,7 +64,7 @@ pub(super) fn check(
             Some(_) if !listed.insert(s.uav.as_str()) => {
                 Some(format!("UAV \"{}\" is listed twice", s.uav))
             }
-            Some(&p) if !close_point(at, p) => Some(format!(
+            Some(&p) if at != p => Some(format!(
                 "UAV \"{}\" recorded at ({}, {}) but the base plan leaves it at ({}, {})",
                 s.uav, at.x, at.y, p.x, p.y
             )),

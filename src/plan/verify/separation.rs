@@ -27,7 +27,7 @@ pub(super) fn flights(ctx: &Context<'_>) -> Flights {
     let mut ids = Vec::new();
     let mut trajectories = Vec::new();
     for m in &plan.moves {
-        let (from, to) = ctx.motion(m);
+        let (from, to) = ctx.derived(m);
         ids.push(m.uav.clone());
         let mut flight = Trajectory::planar(from, to, m.depart, m.arrive);
         if let Some(Ok((layer, climb))) = m

@@ -166,10 +166,10 @@ fn no_move_faster_than_its_uav() {
 #[test]
 fn two_uavs_meeting_fail_separation_with_the_time() {
     let v = forged(|p| {
-        // u1 flies to where u2 goes, at u2's times.
-        let (to, depart, arrive) = (p.moves[1].to, p.moves[1].depart, p.moves[1].arrive);
+        // u1 claims u2's position: the two UAVs meet there.
+        let (position, to) = (p.moves[1].position.clone(), p.moves[1].to);
         let m = &mut p.moves[0];
-        (m.to, m.depart, m.arrive) = (to, depart, arrive);
+        (m.position, m.to) = (position, to);
     });
     fails(&v, CheckName::Separation, None);
     let c = check(&v, CheckName::Separation);
@@ -183,10 +183,11 @@ fn two_uavs_meeting_fail_separation_with_the_time() {
 
 #[test]
 fn a_formation_with_a_hole_fails_the_barrier_and_the_certificate() {
-    // Every UAV claims to end far outside: the region stays uncovered.
+    // Every UAV claims one position: the rest of the region is open.
     let v = forged(|p| {
-        for (i, m) in p.moves.iter_mut().enumerate() {
-            m.to = Point::new(5000.0 + 10.0 * i as f64, 5000.0);
+        let (position, to) = (p.moves[0].position.clone(), p.moves[0].to);
+        for m in &mut p.moves {
+            (m.position, m.to) = (position.clone(), to);
         }
     });
     fails(&v, CheckName::Barrier, None);
@@ -201,6 +202,44 @@ fn the_summary_is_a_claim() {
     fails(&v, CheckName::Summary, None);
     let v = forged(|p| p.summary.layers = 2);
     fails(&v, CheckName::Summary, None);
+}
+
+/// What is flown is what the scenario says: a plan that shifts a start by
+/// a hair fails `starts` (its copies are compared exactly), and its
+/// separation is computed from the scenario's start, not the shifted one.
+#[test]
+fn copies_must_equal_the_scenarios_and_are_never_flown() {
+    let (scenario, mut plan) = demo();
+    let honest = verify(&scenario, &plan, &[]);
+    plan.moves[0].from.x = f64::from_bits(plan.moves[0].from.x.to_bits() + 1);
+    let v = verify(&scenario, &plan, &[]);
+    fails(&v, CheckName::Starts, Some("u1"));
+    assert_eq!(v.closest, honest.closest);
+}
+
+/// Transit layers lie `k × layer_spacing` above the formation, k ≥ 1: an
+/// underground layer or one of half a spacing fails.
+#[test]
+fn layers_are_whole_spacings_above_the_formation() {
+    let (scenario, plan) = demo();
+    let climb = 3.0 / scenario.vertical_speed();
+    for h in [-3.0, 1.5, 3.0] {
+        let mut forged = plan.clone();
+        let m = &mut forged.moves[0];
+        let (f, t, d) = (m.from, m.to, m.depart);
+        m.arrive += 2.0 * climb;
+        let a = m.arrive;
+        m.waypoints = Some(vec![
+            [f.x, f.y, 0.0, d],
+            [f.x, f.y, h, d + climb],
+            [t.x, t.y, h, a - climb],
+            [t.x, t.y, 0.0, a],
+        ]);
+        let v = verify(&scenario, &forged, &[]);
+        let timing = check(&v, CheckName::Timing);
+        let refused = timing.detail.contains("transit layer");
+        assert_eq!(refused, h != 3.0, "{h}: {}", timing.detail);
+    }
 }
 
 #[test]

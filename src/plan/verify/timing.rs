@@ -43,6 +43,16 @@ pub(super) fn check(ctx: &Context<'_>) -> (Check, Vec<f64>) {
         if let Some(w) = &m.waypoints {
             match layer_of(w, m.from, m.to, m.depart, m.arrive, ctx.altitude) {
                 Ok((h, c)) => {
+                    // A layer `k × layer_spacing` above the formation, k ≥ 1.
+                    let spacing = scenario.layer_spacing();
+                    let k = (h / spacing).round();
+                    if !(h > 0.0 && k >= 1.0 && close(h, k * spacing)) {
+                        timing.push(problem(format!(
+                            "{}: transit layer {h} m above the formation altitude; layers are k × {spacing} m above it (k ≥ 1)",
+                            m.uav
+                        )));
+                        continue;
+                    }
                     let vertical = h.abs() / c;
                     fastest_vertical = fastest_vertical.max(vertical);
                     if vertical > scenario.vertical_speed() * (1.0 + TOLERANCE) {

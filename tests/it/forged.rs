@@ -364,7 +364,7 @@ fn layers_under_the_ground_or_between_spacings_fail() {
         let run = sb.cofre(&["verify", "yard.geojson", "forged.json"]);
         assert_eq!(run.code, 1, "{what}: {}", run.stdout);
         assert!(
-            run.stdout.contains("transit layer"),
+            run.stdout.contains("FAIL timing") && run.stdout.contains("layers are k ×"),
             "{what}: {}",
             run.stdout
         );

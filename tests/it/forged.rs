@@ -405,3 +405,45 @@ fn copies_a_centimetre_off_never_verify() {
     assert_eq!(run.code, 1, "{}", run.stdout);
     assert!(run.stdout.contains("FAIL starts"), "{}", run.stdout);
 }
+
+/// A plan flown at a sensor cone's verified altitude exported at another
+/// (its footprint no longer the barrier's) was written without a word, and
+/// `certify` and `intrude` judged a plan made at `--altitude 100` with the
+/// scenario's default: each now compares the plan with the scenario.
+#[test]
+fn a_sensor_formation_is_judged_and_flown_at_its_altitude() {
+    let sb = Sandbox::new();
+    let uavs: Vec<Value> = (0..80)
+        .map(|i| json!({"id": format!("u{i}"), "x": 10.0 + 12.0 * (i % 40) as f64, "y": 480.0 + 40.0 * (i / 40) as f64}))
+        .collect();
+    let scenario = json!({"region": {"width": 1000, "height": 1000},
+        "sensor": {"half_angle_deg": 40, "max_range": 200}, "altitude": 50, "uavs": uavs});
+    sb.write("s.json", &scenario.to_string());
+    let run = sb.cofre(&["plan", "s.json", "-o", "p.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    sb.cofre(&[
+        "export",
+        "s.json",
+        "p.json",
+        "--format",
+        "skybrush",
+        "-o",
+        "show.zip",
+        "--altitude",
+        "20",
+    ])
+    .assert_bad_input(&["--altitude 20", "sensor"]);
+    assert!(!sb.path("show.zip").exists());
+    let run = sb.cofre(&["plan", "s.json", "--altitude", "auto", "-o", "pauto.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    sb.cofre(&["certify", "s.json", "pauto.json"])
+        .assert_bad_input(&["pauto.json", "not a plan of this scenario"]);
+    sb.cofre(&["intrude", "s.json", "pauto.json", "--paths", "10"])
+        .assert_bad_input(&["pauto.json", "not a plan of this scenario"]);
+    // At the altitude it was made with, both judge it.
+    assert_eq!(
+        sb.cofre(&["certify", "s.json", "pauto.json", "--altitude", "auto"])
+            .code,
+        0
+    );
+}

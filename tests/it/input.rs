@@ -345,3 +345,21 @@ proptest! {
         }
     }
 }
+
+/// A UAV's own sensing range of 400 m beside a cone whose `max_range` is
+/// 300 m was accepted (and ignored the altitude): the cone sets every
+/// UAV's range, so a range of its own beside it is refused by name.
+#[test]
+fn a_uav_range_beside_a_sensor_cone_is_refused() {
+    let sb = Sandbox::new();
+    let mut uavs: Vec<Value> = (0..80)
+        .map(|i| json!({"id": format!("u{i}"), "x": 10.0 + 12.0 * (i % 40) as f64, "y": 480.0 + 40.0 * (i / 40) as f64}))
+        .collect();
+    uavs[3]["sensing_range"] = json!(400);
+    let scenario = json!({"region": {"width": 1000, "height": 1000},
+        "sensor": {"half_angle_deg": 40, "max_range": 300}, "uavs": uavs});
+    sb.write("s.json", &scenario.to_string());
+    sb.cofre(&["plan", "s.json", "-o", "p.json"])
+        .assert_bad_input(&["s.json", "uavs[3].sensing_range", "sensor"]);
+    assert!(!sb.path("p.json").exists());
+}

@@ -336,7 +336,7 @@ enum Command {
         /// Layout of every region, as the plan was made with (verification against SCENARIO).
         #[arg(long, value_enum)]
         layout: Option<LayoutKind>,
-        /// Formation altitude, metres above home (default: the plan's).
+        /// Formation altitude, metres above home (default: the plan's; with a sensor cone in SCENARIO only its verified altitude).
         #[arg(long)]
         altitude: Option<f64>,
         /// How long each UAV holds at its position, seconds.

@@ -104,6 +104,15 @@ pub enum Invalidity {
         /// The limit, [`MAX_POSITIONS`](super::MAX_POSITIONS).
         limit: usize,
     },
+    /// A UAV's own sensing range beside the scenario's sensor cone, which
+    /// sets every UAV's range (its footprint at the formation altitude).
+    #[error(
+        "field `uavs[{index}].sensing_range`: the scenario's `sensor` sets every UAV's range (its ground footprint at the formation altitude); a UAV's own range beside it is refused"
+    )]
+    RangeBesideSensor {
+        /// The UAV's index.
+        index: usize,
+    },
     /// A mixed fleet's range classes give too many positions together.
     #[error(
         "field `uavs`: the fleet's {classes} sensing ranges give {count} potential positions over all their range classes, more than the limit of {limit}"
@@ -295,7 +304,9 @@ impl Invalidity {
             | NonFiniteCoordinate { index, .. }
             | OutsideRegion { index, .. } => Some(format!("uavs[{index}]")),
             DuplicateId { second, .. } => Some(format!("uavs[{second}]")),
-            UavTooManyPositions { index, .. } => Some(format!("uavs[{index}].sensing_range")),
+            UavTooManyPositions { index, .. } | RangeBesideSensor { index } => {
+                Some(format!("uavs[{index}].sensing_range"))
+            }
             BadSafetyDistance(_) => Some("safety_distance".into()),
             RangeBelowSafety { .. } | TooManyPositions { .. } => Some("sensing_range".into()),
             NoUavs | TooManyUavs { .. } | TooClose { .. } | TooFewUavs { .. } => {

@@ -353,7 +353,9 @@ impl Validation for ScenarioFile {
                     report!(e);
                 }
             }
-            if let Some(r) = uav.sensing_range {
+            if uav.sensing_range.is_some() && self.sensor.is_some() {
+                report!(Invalidity::RangeBesideSensor { index });
+            } else if let Some(r) = uav.sensing_range {
                 let name = format!("uavs[{index}].sensing_range");
                 let least = MIN_RANGE.max(if safety_ok { safety } else { 0.0 });
                 if let Some(e) = positive(&name, r).or_else(|| {

@@ -148,6 +148,24 @@ pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification 
     verify_from(scenario, plan, &fleet, !bases.is_empty())
 }
 
+/// The `scenario` check alone: whether `plan` was made for `scenario` (its
+/// copies of the regions, frame, altitude, sensing range, safety distance,
+/// speed and spacing), for the commands that take a plan's formation
+/// without verifying it all (`certify`, `intrude`).
+///
+/// # Examples
+/// ```
+/// use cofre::{Planner, Scenario, plan::{report::Status, verify::made_for}};
+/// let s = Scenario::load("data/demo-scenario.json".as_ref()).unwrap();
+/// let mut plan = Planner::new(&s).plan().unwrap().plan;
+/// assert_eq!(made_for(&s, &plan).status, Status::Pass);
+/// plan.altitude = Some(100.0);
+/// assert_eq!(made_for(&s, &plan).status, Status::Fail);
+/// ```
+pub fn made_for(scenario: &Scenario, plan: &Plan) -> Check {
+    scenario::check(&Context::new(scenario, plan, scenario.uavs()))
+}
+
 /// The fleet as `plan` leaves it, given where it was when the plan began
 /// (`start`, before any failure the plan records): failed UAVs gone, UAVs
 /// that serve a position on it (the scenario's position, not the plan's

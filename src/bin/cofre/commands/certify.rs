@@ -111,7 +111,10 @@ fn formation_from(path: &Path, scenario: &Scenario) -> Result<(Vec<Point>, Vec<f
             let ranges = vec![scenario.sensing_range(); p.len()];
             (p, ranges)
         }
-        Disks::Plan(plan) => (plan.formation(), scenario.move_ranges(&plan)),
+        Disks::Plan(plan) => {
+            made_for(path, scenario, &plan)?;
+            (plan.formation(), scenario.move_ranges(&plan))
+        }
     })
 }
 

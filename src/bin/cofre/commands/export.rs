@@ -59,6 +59,17 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
     match scenario {
         Some(path) => {
             let scenario = load_scenario(path, flags.layout)?;
+            // A sensor cone sees what its altitude lets it: flying the
+            // formation elsewhere than it was verified breaks the barrier.
+            if let (Some(asked), Some(_)) = (flags.altitude, scenario.sensor()) {
+                let verified = scenario.altitude().unwrap_or(0.0);
+                if asked != verified {
+                    bail!(
+                        "--altitude {asked}: {} flies a sensor cone whose footprint is verified at {verified} m; another altitude changes what the sensors see (plan again with --altitude {asked})",
+                        path.display()
+                    );
+                }
+            }
             let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
             if !v.passed {
                 let failed: Vec<String> = v

@@ -21,6 +21,7 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
     let (regions, ranges) = match scenario {
         Some(s) => {
             let s = load_scenario_at(s, None, c.altitude)?;
+            made_for(path, &s, &plan)?;
             let terrain = s.terrain();
             // Each UAV's own range, from the scenario.
             let ranges = s.move_ranges(&plan);

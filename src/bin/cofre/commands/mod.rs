@@ -124,6 +124,20 @@ fn load_scenario_at(
     Err(edited.into())
 }
 
+/// Refuses a plan made for another scenario (or another `--altitude`): its
+/// formation would be judged with the wrong ranges.
+fn made_for(path: &Path, scenario: &Scenario, plan: &Plan) -> Result<()> {
+    let check = cofre::plan::verify::made_for(scenario, plan);
+    if check.status == Status::Fail {
+        bail!(
+            "{}: not a plan of this scenario ({}); give the scenario and --altitude it was made with",
+            path.display(),
+            check.detail
+        );
+    }
+    Ok(())
+}
+
 /// Loads the base plans of a repair, oldest first.
 fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
     bases.iter().map(|b| Ok(Plan::load(b)?)).collect()

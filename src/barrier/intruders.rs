@@ -24,36 +24,36 @@ use crate::geometry::random::unit;
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::SeedableRng;
 use serde::Serialize;
+use strum::VariantArray;
 
-/// A penetration type.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+/// A penetration type, named `I1`, `I2`, `I3` (the paper's) and `random`;
+/// [`strum::VariantArray::VARIANTS`] lists them in report order.
+#[derive(
+    Clone, Copy, Debug, PartialEq, Eq, Serialize, strum::IntoStaticStr, strum::VariantArray,
+)]
 pub enum Kind {
     /// I1: top to bottom.
     #[serde(rename = "I1")]
+    #[strum(serialize = "I1")]
     TopDown,
     /// I2: left to right.
     #[serde(rename = "I2")]
+    #[strum(serialize = "I2")]
     SideToSide,
     /// I3: enters, turns, leaves by an adjacent side.
     #[serde(rename = "I3")]
+    #[strum(serialize = "I3")]
     Turning,
     /// Any side to any other, through random waypoints.
     #[serde(rename = "random")]
+    #[strum(serialize = "random")]
     Random,
 }
 
 impl Kind {
-    /// All four, in report order.
-    pub const ALL: [Kind; 4] = [Kind::TopDown, Kind::SideToSide, Kind::Turning, Kind::Random];
-
     /// `I1`, `I2`, `I3`, `random`.
     pub fn name(self) -> &'static str {
-        match self {
-            Kind::TopDown => "I1",
-            Kind::SideToSide => "I2",
-            Kind::Turning => "I3",
-            Kind::Random => "random",
-        }
+        self.into()
     }
 
     /// A few words on the type in `region` (rectangles and polygons differ:
@@ -107,7 +107,7 @@ pub struct IntrusionReport {
     pub seed: u64,
     /// Paths per type.
     pub paths: usize,
-    /// One report per type, in [`Kind::ALL`] order.
+    /// One report per type, in report order ([`Kind`]).
     pub kinds: Vec<KindReport>,
     /// True when every path was detected.
     pub all_detected: bool,
@@ -328,8 +328,9 @@ pub fn simulate<'a>(
         .max((hi.x - lo.x).max(hi.y - lo.y) / 64.0)
         .max(f64::MIN_POSITIVE);
     let index = DiskIndex::new(formation, radii, cell);
-    let kinds: Vec<KindReport> = Kind::ALL
-        .into_iter()
+    let kinds: Vec<KindReport> = Kind::VARIANTS
+        .iter()
+        .copied()
         .map(|kind| {
             let mut report = KindReport {
                 kind,
@@ -373,7 +374,7 @@ mod tests {
     fn paths_start_and_end_on_the_sides_they_claim() {
         let region = Region::new(300.0, 200.0);
         let mut rng = ChaCha8Rng::seed_from_u64(3);
-        for kind in Kind::ALL {
+        for kind in Kind::VARIANTS.iter().copied() {
             for _ in 0..200 {
                 let path = random_path(&region, kind, &mut rng).unwrap();
                 assert!(
@@ -419,7 +420,7 @@ mod tests {
         .unwrap();
         let mut rng = ChaCha8Rng::seed_from_u64(8);
         let mut flown = 0;
-        for kind in Kind::ALL {
+        for kind in Kind::VARIANTS.iter().copied() {
             for _ in 0..100 {
                 let Some(path) = random_path(&l, kind, &mut rng) else {
                     continue;

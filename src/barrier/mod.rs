@@ -36,9 +36,9 @@ pub struct Site {
 /// ```
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
-/// assert_eq!(field.zone_of(Point::new(500.0, 900.0)), Some(0)); // the paper's zone 1
-/// assert!(field.may_start_at(Point::new(0.0, 0.0)));
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// assert_eq!(terrain.zone_of(Point::new(500.0, 900.0)), Some(0)); // the paper's zone 1
+/// assert!(terrain.may_start_at(Point::new(0.0, 0.0)));
 /// ```
 #[derive(Clone, Debug, PartialEq)]
 pub struct Terrain {

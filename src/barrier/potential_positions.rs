@@ -221,7 +221,7 @@ impl Spacing {
     }
 }
 
-/// Algorithm 1 with merging over every layout edge of `field`: the kept
+/// Algorithm 1 with merging over every layout edge of `terrain`: the kept
 /// potential positions, in numbering order (see the module docs), spaced
 /// as `spacing` says: one spacing `r` for every edge (an `f64`: the
 /// paper's), or edge by edge ([`Spacing`]).
@@ -238,10 +238,10 @@ impl Spacing {
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::barrier::potential_positions::{Spacing, potential_positions};
 /// // The paper's Fig. 4(a): eight positions per diagonal, sixteen in all.
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
-/// assert_eq!(potential_positions(&field, 180.0, 3.0).len(), 16);
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// assert_eq!(potential_positions(&terrain, 180.0, 3.0).len(), 16);
 /// // L1 every 180 m (8 positions), L2 every 250 m (6).
-/// let p = potential_positions(&field, Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
+/// let p = potential_positions(&terrain, Spacing::uniform(180.0).with_edge(0, 1, 250.0), 3.0);
 /// assert_eq!(p.len(), 14);
 /// ```
 pub fn potential_positions(

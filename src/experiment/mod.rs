@@ -78,11 +78,11 @@ impl Job {
     /// `long_factor` times farther.
     ///
     /// # Errors
-    /// As [`crate::plan::generate::generate`].
-    pub fn scenario(
-        &self,
-    ) -> Result<crate::plan::scenario::Scenario, crate::plan::generate::GenerateError> {
-        let mut s = crate::plan::generate::generate_file(&self.params())?;
+    /// [`InstanceError`]: what [`crate::plan::generate::generate`] refuses,
+    /// or the mixed fleet's first broken rule.
+    pub fn scenario(&self) -> Result<crate::plan::scenario::Scenario, InstanceError> {
+        let mut s = crate::plan::generate::generate_file(&self.params())
+            .map_err(InstanceError::Generate)?;
         let fast = (self.fast_fraction * s.uavs.len() as f64).round() as usize;
         for u in s.uavs.iter_mut().take(fast) {
             u.speed = Some(self.speed * self.fast_factor);
@@ -91,8 +91,7 @@ impl Job {
         for u in s.uavs.iter_mut().rev().take(long) {
             u.sensing_range = Some(self.sensing_range * self.long_factor);
         }
-        crate::plan::scenario::Scenario::new(s)
-            .map_err(crate::plan::generate::GenerateError::Invalid)
+        crate::plan::scenario::Scenario::new(s).map_err(InstanceError::Invalid)
     }
 
     /// The generator parameters that make this instance.
@@ -362,6 +361,17 @@ pub fn runs(sweep: &Sweep) -> Vec<(Solver, Timing)> {
     out
 }
 
+/// Why an instance could not be made.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum InstanceError {
+    /// The generator refused its parameters.
+    #[error("generate: {0}")]
+    Generate(crate::plan::generate::GenerateError),
+    /// The generated fleet, mixed, breaks a scenario rule.
+    #[error("the scenario: {0}")]
+    Invalid(crate::plan::scenario::Invalidity),
+}
+
 /// Solves one instance with every (solver, timing) pair and every
 /// deconfliction mode (modes innermost).
 pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) -> Vec<Row> {
@@ -378,7 +388,7 @@ pub fn run_job(job: &Job, runs: &[(Solver, Timing)], modes: &[Deconfliction]) ->
             return runs
                 .iter()
                 .flat_map(|&r| modes.iter().map(move |&d| (r, d)))
-                .map(|(r, d)| row(r, d, Outcome::Error(format!("generate: {e}"))))
+                .map(|(r, d)| row(r, d, Outcome::Error(e.to_string())))
                 .collect();
         }
     };
@@ -445,8 +455,16 @@ impl Shard {
     }
 }
 
+/// Text that is not a slice `I/N` of a sweep.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{text:?} is not I/N with 1 <= I <= N <= {}", Shard::MAX_COUNT)]
+pub struct ShardError {
+    /// The text.
+    pub text: String,
+}
+
 impl std::str::FromStr for Shard {
-    type Err = String;
+    type Err = ShardError;
 
     /// Reads `I/N` with 1 ≤ I ≤ N ≤ [`Shard::MAX_COUNT`].
     ///
@@ -456,12 +474,9 @@ impl std::str::FromStr for Shard {
     /// assert_eq!("2/4".parse::<Shard>(), Ok(Shard { index: 2, count: 4 }));
     /// assert!("0/4".parse::<Shard>().is_err() && "5/4".parse::<Shard>().is_err());
     /// ```
-    fn from_str(text: &str) -> Result<Shard, String> {
-        let bad = || {
-            format!(
-                "{text:?} is not I/N with 1 <= I <= N <= {}",
-                Shard::MAX_COUNT
-            )
+    fn from_str(text: &str) -> Result<Shard, ShardError> {
+        let bad = || ShardError {
+            text: text.to_string(),
         };
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
         let (index, count) = (

@@ -497,8 +497,8 @@ pub fn render_fleet(scenario: &Scenario, fleet: &[Uav], plan: &Plan) -> String {
 /// ```
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::barrier::potential_positions::potential_positions;
-/// let field = Terrain::single(Region::new(800.0, 400.0), LayoutKind::Steiner).unwrap();
-/// let svg = cofre::output::svg::render_layout(&field, &potential_positions(&field, 50.0, 3.0));
+/// let terrain = Terrain::single(Region::new(800.0, 400.0), LayoutKind::Steiner).unwrap();
+/// let svg = cofre::output::svg::render_layout(&terrain, &potential_positions(&terrain, 50.0, 3.0));
 /// assert!(svg.contains("steiner"));
 /// ```
 pub fn render_layout(

@@ -260,6 +260,30 @@ pub struct Move {
     pub sensing_range: Option<f64>,
 }
 
+/// Why a move's waypoints are not a layered move's.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum LayerError {
+    /// Not four waypoints.
+    #[error("{0} waypoints; a layered move has 4 (up, leg, leg, down)")]
+    Count(usize),
+    /// Four waypoints of another shape.
+    #[error(
+        "waypoints {waypoints:?} are not up over the start at {}, a level leg, and down over the position at {} from the formation altitude {altitude}",
+        crate::geometry::Num(*.depart),
+        crate::geometry::Num(*.arrive)
+    )]
+    Shape {
+        /// The waypoints.
+        waypoints: Vec<[f64; 4]>,
+        /// The move's departure.
+        depart: f64,
+        /// Its arrival.
+        arrive: f64,
+        /// The formation altitude.
+        altitude: f64,
+    },
+}
+
 /// A layered move's waypoints, checked: `(layer height h, climb time c)`
 /// when `waypoints` have the shape [`Move::waypoints`] describes for a
 /// move from `from` to `to`, `depart` to `arrive`, at formation altitude
@@ -281,12 +305,9 @@ pub fn layer_of(
     depart: f64,
     arrive: f64,
     altitude: f64,
-) -> Result<(f64, f64), String> {
+) -> Result<(f64, f64), LayerError> {
     let [w0, w1, w2, w3] = waypoints else {
-        return Err(format!(
-            "{} waypoints; a layered move has 4 (up, leg, leg, down)",
-            waypoints.len()
-        ));
+        return Err(LayerError::Count(waypoints.len()));
     };
     let near = |a: f64, b: f64| (a - b).abs() <= 1e-9 * (1.0 + a.abs().max(b.abs()));
     let at = |w: &[f64; 4], p: Point| near(w[0], p.x) && near(w[1], p.y);
@@ -309,11 +330,12 @@ pub fn layer_of(
     if ok {
         Ok((h, c))
     } else {
-        Err(format!(
-            "waypoints {waypoints:?} are not up over the start at {}, a level leg, and down over the position at {} from the formation altitude {altitude}",
-            crate::geometry::Num(depart),
-            crate::geometry::Num(arrive)
-        ))
+        Err(LayerError::Shape {
+            waypoints: waypoints.to_vec(),
+            depart,
+            arrive,
+            altitude,
+        })
     }
 }
 
@@ -746,7 +768,8 @@ impl Plan {
     pub fn spaced(
         scenario: &Scenario,
         positions: &[PotentialPosition],
-        (spacing, mixed): (&crate::barrier::potential_positions::Spacing, bool),
+        spacing: &crate::barrier::potential_positions::Spacing,
+        mixed: bool,
         solver: MadeBy,
         assignment: &Assignment,
         timing: Timing,

@@ -202,7 +202,8 @@ fn plan(
     let mut plan = Plan::spaced(
         scenario,
         &positions,
-        (&spacing, scenario.mixed_ranges()),
+        &spacing,
+        scenario.mixed_ranges(),
         solver.into(),
         &assignment,
         timing,
@@ -617,7 +618,8 @@ fn reassign(
         let mut candidate = Plan::spaced(
             scenario,
             &positions,
-            (&spacing, scenario.mixed_ranges()),
+            &spacing,
+            scenario.mixed_ranges(),
             plan.solver,
             &assignment,
             timing,

@@ -194,7 +194,8 @@ pub fn repair(
     let mut plan = Plan::spaced(
         &survivors,
         &positions,
-        (&spacing, scenario.mixed_ranges()),
+        &spacing,
+        scenario.mixed_ranges(),
         crate::plan::MadeBy::Repair,
         &assignment,
         timing,

@@ -7,7 +7,6 @@
 use crate::barrier::certificate::Certificate;
 use crate::barrier::failures::FailureReport;
 use serde::{Deserialize, Serialize};
-use std::fmt;
 
 /// The outcome of one check.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -33,9 +32,22 @@ impl Status {
     }
 }
 
-/// Which property a check is about, in report order.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+/// Which property a check is about, in report order; named in lower case
+/// in reports.
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    Hash,
+    Serialize,
+    Deserialize,
+    strum::Display,
+    strum::IntoStaticStr,
+)]
 #[serde(rename_all = "lowercase")]
+#[strum(serialize_all = "lowercase")]
 pub enum CheckName {
     /// A repair plan: its base plans verified, and its recorded formation
     /// equal to where they left the fleet.
@@ -81,31 +93,7 @@ pub enum CheckName {
 impl CheckName {
     /// The name as reports print it.
     pub fn as_str(self) -> &'static str {
-        match self {
-            CheckName::Repair => "repair",
-            CheckName::Scenario => "scenario",
-            CheckName::Positions => "positions",
-            CheckName::Filled => "filled",
-            CheckName::Uavs => "uavs",
-            CheckName::Starts => "starts",
-            CheckName::Targets => "targets",
-            CheckName::Distances => "distances",
-            CheckName::Timing => "timing",
-            CheckName::Crossings => "crossings",
-            CheckName::Layers => "layers",
-            CheckName::Separation => "separation",
-            CheckName::Ranges => "ranges",
-            CheckName::Barrier => "barrier",
-            CheckName::Certificate => "certificate",
-            CheckName::Summary => "summary",
-            CheckName::Failures => "failures",
-        }
-    }
-}
-
-impl fmt::Display for CheckName {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(self.as_str())
+        self.into()
     }
 }
 

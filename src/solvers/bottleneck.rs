@@ -137,10 +137,10 @@ fn hopcroft_karp(adjacency: &[Vec<u32>], columns: usize) -> usize {
 /// use cofre::barrier::potential_positions::potential_positions;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{bottleneck, Instance};
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-/// let positions = potential_positions(&field, 80.0, 3.0);
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&terrain, 80.0, 3.0);
 /// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
-/// let a = bottleneck(&Instance { terrain: &field, starts: &starts, positions: &positions }).unwrap();
+/// let a = bottleneck(&Instance { terrain: &terrain, starts: &starts, positions: &positions }).unwrap();
 /// assert_eq!(a.fates.len(), 4);
 /// ```
 pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
@@ -205,12 +205,12 @@ fn least_threshold(n: usize, m: usize, weight: &(dyn Fn(usize, usize) -> f64 + S
 /// use cofre::barrier::potential_positions::potential_positions;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{bottleneck::makespan, Fate, Instance};
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// // r > D: two positions, the corners (100, 0) and (100, 100).
-/// let positions = potential_positions(&field, 200.0, 0.0);
+/// let positions = potential_positions(&terrain, 200.0, 0.0);
 /// // A slow UAV near (100, 0) and a fast one far away.
 /// let starts = [Point::new(90.0, 10.0), Point::new(0.0, 50.0), Point::new(95.0, 60.0)];
-/// let a = makespan(&Instance { terrain: &field, starts: &starts, positions: &positions }, &[1.0, 50.0, 1.0]).unwrap();
+/// let a = makespan(&Instance { terrain: &terrain, starts: &starts, positions: &positions }, &[1.0, 50.0, 1.0]).unwrap();
 /// // The fast UAV takes the far corner; the nearer slow one the other corner.
 /// assert_eq!(a.fates[1], Fate::Serves(1));
 /// assert_eq!(a.fates[0], Fate::Serves(0));

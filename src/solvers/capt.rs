@@ -26,10 +26,10 @@ use std::ops::ControlFlow;
 /// use cofre::barrier::potential_positions::potential_positions;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{capt, Instance};
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-/// let positions = potential_positions(&field, 80.0, 3.0);
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&terrain, 80.0, 3.0);
 /// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
-/// let a = capt(&Instance { terrain: &field, starts: &starts, positions: &positions }).unwrap();
+/// let a = capt(&Instance { terrain: &terrain, starts: &starts, positions: &positions }).unwrap();
 /// assert_eq!(a.fates.len(), 4);
 /// ```
 pub fn capt(instance: &Instance<'_>) -> Result<Assignment, LapError> {

@@ -62,13 +62,13 @@ impl PartialOrd for Candidate {
 /// use cofre::barrier::potential_positions::potential_positions;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{greedy_point_movement, Fate, Instance};
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-/// let positions = potential_positions(&field, 80.0, 3.0); // 4 positions
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&terrain, 80.0, 3.0); // 4 positions
 /// let starts = [
 ///     Point::new(50.0, 90.0), Point::new(10.0, 50.0),
 ///     Point::new(50.0, 10.0), Point::new(90.0, 50.0),
 /// ];
-/// let a = greedy_point_movement(&Instance { terrain: &field, starts: &starts, positions: &positions });
+/// let a = greedy_point_movement(&Instance { terrain: &terrain, starts: &starts, positions: &positions });
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn greedy_point_movement(instance: &Instance<'_>) -> Assignment {

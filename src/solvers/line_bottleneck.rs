@@ -210,8 +210,8 @@ fn complete(lines: &Lines<'_>, within: &[Vec<(u32, u32)>], m: &mut Matching) -> 
 /// use cofre::solvers::{Instance, bottleneck::makespan, line_bottleneck::line_makespan};
 /// let s = generate(&GenerateParams { width: 600.0, height: 600.0, sensing_range: 12.0,
 ///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
-/// let (positions, starts, field) = (s.positions(), s.starts(), s.terrain());
-/// let instance = Instance { terrain: &field, starts: &starts, positions: &positions };
+/// let (positions, starts, terrain) = (s.positions(), s.starts(), s.terrain());
+/// let instance = Instance { terrain: &terrain, starts: &starts, positions: &positions };
 /// let speeds: Vec<f64> = (0..starts.len()).map(|j| [5.0, 10.0, 20.0][j % 3]).collect();
 /// let time = |a: &cofre::solvers::Assignment| a.fates.iter().enumerate()
 ///     .filter_map(|(j, f)| match f { cofre::solvers::Fate::Serves(p) =>

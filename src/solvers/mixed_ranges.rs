@@ -153,13 +153,13 @@ fn classes(ranges: &[f64]) -> Vec<f64> {
 /// ```
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::candidate_classes;
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// // 16 positions at 180 m, 12 at 250 m: twelve long-range UAVs hold the barrier.
 /// let mut ranges = vec![250.0; 12];
 /// ranges.extend([180.0; 10]);
-/// assert_eq!(candidate_classes(&field, &ranges, 3.0), vec![250.0, 180.0]);
+/// assert_eq!(candidate_classes(&terrain, &ranges, 3.0), vec![250.0, 180.0]);
 /// // Eleven cannot: only 180 m is left.
-/// assert_eq!(candidate_classes(&field, &ranges[1..], 3.0), vec![180.0]);
+/// assert_eq!(candidate_classes(&terrain, &ranges[1..], 3.0), vec![180.0]);
 /// ```
 pub fn candidate_classes(terrain: &Terrain, ranges: &[f64], safety: f64) -> Vec<f64> {
     class_table(terrain, ranges, safety)
@@ -187,8 +187,8 @@ pub struct RangeClass {
 /// ```
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::range_classes;
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
-/// let c = range_classes(&field, &[180.0, 250.0, 180.0], 3.0);
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let c = range_classes(&terrain, &[180.0, 250.0, 180.0], 3.0);
 /// assert_eq!((c[0].range, c[0].uavs, c[0].positions.len()), (250.0, 1, 12));
 /// assert_eq!((c[1].range, c[1].uavs, c[1].positions.len()), (180.0, 3, 16));
 /// ```
@@ -256,11 +256,11 @@ fn class_table(
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class}};
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// let starts: Vec<Point> = (0..30).map(|i| Point::new(30.0 * i as f64 + 10.0, 500.0)).collect();
 /// // Every third UAV sees 250 m, the rest 180 m.
 /// let ranges: Vec<f64> = (0..30).map(|i| if i % 3 == 0 { 250.0 } else { 180.0 }).collect();
-/// let p = place_by_class(&field, &starts, &ranges, &vec![10.0; 30], 3.0, Criterion::Distance,
+/// let p = place_by_class(&terrain, &starts, &ranges, &vec![10.0; 30], 3.0, Criterion::Distance,
 ///     |inst, _| Solver::Optimal.solve(inst)).unwrap();
 /// // Ten long-range UAVs cannot fill the twelve positions of 250 m.
 /// assert_eq!(p.spacing.as_ref().unwrap().base, 180.0);
@@ -384,7 +384,7 @@ pub const REFINE_MAX_TRIALS: usize = 64;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::{Solver, mixed_ranges::{Criterion, place_by_class, refine_by_edge}};
-/// let field = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(1000.0, 1000.0), LayoutKind::Diagonals).unwrap();
 /// // Six long-range UAVs near L1 (S1 (0, 1000) → T1 (1000, 0)), ten short-range ones near L2.
 /// let mut starts = Vec::new();
 /// let mut ranges = Vec::new();
@@ -399,9 +399,9 @@ pub const REFINE_MAX_TRIALS: usize = 64;
 ///     ranges.push(180.0);
 /// }
 /// let speeds = vec![10.0; 16];
-/// let uniform = place_by_class(&field, &starts, &ranges, &speeds, 3.0, Criterion::Distance,
+/// let uniform = place_by_class(&terrain, &starts, &ranges, &speeds, 3.0, Criterion::Distance,
 ///     |inst, _| Solver::Optimal.solve(inst)).unwrap();
-/// let mixed = refine_by_edge(&field, &starts, &ranges, 3.0, uniform.clone());
+/// let mixed = refine_by_edge(&terrain, &starts, &ranges, 3.0, uniform.clone());
 /// assert!(mixed.total(&starts) < uniform.total(&starts));
 /// assert!(!mixed.spacing.unwrap().is_uniform());
 /// ```
@@ -524,10 +524,10 @@ fn blocked(
 /// ```
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::mixed_ranges::candidate_positions;
-/// let field = Terrain::single(Region::new(300.0, 400.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(300.0, 400.0), LayoutKind::Diagonals).unwrap();
 /// // Diagonals of 500 m: 250 m apart (the centre, shared, and both ends)
 /// // and 100 m apart (5 a line, the same ends): 3 + 8 points.
-/// assert_eq!(candidate_positions(&field, &[100.0, 250.0], 3.0).len(), 11);
+/// assert_eq!(candidate_positions(&terrain, &[100.0, 250.0], 3.0).len(), 11);
 /// ```
 pub fn candidate_positions(
     terrain: &Terrain,
@@ -585,10 +585,10 @@ fn spans(c: &PotentialPosition) -> Vec<(usize, usize, f64, f64)> {
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
 /// use cofre::solvers::mixed_ranges::ilp_mixed;
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
 /// let starts = [Point::new(10.0, 50.0), Point::new(90.0, 50.0), Point::new(50.0, 10.0),
 ///     Point::new(50.0, 90.0), Point::new(20.0, 20.0)];
-/// let p = ilp_mixed(&field, &starts, &[80.0, 80.0, 80.0, 80.0, 40.0], 3.0).unwrap();
+/// let p = ilp_mixed(&terrain, &starts, &[80.0, 80.0, 80.0, 80.0, 40.0], 3.0).unwrap();
 /// assert_eq!(p.serving(), p.positions.len());
 /// ```
 pub fn ilp_mixed(

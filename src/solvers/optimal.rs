@@ -61,10 +61,10 @@ pub const DENSE_LIMIT: usize = 300;
 /// use cofre::barrier::potential_positions::potential_positions;
 /// use cofre::barrier::{Terrain, layout::LayoutKind, region::Region};
 /// use cofre::solvers::{optimal, Fate, Instance};
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-/// let positions = potential_positions(&field, 80.0, 3.0);
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let positions = potential_positions(&terrain, 80.0, 3.0);
 /// let starts = [Point::new(60.0, 90.0), Point::new(95.0, 40.0), Point::new(40.0, 5.0), Point::new(10.0, 50.0)];
-/// let a = optimal(&Instance { terrain: &field, starts: &starts, positions: &positions }).unwrap();
+/// let a = optimal(&Instance { terrain: &terrain, starts: &starts, positions: &positions }).unwrap();
 /// assert!(a.fates.iter().all(|f| matches!(f, Fate::Serves(_))));
 /// ```
 pub fn optimal(instance: &Instance<'_>) -> Result<Assignment, LapError> {

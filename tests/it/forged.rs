@@ -173,7 +173,8 @@ fn the_plans_copies_of_scenario_facts_are_checked() {
 }
 
 /// `intrude` and `certify` take the region and range from the scenario: a
-/// plan claiming a huge sensing range no longer hides a hole.
+/// plan claiming a huge sensing range no longer hides a hole (it is refused
+/// as another scenario's), and the hole is found.
 #[test]
 fn intrude_and_certify_use_the_scenarios_range() {
     let sb = demo_sandbox();
@@ -183,12 +184,17 @@ fn intrude_and_certify_use_the_scenarios_range() {
         .as_array_mut()
         .unwrap()
         .retain(|m| m["position"] != "p9");
-    p["sensing_range"] = 5000.0.into();
     sb.write("holed.json", &p.to_string());
     let run = sb.cofre(&["intrude", "d/scenario.json", "holed.json", "--paths", "300"]);
     assert_eq!(run.code, 1, "{}", run.stdout);
     let run = sb.cofre(&["certify", "d/scenario.json", "holed.json"]);
     assert_eq!(run.code, 1, "{}", run.stdout);
+    p["sensing_range"] = 5000.0.into();
+    sb.write("claims.json", &p.to_string());
+    for command in ["intrude", "certify"] {
+        sb.cofre(&[command, "d/scenario.json", "claims.json"])
+            .assert_bad_input(&["claims.json", "sensing_range 5000"]);
+    }
 }
 
 /// `repair` turned a plan that does not verify into one that does.

@@ -340,7 +340,10 @@ proptest! {
             if run.code == 2 {
                 prop_assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
                 prop_assert!(run.stderr.starts_with("error: "), "{}", run.stderr);
-                prop_assert!(!sb.path("out.json").exists() && !sb.path("out.svg").exists());
+                // Only `plan` writes: a refused plan writes nothing.
+                if args[0] == "plan" {
+                    prop_assert!(!sb.path("out.json").exists() && !sb.path("out.svg").exists());
+                }
             }
         }
     }

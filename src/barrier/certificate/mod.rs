@@ -237,8 +237,8 @@ pub fn certify<'a>(
 /// ```
 /// use cofre::barrier::{Terrain, certificate::certify_all, layout::LayoutKind, region::Region};
 /// use cofre::geometry::Point;
-/// let field = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
-/// let c = certify_all(&field, &[Point::new(50.0, 50.0)], 71.0).unwrap();
+/// let terrain = Terrain::single(Region::new(100.0, 100.0), LayoutKind::Diagonals).unwrap();
+/// let c = certify_all(&terrain, &[Point::new(50.0, 50.0)], 71.0).unwrap();
 /// assert!(c.len() == 1 && c[0].certified);
 /// ```
 pub fn certify_all<'a>(

@@ -185,7 +185,7 @@ pub enum ExportError {
     Plan(String),
     /// Too many samples.
     #[error(
-        "the Skybrush export would write {0} samples, more than the limit of {MAX_SAMPLES}: lower --rate"
+        "the Skybrush export would write {0} samples, more than the limit of {MAX_SAMPLES}: lower the sample rate"
     )]
     TooManySamples(usize),
 }
@@ -271,7 +271,7 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
                 return Err(ExportError::Move {
                     index,
                     uav: m.uav.clone(),
-                    problem: e,
+                    problem: e.to_string(),
                 });
             }
         }

@@ -48,7 +48,7 @@
 use crate::barrier::layout::LayoutKind;
 use crate::geometry::Point;
 use crate::geometry::frame::{FrameError, GeoFrame, MAX_RADIUS, check_lon_lat};
-use crate::plan::input::parse_json;
+use crate::plan::input::{JsonError, parse_json};
 use crate::plan::scenario::Outline;
 use crate::plan::scenario::{ScenarioFile, Uav};
 use geojson::{Feature, FeatureCollection, GeometryValue, JsonObject, JsonValue};
@@ -58,7 +58,7 @@ use geojson::{Feature, FeatureCollection, GeometryValue, JsonObject, JsonValue};
 pub enum GeoJsonError {
     /// Not JSON, not a FeatureCollection, or a malformed member.
     #[error("{0}")]
-    Syntax(String),
+    Syntax(JsonError),
     /// The collection has no `cofre` member, or it is not an object.
     #[error(
         "the FeatureCollection needs a foreign member `cofre` holding the scenario parameters (an object such as {{\"sensing_range\": 90}})"
@@ -71,7 +71,7 @@ pub enum GeoJsonError {
     FeatureKey(String),
     /// The `cofre` member does not read as scenario parameters.
     #[error("member `cofre`: {0}")]
-    Parameters(String),
+    Parameters(ParameterProblem),
     /// No feature has the role `region`.
     #[error("no feature has \"role\": \"region\"")]
     NoRegion,
@@ -83,6 +83,26 @@ pub enum GeoJsonError {
         /// What is wrong with it.
         problem: FeatureProblem,
     },
+}
+
+/// What is wrong with the `cofre` member's parameters.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ParameterProblem {
+    /// A parameter of the wrong type, missing or unknown (the frame's
+    /// fields included).
+    #[error(transparent)]
+    Json(#[from] JsonError),
+    /// `frame` is not an object.
+    #[error(
+        "field `frame`: expected an object {{\"longitude\", \"latitude\", \"height\"}}, got {0}"
+    )]
+    FrameShape(String),
+    /// The frame's origin is not a place on the Earth.
+    #[error("field `frame`: {0}")]
+    Frame(FrameError),
+    /// The sensor cone gives no sensing range.
+    #[error(transparent)]
+    Sensor(#[from] crate::plan::scenario::SensorError),
 }
 
 /// What is wrong with one feature.
@@ -456,8 +476,7 @@ impl Drawn {
 /// assert!(s.frame.is_some());
 /// ```
 pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
-    let collection: FeatureCollection =
-        parse_json(text).map_err(|e| GeoJsonError::Syntax(e.to_string()))?;
+    let collection: FeatureCollection = parse_json(text).map_err(GeoJsonError::Syntax)?;
     let mut parameters: JsonObject = match collection
         .foreign_members
         .as_ref()
@@ -492,15 +511,21 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     let frame = match parameters.remove("frame") {
         Some(v) => {
             if !v.is_object() {
-                return Err(GeoJsonError::Parameters(format!(
-                    "field `frame`: expected an object {{\"longitude\", \"latitude\", \"height\"}}, got {}",
-                    shown(&v)
+                return Err(GeoJsonError::Parameters(ParameterProblem::FrameShape(
+                    shown(&v),
                 )));
             }
-            let f: GeoFrame = serde_json::from_value(v)
-                .map_err(|e| GeoJsonError::Parameters(format!("field `frame`: {e}")))?;
+            let f: GeoFrame = serde_json::from_value(v).map_err(|e| {
+                GeoJsonError::Parameters(
+                    JsonError {
+                        field: Some("frame".into()),
+                        message: e.to_string(),
+                    }
+                    .into(),
+                )
+            })?;
             f.check()
-                .map_err(|e| GeoJsonError::Parameters(format!("field `frame`: {e}")))?;
+                .map_err(|e| GeoJsonError::Parameters(ParameterProblem::Frame(e)))?;
             f
         }
         None => {
@@ -597,16 +622,18 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     let mut scenario: ScenarioFile =
         serde_path_to_error::deserialize(JsonValue::Object(parameters)).map_err(|e| {
             let path = e.path().to_string();
-            GeoJsonError::Parameters(if path == "." || path.is_empty() {
-                e.inner().to_string()
-            } else {
-                format!("field `{path}`: {}", e.inner())
-            })
+            GeoJsonError::Parameters(
+                JsonError {
+                    field: (!(path == "." || path.is_empty())).then_some(path),
+                    message: e.inner().to_string(),
+                }
+                .into(),
+            )
         })?;
     scenario.frame = Some(frame);
     scenario
         .resolve_sensor()
-        .map_err(|e| GeoJsonError::Parameters(e.to_string()))?;
+        .map_err(|e| GeoJsonError::Parameters(e.into()))?;
     let names = |role: Role| -> Vec<String> {
         read.iter()
             .filter(|r| r.role == role)

@@ -10,7 +10,7 @@ pub enum Invalidity {
     /// A quantity that must be finite and positive is not.
     #[error("field `{field}`: must be a finite number greater than 0, got {}", Num(*.value))]
     NotPositive {
-        /// Terrain path.
+        /// Field path.
         field: String,
         /// Offending value.
         value: f64,
@@ -24,7 +24,7 @@ pub enum Invalidity {
     /// A number outside the bounds cofre accepts.
     #[error("field `{field}`: {} is outside [{}, {}]", Num(*.value), Num(*.min), Num(*.max))]
     OutOfBounds {
-        /// Terrain path.
+        /// Field path.
         field: String,
         /// Offending value.
         value: f64,
@@ -47,7 +47,7 @@ pub enum Invalidity {
     /// An outline that is not a region.
     #[error("field `{field}`: {problem}")]
     Region {
-        /// Terrain path (`region`, `regions[2]`, `area`).
+        /// Field path (`region`, `regions[2]`, `area`).
         field: String,
         /// What is wrong.
         problem: RegionError,
@@ -55,7 +55,7 @@ pub enum Invalidity {
     /// A region id that is missing, repeated or malformed.
     #[error("field `{field}.id`: {problem}")]
     RegionId {
-        /// Terrain path.
+        /// Field path.
         field: String,
         /// What is wrong.
         problem: String,
@@ -75,7 +75,7 @@ pub enum Invalidity {
     /// The layout cannot be built on a region.
     #[error("field `{field}`: {problem}")]
     Layout {
-        /// Terrain path.
+        /// Field path.
         field: String,
         /// Why.
         problem: crate::barrier::layout::LayoutError,

@@ -62,7 +62,6 @@ use crate::barrier::potential_positions::{
 use crate::geometry::Point;
 use crate::geometry::frame::GeoFrame;
 use crate::plan::input::read_text;
-use crate::validation::Validation;
 use std::collections::HashMap;
 use std::fmt;
 use std::path::Path;
@@ -126,8 +125,7 @@ impl Scenario {
     /// The first [`Invalidity`].
     pub fn new(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
-        file.check()?;
-        let terrain = file.build_terrain()?;
+        let terrain = file.validated_terrain()?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");

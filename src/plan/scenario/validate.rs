@@ -16,7 +16,7 @@ use std::collections::HashMap;
 use std::ops::ControlFlow;
 
 impl ScenarioFile {
-    /// Validates the regions, area and layouts; returns the field when they
+    /// Validates the regions, area and layouts; returns the terrain when they
     /// are sound.
     fn visit_terrain(
         &self,
@@ -182,10 +182,34 @@ impl Validation for ScenarioFile {
     type Invalidity = Invalidity;
 
     fn visit_invalidities(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) {
+        self.visit_all(visit);
+    }
+}
+
+impl ScenarioFile {
+    /// The file's first problem, or, when it has none, the terrain the
+    /// validation built (so that a validated scenario builds its layouts,
+    /// Steiner trees included, once).
+    pub(super) fn validated_terrain(&self) -> Result<Terrain, Invalidity> {
+        let mut first = None;
+        let terrain = self.visit_all(&mut |e| {
+            first = Some(e);
+            ControlFlow::Break(())
+        });
+        match (first, terrain) {
+            (Some(e), _) => Err(e),
+            (None, Some(t)) => Ok(t),
+            (None, None) => self.build_terrain(),
+        }
+    }
+
+    /// Every problem, in order, to `visit`; the terrain when the regions,
+    /// area and layouts are sound.
+    fn visit_all(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) -> Option<Terrain> {
         macro_rules! report {
             ($e:expr) => {
                 if visit($e).is_break() {
-                    return;
+                    return None;
                 }
             };
         }
@@ -196,7 +220,7 @@ impl Validation for ScenarioFile {
             flow
         });
         if stopped {
-            return;
+            return None;
         }
         let mut range_ok = true;
         // Unresolved (a file built in code with neither a range nor a
@@ -308,7 +332,7 @@ impl Validation for ScenarioFile {
                 count: self.uavs.len(),
                 limit: MAX_UAVS
             });
-            return;
+            return None;
         }
         let mut ids: HashMap<&str, usize> = HashMap::new();
         let mut coordinates_ok = true;
@@ -434,7 +458,7 @@ impl Validation for ScenarioFile {
                 },
             );
             if stop {
-                return;
+                return None;
             }
         }
         if let Some(need) = positions_needed
@@ -482,6 +506,7 @@ impl Validation for ScenarioFile {
                 }
             }
         }
+        terrain
     }
 }
 

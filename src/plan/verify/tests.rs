@@ -3,7 +3,6 @@
 //! its structured problems.
 
 use super::verify;
-use crate::geometry::Point;
 use crate::plan::Plan;
 use crate::plan::report::{CheckName, Status, Verification};
 use crate::plan::scenario::{Scenario, ScenarioFile};

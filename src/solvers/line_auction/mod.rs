@@ -134,8 +134,8 @@ pub struct AuctionResult {
 /// let s = generate(&GenerateParams { width: 1000.0, height: 1000.0, sensing_range: 20.0,
 ///     uavs: None, seed: 3, safety_distance: 3.0, speed: 10.0, ..Default::default() }).unwrap();
 /// let (positions, starts) = (s.positions(), s.starts());
-/// let field = s.terrain();
-/// let r = line_auction(&Instance { terrain: &field, starts: &starts, positions: &positions }).unwrap();
+/// let terrain = s.terrain();
+/// let r = line_auction(&Instance { terrain: &terrain, starts: &starts, positions: &positions }).unwrap();
 /// assert!(r.gap <= 1e-9 * r.solution.total);
 /// // The same total as the dense solver, to the proven gap.
 /// let targets: Vec<_> = positions.iter().map(|p| p.point).collect();

@@ -71,8 +71,8 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
     ));
     for solver in Solver::VARIANTS.iter().copied() {
         let started = Instant::now();
-        let timing = solver.timing().unwrap_or(Timing::SameSpeed);
-        let plan = match Planner::new(scenario).solver(solver).timing(timing).plan() {
+        // Each solver with its own timing model (`capt` flies synchronized).
+        let plan = match Planner::new(scenario).solver(solver).plan() {
             Ok(p) => p.plan,
             Err(e) => {
                 table.push_str(&format!("{:<10} (not run: {e})\n", solver.name()));

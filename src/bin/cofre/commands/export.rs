@@ -54,6 +54,7 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
             "{}: the formation altitude is {altitude} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly",
             plan_path.display()
         ),
+        ExportError::TooManySamples(_) => anyhow!("{}: {e} (--rate)", plan_path.display()),
         _ => anyhow!("{}: {e}", plan_path.display()),
     })?;
     match scenario {

@@ -74,7 +74,7 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
                 !(r.is_finite() && **r > 0.0 && **r <= cofre::plan::scenario::MAX_EXTENT)
             }) {
                 bail!(
-                    "{}: terrain `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
+                    "{}: field `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
                     path.display(),
                     cofre::plan::input::Num(*r),
                     cofre::plan::scenario::MAX_EXTENT
@@ -99,7 +99,7 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
         .position(|p| !(p.x.is_finite() && p.y.is_finite()))
     {
         bail!(
-            "{}: terrain `moves[{i}].to`: not a finite point",
+            "{}: field `moves[{i}].to`: not a finite point",
             path.display()
         );
     }

@@ -33,7 +33,7 @@ use cofre::plan::scenario::{
     Altitude, AltitudeError, Loaded, MAX_POSITIONS, Scenario, ScenarioFile, Uav,
 };
 use cofre::plan::{Plan, PlanPosition};
-use cofre::solvers::{Solver, Timing};
+use cofre::solvers::Solver;
 use cofre::validation::Validation;
 use std::io::Write;
 use std::path::{Path, PathBuf};

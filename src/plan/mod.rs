@@ -146,6 +146,25 @@ impl<'de> Deserialize<'de> for MadeBy {
     }
 }
 
+/// Why the barrier a plan claims is none.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum ClaimError {
+    /// The claimed regions, range or layouts break a scenario rule.
+    #[error(transparent)]
+    Invalid(crate::plan::scenario::Invalidity),
+    /// A move's claimed sensing range is not a range.
+    #[error(
+        "field `moves[{index}].sensing_range`: {} is not a range in (0, {}] m",
+        crate::geometry::Num(*.range), crate::plan::scenario::MAX_EXTENT
+    )]
+    Range {
+        /// The move.
+        index: usize,
+        /// Its claimed range.
+        range: f64,
+    },
+}
+
 /// A potential position as written in a plan.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct PlanPosition {
@@ -796,7 +815,54 @@ impl Plan {
     ///
     /// # Errors
     /// The first problem with the claimed regions or layouts.
-    pub fn claimed_field(&self) -> Result<Terrain, crate::plan::scenario::Invalidity> {
+    pub fn claimed_terrain(&self) -> Result<Terrain, crate::plan::scenario::Invalidity> {
+        self.claimed_file().build_terrain()
+    }
+
+    /// The barrier the plan claims, for a caller that has no scenario (and
+    /// says so: nothing here is verified): its regions and layouts, checked
+    /// as a scenario's would be but for the fleet, and each move's sensing
+    /// range (its own copy, else the plan's).
+    ///
+    /// # Errors
+    /// [`ClaimError`]: the first problem of the claimed regions, range or
+    /// layouts, or a move's range that is no range.
+    pub fn claimed_barrier(&self) -> Result<(Terrain, Vec<f64>), ClaimError> {
+        use crate::validation::Validation;
+        let claimed = crate::plan::scenario::ScenarioFile {
+            safety_distance: 0.0,
+            speed: 1.0,
+            frame: None,
+            altitude: None,
+            ..self.claimed_file()
+        };
+        if let Some(problem) = claimed
+            .invalidities()
+            .into_iter()
+            .find(|e| !matches!(e, crate::plan::scenario::Invalidity::NoUavs))
+        {
+            return Err(ClaimError::Invalid(problem));
+        }
+        let terrain = claimed.build_terrain().map_err(ClaimError::Invalid)?;
+        let ranges: Vec<f64> = self
+            .moves
+            .iter()
+            .map(|m| m.sensing_range.unwrap_or(self.sensing_range))
+            .collect();
+        let limit = crate::plan::scenario::MAX_EXTENT;
+        if let Some((index, &range)) = ranges
+            .iter()
+            .enumerate()
+            .find(|(_, r)| !(r.is_finite() && **r > 0.0 && **r <= limit))
+        {
+            return Err(ClaimError::Range { index, range });
+        }
+        Ok((terrain, ranges))
+    }
+
+    /// The plan's copies of its scenario's regions and parameters, as a
+    /// scenario file without a fleet.
+    fn claimed_file(&self) -> crate::plan::scenario::ScenarioFile {
         crate::plan::scenario::ScenarioFile {
             region: self.region.clone(),
             regions: self.regions.clone(),
@@ -812,7 +878,6 @@ impl Plan {
             vertical_speed: None,
             sensor: None,
         }
-        .build_terrain()
     }
 
     /// The formation: where each UAV that serves a position ends, in move

@@ -401,8 +401,8 @@ pub fn file_stems(ids: &[&str]) -> Vec<String> {
 
 /// The regions and layouts a plan claims (for drawing, never for a
 /// verdict).
-fn claimed_field(plan: &Plan) -> Result<Terrain, ExportError> {
-    plan.claimed_field()
+fn claimed_terrain(plan: &Plan) -> Result<Terrain, ExportError> {
+    plan.claimed_terrain()
         .map_err(|e| ExportError::Plan(format!("the plan's regions: {e}")))
 }
 
@@ -451,7 +451,7 @@ pub fn export(
     options: &ExportOptions,
 ) -> Result<Vec<ExportFile>, ExportError> {
     check_plan(plan, options)?;
-    let field = claimed_field(plan)?;
+    let field = claimed_terrain(plan)?;
     check_field(&field, options, format != Format::Skybrush)?;
     let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let stems = file_stems(&ids);

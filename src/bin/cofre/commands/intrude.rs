@@ -39,47 +39,9 @@ pub(super) fn run(console: &Console, c: &IntrudeConfig) -> Result<Outcome> {
                 "note: no scenario given; using the regions and sensing range that {} claims (give SCENARIO PLAN to use the scenario's)",
                 path.display()
             ))?;
-            // The plan's regions and range, checked as a scenario's are
-            // (with no fleet to check).
-            let claimed = ScenarioFile {
-                region: plan.region.clone(),
-                regions: plan.regions.clone(),
-                area: None,
-                layout: None,
-                sensing_range: Some(plan.sensing_range),
-                safety_distance: 0.0,
-                speed: 1.0,
-                uavs: Vec::new(),
-                frame: None,
-                altitude: None,
-                layer_spacing: None,
-                vertical_speed: None,
-                sensor: None,
-            };
-            if let Some(problem) = claimed
-                .invalidities()
-                .into_iter()
-                .find(|e| !matches!(e, cofre::plan::scenario::Invalidity::NoUavs))
-            {
-                bail!("{}: {problem}", path.display());
-            }
-            let terrain = claimed.build_terrain()?;
-            // The plan's own claims: each move's range, else the plan's.
-            let ranges: Vec<f64> = plan
-                .moves
-                .iter()
-                .map(|m| m.sensing_range.unwrap_or(plan.sensing_range))
-                .collect();
-            if let Some((i, r)) = ranges.iter().enumerate().find(|(_, r)| {
-                !(r.is_finite() && **r > 0.0 && **r <= cofre::plan::scenario::MAX_EXTENT)
-            }) {
-                bail!(
-                    "{}: field `moves[{i}].sensing_range`: {} is not a range in (0, {}] m",
-                    path.display(),
-                    cofre::plan::input::Num(*r),
-                    cofre::plan::scenario::MAX_EXTENT
-                );
-            }
+            let (terrain, ranges) = plan
+                .claimed_barrier()
+                .map_err(|e| anyhow!("{}: {e}", path.display()))?;
             (
                 terrain.sites.into_iter().map(|s| s.region).collect(),
                 ranges,

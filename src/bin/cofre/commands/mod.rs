@@ -34,7 +34,6 @@ use cofre::plan::scenario::{
 };
 use cofre::plan::{Plan, PlanPosition};
 use cofre::solvers::Solver;
-use cofre::validation::Validation;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;

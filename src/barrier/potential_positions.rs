@@ -372,7 +372,7 @@ fn fill_gaps(
         // Gaps ending at or before `passed` had no free place: the next.
         let mut passed = f64::NEG_INFINITY;
         for _ in 0..4 * (chain.len() + 2) {
-            let gaps = uncovered(e, &centres, r, grid, kept);
+            let gaps = uncovered(e, &centres, r, spacing, grid, kept);
             let Some(&(g0, g1)) = gaps.iter().find(|g| g.1 > passed) else {
                 break;
             };
@@ -419,23 +419,34 @@ fn zones_at(terrain: &Terrain, region: usize, edge: usize, arc: f64) -> Vec<usiz
 /// The stretches of `e` that no position covers with radius `r`: first
 /// against `centres` (the edge's own), then each such stretch against every
 /// position within reach of it.
+///
+/// A neighbour covers with its own need ([`Spacing::need`]: the largest
+/// spacing of the edges it serves, which its UAV sees at least), not with
+/// `r`: under mixed spacings a neighbour on a shorter-spaced edge holds a
+/// UAV that may see less than `r`.
 fn uncovered(
     e: &Edge,
     centres: &[Point],
     r: f64,
+    spacing: &Spacing,
     grid: &PointGrid,
     kept: &[PotentialPosition],
 ) -> Vec<(f64, f64)> {
+    let reach = spacing
+        .edges
+        .iter()
+        .map(|e| e.2)
+        .fold(spacing.base, f64::max);
     edge_gaps(e, centres, r)
         .into_iter()
         .flat_map(|(a, b)| {
             let (pa, pb) = (e.point_at(a), e.point_at(b));
-            let near: Vec<Point> = grid
-                .near_segment(pa, pb, r)
-                .map(|i| kept[i].point)
-                .collect();
+            let (near, radii): (Vec<Point>, Vec<f64>) = grid
+                .near_segment(pa, pb, reach)
+                .map(|i| (kept[i].point, spacing.need(&kept[i])))
+                .unzip();
             let piece = Edge { from: pa, to: pb };
-            edge_gaps(&piece, &near, r)
+            edge_gaps(&piece, &near, radii.as_slice())
                 .into_iter()
                 .map(move |(x, y)| (a + x, a + y))
         })
@@ -627,6 +638,67 @@ mod tests {
                 assert_eq!(*arcs.last().unwrap(), edge.length());
                 assert!(arcs.windows(2).all(|w| w[1] - w[0] <= r * (1.0 + 1e-9)));
             }
+        }
+    }
+
+    /// The review's case: a spoke 50.0022 m long spaced at 50 m, its end
+    /// merged into a position of a 30 m edge. The gap fill took the 30 m
+    /// neighbour as seeing 50 m and left the corner 2.2 mm uncovered.
+    #[test]
+    fn mixed_spacings_cover_every_edge_with_each_positions_need() {
+        let corners = vec![
+            Point::new(70.0022, 35.0),
+            Point::new(-50.0022, 0.0),
+            Point::new(-20.0, -35.0),
+        ];
+        let region = Region::from_corners("tri", corners).unwrap();
+        let terrain = Terrain::single(region, LayoutKind::Diagonals).unwrap();
+        let spoke = (0..3)
+            .find(|&e| (terrain.sites[0].layout.edges[e].length() - 50.0022).abs() < 1e-3)
+            .unwrap();
+        let spacing = Spacing::uniform(30.0).with_edge(0, spoke, 50.0);
+        assert_covered(&terrain, &spacing, 3.0);
+    }
+
+    /// Every edge covered by the disks of the kept positions, each of the
+    /// radius its UAV is guaranteed to see ([`Spacing::need`]).
+    fn assert_covered(terrain: &Terrain, spacing: &Spacing, safety: f64) {
+        let p = potential_positions(terrain, spacing.clone(), safety);
+        let centres: Vec<Point> = p.iter().map(|q| q.point).collect();
+        let needs: Vec<f64> = p.iter().map(|q| spacing.need(q)).collect();
+        for (k, site) in terrain.sites.iter().enumerate() {
+            for (e, edge) in site.layout.edges.iter().enumerate() {
+                let gaps = edge_gaps(edge, &centres, &needs);
+                assert!(
+                    gaps.is_empty(),
+                    "region {k} edge {e}: {gaps:?} ({spacing:?})"
+                );
+            }
+        }
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(200))]
+        /// Random triangles and quadrilaterals, each edge spaced at one of
+        /// two ranges: the gap fill leaves no stretch uncovered.
+        #[test]
+        fn random_mixed_spacings_leave_no_gap(
+            corners in proptest::collection::vec((-150.0f64..150.0, -150.0f64..150.0), 3..=4),
+            base in 20.0f64..60.0,
+            factor in 1.2f64..2.5,
+            long in proptest::collection::vec(proptest::bool::ANY, 8),
+            kind in proptest::sample::select(LayoutKind::VARIANTS.to_vec()),
+        ) {
+            let corners: Vec<Point> = corners.into_iter().map(|(x, y)| Point::new(x, y)).collect();
+            let Ok(region) = Region::from_corners("p", corners) else { return Ok(()) };
+            let Ok(terrain) = Terrain::single(region, kind) else { return Ok(()) };
+            let mut spacing = Spacing::uniform(base);
+            for (e, _) in terrain.sites[0].layout.edges.iter().enumerate() {
+                if long[e % long.len()] {
+                    spacing = spacing.with_edge(0, e, base * factor);
+                }
+            }
+            assert_covered(&terrain, &spacing, 3.0);
         }
     }
 }

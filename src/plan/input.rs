@@ -135,6 +135,58 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, JsonE
     Ok(value)
 }
 
+/// [`parse_json`], also listing the paths of the fields `T` does not know
+/// and ignores (`moves[3].speed`), for readers that report them.
+///
+/// # Errors
+/// As [`parse_json`].
+///
+/// # Examples
+/// ```
+/// #[derive(serde::Deserialize)]
+/// struct P { x: f64 }
+/// let (p, unknown) = cofre::plan::input::parse_json_listing::<P>(r#"{"x": 1, "y": 2}"#).unwrap();
+/// assert_eq!((p.x, unknown), (1.0, vec!["y".to_string()]));
+/// ```
+pub fn parse_json_listing<T: serde::de::DeserializeOwned>(
+    text: &str,
+) -> Result<(T, Vec<String>), JsonError> {
+    let mut de = serde_json::Deserializer::from_str(text);
+    let mut unknown = Vec::new();
+    let value: T = {
+        let mut note = |path: serde_ignored::Path<'_>| unknown.push(path_text(&path));
+        let listing = serde_ignored::Deserializer::new(&mut de, &mut note);
+        serde_path_to_error::deserialize(listing).map_err(|e| {
+            let path = e.path().to_string();
+            JsonError {
+                field: (!(path == "." || path == "?" || path.is_empty())).then_some(path),
+                message: e.inner().to_string(),
+            }
+        })?
+    };
+    de.end().map_err(|e| JsonError {
+        field: None,
+        message: e.to_string(),
+    })?;
+    Ok((value, unknown))
+}
+
+/// A path as a reader writes it: `moves[3].speed`.
+fn path_text(path: &serde_ignored::Path<'_>) -> String {
+    use serde_ignored::Path;
+    match path {
+        Path::Root => String::new(),
+        Path::Seq { parent, index } => format!("{}[{index}]", path_text(parent)),
+        Path::Map { parent, key } => match path_text(parent) {
+            p if p.is_empty() => key.clone(),
+            p => format!("{p}.{key}"),
+        },
+        Path::Some { parent }
+        | Path::NewtypeStruct { parent }
+        | Path::NewtypeVariant { parent } => path_text(parent),
+    }
+}
+
 /// Serde helper: deserializes a struct only from a JSON object, refusing
 /// the array form that derived `Deserialize` also accepts (`"region":
 /// [1000, 1000]` would otherwise read as a width and a height).

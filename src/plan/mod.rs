@@ -547,6 +547,11 @@ pub struct Plan {
     /// survivors stood when the repair began (the moves start there).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub repair: Option<RepairOrigin>,
+    /// The fields of the file this version does not know, by path, as
+    /// [`Plan::from_text`] found them (never written): readers ignore them,
+    /// and `verify` reports them, since it checks no such claim.
+    #[serde(skip)]
+    pub unknown_fields: Vec<String>,
 }
 
 impl RangeUse {
@@ -776,6 +781,7 @@ impl Plan {
             summary,
             verification: None,
             repair: None,
+            unknown_fields: Vec::new(),
         }
     }
 
@@ -926,12 +932,13 @@ impl Plan {
         #[derive(Deserialize)]
         #[serde(transparent)]
         struct File(#[serde(deserialize_with = "input::object")] Plan);
-        let plan = input::parse_json::<File>(text.strip_prefix('\u{feff}').unwrap_or(text))
-            .map_err(|error| PlanFileError::Parse {
-                path: shown.to_string(),
-                error,
-            })?
-            .0;
+        let (File(mut plan), unknown) =
+            input::parse_json_listing::<File>(text.strip_prefix('\u{feff}').unwrap_or(text))
+                .map_err(|error| PlanFileError::Parse {
+                    path: shown.to_string(),
+                    error,
+                })?;
+        plan.unknown_fields = unknown;
         if plan.format != PLAN_FORMAT {
             return Err(PlanFileError::Format {
                 path: shown.to_string(),

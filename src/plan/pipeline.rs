@@ -16,7 +16,7 @@ use crate::geometry::Point;
 use crate::plan::Plan;
 use crate::plan::report::{CheckName, Verification};
 use crate::plan::scenario::{Scenario, Uav};
-use crate::plan::verify::verify;
+use crate::plan::verify::verify_as_planned;
 use crate::solvers::mixed_ranges::{Criterion, place_by_class, refine_by_edge};
 use crate::solvers::{Instance, SolveError, Solver, Timing};
 use std::collections::HashSet;
@@ -210,13 +210,19 @@ fn plan(
     );
     deconflict(&mut plan, scenario, scenario.uavs(), &[], options);
     if solver == Solver::Capt {
+        // CAPT's guarantee covers its own plan only: straight legs flown
+        // together, with no delay, layer or reassignment.
+        let s = &plan.summary;
+        let own = s.deconflicted.is_none() && s.layers == 0 && s.delayed == 0;
         let flying: Vec<Point> = plan.moves.iter().map(|m| m.from).collect();
         let goals: Vec<Point> = positions.iter().map(|p| p.point).collect();
-        plan.summary.capt_guarantee = Some(crate::solvers::capt::capt_condition(
-            &flying,
-            &goals,
-            scenario.safety_distance(),
-        ));
+        plan.summary.capt_guarantee = Some(
+            own && crate::solvers::capt::capt_condition(
+                &flying,
+                &goals,
+                scenario.safety_distance(),
+            ),
+        );
     }
     Ok(Planned {
         plan,
@@ -377,7 +383,7 @@ pub fn deconflict(
     bases: &[Plan],
     options: DeconflictOptions,
 ) -> Verification {
-    let mut v = verify(scenario, plan, bases);
+    let mut v = verify_as_planned(scenario, plan, bases);
     if v.conflict_count > 0 {
         let (movers, stationary) = fleet_of(plan, fleet);
         let altitude = scenario.altitude().unwrap_or(0.0);
@@ -487,7 +493,7 @@ pub fn deconflict(
                 layer_lower_bound: l.lower_bound,
                 extra_distance: 0.0,
             });
-            v = verify(scenario, plan, bases);
+            v = verify_as_planned(scenario, plan, bases);
         }
     }
     plan.record_verification(&v);
@@ -654,7 +660,7 @@ fn reassign(
                 layer_lower_bound: 0,
                 extra_distance: candidate.summary.total_distance - optimum,
             });
-            let v = verify(scenario, &candidate, bases);
+            let v = verify_as_planned(scenario, &candidate, bases);
             if v.conflict_count == 0 && !v.fails(CheckName::Ranges) {
                 candidate.record_verification(&v);
                 *plan = candidate;

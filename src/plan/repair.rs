@@ -30,7 +30,7 @@ use crate::barrier::potential_positions::position_id;
 use crate::geometry::Point;
 use crate::plan::pipeline::{DeconflictOptions, deconflict};
 use crate::plan::scenario::{Scenario, Uav};
-use crate::plan::verify::{final_fleet, verify};
+use crate::plan::verify::{final_fleet, verify_as_planned};
 use crate::plan::{Plan, RepairOrigin, Station};
 use crate::solvers::{Assignment, Fate, Instance, SolveError, Solver};
 use std::collections::{HashMap, HashSet};
@@ -125,7 +125,7 @@ pub fn repair(
     if failed.is_empty() {
         return Err(RepairError::NothingFailed);
     }
-    let checked = verify(scenario, base, bases);
+    let checked = verify_as_planned(scenario, base, bases);
     if !checked.passed {
         return Err(RepairError::InvalidBase(checked.failed_names()));
     }
@@ -328,6 +328,7 @@ fn shift(
 mod tests {
     use super::*;
     use crate::plan::generate::{GenerateParams, generate};
+    use crate::plan::verify::verify;
 
     fn standing(uavs: Option<usize>) -> (Scenario, Plan) {
         let s = generate(&GenerateParams {

@@ -86,6 +86,12 @@ pub enum CheckName {
     Certificate,
     /// The plan's summary agrees with what was verified.
     Summary,
+    /// The solver the plan names has its defining property (least total
+    /// distance, least longest flight, least squared distance), re-solved.
+    Solver,
+    /// Fields of the plan file this version does not read (reported only
+    /// when there are some: a claim nothing checks fails).
+    Fields,
     /// The failure analysis (`--failures K`).
     Failures,
 }

@@ -453,3 +453,218 @@ fn a_sensor_formation_is_judged_and_flown_at_its_altitude() {
         0
     );
 }
+
+/// Verifies `plan` (written to `forged.json`) against `scenario`.
+fn verify_forged(sb: &Sandbox, scenario: &str, plan: &Value) -> Run {
+    sb.write("forged.json", &plan.to_string());
+    sb.cofre(&["verify", scenario, "forged.json"])
+}
+
+/// A `bottleneck` plan relabelled `optimal` verified (it flies more than
+/// the optimum): a solver's label claims its defining property, which
+/// `verify` re-solves.
+#[test]
+fn a_solver_label_claims_what_the_solver_guarantees() {
+    let sb = demo_sandbox();
+    for (made, timing, claimed, what) in [
+        ("bottleneck", "same-speed", "optimal", "total distance"),
+        ("bottleneck", "same-speed", "ilp", "total distance"),
+        ("optimal", "same-speed", "bottleneck", "longest flight time"),
+        (
+            "bottleneck",
+            "synchronized",
+            "capt",
+            "total squared distance",
+        ),
+    ] {
+        let mut plan = plan_in(
+            &sb,
+            "d/scenario.json",
+            &["--solver", made, "--timing", timing],
+        );
+        let honest = verify_forged(&sb, "d/scenario.json", &plan);
+        assert_eq!(honest.code, 0, "{made}: {}", honest.stdout);
+        assert!(honest.stdout.contains("PASS solver"), "{}", honest.stdout);
+        plan["solver"] = json!(claimed);
+        let run = verify_forged(&sb, "d/scenario.json", &plan);
+        assert_eq!(run.code, 1, "{made} as {claimed}: {}", run.stdout);
+        assert!(
+            run.stdout.contains("FAIL solver") && run.stdout.contains(what),
+            "{made} as {claimed}: {}",
+            run.stdout
+        );
+    }
+}
+
+/// `{"by":"reassign","layers":0,"layer_lower_bound":99,"extra_distance":1e9}`
+/// passed: the planner's record of its deconfliction is checked against
+/// the moves.
+#[test]
+fn the_deconflicted_block_is_checked() {
+    let sb = demo_sandbox();
+    let plan = read_json(&sb, "d/plan-optimal.json");
+    for (block, needle) in [
+        (
+            json!({"by": "reassign", "layers": 0, "layer_lower_bound": 99, "extra_distance": 1e9}),
+            "layer_lower_bound",
+        ),
+        (
+            json!({"by": "delays", "layers": 0, "layer_lower_bound": 0, "extra_distance": 0}),
+            "deconflicted.by",
+        ),
+        (
+            json!({"by": "layers", "layers": 3, "layer_lower_bound": 1, "extra_distance": 0}),
+            "deconflicted.layers",
+        ),
+        (
+            json!({"by": "layers", "layers": 0, "layer_lower_bound": 0, "extra_distance": -5}),
+            "extra_distance",
+        ),
+        (
+            json!({"by": "reassign", "layers": 0, "layer_lower_bound": 0, "extra_distance": 40}),
+            "extra_distance 40",
+        ),
+    ] {
+        let mut p = plan.clone();
+        p["summary"]["deconflicted"] = block.clone();
+        let run = verify_forged(&sb, "d/scenario.json", &p);
+        assert_eq!(run.code, 1, "{block}: {}", run.stdout);
+        assert!(run.stdout.contains(needle), "{block}: {}", run.stdout);
+    }
+}
+
+/// `capt_guarantee: true` ("provably collision-free") passed on a
+/// same-speed `optimal` plan: the claim holds only for CAPT's own plan.
+#[test]
+fn capt_guarantee_is_claimed_only_by_capts_plan() {
+    let sb = demo_sandbox();
+    let capt = plan_in(&sb, "d/scenario.json", &["--solver", "capt"]);
+    assert_eq!(capt["summary"]["capt_guarantee"], json!(true));
+    assert_eq!(verify_forged(&sb, "d/scenario.json", &capt).code, 0);
+    let mut p = read_json(&sb, "d/plan-optimal.json");
+    p["summary"]["capt_guarantee"] = json!(true);
+    let run = verify_forged(&sb, "d/scenario.json", &p);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout
+            .contains("capt_guarantee: true, but the plan is made by optimal, flown same-speed"),
+        "{}",
+        run.stdout
+    );
+}
+
+/// The plan's own `verification` block could contradict the truth (its
+/// closest pair 250 m away against a real 18.2 m) and still verify.
+#[test]
+fn the_recorded_verification_must_be_the_truth() {
+    let sb = demo_sandbox();
+    let plan = read_json(&sb, "d/plan-optimal.json");
+    assert!(
+        plan["verification"]["closest"]["distance"]
+            .as_f64()
+            .unwrap()
+            < 100.0
+    );
+    for (path, value, needle) in [
+        (
+            "closest",
+            json!(250.0),
+            "verification.closest: 250 m recorded",
+        ),
+        ("conflict_count", json!(7), "verification.conflict_count: 7"),
+        ("layers", json!(2), "verification.layers: 2"),
+    ] {
+        let mut p = plan.clone();
+        if path == "closest" {
+            p["verification"]["closest"]["distance"] = value;
+        } else {
+            p["verification"][path] = value;
+        }
+        let run = verify_forged(&sb, "d/scenario.json", &p);
+        assert_eq!(run.code, 1, "{path}: {}", run.stdout);
+        assert!(
+            run.stdout.contains("FAIL summary") && run.stdout.contains(needle),
+            "{path}: {}",
+            run.stdout
+        );
+    }
+    // A failing plan whose block says it passed: one position emptied.
+    let mut p = plan.clone();
+    let gone = p["moves"].as_array_mut().unwrap().remove(0);
+    p["unassigned"] = json!([gone["uav"]]);
+    p["unfilled"] = json!([gone["position"]]);
+    let run = verify_forged(&sb, "d/scenario.json", &p);
+    assert_eq!(run.code, 1);
+    assert!(
+        run.stdout
+            .contains("verification.passed: true, but it does not"),
+        "{}",
+        run.stdout
+    );
+}
+
+/// Unknown keys (a per-move `speed`, a top-level `approved: true`) and a
+/// spare listed `unassigned` in a complete plan passed: both are reported.
+#[test]
+fn unknown_fields_and_mislabelled_spares_fail() {
+    let sb = demo_sandbox();
+    let mut p = read_json(&sb, "d/plan-optimal.json");
+    p["approved"] = json!(true);
+    p["moves"][3]["speed"] = json!(1000);
+    p["summary"]["altitude"] = json!(-40);
+    let run = verify_forged(&sb, "d/scenario.json", &p);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    for needle in [
+        "FAIL fields",
+        "`approved`",
+        "`moves[3].speed`",
+        "`summary.altitude`",
+    ] {
+        assert!(run.stdout.contains(needle), "{needle}: {}", run.stdout);
+    }
+    // A spare: one more UAV than positions.
+    let mut s: Value = serde_json::from_str(DEMO).unwrap();
+    s["uavs"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({"id": "spare", "x": 5.0, "y": 5.0}));
+    sb.write("s.json", &s.to_string());
+    let mut plan = plan_in(&sb, "s.json", &[]);
+    assert_eq!(plan["idle"].as_array().unwrap().len(), 1);
+    plan["unassigned"] = plan["idle"].clone();
+    plan["idle"] = json!([]);
+    let run = verify_forged(&sb, "s.json", &plan);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout.contains("FAIL uavs") && run.stdout.contains("spares are `idle`"),
+        "{}",
+        run.stdout
+    );
+}
+
+/// An idle UAV hovering where a position was left empty covered the gap in
+/// the `barrier` check (the certificate, rightly, did not count it): the
+/// barrier is the formation's, and spares are flown nowhere.
+#[test]
+fn spares_do_not_cover_the_barrier() {
+    let sb = demo_sandbox();
+    let plan = read_json(&sb, "d/plan-optimal.json");
+    // Put a UAV on p1 from the start; plan; then leave it idle there.
+    let mut s: Value = serde_json::from_str(DEMO).unwrap();
+    let p1 = &plan["positions"][0];
+    s["uavs"][0]["x"] = p1["x"].clone();
+    s["uavs"][0]["y"] = p1["y"].clone();
+    sb.write("s.json", &s.to_string());
+    let mut p = plan_in(&sb, "s.json", &[]);
+    let id = s["uavs"][0]["id"].clone();
+    let moves = p["moves"].as_array_mut().unwrap();
+    let k = moves.iter().position(|m| m["uav"] == id).unwrap();
+    assert_eq!(moves[k]["position"], "p1");
+    moves.remove(k);
+    p["idle"] = json!([id]);
+    p["unfilled"] = json!(["p1"]);
+    let run = verify_forged(&sb, "s.json", &p);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL barrier"), "{}", run.stdout);
+    assert!(run.stdout.contains("FAIL certificate"), "{}", run.stdout);
+}

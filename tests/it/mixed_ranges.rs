@@ -843,3 +843,29 @@ fn spacings_mixed_edge_by_edge_verify_and_repair() {
     assert_eq!(fixed.edge_spacings, p.edge_spacings);
     assert!(verify(&s, &fixed, std::slice::from_ref(&p)).passed);
 }
+
+/// The review's case, shrunk: a spoke 50.0022 m long spaced at 50 m left
+/// its corner 2.2 mm out of reach (the gap fill took a 30 m UAV's
+/// neighbouring position as seeing 50 m), and `plan` exited 0 on the
+/// uncertified barrier. The plan is now certified, and it verifies.
+#[test]
+fn a_spoke_just_longer_than_its_spacing_is_still_covered() {
+    let sb = Sandbox::new();
+    sb.write(
+        "tri.json",
+        r#"{"regions": [{"id": "tri", "layout": "diagonals",
+              "polygon": [[70.0022, 35], [-50.0022, 0], [-20, -35]]}],
+            "sensing_range": 30, "safety_distance": 3, "speed": 10,
+            "uavs": [{"id": "big", "x": 0, "y": 0, "sensing_range": 50},
+                     {"id": "u1", "x": 43.1692, "y": 21.5839},
+                     {"id": "u2", "x": 16.3362, "y": 8.1679},
+                     {"id": "u3", "x": -5.1158, "y": -8.9527},
+                     {"id": "extra", "x": -15.0022, "y": 5.0}]}"#,
+    );
+    let run = sb.cofre(&["plan", "tri.json", "-o", "p.json"]);
+    let plan: serde_json::Value = serde_json::from_str(&sb.read("p.json")).unwrap();
+    assert_eq!(plan["summary"]["certified"], true, "{}", run.stdout);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    let run = sb.cofre(&["verify", "tri.json", "p.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+}

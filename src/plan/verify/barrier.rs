@@ -1,6 +1,9 @@
-//! The `barrier` check: the sensing disks at every UAV's final place (each
-//! its own range, from the scenario) cover every layout edge of every
-//! region ([`crate::barrier::coverage`]).
+//! The `barrier` check: the sensing disks of the formation — the UAVs that
+//! move to a position, each at its final place with its own range, from
+//! the scenario — cover every layout edge of every region
+//! ([`crate::barrier::coverage`]). Idle and unassigned UAVs do not count:
+//! they are spares, flown nowhere (exports give them no mission), as the
+//! certificate does not count them either.
 
 use super::context::Context;
 use super::separation::Flights;
@@ -10,12 +13,19 @@ use crate::barrier::layout::LayoutKind;
 use crate::geometry::Point;
 use crate::plan::report::{Check, CheckName, Gap, Problem};
 use crate::plan::scenario::ranges_text;
+use std::collections::HashSet;
 
 /// The barrier check, and the uncovered stretches.
 pub(super) fn check(ctx: &Context<'_>, flights: &Flights) -> (Check, Vec<Gap>) {
     let (scenario, field) = (ctx.scenario, ctx.terrain);
-    let finals: Vec<Point> = flights.trajectories.iter().map(|t| t.to).collect();
-    let final_ranges: Vec<f64> = flights.ids.iter().map(|id| ctx.own_range(id)).collect();
+    let serving: HashSet<&str> = ctx.plan.moves.iter().map(|m| m.uav.as_str()).collect();
+    let (finals, final_ranges): (Vec<Point>, Vec<f64>) = flights
+        .trajectories
+        .iter()
+        .zip(&flights.ids)
+        .filter(|(_, id)| serving.contains(id.as_str()))
+        .map(|(t, id)| (t.to, ctx.own_range(id)))
+        .unzip();
     let paper = field.sites.len() == 1
         && field.sites[0].layout.kind == LayoutKind::Diagonals
         && field.sites[0].region.is_rectangle();

@@ -53,6 +53,7 @@ mod ranges;
 mod repair;
 mod scenario;
 mod separation;
+mod solver;
 mod summary;
 mod timing;
 mod uavs;
@@ -66,6 +67,8 @@ use std::collections::{HashMap, HashSet};
 
 /// Relative tolerance of the numeric comparisons (see the module docs).
 pub const TOLERANCE: f64 = 1e-9;
+
+pub use solver::SOLVER_CHECK_LIMIT;
 
 fn close(a: f64, b: f64) -> bool {
     (a - b).abs() <= TOLERANCE * (1.0 + a.abs().max(b.abs()))
@@ -128,9 +131,20 @@ fn verdict(name: CheckName, problems: Vec<Problem>, pass: String) -> Check {
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
 /// ```
 pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
+    verify_with(scenario, plan, bases, true)
+}
+
+/// [`verify`] for the planner, which made the assignment itself: every
+/// check but the `solver` label's re-solve.
+pub(crate) fn verify_as_planned(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
+    verify_with(scenario, plan, bases, false)
+}
+
+/// [`verify`], with the `solver` check when `full` (never for bases).
+fn verify_with(scenario: &Scenario, plan: &Plan, bases: &[Plan], full: bool) -> Verification {
     let mut fleet = scenario.uavs().to_vec();
     for (k, base) in bases.iter().enumerate() {
-        let v = verify_from(scenario, base, &fleet, k > 0);
+        let v = verify_from(scenario, base, &fleet, k > 0, false);
         if !v.passed {
             let which = if bases.len() == 1 {
                 "the base plan".to_string()
@@ -145,7 +159,7 @@ pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification 
         }
         fleet = final_fleet(scenario, base, &fleet);
     }
-    verify_from(scenario, plan, &fleet, !bases.is_empty())
+    verify_from(scenario, plan, &fleet, !bases.is_empty(), full)
 }
 
 /// The `scenario` check alone: whether `plan` was made for `scenario` (its
@@ -207,8 +221,14 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> 
 
 /// Verifies one plan from the fleet state `start` (`based`: the state comes
 /// from base plans, so the plan must be a repair plan): every check, in
-/// report order.
-fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> Verification {
+/// report order (the `solver` check only when `full`).
+fn verify_from(
+    scenario: &Scenario,
+    plan: &Plan,
+    start: &[Uav],
+    based: bool,
+    full: bool,
+) -> Verification {
     let mut checks = Vec::new();
     let (repair, fleet) = match repair::check(plan, start, based) {
         Ok(found) => found,
@@ -220,7 +240,7 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     checks.push(positions::check(&ctx));
     let (filled, filling) = filled::check(&ctx);
     checks.push(filled);
-    checks.push(uavs::check(&ctx));
+    checks.push(uavs::check(&ctx, &filling));
     checks.push(moves::starts(&ctx));
     checks.push(moves::targets(&ctx));
     checks.push(moves::distances(&ctx));
@@ -255,7 +275,31 @@ fn verify_from(scenario: &Scenario, plan: &Plan, start: &[Uav], based: bool) -> 
     };
     let summary = summary::check(&ctx, &v, &filling);
     v.checks.push(summary);
+    if full {
+        v.checks.push(solver::check(&ctx));
+    }
+    if !plan.unknown_fields.is_empty() {
+        v.checks.push(verdict(
+            CheckName::Fields,
+            plan.unknown_fields
+                .iter()
+                .map(|f| Problem::new(format!("`{f}` is no field of a plan (nothing checks it)")))
+                .collect(),
+            String::new(),
+        ));
+    }
     v.passed = v.checks.iter().all(|c| c.status != Status::Fail);
+    // The plan's recorded verification, against this one once complete:
+    // its problems join the summary's.
+    let recorded = summary::recorded(plan, &v);
+    if !recorded.is_empty()
+        && let Some(k) = v.checks.iter().position(|c| c.name == CheckName::Summary)
+    {
+        let mut problems = std::mem::take(&mut v.checks[k].problems);
+        problems.extend(recorded);
+        v.checks[k] = verdict(CheckName::Summary, problems, String::new());
+        v.passed = false;
+    }
     v
 }
 

@@ -75,7 +75,8 @@ fn the_demo_plan_passes_every_check() {
             Separation,
             Barrier,
             Certificate,
-            Summary
+            Summary,
+            Solver
         ]
     );
 }

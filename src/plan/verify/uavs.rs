@@ -1,13 +1,17 @@
 //! The `uavs` check: every UAV of the fleet appears exactly once, in a
-//! move, `idle` or `unassigned`, and no unknown UAV does.
+//! move, `idle` or `unassigned`, and no unknown UAV does; and `unassigned`
+//! (a UAV the solver could not place while positions were free) names no
+//! UAV of a plan that leaves no position empty (a spare there is `idle`).
 
 use super::context::Context;
+use super::filled::Filling;
 use super::{some, verdict};
 use crate::plan::report::{Check, CheckName, Problem};
 use std::collections::HashMap;
 
-/// Every UAV of the fleet exactly once, none unknown.
-pub(super) fn check(ctx: &Context<'_>) -> Check {
+/// Every UAV of the fleet exactly once, none unknown, none mislabelled
+/// (`filling`: what the `filled` check found).
+pub(super) fn check(ctx: &Context<'_>, filling: &Filling) -> Check {
     let plan = ctx.plan;
     let mut seen: HashMap<&str, usize> = HashMap::new();
     for id in plan
@@ -39,6 +43,13 @@ pub(super) fn check(ctx: &Context<'_>) -> Check {
             "{} UAV(s) of the fleet in no move, `idle` or `unassigned`: {}",
             absent.len(),
             some(&absent)
+        )));
+    }
+    if filling.empty.is_empty() && !plan.unassigned.is_empty() {
+        uavs.push(Problem::new(format!(
+            "{} UAV(s) listed `unassigned` though no position is empty (spares are `idle`): {}",
+            plan.unassigned.len(),
+            some(&plan.unassigned)
         )));
     }
     verdict(

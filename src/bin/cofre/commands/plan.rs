@@ -30,5 +30,8 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
         plan.summary_line(),
         planned.solve_seconds
     ))?;
-    Ok(Outcome::from_ok(plan.summary.complete && plan.summary.safe))
+    // A plan is a success only when it forms the barrier: every position
+    // filled, every pair apart, and the formation certified.
+    let s = &plan.summary;
+    Ok(Outcome::from_ok(s.complete && s.safe && s.certified))
 }

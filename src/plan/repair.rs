@@ -328,7 +328,7 @@ fn shift(
 mod tests {
     use super::*;
     use crate::plan::generate::{GenerateParams, generate};
-    use crate::plan::verify::verify;
+    use crate::plan::verify::{verify, verify_repair};
 
     fn standing(uavs: Option<usize>) -> (Scenario, Plan) {
         let s = generate(&GenerateParams {
@@ -379,7 +379,7 @@ mod tests {
         assert_eq!(flying[0].position, "p1");
         assert!(plan.idle.contains(&flying[0].uav));
         assert!(!p.moves.iter().any(|m| m.uav == lost));
-        let v = verify(&s, p, std::slice::from_ref(&plan));
+        let v = verify_repair(&s, p, std::slice::from_ref(&plan), &[lost]);
         assert!(v.passed, "{}", v.report());
     }
 
@@ -399,12 +399,12 @@ mod tests {
         )
         .unwrap();
         assert!(!before, "losing the corner UAV must break the barrier");
-        let fixed = repair(&s, &plan, &[], &[lost]).unwrap();
+        let fixed = repair(&s, &plan, &[], std::slice::from_ref(&lost)).unwrap();
         assert_eq!(fixed.strategy, Strategy::Shift);
         let p = &fixed.plan;
         assert!(p.summary.certified);
         assert_eq!(p.moves.iter().filter(|m| m.distance > 0.0).count(), 1);
-        let v = verify(&s, p, std::slice::from_ref(&plan));
+        let v = verify_repair(&s, p, std::slice::from_ref(&plan), &[lost]);
         assert!(v.passed, "{}", v.report());
         assert_eq!(
             v.status(crate::plan::report::CheckName::Filled),
@@ -415,10 +415,24 @@ mod tests {
     #[test]
     fn an_interior_loss_needs_no_move_without_spares() {
         let (s, plan) = standing(None);
-        let fixed = repair(&s, &plan, &[], &[on(&plan, "p3")]).unwrap();
+        let lost = [on(&plan, "p3")];
+        let fixed = repair(&s, &plan, &[], &lost).unwrap();
         assert_eq!(fixed.strategy, Strategy::Unneeded);
         assert!(fixed.plan.moves.iter().all(|m| m.distance == 0.0));
-        assert!(verify(&s, &fixed.plan, std::slice::from_ref(&plan)).passed);
+        let bases = std::slice::from_ref(&plan);
+        assert!(verify_repair(&s, &fixed.plan, bases, &lost).passed);
+        // Which UAVs failed is the operator's fact: without it, or with a
+        // healthy UAV added, the repair plan does not pass.
+        assert!(!verify(&s, &fixed.plan, bases).passed);
+        let more = [lost[0].clone(), on(&plan, "p4")];
+        let v = verify_repair(&s, &fixed.plan, bases, &more);
+        assert!(!v.passed);
+        assert!(
+            v.report()
+                .contains("but the plan does not list it as failed"),
+            "{}",
+            v.report()
+        );
     }
 
     #[test]
@@ -443,10 +457,15 @@ mod tests {
             .unwrap()
             .plan;
         assert!(second.summary.complete && second.summary.certified);
-        let v = verify(&s, &second, &[plan.clone(), first.clone()]);
+        let failed = [on(&plan, "p1"), on(&first, "p2")];
+        let v = verify_repair(&s, &second, &[plan.clone(), first.clone()], &failed);
         assert!(v.passed, "{}", v.report());
+        // The operator's list is every failure of the chain: the second's
+        // alone leaves the first's unnamed.
+        let v = verify_repair(&s, &second, &[plan.clone(), first.clone()], &failed[1..]);
+        assert!(v.report().contains("a base plan records"), "{}", v.report());
         // Without its bases, or with them in the wrong order, it fails.
-        assert!(!verify(&s, &second, &[]).passed);
-        assert!(!verify(&s, &second, &[first, plan]).passed);
+        assert!(!verify_repair(&s, &second, &[], &failed).passed);
+        assert!(!verify_repair(&s, &second, &[first, plan], &failed).passed);
     }
 }

@@ -89,8 +89,8 @@ pub enum CheckName {
     /// The solver the plan names has its defining property (least total
     /// distance, least longest flight, least squared distance), re-solved.
     Solver,
-    /// Fields of the plan file this version does not read (reported only
-    /// when there are some: a claim nothing checks fails).
+    /// Fields of the plan file this version does not read, listed as
+    /// unchecked (reported only when there are some).
     Fields,
     /// The failure analysis (`--failures K`).
     Failures,

@@ -118,7 +118,8 @@ fn repair_restores_a_broken_barrier_and_verifies() {
         .critical;
         let fixed = cofre::plan::repair::repair(&s, &plan, &[], &critical).unwrap();
         assert_eq!(fixed.strategy, strategy);
-        let v = cofre::plan::verify::verify(&s, &fixed.plan, std::slice::from_ref(&plan));
+        let bases = std::slice::from_ref(&plan);
+        let v = cofre::plan::verify::verify_repair(&s, &fixed.plan, bases, &critical);
         assert!(v.passed, "{}", v.report());
         assert!(
             is_certified(
@@ -266,6 +267,8 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
         "r.json",
         "--base",
         "d/plan-optimal.json",
+        "--failed",
+        &corner_uav,
     ]);
     assert_eq!(run.code, 0, "{}", run.stdout);
     assert!(run.stdout.contains("PASS repair"));
@@ -315,6 +318,8 @@ fn certify_intrude_verify_failures_and_repair_through_the_binary() {
         "doctored.json",
         "--base",
         "d/plan-optimal.json",
+        "--failed",
+        &corner_uav,
     ]);
     assert_eq!(run.code, 1);
     assert!(run.stdout.contains("FAIL repair"), "{}", run.stdout);

@@ -673,7 +673,9 @@ fn altitude_auto_takes_the_largest_footprint() {
             "cone.json",
             "r.json",
             "--base",
-            "best.json"
+            "best.json",
+            "--failed",
+            &lost
         ]))
         .code,
         0

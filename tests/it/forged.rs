@@ -74,6 +74,8 @@ fn a_repair_formation_must_be_where_the_base_left_it() {
             "edited.json",
             "--base",
             "d/plan-optimal.json",
+            "--failed",
+            &lost,
         ])
     };
     assert_eq!(verify(&honest).code, 0);
@@ -603,19 +605,21 @@ fn the_recorded_verification_must_be_the_truth() {
     );
 }
 
-/// Unknown keys (a per-move `speed`, a top-level `approved: true`) and a
-/// spare listed `unassigned` in a complete plan passed: both are reported.
+/// Unknown keys (a per-move `speed`, a top-level `approved: true`) passed
+/// without a word, and a spare listed `unassigned` in a complete plan
+/// passed: the keys are named as unchecked (a plan from a later version
+/// still verifies on what this one knows), the spare fails.
 #[test]
-fn unknown_fields_and_mislabelled_spares_fail() {
+fn unknown_fields_are_named_and_mislabelled_spares_fail() {
     let sb = demo_sandbox();
     let mut p = read_json(&sb, "d/plan-optimal.json");
     p["approved"] = json!(true);
     p["moves"][3]["speed"] = json!(1000);
     p["summary"]["altitude"] = json!(-40);
     let run = verify_forged(&sb, "d/scenario.json", &p);
-    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert_eq!(run.code, 0, "{}", run.stdout);
     for needle in [
-        "FAIL fields",
+        "INFO fields: 3 field(s) this version does not read",
         "`approved`",
         "`moves[3].speed`",
         "`summary.altitude`",
@@ -667,4 +671,98 @@ fn spares_do_not_cover_the_barrier() {
     assert_eq!(run.code, 1, "{}", run.stdout);
     assert!(run.stdout.contains("FAIL barrier"), "{}", run.stdout);
     assert!(run.stdout.contains("FAIL certificate"), "{}", run.stdout);
+}
+
+/// `repair … --failed u18,u19` when only u18 failed verified against its
+/// base, and u19 — healthy, hovering where it was — was dropped from the
+/// separation check. Which UAVs failed is the operator's fact: `verify`,
+/// `export` and `view` take it with `--failed` and compare it exactly.
+#[test]
+fn which_uavs_failed_is_the_operators_fact() {
+    let sb = demo_sandbox();
+    let base = read_json(&sb, "d/plan-optimal.json");
+    let (lost, healthy) = (
+        base["moves"][0]["uav"].as_str().unwrap().to_string(),
+        base["moves"][1]["uav"].as_str().unwrap().to_string(),
+    );
+    let both = format!("{lost},{healthy}");
+    let run = sb.cofre(&[
+        "repair",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--failed",
+        &both,
+        "-o",
+        "r.json",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let verify = |failed: Option<&str>| {
+        let mut args = vec![
+            "verify",
+            "d/scenario.json",
+            "r.json",
+            "--base",
+            "d/plan-optimal.json",
+        ];
+        if let Some(f) = failed {
+            args.extend(["--failed", f]);
+        }
+        sb.cofre(&args)
+    };
+    assert_eq!(verify(Some(&both)).code, 0);
+    // Only one failed: the plan's second name is a healthy UAV.
+    let run = verify(Some(&lost));
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(
+        run.stdout.contains(&format!(
+            "the plan lists {healthy} as failed, but --failed does not name it"
+        )),
+        "{}",
+        run.stdout
+    );
+    // Without the list, a repair plan says what it needs and does not pass.
+    let run = verify(None);
+    assert_eq!(run.code, 1, "{}", run.stdout);
+    assert!(run.stdout.contains("--failed LIST"), "{}", run.stdout);
+    // --failed needs --base.
+    sb.cofre(&["verify", "d/scenario.json", "r.json", "--failed", &lost])
+        .assert_bad_input(&["--base"]);
+    // export and view verify a repair plan the same way (they took no
+    // --base: a repair went out only with --unverified).
+    let export = |failed: &str, out: &str| {
+        sb.cofre(&[
+            "export",
+            "d/scenario.json",
+            "r.json",
+            "--format",
+            "geojson",
+            "--origin",
+            "8.5,47.3",
+            "-o",
+            out,
+            "--base",
+            "d/plan-optimal.json",
+            "--failed",
+            failed,
+        ])
+    };
+    let run = export(&both, "r.geojson");
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(sb.path("r.geojson").exists());
+    let run = export(&lost, "wrong.geojson");
+    assert_eq!(run.code, 1, "{}", run.stderr);
+    assert!(!sb.path("wrong.geojson").exists());
+    let run = sb.cofre(&[
+        "view",
+        "d/scenario.json",
+        "r.json",
+        "-o",
+        "r.html",
+        "--base",
+        "d/plan-optimal.json",
+        "--failed",
+        &both,
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stderr.contains("the plan verifies"), "{}", run.stderr);
 }

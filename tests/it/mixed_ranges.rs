@@ -548,7 +548,15 @@ mod review {
                     "{name}: {m}"
                 );
             }
-            let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+            let v = sb.cofre(&[
+                "verify",
+                &s,
+                "r.json",
+                "--base",
+                "base.json",
+                "--failed",
+                &lost,
+            ]);
             assert_eq!(v.code, 0, "{name}: {}", v.stdout);
         }
     }
@@ -630,7 +638,15 @@ mod review {
             "r.json",
         ]);
         assert_eq!(run.code, 0, "{}", run.stderr);
-        let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+        let v = sb.cofre(&[
+            "verify",
+            &s,
+            "r.json",
+            "--base",
+            "base.json",
+            "--failed",
+            "u0,u2,u8,u4",
+        ]);
         assert_eq!(v.code, 0, "{}", v.stdout);
         assert!(
             v.stdout.contains("INFO filled: 11 (of 26) able"),
@@ -693,7 +709,15 @@ mod review {
         assert_eq!(run.code, 0, "{}", run.stderr);
         let r = json(&sb, "r.json");
         assert!(r["spacing"].is_number(), "{r}");
-        let v = sb.cofre(&["verify", &s, "r.json", "--base", "base.json"]);
+        let v = sb.cofre(&[
+            "verify",
+            &s,
+            "r.json",
+            "--base",
+            "base.json",
+            "--failed",
+            "s0",
+        ]);
         assert_eq!(v.code, 0, "{}", v.stdout);
     }
 
@@ -722,7 +746,7 @@ mod review {
         ]);
         assert_eq!(run.code, 0, "{}", run.stderr);
         let v = sb.cofre(&[
-            "verify", &s, "r2.json", "--base", "p.json", "--base", "r1.json",
+            "verify", &s, "r2.json", "--base", "p.json", "--base", "r1.json", "--failed", "L0,L2",
         ]);
         assert_eq!(v.code, 0, "{}", v.stdout);
         assert!(v.stdout.contains("INFO filled"), "{}", v.stdout);
@@ -836,12 +860,13 @@ fn spacings_mixed_edge_by_edge_verify_and_repair() {
     bad.edge_spacings.clear();
     assert_eq!(check_status(&bad, &s, CheckName::Positions), Status::Fail);
     // A repair keeps the mixed spacings and verifies against its base.
-    let lost = p.moves[0].uav.clone();
-    let fixed = cofre::plan::repair::repair(&s, &p, &[], &[lost])
+    let lost = [p.moves[0].uav.clone()];
+    let fixed = cofre::plan::repair::repair(&s, &p, &[], &lost)
         .unwrap()
         .plan;
     assert_eq!(fixed.edge_spacings, p.edge_spacings);
-    assert!(verify(&s, &fixed, std::slice::from_ref(&p)).passed);
+    let bases = std::slice::from_ref(&p);
+    assert!(cofre::plan::verify::verify_repair(&s, &fixed, bases, &lost).passed);
 }
 
 /// The review's case, shrunk: a spoke 50.0022 m long spaced at 50 m left

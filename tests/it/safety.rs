@@ -263,9 +263,14 @@ fn plans_with_fields_from_later_versions_still_verify() {
     plan["certificate"] = serde_json::json!({"kind": "from a later version"});
     plan["moves"][0]["battery"] = 0.5.into();
     sandbox.write("extended.json", &plan.to_string());
-    assert_eq!(
-        sandbox.cofre(&["verify", "s.json", "extended.json"]).code,
-        0
+    let run = sandbox.cofre(&["verify", "s.json", "extended.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+    // … and the fields nothing checked are named.
+    assert!(
+        run.stdout.contains("INFO fields: 2 field(s)")
+            && run.stdout.contains("`certificate`, `moves[0].battery`"),
+        "{}",
+        run.stdout
     );
 }
 

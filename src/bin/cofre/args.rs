@@ -75,6 +75,10 @@ enum Command {
         /// repairs, oldest first). Each is verified first.
         #[arg(long = "base", value_name = "BASE_PLAN")]
         bases: Vec<PathBuf>,
+        /// For a repair plan: every UAV that failed since the first plan,
+        /// comma-separated (compared with the plan's own list).
+        #[arg(long, value_delimiter = ',', requires = "bases")]
+        failed: Vec<String>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
         layout: Option<LayoutKind>,
@@ -351,6 +355,14 @@ enum Command {
         /// Export even when the plan fails verification against SCENARIO.
         #[arg(long)]
         unverified: bool,
+        /// For a repair plan: the plan it repairs (repeat for chained
+        /// repairs, oldest first). Each is verified first.
+        #[arg(long = "base", value_name = "BASE_PLAN")]
+        bases: Vec<PathBuf>,
+        /// For a repair plan: every UAV that failed since the first plan,
+        /// comma-separated (compared with the plan's own list).
+        #[arg(long, value_delimiter = ',', requires = "bases")]
+        failed: Vec<String>,
     },
     /// Write an interactive page (one self-contained HTML file) that plays the plan in time.
     View {
@@ -361,6 +373,14 @@ enum Command {
         /// Write the page here instead of standard output.
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
+        /// For a repair plan: the plan it repairs (repeat for chained
+        /// repairs, oldest first). Each is verified first.
+        #[arg(long = "base", value_name = "BASE_PLAN")]
+        bases: Vec<PathBuf>,
+        /// For a repair plan: every UAV that failed since the first plan,
+        /// comma-separated (compared with the plan's own list).
+        #[arg(long, value_delimiter = ',', requires = "bases")]
+        failed: Vec<String>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
         layout: Option<LayoutKind>,
@@ -388,6 +408,21 @@ fn origin_flag(text: &str) -> Result<GeoFrame, String> {
             "--origin {text:?}: expected LON,LAT in degrees, such as {DEFAULT_ORIGIN}"
         )),
     }
+}
+
+/// Reads `--failed u7,u9`: ids trimmed, none empty, none twice.
+fn failed_list(failed: &[String]) -> Result<Vec<String>, String> {
+    if failed.iter().any(|f| f.trim().is_empty()) {
+        return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
+    }
+    let mut seen = std::collections::HashSet::new();
+    if let Some(twice) = failed.iter().map(|f| f.trim()).find(|f| !seen.insert(*f)) {
+        return Err(format!(
+            "--failed {}: {twice:?} is listed twice",
+            failed.join(",")
+        ));
+    }
+    Ok(failed.iter().map(|f| f.trim().to_string()).collect())
 }
 
 /// Parses the command line. On `--help` or `--version` prints and returns
@@ -500,6 +535,7 @@ fn validate(command: Command) -> Result<Config, String> {
             json,
             failures,
             bases,
+            failed,
             layout,
             altitude,
         } => {
@@ -516,7 +552,10 @@ fn validate(command: Command) -> Result<Config, String> {
                 plan,
                 json,
                 failures,
-                bases,
+                chain: Chain {
+                    bases,
+                    failed: failed_list(&failed)?,
+                },
                 layout,
                 altitude,
             })
@@ -572,28 +611,16 @@ fn validate(command: Command) -> Result<Config, String> {
             svg,
             layout,
             altitude,
-        } => {
-            if failed.iter().any(|f| f.trim().is_empty()) {
-                return Err(format!("--failed {}: an empty UAV id", failed.join(",")));
-            }
-            let mut seen = std::collections::HashSet::new();
-            if let Some(twice) = failed.iter().map(|f| f.trim()).find(|f| !seen.insert(*f)) {
-                return Err(format!(
-                    "--failed {}: {twice:?} is listed twice",
-                    failed.join(",")
-                ));
-            }
-            Config::Repair(RepairConfig {
-                scenario,
-                plan,
-                failed: failed.iter().map(|f| f.trim().to_string()).collect(),
-                bases,
-                output,
-                svg,
-                layout,
-                altitude,
-            })
-        }
+        } => Config::Repair(RepairConfig {
+            scenario,
+            plan,
+            failed: failed_list(&failed)?,
+            bases,
+            output,
+            svg,
+            layout,
+            altitude,
+        }),
         Command::Positions { scenario, layout } => {
             Config::Positions(PositionsConfig { scenario, layout })
         }
@@ -715,6 +742,8 @@ fn validate(command: Command) -> Result<Config, String> {
             fence_margin,
             unverified,
             layout,
+            bases,
+            failed,
         } => {
             let target = match (out, output) {
                 (Some(dir), None) => ExportTarget::Folder(dir),
@@ -728,6 +757,11 @@ fn validate(command: Command) -> Result<Config, String> {
                 _ => return Err("give --out DIR (or -o FILE for geojson and skybrush)".into()),
             };
             let plan = files.pop().expect("clap requires a plan");
+            if files.is_empty() && !bases.is_empty() {
+                return Err(
+                    "--base: give SCENARIO PLAN (a plan alone is exported unverified)".into(),
+                );
+            }
             Config::Export(ExportConfig {
                 scenario: files.pop(),
                 plan,
@@ -741,6 +775,10 @@ fn validate(command: Command) -> Result<Config, String> {
                     fence_margin,
                     unverified,
                     layout,
+                    chain: Chain {
+                        bases,
+                        failed: failed_list(&failed)?,
+                    },
                 },
             })
         }
@@ -748,12 +786,18 @@ fn validate(command: Command) -> Result<Config, String> {
             scenario,
             plan,
             output,
+            bases,
+            failed,
             layout,
             altitude,
         } => Config::View(ViewConfig {
             scenario,
             plan,
             output,
+            chain: Chain {
+                bases,
+                failed: failed_list(&failed)?,
+            },
             layout,
             altitude,
         }),

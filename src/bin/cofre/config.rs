@@ -87,12 +87,22 @@ pub struct VerifyConfig {
     pub json: bool,
     /// Failure sets to test (`--failures K`).
     pub failures: Option<usize>,
-    /// Base plans, oldest first.
-    pub bases: Vec<PathBuf>,
+    /// For a repair plan: its bases and failures.
+    pub chain: Chain,
     /// `--layout`.
     pub layout: Option<LayoutKind>,
     /// `--altitude`.
     pub altitude: Option<Altitude>,
+}
+
+/// What a repair plan stands on, for the commands that verify one
+/// (`verify`, `export`, `view`): `--base` and `--failed`.
+#[derive(Debug, Default)]
+pub struct Chain {
+    /// Base plans, oldest first (`--base`, repeated).
+    pub bases: Vec<PathBuf>,
+    /// Every UAV that failed since the first plan (`--failed`).
+    pub failed: Vec<String>,
 }
 
 /// `cofre certify`.
@@ -227,6 +237,8 @@ pub struct ViewConfig {
     pub plan: PathBuf,
     /// Page output (standard output when `None`).
     pub output: Option<PathBuf>,
+    /// For a repair plan: its bases and failures.
+    pub chain: Chain,
     /// `--layout`.
     pub layout: Option<LayoutKind>,
     /// `--altitude`.
@@ -257,4 +269,6 @@ pub struct ExportFlags {
     pub unverified: bool,
     /// `--layout`.
     pub layout: Option<LayoutKind>,
+    /// For a repair plan: its bases and failures.
+    pub chain: Chain,
 }

@@ -131,20 +131,78 @@ fn verdict(name: CheckName, problems: Vec<Problem>, pass: String) -> Check {
 /// assert_eq!(v.status(CheckName::Filled), Some(Status::Pass));
 /// ```
 pub fn verify(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
-    verify_with(scenario, plan, bases, true)
+    verify_with(scenario, plan, bases, Failed::Missing, true)
 }
 
-/// [`verify`] for the planner, which made the assignment itself: every
-/// check but the `solver` label's re-solve.
+/// [`verify`] for a repair plan: `failed` lists every UAV that has failed
+/// since the first plan of the chain, as the operator knows it (never as
+/// the plan says). The failures the repair plans record, the bases' and
+/// this one's, must be exactly these; the checks fly the fleet less the
+/// operator's failures, so a healthy UAV the plan calls failed is still in
+/// the separation check.
+///
+/// # Examples
+/// ```
+/// use cofre::{Planner, Scenario, plan::{repair::repair, verify::verify_repair}};
+/// let s = Scenario::load("data/demo-scenario.json".as_ref()).unwrap();
+/// let base = Planner::new(&s).plan().unwrap().plan;
+/// let lost = vec![base.moves[0].uav.clone()];
+/// let fixed = repair(&s, &base, &[], &lost).unwrap().plan;
+/// let bases = [base];
+/// assert!(verify_repair(&s, &fixed, &bases, &lost).passed);
+/// // One more name than failed: a healthy UAV would be left out.
+/// let claimed = vec![lost[0].clone(), bases[0].moves[1].uav.clone()];
+/// assert!(!verify_repair(&s, &fixed, &bases, &claimed).passed);
+/// // Without the operator's list a repair plan does not pass.
+/// assert!(!cofre::plan::verify::verify(&s, &fixed, &bases).passed);
+/// ```
+pub fn verify_repair(
+    scenario: &Scenario,
+    plan: &Plan,
+    bases: &[Plan],
+    failed: &[String],
+) -> Verification {
+    verify_with(scenario, plan, bases, Failed::Given(failed), true)
+}
+
+/// [`verify`] for the planner, which made the assignment and the repair
+/// itself: every check but the `solver` label's re-solve, with the failures
+/// its repair records.
 pub(crate) fn verify_as_planned(scenario: &Scenario, plan: &Plan, bases: &[Plan]) -> Verification {
-    verify_with(scenario, plan, bases, false)
+    verify_with(scenario, plan, bases, Failed::Recorded, false)
+}
+
+/// Where the failed UAVs of a repair plan come from.
+#[derive(Clone, Copy)]
+enum Failed<'a> {
+    /// The operator's list (`--failed`): every failure of the chain.
+    Given(&'a [String]),
+    /// Not given: a repair plan fails, saying so.
+    Missing,
+    /// The plan's own record (the planner's plans, and bases, whose
+    /// records are then checked against the operator's list).
+    Recorded,
 }
 
 /// [`verify`], with the `solver` check when `full` (never for bases).
-fn verify_with(scenario: &Scenario, plan: &Plan, bases: &[Plan], full: bool) -> Verification {
+fn verify_with(
+    scenario: &Scenario,
+    plan: &Plan,
+    bases: &[Plan],
+    failed: Failed<'_>,
+    full: bool,
+) -> Verification {
     let mut fleet = scenario.uavs().to_vec();
+    let mut earlier: Vec<&str> = Vec::new();
     for (k, base) in bases.iter().enumerate() {
-        let v = verify_from(scenario, base, &fleet, k > 0, false);
+        let v = verify_from(
+            scenario,
+            base,
+            &fleet,
+            k > 0,
+            &repair::Expect::Recorded,
+            false,
+        );
         if !v.passed {
             let which = if bases.len() == 1 {
                 "the base plan".to_string()
@@ -157,9 +215,19 @@ fn verify_with(scenario: &Scenario, plan: &Plan, bases: &[Plan], full: bool) -> 
                 format!("{which} does not verify (failed: {})", v.failed_names()),
             )]);
         }
+        earlier.extend(
+            base.repair
+                .iter()
+                .flat_map(|r| r.failed.iter().map(String::as_str)),
+        );
         fleet = final_fleet(scenario, base, &fleet);
     }
-    verify_from(scenario, plan, &fleet, !bases.is_empty(), full)
+    let expect = match failed {
+        Failed::Recorded => repair::Expect::Recorded,
+        Failed::Missing => repair::Expect::Missing,
+        Failed::Given(list) => repair::Expect::given(list, &earlier),
+    };
+    verify_from(scenario, plan, &fleet, !bases.is_empty(), &expect, full)
 }
 
 /// The `scenario` check alone: whether `plan` was made for `scenario` (its
@@ -221,16 +289,18 @@ pub fn final_fleet(scenario: &Scenario, plan: &Plan, start: &[Uav]) -> Vec<Uav> 
 
 /// Verifies one plan from the fleet state `start` (`based`: the state comes
 /// from base plans, so the plan must be a repair plan): every check, in
-/// report order (the `solver` check only when `full`).
+/// report order (the `solver` check only when `full`), with the failures
+/// a repair plan must record (`expect`).
 fn verify_from(
     scenario: &Scenario,
     plan: &Plan,
     start: &[Uav],
     based: bool,
+    expect: &repair::Expect,
     full: bool,
 ) -> Verification {
     let mut checks = Vec::new();
-    let (repair, fleet) = match repair::check(plan, start, based) {
+    let (repair, fleet) = match repair::check(plan, start, based, expect) {
         Ok(found) => found,
         Err(fatal) => return Verification::from_checks(vec![fatal]),
     };
@@ -279,13 +349,21 @@ fn verify_from(
         v.checks.push(solver::check(&ctx));
     }
     if !plan.unknown_fields.is_empty() {
-        v.checks.push(verdict(
+        // Reported, not failed: a plan from a later version still verifies
+        // on everything this one knows, and the line says what it did not.
+        let named: Vec<String> = plan
+            .unknown_fields
+            .iter()
+            .map(|f| format!("`{f}`"))
+            .collect();
+        v.checks.push(Check::new(
             CheckName::Fields,
-            plan.unknown_fields
-                .iter()
-                .map(|f| Problem::new(format!("`{f}` is no field of a plan (nothing checks it)")))
-                .collect(),
-            String::new(),
+            Status::Info,
+            format!(
+                "{} field(s) this version does not read, so nothing here checks them: {}",
+                named.len(),
+                abbreviate(&named, 8)
+            ),
         ));
     }
     v.passed = v.checks.iter().all(|c| c.status != Status::Fail);

@@ -1,5 +1,6 @@
 //! The `repair` check: a repair plan starts where its base plans left the
-//! fleet, less the UAVs it names as failed.
+//! fleet, less the UAVs that failed — as the operator lists them
+//! ([`super::verify_repair`]), which the plan's own `failed` must equal.
 
 use super::{some, verdict};
 use crate::geometry::Point;
@@ -8,6 +9,43 @@ use crate::plan::report::{Check, CheckName, Problem, Status};
 use crate::plan::scenario::Uav;
 use std::collections::{HashMap, HashSet};
 
+/// Which failures a repair plan must record.
+pub(super) enum Expect {
+    /// Its own record, taken as it is (bases; the planner's own plans).
+    Recorded,
+    /// Nobody said: a repair plan fails, asking for the list.
+    Missing,
+    /// The operator's list less the bases' failures (`own`), and the
+    /// bases' failures the list does not name (`stray`).
+    Given {
+        /// The failures this plan must record.
+        own: HashSet<String>,
+        /// Failures recorded by base plans that the operator did not list.
+        stray: Vec<String>,
+    },
+}
+
+impl Expect {
+    /// The operator's `list` of every failure of the chain, against the
+    /// `earlier` failures the base plans record.
+    pub fn given(list: &[String], earlier: &[&str]) -> Expect {
+        let all: HashSet<&str> = list.iter().map(String::as_str).collect();
+        let before: HashSet<&str> = earlier.iter().copied().collect();
+        Expect::Given {
+            own: all
+                .iter()
+                .filter(|id| !before.contains(*id))
+                .map(|id| id.to_string())
+                .collect(),
+            stray: earlier
+                .iter()
+                .filter(|id| !all.contains(*id))
+                .map(|id| id.to_string())
+                .collect(),
+        }
+    }
+}
+
 /// The `repair` check, and the fleet the plan's moves start from; `Err`
 /// when the starting state cannot be known at all (then nothing else is
 /// checked: every comparison would be against the wrong state).
@@ -15,12 +53,17 @@ pub(super) fn check(
     plan: &Plan,
     start: &[Uav],
     based: bool,
+    expect: &Expect,
 ) -> Result<(Option<Check>, Vec<Uav>), Check> {
     let fail = |detail: &str| Check::new(CheckName::Repair, Status::Fail, detail);
     let Some(origin) = &plan.repair else {
         return if based {
             Err(fail(
                 "base plans were given (--base), but this plan has no `repair` block",
+            ))
+        } else if matches!(expect, Expect::Given { own, .. } if !own.is_empty()) {
+            Err(fail(
+                "failed UAVs were given (--failed), but this plan is no repair plan",
             ))
         } else {
             Ok((None, start.to_vec()))
@@ -74,6 +117,44 @@ pub(super) fn check(
             problems.push(Problem::uav(&s.uav, text));
         }
     }
+    // Which UAVs failed is the operator's fact: the plan's list must be it,
+    // and the rest of the checks fly the fleet less the operator's.
+    let failed: HashSet<&str> = match expect {
+        Expect::Recorded => failed,
+        Expect::Missing => {
+            problems.push(Problem::new(
+                "which UAVs failed is the operator's fact, not the plan's: give every UAV that failed since the first plan with --failed LIST",
+            ));
+            failed
+        }
+        Expect::Given { own, stray } => {
+            for id in stray {
+                problems.push(Problem::uav(
+                    id,
+                    format!("a base plan records {id} as failed, but --failed does not name it"),
+                ));
+            }
+            let mut named: Vec<&String> = own.iter().collect();
+            named.sort();
+            for id in named {
+                if !failed.contains(id.as_str()) {
+                    problems.push(Problem::uav(
+                        id,
+                        format!("{id} failed (--failed), but the plan does not list it as failed"),
+                    ));
+                }
+            }
+            for id in &origin.failed {
+                if !own.contains(id) {
+                    problems.push(Problem::uav(
+                        id,
+                        format!("the plan lists {id} as failed, but --failed does not name it (a healthy UAV left out of the checks)"),
+                    ));
+                }
+            }
+            own.iter().map(String::as_str).collect()
+        }
+    };
     let survivors: Vec<Uav> = start
         .iter()
         .filter(|u| !failed.contains(u.id.as_str()))

@@ -1,12 +1,15 @@
 //! The `uavs` check: every UAV of the fleet appears exactly once, in a
 //! move, `idle` or `unassigned`, and no unknown UAV does; and `unassigned`
 //! (a UAV the solver could not place while positions were free) names no
-//! UAV of a plan that leaves no position empty (a spare there is `idle`).
+//! UAV of a plan that leaves no position empty (a spare there is `idle`),
+//! for the solvers that assign the whole fleet at once (all but `greedy`,
+//! whose zones can leave a UAV unplaced while others fill every position).
 
 use super::context::Context;
 use super::filled::Filling;
 use super::{some, verdict};
 use crate::plan::report::{Check, CheckName, Problem};
+use crate::solvers::Solver;
 use std::collections::HashMap;
 
 /// Every UAV of the fleet exactly once, none unknown, none mislabelled
@@ -45,7 +48,10 @@ pub(super) fn check(ctx: &Context<'_>, filling: &Filling) -> Check {
             some(&absent)
         )));
     }
-    if filling.empty.is_empty() && !plan.unassigned.is_empty() {
+    // Greedy-Point-Movement places zone by zone: a UAV whose zone was full
+    // is `unassigned` even when other zones' UAVs fill every position.
+    let global = plan.solver.solver().is_some_and(|s| s != Solver::Greedy);
+    if global && filling.empty.is_empty() && !plan.unassigned.is_empty() {
         uavs.push(Problem::new(format!(
             "{} UAV(s) listed `unassigned` though no position is empty (spares are `idle`): {}",
             plan.unassigned.len(),

@@ -12,7 +12,11 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         &c.flags,
     );
     use cofre::output::export::{ExportError, ExportOptions, export};
-    let inputs: Vec<&Path> = scenario.into_iter().chain([plan_path]).collect();
+    let inputs: Vec<&Path> = scenario
+        .into_iter()
+        .chain([plan_path])
+        .chain(flags.chain.bases.iter().map(PathBuf::as_path))
+        .collect();
     let mut outputs = Outputs::new(&inputs);
     let (file, staged) = match target {
         ExportTarget::File(path) => (Some(outputs.reserve(path)?), None),
@@ -71,7 +75,7 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
                     );
                 }
             }
-            let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
+            let v = verify_on(&scenario, &plan, &flags.chain)?;
             if !v.passed {
                 let failed: Vec<String> = v
                     .checks

@@ -142,6 +142,21 @@ fn load_bases(bases: &[PathBuf]) -> Result<Vec<Plan>> {
     bases.iter().map(|b| Ok(Plan::load(b)?)).collect()
 }
 
+/// Verifies `plan` against `scenario` on the chain it stands on: a repair
+/// plan's bases and the failures the operator lists (`--base`, `--failed`).
+fn verify_on(
+    scenario: &Scenario,
+    plan: &Plan,
+    chain: &Chain,
+) -> Result<cofre::plan::report::Verification> {
+    let bases = load_bases(&chain.bases)?;
+    Ok(if chain.failed.is_empty() {
+        cofre::plan::verify::verify(scenario, plan, &bases)
+    } else {
+        cofre::plan::verify::verify_repair(scenario, plan, &bases, &chain.failed)
+    })
+}
+
 fn inputs<'a>(first: &'a Path, rest: &'a [PathBuf]) -> Vec<&'a Path> {
     std::iter::once(first)
         .chain(rest.iter().map(PathBuf::as_path))

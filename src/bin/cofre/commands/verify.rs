@@ -4,17 +4,11 @@ use super::*;
 
 /// Runs the command.
 pub(super) fn run(console: &Console, c: &VerifyConfig) -> Result<Outcome> {
-    let (scenario, plan, bases, json, failures) = (
-        c.scenario.as_path(),
-        c.plan.as_path(),
-        &c.bases[..],
-        c.json,
-        c.failures,
-    );
+    let (scenario, plan, json, failures) =
+        (c.scenario.as_path(), c.plan.as_path(), c.json, c.failures);
     let scenario = load_scenario_at(scenario, c.layout, c.altitude)?;
     let plan = Plan::load(plan)?;
-    let bases = load_bases(bases)?;
-    let mut v = cofre::plan::verify::verify(&scenario, &plan, &bases);
+    let mut v = verify_on(&scenario, &plan, &c.chain)?;
     if let Some(k) = failures {
         let (ids, disks) = scenario.formation(&plan);
         let formation: Vec<(String, Point)> = ids.into_iter().zip(disks.centres).collect();

@@ -6,11 +6,13 @@ use super::*;
 pub(super) fn run(console: &Console, c: &ViewConfig) -> Result<Outcome> {
     let (scenario, plan_path, output) =
         (c.scenario.as_path(), c.plan.as_path(), c.output.as_deref());
-    let mut outputs = Outputs::new(&[scenario, plan_path]);
+    let mut read = inputs(scenario, &c.chain.bases);
+    read.push(plan_path);
+    let mut outputs = Outputs::new(&read);
     let id = reserve(&mut outputs, output)?;
     let scenario = load_scenario_at(scenario, c.layout, c.altitude)?;
     let plan = Plan::load(plan_path)?;
-    let v = cofre::plan::verify::verify(&scenario, &plan, &[]);
+    let v = verify_on(&scenario, &plan, &c.chain)?;
     let page = cofre::output::viewer::render(&scenario, &plan, &v);
     deliver(console, &mut outputs, id, page)?;
     outputs.commit()?;

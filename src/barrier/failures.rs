@@ -26,6 +26,12 @@ use serde::{Deserialize, Serialize};
 /// The largest `K` supported (pairs; triples grow as `n³`).
 pub const MAX_FAILURES: usize = 2;
 
+/// The largest formation whose pairs (`K = 2`) are decided: the pairs grow
+/// as `n²` (about 10 s at 2,000 UAVs on two cores, 47 s at 4,714);
+/// larger formations are refused ([`FailureError::TooLarge`]). Single
+/// losses (`K = 1`) have no limit.
+pub const MAX_PAIR_UAVS: usize = 2_000;
+
 /// What losing UAVs does to the barrier.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct FailureReport {
@@ -54,6 +60,11 @@ pub enum FailureError {
     /// The certificate could not be computed.
     #[error(transparent)]
     Certificate(#[from] CertificateError),
+    /// Pairs asked for a formation above [`MAX_PAIR_UAVS`].
+    #[error(
+        "{0} UAVs: pairs of failures are decided for at most {MAX_PAIR_UAVS} UAVs (their number grows as n²); single failures have no limit"
+    )]
+    TooLarge(usize),
 }
 
 /// Tests the barrier of the disks at the formation's places (member `i`
@@ -65,8 +76,9 @@ pub enum FailureError {
 /// `O(n log n)` each, in parallel.
 ///
 /// # Errors
-/// [`FailureError`] for `k` outside `1..=2` or bad input, and unless there
-/// is one radius per member when there is one each.
+/// [`FailureError`] for `k` outside `1..=2`, pairs of a formation above
+/// [`MAX_PAIR_UAVS`], or bad input, and unless there is one radius per
+/// member when there is one each.
 ///
 /// # Examples
 /// ```
@@ -94,6 +106,9 @@ pub fn failure_tolerance<'a>(
     let radii = &radii.into().to_vec(formation.len())[..];
     if !(1..=MAX_FAILURES).contains(&k) {
         return Err(FailureError::Unsupported(k));
+    }
+    if k == 2 && formation.len() > MAX_PAIR_UAVS {
+        return Err(FailureError::TooLarge(formation.len()));
     }
     let all: Vec<Point> = formation.iter().map(|f| f.1).collect();
     let intact = is_certified(region, &all, radii)?;
@@ -389,5 +404,19 @@ mod tests {
             failure_tolerance(&region, &f, 180.0, 3),
             Err(FailureError::Unsupported(3))
         );
+    }
+
+    #[test]
+    fn pairs_of_a_large_formation_are_refused_and_singles_are_not() {
+        let (region, _) = paper_formation(180.0);
+        let f: Vec<(String, Point)> = (0..=MAX_PAIR_UAVS)
+            .map(|i| (format!("u{i}"), Point::new(i as f64 * 500.0, 0.0)))
+            .collect();
+        assert_eq!(
+            failure_tolerance(&region, &f, 180.0, 2),
+            Err(FailureError::TooLarge(MAX_PAIR_UAVS + 1))
+        );
+        assert!(failure_tolerance(&region, &f, 180.0, 1).is_ok());
+        assert!(failure_tolerance(&region, &f[..40], 180.0, 2).is_ok());
     }
 }

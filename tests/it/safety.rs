@@ -383,3 +383,34 @@ fn spares_displaced_in_a_chain_are_all_placed() {
     let v = verify(&s, &plan, &[]);
     assert_eq!(v.status(CheckName::Separation), Some(Status::Pass));
 }
+
+/// A hostile search's find: a greedy plan reassigned to deconflict flies
+/// less than greedy's own assignment (its `extra_distance` is negative),
+/// and a greedy plan may leave UAVs `unassigned` while others fill every
+/// position. `plan` exited 0 on both, and the stricter `verify` failed
+/// them: `plan` exits 0 only when its plan verifies, and both verify.
+#[test]
+fn greedy_plans_that_plan_accepts_verify() {
+    let sb = Sandbox::new();
+    sb.write(
+        "hex.json",
+        r#"{"regions": [{"id": "r0", "layout": "mst", "polygon": [[163.669, 155.992], [43.451, 134.571],
+              [1.894, 19.748], [80.554, -73.653], [200.772, -52.232], [242.33, 62.591]]}],
+            "sensing_range": 100, "safety_distance": 8, "speed": 10,
+            "uavs": [{"id": "u1", "x": 178.577, "y": 30.941}, {"id": "u2", "x": 56.752, "y": 97.003},
+              {"id": "u3", "x": 66.831, "y": 132.706}, {"id": "u4", "x": 90.147, "y": 126.95},
+              {"id": "u5", "x": 37.823, "y": 114.705}, {"id": "u6", "x": 201.503, "y": 44.346},
+              {"id": "u7", "x": 162.102, "y": 57.871, "sensing_range": 236.0},
+              {"id": "u8", "x": 21.199, "y": 8.328}, {"id": "u9", "x": 121.786, "y": 19.883},
+              {"id": "u10", "x": 52.692, "y": 88.794}, {"id": "u11", "x": 96.766, "y": 30.281}]}"#,
+    );
+    let run = sb.cofre(&["plan", "hex.json", "--solver", "greedy", "-o", "p.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let plan: serde_json::Value = serde_json::from_str(&sb.read("p.json")).unwrap();
+    let extra = plan["summary"]["deconflicted"]["extra_distance"]
+        .as_f64()
+        .unwrap();
+    assert!(extra < 0.0, "{extra}");
+    let run = sb.cofre(&["verify", "hex.json", "p.json"]);
+    assert_eq!(run.code, 0, "{}", run.stdout);
+}

@@ -9,7 +9,7 @@ use super::{TOLERANCE, close, verdict};
 use crate::geometry::Point;
 use crate::plan::pipeline::Deconfliction;
 use crate::plan::report::{Check, CheckName, Problem, Status, Verification};
-use crate::plan::{MadeBy, Plan, Summary};
+use crate::plan::{MadeBy, Plan};
 use crate::solvers::capt::capt_condition;
 use crate::solvers::{Solver, Timing};
 
@@ -110,7 +110,7 @@ pub(super) fn check(ctx: &Context<'_>, v: &Verification, filling: &Filling) -> C
             s.layers, v.layers
         ));
     }
-    deconflicted(s, v, &mut wrong);
+    deconflicted(plan, v, &mut wrong);
     if s.capt_guarantee == Some(true) {
         capt_guarantee(ctx, v, &mut wrong);
     }
@@ -124,9 +124,10 @@ pub(super) fn check(ctx: &Context<'_>, v: &Verification, filling: &Filling) -> C
 /// The `deconflicted` block, the planner's record of how it resolved
 /// conflicts: made `by` layers or a reassignment (delays alone are not
 /// recorded), with the layers the moves use, a lower bound no larger, and
-/// a finite, non-negative extra distance (none for layers). Plans that use
-/// layers must say how.
-fn deconflicted(s: &Summary, v: &Verification, wrong: &mut Vec<String>) {
+/// a finite extra distance (none for layers; not negative for the exact
+/// solvers). Plans that use layers must say how.
+fn deconflicted(plan: &Plan, v: &Verification, wrong: &mut Vec<String>) {
+    let s = &plan.summary;
     let Some(d) = &s.deconflicted else {
         if v.layers > 0 {
             wrong.push(format!(
@@ -156,9 +157,13 @@ fn deconflicted(s: &Summary, v: &Verification, wrong: &mut Vec<String>) {
     }
     let extra = d.extra_distance;
     let allowed = match d.by {
-        // A reassignment flies more than the unconstrained optimum, never
-        // less (to rounding); the `solver` check ties it to that optimum.
-        Deconfliction::Reassign => extra.is_finite() && extra >= -TOLERANCE * s.total_distance,
+        // Beyond the solver's own assignment: never less than the optimum
+        // (to rounding) for the exact solvers, whose `solver` check ties it
+        // to that optimum; a heuristic's reassignment may fly less.
+        Deconfliction::Reassign => {
+            let exact = matches!(plan.solver.solver(), Some(Solver::Optimal | Solver::Ilp));
+            extra.is_finite() && (!exact || extra >= -TOLERANCE * s.total_distance)
+        }
         _ => extra == 0.0,
     };
     if !allowed {

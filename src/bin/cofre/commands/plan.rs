@@ -31,7 +31,10 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
         planned.solve_seconds
     ))?;
     // A plan is a success only when it forms the barrier: every position
-    // filled, every pair apart, and the formation certified.
+    // filled, every pair apart, the formation certified, and every check
+    // of its verification passed.
     let s = &plan.summary;
-    Ok(Outcome::from_ok(s.complete && s.safe && s.certified))
+    Ok(Outcome::from_ok(
+        s.complete && s.safe && s.certified && plan.verified(),
+    ))
 }

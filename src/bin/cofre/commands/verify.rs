@@ -14,7 +14,8 @@ pub(super) fn run(console: &Console, c: &VerifyConfig) -> Result<Outcome> {
         let formation: Vec<(String, Point)> = ids.into_iter().zip(disks.centres).collect();
         let radii = disks.radii;
         let report =
-            cofre::barrier::failures::field_tolerance(scenario.terrain(), &formation, &radii, k)?;
+            cofre::barrier::failures::field_tolerance(scenario.terrain(), &formation, &radii, k)
+                .with_context(|| format!("--failures {k}"))?;
         v.push(Check::new(
             CheckName::Failures,
             Status::Info,

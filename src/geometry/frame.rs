@@ -219,6 +219,46 @@ impl GeoFrame {
         (lon, lat.to_degrees().clamp(-90.0, 90.0))
     }
 
+    /// How far a side drawn straight in longitude and latitude (as GeoJSON
+    /// draws every side, RFC 7946 §3.1.1) between the places at `p` and `q`
+    /// bows away from the chord `pq` in this frame's plane: the largest
+    /// distance from the chord of the side's places at a quarter, half and
+    /// three quarters of the way (the bow of so short an arc is a parabola
+    /// to well under a millimetre, largest at the middle). A side along a
+    /// meridian does not bow; one along a parallel bows by about
+    /// `L² tan φ / 8R` (0.4 m for 4.5 km at 47°N). Two fields a GIS snapped
+    /// together along a parallel, with corners in different places, share
+    /// the parallel but not their chords: this is how far they may overlap.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::frame::GeoFrame;
+    /// let f = GeoFrame::new(8.53, 47.39, 0.0).unwrap();
+    /// let (p, q) = (f.to_local(8.50, 47.40), f.to_local(8.56, 47.40));
+    /// let bow = f.side_bow(p, q);
+    /// assert!(bow > 0.3 && bow < 0.6, "{bow}"); // 4.5 km along 47.4°N
+    /// let (p, q) = (f.to_local(8.50, 47.38), f.to_local(8.50, 47.40));
+    /// assert!(f.side_bow(p, q) < 1e-3); // a meridian
+    /// ```
+    pub fn side_bow(&self, p: Point, q: Point) -> f64 {
+        let (a, b) = (self.to_geodetic(p), self.to_geodetic(q));
+        // The short way round across the antimeridian.
+        let mut dlon = b.0 - a.0;
+        if dlon > 180.0 {
+            dlon -= 360.0;
+        } else if dlon < -180.0 {
+            dlon += 360.0;
+        }
+        let chord = crate::geometry::Segment::new(p, q);
+        [0.25, 0.5, 0.75]
+            .iter()
+            .map(|t| {
+                let place = self.to_local(a.0 + t * dlon, a.1 + t * (b.1 - a.1));
+                chord.distance_to(place)
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// The frame at the centroid of `polygons` (each a ring of `[longitude,
     /// latitude]` corners), at `height`: the area-weighted centroid of their
     /// projections in a first frame at the first corner, taken back to

@@ -444,6 +444,26 @@ pub fn interiors_meet(a: &Polygon, b: &Polygon) -> bool {
 /// assert!((common_area(&a, &a) - 4.0).abs() < 1e-9);
 /// ```
 pub fn common_area(a: &Polygon, b: &Polygon) -> f64 {
+    common(a, b).area
+}
+
+/// What two polygons have in common, measured (floating point, by `geo`'s
+/// boolean operations, which work to about 10⁻⁷ relative): its area, its
+/// perimeter, and so its mean width [`Common::width`]. Zero for polygons
+/// that only touch. Only reported and compared with tolerances: whether
+/// two polygons overlap at all is [`interiors_meet`]'s exact answer.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::{Point, polygon::{Polygon, common}};
+/// let a = Polygon::rectangle(10.0, 10.0);
+/// let b = Polygon::new(vec![Point::new(0.0, 9.9), Point::new(10.0, 9.9),
+///     Point::new(10.0, 20.0), Point::new(0.0, 20.0)]).unwrap();
+/// let c = common(&a, &b); // a band 10 m long and 0.1 m wide
+/// assert!((c.area - 1.0).abs() < 1e-6 && (c.perimeter - 20.2).abs() < 1e-6);
+/// assert!((c.width() - 0.099).abs() < 1e-3);
+/// ```
+pub fn common(a: &Polygon, b: &Polygon) -> Common {
     use geo::{Area, BooleanOps};
     let to_geo = |p: &Polygon| {
         geo::Polygon::new(
@@ -451,7 +471,48 @@ pub fn common_area(a: &Polygon, b: &Polygon) -> f64 {
             vec![],
         )
     };
-    to_geo(a).intersection(&to_geo(b)).unsigned_area()
+    let shared = to_geo(a).intersection(&to_geo(b));
+    let ring = |r: &geo::LineString<f64>| -> f64 {
+        r.lines()
+            .map(|l| (l.end.x - l.start.x).hypot(l.end.y - l.start.y))
+            .sum()
+    };
+    Common {
+        area: shared.unsigned_area(),
+        perimeter: shared
+            .iter()
+            .map(|p| ring(p.exterior()) + p.interiors().iter().map(ring).sum::<f64>())
+            .sum(),
+    }
+}
+
+/// The part two polygons have in common, measured ([`common`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Common {
+    /// Its area, square metres.
+    pub area: f64,
+    /// Its perimeter, metres.
+    pub perimeter: f64,
+}
+
+impl Common {
+    /// Its mean width, `2 · area / perimeter`: for a thin band of length
+    /// `L` and width `w`, about `w` (`2Lw / 2(L + w)`); for a disk, its
+    /// radius. Zero when there is nothing in common.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::geometry::polygon::Common;
+    /// assert_eq!(Common { area: 0.0, perimeter: 0.0 }.width(), 0.0);
+    /// assert_eq!(Common { area: 4.0, perimeter: 8.0 }.width(), 1.0);
+    /// ```
+    pub fn width(&self) -> f64 {
+        if self.perimeter > 0.0 {
+            2.0 * self.area / self.perimeter
+        } else {
+            0.0
+        }
+    }
 }
 
 /// The signed area of a ring of corners (positive counter-clockwise),

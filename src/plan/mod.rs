@@ -287,9 +287,10 @@ pub enum LayerError {
     Count(usize),
     /// Four waypoints of another shape.
     #[error(
-        "waypoints {waypoints:?} are not up over the start at {}, a level leg, and down over the position at {} from the formation altitude {altitude}",
+        "waypoints {waypoints:?} are not up over the start at {}, a level leg, and down over the position at {} from the formation altitude {}",
         crate::geometry::Num(*.depart),
-        crate::geometry::Num(*.arrive)
+        crate::geometry::Num(*.arrive),
+        crate::geometry::Num(*.altitude)
     )]
     Shape {
         /// The waypoints.

@@ -227,6 +227,70 @@ fn qgc_items(text: &str) -> Vec<serde_json::Value> {
     v["mission"]["items"].as_array().unwrap().clone()
 }
 
+/// Every waypoint and the home of every QGroundControl mission lies
+/// strictly inside its inclusion fence as written (sides straight in
+/// longitude and latitude, as the autopilot tests them), with the default
+/// margin and with `--fence-margin 0`, where the start and the position
+/// are corners of the hull: rounding and the sides' bow put 9 of the 92
+/// missions' waypoints outside before.
+#[test]
+fn every_waypoint_lies_inside_its_fence_even_without_a_margin() {
+    let (_, plan) = field_plan();
+    for margin in [0.0, 10.0] {
+        let options = ExportOptions {
+            fence_margin: margin,
+            ..ExportOptions::of(&plan)
+        };
+        let files = export(&plan, Format::Qgc, &options).unwrap();
+        for f in files.iter().filter(|f| f.name.ends_with(".plan")) {
+            let v: Value = serde_json::from_slice(&f.bytes).unwrap();
+            let ring: Vec<[f64; 2]> = v["geoFence"]["polygons"][0]["polygon"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|p| [p[1].as_f64().unwrap(), p[0].as_f64().unwrap()])
+                .collect();
+            let mut places: Vec<[f64; 2]> = v["mission"]["items"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .filter(|i| [16, 21, 22].contains(&i["command"].as_u64().unwrap()))
+                .map(|i| {
+                    [
+                        i["params"][5].as_f64().unwrap(),
+                        i["params"][4].as_f64().unwrap(),
+                    ]
+                })
+                .collect();
+            let home = &v["mission"]["plannedHomePosition"];
+            places.push([home[1].as_f64().unwrap(), home[0].as_f64().unwrap()]);
+            // Strictly inside a convex ring: on the inner side of every
+            // side, by robust orientation.
+            let ccw = cofre::geometry::polygon::signed_area(
+                &ring
+                    .iter()
+                    .map(|p| Point::new(p[0], p[1]))
+                    .collect::<Vec<_>>(),
+            ) > 0.0;
+            for p in &places {
+                for k in 0..ring.len() {
+                    let (a, b) = (ring[k], ring[(k + 1) % ring.len()]);
+                    let o = robust::orient2d(
+                        robust::Coord { x: a[0], y: a[1] },
+                        robust::Coord { x: b[0], y: b[1] },
+                        robust::Coord { x: p[0], y: p[1] },
+                    );
+                    assert!(
+                        if ccw { o > 0.0 } else { o < 0.0 },
+                        "margin {margin}: {} has {p:?} outside or on side {k} of its fence",
+                        f.name
+                    );
+                }
+            }
+        }
+    }
+}
+
 #[test]
 fn qgc_and_wpl_missions_fly_every_move() {
     let (scenario, mut plan) = field_plan();
@@ -690,6 +754,66 @@ fn regions_across_the_antimeridian_are_not_written_as_plain_longitudes() {
     );
 }
 
+/// A field that ends 50 m short of the antimeridian: its QGroundControl
+/// fence, 100 m out, would cross it and is refused; WPL files carry no
+/// fence, only waypoints, each a plain place, and are written (they were
+/// refused with the QGroundControl-fence message).
+#[test]
+fn wpl_files_have_no_fence_to_refuse() {
+    let sb = Sandbox::new();
+    let mut features = vec![json!({"type": "Feature", "properties": {"role": "region"},
+        "geometry": {"type": "Polygon", "coordinates": [[[179.98, -16.5], [179.9995, -16.5], [179.9995, -16.49], [179.98, -16.49], [179.98, -16.5]]]}})];
+    for i in 0..8 {
+        for j in 0..4 {
+            features.push(
+                json!({"type": "Feature", "properties": {"role": "uav", "id": format!("u{i}-{j}")},
+                "geometry": {"type": "Point", "coordinates": [179.981 + i as f64 * 0.0025, -16.4985 + j as f64 * 0.0025]}}),
+            );
+        }
+    }
+    sb.write(
+        "near.geojson",
+        &json!({"type": "FeatureCollection", "cofre": {"sensing_range": 300, "altitude": 30}, "features": features})
+            .to_string(),
+    );
+    let run = sb.cofre(&["plan", "near.geojson", "-o", "plan.json"]);
+    assert!(run.code <= 1, "{}", run.stderr);
+    let fence = ["--fence-margin", "100"];
+    sb.cofre(
+        &[
+            &["export", "plan.json", "--format", "qgc", "--out", "q"][..],
+            &fence[..],
+        ]
+        .concat(),
+    )
+    .assert_bad_input(&["geofence"]);
+    let run = sb.cofre(
+        &[
+            &["export", "plan.json", "--format", "wpl", "--out", "w"][..],
+            &fence[..],
+        ]
+        .concat(),
+    );
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let one = std::fs::read_dir(sb.path("w"))
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .find(|p| p.extension().is_some_and(|x| x == "waypoints"))
+        .unwrap();
+    let text = std::fs::read_to_string(one).unwrap();
+    let mut places = 0;
+    for line in text.lines().skip(1) {
+        let cells: Vec<&str> = line.split('\t').collect();
+        // Home (index 0) and the navigation commands carry places.
+        if cells[0] == "0" || ["16", "21", "22"].contains(&cells[3]) {
+            let lon: f64 = cells[9].parse().unwrap();
+            assert!((179.97..180.0).contains(&lon), "{line}");
+            places += 1;
+        }
+    }
+    assert!(places >= 3, "{text}");
+}
+
 /// The GeoJSON writer writes every parameter the reader reads: a scenario
 /// with a layout, an altitude, transit-layer spacing, a climb speed and a
 /// sensor cone reads back with the same parameters (the writer used to
@@ -723,4 +847,49 @@ fn geojson_round_trips_every_parameter() {
         (a.speed, a.sensing_range, a.altitude),
         (b.speed, b.sensing_range, b.altitude)
     );
+}
+
+/// A region without an id is named by its place (`r1`); when another
+/// region takes that name explicitly, the blame is the unnamed one's (it
+/// fell on the feature that wrote its id). Two UAVs stacked over one spot
+/// at different altitudes are refused saying so: they were "0 m apart".
+#[test]
+fn place_names_and_stacked_uavs_are_explained() {
+    let sb = Sandbox::new();
+    let square = |lon0: f64| {
+        json!([[
+            [lon0, 47.38],
+            [lon0 + 0.01, 47.38],
+            [lon0 + 0.01, 47.39],
+            [lon0, 47.39],
+            [lon0, 47.38]
+        ]])
+    };
+    let scenario = |first_id: Option<&str>, second_altitude: f64| {
+        let mut first = json!({"type": "Feature", "properties": {"role": "region"},
+            "geometry": {"type": "Polygon", "coordinates": square(8.50)}});
+        if let Some(id) = first_id {
+            first["properties"]["id"] = json!(id);
+        }
+        json!({"type": "FeatureCollection", "cofre": {"sensing_range": 200},
+            "features": [first,
+                {"type": "Feature", "properties": {"role": "region", "id": "r1"},
+                 "geometry": {"type": "Polygon", "coordinates": square(8.52)}},
+                {"type": "Feature", "properties": {"role": "uav", "id": "low", "altitude": 0},
+                 "geometry": {"type": "Point", "coordinates": [8.505, 47.385]}},
+                {"type": "Feature", "properties": {"role": "uav", "id": "high", "altitude": second_altitude},
+                 "geometry": {"type": "Point", "coordinates": [8.505, 47.385]}}]})
+        .to_string()
+    };
+    sb.write("named.geojson", &scenario(None, 100.0));
+    sb.cofre(&["layout", "named.geojson"]).assert_bad_input(&[
+        "features[0] (region)",
+        "named \"r1\" by its place",
+        "features[1] (region \"r1\")",
+    ]);
+    sb.write("stacked.geojson", &scenario(Some("west"), 100.0));
+    sb.cofre(&["layout", "stacked.geojson"]).assert_bad_input(&[
+        "\"low\" and \"high\" start 0 m apart in the plane",
+        "100 m apart in altitude",
+    ]);
 }

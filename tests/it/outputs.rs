@@ -338,3 +338,105 @@ fn generate_handles_tiny_convex_boxes_and_read_only_outputs_stay_so() {
         assert_eq!(mode & 0o777, 0o444);
     }
 }
+
+/// `-o -` is standard output (`export` and `view` wrote a file named `-`),
+/// and nothing named `-` is left behind; `export` counts the flight files
+/// it wrote (it said "2 geojson file(s)" for one, counting the folder's
+/// index); `--out FILE` over a file says to use `-o` (it read "exists and
+/// is not a folder").
+#[test]
+fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
+    let sb = demo_sandbox();
+    let run = sb.cofre(&[
+        "export",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--format",
+        "geojson",
+        "-o",
+        "-",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let written: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(written["type"], "FeatureCollection");
+    assert!(run.stderr.contains("on standard output"), "{}", run.stderr);
+    let run = sb.cofre(&["view", "d/scenario.json", "d/plan-optimal.json", "-o", "-"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout.starts_with("<!DOCTYPE html>"),
+        "{}",
+        &run.stdout[..40]
+    );
+    let run = sb.cofre(&["plan", "d/scenario.json", "-o", "-"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(run.stdout.contains("cofre-plan/1"));
+    assert!(!sb.files().contains(&"-".to_string()), "{:?}", sb.files());
+
+    let run = sb.cofre(&[
+        "export",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--format",
+        "geojson",
+        "-o",
+        "one.geojson",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("export: 1 geojson file for 16 UAVs in one.geojson"),
+        "{}",
+        run.stderr
+    );
+    let run = sb.cofre(&[
+        "export",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--format",
+        "qgc",
+        "--origin",
+        "8.5,47.4",
+        "--altitude",
+        "30",
+        "--out",
+        "missions",
+    ]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr
+            .contains("export: 16 qgc files for 16 UAVs in missions (with its index.json)"),
+        "{}",
+        run.stderr
+    );
+    sb.cofre(&[
+        "export",
+        "d/scenario.json",
+        "d/plan-optimal.json",
+        "--format",
+        "geojson",
+        "--out",
+        "one.geojson",
+    ])
+    .assert_bad_input(&["--out one.geojson", "give -o one.geojson"]);
+}
+
+/// Numbers in messages are in scientific notation when long: `--hold
+/// 1e300` was printed with 301 digits.
+#[test]
+fn long_numbers_in_messages_are_short() {
+    let sb = demo_sandbox();
+    for flag in ["--hold", "--rate", "--altitude", "--fence-margin"] {
+        let run = sb.cofre(&[
+            "export",
+            "d/plan-optimal.json",
+            "--format",
+            "skybrush",
+            "-o",
+            "s.zip",
+            flag,
+            "1e300",
+        ]);
+        run.assert_bad_input(&[&format!("{flag} 1e300")]);
+        assert!(run.stderr.len() < 200, "{}", run.stderr);
+    }
+}

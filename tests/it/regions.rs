@@ -395,6 +395,72 @@ fn a_tiny_region_inside_a_huge_one_overlaps() {
     assert_eq!(run.code, 0, "{}", run.stderr);
 }
 
+/// Fields a GIS snapped together along a parallel share the parallel but,
+/// with corners in different places, not their chords in the plane: the
+/// band between the chords (247 m² over 2.3 km here, 0.1 m wide on average)
+/// is touching, not an overlap (refused before). A band wider than the
+/// sides bow is still refused, saying how wide it is and how far they bow;
+/// in metres there is no such allowance, and an overlap too thin to measure
+/// says so (it read "about 0.000e0 m²").
+#[test]
+fn fields_snapped_together_along_a_parallel_touch() {
+    let sb = Sandbox::new();
+    let square = |lon0: f64, lat0: f64, lon1: f64, lat1: f64| {
+        json!([[
+            [lon0, lat0],
+            [lon1, lat0],
+            [lon1, lat1],
+            [lon0, lat1],
+            [lon0, lat0]
+        ]])
+    };
+    let field = |south_of_b: f64| {
+        let mut features = vec![
+            json!({"type": "Feature", "properties": {"role": "region", "id": "a"},
+                   "geometry": {"type": "Polygon", "coordinates": square(8.50, 47.38, 8.56, 47.40)}}),
+            json!({"type": "Feature", "properties": {"role": "region", "id": "b"},
+                   "geometry": {"type": "Polygon", "coordinates": square(8.53, south_of_b, 8.59, 47.42)}}),
+        ];
+        for i in 0..230 {
+            let (lon, lat) = (
+                8.501 + 0.0005 * (i % 100) as f64,
+                47.381 + 0.0005 * (i / 100) as f64,
+            );
+            features.push(
+                json!({"type": "Feature", "properties": {"role": "uav", "id": format!("u{i}")},
+                "geometry": {"type": "Point", "coordinates": [lon, lat]}}),
+            );
+        }
+        json!({"type": "FeatureCollection", "cofre": {"sensing_range": 90, "safety_distance": 3},
+               "features": features})
+        .to_string()
+    };
+    sb.write("snapped.geojson", &field(47.40));
+    let run = sb.cofre(&["layout", "snapped.geojson"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    // 2.2 m south: a real overlap.
+    sb.write("over.geojson", &field(47.39998));
+    sb.cofre(&["layout", "over.geojson"]).assert_bad_input(&[
+        "over.geojson",
+        "\"a\" and \"b\" overlap",
+        "2.22 m wide on average",
+        "bow",
+    ]);
+    let metres = |south_of_b: f64| {
+        json!({"regions": [
+            {"id": "a", "polygon": [[0, 0], [100, 0], [100, 100], [0, 100]]},
+            {"id": "b", "polygon": [[0, south_of_b], [100, south_of_b], [100, 200], [0, 200]]}],
+            "sensing_range": 10, "uavs": [{"id": "u", "x": 5, "y": 5}]})
+        .to_string()
+    };
+    sb.write("thin.json", &metres(100.0 - 1e-13));
+    sb.cofre(&["layout", "thin.json"])
+        .assert_bad_input(&["thin.json", "an overlap too thin to measure"]);
+    sb.write("band.json", &metres(99.9));
+    sb.cofre(&["layout", "band.json"])
+        .assert_bad_input(&["band.json", "about 10", "m² in common"]);
+}
+
 /// `--layout` replaces every region's layout before the scenario is
 /// validated: an L-shaped field that names no layout, where the default
 /// `diagonals` cannot be built, plans, verifies and shows its layout with

@@ -522,7 +522,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 scenario,
                 solver,
                 timing,
-                output,
+                output: dash_is_stdout(output),
                 svg,
                 layout,
                 altitude,
@@ -616,7 +616,7 @@ fn validate(command: Command) -> Result<Config, String> {
             plan,
             failed: failed_list(&failed)?,
             bases,
-            output,
+            output: dash_is_stdout(output),
             svg,
             layout,
             altitude,
@@ -728,7 +728,7 @@ fn validate(command: Command) -> Result<Config, String> {
                 shape: shape.unwrap_or_default(),
                 layout: layout.unwrap_or_default(),
             },
-            output,
+            output: dash_is_stdout(output),
         }),
         Command::Export {
             mut files,
@@ -747,6 +747,9 @@ fn validate(command: Command) -> Result<Config, String> {
         } => {
             let target = match (out, output) {
                 (Some(dir), None) => ExportTarget::Folder(dir),
+                (None, Some(file)) if file.as_os_str() == "-" && format.single_file() => {
+                    ExportTarget::Stdout
+                }
                 (None, Some(file)) if format.single_file() => ExportTarget::File(file),
                 (None, Some(_)) => {
                     return Err(format!(
@@ -793,7 +796,7 @@ fn validate(command: Command) -> Result<Config, String> {
         } => Config::View(ViewConfig {
             scenario,
             plan,
-            output,
+            output: dash_is_stdout(output),
             chain: Chain {
                 bases,
                 failed: failed_list(&failed)?,
@@ -803,4 +806,10 @@ fn validate(command: Command) -> Result<Config, String> {
         }),
         Command::Demo { out } => Config::Demo(DemoConfig { out }),
     })
+}
+
+/// `-o -` is standard output, as it is for most command-line tools (a file
+/// named `-` is still reachable as `./-`).
+fn dash_is_stdout(output: Option<PathBuf>) -> Option<PathBuf> {
+    output.filter(|p| p.as_os_str() != "-")
 }

@@ -17,6 +17,8 @@ pub enum ExportTarget {
     Folder(PathBuf),
     /// `-o FILE`.
     File(PathBuf),
+    /// `-o -`: the one file on standard output.
+    Stdout,
 }
 
 /// Where `generate --geojson` puts the box's corner by default: farmland

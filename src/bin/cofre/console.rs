@@ -43,14 +43,11 @@ pub struct Console {
 }
 
 impl Console {
-    fn write(closed: &Cell<bool>, mut stream: impl Write, what: &str, text: &str) -> Result<()> {
+    fn write(closed: &Cell<bool>, mut stream: impl Write, what: &str, bytes: &[u8]) -> Result<()> {
         if closed.get() {
             return Ok(());
         }
-        match stream
-            .write_all(text.as_bytes())
-            .and_then(|()| stream.flush())
-        {
+        match stream.write_all(bytes).and_then(|()| stream.flush()) {
             Ok(()) => Ok(()),
             Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => {
                 closed.set(true);
@@ -65,11 +62,19 @@ impl Console {
     /// # Errors
     /// A write error other than a closed pipe.
     pub fn out(&self, text: &str) -> Result<()> {
+        self.out_bytes(text.as_bytes())
+    }
+
+    /// Prints bytes (a zip archive, say) to standard output.
+    ///
+    /// # Errors
+    /// A write error other than a closed pipe.
+    pub fn out_bytes(&self, bytes: &[u8]) -> Result<()> {
         Self::write(
             &self.out_closed,
             std::io::stdout().lock(),
             "standard output",
-            text,
+            bytes,
         )
     }
 
@@ -79,7 +84,7 @@ impl Console {
             &self.err_closed,
             std::io::stderr().lock(),
             "standard error",
-            &format!("{line}\n"),
+            format!("{line}\n").as_bytes(),
         )
     }
 

@@ -31,6 +31,13 @@
 //! regular octagon around each corner, circumscribing the margin's disk).
 //! Not the bare region: a UAV that starts outside its region, or a
 //! position on the region's boundary, would breach that fence at once.
+//! The fence's sides are straight in longitude and latitude, where an
+//! autopilot tests them, and so bow away from their chords in the plane
+//! ([`GeoFrame::side_bow`]); the margin is therefore at least
+//! [`FENCE_SLACK`] plus 1.5 times the largest bow of the fence's sides, so
+//! that every waypoint lies strictly inside the fence as written, even
+//! with `--fence-margin 0` (where the start and the position are corners
+//! of the hull, and rounding alone put 9 of 92 of them outside).
 
 use super::{ExportError, ExportOptions};
 use crate::barrier::Terrain;
@@ -112,6 +119,28 @@ fn hull(points: &[Point]) -> Vec<Point> {
     corners
 }
 
+/// The least distance between a waypoint and its fence, metres, beyond the
+/// bow of the fence's sides.
+pub const FENCE_SLACK: f64 = 0.01;
+
+/// The fence around `corners` and `start`, at least `margin` outside, and
+/// far enough that its sides drawn straight in longitude and latitude still
+/// hold every one of them strictly inside (see the module documentation).
+fn fence_in(frame: &GeoFrame, corners: &[Point], start: Point, margin: f64) -> Vec<Point> {
+    let bow = |ring: &[Point]| {
+        (0..ring.len())
+            .map(|k| frame.side_bow(ring[k], ring[(k + 1) % ring.len()]))
+            .fold(0.0, f64::max)
+    };
+    let first = fence(corners, start, margin);
+    let need = FENCE_SLACK + 1.5 * bow(&first);
+    if margin >= need {
+        first
+    } else {
+        fence(corners, start, need)
+    }
+}
+
 /// The fence around `corners` and `start`, `margin` outside.
 fn fence(corners: &[Point], start: Point, margin: f64) -> Vec<Point> {
     let mut points: Vec<Point> = corners.iter().copied().chain([start]).collect();
@@ -133,17 +162,21 @@ fn fence(corners: &[Point], start: Point, margin: f64) -> Vec<Point> {
 }
 
 impl Mission {
-    /// The mission of move `m` of `plan` (its regions drawn from `field`).
+    /// The mission of move `m` of `plan` (its regions drawn from `field`),
+    /// with its geofence when `fenced` (QGroundControl files carry one,
+    /// WPL files do not).
     ///
     /// # Errors
     /// [`ExportError::Plan`] when the move's position names no region of
-    /// the plan.
+    /// the plan, or a fence cannot be written in plain longitude and
+    /// latitude.
     pub fn of(
         plan: &Plan,
         m: &Move,
         terrain: &Terrain,
         frame: GeoFrame,
         options: &ExportOptions,
+        fenced: bool,
     ) -> Result<Mission, ExportError> {
         let lat_lon = |p: Point| {
             let (lon, lat) = frame.to_geodetic(p);
@@ -230,44 +263,49 @@ impl Mission {
             [Some(options.hold), Some(0.0), Some(0.0), None],
             m.to,
         ));
-        // The fence: the region of the move's position (else every region).
-        let region = plan
-            .positions
-            .iter()
-            .find(|p| p.id == m.position)
-            .and_then(|p| p.region.as_deref());
-        let sites: Vec<_> = terrain
-            .sites
-            .iter()
-            .filter(|s| region.is_none_or(|id| s.region.id == id))
-            .collect();
-        if sites.is_empty() {
-            return Err(ExportError::Plan(format!(
-                "move of {}: position {} names region {:?}, which the plan does not have",
-                m.uav,
-                m.position,
-                region.unwrap_or_default()
-            )));
-        }
-        let corners: Vec<Point> = sites
-            .iter()
-            .flat_map(|s| s.region.polygon().corners().iter().copied())
-            .chain([m.to])
-            .collect();
-        let fence: Vec<[f64; 2]> = fence(&corners, m.from, options.fence_margin)
-            .into_iter()
-            .map(|p| {
-                let (lat, lon) = lat_lon(p);
-                [lat, lon]
-            })
-            .collect();
-        let lon_lat: Vec<[f64; 2]> = fence.iter().map(|&[lat, lon]| [lon, lat]).collect();
-        crate::geometry::frame::ring_is_plain(&lon_lat).map_err(|e| {
-            ExportError::Plan(format!(
-                "move of {}: the geofence {e}; QGroundControl fences are plain longitude and latitude",
-                m.uav
-            ))
-        })?;
+        let fence = if fenced {
+            // The fence: the region of the move's position (else every region).
+            let region = plan
+                .positions
+                .iter()
+                .find(|p| p.id == m.position)
+                .and_then(|p| p.region.as_deref());
+            let sites: Vec<_> = terrain
+                .sites
+                .iter()
+                .filter(|s| region.is_none_or(|id| s.region.id == id))
+                .collect();
+            if sites.is_empty() {
+                return Err(ExportError::Plan(format!(
+                    "move of {}: position {} names region {:?}, which the plan does not have",
+                    m.uav,
+                    m.position,
+                    region.unwrap_or_default()
+                )));
+            }
+            let corners: Vec<Point> = sites
+                .iter()
+                .flat_map(|s| s.region.polygon().corners().iter().copied())
+                .chain([m.to])
+                .collect();
+            let fence: Vec<[f64; 2]> = fence_in(&frame, &corners, m.from, options.fence_margin)
+                .into_iter()
+                .map(|p| {
+                    let (lat, lon) = lat_lon(p);
+                    [lat, lon]
+                })
+                .collect();
+            let lon_lat: Vec<[f64; 2]> = fence.iter().map(|&[lat, lon]| [lon, lat]).collect();
+            crate::geometry::frame::ring_is_plain(&lon_lat).map_err(|e| {
+                ExportError::Plan(format!(
+                    "move of {}: the geofence {e}; QGroundControl fences are plain longitude and latitude",
+                    m.uav
+                ))
+            })?;
+            fence
+        } else {
+            Vec::new()
+        };
         let (lat, lon) = lat_lon(m.from);
         Ok(Mission {
             uav: m.uav.clone(),

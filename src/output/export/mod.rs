@@ -161,7 +161,7 @@ pub enum ExportError {
     #[error("`{0}` exports need cofre built with the `{1}` feature")]
     Unavailable(&'static str, &'static str),
     /// An option out of range.
-    #[error("`{name}` {value}: {rule}")]
+    #[error("`{name}` {}: {rule}", crate::geometry::Num(*.value))]
     Option {
         /// The option ([`ExportOptions`]' field).
         name: &'static str,
@@ -240,7 +240,8 @@ fn check_plan(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
         };
         if !(floor_ok && value <= max) {
             return Err(ExportError::Plan(format!(
-                "field `{name}`: {value} is not a number in (0, {max}]"
+                "field `{name}`: {} is not a number in (0, {max}]",
+                crate::geometry::Num(value)
             )));
         }
     }
@@ -472,7 +473,8 @@ pub fn export(
                 return Err(ExportError::Grounded(options.altitude));
             }
             for (m, stem) in plan.moves.iter().zip(&stems) {
-                let mission = mission::Mission::of(plan, m, &field, frame, options)?;
+                let mission =
+                    mission::Mission::of(plan, m, &field, frame, options, format == Format::Qgc)?;
                 let name = format!("{stem}.{}", format.extension());
                 let bytes = match format {
                     Format::Qgc => qgc::write(&mission),

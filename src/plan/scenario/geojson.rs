@@ -185,6 +185,17 @@ pub enum FeatureProblem {
     /// A second area.
     #[error("a second feature with \"role\": \"area\"; give at most one")]
     SecondArea,
+    /// A region without an id whose name by place (`r2`) another region
+    /// takes explicitly.
+    #[error(
+        "a region without an id is named \"{id}\" by its place, but {other} names itself \"{id}\"; give this one an id"
+    )]
+    PlaceNameTaken {
+        /// The name it would take.
+        id: String,
+        /// The feature that has it (`features[4] (region "r2")`).
+        other: String,
+    },
 }
 
 /// True when `text` looks like GeoJSON: its top-level `type` member is
@@ -570,9 +581,24 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     let several = regions.len() > 1;
     let mut outlines = Vec::new();
     for (k, r) in regions.iter().enumerate() {
-        let id =
-            r.id.clone()
-                .or_else(|| several.then(|| format!("r{}", k + 1)));
+        let id = match &r.id {
+            Some(id) => Some(id.clone()),
+            None if several => {
+                let id = format!("r{}", k + 1);
+                // The blame is this feature's: the other wrote its id.
+                if let Some(other) = regions.iter().find(|o| o.id.as_deref() == Some(&id)) {
+                    return Err(GeoJsonError::Feature {
+                        feature: r.name.clone(),
+                        problem: FeatureProblem::PlaceNameTaken {
+                            id,
+                            other: other.name.clone(),
+                        },
+                    });
+                }
+                Some(id)
+            }
+            None => None,
+        };
         outlines.push(outline(r, id)?);
     }
     let area = read

@@ -61,16 +61,20 @@ pub enum Invalidity {
         problem: String,
     },
     /// Two regions overlap.
-    #[error(
-        "fields `regions`: \"{first}\" and \"{second}\" overlap (about {area:.3e} m² in common)"
-    )]
+    #[error("fields `regions`: \"{first}\" and \"{second}\" overlap ({})", overlap_text(*.area, *.width, *.bow))]
     Overlap {
         /// The earlier region.
         first: String,
         /// The later region.
         second: String,
-        /// Their common area.
+        /// Their common area (floating point).
         area: f64,
+        /// Its mean width ([`crate::geometry::polygon::Common::width`]).
+        width: f64,
+        /// In a GeoJSON scenario, how far the two regions' sides may bow
+        /// from their chords ([`crate::geometry::frame::GeoFrame::side_bow`]):
+        /// the overlap was wider.
+        bow: Option<f64>,
     },
     /// The layout cannot be built on a region.
     #[error("field `{field}`: {problem}")]
@@ -212,15 +216,20 @@ pub enum Invalidity {
     },
     /// Two UAVs start closer than the safety distance.
     #[error(
-        "field `uavs`: \"{first}\" and \"{second}\" start {} m apart, closer than `safety_distance` {}", Num(*.distance), Num(*.safety)
+        "field `uavs`: \"{first}\" and \"{second}\" start {} m apart{}, closer than `safety_distance` {}",
+        Num(*.distance),
+        vertical.map(|dz| format!(" in the plane ({} m apart in altitude, but flights are planned in the formation plane, where both start over the same ground)", Num(dz))).unwrap_or_default(),
+        Num(*.safety)
     )]
     TooClose {
         /// Earlier UAV id.
         first: String,
         /// Later UAV id.
         second: String,
-        /// Their distance.
+        /// Their distance in the plane.
         distance: f64,
+        /// How far apart their given altitudes are, when they differ.
+        vertical: Option<f64>,
         /// The safety distance.
         safety: f64,
     },
@@ -274,8 +283,8 @@ pub enum ScenarioError {
     Invalid {
         /// The file.
         path: String,
-        /// The first problem.
-        invalidity: Invalidity,
+        /// The first problem (boxed: a large value on the error path only).
+        invalidity: Box<Invalidity>,
         /// For GeoJSON scenarios: the feature the problem lies in.
         feature: Option<String>,
     },
@@ -330,4 +339,33 @@ pub(super) fn id_problem(id: &str) -> Option<&'static str> {
     } else {
         None
     }
+}
+
+/// `about 247 m² in common, 0.11 m wide on average, …`.
+fn overlap_text(area: f64, width: f64, bow: Option<f64>) -> String {
+    // Three significant digits: `247 m²`, `0.114 m`, `3.2e-7 m²`.
+    struct Num(f64);
+    impl std::fmt::Display for Num {
+        fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            let v = self.0;
+            if (1e-3..1e6).contains(&v) {
+                let decimals = (2 - v.log10().floor() as i32).max(0) as usize;
+                write!(f, "{v:.decimals$}")
+            } else {
+                write!(f, "{v:.2e}")
+            }
+        }
+    }
+    if area <= 0.0 {
+        return "an overlap too thin to measure".into();
+    }
+    let mut text = format!("about {} m² in common", Num(area));
+    if let Some(bow) = bow {
+        text.push_str(&format!(
+            ", a band {} m wide on average: more than the {} m their straight longitude-latitude sides bow in the plane, within which a shared boundary counts as touching",
+            Num(width),
+            Num(bow)
+        ));
+    }
+    text
 }

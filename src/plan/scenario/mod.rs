@@ -537,7 +537,7 @@ impl Loaded {
                 .as_ref()
                 .zip(invalidity.field())
                 .and_then(|(d, f)| d.feature_of(&f)),
-            invalidity,
+            invalidity: Box::new(invalidity),
         })
     }
 }

@@ -138,19 +138,40 @@ impl ScenarioFile {
             }
         };
         // Regions must not overlap: decided exactly
-        // ([`crate::geometry::polygon::interiors_meet`]); the area in common
-        // (floating point, by `geo`) is only reported.
+        // ([`crate::geometry::polygon::interiors_meet`]). In a GeoJSON
+        // scenario a side is straight in longitude and latitude and a chord
+        // in the plane, so fields a GIS snapped together share a boundary
+        // that the chords cross by a thin band: an overlap whose mean width
+        // (floating point, by `geo`) is within what the sides bow
+        // ([`GeoFrame::side_bow`], both regions' sides) is touching.
         for i in 0..terrain.sites.len() {
             for j in i + 1..terrain.sites.len() {
                 let (a, b) = (&terrain.sites[i].region, &terrain.sites[j].region);
-                if crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
-                    let common = crate::geometry::polygon::common_area(a.polygon(), b.polygon());
-                    report!(Invalidity::Overlap {
-                        first: a.id.clone(),
-                        second: b.id.clone(),
-                        area: common
-                    });
+                if !crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
+                    continue;
                 }
+                let common = crate::geometry::polygon::common(a.polygon(), b.polygon());
+                let bow = self.frame.as_ref().map(|frame| {
+                    let bows = |p: &crate::geometry::polygon::Polygon| {
+                        let c = p.corners();
+                        (0..c.len())
+                            .map(|k| frame.side_bow(c[k], c[(k + 1) % c.len()]))
+                            .fold(0.0, f64::max)
+                    };
+                    bows(a.polygon()) + bows(b.polygon())
+                });
+                if let Some(bow) = bow
+                    && common.width() <= bow
+                {
+                    continue;
+                }
+                report!(Invalidity::Overlap {
+                    first: a.id.clone(),
+                    second: b.id.clone(),
+                    area: common.area,
+                    width: common.width(),
+                    bow,
+                });
             }
         }
         Some(terrain)
@@ -443,10 +464,13 @@ impl ScenarioFile {
                 &self.uavs.iter().map(super::Uav::start).collect::<Vec<_>>(),
                 safety,
                 &mut |i, j, distance| {
+                    let (a, b) = (&self.uavs[i], &self.uavs[j]);
+                    let dz = (a.altitude.unwrap_or(0.0) - b.altitude.unwrap_or(0.0)).abs();
                     let e = Invalidity::TooClose {
-                        first: self.uavs[i].id.clone(),
-                        second: self.uavs[j].id.clone(),
+                        first: a.id.clone(),
+                        second: b.id.clone(),
                         distance,
+                        vertical: (dz > 0.0).then_some(dz),
                         safety,
                     };
                     stop = visit(e).is_break();

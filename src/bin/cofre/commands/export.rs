@@ -20,7 +20,15 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
     let mut outputs = Outputs::new(&inputs);
     let (file, staged) = match target {
         ExportTarget::File(path) => (Some(outputs.reserve(path)?), None),
+        ExportTarget::Stdout => (None, None),
         ExportTarget::Folder(dir) => {
+            if format.single_file() && dir.is_file() {
+                bail!(
+                    "--out {}: is a file, and --out names the folder for the files; give -o {0} to write the one {} file",
+                    dir.display(),
+                    format.name()
+                );
+            }
             // Only the files an earlier export listed in its index are its
             // own: a hand-made `.plan` or a `backup.zip` is not.
             let owned = cofre::output::export::owned_files(dir).unwrap_or_default();
@@ -48,15 +56,16 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
     };
     let files = export(&plan, format, &options).map_err(|e| match e {
         ExportError::Option { name, value, rule } => {
-            anyhow!("--{} {value}: {rule}", name.replace('_', "-"))
+            anyhow!("--{} {}: {rule}", name.replace('_', "-"), Num(value))
         }
         ExportError::NoFrame(format) => anyhow!(
             "{}: the plan has no geographic frame (its scenario was in metres); `{format}` files need longitude and latitude: give --origin LON,LAT for the plan's (0, 0)",
             plan_path.display()
         ),
         ExportError::Grounded(altitude) => anyhow!(
-            "{}: the formation altitude is {altitude} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly",
-            plan_path.display()
+            "{}: the formation altitude is {} m, at or below the frame's height: give --altitude M (or `altitude` in the scenario) for missions that fly",
+            plan_path.display(),
+            Num(altitude)
         ),
         ExportError::TooManySamples(_) => anyhow!("{}: {e} (--rate)", plan_path.display()),
         _ => anyhow!("{}: {e}", plan_path.display()),
@@ -70,8 +79,10 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
                 let verified = scenario.altitude().unwrap_or(0.0);
                 if asked != verified {
                     bail!(
-                        "--altitude {asked}: {} flies a sensor cone whose footprint is verified at {verified} m; another altitude changes what the sensors see (plan again with --altitude {asked})",
-                        path.display()
+                        "--altitude {}: {} flies a sensor cone whose footprint is verified at {} m; another altitude changes what the sensors see (plan again with --altitude {0})",
+                        Num(asked),
+                        path.display(),
+                        Num(verified)
                     );
                 }
             }
@@ -103,13 +114,18 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
             plan_path.display()
         ))?,
     }
-    let count = files.len();
-    match (file, staged) {
+    // The flight files, without the folder's index.
+    let flights = files
+        .iter()
+        .filter(|f| f.name != cofre::output::export::INDEX)
+        .count();
+    let place = match (file, staged) {
         (Some(id), _) => {
             // -o FILE: the one file, without the folder's index.
             let one = files.into_iter().next().expect("one file");
             outputs.set(id, one.bytes);
             outputs.commit()?;
+            format!("in {}", target_path(target))
         }
         (None, Some(staged)) => {
             for f in &files {
@@ -118,17 +134,38 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
                     .map_err(|e| anyhow!("--out {e}"))?;
             }
             staged.replace().map_err(|e| anyhow!("--out {e}"))?;
+            format!(
+                "in {} (with its {})",
+                target_path(target),
+                cofre::output::export::INDEX
+            )
         }
-        (None, None) => unreachable!("a file or a folder"),
-    }
-    let place = match target {
-        ExportTarget::File(p) | ExportTarget::Folder(p) => p.display(),
+        (None, None) => {
+            let one = files.into_iter().next().expect("one file");
+            console.out_bytes(&one.bytes)?;
+            "on standard output".to_string()
+        }
     };
     console.note(&format!(
-        "export: {} {} file(s) for {} UAV(s) in {place}",
-        count,
+        "export: {} {} {} for {} {} {place}",
+        flights,
         format.name(),
-        plan.moves.len()
+        plural(flights, "file", "files"),
+        plan.moves.len(),
+        plural(plan.moves.len(), "UAV", "UAVs"),
     ))?;
     Ok(Outcome::Success)
+}
+
+/// Where a file or folder export went.
+fn target_path(target: &ExportTarget) -> String {
+    match target {
+        ExportTarget::File(p) | ExportTarget::Folder(p) => p.display().to_string(),
+        ExportTarget::Stdout => "standard output".into(),
+    }
+}
+
+/// `one` for 1, `many` otherwise.
+fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
+    if n == 1 { one } else { many }
 }

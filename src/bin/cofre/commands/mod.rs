@@ -24,7 +24,7 @@ pub(crate) use crate::io::{OutputId, Outputs, StagedDir};
 use anyhow::{Context, Result, anyhow, bail};
 use cofre::barrier::disks::sensing_radius;
 use cofre::barrier::layout::LayoutKind;
-use cofre::geometry::Point;
+use cofre::geometry::{Num, Point};
 use cofre::output::svg::{Caption, PathStyle};
 use cofre::plan::input::{parse_json, read_text};
 use cofre::plan::pipeline::{self, Planner};

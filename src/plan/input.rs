@@ -135,6 +135,144 @@ pub fn parse_json<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, JsonE
     Ok(value)
 }
 
+/// True for Unicode's format characters (general category Cf, Unicode
+/// 15.1: zero-width spaces and joiners, bidirectional marks, overrides and
+/// isolates, the byte-order mark, tags …) and the line and paragraph
+/// separators (Zl, Zp): invisible when printed, so `u2` and `u\u{200b}2`
+/// would look alike.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::input::is_invisible;
+/// assert!(is_invisible('\u{200b}') && is_invisible('\u{202e}') && is_invisible('\u{feff}'));
+/// assert!(!is_invisible('u') && !is_invisible('ü') && !is_invisible(' '));
+/// ```
+pub fn is_invisible(c: char) -> bool {
+    matches!(c as u32,
+        0x00AD | 0x0600..=0x0605 | 0x061C | 0x06DD | 0x070F | 0x0890..=0x0891 | 0x08E2
+        | 0x180E | 0x200B..=0x200F | 0x2028..=0x202E | 0x2060..=0x2064 | 0x2066..=0x206F
+        | 0xFEFF | 0xFFF9..=0xFFFB | 0x110BD | 0x110CD | 0x13430..=0x1343F
+        | 0x1BCA0..=0x1BCA3 | 0x1D173..=0x1D17A | 0xE0001 | 0xE0020..=0xE007F)
+}
+
+/// Refuses a JSON text in which an object gives a key twice (RFC 8259
+/// leaves such objects' meaning open; serde's maps keep the last value
+/// without a word). One pass over the text, without building it: `O(n)`
+/// time, memory for one object's keys at a time along the current path.
+///
+/// # Errors
+/// [`JsonError`] naming the object's path (`features[3].properties`) and
+/// the key, with serde's line and column; or the syntax error.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::input::no_duplicate_keys;
+/// assert!(no_duplicate_keys(r#"{"a": [{"b": 1, "c": 2}], "d": {"b": 1}}"#).is_ok());
+/// let e = no_duplicate_keys(r#"{"a": [{"b": 1}, {"b": 1, "b": 2}]}"#).unwrap_err();
+/// assert_eq!(e.field.as_deref(), Some("a[1]"));
+/// assert!(e.message.starts_with("key `b` is given twice"), "{}", e.message);
+/// ```
+pub fn no_duplicate_keys(text: &str) -> Result<(), JsonError> {
+    use serde::de::{DeserializeSeed, Error, MapAccess, SeqAccess, Visitor};
+    use std::cell::RefCell;
+
+    /// Where a value lies: a chain of keys and indices back to the root.
+    enum Step<'a> {
+        Root,
+        Key(&'a Step<'a>, &'a str),
+        Index(&'a Step<'a>, usize),
+    }
+    impl Step<'_> {
+        fn text(&self) -> String {
+            match self {
+                Step::Root => String::new(),
+                Step::Key(up, key) => match up.text() {
+                    up if up.is_empty() => (*key).to_string(),
+                    up => format!("{up}.{key}"),
+                },
+                Step::Index(up, i) => format!("{}[{i}]", up.text()),
+            }
+        }
+    }
+    struct Walk<'a, 'b> {
+        at: &'a Step<'a>,
+        found: &'b RefCell<Option<String>>,
+    }
+    impl<'de> DeserializeSeed<'de> for Walk<'_, '_> {
+        type Value = ();
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<(), D::Error> {
+            d.deserialize_any(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Walk<'_, '_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("any JSON value")
+        }
+        fn visit_bool<E>(self, _: bool) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_i64<E>(self, _: i64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_u64<E>(self, _: u64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_f64<E>(self, _: f64) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_str<E>(self, _: &str) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_unit<E>(self) -> Result<(), E> {
+            Ok(())
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<(), A::Error> {
+            let mut i = 0;
+            loop {
+                let at = Step::Index(self.at, i);
+                let walk = Walk {
+                    at: &at,
+                    found: self.found,
+                };
+                if seq.next_element_seed(walk)?.is_none() {
+                    return Ok(());
+                }
+                i += 1;
+            }
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+            let mut seen = std::collections::HashSet::new();
+            while let Some(key) = map.next_key::<String>()? {
+                if seen.contains(&key) {
+                    *self.found.borrow_mut() = Some(self.at.text());
+                    return Err(A::Error::custom(format_args!("key `{key}` is given twice")));
+                }
+                let at = Step::Key(self.at, &key);
+                map.next_value_seed(Walk {
+                    at: &at,
+                    found: self.found,
+                })?;
+                seen.insert(key);
+            }
+            Ok(())
+        }
+    }
+
+    let found = RefCell::new(None);
+    let mut de = serde_json::Deserializer::from_str(text);
+    let walk = Walk {
+        at: &Step::Root,
+        found: &found,
+    };
+    walk.deserialize(&mut de)
+        .and_then(|()| de.end())
+        .map_err(|e| JsonError {
+            field: found.take().filter(|p| !p.is_empty()),
+            message: e.to_string(),
+        })
+}
+
 /// [`parse_json`], also listing the paths of the fields `T` does not know
 /// and ignores (`moves[3].speed`), for readers that report them.
 ///

@@ -346,22 +346,26 @@ impl Verification {
 }
 
 /// `text` with every control character (escape, bell, carriage return,
-/// line feed, …) written as a Rust escape (`\u{1b}`), for printing text
-/// that comes from an untrusted file on a terminal.
+/// line feed, …) and every invisible format character (a zero-width space,
+/// a bidirectional override: [`crate::plan::input::is_invisible`]) written
+/// as a Rust escape (`\u{1b}`), for printing text that comes from an
+/// untrusted file on a terminal.
 ///
 /// # Examples
 /// ```
 /// use cofre::plan::report::printable;
 /// assert_eq!(printable("u1\u{1b}[2J\nPASS"), "u1\\u{1b}[2J\\nPASS");
+/// assert_eq!(printable("u\u{202e}2"), "u\\u{202e}2");
 /// assert_eq!(printable("plain ünïcode"), "plain ünïcode");
 /// ```
 pub fn printable(text: &str) -> String {
-    if !text.chars().any(char::is_control) {
+    let hidden = |c: char| c.is_control() || crate::plan::input::is_invisible(c);
+    if !text.chars().any(hidden) {
         return text.to_string();
     }
     text.chars()
         .map(|c| {
-            if c.is_control() {
+            if hidden(c) {
                 c.escape_default().to_string()
             } else {
                 c.to_string()

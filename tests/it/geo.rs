@@ -893,3 +893,51 @@ fn place_names_and_stacked_uavs_are_explained() {
         "100 m apart in altitude",
     ]);
 }
+
+/// A key given twice in the GeoJSON `cofre` member or in a feature's
+/// properties is refused, naming the object (the last value was taken
+/// without a word, where a JSON scenario refuses a repeated field); ids
+/// with invisible format characters are refused (`u2` and `u\u{200b}2`
+/// were two UAVs that print alike).
+#[test]
+fn repeated_keys_and_look_alike_ids_are_refused() {
+    let sb = Sandbox::new();
+    let field: Value = serde_json::from_str(FIELD).unwrap();
+    let text = serde_json::to_string(&field).unwrap();
+    let twice = text.replacen(
+        "\"sensing_range\":90",
+        "\"sensing_range\":90,\"sensing_range\":30",
+        1,
+    );
+    assert_ne!(twice, text);
+    sb.write("twice.geojson", &twice);
+    sb.cofre(&["layout", "twice.geojson"]).assert_bad_input(&[
+        "twice.geojson",
+        "`cofre`",
+        "key `sensing_range` is given twice",
+    ]);
+    let twice = text.replacen("\"id\":\"u7\"", "\"id\":\"u7\",\"id\":\"u7b\"", 1);
+    assert_ne!(twice, text);
+    sb.write("twice.geojson", &twice);
+    sb.cofre(&["layout", "twice.geojson"]).assert_bad_input(&[
+        "features[",
+        "].properties",
+        "key `id` is given twice",
+    ]);
+    for (i, sneaky) in ["u\u{200b}2", "u\u{202e}2", "\u{feff}u2", "u\u{2066}2"]
+        .iter()
+        .enumerate()
+    {
+        let mut f = field.clone();
+        f["features"][3]["properties"]["id"] = json!(sneaky);
+        let name = format!("sneaky{i}.geojson");
+        sb.write(&name, &f.to_string());
+        sb.cofre(&["layout", &name])
+            .assert_bad_input(&[&name, "invisible format character"]);
+    }
+    let mut f = field.clone();
+    f["features"][0]["properties"]["id"] = json!("fi\u{200d}eld");
+    sb.write("region.geojson", &f.to_string());
+    sb.cofre(&["layout", "region.geojson"])
+        .assert_bad_input(&["invisible format character"]);
+}

@@ -487,6 +487,8 @@ impl Drawn {
 /// assert!(s.frame.is_some());
 /// ```
 pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
+    // A key given twice would silently take its last value.
+    crate::plan::input::no_duplicate_keys(text).map_err(GeoJsonError::Syntax)?;
     let collection: FeatureCollection = parse_json(text).map_err(GeoJsonError::Syntax)?;
     let mut parameters: JsonObject = match collection
         .foreign_members

@@ -336,6 +336,10 @@ pub(super) fn id_problem(id: &str) -> Option<&'static str> {
         Some("longer than 256 bytes")
     } else if id.chars().any(char::is_control) {
         Some("holds a control character")
+    } else if id.chars().any(crate::plan::input::is_invisible) {
+        Some(
+            "holds an invisible format character (a zero-width space, a bidirectional override, …), which would make look-alike ids",
+        )
     } else {
         None
     }

@@ -48,10 +48,10 @@
 use crate::barrier::layout::LayoutKind;
 use crate::geometry::Point;
 use crate::geometry::frame::{FrameError, GeoFrame, MAX_RADIUS, check_lon_lat};
-use crate::plan::input::{JsonError, parse_json};
+use crate::plan::input::JsonError;
 use crate::plan::scenario::Outline;
 use crate::plan::scenario::{ScenarioFile, Uav};
-use geojson::{Feature, FeatureCollection, GeometryValue, JsonObject, JsonValue};
+use geojson::{Feature, GeometryValue, JsonObject, JsonValue};
 
 /// Why a GeoJSON document is not a scenario.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -417,6 +417,100 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
     })
 }
 
+/// The collection as read: its `cofre` member, and its features read one
+/// at a time (each [`Feature`] dropped once read, so that a fleet's
+/// features never sit in memory together), or the first feature's problem.
+struct Collection {
+    cofre: Option<JsonValue>,
+    read: Result<Vec<Read>, GeoJsonError>,
+}
+
+/// Reads a FeatureCollection's text into a [`Collection`]: `type` must be
+/// `FeatureCollection` and `features` an array of Features (as the
+/// `geojson` crate reads each); other members are ignored. A syntax error
+/// anywhere comes before a feature's problem, as when the whole collection
+/// was built first.
+fn read_collection(text: &str) -> Result<Collection, GeoJsonError> {
+    use serde::de::{DeserializeSeed, Error, IgnoredAny, MapAccess, SeqAccess, Visitor};
+    struct Top;
+    impl<'de> DeserializeSeed<'de> for Top {
+        type Value = Collection;
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Collection, D::Error> {
+            d.deserialize_map(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Top {
+        type Value = Collection;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a GeoJSON FeatureCollection object")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<Collection, A::Error> {
+            /// The one `type` a scenario has.
+            #[derive(serde::Deserialize)]
+            enum Kind {
+                FeatureCollection,
+            }
+            let (mut kind, mut cofre, mut read) = (None, None, None);
+            while let Some(key) = map.next_key::<String>()? {
+                match key.as_str() {
+                    "type" => kind = Some(map.next_value::<Kind>()?),
+                    "cofre" => cofre = Some(map.next_value::<JsonValue>()?),
+                    "features" => read = Some(map.next_value_seed(Features)?),
+                    _ => {
+                        map.next_value::<IgnoredAny>()?;
+                    }
+                }
+            }
+            let Some(Kind::FeatureCollection) = kind else {
+                return Err(A::Error::missing_field("type"));
+            };
+            let read = read.ok_or_else(|| A::Error::missing_field("features"))?;
+            Ok(Collection { cofre, read })
+        }
+    }
+    struct Features;
+    impl<'de> DeserializeSeed<'de> for Features {
+        type Value = Result<Vec<Read>, GeoJsonError>;
+        fn deserialize<D: serde::Deserializer<'de>>(self, d: D) -> Result<Self::Value, D::Error> {
+            d.deserialize_seq(self)
+        }
+    }
+    impl<'de> Visitor<'de> for Features {
+        type Value = Result<Vec<Read>, GeoJsonError>;
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("a sequence")
+        }
+        fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<Self::Value, A::Error> {
+            let mut read = Ok(Vec::new());
+            let mut index = 0;
+            while let Some(feature) = seq.next_element::<Feature>()? {
+                // After a problem, the rest is still parsed (a syntax error
+                // comes first) but not read.
+                if let Ok(list) = &mut read {
+                    match read_feature(index, &feature) {
+                        Ok(r) => list.push(r),
+                        Err(e) => read = Err(e),
+                    }
+                }
+                index += 1;
+            }
+            Ok(read)
+        }
+    }
+    let mut de = serde_json::Deserializer::from_str(text);
+    let mut track = serde_path_to_error::Track::new();
+    let collection = Top
+        .deserialize(serde_path_to_error::Deserializer::new(&mut de, &mut track))
+        .and_then(|c| de.end().map(|()| c));
+    collection.map_err(|e| {
+        let path = track.path().to_string();
+        GeoJsonError::Syntax(JsonError {
+            field: (!(path == "." || path == "?" || path.is_empty())).then_some(path),
+            message: e.to_string(),
+        })
+    })
+}
+
 /// A scenario read from GeoJSON, with which feature each of its regions,
 /// its area and its UAVs came from.
 #[derive(Clone, Debug)]
@@ -487,15 +581,11 @@ impl Drawn {
 /// assert!(s.frame.is_some());
 /// ```
 pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
+    let Collection { cofre, read } = read_collection(text)?;
     // A key given twice would silently take its last value.
     crate::plan::input::no_duplicate_keys(text).map_err(GeoJsonError::Syntax)?;
-    let collection: FeatureCollection = parse_json(text).map_err(GeoJsonError::Syntax)?;
-    let mut parameters: JsonObject = match collection
-        .foreign_members
-        .as_ref()
-        .and_then(|m| m.get("cofre"))
-    {
-        Some(JsonValue::Object(o)) => o.clone(),
+    let mut parameters: JsonObject = match cofre {
+        Some(JsonValue::Object(o)) => o,
         _ => return Err(GeoJsonError::NoParameters),
     };
     for key in ["region", "regions", "area", "uavs"] {
@@ -503,12 +593,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             return Err(GeoJsonError::FeatureKey(key.to_string()));
         }
     }
-    let read = collection
-        .features
-        .iter()
-        .enumerate()
-        .map(|(i, f)| read_feature(i, f))
-        .collect::<Result<Vec<_>, _>>()?;
+    let read = read?;
     let regions: Vec<&Read> = read.iter().filter(|r| r.role == Role::Region).collect();
     if regions.is_empty() {
         return Err(GeoJsonError::NoRegion);
@@ -625,11 +710,10 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
         });
     }
 
-    // The parameters, read as the JSON scenario reads them.
-    parameters.insert(
-        "uavs".into(),
-        serde_json::to_value(&uavs).expect("plain data"),
-    );
+    // The parameters, read as the JSON scenario reads them; the fleet,
+    // plain data already, goes in after (a JSON tree of it would take
+    // several times its memory).
+    parameters.insert("uavs".into(), JsonValue::Array(Vec::new()));
     if several {
         parameters.insert(
             "regions".into(),
@@ -659,6 +743,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             )
         })?;
     scenario.frame = Some(frame);
+    scenario.uavs = uavs;
     scenario
         .resolve_sensor()
         .map_err(|e| GeoJsonError::Parameters(e.into()))?;

@@ -221,6 +221,8 @@ struct Staged {
     path: PathBuf,
     target: Target,
     bytes: Option<Vec<u8>>,
+    /// Written into its temporary file directly ([`Outputs::staged_file`]).
+    streamed: bool,
 }
 
 /// A handle to one reserved output of an [`Outputs`] set.
@@ -312,6 +314,7 @@ impl Outputs {
             path: path.to_path_buf(),
             target,
             bytes: None,
+            streamed: false,
         });
         Ok(OutputId(self.staged.len() - 1))
     }
@@ -319,6 +322,22 @@ impl Outputs {
     /// Sets the contents of a reserved output (replacing earlier ones).
     pub fn set(&mut self, id: OutputId, bytes: Vec<u8>) {
         self.staged[id.0].bytes = Some(bytes);
+    }
+
+    /// The temporary file staged for a reserved output, to write its
+    /// contents into directly (a large archive, say); the output then
+    /// counts as given, and [`Outputs::commit`] puts the file in place as
+    /// written. `None` for a device, which has no temporary file: give it
+    /// its bytes with [`Outputs::set`].
+    pub fn staged_file(&mut self, id: OutputId) -> Option<&mut std::fs::File> {
+        let s = &mut self.staged[id.0];
+        match &mut s.target {
+            Target::File(temp) => {
+                s.streamed = true;
+                Some(temp.as_file_mut())
+            }
+            Target::Device => None,
+        }
     }
 
     /// Writes every output that was given contents, as one unit (see the
@@ -331,7 +350,10 @@ impl Outputs {
         let mut files = Vec::new();
         let mut devices = Vec::new();
         for s in self.staged {
-            let Some(bytes) = s.bytes else { continue };
+            if s.bytes.is_none() && !s.streamed {
+                continue;
+            }
+            let bytes = s.bytes.unwrap_or_default();
             match s.target {
                 Target::Device => devices.push((s.path, bytes)),
                 Target::File(mut temp) => {
@@ -479,6 +501,17 @@ impl StagedDir {
             temp,
             target: target.to_path_buf(),
         })
+    }
+
+    /// Creates one file in the staged folder, to write into directly
+    /// (call `sync_all` when done).
+    ///
+    /// # Errors
+    /// The I/O error, naming the file.
+    pub fn create(&self, name: &str) -> Result<std::fs::File, OutputError> {
+        let path = self.temp.path().join(name);
+        let _creating = lock(&MOVING);
+        std::fs::File::create(&path).map_err(|e| io_error(&path, e))
     }
 
     /// Writes one file into the staged folder.

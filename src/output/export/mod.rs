@@ -188,6 +188,70 @@ pub enum ExportError {
         "the Skybrush export would write {0} samples, more than the limit of {MAX_SAMPLES}: lower the sample rate"
     )]
     TooManySamples(usize),
+    /// The sink could not take a file ([`export_to`]).
+    #[error("{file}: {message}")]
+    Write {
+        /// The file being written.
+        file: String,
+        /// What the system said.
+        message: String,
+    },
+}
+
+/// A writer an export can seek back in (a zip archive writes its entries'
+/// sizes after them): a file, or a `Cursor` over bytes.
+pub trait WriteSeek: std::io::Write + std::io::Seek {}
+impl<T: std::io::Write + std::io::Seek> WriteSeek for T {}
+
+/// Where [`export_to`] puts its files, one at a time: a folder, one file,
+/// memory ([`export`]).
+pub trait Sink {
+    /// Writes the file `name`: `write` produces its bytes into the writer
+    /// given (and its error is returned as it is).
+    ///
+    /// # Errors
+    /// `write`'s error, or the sink's own as [`ExportError::Write`].
+    fn file(
+        &mut self,
+        name: &str,
+        write: &mut dyn FnMut(&mut dyn WriteSeek) -> Result<(), ExportError>,
+    ) -> Result<(), ExportError>;
+}
+
+/// A [`Sink`] that keeps every file in memory, in order.
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::{Memory, Sink};
+/// let mut m = Memory::default();
+/// m.file("a.txt", &mut |w| Ok(w.write_all(b"hi").unwrap())).unwrap();
+/// assert_eq!((m.0[0].name.as_str(), m.0[0].bytes.as_slice()), ("a.txt", &b"hi"[..]));
+/// ```
+#[derive(Debug, Default)]
+pub struct Memory(pub Vec<ExportFile>);
+
+impl Sink for Memory {
+    fn file(
+        &mut self,
+        name: &str,
+        write: &mut dyn FnMut(&mut dyn WriteSeek) -> Result<(), ExportError>,
+    ) -> Result<(), ExportError> {
+        let mut bytes = std::io::Cursor::new(Vec::new());
+        write(&mut bytes)?;
+        self.0.push(ExportFile {
+            name: name.to_string(),
+            bytes: bytes.into_inner(),
+        });
+        Ok(())
+    }
+}
+
+/// Writes `bytes` whole, for a [`Sink`] closure.
+fn put(w: &mut dyn WriteSeek, name: &str, bytes: &[u8]) -> Result<(), ExportError> {
+    w.write_all(bytes).map_err(|e| ExportError::Write {
+        file: name.to_string(),
+        message: e.to_string(),
+    })
 }
 
 /// Checks a plan's moves and a place set before exporting (see the module
@@ -451,12 +515,82 @@ pub fn export(
     format: Format,
     options: &ExportOptions,
 ) -> Result<Vec<ExportFile>, ExportError> {
+    let mut memory = Memory::default();
+    export_to(plan, format, options, &mut memory)?;
+    Ok(memory.0)
+}
+
+/// The checks [`export_to`] makes before it writes anything: the plan's
+/// numbers and places, the options, a frame and an altitude for the
+/// missions, the number of Skybrush samples. Returns the plan's terrain.
+/// (A move whose fence cannot be written in plain longitude and latitude
+/// is found only as its mission is written.)
+///
+/// # Errors
+/// As [`export`].
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::{preflight, ExportOptions, Format};
+/// # use cofre::{Scenario, Solver, Timing, Uav, Planner};
+/// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
+/// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
+/// # let plan = Planner::new(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap()).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
+/// let options = ExportOptions { rate: 0.0, ..ExportOptions::of(&plan) };
+/// assert!(preflight(&plan, Format::Skybrush, &options).is_err());
+/// ```
+pub fn preflight(
+    plan: &Plan,
+    format: Format,
+    options: &ExportOptions,
+) -> Result<Terrain, ExportError> {
     check_plan(plan, options)?;
     let field = claimed_terrain(plan)?;
     check_field(&field, options, format != Format::Skybrush)?;
+    match format {
+        Format::Qgc | Format::Wpl => {
+            if options.frame.is_none() {
+                return Err(ExportError::NoFrame(format.name()));
+            }
+            if options.altitude <= 0.0 {
+                return Err(ExportError::Grounded(options.altitude));
+            }
+        }
+        Format::Skybrush => skybrush::check(plan, options)?,
+        Format::Geojson => {}
+    }
+    Ok(field)
+}
+
+/// [`export`] into a [`Sink`], one file at a time: the Skybrush archive
+/// streams one UAV's samples at a time, so that a long, finely sampled
+/// show never sits in memory whole. Every check comes before the first
+/// file; the sink gets the files in order, [`INDEX`] last.
+///
+/// # Errors
+/// As [`export`], and the sink's.
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::{export, export_to, ExportOptions, Format, Memory};
+/// # use cofre::{Scenario, Solver, Timing, Uav, Planner};
+/// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
+/// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
+/// # let plan = Planner::new(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap()).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
+/// let mut sink = Memory::default();
+/// export_to(&plan, Format::Geojson, &ExportOptions::of(&plan), &mut sink).unwrap();
+/// assert_eq!(sink.0, export(&plan, Format::Geojson, &ExportOptions::of(&plan)).unwrap());
+/// ```
+pub fn export_to(
+    plan: &Plan,
+    format: Format,
+    options: &ExportOptions,
+    sink: &mut dyn Sink,
+) -> Result<(), ExportError> {
+    let field = preflight(plan, format, options)?;
     let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let stems = file_stems(&ids);
-    let mut files = Vec::with_capacity(plan.moves.len() + 1);
+    let mut names: Vec<String> = Vec::with_capacity(plan.moves.len() + 1);
     let mut entries = Vec::with_capacity(plan.moves.len());
     let entry = |m: &crate::plan::Move, file: &str| {
         serde_json::json!({
@@ -466,12 +600,7 @@ pub fn export(
     };
     let note = match format {
         Format::Qgc | Format::Wpl => {
-            let Some(frame) = options.frame else {
-                return Err(ExportError::NoFrame(format.name()));
-            };
-            if options.altitude <= 0.0 {
-                return Err(ExportError::Grounded(options.altitude));
-            }
+            let frame = options.frame.expect("checked by preflight");
             for (m, stem) in plan.moves.iter().zip(&stems) {
                 let mission =
                     mission::Mission::of(plan, m, &field, frame, options, format == Format::Qgc)?;
@@ -481,39 +610,35 @@ pub fn export(
                     _ => wpl::write(&mission),
                 };
                 entries.push(entry(m, &name));
-                files.push(ExportFile { name, bytes });
+                sink.file(&name, &mut |w| put(w, &name, &bytes))?;
+                names.push(name);
             }
             "one mission per UAV that serves a position; start them together"
         }
         Format::Geojson => {
-            files.push(ExportFile {
-                name: "plan.geojson".into(),
-                bytes: geojson::write(plan, &field, Place(options.frame)),
-            });
+            let bytes = geojson::write(plan, &field, Place(options.frame));
+            sink.file("plan.geojson", &mut |w| put(w, "plan.geojson", &bytes))?;
+            names.push("plan.geojson".into());
             entries.extend(plan.moves.iter().map(|m| entry(m, "plan.geojson")));
             "every move is a LineString of plan.geojson"
         }
         Format::Skybrush => {
-            files.push(ExportFile {
-                name: "skybrush.zip".into(),
-                bytes: skybrush::write(plan, options)?,
-            });
+            sink.file("skybrush.zip", &mut |w| {
+                skybrush::write_to(plan, options, w)
+            })?;
+            names.push("skybrush.zip".into());
             for (m, stem) in plan.moves.iter().zip(&stems) {
                 entries.push(entry(m, &format!("skybrush.zip:{stem}.csv")));
             }
             "one CSV per UAV in skybrush.zip, named by its id"
         }
     };
-    let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
     let index = serde_json::json!({
         "format": format.name(), "plan_solver": plan.solver, "note": note,
         "files": names, "uavs": entries,
     });
-    files.push(ExportFile {
-        name: INDEX.into(),
-        bytes: (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes(),
-    });
-    Ok(files)
+    let bytes = (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes();
+    sink.file(INDEX, &mut |w| put(w, INDEX, &bytes))
 }
 
 /// The name of the list of an export's files, written last into `--out`.

@@ -23,7 +23,7 @@
 //! stored uncompressed with a fixed date (1980-01-01), so the same plan
 //! gives the same bytes.
 
-use super::{ExportError, ExportOptions, MAX_SAMPLES, file_stems};
+use super::{ExportError, ExportOptions, MAX_SAMPLES, WriteSeek};
 use crate::plan::Plan;
 
 /// The times a move is sampled at, seconds: 0, the departure, every
@@ -62,20 +62,78 @@ fn row_count(plan: &Plan, rate: f64) -> usize {
         .fold(0usize, usize::saturating_add)
 }
 
-/// The zip archive's bytes.
+/// Refuses an export of more than [`MAX_SAMPLES`] rows, before anything
+/// is written.
 ///
 /// # Errors
-/// [`ExportError::TooManySamples`] above [`MAX_SAMPLES`] rows.
-pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportError> {
+/// [`ExportError::TooManySamples`].
+pub fn check(plan: &Plan, options: &ExportOptions) -> Result<(), ExportError> {
     let rows = row_count(plan, options.rate);
     if rows > MAX_SAMPLES {
         return Err(ExportError::TooManySamples(rows));
     }
+    Ok(())
+}
+
+/// The zip archive's bytes ([`write_to`] into memory).
+///
+/// # Errors
+/// [`ExportError::TooManySamples`] above [`MAX_SAMPLES`] rows.
+///
+/// # Examples
+/// ```
+/// use cofre::output::export::{ExportOptions, skybrush};
+/// # use cofre::{Scenario, Solver, Timing, Uav, Planner};
+/// # let uavs = vec![Uav::new("u1", 50.0, 90.0), Uav::new("u2", 10.0, 50.0),
+/// #     Uav::new("u3", 50.0, 10.0), Uav::new("u4", 90.0, 50.0)];
+/// # let plan = Planner::new(&Scenario::rectangle(100.0, 100.0, 80.0, uavs).unwrap()).solver(Solver::Optimal).timing(Timing::SameSpeed).plan().unwrap().plan;
+/// let zip = skybrush::write(&plan, &ExportOptions::of(&plan)).unwrap();
+/// assert_eq!(&zip[..2], b"PK");
+/// ```
+pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportError> {
+    let mut bytes = std::io::Cursor::new(Vec::new());
+    write_to(plan, options, &mut bytes)?;
+    Ok(bytes.into_inner())
+}
+
+/// Writes the zip archive into `sink`, one UAV's CSV at a time, each row
+/// as it is sampled (memory: a write buffer, whatever the rate).
+///
+/// # Errors
+/// [`ExportError::TooManySamples`] above [`MAX_SAMPLES`] rows (before
+/// anything is written), [`ExportError::Write`] when `sink` fails.
+pub fn write_to(
+    plan: &Plan,
+    options: &ExportOptions,
+    sink: &mut dyn WriteSeek,
+) -> Result<(), ExportError> {
+    check(plan, options)?;
+    archive(plan, options, sink)
+}
+
+#[cfg(feature = "zip")]
+fn archive(
+    plan: &Plan,
+    options: &ExportOptions,
+    sink: &mut dyn WriteSeek,
+) -> Result<(), ExportError> {
+    use std::io::Write;
+    let failed = |e: &dyn std::fmt::Display| ExportError::Write {
+        file: "skybrush.zip".into(),
+        message: e.to_string(),
+    };
     let end = plan.moves.iter().map(|m| m.arrive).fold(0.0, f64::max);
     let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
-    let stems = file_stems(&ids);
-    let mut files = Vec::with_capacity(stems.len());
+    let stems = super::file_stems(&ids);
     let z = options.altitude;
+    let mut zip = zip::ZipWriter::new(std::io::BufWriter::with_capacity(1 << 16, sink));
+    let entry = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Stored)
+        .last_modified_time(zip::DateTime::default())
+        .unix_permissions(0o644)
+        // Entries above 4 GiB need ZIP64 sizes, written only when asked.
+        .large_file(false);
+    let mut row = String::with_capacity(64);
     for (m, stem) in plan.moves.iter().zip(&stems) {
         let trajectory = m.trajectory();
         let mut times = sample_times(m.depart, m.arrive, options.rate, end);
@@ -85,36 +143,28 @@ pub fn write(plan: &Plan, options: &ExportOptions) -> Result<Vec<u8>, ExportErro
             times.sort_by(f64::total_cmp);
             times.dedup();
         }
-        let mut csv = String::from("Time_msec,x,y,z\n");
+        zip.start_file(format!("{stem}.csv"), entry)
+            .map_err(|e| failed(&e))?;
+        zip.write_all(b"Time_msec,x,y,z\n")
+            .map_err(|e| failed(&e))?;
         for t in times {
             let p = trajectory.at(t);
             let h = z + trajectory.height(t);
-            csv.push_str(&format!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y));
+            row.clear();
+            std::fmt::Write::write_fmt(
+                &mut row,
+                format_args!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y),
+            )
+            .expect("writing to a string");
+            zip.write_all(row.as_bytes()).map_err(|e| failed(&e))?;
         }
-        files.push((format!("{stem}.csv"), csv));
     }
-    pack(&files)
-}
-
-/// The files, stored uncompressed with a fixed date in one zip archive.
-#[cfg(feature = "zip")]
-fn pack(files: &[(String, String)]) -> Result<Vec<u8>, ExportError> {
-    use std::io::Write;
-    let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
-    let entry = zip::write::SimpleFileOptions::default()
-        .compression_method(zip::CompressionMethod::Stored)
-        .last_modified_time(zip::DateTime::default())
-        .unix_permissions(0o644);
-    for (name, text) in files {
-        zip.start_file(name.as_str(), entry)
-            .and_then(|()| zip.write_all(text.as_bytes()).map_err(Into::into))
-            .expect("writing to memory");
-    }
-    Ok(zip.finish().expect("writing to memory").into_inner())
+    let mut buffered = zip.finish().map_err(|e| failed(&e))?;
+    buffered.flush().map_err(|e| failed(&e))
 }
 
 /// Without the `zip` feature there is no archive to write.
 #[cfg(not(feature = "zip"))]
-fn pack(_files: &[(String, String)]) -> Result<Vec<u8>, ExportError> {
+fn archive(_: &Plan, _: &ExportOptions, _: &mut dyn WriteSeek) -> Result<(), ExportError> {
     Err(ExportError::Unavailable("skybrush", "zip"))
 }

@@ -11,7 +11,7 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         &c.target,
         &c.flags,
     );
-    use cofre::output::export::{ExportError, ExportOptions, export};
+    use cofre::output::export::{ExportError, ExportOptions, export_to, preflight};
     let inputs: Vec<&Path> = scenario
         .into_iter()
         .chain([plan_path])
@@ -54,7 +54,7 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         rate: flags.rate,
         fence_margin: flags.fence_margin,
     };
-    let files = export(&plan, format, &options).map_err(|e| match e {
+    let explain = |e: ExportError| match e {
         ExportError::Option { name, value, rule } => {
             anyhow!("--{} {}: {rule}", name.replace('_', "-"), Num(value))
         }
@@ -68,9 +68,14 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
             Num(altitude)
         ),
         ExportError::TooManySamples(_) => anyhow!("{}: {e} (--rate)", plan_path.display()),
+        ExportError::Write { .. } => anyhow!("{e}"),
         _ => anyhow!("{}: {e}", plan_path.display()),
-    })?;
-    match scenario {
+    };
+    // Every check on the plan and the options before the verification (a
+    // bad flag is bad input whatever the plan), the files after it.
+    preflight(&plan, format, &options).map_err(explain)?;
+    // Said once the files are written (an error is then the one line).
+    let note = match scenario {
         Some(path) => {
             let scenario = load_scenario(path, flags.layout)?;
             // A sensor cone sees what its altitude lets it: flying the
@@ -106,33 +111,37 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
                     ))?;
                     return Ok(Outcome::Failed);
                 }
-                console.note(&format!("warning: {what}; exporting it as asked"))?;
+                Some(format!("warning: {what}; exporting it as asked"))
+            } else {
+                None
             }
         }
-        None => console.note(&format!(
+        None => Some(format!(
             "note: {} is not verified against a scenario (give SCENARIO PLAN to verify it first)",
             plan_path.display()
-        ))?,
+        )),
+    };
+    // The files go straight to their staged places, one at a time.
+    let mut sink = Sink {
+        place: match (file, &staged) {
+            (Some(id), _) => Place::File(&mut outputs, id),
+            (None, Some(dir)) => Place::Folder(dir),
+            (None, None) => Place::Stdout,
+        },
+        first: None,
+        flights: 0,
+    };
+    export_to(&plan, format, &options, &mut sink).map_err(explain)?;
+    let (flights, first) = (sink.flights, sink.first.take());
+    if let Some(note) = note {
+        console.note(&note)?;
     }
-    // The flight files, without the folder's index.
-    let flights = files
-        .iter()
-        .filter(|f| f.name != cofre::output::export::INDEX)
-        .count();
     let place = match (file, staged) {
-        (Some(id), _) => {
-            // -o FILE: the one file, without the folder's index.
-            let one = files.into_iter().next().expect("one file");
-            outputs.set(id, one.bytes);
+        (Some(_), _) => {
             outputs.commit()?;
             format!("in {}", target_path(target))
         }
         (None, Some(staged)) => {
-            for f in &files {
-                staged
-                    .write(&f.name, &f.bytes)
-                    .map_err(|e| anyhow!("--out {e}"))?;
-            }
             staged.replace().map_err(|e| anyhow!("--out {e}"))?;
             format!(
                 "in {} (with its {})",
@@ -141,8 +150,7 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
             )
         }
         (None, None) => {
-            let one = files.into_iter().next().expect("one file");
-            console.out_bytes(&one.bytes)?;
+            console.out_bytes(&first.unwrap_or_default())?;
             "on standard output".to_string()
         }
     };
@@ -168,4 +176,76 @@ fn target_path(target: &ExportTarget) -> String {
 /// `one` for 1, `many` otherwise.
 fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
     if n == 1 { one } else { many }
+}
+
+/// Where the export's files go.
+enum Place<'a> {
+    /// `-o FILE`: the first file (the flight file), not the index.
+    File(&'a mut Outputs, OutputId),
+    /// `--out DIR`: every file, staged.
+    Folder(&'a StagedDir),
+    /// `-o -`: the first file, kept for standard output.
+    Stdout,
+}
+
+/// The command's [`cofre::output::export::Sink`].
+struct Sink<'a> {
+    place: Place<'a>,
+    /// For standard output: the flight file's bytes.
+    first: Option<Vec<u8>>,
+    /// How many flight files (not the index) were written.
+    flights: usize,
+}
+
+impl cofre::output::export::Sink for Sink<'_> {
+    fn file(
+        &mut self,
+        name: &str,
+        write: &mut dyn FnMut(
+            &mut dyn cofre::output::export::WriteSeek,
+        ) -> Result<(), cofre::output::export::ExportError>,
+    ) -> Result<(), cofre::output::export::ExportError> {
+        use cofre::output::export::{ExportError, INDEX};
+        let failed = |what: String, e: &dyn std::fmt::Display| ExportError::Write {
+            file: what,
+            message: e.to_string(),
+        };
+        let index = name == INDEX;
+        if !index {
+            self.flights += 1;
+        }
+        match &mut self.place {
+            Place::File(outputs, id) => {
+                if index || self.flights > 1 {
+                    return Ok(());
+                }
+                match outputs.staged_file(*id) {
+                    Some(f) => write(f),
+                    None => {
+                        // A device: its bytes, at commit.
+                        let mut bytes = std::io::Cursor::new(Vec::new());
+                        write(&mut bytes)?;
+                        outputs.set(*id, bytes.into_inner());
+                        Ok(())
+                    }
+                }
+            }
+            Place::Folder(dir) => {
+                let mut f = dir
+                    .create(name)
+                    .map_err(|e| failed(format!("--out {name}"), &e))?;
+                write(&mut f)?;
+                f.sync_all()
+                    .map_err(|e| failed(format!("--out {name}"), &e))
+            }
+            Place::Stdout => {
+                if !index && self.first.is_none() {
+                    let mut bytes = std::io::Cursor::new(Vec::new());
+                    write(&mut bytes)?;
+                    self.first = Some(bytes.into_inner());
+                }
+                Ok(())
+            }
+        }
+    }
 }

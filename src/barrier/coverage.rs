@@ -49,7 +49,7 @@ pub fn edge_gaps<'a>(
 
 fn gaps_with(edge: &Edge, centres: &[Point], radius: impl Fn(usize) -> f64) -> Vec<(f64, f64)> {
     let d = edge.length();
-    let (s, t) = (edge.from, edge.to);
+    let s = edge.from;
     if d == 0.0 {
         let covered = centres
             .iter()
@@ -57,23 +57,41 @@ fn gaps_with(edge: &Edge, centres: &[Point], radius: impl Fn(usize) -> f64) -> V
             .any(|(i, c)| c.distance(s) <= radius(i));
         return if covered { vec![] } else { vec![(0.0, 0.0)] };
     }
-    let dir = ((t.x - s.x) / d, (t.y - s.y) / d);
     let mut intervals: Vec<(f64, f64)> = centres
         .iter()
         .enumerate()
-        .filter_map(|(i, c)| {
-            let r = radius(i);
-            let (ox, oy) = (c.x - s.x, c.y - s.y);
-            let arc = ox * dir.0 + oy * dir.1;
-            let h = (ox * dir.1 - oy * dir.0).abs();
-            (h <= r).then(|| {
-                let half = (r * r - h * h).sqrt();
-                ((arc - half).max(0.0), (arc + half).min(d))
-            })
-        })
-        .filter(|(a, b)| a <= b)
+        .filter_map(|(i, &c)| covered_by(edge, c, radius(i)))
         .collect();
     intervals.sort_by(|a, b| a.0.total_cmp(&b.0));
+    gaps_between(d, intervals)
+}
+
+/// The stretch `(from, to)` of `edge` (arc lengths from its `from` end,
+/// floating point) that the disk of radius `r` at `c` covers, if any: the
+/// interval `arc ± √(r² − h²)` clipped to the edge. For edges of positive
+/// length; what [`edge_gaps`] works from.
+pub(crate) fn covered_by(edge: &Edge, c: Point, r: f64) -> Option<(f64, f64)> {
+    let d = edge.length();
+    let (s, t) = (edge.from, edge.to);
+    let dir = ((t.x - s.x) / d, (t.y - s.y) / d);
+    let (ox, oy) = (c.x - s.x, c.y - s.y);
+    let arc = ox * dir.0 + oy * dir.1;
+    let h = (ox * dir.1 - oy * dir.0).abs();
+    (h <= r)
+        .then(|| {
+            let half = (r * r - h * h).sqrt();
+            ((arc - half).max(0.0), (arc + half).min(d))
+        })
+        .filter(|(a, b)| a <= b)
+}
+
+/// The gaps of an edge of length `d` between covered stretches given in
+/// order of their starts (in any order among equal starts: the answer is
+/// the same), gaps below [`GAP_TOLERANCE`] ignored.
+pub(crate) fn gaps_between(
+    d: f64,
+    intervals: impl IntoIterator<Item = (f64, f64)>,
+) -> Vec<(f64, f64)> {
     let slack = GAP_TOLERANCE * d;
     let mut gaps = Vec::new();
     let mut covered = 0.0f64;

@@ -189,6 +189,7 @@ pub fn empty(params: &GenerateParams) -> Result<ScenarioFile, Invalidity> {
         speed: params.speed,
         uavs: Vec::new(),
         frame: None,
+        drawn: None,
         altitude: None,
         layer_spacing: None,
         vertical_speed: None,

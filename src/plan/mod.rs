@@ -803,6 +803,7 @@ impl Plan {
             speed: self.speed,
             uavs: Vec::new(),
             frame: self.frame,
+            drawn: None,
             altitude: self.altitude,
             layer_spacing: None,
             vertical_speed: None,

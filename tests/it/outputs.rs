@@ -440,3 +440,53 @@ fn long_numbers_in_messages_are_short() {
         assert!(run.stderr.len() < 200, "{}", run.stderr);
     }
 }
+
+/// Found by a hostile review of the streaming export: a write that fails
+/// mid-archive (a file-size limit standing in for a full disk) is one
+/// `error:` line naming the file given, with nothing left behind (the zip
+/// writer printed its own complaint, glued to the error, which named
+/// `skybrush.zip`); a note is not printed before a failing write; and
+/// `-o -` refuses a standard output that is an input (`1<>input`).
+#[cfg(unix)]
+#[test]
+fn a_failing_write_is_one_line_and_stdout_is_no_input() {
+    let sb = demo_sandbox();
+    let run = |script: &str| {
+        let out = std::process::Command::new("sh")
+            .arg("-c")
+            .arg(script)
+            .env("COFRE", binary())
+            .current_dir(sb.path("."))
+            .output()
+            .unwrap();
+        Run {
+            code: out.status.code().unwrap_or(-1),
+            stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+            stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+        }
+    };
+    run("trap '' XFSZ; ulimit -f 64; exec \"$COFRE\" export d/scenario.json d/plan-optimal.json --format skybrush --rate 200 -o big.zip")
+        .assert_bad_input(&["big.zip: cannot write"]);
+    assert!(
+        !sb.files()
+            .iter()
+            .any(|f| f.starts_with("big") || f.starts_with(".cofre")),
+        "{:?}",
+        sb.files()
+    );
+    run("trap '' XFSZ; ulimit -f 64; exec \"$COFRE\" export d/scenario.json d/plan-optimal.json --format skybrush --rate 200 --out dir")
+        .assert_bad_input(&["--out dir: cannot write skybrush.zip"]);
+    sb.cofre(&[
+        "export",
+        "d/plan-optimal.json",
+        "--format",
+        "skybrush",
+        "-o",
+        "/dev/full",
+    ])
+    .assert_bad_input(&["/dev/full"]);
+    let scenario = sb.read("d/scenario.json");
+    run("exec \"$COFRE\" plan d/scenario.json -o - 1<>d/scenario.json")
+        .assert_bad_input(&["standard output", "input file d/scenario.json"]);
+    assert_eq!(sb.read("d/scenario.json"), scenario);
+}

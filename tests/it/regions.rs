@@ -397,11 +397,13 @@ fn a_tiny_region_inside_a_huge_one_overlaps() {
 
 /// Fields a GIS snapped together along a parallel share the parallel but,
 /// with corners in different places, not their chords in the plane: the
-/// band between the chords (247 m² over 2.3 km here, 0.1 m wide on average)
-/// is touching, not an overlap (refused before). A band wider than the
-/// sides bow is still refused, saying how wide it is and how far they bow;
-/// in metres there is no such allowance, and an overlap too thin to measure
-/// says so (it read "about 0.000e0 m²").
+/// band between the chords (247 m² over 2.3 km here) is touching, since
+/// the regions only touch as drawn in longitude and latitude (refused
+/// before). Regions that overlap as drawn are refused, however thin or
+/// near the pole (a strip inside a field, crossing strips: a first version
+/// compared the band's mean width with the sides' bow, and let them
+/// through); in metres there is no allowance, a frame or not; and an
+/// overlap too thin to measure says so (it read "about 0.000e0 m²").
 #[test]
 fn fields_snapped_together_along_a_parallel_touch() {
     let sb = Sandbox::new();
@@ -443,9 +445,37 @@ fn fields_snapped_together_along_a_parallel_touch() {
     sb.cofre(&["layout", "over.geojson"]).assert_bad_input(&[
         "over.geojson",
         "\"a\" and \"b\" overlap",
-        "2.22 m wide on average",
-        "bow",
+        "as drawn in longitude and latitude too",
     ]);
+    // A 50 km × 110 m strip inside a field near the pole, and two strips
+    // crossing: the band test passed both.
+    for (name, outer, inner, uav) in [
+        (
+            "pole.geojson",
+            square(8.0, 85.0, 9.0, 85.3),
+            square(8.2, 85.1, 8.8, 85.101),
+            [8.05, 85.05],
+        ),
+        (
+            "cross.geojson",
+            square(8.50, 47.380, 8.56, 47.381),
+            square(8.53, 47.37, 8.531, 47.39),
+            [8.5005, 47.3805],
+        ),
+    ] {
+        let text = json!({"type": "FeatureCollection", "cofre": {"sensing_range": 90},
+            "features": [
+                {"type": "Feature", "properties": {"role": "region", "id": "outer"},
+                 "geometry": {"type": "Polygon", "coordinates": outer}},
+                {"type": "Feature", "properties": {"role": "region", "id": "inner"},
+                 "geometry": {"type": "Polygon", "coordinates": inner}},
+                {"type": "Feature", "properties": {"role": "uav", "id": "u"},
+                 "geometry": {"type": "Point", "coordinates": uav}}]})
+        .to_string();
+        sb.write(name, &text);
+        sb.cofre(&["layout", name])
+            .assert_bad_input(&[name, "\"outer\" and \"inner\" overlap"]);
+    }
     let metres = |south_of_b: f64| {
         json!({"regions": [
             {"id": "a", "polygon": [[0, 0], [100, 0], [100, 100], [0, 100]]},
@@ -459,6 +489,13 @@ fn fields_snapped_together_along_a_parallel_touch() {
     sb.write("band.json", &metres(99.9));
     sb.cofre(&["layout", "band.json"])
         .assert_bad_input(&["band.json", "about 10", "m² in common"]);
+    // A frame in a metre scenario changes nothing: its sides are straight
+    // in the plane.
+    let mut framed: Value = serde_json::from_str(&metres(99.99)).unwrap();
+    framed["frame"] = json!({"longitude": 8.5, "latitude": 85.0});
+    sb.write("framed.json", &framed.to_string());
+    sb.cofre(&["layout", "framed.json"])
+        .assert_bad_input(&["framed.json", "overlap"]);
 }
 
 /// `--layout` replaces every region's layout before the scenario is

@@ -319,6 +319,27 @@ impl Outputs {
         Ok(OutputId(self.staged.len() - 1))
     }
 
+    /// Refuses standard output when it is one of the run's inputs (a
+    /// shell's `1<>input`, which does not truncate it): what is printed
+    /// would overwrite the input.
+    ///
+    /// # Errors
+    /// [`OutputError::IsInput`], naming standard output and the input.
+    pub fn check_stdout(&self) -> Result<(), OutputError> {
+        let stdout = Path::new("/dev/stdout");
+        if cfg!(unix)
+            && !is_device(stdout)
+            && let Some(id) = identity(stdout)
+            && let Some((input, _)) = self.inputs.iter().find(|(_, i)| *i == id)
+        {
+            return Err(OutputError::IsInput {
+                path: "standard output".into(),
+                input: input.display().to_string(),
+            });
+        }
+        Ok(())
+    }
+
     /// Sets the contents of a reserved output (replacing earlier ones).
     pub fn set(&mut self, id: OutputId, bytes: Vec<u8>) {
         self.staged[id.0].bytes = Some(bytes);

@@ -126,7 +126,14 @@ fn archive(
     let ids: Vec<&str> = plan.moves.iter().map(|m| m.uav.as_str()).collect();
     let stems = super::file_stems(&ids);
     let z = options.altitude;
-    let mut zip = zip::ZipWriter::new(std::io::BufWriter::with_capacity(1 << 16, sink));
+    let failure = std::cell::RefCell::new(None);
+    let quiet = Quiet {
+        at: sink.stream_position().unwrap_or(0),
+        len: 0,
+        inner: sink,
+        failure: &failure,
+    };
+    let mut zip = zip::ZipWriter::new(std::io::BufWriter::with_capacity(1 << 16, quiet));
     let entry = zip::write::SimpleFileOptions::default()
         .compression_method(zip::CompressionMethod::Stored)
         .last_modified_time(zip::DateTime::default())
@@ -134,33 +141,98 @@ fn archive(
         // Entries above 4 GiB need ZIP64 sizes, written only when asked.
         .large_file(false);
     let mut row = String::with_capacity(64);
-    for (m, stem) in plan.moves.iter().zip(&stems) {
-        let trajectory = m.trajectory();
-        let mut times = sample_times(m.depart, m.arrive, options.rate, end);
-        if trajectory.climb > 0.0 {
-            // The top of the climb and of the descent.
-            times.extend([m.depart + trajectory.climb, m.arrive - trajectory.climb]);
-            times.sort_by(f64::total_cmp);
-            times.dedup();
+    let mut entries = || -> Result<(), ExportError> {
+        for (m, stem) in plan.moves.iter().zip(&stems) {
+            let trajectory = m.trajectory();
+            let mut times = sample_times(m.depart, m.arrive, options.rate, end);
+            if trajectory.climb > 0.0 {
+                // The top of the climb and of the descent.
+                times.extend([m.depart + trajectory.climb, m.arrive - trajectory.climb]);
+                times.sort_by(f64::total_cmp);
+                times.dedup();
+            }
+            zip.start_file(format!("{stem}.csv"), entry)
+                .map_err(|e| failed(&e))?;
+            zip.write_all(b"Time_msec,x,y,z\n")
+                .map_err(|e| failed(&e))?;
+            for t in times {
+                let p = trajectory.at(t);
+                let h = z + trajectory.height(t);
+                row.clear();
+                std::fmt::Write::write_fmt(
+                    &mut row,
+                    format_args!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y),
+                )
+                .expect("writing to a string");
+                zip.write_all(row.as_bytes()).map_err(|e| failed(&e))?;
+            }
         }
-        zip.start_file(format!("{stem}.csv"), entry)
-            .map_err(|e| failed(&e))?;
-        zip.write_all(b"Time_msec,x,y,z\n")
-            .map_err(|e| failed(&e))?;
-        for t in times {
-            let p = trajectory.at(t);
-            let h = z + trajectory.height(t);
-            row.clear();
-            std::fmt::Write::write_fmt(
-                &mut row,
-                format_args!("{:.3},{:.4},{:.4},{h:.4}\n", t * 1000.0, p.x, p.y),
-            )
-            .expect("writing to a string");
-            zip.write_all(row.as_bytes()).map_err(|e| failed(&e))?;
-        }
+        Ok(())
+    };
+    let written = entries();
+    let finished = zip.finish().map_err(|e| failed(&e));
+    let flushed = finished.and_then(|mut b| b.flush().map_err(|e| failed(&e)));
+    // The sink's first failure, if any, is the one to report.
+    match failure.take() {
+        Some(e) => Err(failed(&e)),
+        None => written.and(flushed),
     }
-    let mut buffered = zip.finish().map_err(|e| failed(&e))?;
-    buffered.flush().map_err(|e| failed(&e))
+}
+
+/// A writer that passes everything to `inner` until it first fails, then
+/// keeps that error aside and takes every later write and seek without
+/// complaint, as a sink of nothing would: a zip writer that met an error
+/// then finishes quietly (dropped unfinished, it would print its own
+/// complaint), and the error is reported once.
+#[cfg(feature = "zip")]
+struct Quiet<'a> {
+    inner: &'a mut dyn WriteSeek,
+    failure: &'a std::cell::RefCell<Option<std::io::Error>>,
+    at: u64,
+    len: u64,
+}
+
+#[cfg(feature = "zip")]
+impl std::io::Write for Quiet<'_> {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        if self.failure.borrow().is_none()
+            && let Err(e) = self.inner.write_all(b)
+        {
+            *self.failure.borrow_mut() = Some(e);
+        }
+        self.at += b.len() as u64;
+        self.len = self.len.max(self.at);
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.failure.borrow().is_none()
+            && let Err(e) = self.inner.flush()
+        {
+            *self.failure.borrow_mut() = Some(e);
+        }
+        Ok(())
+    }
+}
+
+#[cfg(feature = "zip")]
+impl std::io::Seek for Quiet<'_> {
+    fn seek(&mut self, to: std::io::SeekFrom) -> std::io::Result<u64> {
+        if self.failure.borrow().is_none() {
+            match self.inner.seek(to) {
+                Ok(at) => {
+                    self.at = at;
+                    return Ok(at);
+                }
+                Err(e) => *self.failure.borrow_mut() = Some(e),
+            }
+        }
+        self.at = match to {
+            std::io::SeekFrom::Start(n) => n,
+            std::io::SeekFrom::End(d) => self.len.saturating_add_signed(d),
+            std::io::SeekFrom::Current(d) => self.at.saturating_add_signed(d),
+        };
+        Ok(self.at)
+    }
 }
 
 /// Without the `zip` feature there is no archive to write.

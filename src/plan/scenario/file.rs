@@ -225,6 +225,12 @@ pub struct ScenarioFile {
         deserialize_with = "crate::plan::input::optional_object"
     )]
     pub frame: Option<GeoFrame>,
+    /// For a scenario read from GeoJSON: each region's corners as drawn,
+    /// `[longitude, latitude]`, in the order of the regions (not written:
+    /// a scenario file is in metres). Two regions that only touch as drawn
+    /// are not refused for the thin band their chords in the plane share.
+    #[serde(skip)]
+    pub drawn: Option<Vec<Vec<[f64; 2]>>>,
     /// The formation altitude, metres above the frame's height (default 0:
     /// the plane of the paper's model). Flight files fly at it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -282,6 +288,7 @@ impl ScenarioFile {
             speed: DEFAULT_SPEED,
             uavs,
             frame: None,
+            drawn: None,
             altitude: None,
             layer_spacing: None,
             vertical_speed: None,

@@ -743,6 +743,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             )
         })?;
     scenario.frame = Some(frame);
+    scenario.drawn = Some(regions.iter().map(|r| r.places.clone()).collect());
     scenario.uavs = uavs;
     scenario
         .resolve_sensor()

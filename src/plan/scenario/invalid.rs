@@ -61,20 +61,17 @@ pub enum Invalidity {
         problem: String,
     },
     /// Two regions overlap.
-    #[error("fields `regions`: \"{first}\" and \"{second}\" overlap ({})", overlap_text(*.area, *.width, *.bow))]
+    #[error("fields `regions`: \"{first}\" and \"{second}\" overlap ({})", overlap_text(*.area, *.drawn))]
     Overlap {
         /// The earlier region.
         first: String,
         /// The later region.
         second: String,
-        /// Their common area (floating point).
+        /// Their common area in the plane (floating point).
         area: f64,
-        /// Its mean width ([`crate::geometry::polygon::Common::width`]).
-        width: f64,
-        /// In a GeoJSON scenario, how far the two regions' sides may bow
-        /// from their chords ([`crate::geometry::frame::GeoFrame::side_bow`]):
-        /// the overlap was wider.
-        bow: Option<f64>,
+        /// A GeoJSON scenario's: they overlap as drawn in longitude and
+        /// latitude too.
+        drawn: bool,
     },
     /// The layout cannot be built on a region.
     #[error("field `{field}`: {problem}")]
@@ -218,7 +215,7 @@ pub enum Invalidity {
     #[error(
         "field `uavs`: \"{first}\" and \"{second}\" start {} m apart{}, closer than `safety_distance` {}",
         Num(*.distance),
-        vertical.map(|dz| format!(" in the plane ({} m apart in altitude, but flights are planned in the formation plane, where both start over the same ground)", Num(dz))).unwrap_or_default(),
+        vertical.map(|dz| format!(" in the plane ({} m apart in altitude, but flights are planned in the formation plane)", Num(dz))).unwrap_or_default(),
         Num(*.safety)
     )]
     TooClose {
@@ -345,9 +342,9 @@ pub(super) fn id_problem(id: &str) -> Option<&'static str> {
     }
 }
 
-/// `about 247 m² in common, 0.11 m wide on average, …`.
-fn overlap_text(area: f64, width: f64, bow: Option<f64>) -> String {
-    // Three significant digits: `247 m²`, `0.114 m`, `3.2e-7 m²`.
+/// `about 247 m² in common`, `an overlap too thin to measure`.
+fn overlap_text(area: f64, drawn: bool) -> String {
+    // Three significant digits: `247 m²`, `0.114 m²`, `3.2e-7 m²`.
     struct Num(f64);
     impl std::fmt::Display for Num {
         fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -360,16 +357,13 @@ fn overlap_text(area: f64, width: f64, bow: Option<f64>) -> String {
             }
         }
     }
-    if area <= 0.0 {
-        return "an overlap too thin to measure".into();
-    }
-    let mut text = format!("about {} m² in common", Num(area));
-    if let Some(bow) = bow {
-        text.push_str(&format!(
-            ", a band {} m wide on average: more than the {} m their straight longitude-latitude sides bow in the plane, within which a shared boundary counts as touching",
-            Num(width),
-            Num(bow)
-        ));
+    let mut text = if area <= 0.0 {
+        "an overlap too thin to measure".to_string()
+    } else {
+        format!("about {} m² in common", Num(area))
+    };
+    if drawn {
+        text.push_str(", as drawn in longitude and latitude too");
     }
     text
 }

@@ -141,40 +141,59 @@ impl ScenarioFile {
         // ([`crate::geometry::polygon::interiors_meet`]). In a GeoJSON
         // scenario a side is straight in longitude and latitude and a chord
         // in the plane, so fields a GIS snapped together share a boundary
-        // that the chords cross by a thin band: an overlap whose mean width
-        // (floating point, by `geo`) is within what the sides bow
-        // ([`GeoFrame::side_bow`], both regions' sides) is touching.
+        // that their chords cross by a thin band: regions whose corners as
+        // drawn only touch (decided exactly on the longitudes and
+        // latitudes of the file) are touching.
+        let drawn = self.drawn_polygons(terrain.sites.len());
         for i in 0..terrain.sites.len() {
             for j in i + 1..terrain.sites.len() {
                 let (a, b) = (&terrain.sites[i].region, &terrain.sites[j].region);
                 if !crate::geometry::polygon::interiors_meet(a.polygon(), b.polygon()) {
                     continue;
                 }
-                let common = crate::geometry::polygon::common(a.polygon(), b.polygon());
-                let bow = self.frame.as_ref().map(|frame| {
-                    let bows = |p: &crate::geometry::polygon::Polygon| {
-                        let c = p.corners();
-                        (0..c.len())
-                            .map(|k| frame.side_bow(c[k], c[(k + 1) % c.len()]))
-                            .fold(0.0, f64::max)
-                    };
-                    bows(a.polygon()) + bows(b.polygon())
-                });
-                if let Some(bow) = bow
-                    && common.width() <= bow
+                if let Some(drawn) = &drawn
+                    && !crate::geometry::polygon::interiors_meet(&drawn[i], &drawn[j])
                 {
                     continue;
                 }
                 report!(Invalidity::Overlap {
                     first: a.id.clone(),
                     second: b.id.clone(),
-                    area: common.area,
-                    width: common.width(),
-                    bow,
+                    area: crate::geometry::polygon::common_area(a.polygon(), b.polygon()),
+                    drawn: drawn.is_some(),
                 });
             }
         }
         Some(terrain)
+    }
+
+    /// The regions as drawn in longitude and latitude (a GeoJSON
+    /// scenario's), as polygons in the plane of `[longitude, latitude]`,
+    /// longitudes taken the short way from the frame's origin (across the
+    /// antimeridian); `None` without them or when one is not a polygon.
+    fn drawn_polygons(&self, count: usize) -> Option<Vec<crate::geometry::polygon::Polygon>> {
+        let (rings, frame) = (self.drawn.as_ref()?, self.frame.as_ref()?);
+        if rings.len() != count {
+            return None;
+        }
+        rings
+            .iter()
+            .map(|ring| {
+                let corners = ring
+                    .iter()
+                    .map(|&[lon, lat]| {
+                        let mut lon = lon;
+                        if lon - frame.longitude > 180.0 {
+                            lon -= 360.0;
+                        } else if lon - frame.longitude < -180.0 {
+                            lon += 360.0;
+                        }
+                        crate::geometry::Point::new(lon, lat)
+                    })
+                    .collect();
+                crate::geometry::polygon::Polygon::new(corners).ok()
+            })
+            .collect()
     }
 
     /// Where starts must be, for messages.

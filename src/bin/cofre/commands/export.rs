@@ -131,11 +131,21 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         first: None,
         flights: 0,
     };
-    export_to(&plan, format, &options, &mut sink).map_err(explain)?;
+    export_to(&plan, format, &options, &mut sink).map_err(|e| match e {
+        // The sink's own failure: name the file the user gave.
+        ExportError::Write {
+            file: name,
+            message,
+        } => match target {
+            ExportTarget::File(path) => anyhow!("{}: cannot write: {message}", path.display()),
+            ExportTarget::Folder(dir) => {
+                anyhow!("--out {}: cannot write {name}: {message}", dir.display())
+            }
+            ExportTarget::Stdout => anyhow!("standard output: {message}"),
+        },
+        e => explain(e),
+    })?;
     let (flights, first) = (sink.flights, sink.first.take());
-    if let Some(note) = note {
-        console.note(&note)?;
-    }
     let place = match (file, staged) {
         (Some(_), _) => {
             outputs.commit()?;
@@ -150,10 +160,14 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
             )
         }
         (None, None) => {
+            outputs.check_stdout()?;
             console.out_bytes(&first.unwrap_or_default())?;
             "on standard output".to_string()
         }
     };
+    if let Some(note) = note {
+        console.note(&note)?;
+    }
     console.note(&format!(
         "export: {} {} {} for {} {} {place}",
         flights,
@@ -206,8 +220,8 @@ impl cofre::output::export::Sink for Sink<'_> {
         ) -> Result<(), cofre::output::export::ExportError>,
     ) -> Result<(), cofre::output::export::ExportError> {
         use cofre::output::export::{ExportError, INDEX};
-        let failed = |what: String, e: &dyn std::fmt::Display| ExportError::Write {
-            file: what,
+        let failed = |what: &str, e: &dyn std::fmt::Display| ExportError::Write {
+            file: what.to_string(),
             message: e.to_string(),
         };
         let index = name == INDEX;
@@ -231,12 +245,9 @@ impl cofre::output::export::Sink for Sink<'_> {
                 }
             }
             Place::Folder(dir) => {
-                let mut f = dir
-                    .create(name)
-                    .map_err(|e| failed(format!("--out {name}"), &e))?;
+                let mut f = dir.create(name).map_err(|e| failed(name, &e))?;
                 write(&mut f)?;
-                f.sync_all()
-                    .map_err(|e| failed(format!("--out {name}"), &e))
+                f.sync_all().map_err(|e| failed(name, &e))
             }
             Place::Stdout => {
                 if !index && self.first.is_none() {

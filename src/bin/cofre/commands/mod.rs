@@ -77,7 +77,10 @@ fn deliver(
             outputs.set(id, text.into_bytes());
             Ok(())
         }
-        None => console.out(&text),
+        None => {
+            outputs.check_stdout()?;
+            console.out(&text)
+        }
     }
 }
 

@@ -246,7 +246,12 @@ pub fn no_duplicate_keys(text: &str) -> Result<(), JsonError> {
             while let Some(key) = map.next_key::<String>()? {
                 if seen.contains(&key) {
                     *self.found.borrow_mut() = Some(self.at.text());
-                    return Err(A::Error::custom(format_args!("key `{key}` is given twice")));
+                    // A hostile key may be long: its first 60 characters.
+                    let shown: String = key.chars().take(60).collect();
+                    let more = if shown.len() < key.len() { "…" } else { "" };
+                    return Err(A::Error::custom(format_args!(
+                        "key `{shown}{more}` is given twice"
+                    )));
                 }
                 let at = Step::Key(self.at, &key);
                 map.next_value_seed(Walk {

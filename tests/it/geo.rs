@@ -940,4 +940,21 @@ fn repeated_keys_and_look_alike_ids_are_refused() {
     sb.write("region.geojson", &f.to_string());
     sb.cofre(&["layout", "region.geojson"])
         .assert_bad_input(&["invisible format character"]);
+    // The area's id too (found by a review), and a long repeated key is
+    // quoted by its first 60 characters.
+    let mut f = field.clone();
+    f["features"][1]["properties"]["id"] = json!("yard\u{200b}");
+    sb.write("area.geojson", &f.to_string());
+    sb.cofre(&["layout", "area.geojson"])
+        .assert_bad_input(&["area.geojson", "invisible format character"]);
+    let long = "k".repeat(5000);
+    let twice = text.replacen(
+        "\"sensing_range\":90",
+        &format!("\"sensing_range\":90,\"{long}\":1,\"{long}\":2"),
+        1,
+    );
+    sb.write("long.geojson", &twice);
+    let run = sb.cofre(&["layout", "long.geojson"]);
+    run.assert_bad_input(&["is given twice"]);
+    assert!(run.stderr.len() < 300, "{}", run.stderr.len());
 }

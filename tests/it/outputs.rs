@@ -370,6 +370,9 @@ fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
     let run = sb.cofre(&["plan", "d/scenario.json", "-o", "-"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(run.stdout.contains("cofre-plan/1"));
+    // A picture is not sent to standard output (it wrote a file `-`).
+    sb.cofre(&["plan", "d/scenario.json", "-o", "-", "--svg", "-"])
+        .assert_bad_input(&["--svg", "give its name"]);
     assert!(!sb.files().contains(&"-".to_string()), "{:?}", sb.files());
 
     let run = sb.cofre(&[

@@ -41,7 +41,7 @@ enum Command {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// Also draw the plan as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = svg_file)]
         svg: Option<PathBuf>,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
@@ -96,7 +96,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Draw the disks and the witness path as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = svg_file)]
         svg: Option<PathBuf>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
@@ -115,7 +115,7 @@ enum Command {
         #[arg(long, default_value_t = 0)]
         seed: u64,
         /// Draw the undetected paths (and some detected ones) as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = svg_file)]
         svg: Option<PathBuf>,
         /// Print the report as JSON.
         #[arg(long)]
@@ -144,7 +144,7 @@ enum Command {
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// Also draw the repair plan as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = svg_file)]
         svg: Option<PathBuf>,
         /// Formation altitude in metres, or auto, as `plan --altitude` was given.
         #[arg(long, allow_negative_numbers = true)]
@@ -269,7 +269,7 @@ enum Command {
         #[arg(long)]
         json: bool,
         /// Draw the regions, layouts and positions as SVG.
-        #[arg(long)]
+        #[arg(long, value_parser = svg_file)]
         svg: Option<PathBuf>,
     },
     /// Generate a random scenario from a seed.
@@ -812,4 +812,13 @@ fn validate(command: Command) -> Result<Config, String> {
 /// named `-` is still reachable as `./-`).
 fn dash_is_stdout(output: Option<PathBuf>) -> Option<PathBuf> {
     output.filter(|p| p.as_os_str() != "-")
+}
+
+/// An `--svg` target: a file (`-` is refused: standard output may hold
+/// the command's main output, and a picture is not text to pipe).
+fn svg_file(value: &str) -> Result<PathBuf, String> {
+    if value == "-" {
+        return Err("the picture goes to a file: give its name (a file named `-` is ./-)".into());
+    }
+    Ok(PathBuf::from(value))
 }

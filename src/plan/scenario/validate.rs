@@ -130,6 +130,18 @@ impl ScenarioFile {
             });
             return None;
         }
+        // The area's id is printed too (in GeoJSON messages); it may be
+        // empty, as it always could.
+        if let Some(id) = self.area.as_ref().and_then(|o| o.id.as_deref())
+            && !id.is_empty()
+            && let Some(p) = id_problem(id)
+        {
+            report!(Invalidity::RegionId {
+                field: "area".into(),
+                problem: format!("{p}: {id:?}")
+            });
+            return None;
+        }
         let terrain = match self.build_terrain() {
             Ok(f) => f,
             Err(e) => {

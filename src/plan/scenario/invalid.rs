@@ -345,8 +345,8 @@ pub(super) fn id_problem(id: &str) -> Option<&'static str> {
 /// `about 247 m² in common`, `an overlap too thin to measure`.
 fn overlap_text(area: f64, drawn: bool) -> String {
     // Three significant digits: `247 m²`, `0.114 m²`, `3.2e-7 m²`.
-    struct Num(f64);
-    impl std::fmt::Display for Num {
+    struct Sig3(f64);
+    impl std::fmt::Display for Sig3 {
         fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
             let v = self.0;
             if (1e-3..1e6).contains(&v) {
@@ -360,7 +360,7 @@ fn overlap_text(area: f64, drawn: bool) -> String {
     let mut text = if area <= 0.0 {
         "an overlap too thin to measure".to_string()
     } else {
-        format!("about {} m² in common", Num(area))
+        format!("about {} m² in common", Sig3(area))
     };
     if drawn {
         text.push_str(", as drawn in longitude and latitude too");

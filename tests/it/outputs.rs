@@ -347,15 +347,17 @@ fn generate_handles_tiny_convex_boxes_and_read_only_outputs_stay_so() {
 #[test]
 fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
     let sb = demo_sandbox();
-    let run = sb.cofre(&[
-        "export",
-        "d/scenario.json",
-        "d/plan-optimal.json",
-        "--format",
-        "geojson",
-        "-o",
-        "-",
-    ]);
+    // `export SCENARIO PLAN ARGS…` on the demo's optimal plan.
+    let export = |args: &[&str]| {
+        sb.cofre(
+            &[
+                &["export", "d/scenario.json", "d/plan-optimal.json"][..],
+                args,
+            ]
+            .concat(),
+        )
+    };
+    let run = export(&["--format", "geojson", "-o", "-"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     let written: Value = serde_json::from_str(&run.stdout).unwrap();
     assert_eq!(written["type"], "FeatureCollection");
@@ -375,15 +377,7 @@ fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
         .assert_bad_input(&["--svg", "give its name"]);
     assert!(!sb.files().contains(&"-".to_string()), "{:?}", sb.files());
 
-    let run = sb.cofre(&[
-        "export",
-        "d/scenario.json",
-        "d/plan-optimal.json",
-        "--format",
-        "geojson",
-        "-o",
-        "one.geojson",
-    ]);
+    let run = export(&["--format", "geojson", "-o", "one.geojson"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     assert!(
         run.stderr
@@ -391,10 +385,7 @@ fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
         "{}",
         run.stderr
     );
-    let run = sb.cofre(&[
-        "export",
-        "d/scenario.json",
-        "d/plan-optimal.json",
+    let run = export(&[
         "--format",
         "qgc",
         "--origin",
@@ -411,16 +402,8 @@ fn a_dash_is_standard_output_and_export_counts_what_it_wrote() {
         "{}",
         run.stderr
     );
-    sb.cofre(&[
-        "export",
-        "d/scenario.json",
-        "d/plan-optimal.json",
-        "--format",
-        "geojson",
-        "--out",
-        "one.geojson",
-    ])
-    .assert_bad_input(&["--out one.geojson", "give -o one.geojson"]);
+    export(&["--format", "geojson", "--out", "one.geojson"])
+        .assert_bad_input(&["--out one.geojson", "give -o one.geojson"]);
 }
 
 /// Numbers in messages are in scientific notation when long: `--hold

@@ -329,6 +329,7 @@ pub fn generate_file(params: &GenerateParams) -> Result<ScenarioFile, GenerateEr
         return Err(GenerateError::Invalid(Invalidity::TooFewUavs {
             have: count,
             need,
+            fits: Vec::new(),
         }));
     }
     if count > MAX_UAVS {

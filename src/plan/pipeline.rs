@@ -250,10 +250,10 @@ fn plan(
 #[strum(serialize_all = "lowercase")]
 #[cfg_attr(feature = "cli", derive(clap::ValueEnum))]
 pub enum Deconfliction {
-    /// Departure delays only ([`crate::flight::schedule`]).
+    /// Departure delays only (`flight::schedule`).
     Delays,
     /// Every conflicting move on a transit layer, then delays
-    /// ([`crate::flight::layers`]).
+    /// (`flight::layers`).
     Layers,
     /// A safety-aware assignment in the plane, then delays
     /// (the penalised re-assignment of `solvers::reassign`).

@@ -513,9 +513,14 @@ fn layout_flag_applies_before_validation() {
         "region": {"polygon": [[0, 0], [400, 0], [400, 150], [150, 150], [150, 400], [0, 400]]},
         "sensing_range": 60, "uavs": uavs});
     sb.write("l.json", &scenario.to_string());
-    // Without the flag the default layout cannot be built.
-    sb.cofre(&["layout", "l.json"])
-        .assert_bad_input(&["l.json", "layout", "diagonals"]);
+    // Without the flag the default `diagonals` cannot be built: the
+    // region gets `steiner`, and one line says so.
+    let run = sb.cofre(&["layout", "l.json", "--json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let shown: Value = serde_json::from_str(&run.stdout).unwrap();
+    assert_eq!(shown["regions"][0]["layout"], "steiner");
+    assert_eq!(run.stderr.lines().count(), 1, "{}", run.stderr);
+    assert!(run.stderr.contains("using `steiner`"), "{}", run.stderr);
     let run = sb.cofre(&["layout", "l.json", "--layout", "mst", "--json"]);
     assert_eq!(run.code, 0, "{}", run.stderr);
     let shown: Value = serde_json::from_str(&run.stdout).unwrap();

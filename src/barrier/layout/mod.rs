@@ -99,6 +99,29 @@ impl LayoutKind {
     pub fn name(self) -> &'static str {
         self.into()
     }
+
+    /// The layout a region gets when its file names none: `diagonals`
+    /// where it can be built (the paper's, on every rectangle and convex
+    /// polygon), else `steiner` (a concave polygon whose corners' centroid
+    /// does not see every corner). Costs one visibility test per corner,
+    /// `O(n²)` for `n` corners.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::barrier::{layout::LayoutKind, region::Region};
+    /// use cofre::geometry::Point;
+    /// assert_eq!(LayoutKind::default_for(&Region::new(10.0, 5.0)), LayoutKind::Diagonals);
+    /// let l = Region::from_corners("l", [(0., 0.), (6., 0.), (6., 2.), (2., 2.), (2., 6.), (0., 6.)]
+    ///     .into_iter().map(|(x, y)| Point::new(x, y)).collect()).unwrap();
+    /// assert_eq!(LayoutKind::default_for(&l), LayoutKind::Steiner);
+    /// ```
+    pub fn default_for(region: &Region) -> LayoutKind {
+        if diagonals::edges(region).is_ok() {
+            LayoutKind::Diagonals
+        } else {
+            LayoutKind::Steiner
+        }
+    }
 }
 
 /// A stretch of an edge between two nodes, as arc lengths from its `from`.

@@ -12,7 +12,7 @@ use cofre::plan::scenario::{Altitude, DEFAULT_SAFETY_DISTANCE, DEFAULT_SPEED};
 use cofre::solvers::{Objective, Solver, Timing};
 use std::ffi::OsString;
 use std::io::Write;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Plan collision-free UAV reinforced barriers.
@@ -25,19 +25,70 @@ struct Cli {
 
 // Parsed once per run and upgraded into `Config` at once: its size does not matter.
 #[allow(clippy::large_enum_variant)]
+/// `plan --solver`: one solver, or all of them compared.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SolverChoice {
+    /// One solver.
+    One(Solver),
+    /// Every solver, in one table.
+    All,
+}
+
+impl clap::ValueEnum for SolverChoice {
+    fn value_variants<'a>() -> &'a [Self] {
+        use SolverChoice::*;
+        &[
+            One(Solver::Optimal),
+            One(Solver::Greedy),
+            One(Solver::Bottleneck),
+            One(Solver::Ilp),
+            One(Solver::Capt),
+            All,
+        ]
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        match self {
+            SolverChoice::One(s) => s.to_possible_value(),
+            SolverChoice::All => Some(clap::builder::PossibleValue::new("all").help(
+                "Every solver on this scenario, compared in one table (the demo's); skips those that refuse its size",
+            )),
+        }
+    }
+}
+
+/// What `plan --help` says of the summary line.
+const PLAN_SUMMARY: &str = "\
+The summary line (standard error) reads, in order:
+  moves            UAVs that fly to a position (one each)
+  total, max       the flying, in metres: all moves together, and the longest
+  makespan         seconds until the last UAV arrives
+  crossings        pairs of straight paths that cross in the plane (the paper's criterion;
+                   safety is judged in time, so a crossing flown apart in time is safe)
+  unfilled         positions no UAV fills (then the barrier is INCOMPLETE)
+  unassigned       UAVs the solver could not send anywhere (the paper's greedy)
+  idle             spare UAVs, not needed, that stay where they are
+  delayed          moves whose departure waits, so as to pass others safely
+  N on K layer(s)  N moves climb to one of K transit layers above the formation, cross
+                   there and descend onto their positions (layer k flies at k × layer_spacing,
+                   by default the safety distance), because no delay keeps them apart in the plane
+  min separation   the closest two UAVs ever come (centre to centre, in 3-D)
+Exit 0 only when the plan is complete, safe and certified; 1 when it was written but is not.";
+
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Plan the flights of a scenario's fleet into the barrier.
+    #[command(after_long_help = PLAN_SUMMARY)]
     Plan {
-        /// Scenario file (JSON).
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
-        /// Solver to run (default: optimal; with --objective makespan, bottleneck).
+        /// Solver to run (default: optimal; with --objective makespan, bottleneck), or all: every solver compared in one table.
         #[arg(long, value_enum)]
-        solver: Option<Solver>,
+        solver: Option<SolverChoice>,
         /// Timing model: same-speed (default) or synchronized (`capt` always flies synchronized).
         #[arg(long, value_enum)]
         timing: Option<Timing>,
-        /// Write the plan here instead of standard output.
+        /// Write the plan here instead of standard output (with --solver all, a folder for every solver's plan and picture).
         #[arg(short = 'o', long = "output")]
         output: Option<PathBuf>,
         /// Also draw the plan as SVG.
@@ -61,7 +112,7 @@ enum Command {
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
-        /// Scenario file (JSON).
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
         /// Plan file (JSON, cofre-plan/1).
         plan: PathBuf,
@@ -88,7 +139,7 @@ enum Command {
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
-        /// Scenario file (JSON): the region and the sensing range.
+        /// Scenario file (JSON or GeoJSON): the region and the sensing range.
         scenario: PathBuf,
         /// A plan file (its formation), or a JSON array of points `[[x, y], …]`.
         input: PathBuf,
@@ -104,7 +155,7 @@ enum Command {
     },
     /// Fly random intruders of the paper's penetration types past a plan's formation.
     Intrude {
-        /// Scenario file (JSON), then the plan file; or the plan file alone
+        /// Scenario file (JSON or GeoJSON), then the plan file; or the plan file alone
         /// (then the region and range are the plan's own, unchecked).
         #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
         files: Vec<PathBuf>,
@@ -126,7 +177,7 @@ enum Command {
     },
     /// Bring the barrier back after UAVs of a standing formation fail.
     Repair {
-        /// Scenario file (JSON).
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
         /// The plan whose formation stands.
         plan: PathBuf,
@@ -252,7 +303,7 @@ enum Command {
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
-        /// Scenario file (JSON).
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
@@ -260,7 +311,7 @@ enum Command {
     },
     /// Show each region's layout: its edges, length and positions.
     Layout {
-        /// Scenario file (JSON).
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
@@ -320,7 +371,7 @@ enum Command {
     /// Write a plan as flight files: geojson, qgc (QGroundControl .plan), skybrush (zipped CSV) or wpl (QGC WPL 110).
     #[command(allow_negative_numbers = true)]
     Export {
-        /// Scenario file, then the plan file; or the plan file alone. With
+        /// Scenario file (JSON or GeoJSON), then the plan file; or the plan file alone. With
         /// a scenario the plan is verified first, and a plan that fails is
         /// not exported.
         #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
@@ -366,7 +417,7 @@ enum Command {
     },
     /// Write an interactive page (one self-contained HTML file) that plays the plan in time.
     View {
-        /// Scenario file.
+        /// Scenario file (JSON or GeoJSON).
         scenario: PathBuf,
         /// Plan file.
         plan: PathBuf,
@@ -429,7 +480,8 @@ fn failed_list(failed: &[String]) -> Result<Vec<String>, String> {
 /// exit 0; on a usage error prints the first line of clap's `error:` message
 /// and returns exit 2.
 pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCode> {
-    let cli = match Cli::try_parse_from(args) {
+    let args: Vec<OsString> = args.into_iter().collect();
+    let cli = match Cli::try_parse_from(&args) {
         Ok(cli) => cli,
         Err(e) if e.use_stderr() => {
             // One line, as for every other bad input; `--help` has the rest.
@@ -440,14 +492,31 @@ pub fn parse(args: impl IntoIterator<Item = OsString>) -> Result<Config, ExitCod
                 .map(str::trim)
                 .collect();
             let message = message.join(" ");
+            // The command's own usage and help, when a command was named.
+            let command = args.get(1).and_then(|a| a.to_str()).filter(|a| {
+                <Cli as clap::CommandFactory>::command()
+                    .find_subcommand(a)
+                    .is_some()
+            });
+            let usage = text
+                .lines()
+                .find_map(|l| l.trim().strip_prefix("Usage: "))
+                .filter(|_| command.is_some());
             let line = if message.starts_with("error:") {
-                message
+                match usage {
+                    Some(u) => format!("{message}; usage: {u}"),
+                    None => message,
+                }
             } else {
                 // No subcommand: clap shows the help, whose first line is
                 // the program's description.
                 "error: no command given".to_string()
             };
-            let _ = writeln!(std::io::stderr(), "{line} (see `cofre --help`)");
+            let help = match command {
+                Some(c) => format!("cofre {c} --help"),
+                None => "cofre --help".to_string(),
+            };
+            let _ = writeln!(std::io::stderr(), "{line} (see `{help}`)");
             return Err(ExitCode::from(2));
         }
         Err(e) => {
@@ -486,6 +555,37 @@ fn validate(command: Command) -> Result<Config, String> {
             objective,
             altitude,
         } => {
+            if solver == Some(SolverChoice::All) {
+                if objective == Some(Objective::Makespan) {
+                    return Err("--solver all: compares the solvers of total distance; --objective makespan has one, bottleneck".into());
+                }
+                if svg.is_some() {
+                    return Err("--solver all: every plan's SVG goes into the -o folder; --svg is for one solver".into());
+                }
+                if output.as_deref() == Some(Path::new("-")) {
+                    return Err(
+                        "--solver all: -o names a folder for the plans, not standard output".into(),
+                    );
+                }
+                if max_layers > 1000 {
+                    return Err(format!("--max-layers {max_layers}: at most 1000"));
+                }
+                return Ok(Config::Compare(CompareConfig {
+                    scenario,
+                    timing,
+                    out: output,
+                    layout,
+                    altitude,
+                    deconflict: cofre::plan::pipeline::DeconflictOptions {
+                        mode: deconflict,
+                        max_layers,
+                    },
+                }));
+            }
+            let solver = solver.map(|c| match c {
+                SolverChoice::One(s) => s,
+                SolverChoice::All => unreachable!("handled above"),
+            });
             let solver = match (objective, solver) {
                 (None | Some(Objective::Distance), None) => Solver::DEFAULT,
                 (Some(Objective::Distance), Some(Solver::Bottleneck)) => {

@@ -33,6 +33,8 @@ pub const MAX_PATHS: usize = 10_000_000;
 pub enum Config {
     /// `cofre plan`.
     Plan(PlanConfig),
+    /// `cofre plan --solver all`.
+    Compare(CompareConfig),
     /// `cofre verify`.
     Verify(VerifyConfig),
     /// `cofre certify`.
@@ -70,6 +72,23 @@ pub struct PlanConfig {
     pub output: Option<PathBuf>,
     /// SVG output.
     pub svg: Option<PathBuf>,
+    /// `--layout`.
+    pub layout: Option<LayoutKind>,
+    /// `--altitude`.
+    pub altitude: Option<Altitude>,
+    /// `--deconflict` and `--max-layers`.
+    pub deconflict: cofre::plan::pipeline::DeconflictOptions,
+}
+
+/// `cofre plan --solver all`.
+#[derive(Debug)]
+pub struct CompareConfig {
+    /// Scenario file.
+    pub scenario: PathBuf,
+    /// `--timing`, for every solver that does not fix its own.
+    pub timing: Option<Timing>,
+    /// The folder for every plan, when given.
+    pub out: Option<PathBuf>,
     /// `--layout`.
     pub layout: Option<LayoutKind>,
     /// `--altitude`.

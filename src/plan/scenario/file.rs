@@ -95,7 +95,9 @@ pub struct Outline {
         deserialize_with = "crate::geometry::xy::optional_pairs"
     )]
     pub polygon: Option<Vec<[f64; 2]>>,
-    /// This region's layout (else the scenario's, else `diagonals`).
+    /// This region's layout (else the scenario's, else `diagonals` where
+    /// it can be built and `steiner` where it cannot:
+    /// [`LayoutKind::default_for`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub layout: Option<LayoutKind>,
 }
@@ -435,9 +437,31 @@ impl ScenarioFile {
     }
 
     /// The layout a region gets: its own, else the scenario's, else
-    /// `diagonals`.
+    /// [`LayoutKind::default_for`] its shape (`diagonals`, or `steiner`
+    /// on a concave polygon that cannot carry them).
     pub fn layout_of(&self, outline: &Outline) -> LayoutKind {
-        outline.layout.or(self.layout).unwrap_or_default()
+        outline
+            .layout
+            .or(self.layout)
+            .unwrap_or_else(|| match outline.region("") {
+                Ok(region) => LayoutKind::default_for(&region),
+                Err(_) => LayoutKind::default(),
+            })
+    }
+
+    /// The regions (their ids, as reports name them) that name no layout,
+    /// in a scenario that names none, and cannot carry the default
+    /// `diagonals`: they get `steiner` ([`ScenarioFile::layout_of`]), and
+    /// the command line says so.
+    pub fn defaulted_layouts(&self) -> Vec<String> {
+        if self.layout.is_some() {
+            return Vec::new();
+        }
+        self.outlines()
+            .into_iter()
+            .filter(|(_, o, _)| o.layout.is_none() && self.layout_of(o) != LayoutKind::Diagonals)
+            .map(|(_, _, id)| id)
+            .collect()
     }
 
     /// The regions with their layouts and where UAVs may start, or the
@@ -453,15 +477,20 @@ impl ScenarioFile {
                 field: field.clone(),
                 problem,
             })?;
-            let layout = Layout::build(&region, self.layout_of(outline)).map_err(|problem| {
-                Invalidity::Layout {
-                    field: if outline.layout.is_some() {
-                        format!("{field}.layout")
-                    } else {
-                        "layout".into()
-                    },
-                    problem,
-                }
+            let named = outline.layout.or(self.layout);
+            let layout = match Layout::build(&region, named.unwrap_or_default()) {
+                // No layout named, and the default cannot be built: the
+                // shape's default ([`LayoutKind::default_for`]).
+                Err(_) if named.is_none() => Layout::build(&region, LayoutKind::Steiner),
+                built => built,
+            }
+            .map_err(|problem| Invalidity::Layout {
+                field: if outline.layout.is_some() {
+                    format!("{field}.layout")
+                } else {
+                    "layout".into()
+                },
+                problem,
             })?;
             sites.push(Site { region, layout });
         }

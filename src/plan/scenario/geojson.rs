@@ -523,6 +523,9 @@ pub struct Drawn {
     pub area_feature: Option<String>,
     /// Feature names of the UAVs, in order.
     pub uav_features: Vec<String>,
+    /// Where each UAV was drawn, `[longitude, latitude]` as written, in
+    /// order.
+    pub uav_places: Vec<[f64; 2]>,
 }
 
 impl Drawn {
@@ -535,7 +538,7 @@ impl Drawn {
     /// # use cofre::plan::scenario::ScenarioFile;
     /// let d = Drawn { scenario: ScenarioFile::rectangle(1.0, 1.0, 1.0, vec![]),
     ///     region_features: vec!["features[0] (region)".into()], area_feature: None,
-    ///     uav_features: vec!["features[1] (uav \"a\")".into()] };
+    ///     uav_features: vec!["features[1] (uav \"a\")".into()], uav_places: vec![[1.0, 2.0]] };
     /// assert_eq!(d.feature_of("uavs[0].x").as_deref(), Some("features[1] (uav \"a\")"));
     /// assert_eq!(d.feature_of("region.polygon").as_deref(), Some("features[0] (region)"));
     /// ```
@@ -556,6 +559,60 @@ impl Drawn {
             return self.area_feature.clone();
         }
         None
+    }
+
+    /// Where on the map a problem lies, in the longitude and latitude the
+    /// file gives (`lon 8.5487, lat 47.3701`): a UAV's start, or the
+    /// corner of a region polygon it names; `None` for other problems.
+    ///
+    /// # Examples
+    /// ```
+    /// # use cofre::plan::scenario::geojson::Drawn;
+    /// # use cofre::plan::scenario::{Invalidity, ScenarioFile};
+    /// let d = Drawn { scenario: ScenarioFile::rectangle(1.0, 1.0, 1.0, vec![]),
+    ///     region_features: vec![], area_feature: None,
+    ///     uav_features: vec!["features[1] (uav \"a\")".into()], uav_places: vec![[8.5, 47.25]] };
+    /// let outside = Invalidity::OutsideRegion {
+    ///     index: 0, id: "a".into(), x: 5.0, y: 5.0, place: "every region".into() };
+    /// assert_eq!(d.place_of(&outside).as_deref(), Some("lon 8.5, lat 47.25"));
+    /// ```
+    pub fn place_of(&self, invalidity: &super::Invalidity) -> Option<String> {
+        use super::Invalidity;
+        use super::file::RegionError;
+        use crate::geometry::polygon::PolygonError;
+        let shown = |p: &[f64; 2]| format!("lon {}, lat {}", p[0], p[1]);
+        match invalidity {
+            Invalidity::OutsideRegion { index, .. } => self.uav_places.get(*index).map(shown),
+            Invalidity::TooClose { first, .. } => {
+                let index = self.scenario.uavs.iter().position(|u| &u.id == first)?;
+                self.uav_places.get(index).map(shown)
+            }
+            Invalidity::Region {
+                field,
+                problem: RegionError::Polygon(problem),
+            } => {
+                let corner = match problem {
+                    PolygonError::NonFinite(k)
+                    | PolygonError::Repeated(k, _)
+                    | PolygonError::Collinear(k)
+                    | PolygonError::SelfIntersecting(k, _) => *k,
+                    _ => return None,
+                };
+                let region = if field == "region" {
+                    0
+                } else {
+                    field
+                        .strip_prefix("regions[")?
+                        .split(']')
+                        .next()?
+                        .parse()
+                        .ok()?
+                };
+                let ring = self.scenario.drawn.as_ref()?.get(region)?;
+                ring.get(corner).map(shown)
+            }
+            _ => None,
+        }
     }
 }
 
@@ -759,6 +816,11 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
         region_features: names(Role::Region),
         area_feature: names(Role::Area).into_iter().next(),
         uav_features: names(Role::Uav),
+        uav_places: read
+            .iter()
+            .filter(|r| r.role == Role::Uav)
+            .map(|r| r.places[0])
+            .collect(),
     })
 }
 

@@ -232,14 +232,52 @@ pub enum Invalidity {
     },
     /// Not enough UAVs to fill every potential position.
     #[error(
-        "field `uavs`: {have} UAVs, but the barrier has {need} potential positions; at least {need} UAVs are needed"
+        "field `uavs`: {have} UAVs, but the barrier has {need} potential positions; at least {need} UAVs are needed{}",
+        fits_text(fits)
     )]
     TooFewUavs {
         /// UAVs given.
         have: usize,
         /// Positions to fill.
         need: usize,
+        /// What would let this fleet fill the barrier (empty when nothing
+        /// was looked for).
+        fits: Vec<Fit>,
     },
+}
+
+/// A change to a scenario under which a fleet too small for its barrier
+/// would fill it ([`Invalidity::TooFewUavs`]).
+#[derive(Clone, Debug, PartialEq)]
+pub enum Fit {
+    /// Every region with this layout: the barrier then has `positions`.
+    Layout {
+        /// The layout.
+        kind: crate::barrier::layout::LayoutKind,
+        /// The positions it needs.
+        positions: usize,
+    },
+    /// A sensing range of at least this many metres (with the layouts as
+    /// they are).
+    Range(f64),
+}
+
+/// `; this fleet fills it with layout `steiner` (38 positions) or a
+/// sensing range of at least 41.3 m`.
+fn fits_text(fits: &[Fit]) -> String {
+    if fits.is_empty() {
+        return String::new();
+    }
+    let ways: Vec<String> = fits
+        .iter()
+        .map(|f| match f {
+            Fit::Layout { kind, positions } => {
+                format!("layout `{kind}` ({positions} positions; `--layout {kind}`)")
+            }
+            Fit::Range(r) => format!("a sensing range of at least {} m", Num(*r)),
+        })
+        .collect();
+    format!("; this fleet fills it with {}", ways.join(" or "))
 }
 
 /// Distinct sensing ranges for a message, longest first: `250, 180`.
@@ -276,7 +314,12 @@ pub enum ScenarioError {
         error: ParseError,
     },
     /// The scenario parsed but breaks a rule.
-    #[error("{path}: {invalidity}{}", feature.as_ref().map(|f| format!(", in {f}")).unwrap_or_default())]
+    #[error(
+        "{path}: {invalidity}{}{}{}",
+        feature.as_ref().map(|f| format!(", in {f}")).unwrap_or_default(),
+        place.as_ref().map(|p| format!(" ({p} as drawn)")).unwrap_or_default(),
+        hint.as_ref().map(|h| format!("; {h}")).unwrap_or_default()
+    )]
     Invalid {
         /// The file.
         path: String,
@@ -284,6 +327,11 @@ pub enum ScenarioError {
         invalidity: Box<Invalidity>,
         /// For GeoJSON scenarios: the feature the problem lies in.
         feature: Option<String>,
+        /// For GeoJSON scenarios: where it lies, in the longitude and
+        /// latitude the file gives ([`super::geojson::Drawn::place_of`]).
+        place: Option<String>,
+        /// What would mend it, when there is a usual mend.
+        hint: Option<String>,
     },
     /// A GeoJSON scenario that cannot be read as one.
     #[error("{path}: {error}")]
@@ -296,6 +344,21 @@ pub enum ScenarioError {
 }
 
 impl Invalidity {
+    /// True for a problem of the fleet alone (none, too few, a start
+    /// outside, two too close, no range class that can fill the barrier):
+    /// what [`super::Scenario::for_layout`] lets pass.
+    pub fn is_the_fleets(&self) -> bool {
+        use Invalidity::*;
+        matches!(
+            self,
+            NoUavs
+                | TooFewUavs { .. }
+                | NoRangeClass { .. }
+                | OutsideRegion { .. }
+                | TooClose { .. }
+        )
+    }
+
     /// The field path the problem lies in (`uavs[3]`, `regions[1]`,
     /// `sensing_range`), when it names one.
     pub fn field(&self) -> Option<String> {

@@ -50,7 +50,7 @@ mod sensor;
 mod validate;
 
 pub use file::{Outline, ParseError, RegionError, ScenarioFile, Uav};
-pub use invalid::{Invalidity, ScenarioError, ranges_text};
+pub use invalid::{Fit, Invalidity, ScenarioError, ranges_text};
 pub use sensor::{Altitude, AltitudeError, SensorError};
 
 use crate::barrier::Terrain;
@@ -126,6 +126,36 @@ impl Scenario {
     pub fn new(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
         let terrain = file.validated_terrain()?;
+        let sensing_range = file
+            .sensing_range
+            .expect("a resolved scenario has a sensing range");
+        Ok(Scenario {
+            file,
+            sensing_range,
+            terrain,
+        })
+    }
+
+    /// Validates `file` as [`Scenario::new`] does, except its fleet: no
+    /// UAVs, too few for the positions, starts outside the regions or too
+    /// close together all pass (the regions, layouts, ranges and
+    /// parameters are checked as ever). For showing a barrier's layout and
+    /// positions, which are the same for every fleet, before the fleet is
+    /// sized: such a scenario cannot be planned.
+    ///
+    /// # Errors
+    /// The first [`Invalidity`] that is not the fleet's.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::{Scenario, ScenarioFile};
+    /// let file = ScenarioFile::rectangle(100.0, 100.0, 80.0, vec![]);
+    /// assert!(Scenario::new(file.clone()).is_err());
+    /// assert_eq!(Scenario::for_layout(file).unwrap().positions().len(), 4);
+    /// ```
+    pub fn for_layout(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
+        file.resolve_sensor().map_err(Invalidity::Sensor)?;
+        let terrain = file.validated_terrain_but(Invalidity::is_the_fleets)?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");
@@ -524,20 +554,51 @@ impl Loaded {
         }
     }
 
+    /// Validates the file as [`Scenario::for_layout`] does: any fleet
+    /// passes.
+    ///
+    /// # Errors
+    /// As [`Loaded::validate`].
+    pub fn validate_for_layout(self) -> Result<Scenario, ScenarioError> {
+        self.validate_with(Scenario::for_layout)
+    }
+
     /// Validates the file as it now stands.
     ///
     /// # Errors
     /// [`ScenarioError::Invalid`], naming the file, the first problem and,
     /// for GeoJSON, the feature it lies in.
     pub fn validate(self) -> Result<Scenario, ScenarioError> {
+        self.validate_with(Scenario::new)
+    }
+
+    fn validate_with(
+        self,
+        validate: impl FnOnce(ScenarioFile) -> Result<Scenario, Invalidity>,
+    ) -> Result<Scenario, ScenarioError> {
         let Loaded { file, path, drawn } = self;
-        Scenario::new(file).map_err(|invalidity| ScenarioError::Invalid {
-            path,
-            feature: drawn
-                .as_ref()
-                .zip(invalidity.field())
-                .and_then(|(d, f)| d.feature_of(&f)),
-            invalidity: Box::new(invalidity),
+        let has_area = file.area.is_some();
+        validate(file).map_err(|invalidity| {
+            // A fleet in a launch yard beside the field is the usual case.
+            let hint = match (&invalidity, has_area, &drawn) {
+                (Invalidity::OutsideRegion { .. }, false, Some(_)) => Some(
+                    "UAVs start inside a region or the launch area: draw the yard as a Polygon feature with \"properties\": {\"role\": \"area\"}".to_string(),
+                ),
+                (Invalidity::OutsideRegion { .. }, false, None) => Some(
+                    "UAVs start inside a region or the launch area: add one around the starts, \"area\": {\"polygon\": [[x, y], …]}".to_string(),
+                ),
+                _ => None,
+            };
+            ScenarioError::Invalid {
+                path,
+                feature: drawn
+                    .as_ref()
+                    .zip(invalidity.field())
+                    .and_then(|(d, f)| d.feature_of(&f)),
+                place: drawn.as_ref().and_then(|d| d.place_of(&invalidity)),
+                hint,
+                invalidity: Box::new(invalidity),
+            }
         })
     }
 }

@@ -208,6 +208,74 @@ impl ScenarioFile {
             .collect()
     }
 
+    /// What would let `have` UAVs fill the barrier (every region with
+    /// another layout; a longer range, the least to 3 significant digits,
+    /// rounded up), for the message that says they are too few. Only on
+    /// that error's path: it builds every other layout.
+    fn fits(&self, have: usize, range: f64) -> Vec<super::Fit> {
+        use crate::barrier::layout::LayoutKind;
+        use strum::VariantArray;
+        let mut fits = Vec::new();
+        let mut bare = self.clone();
+        bare.uavs.clear();
+        let current = bare.build_terrain().ok();
+        for &kind in LayoutKind::VARIANTS {
+            let Ok(terrain) = bare.clone().with_layout(kind).build_terrain() else {
+                continue;
+            };
+            let same = current.as_ref().is_some_and(|c| {
+                c.sites
+                    .iter()
+                    .zip(&terrain.sites)
+                    .all(|(a, b)| a.layout.kind == b.layout.kind)
+            });
+            if same || position_count(&terrain, range) > MAX_POSITIONS {
+                continue;
+            }
+            let positions = potential_positions(&terrain, range, self.safety_distance).len();
+            if positions <= have {
+                fits.push(super::Fit::Layout { kind, positions });
+            }
+        }
+        // Algorithm 1's count before merges bounds the positions above and
+        // never grows with the range: the least range whose count fits
+        // (bisected, then rounded up) is enough.
+        if let Some(terrain) = &current
+            && position_count(terrain, MAX_EXTENT) <= have
+        {
+            let (mut lo, mut hi) = (range, MAX_EXTENT);
+            for _ in 0..100 {
+                let mid = 0.5 * (lo + hi);
+                if mid <= lo || mid >= hi {
+                    break;
+                }
+                if position_count(terrain, mid) <= have {
+                    hi = mid;
+                } else {
+                    lo = mid;
+                }
+            }
+            // Integer over a power of ten: correctly rounded, so 41.3 and
+            // not 41.300000000000004.
+            let digits = hi.log10().floor() as i32 - 2;
+            let rounded = if digits < 0 {
+                let scale = 10f64.powi(-digits);
+                (hi * scale).ceil() / scale
+            } else {
+                let unit = 10f64.powi(digits);
+                (hi / unit).ceil() * unit
+            }
+            .min(MAX_EXTENT);
+            let r = if position_count(terrain, rounded) <= have {
+                rounded
+            } else {
+                hi
+            };
+            fits.push(super::Fit::Range(r));
+        }
+        fits
+    }
+
     /// Where starts must be, for messages.
     fn start_place(&self, terrain: &Terrain) -> String {
         if self.area.is_some() {
@@ -243,8 +311,20 @@ impl ScenarioFile {
     /// validation built (so that a validated scenario builds its layouts,
     /// Steiner trees included, once).
     pub(super) fn validated_terrain(&self) -> Result<Terrain, Invalidity> {
+        self.validated_terrain_but(|_| false)
+    }
+
+    /// [`ScenarioFile::validated_terrain`], letting pass the problems
+    /// `allowed` accepts.
+    pub(super) fn validated_terrain_but(
+        &self,
+        allowed: impl Fn(&Invalidity) -> bool,
+    ) -> Result<Terrain, Invalidity> {
         let mut first = None;
         let terrain = self.visit_all(&mut |e| {
+            if allowed(&e) {
+                return ControlFlow::Continue(());
+            }
             first = Some(e);
             ControlFlow::Break(())
         });
@@ -523,7 +603,8 @@ impl ScenarioFile {
         {
             report!(Invalidity::TooFewUavs {
                 have: self.uavs.len(),
-                need
+                need,
+                fits: self.fits(self.uavs.len(), range),
             });
         }
         // A mixed fleet: its range classes' positions together within the
@@ -627,10 +708,14 @@ mod tests {
                 .any(|e| matches!(e, Invalidity::OutsideRegion { index: 2, .. }))
         );
         assert!(all.iter().any(|e| matches!(e, Invalidity::TooClose { .. })));
-        assert!(
-            all.iter()
-                .any(|e| matches!(e, Invalidity::TooFewUavs { have: 3, need: 4 }))
-        );
+        assert!(all.iter().any(|e| matches!(
+            e,
+            Invalidity::TooFewUavs {
+                have: 3,
+                need: 4,
+                ..
+            }
+        )));
         assert_eq!(s.check(), Err(all[0].clone()));
     }
 

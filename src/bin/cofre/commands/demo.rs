@@ -7,30 +7,7 @@ pub(super) fn run(console: &Console, c: &DemoConfig) -> Result<Outcome> {
     let out = c.out.as_path();
     let scenario =
         Scenario::new(ScenarioFile::from_json(DEMO_SCENARIO)?).context("embedded demo scenario")?;
-    // The folders this run creates, deepest first, to take away again if
-    // it fails (only while empty: nothing of anyone else's is removed).
-    let created: Vec<PathBuf> = out
-        .ancestors()
-        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
-        .map(Path::to_path_buf)
-        .collect();
-    let remove_created = || {
-        for dir in &created {
-            let _ = std::fs::remove_dir(dir);
-        }
-    };
-    if let Err(e) = std::fs::create_dir_all(out) {
-        remove_created();
-        return Err(e).with_context(|| format!("{}: cannot create folder", out.display()));
-    }
-    for dir in &created {
-        crate::io::record_created_folder(dir);
-    }
-    let result = demo_into(console, &scenario, out);
-    if result.is_err() {
-        remove_created();
-    }
-    result
+    in_new_folder(out, || demo_into(console, &scenario, out))
 }
 
 fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outcome> {
@@ -54,48 +31,9 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
         positions.len(),
         scenario.uavs().len()
     );
-    table.push_str(&format!(
-        "{:<10} {:>13} {:>11} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9}\n",
-        "solver",
-        "total dist m",
-        "max dist m",
-        "crossings",
-        "touching",
-        "unassigned",
-        "unfilled",
-        "min sep m",
-        "delayed",
-        "safe",
-        "certified",
-        "time ms"
-    ));
-    for solver in Solver::VARIANTS.iter().copied() {
-        let started = Instant::now();
-        // Each solver with its own timing model (`capt` flies synchronized).
-        let plan = match Planner::new(scenario).solver(solver).plan() {
-            Ok(p) => p.plan,
-            Err(e) => {
-                table.push_str(&format!("{:<10} (not run: {e})\n", solver.name()));
-                continue;
-            }
-        };
-        let ms = started.elapsed().as_secs_f64() * 1e3;
-        let s = &plan.summary;
-        table.push_str(&format!(
-            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9} {:>9.3}\n",
-            solver.name(),
-            s.total_distance,
-            s.max_distance,
-            s.crossings,
-            s.touching,
-            plan.unassigned.len(),
-            plan.unfilled.len(),
-            s.min_separation.unwrap_or(f64::NAN),
-            s.delayed,
-            if s.safe { "yes" } else { "NO" },
-            if s.certified { "yes" } else { "NO" },
-            ms
-        ));
+    let (rows, plans) = super::compare::table(scenario, None, Default::default());
+    table.push_str(&rows);
+    for (solver, plan) in &plans {
         put(
             &mut outputs,
             &format!("plan-{}.json", solver.name()),
@@ -104,14 +42,14 @@ fn demo_into(console: &Console, scenario: &Scenario, out: &Path) -> Result<Outco
         put(
             &mut outputs,
             &format!("plan-{}.svg", solver.name()),
-            cofre::output::svg::render(scenario, &plan),
+            cofre::output::svg::render(scenario, plan),
         )?;
-        if solver == Solver::Optimal {
-            let v = cofre::plan::verify::verify(scenario, &plan, &[]);
+        if *solver == Solver::Optimal {
+            let v = cofre::plan::verify::verify(scenario, plan, &[]);
             put(
                 &mut outputs,
                 "optimal.html",
-                cofre::output::viewer::render(scenario, &plan, &v),
+                cofre::output::viewer::render(scenario, plan, &v),
             )?;
         }
     }

@@ -17,7 +17,8 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
     }
     let mut outputs = Outputs::new(&[path]);
     let svg_out = reserve(&mut outputs, svg)?;
-    let scenario = load_scenario(path, layout)?;
+    let scenario = load_for_layout(path, layout)?;
+    note_defaulted_layouts(console, &scenario)?;
     let terrain = scenario.terrain();
     let positions = scenario.positions();
     let regions: Vec<Shown> = terrain
@@ -45,9 +46,29 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
             cofre::output::svg::render_layout(terrain, &positions).into_bytes(),
         );
     }
+    // What a fleet must fill under each layout (every region with it), to
+    // size the fleet: `None` where the layout cannot be built.
+    let by_layout: Vec<(LayoutKind, Option<usize>)> = LayoutKind::VARIANTS
+        .iter()
+        .map(|&kind| {
+            let file = scenario.file().clone().with_layout(kind);
+            let count = Scenario::for_layout(file).ok().map(|s| s.positions().len());
+            (kind, count)
+        })
+        .collect();
+    let fleet = scenario.uavs().len();
     if json {
+        let counts: serde_json::Map<String, serde_json::Value> = by_layout
+            .iter()
+            .map(|&(kind, n)| (kind.to_string(), serde_json::json!(n)))
+            .collect();
         console.out(
-            &(serde_json::to_string_pretty(&serde_json::json!({ "regions": regions }))? + "\n"),
+            &(serde_json::to_string_pretty(&serde_json::json!({
+                "regions": regions,
+                "positions": positions.len(),
+                "positions_by_layout": counts,
+                "uavs": fleet,
+            }))? + "\n"),
         )?;
     } else {
         let mut text = String::new();
@@ -68,6 +89,23 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
                 r.positions
             ));
         }
+        let counts: Vec<String> = by_layout
+            .iter()
+            .map(|&(kind, n)| match n {
+                Some(n) => format!("{kind} {n}"),
+                None => format!("{kind} (cannot be built)"),
+            })
+            .collect();
+        text.push_str(&format!(
+            "positions: {} to fill, {fleet} UAVs{}; with every region's layout: {}\n",
+            positions.len(),
+            if fleet < positions.len() {
+                " (too few to plan)"
+            } else {
+                ""
+            },
+            counts.join(", ")
+        ));
         console.out(&text)?;
     }
     outputs.commit()?;
@@ -76,7 +114,8 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
 
 /// `cofre positions`.
 pub(super) fn positions(console: &Console, c: &PositionsConfig) -> Result<Outcome> {
-    let scenario = load_scenario(&c.scenario, c.layout)?;
+    let scenario = load_for_layout(&c.scenario, c.layout)?;
+    note_defaulted_layouts(console, &scenario)?;
     let positions = PlanPosition::list(scenario.terrain(), &scenario.positions());
     console.out(&(serde_json::to_string_pretty(&positions)? + "\n"))?;
     Ok(Outcome::Success)

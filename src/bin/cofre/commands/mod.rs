@@ -7,6 +7,7 @@
 //! with no file of the run written.
 
 mod certify;
+mod compare;
 mod demo;
 mod experiment;
 mod export;
@@ -43,6 +44,7 @@ use strum::VariantArray;
 pub fn run(config: Config, console: &Console) -> Result<Outcome> {
     match &config {
         Config::Plan(c) => plan::run(console, c),
+        Config::Compare(c) => compare::run(console, c),
         Config::Verify(c) => verify::run(console, c),
         Config::Certify(c) => certify::run(console, c),
         Config::Intrude(c) => intrude::run(console, c),
@@ -55,6 +57,34 @@ pub fn run(config: Config, console: &Console) -> Result<Outcome> {
         Config::View(c) => view::run(console, c),
         Config::Demo(c) => demo::run(console, c),
     }
+}
+
+/// Runs `work` with `out` made a folder: the folders this creates are
+/// taken away again (deepest first, only while empty: nothing of anyone
+/// else's is removed) when it fails, or when the run is interrupted.
+fn in_new_folder(out: &Path, work: impl FnOnce() -> Result<Outcome>) -> Result<Outcome> {
+    let created: Vec<PathBuf> = out
+        .ancestors()
+        .take_while(|a| !a.as_os_str().is_empty() && !a.exists())
+        .map(Path::to_path_buf)
+        .collect();
+    let remove_created = || {
+        for dir in &created {
+            let _ = std::fs::remove_dir(dir);
+        }
+    };
+    if let Err(e) = std::fs::create_dir_all(out) {
+        remove_created();
+        return Err(e).with_context(|| format!("{}: cannot create folder", out.display()));
+    }
+    for dir in &created {
+        crate::io::record_created_folder(dir);
+    }
+    let result = work();
+    if result.is_err() {
+        remove_created();
+    }
+    result
 }
 
 /// Reserves an optional output.
@@ -97,9 +127,24 @@ fn load_scenario_at(
     layout: Option<LayoutKind>,
     altitude: Option<Altitude>,
 ) -> Result<Scenario> {
+    load(path, layout, altitude, Loaded::validate)
+}
+
+/// [`load_scenario`] for `layout` and `positions`: any fleet passes
+/// ([`Loaded::validate_for_layout`]), as they show what a fleet must fill.
+fn load_for_layout(path: &Path, layout: Option<LayoutKind>) -> Result<Scenario> {
+    load(path, layout, None, Loaded::validate_for_layout)
+}
+
+fn load(
+    path: &Path,
+    layout: Option<LayoutKind>,
+    altitude: Option<Altitude>,
+    validate: fn(Loaded) -> Result<Scenario, cofre::plan::scenario::ScenarioError>,
+) -> Result<Scenario> {
     let mut loaded = Loaded::read(path)?;
     if layout.is_none() && altitude.is_none() {
-        return Ok(loaded.validate()?);
+        return Ok(validate(loaded)?);
     }
     let original = loaded.clone();
     if let Some(kind) = layout {
@@ -111,7 +156,7 @@ fn load_scenario_at(
             AltitudeError::Sensor(e) => anyhow!("{}: with --altitude: {e}", path.display()),
         })?;
     }
-    let edited = match loaded.validate() {
+    let edited = match validate(loaded) {
         Ok(s) => return Ok(s),
         Err(e) => e,
     };
@@ -119,11 +164,23 @@ fn load_scenario_at(
     // problem, and the message says so.
     if let (Some(kind), None, cofre::plan::scenario::ScenarioError::Invalid { invalidity, .. }) =
         (layout, altitude, &edited)
-        && original.validate().is_ok()
+        && validate(original).is_ok()
     {
         bail!("{}: with --layout {kind}: {invalidity}", path.display());
     }
     Err(edited.into())
+}
+
+/// Says on standard error which regions got `steiner` because they name
+/// no layout and cannot carry the default diagonals (one line each).
+fn note_defaulted_layouts(console: &Console, scenario: &Scenario) -> Result<()> {
+    for id in scenario.file().defaulted_layouts() {
+        console.note(&format!(
+            "note: region \"{}\": no layout given, and the default `diagonals` leaves this concave polygon: using `steiner` (set \"layout\" to choose another)",
+            cofre::plan::report::printable(&id)
+        ))?;
+    }
+    Ok(())
 }
 
 /// Refuses a plan made for another scenario (or another `--altitude`): its

@@ -10,6 +10,7 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
     let plan_out = reserve(&mut outputs, output)?;
     let svg_out = reserve(&mut outputs, svg)?;
     let scenario = load_scenario_at(path, c.layout, c.altitude)?;
+    note_defaulted_layouts(console, &scenario)?;
     let started = Instant::now();
     let planned = pipeline::Planner::new(&scenario)
         .solver(solver)
@@ -30,6 +31,14 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
         plan.summary_line(),
         planned.solve_seconds
     ))?;
+    if let Some(frame) = scenario.frame() {
+        // Swapped coordinates put a field on another continent: the
+        // origin in degrees shows it at once.
+        console.note(&format!(
+            "frame: the plan's (0, 0) is lon {:.6}, lat {:.6}; x is metres east, y metres north",
+            frame.longitude, frame.latitude
+        ))?;
+    }
     // A plan is a success only when it forms the barrier: every position
     // filled, every pair apart, the formation certified, and every check
     // of its verification passed.

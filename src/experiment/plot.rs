@@ -1,5 +1,17 @@
 //! Line charts as standalone SVG: axes (linear or logarithmic), ticks,
 //! one coloured line with markers per series, a legend.
+//!
+//! Three rules keep a chart honest at a glance:
+//! - an axis asked to be logarithmic is drawn so only when its values are
+//!   all positive and span at least a decade (`max / min ≥ 10`); otherwise
+//!   it is linear, so a zero stays visible and a narrow range is not
+//!   stretched over one tick;
+//! - each series has its own marker shape (circle, square, triangle,
+//!   diamond, then hollow ones), and a series that agrees with an earlier
+//!   one at every x both have (y within a relative 1e-9) is drawn dashed
+//!   over it with hollow markers and named in a note ("ilp: same as
+//!   optimal"), so neither hides the other;
+//! - a chart whose every value is 0 draws no lines but says so.
 
 use crate::output::svg::escape;
 use std::fmt::Write;
@@ -24,9 +36,9 @@ pub struct Chart {
     pub x_label: String,
     /// y axis label.
     pub y_label: String,
-    /// Logarithmic x axis.
+    /// Logarithmic x axis, where the values span a decade (see the module docs).
     pub log_x: bool,
-    /// Logarithmic y axis.
+    /// Logarithmic y axis, where the values span a decade (see the module docs).
     pub log_y: bool,
     /// The lines.
     pub series: Vec<Series>,
@@ -43,6 +55,55 @@ const LEFT: f64 = 80.0;
 const RIGHT: f64 = 220.0;
 const TOP: f64 = 64.0;
 const BOTTOM: f64 = 58.0;
+
+/// A marker of shape `k` (circle, square, triangle, diamond; hollow from
+/// the fifth on) at `(x, y)`.
+fn marker(k: usize, x: f64, y: f64, colour: &str) -> String {
+    let paint = if k < 4 {
+        format!(r#"fill="{colour}""#)
+    } else {
+        format!(r#"fill="white" stroke="{colour}" stroke-width="1.5""#)
+    };
+    match k % 4 {
+        0 => format!(r#"<circle cx="{x:.1}" cy="{y:.1}" r="3.8" {paint}/>"#),
+        1 => format!(
+            r#"<rect x="{:.1}" y="{:.1}" width="7" height="7" {paint}/>"#,
+            x - 3.5,
+            y - 3.5
+        ),
+        2 => format!(
+            r#"<polygon points="{x:.1},{:.1} {:.1},{:.1} {:.1},{:.1}" {paint}/>"#,
+            y - 4.8,
+            x + 4.6,
+            y + 3.4,
+            x - 4.6,
+            y + 3.4
+        ),
+        _ => format!(
+            r#"<polygon points="{x:.1},{:.1} {:.1},{y:.1} {x:.1},{:.1} {:.1},{y:.1}" {paint}/>"#,
+            y - 5.0,
+            x + 5.0,
+            y + 5.0,
+            x - 5.0
+        ),
+    }
+}
+
+/// Whether two point lists agree at every x they share (y within a
+/// relative 1e-9), sharing at least one: the later line would hide the
+/// earlier there.
+fn coincide(a: &[(f64, f64)], b: &[(f64, f64)]) -> bool {
+    let mut shared = 0;
+    for p in b {
+        for q in a.iter().filter(|q| q.0 == p.0) {
+            if (p.1 - q.1).abs() > 1e-9 * p.1.abs().max(q.1.abs()) {
+                return false;
+            }
+            shared += 1;
+        }
+    }
+    shared > 0
+}
 
 /// Round tick values covering `[lo, hi]`: 1-2-5 steps, or decades on a log axis.
 fn ticks(lo: f64, hi: f64, log: bool) -> Vec<f64> {
@@ -102,15 +163,26 @@ impl Chart {
     /// assert!(svg.starts_with("<svg") && svg.contains("optimal"));
     /// ```
     pub fn to_svg(&self) -> String {
-        let keep = |x: f64, y: f64| {
-            x.is_finite() && y.is_finite() && (!self.log_x || x > 0.0) && (!self.log_y || y > 0.0)
-        };
-        let all: Vec<(f64, f64)> = self
+        let finite: Vec<(f64, f64)> = self
             .series
             .iter()
             .flat_map(|s| s.points.iter().copied())
-            .filter(|&(x, y)| keep(x, y))
+            .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
+        let reference = self.reference.as_ref().filter(|(_, y)| y.is_finite());
+        // A log axis only where every value is positive and they span a decade.
+        let spans_decades = |values: &mut dyn Iterator<Item = f64>| {
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for v in values {
+                lo = lo.min(v);
+                hi = hi.max(v);
+            }
+            lo > 0.0 && hi >= 10.0 * lo
+        };
+        let log_x = self.log_x && spans_decades(&mut finite.iter().map(|p| p.0));
+        let log_y = self.log_y
+            && spans_decades(&mut finite.iter().map(|p| p.1).chain(reference.map(|r| r.1)));
+        let all_zero = !finite.is_empty() && finite.iter().all(|p| p.1 == 0.0);
         let bounds = |values: Vec<f64>, log: bool, from_zero: bool| -> (f64, f64) {
             let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
@@ -126,15 +198,10 @@ impl Chart {
                 (if from_zero && lo >= 0.0 { lo } else { lo - pad }, hi + pad)
             }
         };
-        let (x0, x1) = bounds(all.iter().map(|p| p.0).collect(), self.log_x, false);
-        let mut ys: Vec<f64> = all.iter().map(|p| p.1).collect();
-        if let Some((_, y)) = &self.reference
-            && y.is_finite()
-            && (!self.log_y || *y > 0.0)
-        {
-            ys.push(*y);
-        }
-        let (y0, y1) = bounds(ys, self.log_y, true);
+        let (x0, x1) = bounds(finite.iter().map(|p| p.0).collect(), log_x, false);
+        let mut ys: Vec<f64> = finite.iter().map(|p| p.1).collect();
+        ys.extend(reference.map(|r| r.1));
+        let (y0, y1) = bounds(ys, log_y, true);
         let map = |v: f64, lo: f64, hi: f64, log: bool| {
             if log {
                 (v.ln() - lo.ln()) / (hi.ln() - lo.ln())
@@ -143,8 +210,8 @@ impl Chart {
             }
         };
         let (pw, ph) = (W - LEFT - RIGHT, H - TOP - BOTTOM);
-        let px = |x: f64| LEFT + map(x, x0, x1, self.log_x) * pw;
-        let py = |y: f64| TOP + ph - map(y, y0, y1, self.log_y) * ph;
+        let px = |x: f64| LEFT + map(x, x0, x1, log_x) * pw;
+        let py = |y: f64| TOP + ph - map(y, y0, y1, log_y) * ph;
         let mut out = String::new();
         let _ = writeln!(
             out,
@@ -161,7 +228,7 @@ impl Chart {
             r##"<text x="{LEFT}" y="46" font-size="12" fill="#555">{}</text>"##,
             escape(&self.subtitle)
         );
-        for t in ticks(x0, x1, self.log_x) {
+        for t in ticks(x0, x1, log_x) {
             let x = px(t);
             let _ = writeln!(
                 out,
@@ -171,7 +238,7 @@ impl Chart {
                 label(t)
             );
         }
-        for t in ticks(y0, y1, self.log_y) {
+        for t in ticks(y0, y1, log_y) {
             let y = py(t);
             let _ = writeln!(
                 out,
@@ -199,9 +266,8 @@ impl Chart {
             TOP + ph / 2.0,
             escape(&self.y_label)
         );
-        if let Some((text, y)) = &self.reference
-            && y.is_finite()
-            && (!self.log_y || *y > 0.0)
+        if let Some((text, y)) = reference
+            && (!log_y || *y > 0.0)
         {
             let y = py(*y);
             let _ = writeln!(
@@ -213,43 +279,86 @@ impl Chart {
                 escape(text)
             );
         }
+        if all_zero {
+            let _ = writeln!(
+                out,
+                r##"<text class="all-zero" x="{:.1}" y="{:.1}" font-size="15" fill="#444" text-anchor="middle">every value is 0</text>"##,
+                LEFT + pw / 2.0,
+                TOP + ph / 2.0
+            );
+        }
+        let kept: Vec<Vec<(f64, f64)>> = self
+            .series
+            .iter()
+            .map(|s| {
+                let mut pts: Vec<(f64, f64)> = s
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|&(x, y)| {
+                        x.is_finite()
+                            && y.is_finite()
+                            && (!log_x || x > 0.0)
+                            && (!log_y || y > 0.0)
+                    })
+                    .collect();
+                pts.sort_by(|a, b| a.0.total_cmp(&b.0));
+                pts
+            })
+            .collect();
+        let mut notes = Vec::new();
+        let lx = LEFT + pw + 18.0;
         for (i, s) in self.series.iter().enumerate() {
             let colour = COLOURS[i % COLOURS.len()];
-            let mut pts: Vec<(f64, f64)> = s
-                .points
-                .iter()
-                .copied()
-                .filter(|&(x, y)| keep(x, y))
-                .collect();
-            pts.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let path: Vec<String> = pts
-                .iter()
-                .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
-                .collect();
-            let _ = writeln!(
-                out,
-                r#"<g class="series" data-name="{}"><polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"/>"#,
-                escape(&s.name),
-                path.join(" ")
-            );
-            for &(x, y) in &pts {
+            let twin = (0..i)
+                .find(|&j| coincide(&kept[j], &kept[i]))
+                .filter(|_| !all_zero);
+            // A twin's markers are hollow, so the line beneath shows through.
+            let shape = if twin.is_some() { i % 4 + 4 } else { i };
+            if let Some(j) = twin {
+                notes.push((&self.series[i].name, &self.series[j].name));
+            }
+            if !all_zero {
+                let path: Vec<String> = kept[i]
+                    .iter()
+                    .map(|&(x, y)| format!("{:.1},{:.1}", px(x), py(y)))
+                    .collect();
+                let dash = if twin.is_some() {
+                    r#" stroke-dasharray="6 5""#
+                } else {
+                    ""
+                };
                 let _ = write!(
                     out,
-                    r#"<circle cx="{:.1}" cy="{:.1}" r="3.5" fill="{colour}"/>"#,
-                    px(x),
-                    py(y)
+                    r#"<g class="series" data-name="{}"><polyline points="{}" fill="none" stroke="{colour}" stroke-width="2"{dash}/>"#,
+                    escape(&s.name),
+                    path.join(" ")
                 );
+                for &(x, y) in &kept[i] {
+                    out.push_str(&marker(shape, px(x), py(y), colour));
+                }
+                out.push_str("</g>\n");
             }
-            out.push_str("</g>\n");
             let ly = TOP + 10.0 + i as f64 * 22.0;
-            let lx = LEFT + pw + 18.0;
             let _ = writeln!(
                 out,
-                r#"<line x1="{lx}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{colour}" stroke-width="3"/><text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
+                r#"<line x1="{lx}" y1="{ly}" x2="{:.1}" y2="{ly}" stroke="{colour}" stroke-width="3"/>{}<text x="{:.1}" y="{:.1}" font-size="13">{}</text>"#,
                 lx + 22.0,
+                marker(shape, lx + 11.0, ly, colour),
                 lx + 30.0,
                 ly + 4.5,
                 escape(&s.name)
+            );
+        }
+        // Two short lines per note, to fit beside the plot.
+        let top = TOP + 14.0 + self.series.len() as f64 * 22.0;
+        for (k, (twin, of)) in notes.iter().enumerate() {
+            let ly = top + k as f64 * 34.0;
+            let _ = writeln!(
+                out,
+                r##"<text class="note" x="{lx}" y="{ly:.1}" font-size="12" fill="#444"><tspan>{}:</tspan><tspan x="{lx}" dy="15">same as {}</tspan></text>"##,
+                escape(twin),
+                escape(of)
             );
         }
         out.push_str("</svg>\n");
@@ -284,9 +393,74 @@ mod tests {
             }],
             reference: Some(("limit".into(), 2.0)),
         };
+        // 5 and the reference 2 span no decade: the axis is linear, and the
+        // zero is drawn.
         let svg = c.to_svg();
-        assert_eq!(svg.matches("<circle").count(), 1);
+        assert_eq!(svg.matches("<circle").count(), 2 + 1);
         assert!(svg.contains("stroke-dasharray") && svg.contains("limit"));
         assert!(!svg.contains("NaN"));
+    }
+
+    fn chart(log_y: bool, series: Vec<(&str, Vec<(f64, f64)>)>) -> Chart {
+        Chart {
+            title: "t".into(),
+            subtitle: String::new(),
+            x_label: "x".into(),
+            y_label: "y".into(),
+            log_x: true,
+            log_y,
+            series: series
+                .into_iter()
+                .map(|(n, p)| Series {
+                    name: n.into(),
+                    points: p,
+                })
+                .collect(),
+            reference: None,
+        }
+    }
+
+    #[test]
+    fn a_log_axis_only_where_the_values_span_a_decade() {
+        let wide = chart(true, vec![("a", vec![(10.0, 0.5), (1000.0, 80.0)])]).to_svg();
+        // Decade ticks on y: 1 and 10.
+        assert!(wide.contains(">1</text>") && wide.contains(">10</text>"));
+        let narrow = chart(true, vec![("a", vec![(10.0, 2.0), (1000.0, 9.0)])]).to_svg();
+        // Linear from 0: a tick at 0 that a log axis cannot have.
+        assert!(narrow.contains(">0</text>"), "{narrow}");
+        assert!(!wide.contains(">0</text>"));
+    }
+
+    #[test]
+    fn coinciding_series_are_both_drawn_and_named() {
+        let same = vec![(10.0, 1.0), (100.0, 3.0)];
+        let svg = chart(
+            true,
+            vec![
+                ("optimal", same.clone()),
+                ("greedy", vec![(10.0, 1.0), (100.0, 2.0)]),
+                // Fewer points (the ILP refuses the larger sizes), the
+                // shared ones equal.
+                ("ilp", vec![(10.0, 1.0 * (1.0 + 1e-12))]),
+            ],
+        )
+        .to_svg();
+        assert!(
+            svg.contains("<tspan>ilp:</tspan><tspan x=\"558\" dy=\"15\">same as optimal</tspan>"),
+            "{svg}"
+        );
+        assert_eq!(svg.matches("same as").count(), 1);
+        // Three marker shapes, the twin dashed.
+        assert!(svg.contains("<circle") && svg.contains("<rect x=") && svg.contains("<polygon"));
+        assert_eq!(svg.matches(r#"stroke-dasharray="6 5""#).count(), 1);
+    }
+
+    #[test]
+    fn an_all_zero_chart_says_so_and_draws_no_line() {
+        let svg = chart(false, vec![("a", vec![(10.0, 0.0), (100.0, 0.0)])]).to_svg();
+        assert!(svg.contains("every value is 0"));
+        assert!(!svg.contains("<polyline"));
+        let some = chart(false, vec![("a", vec![(10.0, 0.0), (100.0, 1.0)])]).to_svg();
+        assert!(!some.contains("every value is 0") && some.contains("<polyline"));
     }
 }

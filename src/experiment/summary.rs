@@ -737,11 +737,11 @@ pub fn charts(sweep: &Sweep, rows: &[Row]) -> Vec<(&'static str, Chart)> {
             title: "Solve time against fleet size".into(),
             subtitle: where_.replace("mean over", "median over"),
             x_label: "UAVs".into(),
-            y_label: "solve time (s)".into(),
+            y_label: "solve time (ms)".into(),
             log_x: true,
             log_y: true,
             series: by_solver(&|got| {
-                stat(got.iter().map(|g| g.1), |m| m.solve_seconds).map(|s| s.median)
+                stat(got.iter().map(|g| g.1), |m| m.solve_seconds * 1e3).map(|s| s.median)
             }),
             reference: None,
         },

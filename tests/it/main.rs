@@ -5,6 +5,7 @@ mod barrier;
 mod cli;
 mod common;
 mod experiment;
+mod first_hour;
 mod fleets;
 mod forged;
 mod geo;

@@ -25,6 +25,51 @@ struct Cli {
 
 // Parsed once per run and upgraded into `Config` at once: its size does not matter.
 #[allow(clippy::large_enum_variant)]
+/// What `experiment --help` says of the sweep's defaults, from the sweep
+/// itself (so that it cannot drift).
+fn sweep_defaults() -> String {
+    use cofre::experiment::Sweep;
+    let list = |v: &[f64]| {
+        v.iter()
+            .map(|x| cofre::geometry::Num(*x).to_string())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    let names = |v: Vec<&str>| v.join(",");
+    let d = Sweep::default_sweep();
+    let q = Sweep::quick();
+    format!(
+        "\
+The default sweep (docs/evaluation.md); each list or value not given keeps its default, and one given replaces it whole:
+  --sides {}  --aspect-ratios {}  --sensing-ranges {}
+  --fleet-factors {}  --safety-distances {}  --speed {}
+  --solvers {}  --timings {}
+  --seeds {}  --first-seed {}  --shapes {}  --layouts {}  --deconflicts {}
+  --fast-fractions {}  --fast-factor {}  --long-fractions {}  --long-factor {}
+--quick starts from: --aspect-ratios {}  --sensing-ranges {}  --seeds {} (the rest as above).",
+        list(&d.sides),
+        list(&d.aspect_ratios),
+        list(&d.sensing_ranges),
+        list(&d.fleet_factors),
+        list(&d.safety_distances),
+        cofre::geometry::Num(d.speed),
+        names(d.solvers.iter().map(|s| s.name()).collect()),
+        names(d.timings.iter().map(|t| t.name()).collect()),
+        d.seeds,
+        d.first_seed,
+        names(d.shapes.iter().map(|s| s.name()).collect()),
+        names(d.layouts.iter().map(|l| l.name()).collect()),
+        names(d.deconflicts.iter().map(|c| c.name()).collect()),
+        list(&d.fast_fractions),
+        cofre::geometry::Num(d.fast_factor),
+        list(&d.long_fractions),
+        cofre::geometry::Num(d.long_factor),
+        list(&q.aspect_ratios),
+        list(&q.sensing_ranges),
+        q.seeds,
+    )
+}
+
 /// `plan --solver`: one solver, or all of them compared.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum SolverChoice {
@@ -202,8 +247,9 @@ enum Command {
         altitude: Option<Altitude>,
     },
     /// Sweep solvers over generated instances: results.csv, summary.md, SVG plots.
+    #[command(after_help = sweep_defaults())]
     Experiment {
-        /// Sweep file (TOML; keys as in `src/experiment/config.rs`).
+        /// Sweep file (TOML): the flags' names as keys, with underscores (`sensing_ranges = [60, 30]`); flags given override it.
         #[arg(long)]
         config: Option<PathBuf>,
         /// Output folder.

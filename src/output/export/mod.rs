@@ -633,10 +633,23 @@ pub fn export_to(
             "one CSV per UAV in skybrush.zip, named by its id"
         }
     };
-    let index = serde_json::json!({
+    let mut index = serde_json::json!({
         "format": format.name(), "plan_solver": plan.solver, "note": note,
         "files": names, "uavs": entries,
     });
+    if format == Format::Skybrush {
+        // The CSVs are in metres: where their (0, 0) lies, and which way
+        // their axes point, for a show tool to place them on the map.
+        index["axes"] = serde_json::json!(
+            "x metres east, y metres north, z metres up from the origin's height"
+        );
+        index["origin"] = match options.frame {
+            Some(f) => serde_json::json!({
+                "longitude": f.longitude, "latitude": f.latitude, "height": f.height,
+            }),
+            None => serde_json::Value::Null,
+        };
+    }
     let bytes = (serde_json::to_string_pretty(&index).expect("plain data") + "\n").into_bytes();
     sink.file(INDEX, &mut |w| put(w, INDEX, &bytes))
 }

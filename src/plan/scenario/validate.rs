@@ -680,6 +680,55 @@ mod tests {
         )
     }
 
+    /// A fleet too small for its barrier is told what would fit it, and
+    /// each suggestion is checked by validating the scenario it names: the
+    /// layouts' counts by building them, the range as the least one (to
+    /// three significant digits) with which the same fleet passes.
+    #[test]
+    fn too_few_uavs_are_told_what_fits() {
+        use crate::barrier::layout::LayoutKind;
+        use crate::plan::scenario::Fit;
+        // 1000 × 1000, r = 180: 16 positions on the diagonals; 12 UAVs
+        // spread 60 m apart along the bottom.
+        let uavs: Vec<(f64, f64)> = (0..12).map(|i| (20.0 + 60.0 * i as f64, 5.0)).collect();
+        let mut s = scenario(&uavs);
+        s.region = Some(super::super::file::Outline::rectangle(1000.0, 1000.0));
+        s.sensing_range = Some(180.0);
+        let Err(Invalidity::TooFewUavs { have, need, fits }) = s.check() else {
+            panic!("expected too few UAVs: {:?}", s.check());
+        };
+        assert_eq!((have, need), (12, 16));
+        let mut range = None;
+        for fit in &fits {
+            match *fit {
+                Fit::Layout { kind, positions } => {
+                    assert_ne!(kind, LayoutKind::Diagonals);
+                    let t = s.clone().with_layout(kind);
+                    assert!(positions <= 12, "{kind:?}: {positions}");
+                    // The count is the layout's own, and the fleet passes with it.
+                    let mut bare = t.clone();
+                    bare.uavs.clear();
+                    let terrain = bare.build_terrain().unwrap();
+                    assert_eq!(potential_positions(&terrain, 180.0, 3.0).len(), positions);
+                    assert_eq!(t.check(), Ok(()), "{kind:?}");
+                }
+                Fit::Range(r) => range = Some(r),
+            }
+        }
+        let r = range.expect("a range that fits");
+        let mut longer = s.clone();
+        longer.sensing_range = Some(r);
+        assert_eq!(longer.check(), Ok(()), "r = {r}");
+        let unit = 10f64.powi(r.log10().floor() as i32 - 2);
+        let mut shorter = s.clone();
+        shorter.sensing_range = Some(r - unit);
+        assert!(
+            matches!(shorter.check(), Err(Invalidity::TooFewUavs { .. })),
+            "r - {unit} = {} still fits",
+            r - unit
+        );
+    }
+
     #[test]
     fn defaults_apply() {
         let s = ScenarioFile::from_json(

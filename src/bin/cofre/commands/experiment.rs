@@ -139,7 +139,7 @@ fn write_experiment(
         .join(" ");
     let command = command.replacen(
         &std::env::args().next().unwrap_or_default(),
-        "cargo run --release --",
+        "cofre",
         1,
     );
     staged.write("results.csv", experiment::csv::to_csv(rows).as_bytes())?;

@@ -176,6 +176,27 @@ pub(super) fn run(console: &Console, c: &ExportConfig) -> Result<Outcome> {
         plan.moves.len(),
         plural(plan.moves.len(), "UAV", "UAVs"),
     ))?;
+    // A UAV that serves no position gets no flight file: say which.
+    let grounded: Vec<&String> = plan.idle.iter().chain(&plan.unassigned).collect();
+    if !grounded.is_empty() {
+        const SHOWN: usize = 10;
+        let mut ids: Vec<String> = grounded
+            .iter()
+            .take(SHOWN)
+            .map(|id| cofre::plan::report::printable(id))
+            .collect();
+        if grounded.len() > SHOWN {
+            ids.push(format!("… ({} more)", grounded.len() - SHOWN));
+        }
+        console.note(&format!(
+            "export: {} {} no flight and {} where {} (idle or unassigned): {}",
+            grounded.len(),
+            plural(grounded.len(), "UAV gets", "UAVs get"),
+            plural(grounded.len(), "stays", "stay"),
+            plural(grounded.len(), "it stands", "they stand"),
+            ids.join(", ")
+        ))?;
+    }
     Ok(Outcome::Success)
 }
 

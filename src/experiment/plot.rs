@@ -296,10 +296,7 @@ impl Chart {
                     .iter()
                     .copied()
                     .filter(|&(x, y)| {
-                        x.is_finite()
-                            && y.is_finite()
-                            && (!log_x || x > 0.0)
-                            && (!log_y || y > 0.0)
+                        x.is_finite() && y.is_finite() && (!log_x || x > 0.0) && (!log_y || y > 0.0)
                     })
                     .collect();
                 pts.sort_by(|a, b| a.0.total_cmp(&b.0));

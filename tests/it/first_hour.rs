@@ -116,7 +116,10 @@ fn layout_and_positions_size_a_fleet_of_any_size() {
     );
     let json = sb.cofre(&["layout", &name, "--json"]);
     let v: Value = serde_json::from_str(&json.stdout).unwrap();
-    assert_eq!((v["positions"].as_u64(), v["uavs"].as_u64()), (Some(13), Some(2)));
+    assert_eq!(
+        (v["positions"].as_u64(), v["uavs"].as_u64()),
+        (Some(13), Some(2))
+    );
     assert_eq!(v["positions_by_layout"]["perimeter"], 18);
     assert!(v["positions_by_layout"]["diagonals"].is_null());
     // No fleet at all: positions still lists them.
@@ -126,7 +129,8 @@ fn layout_and_positions_size_a_fleet_of_any_size() {
     let p: Value = serde_json::from_str(&positions.stdout).unwrap();
     assert_eq!(p.as_array().unwrap().len(), 13);
     // plan still refuses the fleet, as bad input.
-    sb.cofre(&["plan", &name]).assert_bad_input(&["2 UAVs", "13"]);
+    sb.cofre(&["plan", &name])
+        .assert_bad_input(&["2 UAVs", "13"]);
 }
 
 #[test]
@@ -155,6 +159,16 @@ fn too_few_uavs_are_told_which_layout_or_range_fits() {
     });
     let plan = sb.cofre(&["plan", &longer, "-o", "p.json"]);
     assert_eq!(plan.code, 0, "{}", plan.stderr);
+    // A sensor cone's range is its footprint: that is what is named, with
+    // the way to grow it.
+    let cone = crate::common::fixture("sensor-alt50.json");
+    sb.cofre(&["plan", &cone])
+        .assert_bad_input(&["a sensor footprint of radius at least", "`--altitude auto`"]);
+    assert_eq!(
+        sb.cofre(&["plan", &cone, "--altitude", "auto", "-o", "c.json"])
+            .code,
+        0
+    );
 }
 
 #[test]
@@ -186,7 +200,10 @@ fn plan_names_the_frames_origin_in_lon_lat() {
         .unwrap_or_else(|| panic!("no frame line: {}", run.stderr));
     let lon = format!("lon {:.6}", frame["longitude"].as_f64().unwrap());
     let lat = format!("lat {:.6}", frame["latitude"].as_f64().unwrap());
-    assert!(line.contains(&lon) && line.contains(&lat), "{line} / {frame}");
+    assert!(
+        line.contains(&lon) && line.contains(&lat),
+        "{line} / {frame}"
+    );
     // A scenario in metres has no frame, and no such line.
     sb.write("demo.json", DEMO);
     let metres = sb.cofre(&["plan", "demo.json", "-o", "demo-plan.json"]);
@@ -216,11 +233,18 @@ fn help_says_json_or_geojson_and_explains_the_summary() {
         );
     }
     let plan = sb.cofre(&["plan", "--help"]).stdout;
-    assert!(plan.contains("layer(s)") && plan.contains("transit layer"), "{plan}");
+    assert!(
+        plan.contains("layer(s)") && plan.contains("transit layer"),
+        "{plan}"
+    );
     // A missing argument names the command's help.
     let view = sb.cofre(&["view", "plan.json"]);
     assert_eq!(view.code, 2);
-    assert!(view.stderr.contains("`cofre view --help`"), "{}", view.stderr);
+    assert!(
+        view.stderr.contains("`cofre view --help`"),
+        "{}",
+        view.stderr
+    );
 }
 
 #[test]
@@ -243,8 +267,14 @@ fn solver_all_compares_every_solver_on_the_users_scenario() {
     assert!(!sb.path("cmp/plan-ilp.json").exists());
     // The table's optimal row is the plan's own total.
     let optimal = read_json(&sb, "cmp/plan-optimal.json");
-    let total = format!("{:.1}", optimal["summary"]["total_distance"].as_f64().unwrap());
-    assert!(rows.iter().any(|r| r.starts_with("optimal") && r.contains(&total)));
+    let total = format!(
+        "{:.1}",
+        optimal["summary"]["total_distance"].as_f64().unwrap()
+    );
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("optimal") && r.contains(&total))
+    );
     // Flags that make no sense for a comparison are refused.
     sb.cofre(&["plan", "field.geojson", "--solver", "all", "--svg", "x.svg"])
         .assert_bad_input(&["--svg"]);
@@ -290,7 +320,11 @@ fn export_names_the_grounded_uavs_and_skybrush_records_its_origin() {
     assert!(index["axes"].as_str().unwrap().contains("x metres east"));
     // A plan with every UAV flying names nobody.
     sb.write("demo.json", DEMO);
-    assert_eq!(sb.cofre(&["plan", "demo.json", "-o", "demo-plan.json"]).code, 0);
+    assert_eq!(
+        sb.cofre(&["plan", "demo.json", "-o", "demo-plan.json"])
+            .code,
+        0
+    );
     let demo = sb.cofre(&[
         "export",
         "demo.json",
@@ -308,7 +342,10 @@ fn export_names_the_grounded_uavs_and_skybrush_records_its_origin() {
 fn experiment_help_lists_the_defaults_a_sweep_really_uses() {
     let sb = Sandbox::new();
     let help = sb.cofre(&["experiment", "--help"]).stdout;
-    assert!(help.contains("each list or value not given keeps its default"), "{help}");
+    assert!(
+        help.contains("each list or value not given keeps its default"),
+        "{help}"
+    );
     assert!(!help.contains("src/"), "{help}");
     // The quick sweep's own record of itself agrees with the help.
     let run = sb.cofre(&["experiment", "--quick", "--out", "q"]);
@@ -332,13 +369,28 @@ fn experiment_help_lists_the_defaults_a_sweep_really_uses() {
         .lines()
         .find(|l| l.starts_with("--quick starts from:"))
         .unwrap_or_else(|| panic!("{help}"));
-    assert!(quick.contains(&format!("--sensing-ranges {}", list("sensing_ranges"))), "{quick}");
-    assert!(quick.contains(&format!("--seeds {}", sweep["seeds"])), "{quick}");
-    assert!(help.contains(&format!("--solvers {}", list("solvers"))), "{help}");
-    assert!(help.contains(&format!("--sides {}", list("sides"))), "{help}");
+    assert!(
+        quick.contains(&format!("--sensing-ranges {}", list("sensing_ranges"))),
+        "{quick}"
+    );
+    assert!(
+        quick.contains(&format!("--seeds {}", sweep["seeds"])),
+        "{quick}"
+    );
+    assert!(
+        help.contains(&format!("--solvers {}", list("solvers"))),
+        "{help}"
+    );
+    assert!(
+        help.contains(&format!("--sides {}", list("sides"))),
+        "{help}"
+    );
     // summary.md says how to regenerate with the program, not with cargo.
     let summary = sb.read("q/summary.md");
-    assert!(summary.contains("Regenerate with `cofre experiment"), "{summary}");
+    assert!(
+        summary.contains("Regenerate with `cofre experiment"),
+        "{summary}"
+    );
     assert!(!summary.contains("cargo run"));
     // The plots: solve time in the summary's milliseconds, the ILP drawn
     // beside the optimum it equals, an all-zero chart said to be so.

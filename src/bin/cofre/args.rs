@@ -23,8 +23,6 @@ struct Cli {
     command: Command,
 }
 
-// Parsed once per run and upgraded into `Config` at once: its size does not matter.
-#[allow(clippy::large_enum_variant)]
 /// What `experiment --help` says of the sweep's defaults, from the sweep
 /// itself (so that it cannot drift).
 fn sweep_defaults() -> String {
@@ -120,6 +118,8 @@ The summary line (standard error) reads, in order:
   min separation   the closest two UAVs ever come (centre to centre, in 3-D)
 Exit 0 only when the plan is complete, safe and certified; 1 when it was written but is not.";
 
+// Parsed once per run and upgraded into `Config` at once: its size does not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand, Debug)]
 enum Command {
     /// Plan the flights of a scenario's fleet into the barrier.

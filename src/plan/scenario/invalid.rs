@@ -260,6 +260,10 @@ pub enum Fit {
     /// A sensing range of at least this many metres (with the layouts as
     /// they are).
     Range(f64),
+    /// A scenario whose range is a sensor cone's footprint: a footprint
+    /// radius of at least this many metres (a higher formation or a wider
+    /// cone).
+    Footprint(f64),
 }
 
 /// `; this fleet fills it with layout `steiner` (38 positions) or a
@@ -275,6 +279,10 @@ fn fits_text(fits: &[Fit]) -> String {
                 format!("layout `{kind}` ({positions} positions; `--layout {kind}`)")
             }
             Fit::Range(r) => format!("a sensing range of at least {} m", Num(*r)),
+            Fit::Footprint(r) => format!(
+                "a sensor footprint of radius at least {} m (fly higher or widen the cone; `--altitude auto` flies its largest)",
+                Num(*r)
+            ),
         })
         .collect();
     format!("; this fleet fills it with {}", ways.join(" or "))

@@ -271,7 +271,11 @@ impl ScenarioFile {
             } else {
                 hi
             };
-            fits.push(super::Fit::Range(r));
+            fits.push(if self.sensor.is_some() {
+                super::Fit::Footprint(r)
+            } else {
+                super::Fit::Range(r)
+            });
         }
         fits
     }
@@ -713,6 +717,7 @@ mod tests {
                     assert_eq!(t.check(), Ok(()), "{kind:?}");
                 }
                 Fit::Range(r) => range = Some(r),
+                Fit::Footprint(_) => panic!("no sensor cone here"),
             }
         }
         let r = range.expect("a range that fits");

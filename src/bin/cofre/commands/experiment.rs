@@ -137,11 +137,7 @@ fn write_experiment(
         .map(|a| if a.contains(' ') { format!("'{a}'") } else { a })
         .collect::<Vec<_>>()
         .join(" ");
-    let command = command.replacen(
-        &std::env::args().next().unwrap_or_default(),
-        "cofre",
-        1,
-    );
+    let command = command.replacen(&std::env::args().next().unwrap_or_default(), "cofre", 1);
     staged.write("results.csv", experiment::csv::to_csv(rows).as_bytes())?;
     staged.write(
         "summary.md",

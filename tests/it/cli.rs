@@ -38,10 +38,28 @@ fn bad_scenarios_are_refused_by_name() {
     for (file, needles) in cases {
         let sandbox = Sandbox::new();
         let path = fixture(file);
+        // `positions` sizes a fleet: a fault of the fleet alone does not
+        // stop it (issue 28); it still lists the positions.
+        let fleets_fault = [
+            "bad-empty-uavs.json",
+            "bad-outside.json",
+            "bad-too-close.json",
+            "bad-too-few.json",
+        ]
+        .contains(file);
+        if fleets_fault {
+            let run = sandbox.cofre(&["positions", &path]);
+            assert_eq!(run.code, 0, "{file}: {}", run.stderr);
+            let listed: serde_json::Value = serde_json::from_str(&run.stdout).unwrap();
+            assert!(!listed.as_array().unwrap().is_empty(), "{file}");
+        }
         for command in [
             vec!["plan", &path, "-o", "plan.json", "--svg", "plan.svg"],
             vec!["positions", &path],
         ] {
+            if fleets_fault && command[0] == "positions" {
+                continue;
+            }
             let run = sandbox.cofre(&command);
             let mut with_file = needles.to_vec();
             with_file.push(file);

@@ -170,16 +170,29 @@ fn a_tiny_sweep_matches_cofre_plan_and_repeats_exactly() {
         let text = sb.read(&format!("one/{file}"));
         let doc = roxmltree::Document::parse(&text).unwrap_or_else(|e| panic!("{file}: {e}"));
         assert_eq!(doc.root_element().tag_name().name(), "svg");
-        let names: Vec<&str> = doc
+        // A chart whose every value is 0 says so and draws no line; its
+        // series are still in the legend.
+        let all_zero = doc
             .descendants()
-            .filter_map(|n| n.attribute("data-name"))
-            .collect();
+            .any(|n| n.attribute("class") == Some("all-zero"));
+        let names: Vec<&str> = if all_zero {
+            doc.descendants().filter_map(|n| n.text()).collect()
+        } else {
+            doc.descendants()
+                .filter_map(|n| n.attribute("data-name"))
+                .collect()
+        };
         for s in *series {
             assert!(names.contains(s), "{file}: no series {s} in {names:?}");
         }
-        // Every series has points drawn.
+        // Every series has points drawn, or the chart says they are all 0.
         assert!(
-            doc.descendants().any(|n| n.tag_name().name() == "circle"),
+            all_zero || doc.descendants().any(|n| n.tag_name().name() == "circle"),
+            "{file}"
+        );
+        assert_eq!(
+            all_zero,
+            !doc.descendants().any(|n| n.tag_name().name() == "polyline"),
             "{file}"
         );
     }

@@ -888,10 +888,12 @@ fn place_names_and_stacked_uavs_are_explained() {
         "features[1] (region \"r1\")",
     ]);
     sb.write("stacked.geojson", &scenario(Some("west"), 100.0));
-    sb.cofre(&["layout", "stacked.geojson"]).assert_bad_input(&[
+    sb.cofre(&["plan", "stacked.geojson"]).assert_bad_input(&[
         "\"low\" and \"high\" start 0 m apart in the plane",
         "100 m apart in altitude",
     ]);
+    // `layout` sizes a fleet, whatever its faults: it runs.
+    assert_eq!(sb.cofre(&["layout", "stacked.geojson"]).code, 0);
 }
 
 /// A key given twice in the GeoJSON `cofre` member or in a feature's

@@ -11,7 +11,8 @@
 //!   one at every x both have (y within a relative 1e-9) is drawn dashed
 //!   over it with hollow markers and named in a note ("ilp: same as
 //!   optimal"), so neither hides the other;
-//! - a chart whose every value is 0 draws no lines but says so.
+//! - a chart whose every value is 0 draws no lines but says so, and one
+//!   with no values at all says that.
 
 use crate::output::svg::escape;
 use std::fmt::Write;
@@ -279,6 +280,14 @@ impl Chart {
                 escape(text)
             );
         }
+        if finite.is_empty() {
+            let _ = writeln!(
+                out,
+                r##"<text class="no-values" x="{:.1}" y="{:.1}" font-size="15" fill="#444" text-anchor="middle">no values (no run gave this measure)</text>"##,
+                LEFT + pw / 2.0,
+                TOP + ph / 2.0
+            );
+        }
         if all_zero {
             let _ = writeln!(
                 out,
@@ -457,6 +466,8 @@ mod tests {
         let svg = chart(false, vec![("a", vec![(10.0, 0.0), (100.0, 0.0)])]).to_svg();
         assert!(svg.contains("every value is 0"));
         assert!(!svg.contains("<polyline"));
+        let none = chart(false, vec![("a", vec![(10.0, f64::NAN)])]).to_svg();
+        assert!(none.contains("no values") && !none.contains("every value is 0"));
         let some = chart(false, vec![("a", vec![(10.0, 0.0), (100.0, 1.0)])]).to_svg();
         assert!(!some.contains("every value is 0") && some.contains("<polyline"));
     }

@@ -692,7 +692,11 @@ pub fn charts(sweep: &Sweep, rows: &[Row]) -> Vec<(&'static str, Chart)> {
         "total-distance.svg",
         Chart {
             title: "Total distance flown against fleet size".into(),
-            subtitle: format!("{where_} (the greedy flies less by leaving positions empty)"),
+            subtitle: if sweep.solvers.contains(&Solver::Greedy) {
+                format!("{where_} (the greedy flies less by leaving positions empty)")
+            } else {
+                where_.clone()
+            },
             x_label: "UAVs".into(),
             y_label: "total distance (m)".into(),
             log_x: true,

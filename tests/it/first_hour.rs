@@ -402,3 +402,156 @@ fn experiment_help_lists_the_defaults_a_sweep_really_uses() {
     let delays = sb.read("q/delays.svg");
     assert!(delays.contains("every value is 0") && !delays.contains("<polyline"));
 }
+
+/// The range a too-few message suggests, parsed from its line.
+fn suggested_range(line: &str) -> f64 {
+    let tail = line
+        .split("a sensing range of at least ")
+        .nth(1)
+        .unwrap_or_else(|| panic!("{line}"));
+    tail.trim_end()
+        .trim_end_matches(" m")
+        .parse()
+        .unwrap_or_else(|e| panic!("{line}: {e}"))
+}
+
+/// The suggested range is the least that fills the barrier (to three
+/// significant digits), judged by the real count after merges: on this
+/// polygon the count before merges asked for 379 m where 172 m does.
+#[test]
+fn the_suggested_range_is_the_least_that_fits() {
+    let sb = Sandbox::new();
+    let scenario = |r: f64| {
+        serde_json::json!({"region": {"polygon": [[949.16, 512.48], [449.16, 686.35], [438.69, 689.17],
+            [420.09, 648.95], [180.98, 555.02], [716.38, 196.12], [726.23, 478.22]]},
+            "sensing_range": r, "safety_distance": 10, "layout": "diagonals",
+            "uavs": (0..8).map(|i| serde_json::json!({"id": format!("u{i}"),
+                "x": 500 + 11 * (i % 3), "y": 500 + 11 * (i / 3)})).collect::<Vec<_>>()})
+        .to_string()
+    };
+    sb.write("s.json", &scenario(150.0));
+    let run = sb.cofre(&["plan", "s.json"]);
+    run.assert_bad_input(&["8 UAVs"]);
+    let r = suggested_range(&run.stderr);
+    sb.write("r.json", &scenario(r));
+    assert_eq!(
+        sb.cofre(&["plan", "r.json", "-o", "p.json"]).code,
+        0,
+        "r = {r}"
+    );
+    let unit = 10f64.powi(r.log10().floor() as i32 - 2);
+    sb.write("less.json", &scenario(r - unit));
+    sb.cofre(&["plan", "less.json"])
+        .assert_bad_input(&["8 UAVs, but"]);
+}
+
+/// A cone whose largest footprint is too small is told so, not sent to
+/// an altitude that cannot help.
+#[test]
+fn a_cone_too_small_at_any_altitude_is_told_its_largest_footprint() {
+    let sb = Sandbox::new();
+    let uavs: Vec<Value> = (0..12)
+        .map(|i| serde_json::json!({"id": format!("u{i}"), "x": 5 + 60 * i, "y": 5}))
+        .collect();
+    sb.write(
+        "cone.json",
+        &serde_json::json!({"region": {"width": 1000, "height": 1000},
+            "sensor": {"half_angle_deg": 45, "max_range": 200}, "uavs": uavs})
+        .to_string(),
+    );
+    let run = sb.cofre(&["plan", "cone.json"]);
+    run.assert_bad_input(&["this cone's largest is 141.4 m", "a longer `max_range`"]);
+    assert!(!run.stderr.contains("--altitude auto"), "{}", run.stderr);
+}
+
+/// `layout` and `positions` size a fleet whatever is wrong with it: no
+/// `uavs` key, ids given twice; a layout over the position limit is not
+/// said to be unbuildable; one UAV is "1 UAV".
+#[test]
+fn layout_runs_without_a_fleet_and_with_a_faulty_one() {
+    let sb = Sandbox::new();
+    sb.write(
+        "none.json",
+        r#"{"region": {"width": 1000, "height": 1000}, "sensing_range": 180}"#,
+    );
+    let run = sb.cofre(&["layout", "none.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stdout.contains("16 to fill, 0 UAVs (too few to plan)"),
+        "{}",
+        run.stdout
+    );
+    sb.cofre(&["plan", "none.json"])
+        .assert_bad_input(&["none.json", "`uavs`", "empty"]);
+    sb.write(
+        "twice.json",
+        r#"{"region": {"width": 1000, "height": 1000}, "sensing_range": 180,
+            "uavs": [{"id": "a", "x": 1, "y": 1}, {"id": "a", "x": 9, "y": 9}]}"#,
+    );
+    let run = sb.cofre(&["positions", "twice.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    sb.write(
+        "one.json",
+        r#"{"region": {"width": 2, "height": 2}, "sensing_range": 3, "uavs": [{"id": "a", "x": 0.5, "y": 0.5}]}"#,
+    );
+    let run = sb.cofre(&["layout", "one.json"]);
+    assert!(run.stdout.contains(", 1 UAV;"), "{}", run.stdout);
+    // One UAV has no closest pair: the comparison says `-`, not NaN.
+    let all = sb.cofre(&["plan", "one.json", "--solver", "all"]);
+    assert_eq!(all.code, 0, "{}", all.stderr);
+    assert!(
+        !all.stdout.contains("NaN") && all.stdout.contains(" - "),
+        "{}",
+        all.stdout
+    );
+}
+
+/// With an area, every start must be in it: the hint says so instead of
+/// "a region or the area"; a lone concave region is "the region".
+#[test]
+fn the_start_rule_and_a_lone_region_are_named_right() {
+    let sb = Sandbox::new();
+    let name = edited(&sb, "noarea.geojson", |v| {
+        features(v).retain(|f| f["properties"]["role"] != "area");
+    });
+    let run = sb.cofre(&["plan", &name]);
+    run.assert_bad_input(&[
+        "without an area UAVs start inside a region",
+        "around every start",
+    ]);
+    sb.write(
+        "l.json",
+        r#"{"region": {"polygon": [[0, 0], [1000, 0], [1000, 400], [400, 400], [400, 1000], [0, 1000]]},
+            "sensing_range": 150, "uavs": []}"#,
+    );
+    let run = sb.cofre(&["layout", "l.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    assert!(
+        run.stderr.starts_with("note: the region: no layout given"),
+        "{}",
+        run.stderr
+    );
+    // --solver all names the frame too.
+    sb.write("field.geojson", FIELD);
+    let all = sb.cofre(&["plan", "field.geojson", "--solver", "all"]);
+    assert!(
+        all.stderr.contains("frame: the plan's (0, 0) is lon 1.63"),
+        "{}",
+        all.stderr
+    );
+}
+
+/// A very long UAV id is cut in the feature's name as in the field's.
+#[test]
+fn a_long_id_is_cut_in_the_features_name() {
+    let sb = Sandbox::new();
+    let long = "x".repeat(5000);
+    let name = edited(&sb, "long.geojson", |v| {
+        let f = features(v);
+        f.retain(|f| f["properties"]["role"] != "area");
+        f[1]["properties"]["id"] = long.clone().into();
+    });
+    let run = sb.cofre(&["plan", &name]);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.len() < 1200, "{} bytes", run.stderr.len());
+}

@@ -640,9 +640,11 @@ pub fn export_to(
     if format == Format::Skybrush {
         // The CSVs are in metres: where their (0, 0) lies, and which way
         // their axes point, for a show tool to place them on the map.
-        index["axes"] = serde_json::json!(
+        index["axes"] = serde_json::json!(if options.frame.is_some() {
             "x metres east, y metres north, z metres up from the origin's height"
-        );
+        } else {
+            "x, y metres in the plan's own frame (it has no geographic origin), z metres up"
+        });
         index["origin"] = match options.frame {
             Some(f) => serde_json::json!({
                 "longitude": f.longitude, "latitude": f.latitude, "height": f.height,

@@ -216,8 +216,9 @@ pub struct ScenarioFile {
     /// Speed of every UAV, m/s.
     #[serde(default = "default_speed")]
     pub speed: f64,
-    /// The fleet, in input order.
-    #[serde(deserialize_with = "crate::plan::input::objects")]
+    /// The fleet, in input order (missing: none, for `layout` and
+    /// `positions`, which size a fleet; planning refuses an empty one).
+    #[serde(default, deserialize_with = "crate::plan::input::objects")]
     pub uavs: Vec<Uav>,
     /// Where the metres are on the Earth (scenarios drawn in GeoJSON have
     /// one; see [`crate::geometry::frame`]).

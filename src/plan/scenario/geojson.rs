@@ -314,6 +314,11 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
     };
     let id = string_property(feature, "id").map_err(|p| fail(&name, p))?;
     name = match &id {
+        // Cut as the fields' own messages cut ids: a long one stays one line.
+        Some(id) if id.chars().count() > 64 => {
+            let head: String = id.chars().take(64).collect();
+            format!("{name} ({} {head:?}…)", role.name())
+        }
         Some(id) => format!("{name} ({} {id:?})", role.name()),
         None => format!("{name} ({})", role.name()),
     };

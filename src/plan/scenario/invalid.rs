@@ -261,9 +261,13 @@ pub enum Fit {
     /// they are).
     Range(f64),
     /// A scenario whose range is a sensor cone's footprint: a footprint
-    /// radius of at least this many metres (a higher formation or a wider
-    /// cone).
-    Footprint(f64),
+    /// of at least this radius, metres.
+    Footprint {
+        /// The footprint radius that would do.
+        radius: f64,
+        /// The cone's largest footprint, at its best altitude.
+        largest: f64,
+    },
 }
 
 /// `; this fleet fills it with layout `steiner` (38 positions) or a
@@ -279,9 +283,15 @@ fn fits_text(fits: &[Fit]) -> String {
                 format!("layout `{kind}` ({positions} positions; `--layout {kind}`)")
             }
             Fit::Range(r) => format!("a sensing range of at least {} m", Num(*r)),
-            Fit::Footprint(r) => format!(
-                "a sensor footprint of radius at least {} m (fly higher or widen the cone; `--altitude auto` flies its largest)",
-                Num(*r)
+            Fit::Footprint { radius, largest } if radius <= largest => format!(
+                "a sensor footprint of radius at least {} m (fly higher: `--altitude auto` flies this cone's largest, {:.1} m)",
+                Num(*radius),
+                largest
+            ),
+            Fit::Footprint { radius, largest } => format!(
+                "a sensor footprint of radius at least {} m (this cone's largest is {:.1} m: a longer `max_range` or a wider cone)",
+                Num(*radius),
+                largest
             ),
         })
         .collect();

@@ -155,7 +155,12 @@ impl Scenario {
     /// ```
     pub fn for_layout(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
-        let terrain = file.validated_terrain_but(Invalidity::is_the_fleets)?;
+        // The barrier is the same for every fleet: checked without one, so
+        // that no fault of the fleet (ids, starts, counts) stops it, and no
+        // work is spent on what a too small fleet would need.
+        let mut bare = file.clone();
+        bare.uavs.clear();
+        let terrain = bare.validated_terrain_but(Invalidity::is_the_fleets)?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");
@@ -582,10 +587,10 @@ impl Loaded {
             // A fleet in a launch yard beside the field is the usual case.
             let hint = match (&invalidity, has_area, &drawn) {
                 (Invalidity::OutsideRegion { .. }, false, Some(_)) => Some(
-                    "UAVs start inside a region or the launch area: draw the yard as a Polygon feature with \"properties\": {\"role\": \"area\"}".to_string(),
+                    "without an area UAVs start inside a region; to start them in a launch yard, draw an area around every start as a Polygon feature with \"properties\": {\"role\": \"area\"}".to_string(),
                 ),
                 (Invalidity::OutsideRegion { .. }, false, None) => Some(
-                    "UAVs start inside a region or the launch area: add one around the starts, \"area\": {\"polygon\": [[x, y], …]}".to_string(),
+                    "without an area UAVs start inside a region; to start them in a launch yard, give an area around every start, \"area\": {\"polygon\": [[x, y], …]}".to_string(),
                 ),
                 _ => None,
             };

@@ -15,6 +15,14 @@ use crate::validation::Validation;
 use std::collections::HashMap;
 use std::ops::ControlFlow;
 
+/// Above this many region corners in all, a too small fleet is not told
+/// which other layout would fit it (building each is slow there).
+pub const FIT_MAX_CORNERS: usize = 256;
+
+/// Above this many positions, the suggested range is the bound's (enough,
+/// perhaps not the least): the real count is not bisected.
+pub const FIT_MAX_REFINED: usize = 200_000;
+
 impl ScenarioFile {
     /// Validates the regions, area and layouts; returns the terrain when they
     /// are sound.
@@ -209,9 +217,20 @@ impl ScenarioFile {
     }
 
     /// What would let `have` UAVs fill the barrier (every region with
-    /// another layout; a longer range, the least to 3 significant digits,
-    /// rounded up), for the message that says they are too few. Only on
-    /// that error's path: it builds every other layout.
+    /// another layout; a longer range, or a sensor cone's larger
+    /// footprint), for the message that says they are too few. Only on
+    /// that error's path.
+    ///
+    /// The range: Algorithm 1's count before merges bounds the positions
+    /// above and never grows with the range, so bisecting on it gives a
+    /// range that is enough; a second bisection on the real count (after
+    /// merges) brings it down to where the barrier fills, and the result
+    /// is rounded up to three significant digits and checked. The real
+    /// count need not fall monotonically (merges), so it is the least the
+    /// bisection finds, not a proven least; it is always enough. Other
+    /// layouts are tried only up to [`FIT_MAX_CORNERS`] corners in all
+    /// (a Steiner tree on a large polygon is slow), and the second
+    /// bisection only up to [`FIT_MAX_REFINED`] positions.
     fn fits(&self, have: usize, range: f64) -> Vec<super::Fit> {
         use crate::barrier::layout::LayoutKind;
         use strum::VariantArray;
@@ -219,7 +238,13 @@ impl ScenarioFile {
         let mut bare = self.clone();
         bare.uavs.clear();
         let current = bare.build_terrain().ok();
+        let corners: usize = current.as_ref().map_or(usize::MAX, |c| {
+            c.sites.iter().map(|s| s.region.corners().len()).sum()
+        });
         for &kind in LayoutKind::VARIANTS {
+            if corners > FIT_MAX_CORNERS {
+                break;
+            }
             let Ok(terrain) = bare.clone().with_layout(kind).build_terrain() else {
                 continue;
             };
@@ -237,46 +262,50 @@ impl ScenarioFile {
                 fits.push(super::Fit::Layout { kind, positions });
             }
         }
-        // Algorithm 1's count before merges bounds the positions above and
-        // never grows with the range: the least range whose count fits
-        // (bisected, then rounded up) is enough.
-        if let Some(terrain) = &current
-            && position_count(terrain, MAX_EXTENT) <= have
-        {
-            let (mut lo, mut hi) = (range, MAX_EXTENT);
+        let Some(terrain) = &current else {
+            return fits;
+        };
+        if position_count(terrain, MAX_EXTENT) > have {
+            return fits;
+        }
+        let real = |r: f64| potential_positions(terrain, r, self.safety_distance).len();
+        let bisect = |mut lo: f64, mut hi: f64, fits: &dyn Fn(f64) -> bool| {
             for _ in 0..100 {
                 let mid = 0.5 * (lo + hi);
-                if mid <= lo || mid >= hi {
+                if mid <= lo || mid >= hi || (hi - lo) <= 1e-4 * hi {
                     break;
                 }
-                if position_count(terrain, mid) <= have {
+                if fits(mid) {
                     hi = mid;
                 } else {
                     lo = mid;
                 }
             }
-            // Integer over a power of ten: correctly rounded, so 41.3 and
-            // not 41.300000000000004.
-            let digits = hi.log10().floor() as i32 - 2;
-            let rounded = if digits < 0 {
-                let scale = 10f64.powi(-digits);
-                (hi * scale).ceil() / scale
-            } else {
-                let unit = 10f64.powi(digits);
-                (hi / unit).ceil() * unit
-            }
-            .min(MAX_EXTENT);
-            let r = if position_count(terrain, rounded) <= have {
-                rounded
-            } else {
-                hi
-            };
-            fits.push(if self.sensor.is_some() {
-                super::Fit::Footprint(r)
-            } else {
-                super::Fit::Range(r)
-            });
+            hi
+        };
+        let mut hi = bisect(range, MAX_EXTENT, &|r| position_count(terrain, r) <= have);
+        if position_count(terrain, range) <= FIT_MAX_REFINED {
+            hi = bisect(range, hi, &|r| real(r) <= have);
         }
+        // Integer over a power of ten: correctly rounded, so 41.3 and not
+        // 41.300000000000004.
+        let digits = hi.log10().floor() as i32 - 2;
+        let rounded = if digits < 0 {
+            let scale = 10f64.powi(-digits);
+            (hi * scale).ceil() / scale
+        } else {
+            let unit = 10f64.powi(digits);
+            (hi / unit).ceil() * unit
+        }
+        .min(MAX_EXTENT);
+        let r = if real(rounded) <= have { rounded } else { hi };
+        fits.push(match &self.sensor {
+            None => super::Fit::Range(r),
+            Some(cone) => super::Fit::Footprint {
+                radius: r,
+                largest: cone.footprint(cone.best_altitude()),
+            },
+        });
         fits
     }
 
@@ -717,7 +746,7 @@ mod tests {
                     assert_eq!(t.check(), Ok(()), "{kind:?}");
                 }
                 Fit::Range(r) => range = Some(r),
-                Fit::Footprint(_) => panic!("no sensor cone here"),
+                Fit::Footprint { .. } => panic!("no sensor cone here"),
             }
         }
         let r = range.expect("a range that fits");

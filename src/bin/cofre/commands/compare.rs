@@ -47,7 +47,7 @@ pub(super) fn table(
         let ms = started.elapsed().as_secs_f64() * 1e3;
         let s = &plan.summary;
         table.push_str(&format!(
-            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9.2} {:>7} {:>5} {:>9} {:>9.3}\n",
+            "{:<10} {:>13.1} {:>11.1} {:>9} {:>8} {:>10} {:>8} {:>9} {:>7} {:>5} {:>9} {:>9.3}\n",
             solver.name(),
             s.total_distance,
             s.max_distance,
@@ -55,7 +55,8 @@ pub(super) fn table(
             s.touching,
             plan.unassigned.len(),
             plan.unfilled.len(),
-            s.min_separation.unwrap_or(f64::NAN),
+            // One UAV has no closest pair.
+            s.min_separation.map_or("-".into(), |m| format!("{m:.2}")),
             s.delayed,
             if s.safe { "yes" } else { "NO" },
             if s.certified { "yes" } else { "NO" },
@@ -81,6 +82,7 @@ pub(super) fn run(console: &Console, c: &CompareConfig) -> Result<Outcome> {
     });
     let Some(out) = c.out.as_deref() else {
         console.out(&table)?;
+        super::plan::note_frame(console, &scenario)?;
         return Ok(Outcome::from_ok(good));
     };
     in_new_folder(out, || {
@@ -97,6 +99,7 @@ pub(super) fn run(console: &Console, c: &CompareConfig) -> Result<Outcome> {
             plans.len(),
             out.display()
         ))?;
+        super::plan::note_frame(console, &scenario)?;
         Ok(Outcome::from_ok(good))
     })
 }

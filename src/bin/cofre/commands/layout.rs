@@ -1,6 +1,7 @@
 //! `cofre layout` and `cofre positions`: a scenario's layouts and positions, before anyone flies.
 
 use super::*;
+use cofre::plan::scenario::{Invalidity, MAX_POSITIONS};
 
 /// Runs the command.
 pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
@@ -47,12 +48,22 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
         );
     }
     // What a fleet must fill under each layout (every region with it), to
-    // size the fleet: `None` where the layout cannot be built.
-    let by_layout: Vec<(LayoutKind, Option<usize>)> = LayoutKind::VARIANTS
+    // size the fleet: `Err` where the layout cannot be built (`true`: it
+    // can, but gives more positions than the limit).
+    let by_layout: Vec<(LayoutKind, Result<usize, bool>)> = LayoutKind::VARIANTS
         .iter()
         .map(|&kind| {
-            let file = scenario.file().clone().with_layout(kind);
-            let count = Scenario::for_layout(file).ok().map(|s| s.positions().len());
+            let mut file = scenario.file().clone().with_layout(kind);
+            file.uavs.clear();
+            let count = match Scenario::for_layout(file) {
+                Ok(s) => Ok(s.positions().len()),
+                Err(e) => Err(matches!(
+                    e,
+                    Invalidity::TooManyPositions { .. }
+                        | Invalidity::UavTooManyPositions { .. }
+                        | Invalidity::ClassPositions { .. }
+                )),
+            };
             (kind, count)
         })
         .collect();
@@ -60,7 +71,7 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
     if json {
         let counts: serde_json::Map<String, serde_json::Value> = by_layout
             .iter()
-            .map(|&(kind, n)| (kind.to_string(), serde_json::json!(n)))
+            .map(|&(kind, n)| (kind.to_string(), serde_json::json!(n.ok())))
             .collect();
         console.out(
             &(serde_json::to_string_pretty(&serde_json::json!({
@@ -92,13 +103,15 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
         let counts: Vec<String> = by_layout
             .iter()
             .map(|&(kind, n)| match n {
-                Some(n) => format!("{kind} {n}"),
-                None => format!("{kind} (cannot be built)"),
+                Ok(n) => format!("{kind} {n}"),
+                Err(true) => format!("{kind} (over the limit of {MAX_POSITIONS} positions)"),
+                Err(false) => format!("{kind} (cannot be built)"),
             })
             .collect();
         text.push_str(&format!(
-            "positions: {} to fill, {fleet} UAVs{}; with every region's layout: {}\n",
+            "positions: {} to fill, {fleet} {}{}; with every region's layout: {}\n",
             positions.len(),
+            if fleet == 1 { "UAV" } else { "UAVs" },
             if fleet < positions.len() {
                 " (too few to plan)"
             } else {

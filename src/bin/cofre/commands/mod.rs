@@ -174,10 +174,16 @@ fn load(
 /// Says on standard error which regions got `steiner` because they name
 /// no layout and cannot carry the default diagonals (one line each).
 fn note_defaulted_layouts(console: &Console, scenario: &Scenario) -> Result<()> {
+    let single = scenario.file().region.is_some();
     for id in scenario.file().defaulted_layouts() {
+        // A lone `region` without an id of its own is "the region".
+        let which = if single && id == "region" {
+            "the region".to_string()
+        } else {
+            format!("region \"{}\"", cofre::plan::report::printable(&id))
+        };
         console.note(&format!(
-            "note: region \"{}\": no layout given, and the default `diagonals` leaves this concave polygon: using `steiner` (set \"layout\" to choose another)",
-            cofre::plan::report::printable(&id)
+            "note: {which}: no layout given, and the default `diagonals` leaves this concave polygon: using `steiner` (set \"layout\" to choose another)"
         ))?;
     }
     Ok(())

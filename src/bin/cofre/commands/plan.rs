@@ -31,14 +31,7 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
         plan.summary_line(),
         planned.solve_seconds
     ))?;
-    if let Some(frame) = scenario.frame() {
-        // Swapped coordinates put a field on another continent: the
-        // origin in degrees shows it at once.
-        console.note(&format!(
-            "frame: the plan's (0, 0) is lon {:.6}, lat {:.6}; x is metres east, y metres north",
-            frame.longitude, frame.latitude
-        ))?;
-    }
+    note_frame(console, &scenario)?;
     // A plan is a success only when it forms the barrier: every position
     // filled, every pair apart, the formation certified, and every check
     // of its verification passed.
@@ -46,4 +39,17 @@ pub(super) fn run(console: &Console, c: &PlanConfig) -> Result<Outcome> {
     Ok(Outcome::from_ok(
         s.complete && s.safe && s.certified && plan.verified(),
     ))
+}
+
+/// Names the frame's origin in degrees, for a scenario drawn on a map:
+/// swapped coordinates put a field on another continent, and this shows it
+/// at once.
+pub(super) fn note_frame(console: &Console, scenario: &Scenario) -> Result<()> {
+    if let Some(frame) = scenario.frame() {
+        console.note(&format!(
+            "frame: the plan's (0, 0) is lon {:.6}, lat {:.6}; x is metres east, y metres north",
+            frame.longitude, frame.latitude
+        ))?;
+    }
+    Ok(())
 }

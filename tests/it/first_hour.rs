@@ -464,9 +464,8 @@ fn a_cone_too_small_at_any_altitude_is_told_its_largest_footprint() {
     assert!(!run.stderr.contains("--altitude auto"), "{}", run.stderr);
 }
 
-/// `layout` and `positions` size a fleet whatever is wrong with it: no
-/// `uavs` key, ids given twice; a layout over the position limit is not
-/// said to be unbuildable; one UAV is "1 UAV".
+/// `layout` and `positions` size a fleet of any size, none included (no
+/// `uavs` key at all); one UAV is "1 UAV".
 #[test]
 fn layout_runs_without_a_fleet_and_with_a_faulty_one() {
     let sb = Sandbox::new();
@@ -483,13 +482,13 @@ fn layout_runs_without_a_fleet_and_with_a_faulty_one() {
     );
     sb.cofre(&["plan", "none.json"])
         .assert_bad_input(&["none.json", "`uavs`", "empty"]);
+    // A file with a bad id is a bad file, fleet or not.
     sb.write(
         "twice.json",
         r#"{"region": {"width": 1000, "height": 1000}, "sensing_range": 180,
             "uavs": [{"id": "a", "x": 1, "y": 1}, {"id": "a", "x": 9, "y": 9}]}"#,
     );
-    let run = sb.cofre(&["positions", "twice.json"]);
-    assert_eq!(run.code, 0, "{}", run.stderr);
+    sb.cofre(&["positions", "twice.json"]).assert_bad_input(&["twice.json", "\"a\""]);
     sb.write(
         "one.json",
         r#"{"region": {"width": 2, "height": 2}, "sensing_range": 3, "uavs": [{"id": "a", "x": 0.5, "y": 0.5}]}"#,

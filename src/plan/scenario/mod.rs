@@ -139,7 +139,8 @@ impl Scenario {
     /// Validates `file` as [`Scenario::new`] does, except its fleet: no
     /// UAVs, too few for the positions, starts outside the regions or too
     /// close together all pass (the regions, layouts, ranges and
-    /// parameters are checked as ever). For showing a barrier's layout and
+    /// parameters, and the UAVs' ids and numbers, are checked as ever).
+    /// For showing a barrier's layout and
     /// positions, which are the same for every fleet, before the fleet is
     /// sized: such a scenario cannot be planned.
     ///
@@ -155,12 +156,10 @@ impl Scenario {
     /// ```
     pub fn for_layout(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
-        // The barrier is the same for every fleet: checked without one, so
-        // that no fault of the fleet (ids, starts, counts) stops it, and no
-        // work is spent on what a too small fleet would need.
-        let mut bare = file.clone();
-        bare.uavs.clear();
-        let terrain = bare.validated_terrain_but(Invalidity::is_the_fleets)?;
+        // The fleet's size and places do not stop it, and nothing is spent
+        // on what a too small fleet would need; its data (ids, numbers)
+        // are checked as ever: a file with a bad id is a bad file.
+        let terrain = file.validated_terrain_but(Invalidity::is_the_fleets, false)?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");

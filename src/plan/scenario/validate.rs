@@ -335,7 +335,7 @@ impl Validation for ScenarioFile {
     type Invalidity = Invalidity;
 
     fn visit_invalidities(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) {
-        self.visit_all(visit);
+        self.visit_all(true, visit);
     }
 }
 
@@ -344,17 +344,20 @@ impl ScenarioFile {
     /// validation built (so that a validated scenario builds its layouts,
     /// Steiner trees included, once).
     pub(super) fn validated_terrain(&self) -> Result<Terrain, Invalidity> {
-        self.validated_terrain_but(|_| false)
+        self.validated_terrain_but(|_| false, true)
     }
 
     /// [`ScenarioFile::validated_terrain`], letting pass the problems
-    /// `allowed` accepts.
+    /// `allowed` accepts; `advise`: whether a too small fleet is told what
+    /// would fit it (which builds every other layout: wasted where that
+    /// problem is let pass).
     pub(super) fn validated_terrain_but(
         &self,
         allowed: impl Fn(&Invalidity) -> bool,
+        advise: bool,
     ) -> Result<Terrain, Invalidity> {
         let mut first = None;
-        let terrain = self.visit_all(&mut |e| {
+        let terrain = self.visit_all(advise, &mut |e| {
             if allowed(&e) {
                 return ControlFlow::Continue(());
             }
@@ -370,7 +373,11 @@ impl ScenarioFile {
 
     /// Every problem, in order, to `visit`; the terrain when the regions,
     /// area and layouts are sound.
-    fn visit_all(&self, visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>) -> Option<Terrain> {
+    fn visit_all(
+        &self,
+        advise: bool,
+        visit: &mut dyn FnMut(Invalidity) -> ControlFlow<()>,
+    ) -> Option<Terrain> {
         macro_rules! report {
             ($e:expr) => {
                 if visit($e).is_break() {
@@ -637,7 +644,11 @@ impl ScenarioFile {
             report!(Invalidity::TooFewUavs {
                 have: self.uavs.len(),
                 need,
-                fits: self.fits(self.uavs.len(), range),
+                fits: if advise {
+                    self.fits(self.uavs.len(), range)
+                } else {
+                    Vec::new()
+                },
             });
         }
         // A mixed fleet: its range classes' positions together within the

@@ -488,7 +488,8 @@ fn layout_runs_without_a_fleet_and_with_a_faulty_one() {
         r#"{"region": {"width": 1000, "height": 1000}, "sensing_range": 180,
             "uavs": [{"id": "a", "x": 1, "y": 1}, {"id": "a", "x": 9, "y": 9}]}"#,
     );
-    sb.cofre(&["positions", "twice.json"]).assert_bad_input(&["twice.json", "\"a\""]);
+    sb.cofre(&["positions", "twice.json"])
+        .assert_bad_input(&["twice.json", "\"a\""]);
     sb.write(
         "one.json",
         r#"{"region": {"width": 2, "height": 2}, "sensing_range": 3, "uavs": [{"id": "a", "x": 0.5, "y": 0.5}]}"#,

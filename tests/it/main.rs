@@ -9,6 +9,7 @@ mod first_hour;
 mod fleets;
 mod forged;
 mod geo;
+mod gis;
 mod input;
 mod layers;
 mod mixed_ranges;

@@ -11,11 +11,15 @@
 //!    "geometry": {"type": "Point", "coordinates": [8.551, 47.395]}}]}
 //! ```
 //! - Each feature says what it is in the property `role`: `region` (a
-//!   Polygon, optional `id` and `layout`), `area` (a Polygon, at most one:
-//!   where UAVs may start) or `uav` (a Point, an `id`, optional
+//!   Polygon or a MultiPolygon, optional `id` and `layout`), `area` (a
+//!   Polygon or a one-part MultiPolygon, at most one: where UAVs may
+//!   start) or `uav` (a Point or a one-point MultiPoint, an `id`, optional
 //!   `altitude` and `sensing_range` in metres, optional `speed` in m/s). The id may also be the feature's own `id`
 //!   member. Regions without an id are named `r1`, `r2`, … when there are
-//!   several.
+//!   several. A MultiPolygon region of several parts (as GIS tools write
+//!   fields, QGIS and ogr2ogr's `PROMOTE_TO_MULTI` among them) is one
+//!   region per part, `ID-1`, `ID-2`, … in order (named by their places
+//!   when the feature has no id), each with the feature's `layout`.
 //! - The collection's foreign member `cofre` holds the scenario's
 //!   parameters, with the keys of the JSON scenario
 //!   ([`crate::plan::scenario`]): `sensing_range`, `safety_distance`,
@@ -39,8 +43,9 @@
 //!
 //! # Refused, naming the feature
 //! A feature without a `role` or with an unknown one, a region or area
-//! that is not a Polygon (a MultiPolygon, say: give one feature per
-//! region), a polygon with holes, a coordinate outside [−180, 180] ×
+//! that is neither a Polygon nor a MultiPolygon, an area of several parts,
+//! a UAV that is neither a Point nor a one-point MultiPoint, a polygon
+//! (or a part) with holes, a coordinate outside [−180, 180] ×
 //! [−90, 90], a place beyond [`MAX_RADIUS`], a UAV without an id; in the
 //! `cofre` member, the keys the features give (`region`, `regions`,
 //! `area`, `uavs`).
@@ -130,6 +135,9 @@ pub enum FeatureProblem {
     /// A polygon with holes.
     #[error("geometry: a Polygon with {0} holes; regions and areas cannot have holes")]
     Holes(usize),
+    /// A part of a MultiPolygon with holes: the part (from 1), the holes.
+    #[error("geometry: part {0} of the MultiPolygon has {1} holes; regions cannot have holes")]
+    PartHoles(usize, usize),
     /// A ring of fewer than three distinct corners.
     #[error("geometry: the ring has {0} corners; a polygon needs at least 3")]
     TooFewCorners(usize),
@@ -247,6 +255,7 @@ impl Role {
 }
 
 /// One feature as read, before conversion to metres.
+#[derive(Clone)]
 struct Read {
     /// `features[3] (uav "u7")`.
     name: String,
@@ -299,7 +308,9 @@ fn place(position: &geojson::Position, at: String) -> Result<[f64; 2], FeaturePr
     Ok([lon, lat])
 }
 
-fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
+/// Reads one feature: one [`Read`], or one per part of a several-part
+/// region MultiPolygon.
+fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonError> {
     let mut name = format!("features[{index}]");
     let fail = |name: &str, problem| GeoJsonError::Feature {
         feature: name.to_string(),
@@ -362,9 +373,19 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
         .geometry
         .as_ref()
         .ok_or_else(|| fail(&name, FeatureProblem::NoGeometry))?;
-    let places = match (role, &geometry.value) {
+    // One ring of corners per part: a Polygon is one part, a MultiPolygon
+    // (as QGIS and ogr2ogr write fields) one or several.
+    let parts: Vec<Vec<[f64; 2]>> = match (role, &geometry.value) {
         (Role::Uav, GeometryValue::Point { coordinates }) => {
-            vec![place(coordinates, String::new()).map_err(|p| fail(&name, p))?]
+            vec![vec![
+                place(coordinates, String::new()).map_err(|p| fail(&name, p))?,
+            ]]
+        }
+        // ogr2ogr's `-nlt PROMOTE_TO_MULTI` writes every point so.
+        (Role::Uav, GeometryValue::MultiPoint { coordinates }) if coordinates.len() == 1 => {
+            vec![vec![
+                place(&coordinates[0], "[0]".into()).map_err(|p| fail(&name, p))?,
+            ]]
         }
         (Role::Uav, other) => {
             return Err(fail(
@@ -372,28 +393,41 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
                 FeatureProblem::Geometry {
                     expected: "Point",
                     found: other.type_name(),
-                    hint: "",
+                    hint: if matches!(other, GeometryValue::MultiPoint { .. }) {
+                        " of several points (give one feature per UAV)"
+                    } else {
+                        ""
+                    },
                 },
             ));
         }
         (_, GeometryValue::Polygon { coordinates }) => {
-            if coordinates.len() > 1 {
-                return Err(fail(&name, FeatureProblem::Holes(coordinates.len() - 1)));
-            }
-            let ring = coordinates.first().map(Vec::as_slice).unwrap_or_default();
-            let mut corners = ring
+            vec![ring(coordinates, "").map_err(|p| fail(&name, p))?]
+        }
+        (Role::Area, GeometryValue::MultiPolygon { coordinates }) if coordinates.len() > 1 => {
+            return Err(fail(
+                &name,
+                FeatureProblem::Geometry {
+                    expected: "Polygon",
+                    found: "MultiPolygon",
+                    hint: " of several parts (the launch area is one polygon)",
+                },
+            ));
+        }
+        (_, GeometryValue::MultiPolygon { coordinates }) if !coordinates.is_empty() => {
+            let several = coordinates.len() > 1;
+            coordinates
                 .iter()
                 .enumerate()
-                .map(|(k, p)| place(p, format!("[0][{k}]")))
-                .collect::<Result<Vec<_>, _>>()
-                .map_err(|p| fail(&name, p))?;
-            if corners.len() > 1 && corners.first() == corners.last() {
-                corners.pop();
-            }
-            if corners.len() < 3 {
-                return Err(fail(&name, FeatureProblem::TooFewCorners(corners.len())));
-            }
-            corners
+                .map(|(k, polygon)| {
+                    ring(polygon, &format!("[{k}]")).map_err(|p| match p {
+                        // Say which part has the holes.
+                        FeatureProblem::Holes(n) if several => FeatureProblem::PartHoles(k + 1, n),
+                        p => p,
+                    })
+                })
+                .collect::<Result<_, _>>()
+                .map_err(|p| fail(&name, p))?
         }
         (_, other) => {
             return Err(fail(
@@ -401,16 +435,12 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
                 FeatureProblem::Geometry {
                     expected: "Polygon",
                     found: other.type_name(),
-                    hint: if matches!(other, GeometryValue::MultiPolygon { .. }) {
-                        " (give one Polygon feature per region)"
-                    } else {
-                        ""
-                    },
+                    hint: "",
                 },
             ));
         }
     };
-    Ok(Read {
+    let base = Read {
         name,
         role,
         id,
@@ -418,8 +448,54 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Read, GeoJsonError> {
         altitude,
         speed,
         sensing_range,
-        places,
-    })
+        places: Vec::new(),
+    };
+    if parts.len() == 1 {
+        let places = parts.into_iter().next().expect("one part");
+        return Ok(vec![Read { places, ..base }]);
+    }
+    // A several-part region: one region per part, `ID-1`, `ID-2`, … (or
+    // named by its place, as a region without an id is).
+    let feature_name = format!("features[{index}]");
+    Ok(parts
+        .into_iter()
+        .enumerate()
+        .map(|(k, places)| {
+            let id = base.id.as_ref().map(|id| format!("{id}-{}", k + 1));
+            let name = match &id {
+                Some(id) => format!("{feature_name} part {} (region {id:?})", k + 1),
+                None => format!("{feature_name} part {} (region)", k + 1),
+            };
+            Read {
+                name,
+                id,
+                places,
+                ..base.clone()
+            }
+        })
+        .collect())
+}
+
+/// The corners of a Polygon's coordinates (`at`: the part's index in a
+/// MultiPolygon, for messages): its one ring, closed or not; holes and
+/// rings of fewer than three corners are refused.
+fn ring(coordinates: &[Vec<geojson::Position>], at: &str) -> Result<Vec<[f64; 2]>, FeatureProblem> {
+    if coordinates.len() > 1 {
+        return Err(FeatureProblem::Holes(coordinates.len() - 1));
+    }
+    let ring = coordinates.first().map(Vec::as_slice).unwrap_or_default();
+    let mut corners = ring
+        .iter()
+        .enumerate()
+        .map(|(k, p)| place(p, format!("{at}[0][{k}]")))
+        .collect::<Result<Vec<_>, _>>()?;
+    if corners.len() > 1 && corners.first() == corners.last() {
+        corners.pop();
+    }
+    if corners.len() < 3 {
+        return Err(FeatureProblem::TooFewCorners(corners.len()));
+    }
+    Ok(corners)
 }
 
 /// The collection as read: its `cofre` member, and its features read one
@@ -493,7 +569,7 @@ fn read_collection(text: &str) -> Result<Collection, GeoJsonError> {
                 // comes first) but not read.
                 if let Ok(list) = &mut read {
                     match read_feature(index, &feature) {
-                        Ok(r) => list.push(r),
+                        Ok(r) => list.extend(r),
                         Err(e) => read = Err(e),
                     }
                 }

@@ -566,7 +566,7 @@ fn bad_geojson_is_refused_naming_the_feature() {
         (doc(&[region.into(), uav("u1", 10.0, -91.0)]), vec!["features[1]", "latitude -91"]),
         (
             doc(&[r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "MultiPolygon", "coordinates": []}}"#.into()]),
-            vec!["features[0]", "MultiPolygon", "one Polygon feature per region"],
+            vec!["features[0]", "MultiPolygon with no parts"],
         ),
         (
             doc(&[r#"{"type": "Feature", "properties": {"role": "region"}, "geometry": {"type": "Polygon", "coordinates": [[[10.0, 50.0], [10.1, 50.0], [10.1, 50.1], [10.0, 50.0]], [[10.01, 50.01], [10.02, 50.01], [10.02, 50.02], [10.01, 50.01]]]}}"#.into()]),

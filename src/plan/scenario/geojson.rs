@@ -433,9 +433,13 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
             return Err(fail(
                 &name,
                 FeatureProblem::Geometry {
-                    expected: "Polygon",
+                    expected: "Polygon or MultiPolygon",
                     found: other.type_name(),
-                    hint: "",
+                    hint: if matches!(other, GeometryValue::MultiPolygon { .. }) {
+                        " with no parts"
+                    } else {
+                        ""
+                    },
                 },
             ));
         }

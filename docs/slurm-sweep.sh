@@ -1,8 +1,9 @@
 #!/bin/bash
 # A cofre sweep over a Slurm cluster: one array task per slice, then one
-# merge job. From the folder where the results should land:
+# merge job. From the repository's root (the default sweep's config path is
+# relative to where you submit; the results land there too):
 #     jobid=$(sbatch --parsable docs/slurm-sweep.sh)
-#     sbatch --dependency=afterok:$jobid --wrap \
+#     sbatch --dependency=afterok:${jobid%%;*} --wrap \
 #         'cofre experiment --merge sweep-parts/part-* --out sweep-results'
 # Each task runs slice I of N (instance i of the sweep is in slice i mod N + 1,
 # so every slice gets a share of every cell); `--merge` checks that every
@@ -12,16 +13,19 @@
 #
 # What to change for your cluster: the #SBATCH lines below (or the same
 # options on sbatch's command line, which win): --partition, --array
-# (the number of slices), --cpus-per-task, --mem, --time. Two environment
-# variables (pass them with sbatch --export=ALL,NAME=value):
+# (1-N for N slices: tasks are numbered from 1), --cpus-per-task, --mem,
+# --time. Environment variables (pass them with sbatch
+# --export=ALL,NAME=value,…; give paths absolute to submit from elsewhere):
 #     COFRE             the cofre binary (default: `cofre` on the PATH)
 #     COFRE_SWEEP_ARGS  the sweep (default: --config docs/dense-sweep.toml)
+#     COFRE_SHARDS      the number of slices (default: the array's size)
 # A task that failed or was cancelled leaves its slice missing: --merge
-# refuses and names it. Resubmit only those slices, keeping the number of
-# slices (an array of two tasks would otherwise cut the sweep in two), e.g.
-# slices 3 and 7 of 16:
-#     sbatch --array=3,7 --export=ALL,COFRE_SHARDS=16 docs/slurm-sweep.sh
-# then merge again.
+# refuses and names it. Resubmit only those slices with the same sweep and
+# the same number of slices (an array of two tasks would otherwise cut the
+# sweep in two), e.g. slices 3 and 7 of 16:
+#     sbatch --array=3,7 --export=ALL,COFRE_SHARDS=16,COFRE=…,COFRE_SWEEP_ARGS=… docs/slurm-sweep.sh
+# (repeating the COFRE and COFRE_SWEEP_ARGS first given, if any), then
+# merge again.
 # scripts/slurm-selftest runs this script on a one-node Slurm made on the
 # spot and checks the merge against a single-machine run.
 #SBATCH --job-name=cofre-sweep

@@ -164,3 +164,94 @@ fn what_a_multi_geometry_cannot_be_is_refused_by_feature() {
     sb.cofre(&["layout", "far.geojson"])
         .assert_bad_input(&["features[0] (region \"field\")", "[1][0][3]"]);
 }
+
+/// Found by a review: every refusal of a part names the part, its path,
+/// or its feature, and stays bounded.
+#[test]
+fn a_parts_faults_are_named_by_part_and_bounded() {
+    let sb = Sandbox::new();
+    let region_with = |geometry: Value, id: Option<&str>| {
+        field_with(|fs| {
+            let region = of_role(fs, "region").next().unwrap();
+            region["geometry"] = geometry;
+            match id {
+                Some(id) => region["properties"]["id"] = json!(id),
+                None => {
+                    region["properties"].as_object_mut().unwrap().remove("id");
+                }
+            }
+        })
+    };
+    let field: Value = serde_json::from_str(FIELD).unwrap();
+    let outer = field["features"][0]["geometry"]["coordinates"].clone();
+    // A corner beyond 50 km in part 2: named at its path in the part.
+    let mut far = outer.clone();
+    far[0][2] = json!([3.0, 48.3]);
+    let far_part = far.clone();
+    // The frame fixed at the field, so that only that corner is far.
+    let mut v: Value = serde_json::from_str(&region_with(
+        json!({"type": "MultiPolygon", "coordinates": [outer.clone(), far]}),
+        Some("a"),
+    ))
+    .unwrap();
+    v["cofre"]["frame"] = json!({"longitude": 1.637, "latitude": 48.31, "height": 0});
+    sb.write("far.geojson", &v.to_string());
+    sb.cofre(&["layout", "far.geojson"]).assert_bad_input(&[
+        "features[0] part 2 (region \"a-2\")",
+        "coordinates[1][0][2]",
+    ]);
+    // A part of two corners.
+    let short = json!([[[1.6, 48.3], [1.61, 48.3]]]);
+    sb.write(
+        "short.geojson",
+        &region_with(
+            json!({"type": "MultiPolygon", "coordinates": [outer.clone(), short]}),
+            Some("a"),
+        ),
+    );
+    sb.cofre(&["layout", "short.geojson"])
+        .assert_bad_input(&["part 2 of the MultiPolygon has 2 corners"]);
+    // An empty id is refused, as on a Polygon.
+    sb.write(
+        "empty.geojson",
+        &region_with(
+            json!({"type": "MultiPolygon", "coordinates": [outer.clone(), outer.clone()]}),
+            Some(""),
+        ),
+    );
+    let run = sb.cofre(&["layout", "empty.geojson"]);
+    assert_eq!(run.code, 2, "{}", run.stdout);
+    // A long id is cut in the parts' names.
+    let long = "x".repeat(5000);
+    sb.write(
+        "long.geojson",
+        &region_with(
+            json!({"type": "MultiPolygon", "coordinates": [outer.clone(), far_part]}),
+            Some(&long),
+        ),
+    );
+    let run = sb.cofre(&["layout", "long.geojson"]);
+    assert_eq!(run.code, 2);
+    assert!(run.stderr.len() < 600, "{} bytes", run.stderr.len());
+    // More parts than a scenario may have regions: refused at once, by feature.
+    let tiny = json!([[[1.6, 48.3], [1.6001, 48.3], [1.6, 48.3001]]]);
+    let many = vec![tiny; 1001];
+    sb.write(
+        "many.geojson",
+        &region_with(json!({"type": "MultiPolygon", "coordinates": many}), None),
+    );
+    sb.cofre(&["layout", "many.geojson"]).assert_bad_input(&[
+        "features[0] (region)",
+        "1001 parts",
+        "limit of 1000",
+    ]);
+    // An empty MultiPoint UAV is not "of several points".
+    let none = field_with(|fs| {
+        let uav = of_role(fs, "uav").next().unwrap();
+        uav["geometry"] = json!({"type": "MultiPoint", "coordinates": []});
+    });
+    sb.write("none.geojson", &none);
+    let run = sb.cofre(&["plan", "none.geojson"]);
+    run.assert_bad_input(&["features[2] (uav \"u1\")", "MultiPoint"]);
+    assert!(!run.stderr.contains("several"), "{}", run.stderr);
+}

@@ -138,6 +138,13 @@ pub enum FeatureProblem {
     /// A part of a MultiPolygon with holes: the part (from 1), the holes.
     #[error("geometry: part {0} of the MultiPolygon has {1} holes; regions cannot have holes")]
     PartHoles(usize, usize),
+    /// A part of a MultiPolygon with fewer than three corners: the part
+    /// (from 1), its corners.
+    #[error("geometry: part {0} of the MultiPolygon has {1} corners; a polygon needs at least 3")]
+    PartTooFewCorners(usize, usize),
+    /// A MultiPolygon of more parts than a scenario may have regions.
+    #[error("geometry: a MultiPolygon of {0} parts, more than the limit of {limit} regions", limit = super::MAX_REGIONS)]
+    TooManyParts(usize),
     /// A ring of fewer than three distinct corners.
     #[error("geometry: the ring has {0} corners; a polygon needs at least 3")]
     TooFewCorners(usize),
@@ -269,6 +276,10 @@ struct Read {
     sensing_range: Option<f64>,
     /// Corners (or the one point), `[longitude, latitude]`.
     places: Vec<[f64; 2]>,
+    /// Where they sit in `geometry.coordinates`: each corner `k` at
+    /// `{at}[0][k]` for a ring (`at` the part, `[2]`, in a MultiPolygon,
+    /// else empty); a point at `at` itself (`[0]` in a MultiPoint).
+    at: String,
 }
 
 /// A string property, or the feature's own id for `id`.
@@ -308,6 +319,18 @@ fn place(position: &geojson::Position, at: String) -> Result<[f64; 2], FeaturePr
     Ok([lon, lat])
 }
 
+/// An id as a feature's name shows it: quoted, escaped, and cut at 64
+/// characters as the fields' own messages cut ids (a long one stays one
+/// line).
+fn quoted_id(id: &str) -> String {
+    if id.chars().count() > 64 {
+        let head: String = id.chars().take(64).collect();
+        format!("{head:?}…")
+    } else {
+        format!("{id:?}")
+    }
+}
+
 /// Reads one feature: one [`Read`], or one per part of a several-part
 /// region MultiPolygon.
 fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonError> {
@@ -325,12 +348,7 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
     };
     let id = string_property(feature, "id").map_err(|p| fail(&name, p))?;
     name = match &id {
-        // Cut as the fields' own messages cut ids: a long one stays one line.
-        Some(id) if id.chars().count() > 64 => {
-            let head: String = id.chars().take(64).collect();
-            format!("{name} ({} {head:?}…)", role.name())
-        }
-        Some(id) => format!("{name} ({} {id:?})", role.name()),
+        Some(id) => format!("{name} ({} {})", role.name(), quoted_id(id)),
         None => format!("{name} ({})", role.name()),
     };
     let layout = match feature.property("layout") {
@@ -375,17 +393,20 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
         .ok_or_else(|| fail(&name, FeatureProblem::NoGeometry))?;
     // One ring of corners per part: a Polygon is one part, a MultiPolygon
     // (as QGIS and ogr2ogr write fields) one or several.
-    let parts: Vec<Vec<[f64; 2]>> = match (role, &geometry.value) {
+    // Each with its path in `coordinates`.
+    let parts: Vec<(String, Vec<[f64; 2]>)> = match (role, &geometry.value) {
         (Role::Uav, GeometryValue::Point { coordinates }) => {
-            vec![vec![
-                place(coordinates, String::new()).map_err(|p| fail(&name, p))?,
-            ]]
+            vec![(
+                String::new(),
+                vec![place(coordinates, String::new()).map_err(|p| fail(&name, p))?],
+            )]
         }
         // ogr2ogr's `-nlt PROMOTE_TO_MULTI` writes every point so.
         (Role::Uav, GeometryValue::MultiPoint { coordinates }) if coordinates.len() == 1 => {
-            vec![vec![
-                place(&coordinates[0], "[0]".into()).map_err(|p| fail(&name, p))?,
-            ]]
+            vec![(
+                "[0]".into(),
+                vec![place(&coordinates[0], "[0]".into()).map_err(|p| fail(&name, p))?],
+            )]
         }
         (Role::Uav, other) => {
             return Err(fail(
@@ -393,7 +414,8 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
                 FeatureProblem::Geometry {
                     expected: "Point",
                     found: other.type_name(),
-                    hint: if matches!(other, GeometryValue::MultiPoint { .. }) {
+                    hint: if matches!(other, GeometryValue::MultiPoint { coordinates } if coordinates.len() > 1)
+                    {
                         " of several points (give one feature per UAV)"
                     } else {
                         ""
@@ -402,7 +424,10 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
             ));
         }
         (_, GeometryValue::Polygon { coordinates }) => {
-            vec![ring(coordinates, "").map_err(|p| fail(&name, p))?]
+            vec![(
+                String::new(),
+                ring(coordinates, "").map_err(|p| fail(&name, p))?,
+            )]
         }
         (Role::Area, GeometryValue::MultiPolygon { coordinates }) if coordinates.len() > 1 => {
             return Err(fail(
@@ -414,17 +439,27 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
                 },
             ));
         }
+        (_, GeometryValue::MultiPolygon { coordinates })
+            if coordinates.len() > super::MAX_REGIONS =>
+        {
+            return Err(fail(&name, FeatureProblem::TooManyParts(coordinates.len())));
+        }
         (_, GeometryValue::MultiPolygon { coordinates }) if !coordinates.is_empty() => {
             let several = coordinates.len() > 1;
             coordinates
                 .iter()
                 .enumerate()
                 .map(|(k, polygon)| {
-                    ring(polygon, &format!("[{k}]")).map_err(|p| match p {
-                        // Say which part has the holes.
+                    let at = format!("[{k}]");
+                    let corners = ring(polygon, &at).map_err(|p| match p {
+                        // Say which part.
                         FeatureProblem::Holes(n) if several => FeatureProblem::PartHoles(k + 1, n),
+                        FeatureProblem::TooFewCorners(n) if several => {
+                            FeatureProblem::PartTooFewCorners(k + 1, n)
+                        }
                         p => p,
-                    })
+                    })?;
+                    Ok((at, corners))
                 })
                 .collect::<Result<_, _>>()
                 .map_err(|p| fail(&name, p))?
@@ -453,10 +488,11 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
         speed,
         sensing_range,
         places: Vec::new(),
+        at: String::new(),
     };
     if parts.len() == 1 {
-        let places = parts.into_iter().next().expect("one part");
-        return Ok(vec![Read { places, ..base }]);
+        let (at, places) = parts.into_iter().next().expect("one part");
+        return Ok(vec![Read { places, at, ..base }]);
     }
     // A several-part region: one region per part, `ID-1`, `ID-2`, … (or
     // named by its place, as a region without an id is).
@@ -464,16 +500,24 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
     Ok(parts
         .into_iter()
         .enumerate()
-        .map(|(k, places)| {
-            let id = base.id.as_ref().map(|id| format!("{id}-{}", k + 1));
+        .map(|(k, (at, places))| {
+            // An empty id stays empty, to be refused as any empty id is.
+            let id = base.id.as_ref().map(|id| {
+                if id.is_empty() {
+                    String::new()
+                } else {
+                    format!("{id}-{}", k + 1)
+                }
+            });
             let name = match &id {
-                Some(id) => format!("{feature_name} part {} (region {id:?})", k + 1),
+                Some(id) => format!("{feature_name} part {} (region {})", k + 1, quoted_id(id)),
                 None => format!("{feature_name} part {} (region)", k + 1),
             };
             Read {
                 name,
                 id,
                 places,
+                at,
                 ..base.clone()
             }
         })
@@ -784,9 +828,9 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
                         feature: r.name.clone(),
                         problem: FeatureProblem::TooFar {
                             at: if r.role == Role::Uav {
-                                String::new()
+                                r.at.clone()
                             } else {
-                                format!("[0][{k}]")
+                                format!("{}[0][{k}]", r.at)
                             },
                             longitude: lon,
                             latitude: lat,

@@ -123,9 +123,18 @@ impl Scenario {
     ///
     /// # Errors
     /// The first [`Invalidity`].
-    pub fn new(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
+    pub fn new(file: ScenarioFile) -> Result<Scenario, Invalidity> {
+        Scenario::built(file, ScenarioFile::validated_terrain)
+    }
+
+    /// `file` with its sensor resolved and its terrain as `terrain`
+    /// validates and builds it.
+    fn built(
+        mut file: ScenarioFile,
+        terrain: impl FnOnce(&ScenarioFile) -> Result<Terrain, Invalidity>,
+    ) -> Result<Scenario, Invalidity> {
         file.resolve_sensor().map_err(Invalidity::Sensor)?;
-        let terrain = file.validated_terrain()?;
+        let terrain = terrain(&file)?;
         let sensing_range = file
             .sensing_range
             .expect("a resolved scenario has a sensing range");
@@ -154,19 +163,12 @@ impl Scenario {
     /// assert!(Scenario::new(file.clone()).is_err());
     /// assert_eq!(Scenario::for_layout(file).unwrap().positions().len(), 4);
     /// ```
-    pub fn for_layout(mut file: ScenarioFile) -> Result<Scenario, Invalidity> {
-        file.resolve_sensor().map_err(Invalidity::Sensor)?;
+    pub fn for_layout(file: ScenarioFile) -> Result<Scenario, Invalidity> {
         // The fleet's size and places do not stop it, and nothing is spent
         // on what a too small fleet would need; its data (ids, numbers)
         // are checked as ever: a file with a bad id is a bad file.
-        let terrain = file.validated_terrain_but(Invalidity::is_the_fleets, false)?;
-        let sensing_range = file
-            .sensing_range
-            .expect("a resolved scenario has a sensing range");
-        Ok(Scenario {
-            file,
-            sensing_range,
-            terrain,
+        Scenario::built(file, |f| {
+            f.validated_terrain_but(Invalidity::is_the_fleets, false)
         })
     }
 

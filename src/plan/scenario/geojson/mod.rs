@@ -457,6 +457,15 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
         })
     };
     let several = regions.len() > 1;
+    // The ids the features write, each with the first feature writing it:
+    // one look-up per unnamed region, not a scan (100,000 unnamed parts
+    // took minutes).
+    let mut named: std::collections::HashMap<&str, &Read> = std::collections::HashMap::new();
+    for r in &regions {
+        if let Some(id) = r.id.as_deref() {
+            named.entry(id).or_insert(*r);
+        }
+    }
     let mut outlines = Vec::new();
     for (k, r) in regions.iter().enumerate() {
         let id = match &r.id {
@@ -464,7 +473,7 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
             None if several => {
                 let id = format!("r{}", k + 1);
                 // The blame is this feature's: the other wrote its id.
-                if let Some(other) = regions.iter().find(|o| o.id.as_deref() == Some(&id)) {
+                if let Some(other) = named.get(id.as_str()) {
                     return Err(GeoJsonError::Feature {
                         feature: r.name.clone(),
                         problem: FeatureProblem::PlaceNameTaken {

@@ -208,11 +208,6 @@ fn target_path(target: &ExportTarget) -> String {
     }
 }
 
-/// `one` for 1, `many` otherwise.
-fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
-    if n == 1 { one } else { many }
-}
-
 /// Where the export's files go.
 enum Place<'a> {
     /// `-o FILE`: the first file (the flight file), not the index.

@@ -111,7 +111,7 @@ pub(super) fn run(console: &Console, c: &LayoutConfig) -> Result<Outcome> {
         text.push_str(&format!(
             "positions: {} to fill, {fleet} {}{}; with every region's layout: {}\n",
             positions.len(),
-            if fleet == 1 { "UAV" } else { "UAVs" },
+            plural(fleet, "UAV", "UAVs"),
             if fleet < positions.len() {
                 " (too few to plan)"
             } else {

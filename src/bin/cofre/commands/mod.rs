@@ -171,6 +171,11 @@ fn load(
     Err(edited.into())
 }
 
+/// `one` for 1, `many` otherwise.
+fn plural(n: usize, one: &'static str, many: &'static str) -> &'static str {
+    if n == 1 { one } else { many }
+}
+
 /// Says on standard error which regions got `steiner` because they name
 /// no layout and cannot carry the default diagonals (one line each).
 fn note_defaulted_layouts(console: &Console, scenario: &Scenario) -> Result<()> {

@@ -30,6 +30,11 @@ pub(super) struct Line {
     /// The magnitude of the line's coordinates and arcs, for the rounding
     /// slack of [`Line::bound`].
     pub(super) extent: f64,
+    /// How far from the line its positions may lie (0 for a layout edge,
+    /// whose positions are on it; a strip's half-width for points in the
+    /// plane, [`point_auction`]): the walk measures a UAV's height above
+    /// the line less this, so that `√(h² + gap²)` stays a lower bound.
+    pub(super) width: f64,
     /// Per node: least price, least price + arc, least price − arc, and the
     /// arcs of its first and last positions (empty nodes: infinite minima).
     pub(super) nodes: Vec<Node>,
@@ -60,6 +65,7 @@ impl Line {
             prices: vec![0.0; count],
             size,
             extent,
+            width: 0.0,
             nodes: vec![
                 Node {
                     min: [f64::INFINITY; 3],

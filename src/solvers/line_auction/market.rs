@@ -119,12 +119,14 @@ impl Market<'_> {
             offer(&mut top, o as usize, p);
         }
         stack.clear();
-        // The UAV's (arc, height) in a line's frame.
+        // The UAV's (arc, height) in a line's frame; the height less the
+        // line's width (0 on a layout edge: the height itself), a lower
+        // bound on its height above any of the line's positions.
         let frame = |line: &Line| {
             let (ox, oy) = (u.x - line.start.x, u.y - line.start.y);
             (
                 ox * line.dir.0 + oy * line.dir.1,
-                (ox * line.dir.1 - oy * line.dir.0).abs(),
+                ((ox * line.dir.1 - oy * line.dir.0).abs() - line.width).max(0.0),
             )
         };
         let range = |l: usize| match self.within {

@@ -78,6 +78,7 @@ mod index;
 mod line;
 mod market;
 mod order;
+mod points;
 mod recall;
 mod screen;
 mod track;
@@ -89,6 +90,7 @@ use index::*;
 use line::*;
 use market::*;
 use order::*;
+pub use points::point_auction;
 use rayon::prelude::*;
 use recall::*;
 use screen::*;
@@ -179,18 +181,53 @@ fn auction_in_order(
     check: bool,
     original: Vec<u32>,
 ) -> Result<(AuctionResult, [usize; 3]), LapError> {
-    let (n, k) = (instance.positions.len(), instance.starts.len());
+    let (tracks, leaves) = tracks(instance);
+    let lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
+    let points = instance.positions.iter().map(|p| p.point).collect();
+    let lined = Lined {
+        starts: instance.starts,
+        points,
+        lines,
+        leaves,
+    };
+    auction_on_lines(lined, within, check, original, 1e-9)
+}
+
+/// What an auction runs on: the UAVs' starts, the positions' points, the
+/// lines holding them, and each position's (line, leaf) places.
+struct Lined<'a> {
+    starts: &'a [Point],
+    points: Vec<Point>,
+    lines: Vec<Line>,
+    leaves: Vec<Vec<(usize, usize)>>,
+}
+
+/// The auction of [`auction_in_order`] over any lines (a layout's edges,
+/// or the strips of [`point_auction`]), its scale (from which ε starts and
+/// to which the final ε is relative) at least `scale_floor`.
+fn auction_on_lines(
+    lined: Lined<'_>,
+    within: Option<&[Vec<(u32, u32)>]>,
+    check: bool,
+    original: Vec<u32>,
+    scale_floor: f64,
+) -> Result<(AuctionResult, [usize; 3]), LapError> {
+    let Lined {
+        starts,
+        points,
+        lines,
+        leaves,
+    } = lined;
+    let (n, k) = (points.len(), starts.len());
     if k < n {
         return Err(LapError::TooFewColumns {
             rows: n,
             columns: k,
         });
     }
-    for p in instance.starts {
+    for p in starts {
         assert!(p.x.is_finite() && p.y.is_finite(), "non-finite start {p:?}");
     }
-    let (tracks, leaves) = tracks(instance);
-    let lines: Vec<Line> = tracks.into_iter().map(Line::new).collect();
     let index = LineIndex::new(&lines);
     let mut place_start = Vec::with_capacity(n + 1);
     let mut places = Vec::with_capacity(n);
@@ -204,13 +241,10 @@ fn auction_in_order(
         first_bids[o as usize] = i;
     }
     let mut market = Market {
-        starts: original
-            .iter()
-            .map(|&o| instance.starts[o as usize])
-            .collect(),
+        starts: original.iter().map(|&o| starts[o as usize]).collect(),
         original,
         first_bids,
-        points: instance.positions.iter().map(|p| p.point).collect(),
+        points,
         lines,
         index,
         place_start,
@@ -247,7 +281,7 @@ fn auction_in_order(
             .into_iter()
             .filter(|m| m.is_finite())
             .fold((0.0, 0usize), |(s, c), m| (s + m, c + 1));
-        (sum / count.max(1) as f64).max(1e-9)
+        (sum / count.max(1) as f64).max(scale_floor)
     };
     let final_epsilon = TARGET_GAP * scale / 2.0;
     let mut epsilon = scale * 2.0;
@@ -284,7 +318,7 @@ fn auction_in_order(
     let total: f64 = column_of_row
         .iter()
         .enumerate()
-        .map(|(p, &i)| cost(market.points[p], instance.starts[i]))
+        .map(|(p, &i)| cost(market.points[p], starts[i]))
         .sum();
     // Square dual: Σ minima − Σ prices (idle objects cost 0).
     let dual = minima.iter().sum::<f64>() - market.price.iter().sum::<f64>();

@@ -145,7 +145,16 @@ fn hopcroft_karp(adjacency: &[Vec<u32>], columns: usize) -> usize {
 /// ```
 pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
     let rows: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
-    let columns = instance.starts;
+    let column_of_row = bottleneck_points(&rows, instance.starts)?;
+    Ok(Assignment::from_hosts(
+        &column_of_row,
+        instance.starts.len(),
+    ))
+}
+
+/// [`bottleneck`] on bare points: the column (start) serving each row
+/// (target).
+fn bottleneck_points(rows: &[Point], columns: &[Point]) -> Result<Vec<usize>, LapError> {
     if columns.len() < rows.len() {
         return Err(LapError::TooFewColumns {
             rows: rows.len(),
@@ -153,11 +162,7 @@ pub fn bottleneck(instance: &Instance<'_>) -> Result<Assignment, LapError> {
         });
     }
     let threshold = least_threshold(rows.len(), columns.len(), &|r, c| cost(rows[r], columns[c]));
-    let solution = assign(&rows, columns, threshold)?;
-    Ok(Assignment::from_hosts(
-        &solution.column_of_row,
-        columns.len(),
-    ))
+    Ok(assign(rows, columns, threshold)?.column_of_row)
 }
 
 /// The least pair weight `w` such that every row `0..n` can be matched to
@@ -217,16 +222,45 @@ fn least_threshold(n: usize, m: usize, weight: &(dyn Fn(usize, usize) -> f64 + S
 /// assert_eq!(a.fates[2], Fate::Idle);
 /// ```
 pub fn makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignment, LapError> {
-    let columns = instance.starts;
+    let rows: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
+    let column_of_row = makespan_points(&rows, instance.starts, speeds)?;
+    Ok(Assignment::from_hosts(
+        &column_of_row,
+        instance.starts.len(),
+    ))
+}
+
+/// [`makespan`] on bare points: the start serving each target (`rows`
+/// the targets, `columns` the starts, `speeds[j]` start `j`'s speed), by
+/// the same dense search (`O(n·k)` memory).
+///
+/// # Errors
+/// [`LapError::TooFewColumns`] for fewer starts than targets.
+///
+/// # Panics
+/// When `speeds` does not have one positive speed per start.
+///
+/// # Examples
+/// ```
+/// use cofre::geometry::Point;
+/// use cofre::solvers::bottleneck::makespan_points;
+/// let targets = [Point::new(100.0, 0.0), Point::new(100.0, 100.0)];
+/// let starts = [Point::new(90.0, 10.0), Point::new(0.0, 50.0), Point::new(95.0, 60.0)];
+/// assert_eq!(makespan_points(&targets, &starts, &[1.0, 50.0, 1.0]).unwrap(), vec![0, 1]);
+/// ```
+pub fn makespan_points(
+    rows: &[Point],
+    columns: &[Point],
+    speeds: &[f64],
+) -> Result<Vec<usize>, LapError> {
     assert_eq!(speeds.len(), columns.len(), "one speed per UAV");
     assert!(
         speeds.iter().all(|v| v.is_finite() && *v > 0.0),
         "speeds must be positive"
     );
     if speeds.windows(2).all(|w| w[0] == w[1]) {
-        return bottleneck(instance);
+        return bottleneck_points(rows, columns);
     }
-    let rows: Vec<Point> = instance.positions.iter().map(|p| p.point).collect();
     let (n, m) = (rows.len(), columns.len());
     if m < n {
         return Err(LapError::TooFewColumns {
@@ -246,6 +280,5 @@ pub fn makespan(instance: &Instance<'_>, speeds: &[f64]) -> Result<Assignment, L
             }
         })
         .collect();
-    let column_of_row = super::lap::assign_costs(n, m, |r, c| capped[r * m + c])?;
-    Ok(Assignment::from_hosts(&column_of_row, m))
+    super::lap::assign_costs(n, m, |r, c| capped[r * m + c])
 }

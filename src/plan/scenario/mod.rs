@@ -47,6 +47,7 @@ mod file;
 pub mod geojson;
 mod invalid;
 mod sensor;
+pub mod sizing;
 mod validate;
 
 pub use file::{Outline, ParseError, RegionError, ScenarioFile, Uav};
@@ -530,15 +531,38 @@ impl Loaded {
     /// # Errors
     /// [`ScenarioError`]: the file cannot be read or parsed.
     pub fn read(path: &Path) -> Result<Loaded, ScenarioError> {
-        let shown = path.display().to_string();
         let text = read_text(path)?;
-        let is_geojson = path
+        let geojson_name = path
             .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("geojson"))
-            || geojson::is_geojson(&text);
-        if is_geojson {
+            .is_some_and(|e| e.eq_ignore_ascii_case("geojson"));
+        Loaded::parse(&path.display().to_string(), &text, geojson_name)
+    }
+
+    /// Parses scenario text read from `shown` (the name errors use): GeoJSON
+    /// when it is a GeoJSON object ([`geojson::is_geojson`]), cofre's JSON
+    /// otherwise, without validating it.
+    ///
+    /// # Errors
+    /// [`ScenarioError`]: the text cannot be parsed.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::plan::scenario::Loaded;
+    /// let text = r#"{"region": {"width": 100, "height": 100}, "sensing_range": 30,
+    ///     "uavs": [{"id": "a", "x": 1, "y": 2}]}"#;
+    /// let loaded = Loaded::from_text("inline", text).unwrap();
+    /// assert_eq!(loaded.path, "inline");
+    /// assert!(loaded.validate_for_layout().is_ok());
+    /// ```
+    pub fn from_text(shown: &str, text: &str) -> Result<Loaded, ScenarioError> {
+        Loaded::parse(shown, text, false)
+    }
+
+    fn parse(shown: &str, text: &str, geojson_name: bool) -> Result<Loaded, ScenarioError> {
+        let shown = shown.to_string();
+        if geojson_name || geojson::is_geojson(text) {
             let drawn =
-                geojson::scenario_from_geojson(&text).map_err(|error| ScenarioError::GeoJson {
+                geojson::scenario_from_geojson(text).map_err(|error| ScenarioError::GeoJson {
                     path: shown.clone(),
                     error,
                 })?;
@@ -548,7 +572,7 @@ impl Loaded {
                 drawn: Some(drawn),
             })
         } else {
-            let file = ScenarioFile::from_json(&text).map_err(|error| ScenarioError::Parse {
+            let file = ScenarioFile::from_json(text).map_err(|error| ScenarioError::Parse {
                 path: shown.clone(),
                 error,
             })?;

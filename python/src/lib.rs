@@ -213,7 +213,7 @@ fn points(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Point>> {
         .map_err(|e| bad(format!("{name}: {e}")))?;
     let shape = array.shape().to_vec();
     let empty = shape.len() == 1 && shape[0] == 0;
-    if !(shape.len() == 2 && shape[1] == 2) && !empty {
+    if !(empty || shape.len() == 2 && shape[1] == 2) {
         return Err(bad(format!(
             "{name}: expected an (n, 2) array of points, got shape {shape:?}"
         )));
@@ -272,6 +272,9 @@ fn speeds_of(obj: &Bound<'_, PyAny>, count: usize) -> PyResult<Vec<f64>> {
     Ok(values)
 }
 
+/// `(row_ind, col_ind)`, as SciPy's `linear_sum_assignment` returns them.
+type Indices<'py> = (Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>);
+
 /// The least-total (or least-makespan) assignment of UAVs to positions in
 /// the plane, returned as SciPy's `linear_sum_assignment` returns it for
 /// the cost matrix `cdist(uavs, positions)`.
@@ -283,7 +286,7 @@ fn assign<'py>(
     positions: &Bound<'py, PyAny>,
     speeds: Option<&Bound<'py, PyAny>>,
     objective: &str,
-) -> PyResult<(Bound<'py, PyArray1<i64>>, Bound<'py, PyArray1<i64>>)> {
+) -> PyResult<Indices<'py>> {
     let objective: Objective = parse("objective", objective)?;
     let starts = points(uavs, "uavs")?;
     let targets = points(positions, "positions")?;

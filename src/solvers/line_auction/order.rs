@@ -15,6 +15,20 @@ pub(super) fn z_order(p: Point, lo: (f64, f64), hi: (f64, f64)) -> u64 {
     })
 }
 
+/// The least and greatest `(x, y)` of `points` (infinite, and the wrong
+/// way round, for none).
+pub(super) fn bounds<'a>(points: impl IntoIterator<Item = &'a Point>) -> ((f64, f64), (f64, f64)) {
+    let (mut lo, mut hi) = (
+        (f64::INFINITY, f64::INFINITY),
+        (f64::NEG_INFINITY, f64::NEG_INFINITY),
+    );
+    for p in points {
+        lo = (lo.0.min(p.x), lo.1.min(p.y));
+        hi = (hi.0.max(p.x), hi.1.max(p.y));
+    }
+    (lo, hi)
+}
+
 /// The UAVs in Z-order of their starts (ties by index): the market's order
 /// of UAVs, so that UAVs near each other, which outbid each other, sit near
 /// each other in memory. Nothing in the auction depends on how it numbers
@@ -22,14 +36,7 @@ pub(super) fn z_order(p: Point, lo: (f64, f64), hi: (f64, f64)) -> u64 {
 /// instance's order, and the sample of [`SAMPLE`] is taken by the
 /// instance's index.
 pub(super) fn uav_order(starts: &[Point]) -> Vec<u32> {
-    let (mut lo, mut hi) = (
-        (f64::INFINITY, f64::INFINITY),
-        (f64::NEG_INFINITY, f64::NEG_INFINITY),
-    );
-    for p in starts {
-        lo = (lo.0.min(p.x), lo.1.min(p.y));
-        hi = (hi.0.max(p.x), hi.1.max(p.y));
-    }
+    let (lo, hi) = bounds(starts);
     let count = u32::try_from(starts.len()).expect("fewer than 2³² UAVs");
     let mut order: Vec<u32> = (0..count).collect();
     order.sort_by_key(|&i| (z_order(starts[i as usize], lo, hi), i));

@@ -84,14 +84,7 @@ pub fn point_auction(starts: &[Point], targets: &[Point]) -> Result<AuctionResul
         leaves,
     };
     // The scale: at least 10⁻³ of the points' extent (see the module docs).
-    let (mut lo, mut hi) = (
-        (f64::INFINITY, f64::INFINITY),
-        (f64::NEG_INFINITY, f64::NEG_INFINITY),
-    );
-    for p in starts.iter().chain(targets) {
-        lo = (lo.0.min(p.x), lo.1.min(p.y));
-        hi = (hi.0.max(p.x), hi.1.max(p.y));
-    }
+    let (lo, hi) = bounds(starts.iter().chain(targets));
     let extent = if lo.0 <= hi.0 {
         (hi.0 - lo.0).hypot(hi.1 - lo.1)
     } else {
@@ -138,14 +131,7 @@ fn found_lines(points: &[Point]) -> (Vec<Line>, Vec<usize>) {
     let Some(nearest) = nearest_neighbours(points) else {
         return (Vec::new(), all);
     };
-    let (mut lo, mut hi) = (
-        (f64::INFINITY, f64::INFINITY),
-        (f64::NEG_INFINITY, f64::NEG_INFINITY),
-    );
-    for p in points {
-        lo = (lo.0.min(p.x), lo.1.min(p.y));
-        hi = (hi.0.max(p.x), hi.1.max(p.y));
-    }
+    let (lo, hi) = bounds(points);
     let extent = (hi.0 - lo.0).hypot(hi.1 - lo.1).max(1e-300);
     let mut groups: std::collections::HashMap<(i64, i64), Vec<usize>> =
         std::collections::HashMap::new();
@@ -227,14 +213,7 @@ fn nearest_neighbours(points: &[Point]) -> Option<Vec<usize>> {
     if n < 2 {
         return None;
     }
-    let (mut lo, mut hi) = (
-        (f64::INFINITY, f64::INFINITY),
-        (f64::NEG_INFINITY, f64::NEG_INFINITY),
-    );
-    for p in points {
-        lo = (lo.0.min(p.x), lo.1.min(p.y));
-        hi = (hi.0.max(p.x), hi.1.max(p.y));
-    }
+    let (lo, hi) = bounds(points);
     let (w, h) = (hi.0 - lo.0, hi.1 - lo.1);
     if !(w > 0.0 && h > 0.0) {
         return None;

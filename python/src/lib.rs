@@ -200,17 +200,38 @@ fn to_python(py: Python<'_>, text: &str) -> PyResult<Py<PyAny>> {
     Ok(py.import("json")?.call_method1("loads", (text,))?.unbind())
 }
 
-/// An `(n, 2)` float array of points, checked: finite, within the
-/// scenarios' bound on coordinates.
-fn points(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Point>> {
-    let py = obj.py();
-    let array = py
+/// `obj` as a float64 NumPy array (`numpy.asarray`), named `name` in errors.
+fn float_array<'py>(
+    obj: &Bound<'py, PyAny>,
+    name: &str,
+) -> PyResult<Bound<'py, numpy::PyArrayDyn<f64>>> {
+    let array = obj
+        .py()
         .import("numpy")?
         .call_method1("asarray", (obj, "float64"))
         .map_err(|e| bad(format!("{name}: not an array of numbers ({e})")))?;
-    let array = array
-        .cast::<numpy::PyArrayDyn<f64>>()
-        .map_err(|e| bad(format!("{name}: {e}")))?;
+    array
+        .cast_into::<numpy::PyArrayDyn<f64>>()
+        .map_err(|e| bad(format!("{name}: {e}")))
+}
+
+/// `obj` as `count` floats (a one-dimensional array), `each` saying what
+/// one is for in the error.
+fn one_each(obj: &Bound<'_, PyAny>, name: &str, count: usize, each: &str) -> PyResult<Vec<f64>> {
+    let array = float_array(obj, name)?;
+    if array.shape() != [count] {
+        return Err(bad(format!(
+            "{name}: expected {each} ({count}), got shape {:?}",
+            array.shape()
+        )));
+    }
+    Ok(array.readonly().as_array().iter().copied().collect())
+}
+
+/// An `(n, 2)` float array of points, checked: finite, within the
+/// scenarios' bound on coordinates.
+fn points(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Point>> {
+    let array = float_array(obj, name)?;
     let shape = array.shape().to_vec();
     let empty = shape.len() == 1 && shape[0] == 0;
     if !(empty || shape.len() == 2 && shape[1] == 2) {
@@ -246,22 +267,7 @@ fn points(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<Vec<Point>> {
 
 /// Positive speeds, one per UAV.
 fn speeds_of(obj: &Bound<'_, PyAny>, count: usize) -> PyResult<Vec<f64>> {
-    let py = obj.py();
-    let array = py
-        .import("numpy")?
-        .call_method1("asarray", (obj, "float64"))
-        .map_err(|e| bad(format!("speeds: not an array of numbers ({e})")))?;
-    let array = array
-        .cast::<numpy::PyArrayDyn<f64>>()
-        .map_err(|e| bad(format!("speeds: {e}")))?;
-    if array.shape() != [count] {
-        return Err(bad(format!(
-            "speeds: expected one speed per UAV ({count}), got shape {:?}",
-            array.shape()
-        )));
-    }
-    let readonly = array.readonly();
-    let values: Vec<f64> = readonly.as_array().iter().copied().collect();
+    let values = one_each(obj, "speeds", count, "one speed per UAV")?;
     for (i, &v) in values.iter().enumerate() {
         if !(v.is_finite() && (MIN_SPEED..=MAX_SPEED).contains(&v)) {
             return Err(bad(format!(
@@ -444,21 +450,7 @@ fn certify(
     let ranges = match radii {
         None => vec![scenario.sensing_range(); centres.len()],
         Some(r) => {
-            let py = r.py();
-            let array = py
-                .import("numpy")?
-                .call_method1("asarray", (r, "float64"))?;
-            let array = array
-                .cast::<numpy::PyArrayDyn<f64>>()
-                .map_err(|e| bad(format!("radii: {e}")))?;
-            if array.shape() != [centres.len()] {
-                return Err(bad(format!(
-                    "radii: expected one per point ({}), got shape {:?}",
-                    centres.len(),
-                    array.shape()
-                )));
-            }
-            let values: Vec<f64> = array.readonly().as_array().iter().copied().collect();
+            let values = one_each(r, "radii", centres.len(), "one per point")?;
             if let Some((i, v)) = values
                 .iter()
                 .enumerate()

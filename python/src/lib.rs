@@ -343,24 +343,18 @@ fn assign<'py>(
     Ok((PyArray1::from_vec(py, rows), PyArray1::from_vec(py, cols)))
 }
 
-/// The solver for `objective` and `solver`, as `cofre plan` chooses it.
+/// The solver for `objective` and `solver`, as `cofre plan` chooses it
+/// ([`Solver::for_objective`]).
 fn solver_for(objective: Option<&str>, solver: Option<&str>) -> PyResult<Solver> {
     let objective: Option<Objective> = objective.map(|o| parse("objective", o)).transpose()?;
     let solver: Option<Solver> = solver.map(|s| parse("solver", s)).transpose()?;
-    Ok(match (objective, solver) {
-        (None | Some(Objective::Distance), None) => Solver::DEFAULT,
-        (Some(Objective::Distance), Some(Solver::Bottleneck)) => {
-            return Err(bad(
-                "objective=\"distance\": solver=\"bottleneck\" minimises the time to form; use optimal, greedy, ilp or capt",
-            ));
-        }
-        (None | Some(Objective::Distance), Some(s)) => s,
-        (Some(Objective::Makespan), None | Some(Solver::Bottleneck)) => Solver::Bottleneck,
-        (Some(Objective::Makespan), Some(s)) => {
-            return Err(bad(format!(
-                "objective=\"makespan\": solved by bottleneck; solver=\"{s}\" minimises distance"
-            )));
-        }
+    Solver::for_objective(objective, solver).map_err(|s| match s {
+        Solver::Bottleneck => bad(
+            "objective=\"distance\": solver=\"bottleneck\" minimises the time to form; use optimal, greedy, ilp or capt",
+        ),
+        s => bad(format!(
+            "objective=\"makespan\": solved by bottleneck; solver=\"{s}\" minimises distance"
+        )),
     })
 }
 
@@ -381,17 +375,13 @@ fn plan(
 ) -> PyResult<Py<PyAny>> {
     let solver = solver_for(objective, solver)?;
     let asked: Option<Timing> = timing.map(|t| parse("timing", t)).transpose()?;
-    let timing = match (solver.timing(), asked) {
-        (Some(fixed), Some(t)) if fixed != t => {
-            return Err(bad(format!(
-                "timing=\"{}\": solver \"{solver}\" flies {} only",
-                t.name(),
-                fixed.name()
-            )));
-        }
-        (Some(fixed), _) => fixed,
-        (None, t) => t.unwrap_or(Timing::SameSpeed),
-    };
+    let timing = solver.timing_for(asked).map_err(|fixed| {
+        bad(format!(
+            "timing=\"{}\": solver \"{solver}\" flies {} only",
+            asked.expect("a timing was asked for").name(),
+            fixed.name()
+        ))
+    })?;
     let mode: Deconfliction = match deconflict {
         Some(d) => parse("deconflict", d)?,
         None => DeconflictOptions::default().mode,

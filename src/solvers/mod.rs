@@ -215,6 +215,56 @@ impl Solver {
         }
     }
 
+    /// The solver `cofre plan` runs for an objective and a solver, either
+    /// or both asked for: the solver asked for when no objective is (any,
+    /// `bottleneck` included) or when it serves the objective; otherwise the
+    /// default (`optimal`) for distance and `bottleneck` for makespan.
+    ///
+    /// # Errors
+    /// The solver asked for, when it minimises the other objective asked
+    /// for (`bottleneck` for distance, any other for makespan).
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::solvers::{Objective, Solver};
+    /// assert_eq!(Solver::for_objective(None, None), Ok(Solver::Optimal));
+    /// assert_eq!(Solver::for_objective(Some(Objective::Makespan), None), Ok(Solver::Bottleneck));
+    /// assert_eq!(Solver::for_objective(None, Some(Solver::Bottleneck)), Ok(Solver::Bottleneck));
+    /// assert_eq!(Solver::for_objective(Some(Objective::Makespan), Some(Solver::Greedy)), Err(Solver::Greedy));
+    /// ```
+    pub fn for_objective(
+        objective: Option<Objective>,
+        solver: Option<Solver>,
+    ) -> Result<Solver, Solver> {
+        match (objective, solver) {
+            (None | Some(Objective::Distance), None) => Ok(Solver::DEFAULT),
+            (Some(Objective::Distance), Some(Solver::Bottleneck)) => Err(Solver::Bottleneck),
+            (None | Some(Objective::Distance), Some(s)) => Ok(s),
+            (Some(Objective::Makespan), None | Some(Solver::Bottleneck)) => Ok(Solver::Bottleneck),
+            (Some(Objective::Makespan), Some(s)) => Err(s),
+        }
+    }
+
+    /// The timing model a plan by this solver flies: the one it fixes, else
+    /// the one asked for, else `same-speed`.
+    ///
+    /// # Errors
+    /// The timing model the solver fixes, when another was asked for.
+    ///
+    /// # Examples
+    /// ```
+    /// use cofre::solvers::{Solver, Timing};
+    /// assert_eq!(Solver::Optimal.timing_for(None), Ok(Timing::SameSpeed));
+    /// assert_eq!(Solver::Capt.timing_for(Some(Timing::SameSpeed)), Err(Timing::Synchronized));
+    /// ```
+    pub fn timing_for(self, asked: Option<Timing>) -> Result<Timing, Timing> {
+        match (self.timing(), asked) {
+            (Some(fixed), Some(t)) if fixed != t => Err(fixed),
+            (Some(fixed), _) => Ok(fixed),
+            (None, t) => Ok(t.unwrap_or(Timing::SameSpeed)),
+        }
+    }
+
     /// Runs the solver.
     ///
     /// # Errors

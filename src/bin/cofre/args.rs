@@ -632,19 +632,10 @@ fn validate(command: Command) -> Result<Config, String> {
                 SolverChoice::One(s) => s,
                 SolverChoice::All => unreachable!("handled above"),
             });
-            let solver = match (objective, solver) {
-                (None | Some(Objective::Distance), None) => Solver::DEFAULT,
-                (Some(Objective::Distance), Some(Solver::Bottleneck)) => {
-                    return Err("--objective distance: --solver bottleneck minimises the time to form; use optimal, greedy, ilp or capt".into());
-                }
-                (None | Some(Objective::Distance), Some(s)) => s,
-                (Some(Objective::Makespan), None | Some(Solver::Bottleneck)) => Solver::Bottleneck,
-                (Some(Objective::Makespan), Some(s)) => {
-                    return Err(format!(
-                        "--objective makespan: solved by bottleneck; --solver {s} minimises distance"
-                    ));
-                }
-            };
+            let solver = Solver::for_objective(objective, solver).map_err(|s| match s {
+                Solver::Bottleneck => "--objective distance: --solver bottleneck minimises the time to form; use optimal, greedy, ilp or capt".to_string(),
+                s => format!("--objective makespan: solved by bottleneck; --solver {s} minimises distance"),
+            })?;
             if max_layers > 1000 {
                 return Err(format!("--max-layers {max_layers}: at most 1000"));
             }
@@ -652,18 +643,13 @@ fn validate(command: Command) -> Result<Config, String> {
                 mode: deconflict,
                 max_layers,
             };
-            let asked = timing;
-            let timing = match (solver.timing(), asked) {
-                (Some(fixed), Some(t)) if fixed != t => {
-                    return Err(format!(
-                        "--timing {}: solver `{solver}` flies {} only",
-                        t.name(),
-                        fixed.name()
-                    ));
-                }
-                (Some(fixed), _) => fixed,
-                (None, t) => t.unwrap_or(Timing::SameSpeed),
-            };
+            let timing = solver.timing_for(timing).map_err(|fixed| {
+                format!(
+                    "--timing {}: solver `{solver}` flies {} only",
+                    timing.expect("a timing was asked for").name(),
+                    fixed.name()
+                )
+            })?;
             Config::Plan(PlanConfig {
                 scenario,
                 solver,

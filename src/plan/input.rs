@@ -56,6 +56,33 @@ pub enum InputError {
 /// ```
 pub fn read_text(path: &Path) -> Result<String, InputError> {
     let shown = || path.display().to_string();
+    let bytes = read_bytes(path)?;
+    let mut text = String::from_utf8(bytes).map_err(|e| InputError::NotText {
+        path: shown(),
+        offset: e.utf8_error().valid_up_to(),
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
+}
+
+/// Reads a whole input file as bytes (a Shapefile's parts), refusing
+/// folders and files above [`MAX_INPUT_BYTES`] as [`read_text`] does.
+///
+/// # Errors
+/// [`InputError`] naming the file.
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let p = dir.path().join("f.dbf");
+/// std::fs::write(&p, [0u8, 159, 146]).unwrap();
+/// assert_eq!(cofre::plan::input::read_bytes(&p).unwrap(), vec![0, 159, 146]);
+/// assert!(cofre::plan::input::read_bytes(dir.path()).is_err());
+/// ```
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>, InputError> {
+    let shown = || path.display().to_string();
     let io = |error| InputError::Io {
         path: shown(),
         error,
@@ -82,14 +109,7 @@ pub fn read_text(path: &Path) -> Result<String, InputError> {
             limit: MAX_INPUT_BYTES,
         });
     }
-    let mut text = String::from_utf8(bytes).map_err(|e| InputError::NotText {
-        path: shown(),
-        offset: e.utf8_error().valid_up_to(),
-    })?;
-    if text.starts_with('\u{feff}') {
-        text.drain(..'\u{feff}'.len_utf8());
-    }
-    Ok(text)
+    Ok(bytes)
 }
 
 pub use crate::geometry::Num;

@@ -13,6 +13,7 @@ mod gis;
 mod input;
 mod layers;
 mod mixed_ranges;
+mod ogr;
 mod outputs;
 mod regions;
 mod safety;

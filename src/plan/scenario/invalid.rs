@@ -359,6 +359,25 @@ pub enum ScenarioError {
         /// What is wrong.
         error: super::geojson::GeoJsonError,
     },
+    /// A scenario naming a field ([`super::field`]) whose files do not
+    /// give one.
+    #[error("{path}: {error}")]
+    Field {
+        /// The scenario.
+        path: String,
+        /// What is wrong (boxed: it holds read errors).
+        error: Box<super::field::FieldError>,
+    },
+    /// A field file (KML, Shapefile, CSV) given where a scenario goes.
+    #[error(
+        "{path}: a .{kind} file holds a field or a fleet but no scenario parameters; name it in a scenario, e.g. {{\"field\": \"field.kml\", \"fleet\": \"fleet.csv\", \"sensing_range\": 90}}, and give that"
+    )]
+    FieldAlone {
+        /// The file.
+        path: String,
+        /// Its extension, in lower case.
+        kind: String,
+    },
 }
 
 impl Invalidity {

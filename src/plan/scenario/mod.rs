@@ -43,6 +43,7 @@
 //! per polygon; ids non-empty, at most [`MAX_ID_BYTES`] bytes, without
 //! control characters.
 
+pub mod field;
 mod file;
 pub mod geojson;
 mod invalid;
@@ -531,16 +532,30 @@ impl Loaded {
     /// # Errors
     /// [`ScenarioError`]: the file cannot be read or parsed.
     pub fn read(path: &Path) -> Result<Loaded, ScenarioError> {
+        let shown = path.display().to_string();
+        let extension = path.extension().and_then(|e| e.to_str());
+        // A field file alone has no parameters: say how to give them.
+        if let Some(e) = extension.filter(|e| {
+            ["kml", "kmz", "shp", "dbf", "shx", "csv"]
+                .iter()
+                .any(|f| e.eq_ignore_ascii_case(f))
+        }) {
+            return Err(ScenarioError::FieldAlone {
+                path: shown,
+                kind: e.to_ascii_lowercase(),
+            });
+        }
         let text = read_text(path)?;
-        let geojson_name = path
-            .extension()
-            .is_some_and(|e| e.eq_ignore_ascii_case("geojson"));
-        Loaded::parse(&path.display().to_string(), &text, geojson_name)
+        let geojson_name = extension.is_some_and(|e| e.eq_ignore_ascii_case("geojson"));
+        let folder = path.parent().unwrap_or(Path::new(""));
+        Loaded::parse(&shown, &text, geojson_name, folder)
     }
 
     /// Parses scenario text read from `shown` (the name errors use): GeoJSON
-    /// when it is a GeoJSON object ([`geojson::is_geojson`]), cofre's JSON
-    /// otherwise, without validating it.
+    /// when it is a GeoJSON object ([`geojson::is_geojson`]), a scenario
+    /// naming a field when it has a `field` key ([`field`]; its relative
+    /// paths from the working folder), cofre's JSON otherwise, without
+    /// validating it.
     ///
     /// # Errors
     /// [`ScenarioError`]: the text cannot be parsed.
@@ -555,11 +570,28 @@ impl Loaded {
     /// assert!(loaded.validate_for_layout().is_ok());
     /// ```
     pub fn from_text(shown: &str, text: &str) -> Result<Loaded, ScenarioError> {
-        Loaded::parse(shown, text, false)
+        Loaded::parse(shown, text, false, Path::new(""))
     }
 
-    fn parse(shown: &str, text: &str, geojson_name: bool) -> Result<Loaded, ScenarioError> {
+    fn parse(
+        shown: &str,
+        text: &str,
+        geojson_name: bool,
+        folder: &Path,
+    ) -> Result<Loaded, ScenarioError> {
         let shown = shown.to_string();
+        if !geojson_name && field::names_a_field(text) {
+            let drawn =
+                field::scenario_from_field(text, folder).map_err(|error| ScenarioError::Field {
+                    path: shown.clone(),
+                    error: Box::new(error),
+                })?;
+            return Ok(Loaded {
+                file: drawn.scenario.clone(),
+                path: shown,
+                drawn: Some(drawn),
+            });
+        }
         if geojson_name || geojson::is_geojson(text) {
             let drawn =
                 geojson::scenario_from_geojson(text).map_err(|error| ScenarioError::GeoJson {

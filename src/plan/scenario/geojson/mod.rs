@@ -58,7 +58,8 @@ use crate::plan::scenario::{ScenarioFile, Uav};
 use geojson::{Feature, GeometryValue, JsonObject, JsonValue};
 
 mod read;
-use read::{Collection, Read, Role, read_collection};
+use read::{Collection, read_collection};
+pub(in crate::plan::scenario) use read::{Read, Role, read_feature};
 
 /// Why a GeoJSON document is not a scenario.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
@@ -375,16 +376,26 @@ pub fn scenario_from_geojson(text: &str) -> Result<Drawn, GeoJsonError> {
     let Collection { cofre, read } = read_collection(text)?;
     // A key given twice would silently take its last value.
     crate::plan::input::no_duplicate_keys(text).map_err(GeoJsonError::Syntax)?;
-    let mut parameters: JsonObject = match cofre {
+    let parameters: JsonObject = match cofre {
         Some(JsonValue::Object(o)) => o,
         _ => return Err(GeoJsonError::NoParameters),
     };
-    for key in ["region", "regions", "area", "uavs"] {
-        if parameters.contains_key(key) {
-            return Err(GeoJsonError::FeatureKey(key.to_string()));
-        }
+    if let Some(key) = FEATURE_KEYS.iter().find(|k| parameters.contains_key(**k)) {
+        return Err(GeoJsonError::FeatureKey(key.to_string()));
     }
-    let read = read?;
+    scenario_from_reads(parameters, read?)
+}
+
+/// The scenario keys that features give, never the parameters.
+pub(in crate::plan::scenario) const FEATURE_KEYS: [&str; 4] = ["region", "regions", "area", "uavs"];
+
+/// The scenario that the parameters (the `cofre` member, or a scenario
+/// naming a field, without the [`FEATURE_KEYS`]) and the features as read
+/// draw, in the metres of its frame.
+pub(in crate::plan::scenario) fn scenario_from_reads(
+    mut parameters: JsonObject,
+    read: Vec<Read>,
+) -> Result<Drawn, GeoJsonError> {
     let regions: Vec<&Read> = read.iter().filter(|r| r.role == Role::Region).collect();
     if regions.is_empty() {
         return Err(GeoJsonError::NoRegion);

@@ -10,7 +10,7 @@ use geojson::{Feature, GeometryValue, JsonValue};
 
 /// The role a feature plays.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(super) enum Role {
+pub(in crate::plan::scenario) enum Role {
     Region,
     Area,
     Uav,
@@ -28,10 +28,10 @@ impl Role {
 
 /// One feature as read, before conversion to metres.
 #[derive(Clone)]
-pub(super) struct Read {
+pub(in crate::plan::scenario) struct Read {
     /// `features[3] (uav "u7")`.
     pub(super) name: String,
-    pub(super) role: Role,
+    pub(in crate::plan::scenario) role: Role,
     pub(super) id: Option<String>,
     pub(super) layout: Option<LayoutKind>,
     pub(super) altitude: Option<f64>,
@@ -96,16 +96,25 @@ fn quoted_id(id: &str) -> String {
     }
 }
 
-/// Reads one feature: one [`Read`], or one per part of a several-part
-/// region MultiPolygon.
-fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonError> {
-    let mut name = format!("features[{index}]");
+/// Reads one feature, named `label` in messages (`features[3]`, `field.shp
+/// record 3`): one [`Read`], or one per part of a several-part region
+/// MultiPolygon. A feature without a `role` takes `default_role`, or is
+/// refused when there is none.
+pub(in crate::plan::scenario) fn read_feature(
+    label: &str,
+    feature: &Feature,
+    default_role: Option<Role>,
+) -> Result<Vec<Read>, GeoJsonError> {
+    let mut name = label.to_string();
     let fail = |name: &str, problem| GeoJsonError::Feature {
         feature: name.to_string(),
         problem,
     };
     let role = match feature.property("role") {
-        None | Some(JsonValue::Null) => return Err(fail(&name, FeatureProblem::NoRole)),
+        None | Some(JsonValue::Null) => match default_role {
+            Some(role) => role,
+            None => return Err(fail(&name, FeatureProblem::NoRole)),
+        },
         Some(JsonValue::String(s)) if s == "region" => Role::Region,
         Some(JsonValue::String(s)) if s == "area" => Role::Area,
         Some(JsonValue::String(s)) if s == "uav" => Role::Uav,
@@ -261,7 +270,7 @@ fn read_feature(index: usize, feature: &Feature) -> Result<Vec<Read>, GeoJsonErr
     }
     // A several-part region: one region per part, `ID-1`, `ID-2`, … (or
     // named by its place, as a region without an id is).
-    let feature_name = format!("features[{index}]");
+    let feature_name = label;
     Ok(parts
         .into_iter()
         .enumerate()
@@ -381,7 +390,7 @@ pub(super) fn read_collection(text: &str) -> Result<Collection, GeoJsonError> {
                 // After a problem, the rest is still parsed (a syntax error
                 // comes first) but not read.
                 if let Ok(list) = &mut read {
-                    match read_feature(index, &feature) {
+                    match read_feature(&format!("features[{index}]"), &feature, None) {
                         Ok(r) => list.extend(r),
                         Err(e) => read = Err(e),
                     }

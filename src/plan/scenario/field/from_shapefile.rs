@@ -1,0 +1,263 @@
+//! ESRI Shapefile records as GeoJSON features (see [`super`] for what is
+//! read).
+//!
+//! The three parts are read whole through [`read_bytes`] (its size limit,
+//! its refusal of folders) and parsed from memory by the `shapefile` and
+//! `dbase` crates, whose counts read from the file are reserved fallibly;
+//! the `.shx` index is not needed (records are read in order).
+
+use super::{FieldError, Labelled};
+use crate::plan::input::read_bytes;
+use geojson::{Feature, Geometry, GeometryValue, JsonObject, JsonValue, Position};
+use shapefile::dbase::FieldValue;
+use shapefile::{PolygonRing, Shape};
+use std::io::Cursor;
+use std::path::{Path, PathBuf};
+
+/// The records of the Shapefile at `path` (shown as `shown`), named
+/// `{shown} record {i}`.
+pub(super) fn features(shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldError> {
+    let malformed = |part: &str, e: &dyn std::fmt::Display| FieldError::Malformed {
+        path: shown.to_string(),
+        message: format!("not a Shapefile ({part}): {}", super::short(&e.to_string())),
+    };
+    let shp = read_bytes(path)?;
+    let part = |extension: &'static str, why: &'static str| -> Result<PathBuf, FieldError> {
+        // `field.shp` beside `field.dbf`, or `FIELD.SHP` beside `FIELD.DBF`.
+        [extension.to_string(), extension.to_ascii_uppercase()]
+            .iter()
+            .map(|e| path.with_extension(e))
+            .find(|p| p.exists())
+            .ok_or(FieldError::MissingPart {
+                path: shown.to_string(),
+                part: extension,
+                why,
+            })
+    };
+    let prj_path = part("prj", "its coordinate system")?;
+    let prj = read_bytes(&prj_path)?;
+    let prj = String::from_utf8_lossy(&prj);
+    if !is_wgs84(&prj) {
+        return Err(FieldError::Projection {
+            path: prj_path.display().to_string(),
+            found: system_name(&prj),
+        });
+    }
+    let dbf = read_bytes(&part("dbf", "its attributes")?)?;
+    let shapes =
+        shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| malformed(".shp", &e))?;
+    let table =
+        shapefile::dbase::Reader::new(Cursor::new(dbf)).map_err(|e| malformed(".dbf", &e))?;
+    let mut reader = shapefile::Reader::new(shapes, table);
+    let mut out = Vec::new();
+    for (i, record) in reader.iter_shapes_and_records().enumerate() {
+        let (shape, record) = record.map_err(|e| malformed(&format!("record {i}"), &e))?;
+        let geometry = geometry(shape).map_err(|m| FieldError::Malformed {
+            path: shown.to_string(),
+            message: format!("record {i}: {m}"),
+        })?;
+        let mut properties = JsonObject::new();
+        for (name, value) in record {
+            let name = match name.trim().to_ascii_lowercase() {
+                // A .dbf keeps ten characters of a name.
+                n if n == "sensing_ra" => "sensing_range".to_string(),
+                n => n,
+            };
+            properties.insert(name, json_value(value));
+        }
+        out.push((
+            format!("{shown} record {i}"),
+            Feature {
+                geometry: geometry.map(Geometry::new),
+                properties: Some(properties),
+                ..Feature::default()
+            },
+        ));
+    }
+    Ok(out)
+}
+
+/// An attribute as JSON: numbers as numbers (whole ones as integers, so
+/// that a numeric `id` of 7 reads `"7"`), text as text, empty as null.
+fn json_value(value: FieldValue) -> JsonValue {
+    let number = |f: f64| {
+        if f.fract() == 0.0 && f.abs() < 9.0e15 {
+            JsonValue::from(f as i64)
+        } else {
+            serde_json::Number::from_f64(f).map_or(JsonValue::Null, JsonValue::Number)
+        }
+    };
+    match value {
+        FieldValue::Character(Some(s)) | FieldValue::Memo(s) => JsonValue::String(s),
+        FieldValue::Numeric(Some(f)) | FieldValue::Double(f) | FieldValue::Currency(f) => number(f),
+        FieldValue::Float(Some(f)) => number(f64::from(f)),
+        FieldValue::Integer(i) => JsonValue::from(i),
+        FieldValue::Logical(Some(b)) => JsonValue::Bool(b),
+        FieldValue::Date(Some(d)) => {
+            JsonValue::String(format!("{:04}-{:02}-{:02}", d.year(), d.month(), d.day()))
+        }
+        FieldValue::DateTime(_) => JsonValue::String("a date and time".into()),
+        _ => JsonValue::Null,
+    }
+}
+
+/// A shape as GeoJSON's (`None` for the null shape); the reader judges
+/// whether its kind suits the role.
+fn geometry(shape: Shape) -> Result<Option<GeometryValue>, String> {
+    fn xy<P: shapefile::record::traits::HasXY>(p: &P) -> Position {
+        vec![p.x(), p.y()].into()
+    }
+    fn polygon<P: shapefile::record::traits::HasXY>(rings: &[PolygonRing<P>]) -> GeometryValue {
+        // The format winds outer rings clockwise; read reversed, they run
+        // counter-clockwise from the same first corner, as RFC 7946 (and
+        // cofre's own GeoJSON) writes them: a field exported from a
+        // GeoJSON scenario reads back corner for corner.
+        let line =
+            |r: &PolygonRing<P>| -> Vec<Position> { r.points().iter().rev().map(xy).collect() };
+        let mut outers: Vec<Vec<Vec<Position>>> = rings
+            .iter()
+            .filter(|r| matches!(r, PolygonRing::Outer(_)))
+            .map(|r| vec![line(r)])
+            .collect();
+        let inners: Vec<Vec<Position>> = rings
+            .iter()
+            .filter(|r| matches!(r, PolygonRing::Inner(_)))
+            .map(line)
+            .collect();
+        if outers.is_empty() {
+            // Every ring wound as a hole: a writer that ignored the
+            // format's orientation; each ring is then a part.
+            outers = inners.into_iter().map(|r| vec![r]).collect();
+        } else {
+            // A hole goes with the first part whose box holds its first
+            // corner: enough to refuse it, naming the part.
+            for hole in inners {
+                let k = hole
+                    .first()
+                    .and_then(|p| outers.iter().position(|o| in_box(&o[0], p)))
+                    .unwrap_or(0);
+                outers[k].push(hole);
+            }
+        }
+        if outers.len() == 1 {
+            GeometryValue::Polygon {
+                coordinates: outers.pop().expect("one part"),
+            }
+        } else {
+            GeometryValue::MultiPolygon {
+                coordinates: outers,
+            }
+        }
+    }
+    fn points<P: shapefile::record::traits::HasXY>(points: &[P]) -> GeometryValue {
+        GeometryValue::MultiPoint {
+            coordinates: points.iter().map(xy).collect(),
+        }
+    }
+    fn line<P: shapefile::record::traits::HasXY>(parts: &[Vec<P>]) -> GeometryValue {
+        GeometryValue::MultiLineString {
+            coordinates: parts.iter().map(|p| p.iter().map(xy).collect()).collect(),
+        }
+    }
+    Ok(Some(match shape {
+        Shape::NullShape => return Ok(None),
+        Shape::Point(p) => GeometryValue::Point {
+            coordinates: xy(&p),
+        },
+        Shape::PointM(p) => GeometryValue::Point {
+            coordinates: xy(&p),
+        },
+        Shape::PointZ(p) => GeometryValue::Point {
+            coordinates: xy(&p),
+        },
+        Shape::Multipoint(m) => points(m.points()),
+        Shape::MultipointM(m) => points(m.points()),
+        Shape::MultipointZ(m) => points(m.points()),
+        Shape::Polygon(p) => polygon(p.rings()),
+        Shape::PolygonM(p) => polygon(p.rings()),
+        Shape::PolygonZ(p) => polygon(p.rings()),
+        Shape::Polyline(l) => line(l.parts()),
+        Shape::PolylineM(l) => line(l.parts()),
+        Shape::PolylineZ(l) => line(l.parts()),
+        Shape::Multipatch(_) => return Err("a Multipatch shape (3-D surfaces)".into()),
+    }))
+}
+
+/// True when `corner` lies in the bounding box of `ring`.
+fn in_box(ring: &[Position], corner: &Position) -> bool {
+    let (x, y) = (corner.as_slice()[0], corner.as_slice()[1]);
+    let xs = ring.iter().map(|p| p.as_slice()[0]);
+    let ys = ring.iter().map(|p| p.as_slice()[1]);
+    let (lo_x, hi_x) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    let (lo_y, hi_y) = ys.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+        (a.min(v), b.max(v))
+    });
+    (lo_x..=hi_x).contains(&x) && (lo_y..=hi_y).contains(&y)
+}
+
+/// True when a `.prj`'s well-known text is geographic WGS 84 in degrees
+/// from Greenwich: it starts with `GEOGCS[` (WKT 1, OGC's and ESRI's
+/// dialects) or `GEOGCRS[`/`GEODCRS[` (WKT 2), its datum (or datum
+/// ensemble) is WGS 84 by any of its usual names (`WGS_1984`,
+/// `D_WGS_1984`, `WGS 84`, `World Geodetic System 1984`, with or without
+/// `ensemble`), its prime meridian is Greenwich and its angle unit the
+/// degree. A projected system (`PROJCS[`, UTM, Lambert) or another datum
+/// is not.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::scenario::field::is_wgs84;
+/// // What GDAL writes for EPSG:4326.
+/// assert!(is_wgs84(r#"GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]]"#));
+/// assert!(!is_wgs84(r#"PROJCS["WGS_1984_UTM_Zone_31N",GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]],PROJECTION["Transverse_Mercator"],UNIT["Meter",1.0]]"#));
+/// assert!(!is_wgs84(r#"GEOGCS["GCS_ETRS_1989",DATUM["D_ETRS_1989",SPHEROID["GRS_1980",6378137.0,298.257222101]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]]"#));
+/// ```
+pub fn is_wgs84(wkt: &str) -> bool {
+    let upper = wkt.trim().to_ascii_uppercase();
+    if !["GEOGCS[", "GEOGCRS[", "GEODCRS["]
+        .iter()
+        .any(|k| upper.starts_with(k))
+    {
+        return false;
+    }
+    // The first quoted name after a keyword, letters and digits only.
+    let name_after = |keyword: &str| -> Option<String> {
+        let rest = &upper[upper.find(keyword)? + keyword.len()..];
+        let rest = rest.trim_start().strip_prefix('"')?;
+        let name = &rest[..rest.find('"')?];
+        Some(name.chars().filter(char::is_ascii_alphanumeric).collect())
+    };
+    let datum = name_after("DATUM[").or_else(|| name_after("ENSEMBLE["));
+    let wgs84 = datum.is_some_and(|d| {
+        matches!(
+            d.as_str(),
+            "WGS84"
+                | "WGS1984"
+                | "DWGS1984"
+                | "WORLDGEODETICSYSTEM1984"
+                | "WORLDGEODETICSYSTEM1984ENSEMBLE"
+        )
+    });
+    let greenwich = name_after("PRIMEM[").is_none_or(|p| p == "GREENWICH");
+    let degree = name_after("UNIT[")
+        .or_else(|| name_after("ANGLEUNIT["))
+        .is_some_and(|u| u == "DEGREE");
+    wgs84 && greenwich && degree
+}
+
+/// The name a `.prj` gives its system (its first quoted string), shown
+/// short, for the message that refuses it.
+fn system_name(wkt: &str) -> String {
+    let name = wkt
+        .split('"')
+        .nth(1)
+        .filter(|n| !n.trim().is_empty())
+        .map(|n| format!("\"{}\"", super::short(n)));
+    match name {
+        Some(n) => n,
+        None if wkt.trim().is_empty() => "not given (the .prj is empty)".into(),
+        None => format!("unreadable ({})", super::short(wkt.trim())),
+    }
+}

@@ -1,0 +1,342 @@
+//! Fields as GIS tools write them: a scenario that *names* a field file
+//! and a fleet file, with the parameters beside them.
+//!
+//! A GIS round trip keeps geometries and attributes but drops everything
+//! else, the GeoJSON scenario's `cofre` member among them. So the
+//! parameters live in a small JSON file of their own, which names the
+//! field (and, optionally, the fleet) instead of drawing them:
+//!
+//! ```json
+//! {"field": "field.shp", "fleet": "fleet.csv",
+//!  "sensing_range": 90, "safety_distance": 3, "speed": 10}
+//! ```
+//!
+//! Such a scenario goes wherever a scenario goes (`cofre plan
+//! mission.json`, `verify`, `export`, the Python package). Its keys are the
+//! GeoJSON scenario's `cofre` parameters ([`super::geojson`]: `sensing_range`,
+//! `safety_distance`, `speed`, `layout`, `altitude`, `sensor`, `frame`, …),
+//! plus:
+//! - `field`: the file the regions come from (and the launch area and UAVs,
+//!   when its features say so). Relative paths are read from the
+//!   scenario's folder (from the working folder for a scenario given as
+//!   text).
+//! - `fleet` (optional): a file of UAV positions.
+//!
+//! and never `region`, `regions`, `area` or `uavs`: the files give those.
+//!
+//! # The files
+//! Chosen by their extension (any case):
+//! - `.geojson`, `.json`: a FeatureCollection, as QGIS and `ogr2ogr` write
+//!   it (no `cofre` member: a collection with one is a scenario itself).
+//! - `.kml` (Google Earth, QGroundControl, `ogr2ogr`): every `Placemark`,
+//!   in document order through `Document`s and `Folder`s. A `Polygon` (its
+//!   `outerBoundaryIs`; an `innerBoundaryIs` is a hole, refused), a `Point`,
+//!   or a `MultiGeometry` of polygons (one region per part) or of one
+//!   point. Attributes from `ExtendedData` (`<Data name="role"><value>` or
+//!   `<SchemaData><SimpleData name="role">`, as `ogr2ogr` writes them); a
+//!   placemark without an `id` attribute is named by its `<name>`. Heights
+//!   in coordinates are ignored; `.kmz` (zipped) is not read: unzip it.
+//! - `.shp`: an ESRI Shapefile, with the `.dbf` beside it (attributes) and
+//!   the `.prj` (its coordinate system), which must be geographic WGS 84
+//!   ([`is_wgs84`]): a Shapefile in a projected system (UTM, Lambert) or
+//!   without a `.prj` is refused, as its numbers are not longitudes and
+//!   latitudes. Polygons (rings by orientation, as the format says: holes
+//!   refused; several outer rings are one region per part), points,
+//!   multipoints of one point. Attribute names are read in lower case, and
+//!   `sensing_ra` (the ten characters a `.dbf` keeps of `sensing_range`) is
+//!   `sensing_range`.
+//! - `.csv` (fleet only): a header row, then one UAV per row: `id`, the
+//!   longitude (`lon`, `longitude`, `lng` or `x`) and latitude (`lat`,
+//!   `latitude` or `y`), and optionally `altitude`, `speed`,
+//!   `sensing_range` and `role` (empty or `uav`); other columns are
+//!   ignored. Comma-separated, or semicolon or tab when the header has no
+//!   comma (spreadsheets in much of Europe).
+//!
+//! # Roles
+//! Each feature's `role` attribute says what it is, as in a GeoJSON
+//! scenario (`region`, `area`, `uav`). In a field file where *no* feature
+//! has a `role`, every feature is a region (the usual export of a field
+//! layer). Every feature of a fleet file is a UAV (a `role`, if given, must
+//! be `uav`); the field's own UAVs, if any, come first.
+//!
+//! The frame, the checks and the messages are the GeoJSON scenario's:
+//! features are named by file and place (`field.shp record 0 (region
+//! "north")`, `fleet.csv line 4 (uav "u3")`; records and placemarks count
+//! from 0, as GeoJSON's `features[0]` and OGR's feature ids do; CSV lines
+//! from 1, as editors do).
+//!
+//! # Examples
+//! ```
+//! use cofre::plan::scenario::Loaded;
+//! let dir = tempfile::tempdir().unwrap();
+//! std::fs::write(dir.path().join("fleet.csv"), "id,lon,lat\nu1,10.005,50.005\n").unwrap();
+//! std::fs::write(dir.path().join("field.kml"), r#"<kml xmlns="http://www.opengis.net/kml/2.2">
+//!   <Placemark><name>north</name><Polygon><outerBoundaryIs><LinearRing><coordinates>
+//!     10.0,50.0 10.01,50.0 10.01,50.01 10.0,50.01 10.0,50.0
+//!   </coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark></kml>"#).unwrap();
+//! let mission = dir.path().join("mission.json");
+//! std::fs::write(&mission, r#"{"field": "field.kml", "fleet": "fleet.csv", "sensing_range": 100}"#).unwrap();
+//! let scenario = Loaded::read(&mission).unwrap().validate_for_layout().unwrap();
+//! assert_eq!(scenario.uavs()[0].id, "u1");
+//! assert_eq!(scenario.file().region.as_ref().unwrap().id.as_deref(), Some("north"));
+//! ```
+
+use super::geojson::{
+    Drawn, FEATURE_KEYS, GeoJsonError, ParameterProblem, Read, Role, read_feature,
+    scenario_from_reads,
+};
+use crate::plan::input::{InputError, JsonError, read_text};
+use geojson::{Feature, JsonObject, JsonValue};
+use std::path::Path;
+
+mod from_csv;
+mod from_kml;
+mod from_shapefile;
+
+pub use from_shapefile::is_wgs84;
+
+/// Why a scenario that names a field is not a scenario.
+#[derive(Debug, thiserror::Error)]
+pub enum FieldError {
+    /// Not a JSON object, or a key given twice.
+    #[error("{0}")]
+    Syntax(JsonError),
+    /// `field` or `fleet` is not a path.
+    #[error("field `{key}`: expected the path of a file, got {found}")]
+    NotAPath {
+        /// `field` or `fleet`.
+        key: &'static str,
+        /// What it holds, shown short.
+        found: String,
+    },
+    /// A key the files give.
+    #[error(
+        "field `{0}`: given by the files named in `field` and `fleet` (features with \"role\": \"region\", \"area\" or \"uav\"), not here"
+    )]
+    FeatureKey(String),
+    /// A parameter does not read.
+    #[error("{0}")]
+    Parameters(ParameterProblem),
+    /// A file cannot be read.
+    #[error(transparent)]
+    Input(#[from] InputError),
+    /// A file of a kind cofre does not read.
+    #[error(
+        "field `{key}`: {path}: not a file cofre reads as a {what} (give a .geojson, .kml or .shp{csv})",
+        what = if *.key == "fleet" { "fleet" } else { "field" },
+        csv = if *.key == "fleet" { ", or a .csv of id,lon,lat" } else { "" }
+    )]
+    Format {
+        /// `field` or `fleet`.
+        key: &'static str,
+        /// The file, as the scenario names it.
+        path: String,
+    },
+    /// A GeoJSON field with parameters of its own.
+    #[error(
+        "{0}: has a `cofre` member of its own: it is a scenario itself (use it in place of this file), not a field"
+    )]
+    OwnParameters(String),
+    /// A file that does not read as its format.
+    #[error("{path}: {message}")]
+    Malformed {
+        /// The file.
+        path: String,
+        /// What is wrong, with the place in the file when known.
+        message: String,
+    },
+    /// A Shapefile without the part it needs beside it.
+    #[error("{path}: no .{part} beside it ({why}); a Shapefile is the .shp with its .dbf and .prj")]
+    MissingPart {
+        /// The `.shp`.
+        path: String,
+        /// `dbf` or `prj`.
+        part: &'static str,
+        /// What that part holds.
+        why: &'static str,
+    },
+    /// A Shapefile whose coordinates are not WGS 84 longitudes and
+    /// latitudes.
+    #[error(
+        "{path}: the coordinate system is {found}, not WGS 84 longitude and latitude (EPSG:4326); reproject the layer (QGIS: Export > Save Features As, CRS EPSG:4326; or ogr2ogr -t_srs EPSG:4326)"
+    )]
+    Projection {
+        /// The `.prj`.
+        path: String,
+        /// Its name for the system, shown short.
+        found: String,
+    },
+    /// A feature of the fleet that is not a UAV.
+    #[error("{feature}: property `role`: a fleet file holds UAVs only, got {found}")]
+    FleetRole {
+        /// The feature.
+        feature: String,
+        /// Its role.
+        found: String,
+    },
+    /// A feature (or the set of them) is wrong, as in a GeoJSON scenario.
+    #[error("{0}")]
+    Features(GeoJsonError),
+    /// The field has no region.
+    #[error(
+        "field `field`: {0}: no feature is a region (give features \"role\": \"region\", or no roles at all)"
+    )]
+    NoRegion(String),
+}
+
+/// True when `text` is a scenario that names a field: a JSON object with a
+/// top-level key `field`. Reads the whole text, building only the list of
+/// its top-level keys.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::scenario::field::names_a_field;
+/// assert!(names_a_field(r#"{"field": "f.kml", "sensing_range": 90}"#));
+/// assert!(!names_a_field(r#"{"region": {"width": 1, "height": 1}}"#));
+/// ```
+pub fn names_a_field(text: &str) -> bool {
+    // A map of the top-level keys (values skipped): a key given twice still
+    // names a field, to be refused as such.
+    serde_json::from_str::<std::collections::HashMap<String, serde::de::IgnoredAny>>(text)
+        .is_ok_and(|keys| keys.contains_key("field"))
+}
+
+/// A feature of a source file with the name messages give it.
+pub(super) type Labelled = (String, Feature);
+
+/// The scenario a text naming a field gives (see the module docs), its
+/// relative paths read from `folder`; not yet validated.
+///
+/// # Errors
+/// The first [`FieldError`].
+pub(super) fn scenario_from_field(text: &str, folder: &Path) -> Result<Drawn, FieldError> {
+    crate::plan::input::no_duplicate_keys(text).map_err(FieldError::Syntax)?;
+    let mut parameters: JsonObject =
+        crate::plan::input::parse_json(text).map_err(FieldError::Syntax)?;
+    let mut path_of = |key: &'static str| -> Result<Option<String>, FieldError> {
+        match parameters.remove(key) {
+            None => Ok(None),
+            Some(JsonValue::String(s)) if !s.is_empty() => Ok(Some(s)),
+            Some(v) => Err(FieldError::NotAPath {
+                key,
+                found: short(&v.to_string()),
+            }),
+        }
+    };
+    let field = path_of("field")?.ok_or(FieldError::NotAPath {
+        key: "field",
+        found: "nothing".into(),
+    })?;
+    let fleet = path_of("fleet")?;
+    if let Some(key) = FEATURE_KEYS.iter().find(|k| parameters.contains_key(**k)) {
+        return Err(FieldError::FeatureKey(key.to_string()));
+    }
+
+    let features = read_source("field", &field, &folder.join(&field))?;
+    let any_role = features
+        .iter()
+        .any(|(_, f)| !matches!(f.property("role"), None | Some(JsonValue::Null)));
+    let default_role = (!any_role).then_some(Role::Region);
+    let mut read: Vec<Read> = Vec::new();
+    for (label, feature) in &features {
+        read.extend(read_feature(label, feature, default_role).map_err(FieldError::Features)?);
+    }
+    drop(features);
+    if !read.iter().any(|r| r.role == Role::Region) {
+        return Err(FieldError::NoRegion(field));
+    }
+    if let Some(fleet) = fleet {
+        for (label, feature) in read_source("fleet", &fleet, &folder.join(&fleet))? {
+            match feature.property("role") {
+                None | Some(JsonValue::Null) => {}
+                Some(JsonValue::String(s)) if s == "uav" => {}
+                Some(v) => {
+                    return Err(FieldError::FleetRole {
+                        feature: label,
+                        found: short(&v.to_string()),
+                    });
+                }
+            }
+            read.extend(
+                read_feature(&label, &feature, Some(Role::Uav)).map_err(FieldError::Features)?,
+            );
+        }
+    }
+    scenario_from_reads(parameters, read).map_err(|e| match e {
+        GeoJsonError::Parameters(p) => FieldError::Parameters(p),
+        e => FieldError::Features(e),
+    })
+}
+
+/// The features of one file (`key` says which: `field` or `fleet`), named
+/// as `shown` (the path as the scenario writes it) and read from `path`.
+fn read_source(key: &'static str, shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("geojson" | "json") => geojson_features(shown, &read_text(path)?),
+        Some("kml") => from_kml::features(shown, &read_text(path)?),
+        Some("shp") => from_shapefile::features(shown, path),
+        Some("csv") if key == "fleet" => from_csv::features(shown, &read_text(path)?),
+        _ => Err(FieldError::Format {
+            key,
+            path: shown.to_string(),
+        }),
+    }
+}
+
+/// The features of a GeoJSON FeatureCollection without parameters.
+fn geojson_features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldError> {
+    let syntax = |e: JsonError| FieldError::Malformed {
+        path: shown.to_string(),
+        message: e.to_string(),
+    };
+    crate::plan::input::no_duplicate_keys(text).map_err(syntax)?;
+    let collection: geojson::FeatureCollection =
+        crate::plan::input::parse_json(text).map_err(syntax)?;
+    if collection
+        .foreign_members
+        .as_ref()
+        .is_some_and(|m| m.contains_key("cofre"))
+    {
+        return Err(FieldError::OwnParameters(shown.to_string()));
+    }
+    Ok(collection
+        .features
+        .into_iter()
+        .enumerate()
+        .map(|(i, f)| (format!("{shown} features[{i}]"), f))
+        .collect())
+}
+
+/// A value shown in a message: one line, at most 60 characters.
+fn short(s: &str) -> String {
+    let line: String = s.chars().filter(|c| !c.is_control()).collect();
+    if line.chars().count() > 60 {
+        let head: String = line.chars().take(60).collect();
+        format!("{head}…")
+    } else {
+        line
+    }
+}
+
+/// A property value for an attribute read as text (KML, CSV): a number
+/// for the numeric properties when it reads as a finite one, else the
+/// text (so that the reader's message shows it).
+fn typed_value(name: &str, text: &str) -> JsonValue {
+    let text = text.trim();
+    if matches!(name, "altitude" | "speed" | "sensing_range")
+        && let Some(n) = text
+            .parse::<f64>()
+            .ok()
+            .and_then(serde_json::Number::from_f64)
+    {
+        return JsonValue::Number(n);
+    }
+    JsonValue::String(text.to_string())
+}
+
+#[cfg(test)]
+mod tests;

@@ -3,7 +3,10 @@
 Exact fleet-scale assignment of points in the plane, and the planner,
 verifier and certificate of the `cofre` command line, over NumPy arrays and
 dicts. A *scenario* or *plan* argument is a dict, a JSON string or a path
-(``str`` or ``os.PathLike``) to a JSON or GeoJSON file. Bad input raises
+(``str`` or ``os.PathLike``) to a JSON or GeoJSON file; a scenario may
+name GIS files instead of drawing them (``{"field": "field.shp", "fleet":
+"fleet.csv", "sensing_range": 90}``: paths from the file's folder, or from
+the working folder for a dict or text). Bad input raises
 ``ValueError`` with the command line's one-line message; an internal fault
 raises ``RuntimeError``. Work runs with the GIL released; Ctrl-C raises
 ``KeyboardInterrupt`` at once (an interrupted solve finishes in the

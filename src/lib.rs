@@ -40,6 +40,7 @@
 //! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
 //! | [`plan::scenario`] | the input file ([`plan::scenario::ScenarioFile`]), its defaults, bounds and validation, and the validated [`Scenario`] that owns its regions and layouts | §IV-A |
 //! | [`plan::scenario::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |
+//! | [`plan::scenario::field`] | scenarios naming GIS files: Shapefile, KML, a fleet CSV | — |
 //! | [`plan`] | the plan file `cofre-plan/1`; [`plan::report`] the verification report | — |
 //! | [`plan::verify`] | the independent check of a plan against its scenario (`cofre verify`) | — |
 //! | [`plan::pipeline`] | solve → build → verify → deconflict → record (`cofre plan`) | — |

@@ -165,6 +165,42 @@ def test_a_forged_plan_fails_verify():
     assert any(c["status"] == "FAIL" for c in report["checks"])
 
 
+def test_a_scenario_naming_gis_files_plans_as_its_geojson(tmp_path):
+    # The shipped field's region as KML, its yard and UAVs as a fleet CSV
+    # beside a GeoJSON area: the same scenario, drawn in three files.
+    field = json.loads((ROOT / "data" / "field.geojson").read_text())
+    region, area = [f for f in field["features"] if f["properties"]["role"] != "uav"]
+    ring = " ".join(f"{x},{y}" for x, y in region["geometry"]["coordinates"][0])
+    (tmp_path / "field.kml").write_text(
+        '<kml xmlns="http://www.opengis.net/kml/2.2"><Document>'
+        '<Placemark><name>field</name><ExtendedData>'
+        '<Data name="role"><value>region</value></Data>'
+        '<Data name="layout"><value>steiner</value></Data></ExtendedData>'
+        f'<Polygon><outerBoundaryIs><LinearRing><coordinates>{ring}'
+        '</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>'
+        '<Placemark><name>yard</name><ExtendedData><Data name="role"><value>area</value>'
+        '</Data></ExtendedData><Polygon><outerBoundaryIs><LinearRing><coordinates>'
+        + " ".join(f"{x},{y}" for x, y in area["geometry"]["coordinates"][0])
+        + '</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>'
+        '</Document></kml>')
+    rows = ["id;longitude;latitude;altitude"] + [
+        f'{f["properties"]["id"]};{f["geometry"]["coordinates"][0]};'
+        f'{f["geometry"]["coordinates"][1]};{f["properties"]["altitude"]}'
+        for f in field["features"] if f["properties"]["role"] == "uav"]
+    (tmp_path / "fleet.csv").write_text("\n".join(rows) + "\n")
+    mission = dict(field["cofre"], field="field.kml", fleet="fleet.csv")
+    (tmp_path / "mission.json").write_text(json.dumps(mission))
+    expected = without_times(cofre.plan(ROOT / "data" / "field.geojson"))
+    assert without_times(cofre.plan(tmp_path / "mission.json")) == expected
+    # As a dict, the paths are read from the working folder.
+    absolute = dict(mission, field=str(tmp_path / "field.kml"),
+                    fleet=str(tmp_path / "fleet.csv"))
+    assert without_times(cofre.plan(absolute)) == expected
+    with pytest.raises(ValueError, match="fleet.csv: line 2: column `lat`"):
+        (tmp_path / "fleet.csv").write_text("id,lon,lat\nu1,1.63,north\n")
+        cofre.plan(tmp_path / "mission.json")
+
+
 def test_positions_layout_certify_generate():
     points, ids = cofre.positions(DEMO)
     assert points.shape == (len(ids), 2) and ids[0] == "p1"

@@ -286,13 +286,14 @@ impl GeoFrame {
                     .collect()
             })
             .collect();
-        let (mut area, mut cx, mut cy) = (0.0, 0.0, 0.0);
+        let (mut area, mut cx, mut cy, mut magnitude) = (0.0, 0.0, 0.0, 0.0);
         let (mut sx, mut sy, mut count) = (0.0, 0.0, 0.0);
         for ring in &rings {
             for (i, a) in ring.iter().enumerate() {
                 let b = ring[(i + 1) % ring.len()];
                 let cross = a.x * b.y - b.x * a.y;
                 area += cross;
+                magnitude += cross.abs();
                 cx += (a.x + b.x) * cross;
                 cy += (a.y + b.y) * cross;
                 sx += a.x;
@@ -300,8 +301,10 @@ impl GeoFrame {
                 count += 1.0;
             }
         }
-        // Shoelace centroid; the corners' mean when the area vanishes.
-        let centre = if area.abs() > 0.0 {
+        // Shoelace centroid; the corners' mean when the area vanishes, to
+        // rounding (a bow-tie's two lobes cancel: dividing by what is left
+        // of them would put the origin anywhere, the antipode included).
+        let centre = if area.abs() > 1e-9 * magnitude {
             Point::new(cx / (3.0 * area), cy / (3.0 * area))
         } else {
             Point::new(sx / count, sy / count)
@@ -371,6 +374,16 @@ mod tests {
 
     fn apart(a: (f64, f64, f64), b: (f64, f64, f64)) -> f64 {
         ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2) + (a.2 - b.2).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn a_bow_tie_is_centred_among_its_corners() {
+        // Its two lobes cancel to rounding; the shoelace centroid put the
+        // origin at the antipode (found by a hostile review).
+        let tie = vec![[1.60, 48.30], [1.62, 48.32], [1.62, 48.30], [1.60, 48.32]];
+        let f = GeoFrame::centred_on(&[tie], 0.0).unwrap();
+        assert!((f.longitude - 1.61).abs() < 1e-3, "{f:?}");
+        assert!((f.latitude - 48.31).abs() < 1e-3, "{f:?}");
     }
 
     #[test]

@@ -55,10 +55,25 @@ pub enum InputError {
 /// assert_eq!(cofre::plan::input::read_text(&p).unwrap(), "{}");
 /// ```
 pub fn read_text(path: &Path) -> Result<String, InputError> {
-    let shown = || path.display().to_string();
-    let bytes = read_bytes(path)?;
+    into_text(path, read_bytes(path)?)
+}
+
+/// The bytes read from `path` as text, as [`read_text`] takes them: UTF-8,
+/// a byte-order mark skipped.
+///
+/// # Errors
+/// [`InputError::NotText`] naming the file and the first invalid byte.
+///
+/// # Examples
+/// ```
+/// use std::path::Path;
+/// use cofre::plan::input::into_text;
+/// assert_eq!(into_text(Path::new("f"), b"\xef\xbb\xbfid".to_vec()).unwrap(), "id");
+/// assert!(into_text(Path::new("f"), vec![b'a', 0xff]).is_err());
+/// ```
+pub fn into_text(path: &Path, bytes: Vec<u8>) -> Result<String, InputError> {
     let mut text = String::from_utf8(bytes).map_err(|e| InputError::NotText {
-        path: shown(),
+        path: path.display().to_string(),
         offset: e.utf8_error().valid_up_to(),
     })?;
     if text.starts_with('\u{feff}') {
@@ -82,6 +97,24 @@ pub fn read_text(path: &Path) -> Result<String, InputError> {
 /// assert!(cofre::plan::input::read_bytes(dir.path()).is_err());
 /// ```
 pub fn read_bytes(path: &Path) -> Result<Vec<u8>, InputError> {
+    read_bytes_at_most(path, MAX_INPUT_BYTES)
+}
+
+/// [`read_bytes`] with a limit of its own, `limit` bytes (for parts that are
+/// small by nature, such as a Shapefile's `.prj`).
+///
+/// # Errors
+/// [`InputError`] naming the file ([`InputError::TooLarge`] with `limit`).
+///
+/// # Examples
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// let p = dir.path().join("f.prj");
+/// std::fs::write(&p, "GEOGCS").unwrap();
+/// assert!(cofre::plan::input::read_bytes_at_most(&p, 6).is_ok());
+/// assert!(cofre::plan::input::read_bytes_at_most(&p, 5).is_err());
+/// ```
+pub fn read_bytes_at_most(path: &Path, limit: u64) -> Result<Vec<u8>, InputError> {
     let shown = || path.display().to_string();
     let io = |error| InputError::Io {
         path: shown(),
@@ -92,21 +125,19 @@ pub fn read_bytes(path: &Path) -> Result<Vec<u8>, InputError> {
         if meta.is_dir() {
             return Err(io(std::io::Error::other("is a folder")));
         }
-        if meta.is_file() && meta.len() > MAX_INPUT_BYTES {
+        if meta.is_file() && meta.len() > limit {
             return Err(InputError::TooLarge {
                 path: shown(),
-                limit: MAX_INPUT_BYTES,
+                limit,
             });
         }
     }
     let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
         return Err(InputError::TooLarge {
             path: shown(),
-            limit: MAX_INPUT_BYTES,
+            limit,
         });
     }
     Ok(bytes)

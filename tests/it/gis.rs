@@ -255,3 +255,86 @@ fn a_parts_faults_are_named_by_part_and_bounded() {
     run.assert_bad_input(&["features[2] (uav \"u1\")", "MultiPoint"]);
     assert!(!run.stderr.contains("several"), "{}", run.stderr);
 }
+
+#[test]
+fn the_files_a_scenario_names_are_never_overwritten() {
+    // `plan mission.json -o fleet.csv` replaced the fleet with the plan
+    // (found by a hostile review): the field, the fleet and a Shapefile's
+    // parts are inputs, as the scenario itself is.
+    let sb = Sandbox::new();
+    let field: Value = serde_json::from_str(FIELD).unwrap();
+    let features = field["features"].as_array().unwrap();
+    let ring = |f: &Value| -> String {
+        f["geometry"]["coordinates"][0]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|p| format!("{},{}", p[0], p[1]))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    let placemark = |f: &Value| {
+        format!(
+            "<Placemark><name>{}</name><ExtendedData><Data name=\"role\"><value>{}</value></Data></ExtendedData><Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
+            f["properties"]["id"].as_str().unwrap(),
+            f["properties"]["role"].as_str().unwrap(),
+            ring(f)
+        )
+    };
+    sb.write(
+        "field.kml",
+        &format!(
+            "<kml>{}{}</kml>",
+            placemark(&features[0]),
+            placemark(&features[1])
+        ),
+    );
+    let mut csv = String::from("id,lon,lat\n");
+    for f in features.iter().filter(|f| f["properties"]["role"] == "uav") {
+        let c = &f["geometry"]["coordinates"];
+        csv.push_str(&format!(
+            "{},{},{}\n",
+            f["properties"]["id"].as_str().unwrap(),
+            c[0],
+            c[1]
+        ));
+    }
+    sb.write("fleet.csv", &csv);
+    sb.write(
+        "m.json",
+        r#"{"field": "field.kml", "fleet": "fleet.csv", "sensing_range": 90, "layout": "steiner", "altitude": 40}"#,
+    );
+    let run = sb.cofre(&["plan", "m.json", "-o", "plan.json"]);
+    assert_eq!(run.code, 0, "{}", run.stderr);
+    let (kml, fleet) = (sb.read("field.kml"), sb.read("fleet.csv"));
+    for args in [
+        vec!["plan", "m.json", "-o", "fleet.csv"],
+        vec!["plan", "m.json", "-o", "field.kml"],
+        vec!["plan", "m.json", "-o", "p2.json", "--svg", "fleet.csv"],
+        vec!["view", "m.json", "plan.json", "-o", "field.kml"],
+        vec![
+            "export",
+            "m.json",
+            "plan.json",
+            "--format",
+            "geojson",
+            "-o",
+            "fleet.csv",
+        ],
+    ] {
+        let run = sb.cofre(&args);
+        run.assert_bad_input(&["refusing to overwrite an input"]);
+        assert_eq!(sb.read("field.kml"), kml, "{args:?}");
+        assert_eq!(sb.read("fleet.csv"), fleet, "{args:?}");
+        assert!(!sb.path("p2.json").exists());
+    }
+    // A Shapefile's parts beside it, named or not in the scenario.
+    sb.write("f.dbf", "attributes");
+    sb.write("f.prj", "system");
+    sb.write("s.json", r#"{"field": "f.shp", "sensing_range": 90}"#);
+    for out in ["f.dbf", "f.prj"] {
+        let run = sb.cofre(&["plan", "s.json", "-o", out]);
+        run.assert_bad_input(&["refusing to overwrite an input"]);
+    }
+    assert_eq!(sb.read("f.dbf"), "attributes");
+}

@@ -238,13 +238,20 @@ pub struct Outputs {
 }
 
 impl Outputs {
-    /// An empty set for a run that reads `inputs` (files that do not exist
-    /// are ignored: reading them fails on its own).
+    /// An empty set for a run that reads `inputs` and the files a scenario
+    /// among them names ([`cofre::plan::scenario::field::files_named_by`]:
+    /// a field, a fleet, a Shapefile's parts); files that do not exist are
+    /// ignored (reading them fails on its own).
     pub fn new(inputs: &[&Path]) -> Outputs {
+        let named = inputs
+            .iter()
+            .flat_map(|p| cofre::plan::scenario::field::files_named_by(p));
         Outputs {
             inputs: inputs
                 .iter()
-                .filter_map(|p| identity(p).map(|id| (p.to_path_buf(), id)))
+                .map(|p| p.to_path_buf())
+                .chain(named)
+                .filter_map(|p| identity(&p).map(|id| (p, id)))
                 .collect(),
             staged: Vec::new(),
         }

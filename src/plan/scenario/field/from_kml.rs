@@ -1,9 +1,11 @@
 //! KML placemarks as GeoJSON features (see [`super`] for what is read).
 //!
-//! The `kml` crate reads nested elements by recursion, so a hostile file of
-//! a million nested tags would overflow the stack: the text is first
-//! scanned (by `quick-xml`, without building anything) and refused when
-//! elements nest deeper than [`MAX_DEPTH`].
+//! The `kml` crate reads nested elements by recursion (a hostile file of a
+//! million nested tags would overflow the stack), waits forever for the end
+//! of an element a file cut short never closes, and keeps the last of two
+//! geometries where one is expected: the text is first scanned by
+//! `quick-xml` without building anything, and refused in those cases
+//! (`scan`).
 
 use super::{FieldError, Labelled, typed_value};
 use geojson::{Feature, Geometry, GeometryValue, JsonObject, JsonValue, Position};
@@ -21,10 +23,10 @@ pub(super) fn features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldEr
         path: shown.to_string(),
         message,
     };
-    check_depth(text).map_err(fail)?;
+    scan(text).map_err(fail)?;
     let root: Kml<f64> = kml::KmlReader::<_, f64>::from_string(text)
         .read()
-        .map_err(|e| fail(format!("not KML: {}", super::short(&e.to_string()))))?;
+        .map_err(|e| fail(format!("not KML: {}", super::short_message(&e.to_string()))))?;
     let mut placemarks = Vec::new();
     collect(&root, &mut placemarks);
     placemarks
@@ -53,33 +55,87 @@ pub(super) fn features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldEr
         .collect()
 }
 
-/// Refuses text whose elements nest deeper than [`MAX_DEPTH`] or that is
-/// not well-formed XML (with the byte it fails at).
-fn check_depth(text: &str) -> Result<(), String> {
+/// The geometry elements a placemark may hold one of.
+const GEOMETRIES: [&str; 8] = [
+    "Point",
+    "LineString",
+    "LinearRing",
+    "Polygon",
+    "MultiGeometry",
+    "Model",
+    "Track",
+    "MultiTrack",
+];
+
+/// Scans the text once before the `kml` crate reads it, refusing (with the
+/// byte it fails at) what that crate would loop on, overflow on, or read
+/// silently wrong: XML that is not well-formed or ends inside an element
+/// (the crate waits for the end forever), elements nested deeper than
+/// [`MAX_DEPTH`] (it recurses), and a placemark of two geometries, a
+/// polygon of two outer boundaries or a geometry of two `coordinates`
+/// (it keeps the last).
+fn scan(text: &str) -> Result<(), String> {
     use quick_xml::events::Event;
     let mut reader = quick_xml::Reader::from_str(text);
-    let mut depth = 0usize;
-    loop {
-        match reader.read_event() {
-            Ok(Event::Start(_)) => {
-                depth += 1;
-                if depth > MAX_DEPTH {
-                    return Err(format!(
-                        "elements nest deeper than {MAX_DEPTH} levels (byte {})",
-                        reader.buffer_position()
-                    ));
-                }
+    // Open elements: each one's local name and its children's names that
+    // may come once.
+    let mut open: Vec<(String, Vec<&'static str>)> = Vec::new();
+    let once = |parent: &str, child: &str| -> Option<&'static str> {
+        match parent {
+            "Placemark" => GEOMETRIES.contains(&child).then_some("geometry"),
+            "Polygon" => (child == "outerBoundaryIs").then_some("outerBoundaryIs"),
+            "Point" | "LineString" | "LinearRing" => {
+                (child == "coordinates").then_some("coordinates")
             }
-            Ok(Event::End(_)) => depth = depth.saturating_sub(1),
-            Ok(Event::Eof) => return Ok(()),
-            Ok(_) => {}
-            Err(e) => {
+            _ => None,
+        }
+    };
+    loop {
+        let at = reader.buffer_position();
+        let event = reader.read_event().map_err(|e| {
+            format!(
+                "not well-formed XML at byte {}: {}",
+                reader.error_position(),
+                super::short_message(&e.to_string())
+            )
+        })?;
+        let (name, empty) = match &event {
+            Event::Start(e) => (e.local_name(), false),
+            Event::Empty(e) => (e.local_name(), true),
+            Event::End(_) => {
+                open.pop();
+                continue;
+            }
+            Event::Eof => {
+                return match open.last() {
+                    None => Ok(()),
+                    Some((name, _)) => Err(format!(
+                        "the file ends inside <{}> (cut short?)",
+                        super::short(name)
+                    )),
+                };
+            }
+            _ => continue,
+        };
+        let name = String::from_utf8_lossy(name.as_ref()).into_owned();
+        if let Some((parent, seen)) = open.last_mut()
+            && let Some(kind) = once(parent, &name)
+        {
+            if seen.contains(&kind) {
                 return Err(format!(
-                    "not well-formed XML at byte {}: {}",
-                    reader.error_position(),
-                    super::short(&e.to_string())
+                    "byte {at}: a <{parent}> with a second {kind} (<{}>); give one",
+                    super::short(&name)
                 ));
             }
+            seen.push(kind);
+        }
+        if !empty {
+            if open.len() >= MAX_DEPTH {
+                return Err(format!(
+                    "elements nest deeper than {MAX_DEPTH} levels (byte {at})"
+                ));
+            }
+            open.push((name, Vec::new()));
         }
     }
 }
@@ -121,39 +177,53 @@ fn geometry(g: &KmlGeometry<f64>) -> Result<GeometryValue, String> {
                 .collect(),
         },
         KmlGeometry::MultiGeometry(m) => {
-            let polygons: Option<Vec<_>> = m
-                .geometries
-                .iter()
-                .map(|g| match g {
-                    KmlGeometry::Polygon(p) => Some(
-                        std::iter::once(&p.outer)
-                            .chain(&p.inner)
-                            .map(|r| ring(&r.coords))
-                            .collect::<Vec<_>>(),
-                    ),
-                    _ => None,
-                })
-                .collect();
-            let points: Option<Vec<_>> = m
-                .geometries
-                .iter()
-                .map(|g| match g {
-                    KmlGeometry::Point(p) => Some(position(&p.coord)),
-                    _ => None,
-                })
-                .collect();
-            match (polygons, points) {
-                (Some(coordinates), _) if !coordinates.is_empty() => {
-                    GeometryValue::MultiPolygon { coordinates }
+            // Nested MultiGeometries are flattened (depth bounded by the scan).
+            fn flatten<'a>(
+                m: &'a kml::types::MultiGeometry<f64>,
+                out: &mut Vec<&'a KmlGeometry<f64>>,
+            ) {
+                for g in &m.geometries {
+                    match g {
+                        KmlGeometry::MultiGeometry(inner) => flatten(inner, out),
+                        g => out.push(g),
+                    }
                 }
-                (_, Some(coordinates)) if !coordinates.is_empty() => {
-                    GeometryValue::MultiPoint { coordinates }
+            }
+            let mut parts = Vec::new();
+            flatten(m, &mut parts);
+            let polygon = |p: &kml::types::Polygon<f64>| -> Vec<Vec<Position>> {
+                std::iter::once(&p.outer)
+                    .chain(&p.inner)
+                    .map(|r| ring(&r.coords))
+                    .collect()
+            };
+            if parts.is_empty() {
+                return Err("an empty MultiGeometry".into());
+            }
+            if parts.iter().all(|g| matches!(g, KmlGeometry::Polygon(_))) {
+                GeometryValue::MultiPolygon {
+                    coordinates: parts
+                        .iter()
+                        .map(|g| match g {
+                            KmlGeometry::Polygon(p) => polygon(p),
+                            _ => unreachable!("all polygons"),
+                        })
+                        .collect(),
                 }
-                _ => {
-                    return Err(
-                        "a MultiGeometry that is neither all polygons nor all points".into(),
-                    );
+            } else if parts.iter().all(|g| matches!(g, KmlGeometry::Point(_))) {
+                GeometryValue::MultiPoint {
+                    coordinates: parts
+                        .iter()
+                        .map(|g| match g {
+                            KmlGeometry::Point(p) => position(&p.coord),
+                            _ => unreachable!("all points"),
+                        })
+                        .collect(),
                 }
+            } else {
+                return Err(
+                    "a MultiGeometry mixing kinds (give polygons only, or one point)".into(),
+                );
             }
         }
         KmlGeometry::Element(e) => return Err(format!("a <{}> geometry", super::short(&e.name))),

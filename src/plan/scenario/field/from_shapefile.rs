@@ -1,27 +1,34 @@
 //! ESRI Shapefile records as GeoJSON features (see [`super`] for what is
 //! read).
 //!
-//! The three parts are read whole through [`read_bytes`] (its size limit,
-//! its refusal of folders) and parsed from memory by the `shapefile` and
-//! `dbase` crates, whose counts read from the file are reserved fallibly;
-//! the `.shx` index is not needed (records are read in order).
+//! The three parts are read whole (regular files only, under
+//! [`super::MAX_FIELD_BYTES`], the `.prj` under [`super::MAX_PRJ_BYTES`])
+//! and parsed from memory by the `shapefile` and `dbase` crates, whose
+//! counts read from the file are reserved fallibly; the `.shx` index is not
+//! needed (records are read in order), and the `.shp` and the `.dbf` must
+//! hold as many records as each other. The `.dbf`'s text is decoded in the
+//! code page its `.cpg` names, else its code page mark (`dbf_encoding`;
+//! none given is UTF-8).
 
-use super::{FieldError, Labelled};
-use crate::plan::input::read_bytes;
+use super::{FieldError, Labelled, MAX_FIELD_BYTES, MAX_PRJ_BYTES, read_part, short_message};
 use geojson::{Feature, Geometry, GeometryValue, JsonObject, JsonValue, Position};
 use shapefile::dbase::FieldValue;
 use shapefile::{PolygonRing, Shape};
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
-/// The records of the Shapefile at `path` (shown as `shown`), named
-/// `{shown} record {i}`.
-pub(super) fn features(shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldError> {
-    let malformed = |part: &str, e: &dyn std::fmt::Display| FieldError::Malformed {
-        path: shown.to_string(),
-        message: format!("not a Shapefile ({part}): {}", super::short(&e.to_string())),
+/// The records of the Shapefile at `path` (shown as `shown`, named by
+/// `key`), named `{shown} record {i}`.
+pub(super) fn features(
+    key: &'static str,
+    shown: &str,
+    path: &Path,
+) -> Result<Vec<Labelled>, FieldError> {
+    let malformed = |file: &Path, what: String| FieldError::Malformed {
+        path: file.display().to_string(),
+        message: format!("not a Shapefile's {what}"),
     };
-    let shp = read_bytes(path)?;
+    let shp = read_part(key, path, MAX_FIELD_BYTES)?;
     let part = |extension: &'static str, why: &'static str| -> Result<PathBuf, FieldError> {
         // `field.shp` beside `field.dbf`, or `FIELD.SHP` beside `FIELD.DBF`.
         [extension.to_string(), extension.to_ascii_uppercase()]
@@ -35,23 +42,74 @@ pub(super) fn features(shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldE
             })
     };
     let prj_path = part("prj", "its coordinate system")?;
-    let prj = read_bytes(&prj_path)?;
+    let prj = read_part(key, &prj_path, MAX_PRJ_BYTES)?;
     let prj = String::from_utf8_lossy(&prj);
-    if !is_wgs84(&prj) {
+    if let Some(why) = wgs84_problem(&prj) {
         return Err(FieldError::Projection {
             path: prj_path.display().to_string(),
             found: system_name(&prj),
+            why,
         });
     }
-    let dbf = read_bytes(&part("dbf", "its attributes")?)?;
-    let shapes =
-        shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| malformed(".shp", &e))?;
-    let table =
-        shapefile::dbase::Reader::new(Cursor::new(dbf)).map_err(|e| malformed(".dbf", &e))?;
-    let mut reader = shapefile::Reader::new(shapes, table);
+    let dbf_path = part("dbf", "its attributes")?;
+    let dbf = read_part(key, &dbf_path, MAX_FIELD_BYTES)?;
+    let mut shapes = shapefile::ShapeReader::new(Cursor::new(shp)).map_err(|e| {
+        malformed(
+            path,
+            format!(".shp header: {}", short_message(&e.to_string())),
+        )
+    })?;
+    let shapes: Vec<Shape> = shapes
+        .iter_shapes()
+        .enumerate()
+        .map(|(i, r)| {
+            r.map_err(|e| {
+                malformed(
+                    path,
+                    format!("record {i}: {}", short_message(&e.to_string())),
+                )
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    let cpg = part("cpg", "")
+        .ok()
+        .and_then(|p| read_part(key, &p, MAX_PRJ_BYTES).ok());
+    let mut builder = shapefile::dbase::ReaderBuilder::new();
+    if let Some(encoding) = dbf_encoding(&dbf, cpg.as_deref()) {
+        builder = builder.with_encoding(shapefile::dbase::encoding::EncodingRs::from(encoding));
+    }
+    let mut table = builder.build(Cursor::new(dbf)).map_err(|e| {
+        malformed(
+            &dbf_path,
+            format!(".dbf header: {}", short_message(&e.to_string())),
+        )
+    })?;
+    let records: Vec<shapefile::dbase::Record> = table
+        .iter_records()
+        .enumerate()
+        .map(|(i, r)| {
+            r.map_err(|e| {
+                malformed(
+                    &dbf_path,
+                    format!(".dbf record {i}: {}", short_message(&e.to_string())),
+                )
+            })
+        })
+        .collect::<Result<_, _>>()?;
+    if shapes.len() != records.len() {
+        // Zipped, the longer one's tail would be dropped unseen.
+        return Err(FieldError::Malformed {
+            path: shown.to_string(),
+            message: format!(
+                "{} shape(s) in the .shp but {} record(s) in its .dbf ({}); a Shapefile has one record per shape",
+                shapes.len(),
+                records.len(),
+                dbf_path.display()
+            ),
+        });
+    }
     let mut out = Vec::new();
-    for (i, record) in reader.iter_shapes_and_records().enumerate() {
-        let (shape, record) = record.map_err(|e| malformed(&format!("record {i}"), &e))?;
+    for (i, (shape, record)) in shapes.into_iter().zip(records).enumerate() {
         let geometry = geometry(shape).map_err(|m| FieldError::Malformed {
             path: shown.to_string(),
             message: format!("record {i}: {m}"),
@@ -75,6 +133,30 @@ pub(super) fn features(shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldE
         ));
     }
     Ok(out)
+}
+
+/// The code page a `.dbf`'s text is in when its own mark does not say it
+/// in a way `dbase` reads: the `.cpg` beside it (`UTF-8`, `1252`,
+/// `ISO-8859-1`, …, as GIS tools write it), else the mark `0x57` (ESRI's
+/// "ANSI", Windows-1252 as GDAL reads it); `None` leaves it to the mark
+/// (none given: UTF-8).
+fn dbf_encoding(dbf: &[u8], cpg: Option<&[u8]>) -> Option<&'static encoding_rs::Encoding> {
+    if let Some(label) = cpg.map(String::from_utf8_lossy) {
+        let label = label.trim();
+        let label = if label.chars().all(|c| c.is_ascii_digit()) && !label.is_empty() {
+            match label {
+                "65001" => "utf-8".to_string(),
+                l if l.starts_with("125") => format!("windows-{l}"),
+                l => format!("ibm{l}"),
+            }
+        } else {
+            label.to_string()
+        };
+        if let Some(e) = encoding_rs::Encoding::for_label(label.as_bytes()) {
+            return Some(e);
+        }
+    }
+    (dbf.get(29) == Some(&0x57)).then_some(encoding_rs::WINDOWS_1252)
 }
 
 /// An attribute as JSON: numbers as numbers (whole ones as integers, so
@@ -215,12 +297,28 @@ fn in_box(ring: &[Position], corner: &Position) -> bool {
 /// assert!(!is_wgs84(r#"GEOGCS["GCS_ETRS_1989",DATUM["D_ETRS_1989",SPHEROID["GRS_1980",6378137.0,298.257222101]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]]"#));
 /// ```
 pub fn is_wgs84(wkt: &str) -> bool {
+    wgs84_problem(wkt).is_none()
+}
+
+/// What keeps a `.prj`'s well-known text from being geographic WGS 84 in
+/// degrees ([`is_wgs84`]), or `None` when it is.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::scenario::field::wgs84_problem;
+/// let paris = r#"GEOGCS["x",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],PRIMEM["Paris",2.337229167],UNIT["Degree",0.0174532925199433]]"#;
+/// assert_eq!(wgs84_problem(paris), Some("its prime meridian is not Greenwich"));
+/// ```
+pub fn wgs84_problem(wkt: &str) -> Option<&'static str> {
     let upper = wkt.trim().to_ascii_uppercase();
+    if ["PROJCS[", "PROJCRS["].iter().any(|k| upper.starts_with(k)) {
+        return Some("a projected system: its numbers are metres or feet, not degrees");
+    }
     if !["GEOGCS[", "GEOGCRS[", "GEODCRS["]
         .iter()
         .any(|k| upper.starts_with(k))
     {
-        return false;
+        return Some("not a geographic system's well-known text");
     }
     // The first quoted name after a keyword, letters and digits only.
     let name_after = |keyword: &str| -> Option<String> {
@@ -240,11 +338,19 @@ pub fn is_wgs84(wkt: &str) -> bool {
                 | "WORLDGEODETICSYSTEM1984ENSEMBLE"
         )
     });
-    let greenwich = name_after("PRIMEM[").is_none_or(|p| p == "GREENWICH");
+    if !wgs84 {
+        return Some("its datum is not WGS 84");
+    }
+    if name_after("PRIMEM[").is_some_and(|p| p != "GREENWICH") {
+        return Some("its prime meridian is not Greenwich");
+    }
     let degree = name_after("UNIT[")
         .or_else(|| name_after("ANGLEUNIT["))
         .is_some_and(|u| u == "DEGREE");
-    wgs84 && greenwich && degree
+    if !degree {
+        return Some("its angle unit is not the degree");
+    }
+    None
 }
 
 /// The name a `.prj` gives its system (its first quoted string), shown

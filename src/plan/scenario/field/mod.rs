@@ -85,7 +85,7 @@ use super::geojson::{
     Drawn, FEATURE_KEYS, GeoJsonError, ParameterProblem, Read, Role, read_feature,
     scenario_from_reads,
 };
-use crate::plan::input::{InputError, JsonError, read_text};
+use crate::plan::input::{InputError, JsonError, into_text, read_bytes_at_most};
 use geojson::{Feature, JsonObject, JsonValue};
 use std::path::Path;
 
@@ -93,7 +93,7 @@ mod from_csv;
 mod from_kml;
 mod from_shapefile;
 
-pub use from_shapefile::is_wgs84;
+pub use from_shapefile::{is_wgs84, wgs84_problem};
 
 /// Why a scenario that names a field is not a scenario.
 #[derive(Debug, thiserror::Error)]
@@ -117,9 +117,32 @@ pub enum FieldError {
     /// A parameter does not read.
     #[error("{0}")]
     Parameters(ParameterProblem),
+    /// The scenario is larger than a scenario naming a field may be.
+    #[error(
+        "larger than {MAX_NAMING_BYTES} bytes: a scenario naming a field holds its parameters only"
+    )]
+    TooLarge,
     /// A file cannot be read.
-    #[error(transparent)]
-    Input(#[from] InputError),
+    #[error("field `{key}`: {error}")]
+    Read {
+        /// `field` or `fleet`.
+        key: &'static str,
+        /// Why.
+        error: InputError,
+    },
+    /// A name that is not a regular file (a folder, a device, a pipe).
+    #[error("field `{key}`: {path}: {what}, not a file")]
+    NotAFile {
+        /// `field` or `fleet`.
+        key: &'static str,
+        /// The path read.
+        path: String,
+        /// What it is.
+        what: &'static str,
+    },
+    /// A fleet file without a UAV.
+    #[error("field `fleet`: {0}: holds no UAVs")]
+    EmptyFleet(String),
     /// A file of a kind cofre does not read.
     #[error(
         "field `{key}`: {path}: not a file cofre reads as a {what} (give a .geojson, .kml or .shp{csv})",
@@ -158,13 +181,15 @@ pub enum FieldError {
     /// A Shapefile whose coordinates are not WGS 84 longitudes and
     /// latitudes.
     #[error(
-        "{path}: the coordinate system is {found}, not WGS 84 longitude and latitude (EPSG:4326); reproject the layer (QGIS: Export > Save Features As, CRS EPSG:4326; or ogr2ogr -t_srs EPSG:4326)"
+        "{path}: the coordinate system is {found} ({why}), not WGS 84 longitude and latitude (EPSG:4326); reproject the layer (QGIS: Export > Save Features As, CRS EPSG:4326; or ogr2ogr -t_srs EPSG:4326)"
     )]
     Projection {
         /// The `.prj`.
         path: String,
         /// Its name for the system, shown short.
         found: String,
+        /// What differs from WGS 84 ([`wgs84_problem`]).
+        why: &'static str,
     },
     /// A feature of the fleet that is not a UAV.
     #[error("{feature}: property `role`: a fleet file holds UAVs only, got {found}")]
@@ -184,8 +209,22 @@ pub enum FieldError {
     NoRegion(String),
 }
 
+/// The largest field or fleet file read, 128 MiB: a polygon's corners and a
+/// fleet's points take about ten times their text in memory while read,
+/// and a million UAVs are 40 MB of CSV.
+pub const MAX_FIELD_BYTES: u64 = 128 << 20;
+
+/// The largest scenario naming a field, 1 MiB (it holds parameters only):
+/// small enough that the command line reads every input scenario to learn
+/// the files it names, which it must never overwrite ([`files_named_by`]).
+pub const MAX_NAMING_BYTES: u64 = 1 << 20;
+
+/// The largest `.prj` read, 64 KiB (a coordinate system's text is a few
+/// hundred bytes).
+pub const MAX_PRJ_BYTES: u64 = 64 << 10;
+
 /// True when `text` is a scenario that names a field: a JSON object with a
-/// top-level key `field`. Reads the whole text, building only the list of
+/// top-level key `field` (or `fleet`, to be refused without a `field`). Reads the whole text, building only the list of
 /// its top-level keys.
 ///
 /// # Examples
@@ -198,7 +237,57 @@ pub fn names_a_field(text: &str) -> bool {
     // A map of the top-level keys (values skipped): a key given twice still
     // names a field, to be refused as such.
     serde_json::from_str::<std::collections::HashMap<String, serde::de::IgnoredAny>>(text)
-        .is_ok_and(|keys| keys.contains_key("field"))
+        .is_ok_and(|keys| keys.contains_key("field") || keys.contains_key("fleet"))
+}
+
+/// The files a scenario at `path` names, when it names a field: the field,
+/// the fleet and, for a Shapefile, its `.dbf`, `.prj`, `.shx` and `.cpg`
+/// (in either case of extension), as they would be read; empty for any
+/// other file, or one that is not a regular file of at most
+/// [`MAX_NAMING_BYTES`]. For the command line's list of inputs it must not
+/// overwrite.
+///
+/// # Examples
+/// ```
+/// use cofre::plan::scenario::field::files_named_by;
+/// let dir = tempfile::tempdir().unwrap();
+/// let m = dir.path().join("m.json");
+/// std::fs::write(&m, r#"{"field": "f.shp", "fleet": "u.csv", "sensing_range": 9}"#).unwrap();
+/// let files = files_named_by(&m);
+/// assert!(files.contains(&dir.path().join("u.csv")));
+/// assert!(files.contains(&dir.path().join("f.dbf")));
+/// assert!(files_named_by(&dir.path().join("u.csv")).is_empty());
+/// ```
+pub fn files_named_by(path: &Path) -> Vec<std::path::PathBuf> {
+    let small = std::fs::metadata(path).is_ok_and(|m| m.is_file() && m.len() <= MAX_NAMING_BYTES);
+    let Some(text) = small
+        .then(|| crate::plan::input::read_bytes_at_most(path, MAX_NAMING_BYTES).ok())
+        .flatten()
+        .and_then(|b| String::from_utf8(b).ok())
+    else {
+        return Vec::new();
+    };
+    if !names_a_field(&text) {
+        return Vec::new();
+    }
+    let Ok(keys) = serde_json::from_str::<std::collections::HashMap<String, JsonValue>>(&text)
+    else {
+        return Vec::new();
+    };
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let mut files = Vec::new();
+    for key in ["field", "fleet"] {
+        if let Some(JsonValue::String(name)) = keys.get(key) {
+            let file = folder.join(name);
+            for part in ["dbf", "prj", "shx", "cpg"] {
+                for e in [part.to_string(), part.to_ascii_uppercase()] {
+                    files.push(file.with_extension(e));
+                }
+            }
+            files.push(file);
+        }
+    }
+    files
 }
 
 /// A feature of a source file with the name messages give it.
@@ -210,6 +299,9 @@ pub(super) type Labelled = (String, Feature);
 /// # Errors
 /// The first [`FieldError`].
 pub(super) fn scenario_from_field(text: &str, folder: &Path) -> Result<Drawn, FieldError> {
+    if text.len() as u64 > MAX_NAMING_BYTES {
+        return Err(FieldError::TooLarge);
+    }
     crate::plan::input::no_duplicate_keys(text).map_err(FieldError::Syntax)?;
     let mut parameters: JsonObject =
         crate::plan::input::parse_json(text).map_err(FieldError::Syntax)?;
@@ -246,7 +338,11 @@ pub(super) fn scenario_from_field(text: &str, folder: &Path) -> Result<Drawn, Fi
         return Err(FieldError::NoRegion(field));
     }
     if let Some(fleet) = fleet {
-        for (label, feature) in read_source("fleet", &fleet, &folder.join(&fleet))? {
+        let features = read_source("fleet", &fleet, &folder.join(&fleet))?;
+        if features.is_empty() {
+            return Err(FieldError::EmptyFleet(fleet));
+        }
+        for (label, feature) in features {
             match feature.property("role") {
                 None | Some(JsonValue::Null) => {}
                 Some(JsonValue::String(s)) if s == "uav" => {}
@@ -275,11 +371,15 @@ fn read_source(key: &'static str, shown: &str, path: &Path) -> Result<Vec<Labell
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    let text = || -> Result<String, FieldError> {
+        into_text(path, read_part(key, path, MAX_FIELD_BYTES)?)
+            .map_err(|error| FieldError::Read { key, error })
+    };
     match extension.as_deref() {
-        Some("geojson" | "json") => geojson_features(shown, &read_text(path)?),
-        Some("kml") => from_kml::features(shown, &read_text(path)?),
-        Some("shp") => from_shapefile::features(shown, path),
-        Some("csv") if key == "fleet" => from_csv::features(shown, &read_text(path)?),
+        Some("geojson" | "json") => geojson_features(shown, &text()?),
+        Some("kml") => from_kml::features(shown, &text()?),
+        Some("shp") => from_shapefile::features(key, shown, path),
+        Some("csv") if key == "fleet" => from_csv::features(shown, &text()?),
         _ => Err(FieldError::Format {
             key,
             path: shown.to_string(),
@@ -287,11 +387,45 @@ fn read_source(key: &'static str, shown: &str, path: &Path) -> Result<Vec<Labell
     }
 }
 
+/// The bytes of a file named by `key`, at most `limit` of them: a regular
+/// file only (a pipe would block, a device never end), read under the
+/// limit (checked first, and again while reading).
+fn read_part(key: &'static str, path: &Path, limit: u64) -> Result<Vec<u8>, FieldError> {
+    let shown = || path.display().to_string();
+    match std::fs::metadata(path) {
+        Ok(m) if m.is_file() => {}
+        Ok(m) => {
+            return Err(FieldError::NotAFile {
+                key,
+                path: shown(),
+                what: if m.is_dir() {
+                    "a folder"
+                } else {
+                    "a device, a pipe or a socket"
+                },
+            });
+        }
+        Err(error) => {
+            return Err(FieldError::Read {
+                key,
+                error: InputError::Io {
+                    path: shown(),
+                    error,
+                },
+            });
+        }
+    }
+    read_bytes_at_most(path, limit).map_err(|error| FieldError::Read { key, error })
+}
+
 /// The features of a GeoJSON FeatureCollection without parameters.
 fn geojson_features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldError> {
     let syntax = |e: JsonError| FieldError::Malformed {
         path: shown.to_string(),
-        message: e.to_string(),
+        message: format!(
+            "not a GeoJSON FeatureCollection: {}",
+            short_message(&e.to_string())
+        ),
     };
     crate::plan::input::no_duplicate_keys(text).map_err(syntax)?;
     let collection: geojson::FeatureCollection =
@@ -303,12 +437,33 @@ fn geojson_features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldError
     {
         return Err(FieldError::OwnParameters(shown.to_string()));
     }
-    Ok(collection
+    collection
         .features
         .into_iter()
         .enumerate()
-        .map(|(i, f)| (format!("{shown} features[{i}]"), f))
-        .collect())
+        .map(|(i, mut f)| {
+            let label = format!("{shown} features[{i}]");
+            // Names in lower case, as the Shapefile and KML readers take
+            // them (a GIS may write `Role` or `ROLE`).
+            if let Some(properties) = f.properties.take() {
+                let mut lower = JsonObject::new();
+                for (name, value) in properties {
+                    let name = name.to_lowercase();
+                    if lower.insert(name.clone(), value).is_some() {
+                        return Err(FieldError::Malformed {
+                            path: shown.to_string(),
+                            message: format!(
+                                "features[{i}]: property `{}` given twice (names are read in any case)",
+                                short(&name)
+                            ),
+                        });
+                    }
+                }
+                f.properties = Some(lower);
+            }
+            Ok((label, f))
+        })
+        .collect()
 }
 
 /// A value shown in a message: one line, at most 60 characters.
@@ -316,6 +471,20 @@ fn short(s: &str) -> String {
     let line: String = s.chars().filter(|c| !c.is_control()).collect();
     if line.chars().count() > 60 {
         let head: String = line.chars().take(60).collect();
+        format!("{head}…")
+    } else {
+        line
+    }
+}
+
+/// A library's message shown in ours: one line, at most 200 characters.
+fn short_message(s: &str) -> String {
+    let line: String = s
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    if line.chars().count() > 200 {
+        let head: String = line.chars().take(200).collect();
         format!("{head}…")
     } else {
         line

@@ -330,7 +330,10 @@ fn shapefiles_read_with_their_parts_and_refuse_other_systems() {
     let utm = r#"PROJCS["WGS_1984_UTM_Zone_32N",GEOGCS["GCS_WGS_1984",DATUM["D_WGS_1984",SPHEROID["WGS_1984",6378137.0,298.257223563]],PRIMEM["Greenwich",0.0],UNIT["Degree",0.0174532925199433]],PROJECTION["Transverse_Mercator"],UNIT["Meter",1.0]]"#;
     std::fs::write(dir.path().join("f.prj"), utm).unwrap();
     let e = Loaded::read(&mission).unwrap_err().to_string();
-    assert!(e.contains("\"WGS_1984_UTM_Zone_32N\", not WGS 84"), "{e}");
+    assert!(
+        e.contains("\"WGS_1984_UTM_Zone_32N\" (a projected system"),
+        "{e}"
+    );
     std::fs::remove_file(dir.path().join("f.prj")).unwrap();
     let e = Loaded::read(&mission).unwrap_err().to_string();
     assert!(e.contains("no .prj beside it"), "{e}");
@@ -384,6 +387,226 @@ proptest::proptest! {
         if !dbf.is_empty() {
             std::fs::write(dir.path().join("f.dbf"), dbf).unwrap();
         }
-        let _ = from_shapefile::features("f.shp", &dir.path().join("f.shp"));
+        let _ = from_shapefile::features("field", "f.shp", &dir.path().join("f.shp"));
     }
+}
+
+#[test]
+fn kml_cut_short_or_with_two_of_one_thing_is_refused() {
+    // Each of these hung the kml crate (it waits for the end of the
+    // element) or kept the last of two rings or geometries.
+    let ring = "1.60,48.30 1.61,48.30 1.61,48.31 1.60,48.30";
+    let outer = format!(
+        "<outerBoundaryIs><LinearRing><coordinates>{ring}</coordinates></LinearRing></outerBoundaryIs>"
+    );
+    for (text, expected) in [
+        ("<kml><Placemark>".to_string(), "ends inside <Placemark>"),
+        (
+            "<kml><Document><Placemark><Polygon>".to_string(),
+            "ends inside <Polygon>",
+        ),
+        ("<kml><Placemark><Point>".to_string(), "ends inside <Point>"),
+        (
+            format!("<kml><Placemark><Polygon>{outer}{outer}</Polygon></Placemark></kml>"),
+            "a second outerBoundaryIs",
+        ),
+        (
+            "<kml><Placemark><Point><coordinates>1.6,48.3</coordinates><coordinates>1.7,48.3</coordinates></Point></Placemark></kml>".to_string(),
+            "a second coordinates",
+        ),
+        (
+            format!(
+                "<kml><Placemark><Polygon>{outer}</Polygon><Point><coordinates>1.6,48.3</coordinates></Point></Placemark></kml>"
+            ),
+            "a <Placemark> with a second geometry",
+        ),
+        (
+            "<kml><Placemark><MultiGeometry></MultiGeometry></Placemark></kml>".to_string(),
+            "an empty MultiGeometry",
+        ),
+    ] {
+        let e = message(load(
+            &[("f.kml", &text)],
+            r#"{"field": "f.kml", "sensing_range": 100}"#,
+        ));
+        assert!(e.contains(expected), "{text}: {e}");
+    }
+    // A MultiGeometry nested in another is its parts.
+    let square: Vec<String> = SQUARE.iter().map(|[x, y]| format!("{x},{y}")).collect();
+    let poly = format!(
+        "<Polygon><outerBoundaryIs><LinearRing><coordinates>{}</coordinates></LinearRing></outerBoundaryIs></Polygon>",
+        square.join(" ")
+    );
+    let nested = kml(&format!(
+        "<Placemark><name>n</name><MultiGeometry><MultiGeometry>{poly}</MultiGeometry></MultiGeometry></Placemark>"
+    ));
+    let l = load(
+        &[("f.kml", &nested), ("fleet.csv", FLEET)],
+        r#"{"field": "f.kml", "fleet": "fleet.csv", "sensing_range": 100}"#,
+    )
+    .unwrap();
+    assert_eq!(l.file.region.unwrap().id.as_deref(), Some("n"));
+}
+
+#[test]
+fn geojson_field_properties_are_read_in_any_case() {
+    // `Role` was ignored, so the field read as having no roles and the
+    // launch yard became a second region (found by a hostile review).
+    let ring = |d: f64| -> String {
+        let c: Vec<String> = SQUARE
+            .iter()
+            .chain(std::iter::once(&SQUARE[0]))
+            .map(|[x, y]| format!("[{}, {}]", x + d, y))
+            .collect();
+        format!("[[{}]]", c.join(", "))
+    };
+    let field = format!(
+        r#"{{"type": "FeatureCollection", "features": [
+        {{"type": "Feature", "properties": {{"Role": "region", "ID": "f"}}, "geometry": {{"type": "Polygon", "coordinates": {}}}}},
+        {{"type": "Feature", "properties": {{"ROLE": "area"}}, "geometry": {{"type": "Polygon", "coordinates": {}}}}}]}}"#,
+        ring(0.0),
+        ring(0.02)
+    );
+    let l = load(
+        &[
+            ("f.geojson", &field),
+            ("fleet.csv", "id,lon,lat\nu1,10.025,50.005\n"),
+        ],
+        r#"{"field": "f.geojson", "fleet": "fleet.csv", "sensing_range": 100}"#,
+    )
+    .unwrap();
+    assert_eq!(l.file.region.as_ref().unwrap().id.as_deref(), Some("f"));
+    assert!(l.file.area.is_some() && l.file.regions.is_none());
+    let twice = field.replace(r#""ID": "f""#, r#""ID": "f", "id": "g""#);
+    let e = message(load(
+        &[("f.geojson", &twice)],
+        r#"{"field": "f.geojson", "sensing_range": 100}"#,
+    ));
+    assert!(e.contains("property `id` given twice"), "{e}");
+}
+
+#[test]
+fn special_files_and_oversized_ones_are_refused_before_reading() {
+    let dir = tempfile::tempdir().unwrap();
+    let fifo = dir.path().join("f.kml");
+    let made = std::process::Command::new("mkfifo").arg(&fifo).status();
+    let mission = dir.path().join("m.json");
+    if made.is_ok_and(|s| s.success()) {
+        // Opening a pipe with no writer blocked for ever.
+        std::fs::write(&mission, r#"{"field": "f.kml", "sensing_range": 100}"#).unwrap();
+        let e = Loaded::read(&mission).unwrap_err().to_string();
+        assert!(
+            e.contains("a device, a pipe or a socket, not a file"),
+            "{e}"
+        );
+    }
+    std::fs::write(&mission, r#"{"field": "/dev/zero", "sensing_range": 100}"#).unwrap();
+    let e = Loaded::read(&mission).unwrap_err().to_string();
+    assert!(
+        e.contains("field `field`") && e.contains("not a file cofre reads"),
+        "{e}"
+    );
+    std::fs::write(dir.path().join("g.kml"), kml(&kml_polygon("a", ""))).unwrap();
+    std::fs::write(
+        &mission,
+        r#"{"field": "g.kml", "fleet": "/dev/zero.csv", "sensing_range": 100}"#,
+    )
+    .unwrap();
+    let e = Loaded::read(&mission).unwrap_err().to_string();
+    assert!(
+        e.contains("field `fleet`") && e.contains("cannot read"),
+        "{e}"
+    );
+    let zero = dir.path().join("zero.csv");
+    std::os::unix::fs::symlink("/dev/zero", &zero).unwrap();
+    std::fs::write(
+        &mission,
+        r#"{"field": "g.kml", "fleet": "zero.csv", "sensing_range": 100}"#,
+    )
+    .unwrap();
+    let e = Loaded::read(&mission).unwrap_err().to_string();
+    assert!(
+        e.contains("a device, a pipe or a socket, not a file"),
+        "{e}"
+    );
+    // A sparse file over the limit: refused by its size, unread.
+    let big = std::fs::File::create(dir.path().join("big.kml")).unwrap();
+    big.set_len(MAX_FIELD_BYTES + 1).unwrap();
+    std::fs::write(&mission, r#"{"field": "big.kml", "sensing_range": 100}"#).unwrap();
+    let e = Loaded::read(&mission).unwrap_err().to_string();
+    assert!(
+        e.contains("larger than the limit of 134217728 bytes"),
+        "{e}"
+    );
+    // A scenario naming a field holds parameters only.
+    let padded = format!(
+        r#"{{"field": "g.kml", "sensing_range": 100{}}}"#,
+        " ".repeat(1 << 20)
+    );
+    std::fs::write(&mission, padded).unwrap();
+    let e = Loaded::read(&mission).unwrap_err().to_string();
+    assert!(e.contains("holds its parameters only"), "{e}");
+}
+
+#[test]
+fn a_fleet_must_hold_uavs_and_needs_a_field() {
+    let field = kml(&kml_polygon("a", ""));
+    let e = message(load(
+        &[("f.kml", &field), ("fleet.csv", "id,lon,lat\n")],
+        r#"{"field": "f.kml", "fleet": "fleet.csv", "sensing_range": 100}"#,
+    ));
+    assert!(e.contains("field `fleet`: fleet.csv: holds no UAVs"), "{e}");
+    let e = message(load(
+        &[("fleet.csv", FLEET)],
+        r#"{"fleet": "fleet.csv", "sensing_range": 100}"#,
+    ));
+    assert!(
+        e.contains("field `field`: expected the path of a file, got nothing"),
+        "{e}"
+    );
+}
+
+/// Sets the record count in the header of a `.dbf` (bytes 4–7).
+fn set_dbf_records(path: &Path, count: u32) {
+    let mut dbf = std::fs::read(path).unwrap();
+    dbf[4..8].copy_from_slice(&count.to_le_bytes());
+    std::fs::write(path, dbf).unwrap();
+}
+
+#[test]
+fn a_shp_and_dbf_of_different_counts_are_refused() {
+    // The longer one's tail was dropped: a region missing from the plan,
+    // which then verified (found by a hostile review).
+    let dir = tempfile::tempdir().unwrap();
+    write_shapefile(dir.path(), "f.shp", true, Some(WGS84));
+    set_dbf_records(&dir.path().join("f.dbf"), 0);
+    let e = from_shapefile::features("field", "f.shp", &dir.path().join("f.shp"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("1 shape(s) in the .shp but 0 record(s) in its .dbf"),
+        "{e}"
+    );
+}
+
+#[test]
+fn a_dbf_is_decoded_by_its_code_page() {
+    // LDID 0x57 (Windows ANSI): `é` is one byte, 0xE9, which was decoded
+    // as UTF-8 and replaced.
+    let dir = tempfile::tempdir().unwrap();
+    write_shapefile(dir.path(), "f.shp", true, Some(WGS84));
+    let path = dir.path().join("f.dbf");
+    let mut dbf = std::fs::read(&path).unwrap();
+    let at = dbf.windows(5).position(|w| w == b"north").unwrap();
+    dbf[at..at + 5].copy_from_slice(b"n\xe9rth");
+    dbf[29] = 0x57;
+    std::fs::write(&path, dbf).unwrap();
+    let id = || {
+        let f = from_shapefile::features("field", "f.shp", &dir.path().join("f.shp")).unwrap();
+        f[0].1.property("id").unwrap().as_str().unwrap().to_string()
+    };
+    assert_eq!(id(), "nérth");
+    // A .cpg names the code page instead (here one where 0xE9 is `й`).
+    std::fs::write(dir.path().join("f.cpg"), "1251\n").unwrap();
+    assert_eq!(id(), "nйrth");
 }

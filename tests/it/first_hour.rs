@@ -227,7 +227,8 @@ fn help_says_json_or_geojson_and_explains_the_summary() {
         let run = sb.cofre(&[cmd, "--help"]);
         assert_eq!(run.code, 0);
         assert!(
-            run.stdout.contains("(JSON or GeoJSON)"),
+            run.stdout
+                .contains("(JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV)"),
             "{cmd} --help: {}",
             run.stdout
         );

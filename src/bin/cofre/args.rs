@@ -125,7 +125,7 @@ enum Command {
     /// Plan the flights of a scenario's fleet into the barrier.
     #[command(after_long_help = PLAN_SUMMARY)]
     Plan {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// Solver to run (default: optimal; with --objective makespan, bottleneck), or all: every solver compared in one table.
         #[arg(long, value_enum)]
@@ -157,7 +157,7 @@ enum Command {
     },
     /// Check a plan against its scenario, independently of the planners.
     Verify {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// Plan file (JSON, cofre-plan/1).
         plan: PathBuf,
@@ -184,7 +184,7 @@ enum Command {
     },
     /// Decide exactly whether any path crosses the region unseen.
     Certify {
-        /// Scenario file (JSON or GeoJSON): the region and the sensing range.
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV): the region and the sensing range.
         scenario: PathBuf,
         /// A plan file (its formation), or a JSON array of points `[[x, y], …]`.
         input: PathBuf,
@@ -200,7 +200,7 @@ enum Command {
     },
     /// Fly random intruders of the paper's penetration types past a plan's formation.
     Intrude {
-        /// Scenario file (JSON or GeoJSON), then the plan file; or the plan file alone
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV), then the plan file; or the plan file alone
         /// (then the region and range are the plan's own, unchecked).
         #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
         files: Vec<PathBuf>,
@@ -222,7 +222,7 @@ enum Command {
     },
     /// Bring the barrier back after UAVs of a standing formation fail.
     Repair {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// The plan whose formation stands.
         plan: PathBuf,
@@ -349,7 +349,7 @@ enum Command {
     },
     /// Print the potential positions of a scenario's barrier as JSON.
     Positions {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
@@ -357,7 +357,7 @@ enum Command {
     },
     /// Show each region's layout: its edges, length and positions.
     Layout {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// Layout of every region: diagonals (the paper's), mst, steiner or perimeter; replaces the scenario's.
         #[arg(long, value_enum)]
@@ -417,7 +417,7 @@ enum Command {
     /// Write a plan as flight files: geojson, qgc (QGroundControl .plan), skybrush (zipped CSV) or wpl (QGC WPL 110).
     #[command(allow_negative_numbers = true)]
     Export {
-        /// Scenario file (JSON or GeoJSON), then the plan file; or the plan file alone. With
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV), then the plan file; or the plan file alone. With
         /// a scenario the plan is verified first, and a plan that fails is
         /// not exported.
         #[arg(num_args = 1..=2, required = true, value_name = "[SCENARIO] PLAN")]
@@ -463,7 +463,7 @@ enum Command {
     },
     /// Write an interactive page (one self-contained HTML file) that plays the plan in time.
     View {
-        /// Scenario file (JSON or GeoJSON).
+        /// Scenario file (JSON or GeoJSON, or JSON naming a Shapefile, KML or CSV).
         scenario: PathBuf,
         /// Plan file.
         plan: PathBuf,

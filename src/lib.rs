@@ -38,6 +38,7 @@
 //! | [`solvers::mixed_ranges`] | mixed sensing ranges: positions and assignment chosen together, by range class, and exactly (ILP) on small instances | §VI |
 //! | [`barrier::sensor`] | a downward sensor cone: its ground footprint and best altitude | §VI |
 //! | [`flight`] | UAVs in time: motion, exact separation, departure delays, crossings | §IV-B |
+//! | [`flight::profile`] | legs flown rest to rest: the trapezoidal time law (accelerating motion, exact separation in [`flight::motion`]) | — |
 //! | [`plan::scenario`] | the input file ([`plan::scenario::ScenarioFile`]), its defaults, bounds and validation, and the validated [`Scenario`] that owns its regions and layouts | §IV-A |
 //! | [`plan::scenario::geojson`] | scenarios drawn on a map: GeoJSON in, and back | — |
 //! | [`plan::scenario::field`] | scenarios naming GIS files: Shapefile, KML, a fleet CSV | — |

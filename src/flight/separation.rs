@@ -202,9 +202,18 @@ pub fn near_pairs(trajectories: &[Trajectory], reach: f64, skip_still: bool) -> 
 }
 
 /// The bits of a trajectory, for grouping exact copies.
-fn bits(t: &Trajectory) -> [u64; 8] {
+fn bits(t: &Trajectory) -> [u64; 10] {
     [
-        t.from.x, t.from.y, t.to.x, t.to.y, t.depart, t.arrive, t.layer, t.climb,
+        t.from.x,
+        t.from.y,
+        t.to.x,
+        t.to.y,
+        t.depart,
+        t.arrive,
+        t.layer,
+        t.climb,
+        t.accel,
+        t.vertical_accel,
     ]
     .map(|v| (v + 0.0).to_bits())
 }
@@ -219,7 +228,7 @@ fn group_conflicts(
     mut visit: impl FnMut(&[usize], &[usize], crate::flight::motion::Closest),
 ) -> Option<Encounter> {
     let n = trajectories.len();
-    let mut index: std::collections::HashMap<[u64; 8], usize> = std::collections::HashMap::new();
+    let mut index: std::collections::HashMap<[u64; 10], usize> = std::collections::HashMap::new();
     let mut groups: Vec<Vec<usize>> = Vec::new();
     for (i, t) in trajectories.iter().enumerate() {
         let g = *index.entry(bits(t)).or_insert_with(|| {

@@ -1,7 +1,7 @@
 //! A CSV of UAV positions (`id,lon,lat`, as fleet tools export them) as
 //! GeoJSON point features (see [`super`] for the columns).
 
-use super::{FieldError, Labelled, short, typed_value};
+use super::{FieldError, Labelled, short, short_message, typed_value};
 use geojson::{Feature, Geometry, GeometryValue, JsonObject, JsonValue};
 
 /// The column names each field may have, in lower case.
@@ -26,7 +26,7 @@ pub(super) fn features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldEr
         .from_reader(text.as_bytes());
     let names: Vec<String> = reader
         .headers()
-        .map_err(|e| fail(format!("line 1: {}", short(&e.to_string()))))?
+        .map_err(|e| fail(format!("line 1: {}", short_message(&e.to_string()))))?
         .iter()
         .map(str::to_ascii_lowercase)
         .collect();
@@ -74,7 +74,7 @@ pub(super) fn features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldEr
     for row in reader.records() {
         let row = row.map_err(|e| {
             let line = e.position().map_or(0, |p| p.line());
-            fail(format!("line {line}: {}", short(&e.to_string())))
+            fail(format!("line {line}: {}", short_message(&e.to_string())))
         })?;
         let line = row.position().map_or(0, |p| p.line());
         if row.iter().all(str::is_empty) {

@@ -23,8 +23,8 @@ pub(super) fn features(shown: &str, text: &str) -> Result<Vec<Labelled>, FieldEr
         path: shown.to_string(),
         message,
     };
-    scan(text).map_err(fail)?;
-    let root: Kml<f64> = kml::KmlReader::<_, f64>::from_string(text)
+    let text = scan(text).map_err(fail)?;
+    let root: Kml<f64> = kml::KmlReader::<_, f64>::from_string(&text)
         .read()
         .map_err(|e| fail(format!("not KML: {}", super::short_message(&e.to_string()))))?;
     let mut placemarks = Vec::new();
@@ -73,10 +73,14 @@ const GEOMETRIES: [&str; 8] = [
 /// (the crate waits for the end forever), elements nested deeper than
 /// [`MAX_DEPTH`] (it recurses), and a placemark of two geometries, a
 /// polygon of two outer boundaries or a geometry of two `coordinates`
-/// (it keeps the last).
-fn scan(text: &str) -> Result<(), String> {
-    use quick_xml::events::Event;
+/// (it keeps the last). Returns the text the crate reads: the same
+/// elements, with comments, processing instructions and the document type
+/// dropped and CDATA sections written as escaped text (the crate stops at
+/// a comment inside `coordinates` and drops CDATA inside `SimpleData`).
+fn scan(text: &str) -> Result<String, String> {
+    use quick_xml::events::{BytesText, Event};
     let mut reader = quick_xml::Reader::from_str(text);
+    let mut writer = quick_xml::Writer::new(Vec::with_capacity(text.len()));
     // Open elements: each one's local name and its children's names that
     // may come once.
     let mut open: Vec<(String, Vec<&'static str>)> = Vec::new();
@@ -90,6 +94,7 @@ fn scan(text: &str) -> Result<(), String> {
             _ => None,
         }
     };
+    let written = |e: std::io::Error| format!("cannot rewrite the XML: {e}");
     loop {
         let at = reader.buffer_position();
         let event = reader.read_event().map_err(|e| {
@@ -104,18 +109,32 @@ fn scan(text: &str) -> Result<(), String> {
             Event::Empty(e) => (e.local_name(), true),
             Event::End(_) => {
                 open.pop();
+                writer.write_event(event).map_err(written)?;
                 continue;
             }
             Event::Eof => {
                 return match open.last() {
-                    None => Ok(()),
+                    None => String::from_utf8(writer.into_inner())
+                        .map_err(|_| "not UTF-8 after rewriting".to_string()),
                     Some((name, _)) => Err(format!(
                         "the file ends inside <{}> (cut short?)",
                         super::short(name)
                     )),
                 };
             }
-            _ => continue,
+            Event::Comment(_) | Event::PI(_) | Event::DocType(_) => continue,
+            Event::CData(c) => {
+                let text: BytesText<'_> = c
+                    .clone()
+                    .escape()
+                    .map_err(|e| format!("byte {at}: a CDATA section: {e}"))?;
+                writer.write_event(Event::Text(text)).map_err(written)?;
+                continue;
+            }
+            _ => {
+                writer.write_event(event).map_err(written)?;
+                continue;
+            }
         };
         let name = String::from_utf8_lossy(name.as_ref()).into_owned();
         if let Some((parent, seen)) = open.last_mut()
@@ -137,6 +156,7 @@ fn scan(text: &str) -> Result<(), String> {
             }
             open.push((name, Vec::new()));
         }
+        writer.write_event(event).map_err(written)?;
     }
 }
 

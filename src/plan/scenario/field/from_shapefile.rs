@@ -71,18 +71,35 @@ pub(super) fn features(
             })
         })
         .collect::<Result<_, _>>()?;
-    let cpg = part("cpg", "")
-        .ok()
-        .and_then(|p| read_part(key, &p, MAX_PRJ_BYTES).ok());
-    let mut builder = shapefile::dbase::ReaderBuilder::new();
-    if let Some(encoding) = dbf_encoding(&dbf, cpg.as_deref()) {
-        builder = builder.with_encoding(shapefile::dbase::encoding::EncodingRs::from(encoding));
-    }
-    let mut table = builder.build(Cursor::new(dbf)).map_err(|e| {
-        malformed(
-            &dbf_path,
-            format!(".dbf header: {}", short_message(&e.to_string())),
-        )
+    let cpg = match part("cpg", "") {
+        Ok(p) => Some((read_part(key, &p, MAX_PRJ_BYTES)?, p)),
+        Err(_) => None,
+    };
+    let encoding = dbf_encoding(&dbf, cpg.as_ref().map(|(b, _)| b.as_slice())).map_err(|why| {
+        FieldError::Malformed {
+            path: cpg
+                .as_ref()
+                .map_or(dbf_path.display().to_string(), |(_, p)| {
+                    p.display().to_string()
+                }),
+            message: why,
+        }
+    })?;
+    let builder = match encoding {
+        Some(e) if e == encoding_rs::UTF_8 => shapefile::dbase::ReaderBuilder::new()
+            .with_encoding(shapefile::dbase::encoding::Unicode),
+        Some(e) => shapefile::dbase::ReaderBuilder::new()
+            .with_encoding(shapefile::dbase::encoding::EncodingRs::from(e)),
+        None => shapefile::dbase::ReaderBuilder::new(),
+    };
+    let mut table = builder.build(Cursor::new(dbf)).map_err(|e| match e.kind() {
+        shapefile::dbase::ErrorKind::UnsupportedCodePage(mark) => FieldError::Malformed {
+            path: dbf_path.display().to_string(),
+            message: format!(
+                "its code page mark ({mark:?}) names a code page cofre does not read; give a .cpg beside it naming the code page (UTF-8, if the text is UTF-8)"
+            ),
+        },
+        _ => malformed(&dbf_path, format!(".dbf header: {}", short_message(&e.to_string()))),
     })?;
     let records: Vec<shapefile::dbase::Record> = table
         .iter_records()
@@ -98,10 +115,19 @@ pub(super) fn features(
         .collect::<Result<_, _>>()?;
     if shapes.len() != records.len() {
         // Zipped, the longer one's tail would be dropped unseen.
+        let written = table.header().num_records as usize;
+        let deleted = if written > records.len() {
+            format!(
+                ", {} more marked deleted (pack the table: QGIS's Save As, or ogr2ogr, writes it without them)",
+                written - records.len()
+            )
+        } else {
+            String::new()
+        };
         return Err(FieldError::Malformed {
             path: shown.to_string(),
             message: format!(
-                "{} shape(s) in the .shp but {} record(s) in its .dbf ({}); a Shapefile has one record per shape",
+                "{} shape(s) in the .shp but {} record(s) in its .dbf ({}){deleted}; a Shapefile has one record per shape",
                 shapes.len(),
                 records.len(),
                 dbf_path.display()
@@ -121,7 +147,31 @@ pub(super) fn features(
                 n if n == "sensing_ra" => "sensing_range".to_string(),
                 n => n,
             };
-            properties.insert(name, json_value(value));
+            let exact = match (&value, name.as_str()) {
+                // An id must read back as written: a number beyond 2^53 (or
+                // with a fraction) does not, through the .dbf's f64.
+                (FieldValue::Numeric(Some(f)) | FieldValue::Double(f), "id")
+                    if f.fract() != 0.0 || f.abs() >= 9.0e15 =>
+                {
+                    Err(format!(
+                        "record {i}: the numeric `id` {f} cannot be read exactly; store ids as text"
+                    ))
+                }
+                _ => Ok(()),
+            };
+            exact.map_err(|message| FieldError::Malformed {
+                path: shown.to_string(),
+                message,
+            })?;
+            if properties.insert(name.clone(), json_value(value)).is_some() {
+                return Err(FieldError::Malformed {
+                    path: dbf_path.display().to_string(),
+                    message: format!(
+                        "columns `{}` given twice (names are read in any case)",
+                        super::short(&name)
+                    ),
+                });
+            }
         }
         out.push((
             format!("{shown} record {i}"),
@@ -135,28 +185,43 @@ pub(super) fn features(
     Ok(out)
 }
 
-/// The code page a `.dbf`'s text is in when its own mark does not say it
-/// in a way `dbase` reads: the `.cpg` beside it (`UTF-8`, `1252`,
-/// `ISO-8859-1`, …, as GIS tools write it), else the mark `0x57` (ESRI's
-/// "ANSI", Windows-1252 as GDAL reads it); `None` leaves it to the mark
-/// (none given: UTF-8).
-fn dbf_encoding(dbf: &[u8], cpg: Option<&[u8]>) -> Option<&'static encoding_rs::Encoding> {
+/// The code page a `.dbf`'s text is in: the one its `.cpg` names (`UTF-8`,
+/// `1252`, `ISO-8859-1`, …, as GIS tools write it), else by its code page
+/// mark: none (`0`) is UTF-8 (decoded strictly: bytes that are not UTF-8
+/// are refused rather than replaced), `0x57` (ESRI's "ANSI") Windows-1252
+/// as GDAL reads it, and any other mark is left to `dbase` (`None`; a mark
+/// it does not know is refused when the table is opened). A `.cpg` naming
+/// an unknown code page, or one that is not ASCII-compatible (UTF-16,
+/// which would read every attribute name as something else), is refused.
+fn dbf_encoding(
+    dbf: &[u8],
+    cpg: Option<&[u8]>,
+) -> Result<Option<&'static encoding_rs::Encoding>, String> {
     if let Some(label) = cpg.map(String::from_utf8_lossy) {
         let label = label.trim();
-        let label = if label.chars().all(|c| c.is_ascii_digit()) && !label.is_empty() {
-            match label {
-                "65001" => "utf-8".to_string(),
-                l if l.starts_with("125") => format!("windows-{l}"),
-                l => format!("ibm{l}"),
-            }
-        } else {
-            label.to_string()
-        };
-        if let Some(e) = encoding_rs::Encoding::for_label(label.as_bytes()) {
-            return Some(e);
+        if !label.is_empty() {
+            let found = match label.parse::<u16>() {
+                Ok(n) => codepage::to_encoding_no_replacement(n),
+                Err(_) => encoding_rs::Encoding::for_label_no_replacement(label.as_bytes()),
+            };
+            return match found {
+                Some(e) if e.is_ascii_compatible() => Ok(Some(e)),
+                Some(e) => Err(format!(
+                    "the .cpg names {}, which is not ASCII-compatible: a .dbf's names and values are written in an ASCII-compatible code page (UTF-8, 1252, …)",
+                    e.name()
+                )),
+                None => Err(format!(
+                    "the .cpg names the code page \"{}\", which cofre does not know (give UTF-8, or a Windows or ISO code page)",
+                    super::short(label)
+                )),
+            };
         }
     }
-    (dbf.get(29) == Some(&0x57)).then_some(encoding_rs::WINDOWS_1252)
+    Ok(match dbf.get(29) {
+        Some(0) | None => Some(encoding_rs::UTF_8),
+        Some(0x57) => Some(encoding_rs::WINDOWS_1252),
+        Some(_) => None,
+    })
 }
 
 /// An attribute as JSON: numbers as numbers (whole ones as integers, so
@@ -185,7 +250,7 @@ fn json_value(value: FieldValue) -> JsonValue {
 
 /// A shape as GeoJSON's (`None` for the null shape); the reader judges
 /// whether its kind suits the role.
-fn geometry(shape: Shape) -> Result<Option<GeometryValue>, String> {
+pub(super) fn geometry(shape: Shape) -> Result<Option<GeometryValue>, String> {
     fn xy<P: shapefile::record::traits::HasXY>(p: &P) -> Position {
         vec![p.x(), p.y()].into()
     }
@@ -194,8 +259,19 @@ fn geometry(shape: Shape) -> Result<Option<GeometryValue>, String> {
         // counter-clockwise from the same first corner, as RFC 7946 (and
         // cofre's own GeoJSON) writes them: a field exported from a
         // GeoJSON scenario reads back corner for corner.
-        let line =
-            |r: &PolygonRing<P>| -> Vec<Position> { r.points().iter().rev().map(xy).collect() };
+        let line = |r: &PolygonRing<P>| -> Vec<Position> {
+            // Reversed from the same first corner, closed or not.
+            let p: Vec<Position> = r.points().iter().map(xy).collect();
+            if p.len() > 1 && p.first() == p.last() {
+                p.into_iter().rev().collect()
+            } else {
+                p.iter()
+                    .take(1)
+                    .chain(p.iter().skip(1).rev())
+                    .cloned()
+                    .collect()
+            }
+        };
         let mut outers: Vec<Vec<Vec<Position>>> = rings
             .iter()
             .filter(|r| matches!(r, PolygonRing::Outer(_)))

@@ -234,10 +234,30 @@ pub const MAX_PRJ_BYTES: u64 = 64 << 10;
 /// assert!(!names_a_field(r#"{"region": {"width": 1, "height": 1}}"#));
 /// ```
 pub fn names_a_field(text: &str) -> bool {
-    // A map of the top-level keys (values skipped): a key given twice still
+    // The top-level keys as they are read (values skipped), kept even when
+    // the text fails further on: a mission with a syntax error is still a
+    // mission, and its own reader names the error; a key given twice still
     // names a field, to be refused as such.
-    serde_json::from_str::<std::collections::HashMap<String, serde::de::IgnoredAny>>(text)
-        .is_ok_and(|keys| keys.contains_key("field") || keys.contains_key("fleet"))
+    use serde::de::{Deserializer, IgnoredAny, MapAccess, Visitor};
+    struct Keys<'a>(&'a mut bool);
+    impl<'de> Visitor<'de> for Keys<'_> {
+        type Value = ();
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("an object")
+        }
+        fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<(), A::Error> {
+            while let Some(key) = map.next_key::<std::borrow::Cow<'de, str>>()? {
+                if key == "field" || key == "fleet" {
+                    *self.0 = true;
+                }
+                map.next_value::<IgnoredAny>()?;
+            }
+            Ok(())
+        }
+    }
+    let mut named = false;
+    let _ = serde_json::Deserializer::from_str(text).deserialize_map(Keys(&mut named));
+    named
 }
 
 /// The files a scenario at `path` names, when it names a field: the field,
@@ -279,9 +299,13 @@ pub fn files_named_by(path: &Path) -> Vec<std::path::PathBuf> {
     for key in ["field", "fleet"] {
         if let Some(JsonValue::String(name)) = keys.get(key) {
             let file = folder.join(name);
-            for part in ["dbf", "prj", "shx", "cpg"] {
-                for e in [part.to_string(), part.to_ascii_uppercase()] {
-                    files.push(file.with_extension(e));
+            // The parts beside the name, and beside the file it links to.
+            let real = std::fs::canonicalize(&file).ok();
+            for base in std::iter::once(&file).chain(real.as_ref()) {
+                for part in ["dbf", "prj", "shx", "cpg"] {
+                    for e in [part.to_string(), part.to_ascii_uppercase()] {
+                        files.push(base.with_extension(e));
+                    }
                 }
             }
             files.push(file);
@@ -367,6 +391,19 @@ pub(super) fn scenario_from_field(text: &str, folder: &Path) -> Result<Drawn, Fi
 /// The features of one file (`key` says which: `field` or `fleet`), named
 /// as `shown` (the path as the scenario writes it) and read from `path`.
 fn read_source(key: &'static str, shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldError> {
+    let mut features = read_format(key, shown, path)?;
+    // Role values in any case, as a GIS user types them (`Region`, `UAV`).
+    for (_, f) in &mut features {
+        if let Some(JsonValue::String(role)) = f.properties.as_mut().and_then(|p| p.get_mut("role"))
+        {
+            *role = role.to_lowercase();
+        }
+    }
+    Ok(features)
+}
+
+/// [`read_source`] by format.
+fn read_format(key: &'static str, shown: &str, path: &Path) -> Result<Vec<Labelled>, FieldError> {
     let extension = path
         .extension()
         .and_then(|e| e.to_str())

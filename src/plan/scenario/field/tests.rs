@@ -610,3 +610,146 @@ fn a_dbf_is_decoded_by_its_code_page() {
     std::fs::write(dir.path().join("f.cpg"), "1251\n").unwrap();
     assert_eq!(id(), "nйrth");
 }
+
+#[test]
+fn a_cpg_must_name_a_known_ascii_compatible_code_page() {
+    // UTF-16 read every attribute name as something else, silently: the
+    // field lost its roles and ids and still planned (second review).
+    let dir = tempfile::tempdir().unwrap();
+    write_shapefile(dir.path(), "f.shp", true, Some(WGS84));
+    let read = || from_shapefile::features("field", "f.shp", &dir.path().join("f.shp"));
+    for (cpg, expected) in [
+        ("UTF-16", "not ASCII-compatible"),
+        ("UTF-16LE", "not ASCII-compatible"),
+        (
+            "klingon",
+            "the code page \"klingon\", which cofre does not know",
+        ),
+        ("65535", "which cofre does not know"),
+    ] {
+        std::fs::write(dir.path().join("f.cpg"), cpg).unwrap();
+        let e = read().unwrap_err().to_string();
+        assert!(e.contains(expected) && e.contains("f.cpg"), "{cpg}: {e}");
+    }
+    std::fs::write(dir.path().join("f.cpg"), "932").unwrap();
+    assert!(read().is_ok(), "Shift_JIS, by its Windows number");
+    // Without a .cpg and with no mark, text that is not UTF-8 is refused,
+    // not replaced (two ids differing in one Latin-1 letter became one).
+    std::fs::remove_file(dir.path().join("f.cpg")).unwrap();
+    let path = dir.path().join("f.dbf");
+    let mut dbf = std::fs::read(&path).unwrap();
+    let at = dbf.windows(5).position(|w| w == b"north").unwrap();
+    dbf[at..at + 5].copy_from_slice(b"n\xe9rth");
+    dbf[29] = 0;
+    std::fs::write(&path, dbf).unwrap();
+    let e = read().unwrap_err().to_string();
+    assert!(e.contains("f.dbf") && e.contains("record 0"), "{e}");
+}
+
+/// Writes a one-point Shapefile whose `.dbf` has the given numeric `ID`
+/// and a `ROLE` column, plus a `role` column when `twice`.
+fn write_point_shapefile(dir: &Path, id: f64, twice: bool) {
+    use shapefile::dbase::{FieldValue, Record, TableWriterBuilder};
+    let mut table = TableWriterBuilder::new()
+        .add_numeric_field("ID".try_into().unwrap(), 20, 0)
+        .add_character_field("ROLE".try_into().unwrap(), 10);
+    if twice {
+        table = table.add_character_field("role".try_into().unwrap(), 10);
+    }
+    let mut writer = shapefile::Writer::from_path(dir.join("u.shp"), table).unwrap();
+    let mut record = Record::default();
+    record.insert("ID".into(), FieldValue::Numeric(Some(id)));
+    record.insert("ROLE".into(), FieldValue::Character(Some("uav".into())));
+    if twice {
+        record.insert("role".into(), FieldValue::Character(Some("region".into())));
+    }
+    writer
+        .write_shape_and_record(&shapefile::Point::new(10.005, 50.005), &record)
+        .unwrap();
+    drop(writer);
+    std::fs::write(dir.join("u.prj"), WGS84).unwrap();
+}
+
+#[test]
+fn numeric_ids_read_exactly_or_not_at_all_and_columns_once() {
+    let dir = tempfile::tempdir().unwrap();
+    let read = || from_shapefile::features("fleet", "u.shp", &dir.path().join("u.shp"));
+    write_point_shapefile(dir.path(), 7.0, false);
+    let f = read().unwrap();
+    assert_eq!(f[0].1.property("id"), Some(&serde_json::json!(7)));
+    // Beyond 2^53 the .dbf's f64 no longer holds the id written.
+    write_point_shapefile(dir.path(), 12345678901234567.0, false);
+    let e = read().unwrap_err().to_string();
+    assert!(
+        e.contains("cannot be read exactly; store ids as text"),
+        "{e}"
+    );
+    // `ROLE` and `role`: one would have won silently.
+    write_point_shapefile(dir.path(), 7.0, true);
+    let e = read().unwrap_err().to_string();
+    assert!(e.contains("columns `role` given twice"), "{e}");
+}
+
+#[test]
+fn an_unclosed_shapefile_ring_reads_as_the_closed_one() {
+    // Reversed whole, the unclosed ring started at its last corner and the
+    // layout's positions moved (second review).
+    let points: Vec<shapefile::Point> = SQUARE
+        .iter()
+        .rev()
+        .map(|&[x, y]| shapefile::Point::new(x, y))
+        .collect();
+    let mut closed = points.clone();
+    closed.push(points[0]);
+    let read = |ring: Vec<shapefile::Point>| -> Vec<[f64; 2]> {
+        let polygon = shapefile::Polygon::from(shapefile::Polyline::new(ring));
+        match from_shapefile::geometry(shapefile::Shape::Polygon(polygon)).unwrap() {
+            Some(geojson::GeometryValue::Polygon { coordinates }) => coordinates[0]
+                .iter()
+                .map(|p| [p.as_slice()[0], p.as_slice()[1]])
+                .collect(),
+            other => panic!("{other:?}"),
+        }
+    };
+    let (open, shut) = (read(points.clone()), read(closed));
+    assert_eq!(open[0], shut[0], "the same first corner");
+    assert_eq!(open[..], shut[..open.len()]);
+    assert_eq!(open[0], [points[0].x, points[0].y]);
+}
+
+#[test]
+fn kml_comments_and_cdata_read_as_text_and_role_values_in_any_case() {
+    let square: Vec<String> = SQUARE.iter().map(|[x, y]| format!("{x},{y}")).collect();
+    let text = kml(&format!(
+        "<Placemark><ExtendedData><SchemaData><SimpleData name=\"role\"><![CDATA[Region]]></SimpleData><SimpleData name=\"id\">a</SimpleData></SchemaData></ExtendedData><Polygon><outerBoundaryIs><LinearRing><coordinates>{} <!-- the yard's corner --> {}</coordinates></LinearRing></outerBoundaryIs></Polygon></Placemark>",
+        square[..2].join(" "),
+        square[2..].join(" ")
+    ));
+    let l = load(
+        &[
+            ("f.kml", &text),
+            ("fleet.csv", "id,lon,lat,role\nu1,10.005,50.005,UAV\n"),
+        ],
+        r#"{"field": "f.kml", "fleet": "fleet.csv", "sensing_range": 100}"#,
+    )
+    .unwrap();
+    let region = l.file.region.unwrap();
+    assert_eq!(region.id.as_deref(), Some("a"));
+    assert_eq!(region.polygon.unwrap().len(), 4);
+    assert_eq!(l.file.uavs.len(), 1);
+}
+
+#[test]
+fn a_mission_with_a_syntax_error_says_so() {
+    // It was read as a plain scenario: "unknown field `field`".
+    for text in [
+        r#"{"field": "f.kml", "sensing_range": 90,}"#,
+        r#"{"field": "f.kml" "sensing_range": 90}"#,
+        r#"{"field": "f.kml", "sensing_range": 90"#,
+    ] {
+        assert!(names_a_field(text), "{text}");
+        let e = message(load(&[], text));
+        assert!(!e.contains("unknown field"), "{text}: {e}");
+        assert!(e.contains("line 1"), "{text}: {e}");
+    }
+}

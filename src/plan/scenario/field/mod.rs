@@ -383,8 +383,33 @@ pub(super) fn scenario_from_field(text: &str, folder: &Path) -> Result<Drawn, Fi
         }
     }
     scenario_from_reads(parameters, read).map_err(|e| match e {
-        GeoJsonError::Parameters(p) => FieldError::Parameters(p),
+        GeoJsonError::Parameters(p) => FieldError::Parameters(mission_keys(p)),
         e => FieldError::Features(e),
+    })
+}
+
+/// An unknown key's message with the keys a scenario naming a field takes:
+/// serde lists the JSON scenario's, `region` and `uavs` among them (refused
+/// here) and not `field` or `fleet`.
+fn mission_keys(problem: ParameterProblem) -> ParameterProblem {
+    let ParameterProblem::Json(JsonError { field, message }) = &problem else {
+        return problem;
+    };
+    let Some((head, list)) = message.split_once(", expected one of ") else {
+        return problem;
+    };
+    if !head.starts_with("unknown field") {
+        return problem;
+    }
+    let mut keys = vec!["`field`".to_string(), "`fleet`".to_string()];
+    keys.extend(
+        list.split(", ")
+            .map(|k| k.split(" at line").next().unwrap_or(k).trim().to_string())
+            .filter(|k| !FEATURE_KEYS.iter().any(|f| *k == format!("`{f}`"))),
+    );
+    ParameterProblem::Json(JsonError {
+        field: field.clone(),
+        message: format!("{head}, expected one of {}", keys.join(", ")),
     })
 }
 

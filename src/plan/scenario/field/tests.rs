@@ -753,3 +753,22 @@ fn a_mission_with_a_syntax_error_says_so() {
         assert!(e.contains("line 1"), "{text}: {e}");
     }
 }
+
+#[test]
+fn an_unknown_key_lists_the_keys_a_mission_takes() {
+    // serde's list named `region` and `uavs` (refused here) and not
+    // `field` or `fleet` (second review).
+    let field = kml(&kml_polygon("a", ""));
+    let e = message(load(
+        &[("f.kml", &field)],
+        r#"{"field": "f.kml", "sensing_range": 100, "colour": 1}"#,
+    ));
+    assert!(
+        e.contains("unknown field `colour`, expected one of `field`, `fleet`, `layout`"),
+        "{e}"
+    );
+    assert!(
+        !e.contains("`region`") && !e.contains("`uavs`") && e.contains("`sensor`"),
+        "{e}"
+    );
+}

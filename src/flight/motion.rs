@@ -175,31 +175,29 @@ impl Trajectory {
             let d = [b[0] - a[0], b[1] - a[1], b[2] - a[2]];
             let length = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
             match law {
-                Some(law) if length > 0.0 => law
-                    .pieces()
-                    .iter()
-                    .zip(
-                        law.pieces()
-                            .iter()
-                            .skip(1)
-                            .map(|p| p.0)
-                            .chain([law.duration]),
-                    )
-                    .filter(|((s, ..), e)| e > s)
-                    .map(|(&(s, s0, v0, acc), _)| {
-                        let unit = [d[0] / length, d[1] / length, d[2] / length];
-                        Piece {
-                            start: t0 + s,
-                            at: [
-                                a[0] + unit[0] * s0,
-                                a[1] + unit[1] * s0,
-                                a[2] + unit[2] * s0,
-                            ],
-                            velocity: [unit[0] * v0, unit[1] * v0, unit[2] * v0],
-                            accel: [unit[0] * acc, unit[1] * acc, unit[2] * acc],
-                        }
-                    })
-                    .collect(),
+                Some(law) if length > 0.0 => {
+                    let pieces = law.pieces();
+                    // Each piece up to the next one's start.
+                    let ends = [pieces[1].0, pieces[2].0, law.duration];
+                    pieces
+                        .into_iter()
+                        .zip(ends)
+                        .filter(|((s, ..), e)| e > s)
+                        .map(|((s, s0, v0, acc), _)| {
+                            let unit = [d[0] / length, d[1] / length, d[2] / length];
+                            Piece {
+                                start: t0 + s,
+                                at: [
+                                    a[0] + unit[0] * s0,
+                                    a[1] + unit[1] * s0,
+                                    a[2] + unit[2] * s0,
+                                ],
+                                velocity: [unit[0] * v0, unit[1] * v0, unit[2] * v0],
+                                accel: [unit[0] * acc, unit[1] * acc, unit[2] * acc],
+                            }
+                        })
+                        .collect()
+                }
                 _ if t1 > t0 => vec![Piece {
                     start: t0,
                     at: a,

@@ -224,8 +224,9 @@ pub const MAX_NAMING_BYTES: u64 = 1 << 20;
 pub const MAX_PRJ_BYTES: u64 = 64 << 10;
 
 /// True when `text` is a scenario that names a field: a JSON object with a
-/// top-level key `field` (or `fleet`, to be refused without a `field`). Reads the whole text, building only the list of
-/// its top-level keys.
+/// top-level key `field` (or `fleet`, to be refused without a `field`).
+/// Reads the text up to its end or its first syntax error, building
+/// nothing.
 ///
 /// # Examples
 /// ```
@@ -287,9 +288,7 @@ pub fn files_named_by(path: &Path) -> Vec<std::path::PathBuf> {
     else {
         return Vec::new();
     };
-    if !names_a_field(&text) {
-        return Vec::new();
-    }
+    // A scenario that does not parse is refused before anything is written.
     let Ok(keys) = serde_json::from_str::<std::collections::HashMap<String, JsonValue>>(&text)
     else {
         return Vec::new();
